@@ -1,0 +1,1 @@
+"""Command-line front end and the parameter-space atlas of the cuspidal3r toolkit."""

@@ -1,0 +1,40 @@
+"""The ``cuspidal`` command: one sub-command per module ``cuspidal.cmd_*``."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+
+from kinematics import CuspidalError
+
+from . import cmd_classify
+from ._io import fail
+
+#: Sub-command modules; each has add_parser(subparsers) that sets ``run``.
+COMMANDS = [cmd_classify]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="cuspidal", description="Cuspidal orthogonal 3R manipulators toolkit")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for module in COMMANDS:
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(name)s: %(message)s")
+    try:
+        return int(args.run(args))
+    except (CuspidalError, ValueError, OSError) as exc:
+        return fail(str(exc))
+    except KeyboardInterrupt:
+        return fail("interrupted", 130)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,303 @@
+"""Numeric detection of cusps and of the maximal number of IK solutions.
+
+Method (independent of the separating surfaces C1..C4):
+
+Along a singular curve theta3 = psi(theta2) + k pi (see
+:mod:`kinematics.singularities`) the point P = f(theta2, theta3) is a double
+root theta3 of the IK polynomial f of :mod:`kinematics.inverse`. It is a cusp
+(three equal IK solutions) exactly where the root is triple, i.e. where
+
+    kappa(theta2) = f''(theta3) / (4 d4)
+                  = K (d3 c3 + r2 s3) + 2 d2^2 d3 c3
+                    - 2 d4 ((d3^2 - r2^2 - d2^2) cos 2theta3 + 2 d3 r2 sin 2theta3)
+    with K = |OP|^2 - d2^2 - d3^2 - d4^2 - r2^2
+
+vanishes. kappa is a smooth function of c2 = cos(theta2) only, so cusps come in
+mirror pairs (theta2, -theta2). The cusps of a curve are the sign changes of
+kappa over the circle of theta2. A curve through the axis rho = 0 is not
+special here (kappa depends on |OP|^2, smooth there), so the corner that the
+half-section shows at rho = 0 is never mistaken for a cusp. Two cusps closer
+than the sampling step (just beyond a transition) make kappa dip across zero
+between two samples: every sampled local minimum of |kappa| that a parabola
+through its neighbours does not clearly keep away from zero is refined by a
+golden-section search, and a crossing found there adds its two cusps.
+
+Dividing f by the double factor (1 - cos(theta3 - psi)) leaves
+g = alpha + beta c3 + gamma s3; the other two IK solutions at that point of
+the boundary are real iff beta^2 + gamma^2 > alpha^2, and then the points on
+one side of the boundary have four solutions. The maximal number of IK
+solutions is 4 iff this holds somewhere on a singular curve, or a cusp exists
+(at a cusp, three of the four roots coincide, so the fourth is real too).
+
+All numerics run on the normalised design (d2 = 1), so counts are exactly
+scale invariant; locations are scaled back by d2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .design import Design
+from .errors import DegenerateDesignError, InvalidInputError
+from .forward import half_section
+from .singularities import BRANCHES
+
+__all__ = ["Cusp", "CuspCounts", "count_cusps", "find_cusps", "kappa", "four_solution_margin", "DEFAULT_SAMPLES"]
+
+#: Samples of theta2 over [0, pi] per singular curve in the batch counter.
+DEFAULT_SAMPLES = 128
+_GOLDEN_STEPS = 48
+_INVPHI = (np.sqrt(5.0) - 1.0) / 2.0
+#: A four-solution margin (relative) above this counts as "two more real roots".
+_TOL_MARGIN = 1e-9
+
+
+def _branch_trig(c2, d3, r2, sigma):
+    """(c3, s3) on the branch sigma = +1 (S2) or -1 (S1) of the normalised design."""
+    a = 1.0 + c2 * d3
+    b = c2 * r2
+    N = np.sqrt(a * a + b * b)
+    return sigma * a / N, sigma * b / N
+
+
+def kappa(c2, d3, d4, r2, sigma):
+    """Cusp function of a normalised design (d2 = 1) along a singular curve.
+
+    Parameters
+    ----------
+    c2 : array_like, cos(theta2)
+    d3, d4, r2 : array_like, normalised lengths (broadcast with c2)
+    sigma : +1 for S2, -1 for S1
+
+    Returns
+    -------
+    ndarray: f''(theta3) / (4 d4) at the double root theta3 of the curve.
+    """
+    c3, s3 = _branch_trig(c2, d3, r2, sigma)
+    e = d3 * c3 + r2 * s3
+    K = 2.0 * d4 * e + 2.0 * c2 * (d3 + d4 * c3)
+    cos2 = c3 * c3 - s3 * s3
+    sin2 = 2.0 * s3 * c3
+    return K * e + 2.0 * d3 * c3 - 2.0 * d4 * ((d3 * d3 - r2 * r2 - 1.0) * cos2 + 2.0 * d3 * r2 * sin2)
+
+
+def four_solution_margin(c2, d3, d4, r2, sigma):
+    """1 - alpha^2 / (beta^2 + gamma^2) along a singular curve (normalised design).
+
+    Positive where the two IK solutions other than the double one are real.
+    """
+    c3, s3 = _branch_trig(c2, d3, r2, sigma)
+    e = d3 * c3 + r2 * s3
+    K = 2.0 * d4 * e + 2.0 * c2 * (d3 + d4 * c3)
+    a1 = -4.0 * d4 * d3 * (K + 2.0)
+    b1 = -4.0 * K * d4 * r2
+    a2 = 2.0 * d4 * d4 * (d3 * d3 - r2 * r2 - 1.0)
+    b2 = 4.0 * d4 * d4 * d3 * r2
+    beta = -2.0 * (c3 * a2 + s3 * b2)
+    gamma = -2.0 * (c3 * b2 - s3 * a2)
+    alpha = (beta - a1) * c3 + (gamma - b1) * s3
+    return 1.0 - alpha * alpha / (beta * beta + gamma * gamma)
+
+
+@dataclass(frozen=True)
+class CuspCounts:
+    """Cusp counts of a batch of designs, each ndarray of shape (n,).
+
+    inner, outer : cusps on WS1 = f(S1) and WS2 = f(S2)
+    max_iks : 2 or 4, the largest number of IK solutions of a point
+    """
+
+    inner: np.ndarray
+    outer: np.ndarray
+    max_iks: np.ndarray
+
+
+def _validate_normalised(d3, d4, r2):
+    arrs = [np.atleast_1d(np.asarray(a, dtype=float)) for a in (d3, d4, r2)]
+    d3, d4, r2 = np.broadcast_arrays(*arrs)
+    if d3.ndim != 1:
+        raise InvalidInputError(f"d3, d4, r2 must be 1-D arrays, got shape {d3.shape}")
+    if not (np.all(np.isfinite(d3)) and np.all(np.isfinite(d4)) and np.all(np.isfinite(r2))):
+        raise InvalidInputError("d3, d4, r2 must be finite")
+    if np.any(d3 <= 0) or np.any(d4 <= 0):
+        raise InvalidInputError("d3 and d4 must be > 0")
+    if np.any(r2 == 0):
+        raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
+    return d3, d4, r2
+
+
+def _golden_min(fun, lo, hi):
+    """Vectorised golden-section minimisation of fun on [lo, hi]; returns (x, fun(x))."""
+    a, b = lo.copy(), hi.copy()
+    c = b - _INVPHI * (b - a)
+    d = a + _INVPHI * (b - a)
+    fc, fd = fun(c), fun(d)
+    for _ in range(_GOLDEN_STEPS):
+        left = fc < fd  # the minimum lies in [a, d]
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        new = np.where(left, b - _INVPHI * (b - a), a + _INVPHI * (b - a))
+        fnew = fun(new)
+        c, d = np.where(left, new, d), np.where(left, c, new)
+        fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
+    take_c = fc < fd
+    return np.where(take_c, c, d), np.where(take_c, fc, fd)
+
+
+def _grid(d3: np.ndarray, r2: np.ndarray, m: int) -> np.ndarray:
+    """Samples of theta2 over [0, pi] for each design, shape (n, 2 m + 1), sorted.
+
+    Half of them are uniform in theta2, half uniform in theta3 along the curve
+    (theta3 = psi(theta2) turns quickly where the curves S1 and S2 nearly meet,
+    c2 close to -1/d3 with |r2| small); psi is monotonic in c2
+    (d psi / d c2 = r2 / N^2), so the second set maps back uniquely.
+    """
+    n = d3.shape[0]
+    u = np.linspace(0.0, 1.0, m + 1)
+    t_uniform = np.broadcast_to(np.pi * u, (n, m + 1))
+    psi0 = np.arctan2(r2, 1.0 + d3)
+    dpsi = (np.arctan2(-r2, 1.0 - d3) - psi0 + np.pi) % (2 * np.pi) - np.pi
+    psi = psi0[:, None] + dpsi[:, None] * u[None, 1:-1]
+    c2 = np.sin(psi) / (r2[:, None] * np.cos(psi) - d3[:, None] * np.sin(psi))
+    t_psi = np.arccos(np.clip(c2, -1.0, 1.0))
+    return np.sort(np.concatenate([t_uniform, t_psi], axis=1), axis=1)
+
+
+def _circle(values: np.ndarray) -> np.ndarray:
+    """Samples on [0, pi] (axis -1, both ends included) extended by symmetry to the circle."""
+    return np.concatenate([values, values[..., -2:0:-1]], axis=-1)
+
+
+def _dips(theta2, values, fun_for):
+    """Extra zeros of kappa hidden between samples.
+
+    Parameters
+    ----------
+    theta2 : ndarray (n, m), sorted samples over [0, pi], ends included
+    values : ndarray (n, m), kappa at the samples
+    fun_for : callable(row indices) -> callable(theta2 array) -> kappa
+
+    Returns
+    -------
+    extra : ndarray (n,) int, zeros over the whole circle found by refining
+        local minima of |kappa| that do not change sign on the grid
+    (rows, theta2_min) of the dips that do cross zero
+    """
+    n, m = values.shape
+    ext_v = np.concatenate([values[:, 1:2], values, values[:, -2:-1]], axis=1)  # mirror at 0 and pi
+    ext_t = np.concatenate([-theta2[:, 1:2], theta2, 2 * np.pi - theta2[:, -2:-1]], axis=1)
+    s = np.where(np.signbit(values), -1.0, 1.0)
+    left, mid, right = s * ext_v[:, :-2], s * values, s * ext_v[:, 2:]
+    is_min = (mid <= left) & (mid <= right) & (left > 0) & (right > 0)
+    # parabola through the three samples: its predicted minimum
+    x0, x1, x2 = ext_t[:, :-2], theta2, ext_t[:, 2:]
+    h0, h1 = x1 - x0, x2 - x1
+    slope0, slope1 = (mid - left) / h0, (right - mid) / h1
+    a = (slope1 - slope0) / (h0 + h1)
+    b = slope0 + a * h0  # derivative at x1 of the parabola
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pred = np.where(a > 0, mid - b * b / (4 * a), -np.inf)
+    cand = is_min & (pred < 0.5 * mid)
+    rows, cols = np.nonzero(cand)
+    extra = np.zeros(n, dtype=int)
+    if rows.size == 0:
+        return extra, (rows, np.zeros(0))
+    fun = fun_for(rows)
+    sign = s[rows, cols]
+    xmin, fmin = _golden_min(lambda t: sign * fun(t), x0[rows, cols], x2[rows, cols])
+    crosses = fmin < 0
+    endpoint = (cols == 0) | (cols == m - 1)
+    np.add.at(extra, rows[crosses], np.where(endpoint[crosses], 2, 4))
+    return extra, (rows[crosses], np.abs(xmin[crosses]))
+
+
+def count_cusps(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> CuspCounts:
+    """Cusps per boundary and maximal IK count for a batch of normalised designs (d2 = 1).
+
+    Parameters
+    ----------
+    d3, d4, r2 : array_like, shape (n,), lengths divided by d2 (r2 != 0)
+    samples : int, samples per curve over theta2 in [0, pi] (and as many over theta3)
+
+    Returns
+    -------
+    CuspCounts
+    """
+    d3, d4, r2 = _validate_normalised(d3, d4, r2)
+    if int(samples) < 16:
+        raise InvalidInputError(f"samples must be >= 16, got {samples}")
+    theta2 = _grid(d3, r2, int(samples))
+    c2 = np.cos(theta2)
+    D3, D4, R2 = d3[:, None], d4[:, None], r2[:, None]
+    counts = {}
+    four = np.zeros(d3.shape, dtype=bool)
+    for name, sigma in (("S1", -1.0), ("S2", 1.0)):
+        k = kappa(c2, D3, D4, R2, sigma)
+        neg = np.signbit(_circle(k))
+        zeros = np.count_nonzero(neg != np.roll(neg, -1, axis=-1), axis=-1)
+
+        def fun_for(rows, sigma=sigma):
+            return lambda t: kappa(np.cos(t), d3[rows], d4[rows], r2[rows], sigma)
+
+        extra, _ = _dips(theta2, k, fun_for)
+        counts[name] = zeros + extra
+        four |= np.any(four_solution_margin(c2, D3, D4, R2, sigma) > _TOL_MARGIN, axis=-1)
+    four |= (counts["S1"] + counts["S2"]) > 0
+    return CuspCounts(inner=counts["S1"], outer=counts["S2"], max_iks=np.where(four, 4, 2))
+
+
+@dataclass(frozen=True)
+class Cusp:
+    """One cusp point (three equal IK solutions).
+
+    Attributes
+    ----------
+    boundary : 'WS1' (internal) or 'WS2' (external)
+    q : ndarray (3,), rad, the triple IK solution (theta1 = 0)
+    rho, z : float, location in the half cross-section (design unit)
+    """
+
+    boundary: str
+    q: np.ndarray
+    rho: float
+    z: float
+
+
+def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
+    """Every cusp of the design, located to ~1e-12 rad in theta2.
+
+    Sorted by boundary, then by theta2 over [-pi, pi).
+    """
+    if design.r2 == 0.0:
+        raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
+    nd = design.normalized()
+    d3, d4, r2 = nd.d3, nd.d4, nd.r2
+    theta2 = _grid(np.array([d3]), np.array([r2]), int(samples))
+    out: list[Cusp] = []
+    for name, sigma in (("S1", -1.0), ("S2", 1.0)):
+        def fun(t, sigma=sigma):
+            return kappa(np.cos(t), d3, d4, r2, sigma)
+
+        k = fun(theta2)
+        # brackets on [0, pi]: sign changes between samples, plus both sides of every crossing dip
+        _, (_, xmins) = _dips(theta2, k, lambda rows: fun)
+        points = np.sort(np.concatenate([theta2[0], np.asarray(xmins)]))
+        vals = fun(points)
+        roots = []
+        for a, b, fa, fb in zip(points[:-1], points[1:], vals[:-1], vals[1:]):
+            if fa == 0.0:
+                roots.append(a)
+            elif np.signbit(fa) != np.signbit(fb):
+                roots.append(brentq(fun, a, b, xtol=1e-14, rtol=1e-14))
+        if vals[-1] == 0.0:
+            roots.append(points[-1])
+        full = sorted({float(t) for t in roots} | {float(-t) for t in roots if 0.0 < t < np.pi})
+        for t2 in full:
+            c3, s3 = _branch_trig(np.cos(t2), d3, r2, sigma)
+            q = np.array([0.0, t2, np.arctan2(s3, c3)])
+            rho, z = half_section(design, q)
+            out.append(Cusp(boundary="W" + name, q=q, rho=float(rho), z=float(z)))
+    return out

@@ -1,0 +1,98 @@
+"""The design of an orthogonal 3R manipulator (Baili, Wenger, Chablat 2004, Sec. II).
+
+Modified Denavit-Hartenberg (Khalil-Kleinfinger) parameters:
+
+=====  =======  ======  ======  ======
+joint  alpha_j  d_j     theta_j r_j
+=====  =======  ======  ======  ======
+1      0        0       theta1  0
+2      -90 deg  d2      theta2  r2
+3      +90 deg  d3      theta3  0
+P      0        d4      0       0
+=====  =======  ======  ======  ======
+
+Lengths are in any consistent unit. The paper normalises ``d2 = 1``; every
+result of this toolkit is invariant under scaling all four lengths, and the
+numerics work internally on the normalised design :meth:`Design.normalized`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .errors import InvalidDesignError
+
+__all__ = ["Design", "PAPER_EXAMPLES"]
+
+
+def _as_length(name: str, value: object, *, positive: bool) -> float:
+    if isinstance(value, bool):
+        raise InvalidDesignError(f"{name} must be a real number, got a bool ({value!r})")
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise InvalidDesignError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(x):
+        raise InvalidDesignError(f"{name} must be finite, got {x!r}")
+    if positive and x <= 0.0:
+        raise InvalidDesignError(f"{name} must be > 0, got {x!r}")
+    return x
+
+
+@dataclass(frozen=True)
+class Design:
+    """A validated orthogonal 3R design (d2, d3, d4 > 0; r2 any finite real).
+
+    Parameters
+    ----------
+    d3, d4, r2 : float
+        Link lengths d3, d4 and the offset r2 of joint 2 (paper, Fig. 1).
+    d2 : float, default 1.0
+        Link length d2 (the paper's unit of length).
+
+    Raises
+    ------
+    InvalidDesignError
+        If a value is not a finite real number, or d2, d3, d4 are not > 0.
+    """
+
+    d3: float
+    d4: float
+    r2: float
+    d2: float = 1.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "d2", _as_length("d2", self.d2, positive=True))
+        object.__setattr__(self, "d3", _as_length("d3", self.d3, positive=True))
+        object.__setattr__(self, "d4", _as_length("d4", self.d4, positive=True))
+        object.__setattr__(self, "r2", _as_length("r2", self.r2, positive=False))
+
+    @property
+    def lengths(self) -> tuple[float, float, float, float]:
+        """(d2, d3, d4, r2) in the design's unit."""
+        return (self.d2, self.d3, self.d4, self.r2)
+
+    def normalized(self) -> "Design":
+        """The same design with every length divided by d2 (so d2 = 1)."""
+        return Design(d3=self.d3 / self.d2, d4=self.d4 / self.d2, r2=self.r2 / self.d2, d2=1.0)
+
+    def scaled(self, factor: float) -> "Design":
+        """The same design with every length multiplied by ``factor`` (> 0)."""
+        k = _as_length("factor", factor, positive=True)
+        return Design(d3=self.d3 * k, d4=self.d4 * k, r2=self.r2 * k, d2=self.d2 * k)
+
+    @property
+    def reach(self) -> float:
+        """Largest distance |OP| over joint space, sqrt((d2 + d3)^2 + r2^2) + d4."""
+        return math.hypot(self.d2 + self.d3, self.r2) + self.d4
+
+    def as_dict(self) -> dict[str, float]:
+        return {"d2": self.d2, "d3": self.d3, "d4": self.d4, "r2": self.r2}
+
+
+#: The two designs of the paper's Fig. 2 (d2 = 1).
+PAPER_EXAMPLES: dict[str, Design] = {
+    "fig2a": Design(d3=2.0, d4=1.5, r2=1.0),
+    "fig2b": Design(d3=3.0, d4=4.0, r2=3.0),
+}

@@ -1,0 +1,226 @@
+"""Inverse kinematics: every solution for a point (x, y, z).
+
+Eliminating theta1 and theta2 (``rho^2 + z^2 = R``, ``z = -s2 A``,
+``c2 A = W``) gives one equation in theta3 alone,
+
+    W(theta3)^2 + d2^2 z^2 - d2^2 A(theta3)^2 = 0,
+    W = (R - d2^2 - d3^2 - d4^2 - r2^2 - 2 d4 (d3 c3 + r2 s3)) / 2,
+
+a trigonometric polynomial of degree 2 (eq. (IK) in ``docs/validation.md``):
+
+    f(theta3) = a0 + a1 c3 + b1 s3 + a2 cos(2 theta3) + b2 sin(2 theta3).
+
+Its real roots are the theta3 of the solutions; each gives one theta2 and one
+theta1 in closed form. The roots are found as the unit-circle eigenvalues of
+the companion matrix of ``w^2 f`` in ``w = exp(i theta3)``, which treats every
+value of theta3 alike (no tan(theta3 / 2) substitution, so theta3 = pi is not
+special), then polished by Newton steps on f. A point with two, three or four
+coinciding roots lies on a singular curve (multiplicity 2), at a cusp (3) or
+at a point of four equal solutions (4).
+
+Points on the axis of joint 1 (rho = 0, theta1 free) or on the axis of joint 2
+(A = 0, theta2 free) have a continuum of solutions; they are flagged
+``continuum`` and one representative per theta3 root is returned.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._arrays import as_triples
+from .design import Design
+from .errors import UnreachablePointError
+
+__all__ = [
+    "IKSolutions",
+    "ik_coefficients",
+    "ik_residual",
+    "inverse_kinematics",
+    "solve_point",
+    "TOL_ROOT_MERGE",
+]
+
+#: Roots of f closer than this (rad) are one solution of higher multiplicity.
+TOL_ROOT_MERGE = 1e-6
+#: Eigenvalues with | |w| - 1 | below this are candidate real roots.
+_TOL_CIRCLE = 1e-4
+#: A polished root is accepted when |f| <= this times the size of f's coefficients.
+_TOL_F = 1e-11
+_NEWTON_STEPS = 6
+
+
+def ik_coefficients(design: Design, R: object, z: object) -> np.ndarray:
+    """Coefficients (a0, a1, b1, a2, b2) of the IK polynomial f(theta3).
+
+    Parameters
+    ----------
+    R : array_like, squared distance |OP|^2 = rho^2 + z^2 (unit^2)
+    z : array_like, height of P (unit); broadcast with R.
+
+    Returns
+    -------
+    ndarray, shape (..., 5), unit^4.
+    """
+    d2, d3, d4, r2 = design.lengths
+    R = np.asarray(R, dtype=float)
+    z = np.asarray(z, dtype=float)
+    K = R - d2**2 - d3**2 - d4**2 - r2**2
+    a0 = K**2 + 2 * d4**2 * (d3**2 + r2**2) + 4 * d2**2 * z**2 - 4 * d2**2 * d3**2 - 2 * d2**2 * d4**2
+    a1 = -4 * K * d4 * d3 - 8 * d2**2 * d3 * d4
+    b1 = -4 * K * d4 * r2
+    a2 = np.broadcast_to(2 * d4**2 * (d3**2 - r2**2 - d2**2), a0.shape)
+    b2 = np.broadcast_to(4 * d4**2 * d3 * r2, a0.shape)
+    return np.stack(np.broadcast_arrays(a0, a1, b1, a2, b2), axis=-1)
+
+
+def _f(c: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
+    """f(theta3) and its derivatives, c shape (..., 5) broadcast against t."""
+    a0, a1, b1, a2, b2 = (c[..., k] for k in range(5))
+    ct, st, c2t, s2t = np.cos(t), np.sin(t), np.cos(2 * t), np.sin(2 * t)
+    if order == 0:
+        return a0 + a1 * ct + b1 * st + a2 * c2t + b2 * s2t
+    if order == 1:
+        return -a1 * st + b1 * ct - 2 * a2 * s2t + 2 * b2 * c2t
+    if order == 2:
+        return -a1 * ct - b1 * st - 4 * a2 * c2t - 4 * b2 * s2t
+    raise ValueError(f"order must be 0, 1 or 2, got {order}")
+
+
+def ik_residual(design: Design, point: object, theta3: object) -> np.ndarray:
+    """f(theta3) for the point (for tests and diagnostics); shape broadcast of both."""
+    p = as_triples("point", point)
+    c = ik_coefficients(design, np.sum(p**2, axis=-1), p[..., 2])
+    return _f(c[..., None, :] if np.ndim(theta3) > np.ndim(c) - 1 else c, np.asarray(theta3, dtype=float))
+
+
+@dataclass(frozen=True)
+class IKSolutions:
+    """All inverse-kinematic solutions of a batch of points.
+
+    Attributes
+    ----------
+    q : ndarray, shape (..., 4, 3), rad
+        Distinct solutions in [-pi, pi), sorted by theta3; unused rows are NaN.
+    multiplicity : ndarray, shape (..., 4), int
+        Multiplicity of each solution as a root of f (0 for unused rows).
+    count : ndarray, shape (...), int
+        Number of distinct solutions (0, 2 or 4 for a generic point; 1 or 3
+        on a singular curve).
+    continuum : ndarray, shape (...), bool
+        True where P lies on the axis of joint 1 or of joint 2 (a joint is free).
+    """
+
+    q: np.ndarray
+    multiplicity: np.ndarray
+    count: np.ndarray
+    continuum: np.ndarray
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def inverse_kinematics(design: Design, point: object) -> IKSolutions:
+    """Every IK solution of each point.
+
+    Parameters
+    ----------
+    design : Design
+    point : array_like, shape (..., 3), design unit
+
+    Returns
+    -------
+    IKSolutions
+    """
+    p = as_triples("point", point)
+    batch = p.shape[:-1]
+    p = p.reshape(-1, 3)
+    n = p.shape[0]
+    d2, d3, d4, r2 = design.lengths
+    x, y, z = p[:, 0], p[:, 1], p[:, 2]
+    R = np.sum(p**2, axis=-1)
+    c = ik_coefficients(design, R, z)
+    a0, a1, b1, a2, b2 = (c[:, k] for k in range(5))
+    # w^2 f(theta) = sum_k P_k w^k with w = exp(i theta)
+    P = np.stack([(a2 + 1j * b2) / 2, (a1 + 1j * b1) / 2, a0 + 0j, (a1 - 1j * b1) / 2, (a2 - 1j * b2) / 2], axis=-1)
+    scale = np.sum(np.abs(c), axis=-1)
+    lead = P[:, 4]
+    if np.any(np.abs(lead) <= 1e-14 * scale):
+        # r2 = 0 and d3 = d2: f has degree < 2 and the companion matrix below is undefined.
+        from .errors import DegenerateDesignError
+
+        raise DegenerateDesignError(
+            "inverse kinematics is undefined for r2 = 0 with d3 = d2 (non-generic design); got "
+            f"d2={d2}, d3={d3}, r2={r2}"
+        )
+    comp = np.zeros((n, 4, 4), dtype=complex)
+    comp[:, 0, :] = -P[:, 3::-1] / lead[:, None]
+    comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
+    w = np.linalg.eigvals(comp) if n else np.zeros((0, 4), dtype=complex)
+    cand = np.abs(np.abs(w) - 1.0) < _TOL_CIRCLE
+    t = np.where(cand, np.angle(w), 0.0)
+    for _ in range(_NEWTON_STEPS):
+        f0 = _f(c[:, None, :], t)
+        f1 = _f(c[:, None, :], t, 1)
+        step = np.where(np.abs(f1) > 1e-300, f0 / np.where(f1 == 0, 1.0, f1), 0.0)
+        t = t - np.clip(step, -0.1, 0.1)
+    ok = cand & (np.abs(_f(c[:, None, :], t)) <= _TOL_F * scale[:, None])
+    t = np.where(ok, _wrap(t), np.inf)
+    t.sort(axis=-1)
+    # merge coinciding roots (on the circle, so the last may equal the first + 2 pi)
+    q = np.full((n, 4, 3), np.nan)
+    mult = np.zeros((n, 4), dtype=int)
+    count = np.zeros(n, dtype=int)
+    nroots = ok.sum(axis=-1)
+    for i in range(n):
+        roots = t[i, : nroots[i]]
+        groups: list[list[float]] = []
+        for r in roots:
+            if groups and r - groups[-1][-1] < TOL_ROOT_MERGE:
+                groups[-1].append(r)
+            else:
+                groups.append([r])
+        if len(groups) > 1 and groups[0][0] + 2 * np.pi - groups[-1][-1] < TOL_ROOT_MERGE:
+            groups[0] = groups.pop() + groups[0]
+        count[i] = len(groups)
+        for k, g in enumerate(groups):
+            q[i, k, 2] = g[0] if len(g) == 1 else float(np.angle(np.mean(np.exp(1j * np.array(g)))))
+            mult[i, k] = len(g)
+    t3 = q[:, :, 2]
+    c3, s3 = np.cos(t3), np.sin(t3)
+    A = d3 + c3 * d4
+    v = r2 + s3 * d4
+    W = (R[:, None] - d2**2 - A**2 - v**2) / (2 * d2)  # = c2 A
+    sA = np.where(A < 0, -1.0, 1.0)
+    t2 = np.arctan2(-z[:, None] * sA, W * sA)
+    u = d2 + np.cos(t2) * A
+    t1 = _wrap(np.arctan2(y, x)[:, None] - np.arctan2(v, u))
+    q[:, :, 0], q[:, :, 1] = t1, t2
+    tiny = 1e-9 * design.reach
+    on_axis1 = np.hypot(x, y) < tiny
+    on_axis2 = np.any((np.abs(A) < tiny) & (mult > 0), axis=-1)
+    return IKSolutions(
+        q=q.reshape(batch + (4, 3)),
+        multiplicity=mult.reshape(batch + (4,)),
+        count=count.reshape(batch),
+        continuum=(on_axis1 | on_axis2).reshape(batch),
+    )
+
+
+def solve_point(design: Design, point: object) -> np.ndarray:
+    """Distinct IK solutions of one point, shape (n, 3), rad.
+
+    Raises
+    ------
+    UnreachablePointError
+        If the point has no solution (outside the workspace or in a hole).
+    """
+    p = as_triples("point", point)
+    if p.shape != (3,):
+        raise ValueError(f"point must have shape (3,), got {p.shape}")
+    sol = inverse_kinematics(design, p)
+    if sol.count == 0:
+        raise UnreachablePointError(f"point {p.tolist()} is not reachable by {design}")
+    return sol.q[: int(sol.count)]

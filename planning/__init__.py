@@ -1,0 +1,1 @@
+"""Nonsingular posture changes: aspects, OMPL search, CasADi optimisation, certification, the oracle."""

@@ -1,0 +1,1 @@
+"""Scenario scripts: nonsingular posture changes logged to rerun recordings."""
