@@ -70,8 +70,9 @@ def iter_csv_designs(stream: TextIO) -> Iterator[tuple[int, Design | None, str |
             yield n, None, str(exc)
 
 
-def dump_json(obj: object, out: TextIO = sys.stdout) -> None:
-    out.write(json.dumps(obj, allow_nan=False) + "\n")
+def dump_json(obj: object, out: TextIO | None = None) -> None:
+    """One JSON object on one line (JSON Lines); NaN and infinity are not allowed."""
+    (out or sys.stdout).write(json.dumps(obj, allow_nan=False) + "\n")
 
 
 def run_csv_batch(path: str, per_design: Callable[[Design], dict]) -> int:

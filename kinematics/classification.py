@@ -58,7 +58,8 @@ class BatchClassification:
     """Classification of n designs; every field is an ndarray of shape (n,).
 
     analytic_domain / numeric_domain : int, 1..5 (0: on a surface / unclassified)
-    on_surface : str, the surface a design lies on ('' if none)
+    on_surface : str, the surface a design lies on ('' if none; 'r2' for r2 = 0;
+        'invalid' for a row with a non-finite or non-positive length)
     inner, outer : int, cusps on WS1 and WS2; max_iks : int, 2 or 4
     """
 
@@ -80,13 +81,10 @@ def _as_lengths(d2, d3, d4, r2):
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(f"d2, d3, d4, r2 must be numeric arrays of one shape: {exc}") from None
     d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in arrs)
-    ok = np.isfinite(d2) & np.isfinite(d3) & np.isfinite(d4) & np.isfinite(r2)
-    if not np.all(ok):
-        raise InvalidInputError(f"lengths must be finite; rows {np.flatnonzero(~ok)[:10].tolist()} are not")
-    bad = (d2 <= 0) | (d3 <= 0) | (d4 <= 0)
-    if np.any(bad):
-        raise InvalidInputError(f"d2, d3, d4 must be > 0; rows {np.flatnonzero(bad)[:10].tolist()} are not")
-    return d2, d3, d4, r2
+    with np.errstate(invalid="ignore"):
+        valid = (np.isfinite(d2) & np.isfinite(d3) & np.isfinite(d4) & np.isfinite(r2)
+                 & (d2 > 0) & (d3 > 0) & (d4 > 0))
+    return d2, d3, d4, r2, valid
 
 
 def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int | None = None,
@@ -103,15 +101,20 @@ def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int 
     Returns
     -------
     BatchClassification. Designs with r2 = 0 (non-generic) get domain 0 in
-    both classifications and on_surface 'r2'.
+    both classifications and on_surface 'r2'; rows with a length that is not
+    finite, or d2, d3, d4 <= 0, get domain 0 and on_surface 'invalid' (the
+    other rows are classified as usual).
     """
-    d2, d3, d4, r2 = _as_lengths(d2, d3, d4, r2)
+    d2, d3, d4, r2, valid = _as_lengths(d2, d3, d4, r2)
     n = d2.size
-    dom_a, on = analytic_domain(d2, d3, d4, r2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dom_a, on = analytic_domain(d2, d3, d4, r2)
+    dom_a = np.where(valid, dom_a, 0)
+    on = np.where(valid, on, "invalid").astype("<U7")
     inner = np.zeros(n, dtype=int)
     outer = np.zeros(n, dtype=int)
     iks = np.zeros(n, dtype=int)
-    generic = np.flatnonzero(r2 != 0)
+    generic = np.flatnonzero(valid & (r2 != 0))
     e3, e4, er2 = d3[generic] / d2[generic], d4[generic] / d2[generic], r2[generic] / d2[generic]
 
     def run(lo: int) -> None:
@@ -129,7 +132,7 @@ def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int 
         for lo in starts:
             run(lo)
     dom_n = domain_from_counts(inner, outer, iks)
-    dom_n[r2 == 0] = 0
+    dom_n[~valid | (r2 == 0)] = 0
     return BatchClassification(analytic_domain=dom_a, numeric_domain=dom_n, on_surface=on,
                                inner=inner, outer=outer, max_iks=iks)
 

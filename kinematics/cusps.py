@@ -74,8 +74,25 @@ def kappa(c2, d3, d4, r2, sigma):
 
     Returns
     -------
-    ndarray: f''(theta3) / (4 d4) at the double root theta3 of the curve.
+    ndarray: N^2 f''(theta3) / (8 d4) at the double root theta3 of the curve,
+    with a = 1 + c2 d3, b = c2 r2, N = sqrt(a^2 + b^2) (so that
+    (c3, s3) = sigma (a, b) / N). N^2 > 0, so its sign and zeros are those of
+    f''; in this form it has one square root and no division:
+
+        d4 (E^2 + c2 a E - p (a^2 - b^2) - 4 d3 r2 a b) + sigma d3 (c2 E + a) N,
+        E = d3 a + r2 b,  p = d3^2 - r2^2 - 1.
     """
+    a = 1.0 + c2 * d3
+    b = c2 * r2
+    E = d3 * a + r2 * b
+    N = np.sqrt(a * a + b * b)
+    p = d3 * d3 - r2 * r2 - 1.0
+    even = d4 * (E * (E + c2 * a) - p * (a * a - b * b) - 4.0 * d3 * r2 * a * b)
+    return even + sigma * d3 * (c2 * E + a) * N
+
+
+def _kappa_f2(c2, d3, d4, r2, sigma):
+    """f''(theta3) / (4 d4) computed directly from (c3, s3) (reference for kappa)."""
     c3, s3 = _branch_trig(c2, d3, r2, sigma)
     e = d3 * c3 + r2 * s3
     K = 2.0 * d4 * e + 2.0 * c2 * (d3 + d4 * c3)
@@ -187,27 +204,34 @@ def _dips(theta2, values, fun_for):
     (rows, theta2_min) of the dips that do cross zero
     """
     n, m = values.shape
-    ext_v = np.concatenate([values[:, 1:2], values, values[:, -2:-1]], axis=1)  # mirror at 0 and pi
-    ext_t = np.concatenate([-theta2[:, 1:2], theta2, 2 * np.pi - theta2[:, -2:-1]], axis=1)
     s = np.where(np.signbit(values), -1.0, 1.0)
-    left, mid, right = s * ext_v[:, :-2], s * values, s * ext_v[:, 2:]
-    is_min = (mid <= left) & (mid <= right) & (left > 0) & (right > 0)
-    # parabola through the three samples: its predicted minimum
-    x0, x1, x2 = ext_t[:, :-2], theta2, ext_t[:, 2:]
-    h0, h1 = x1 - x0, x2 - x1
-    slope0, slope1 = (mid - left) / h0, (right - mid) / h1
-    a = (slope1 - slope0) / (h0 + h1)
-    b = slope0 + a * h0  # derivative at x1 of the parabola
-    with np.errstate(divide="ignore", invalid="ignore"):
-        pred = np.where(a > 0, mid - b * b / (4 * a), -np.inf)
-    cand = is_min & (pred < 0.5 * mid)
-    rows, cols = np.nonzero(cand)
+    sv = s * values
+    left = np.empty_like(sv)
+    right = np.empty_like(sv)
+    left[:, 1:], left[:, 0] = s[:, 1:] * values[:, :-1], s[:, 0] * values[:, 1]  # mirror at 0
+    right[:, :-1], right[:, -1] = s[:, :-1] * values[:, 1:], s[:, -1] * values[:, -2]  # mirror at pi
+    rows, cols = np.nonzero((sv <= left) & (sv <= right) & (left > 0) & (right > 0))
     extra = np.zeros(n, dtype=int)
+    if rows.size == 0:
+        return extra, (rows, np.zeros(0))
+    # parabola through the three samples around each local minimum: its predicted minimum
+    x1 = theta2[rows, cols]
+    x0 = np.where(cols > 0, theta2[rows, np.maximum(cols - 1, 0)], -theta2[rows, 1])
+    x2 = np.where(cols < m - 1, theta2[rows, np.minimum(cols + 1, m - 1)], 2 * np.pi - theta2[rows, m - 2])
+    y0, y1, y2 = left[rows, cols], sv[rows, cols], right[rows, cols]
+    h0, h1 = x1 - x0, x2 - x1
+    slope0, slope1 = (y1 - y0) / h0, (y2 - y1) / h1
+    a = (slope1 - slope0) / (h0 + h1)
+    b = slope0 + a * h0  # derivative of the parabola at x1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pred = np.where(a > 0, y1 - b * b / (4 * a), -np.inf)
+    keep = pred < 0.5 * y1
+    rows, cols, x0, x2 = rows[keep], cols[keep], x0[keep], x2[keep]
     if rows.size == 0:
         return extra, (rows, np.zeros(0))
     fun = fun_for(rows)
     sign = s[rows, cols]
-    xmin, fmin = _golden_min(lambda t: sign * fun(t), x0[rows, cols], x2[rows, cols])
+    xmin, fmin = _golden_min(lambda t: sign * fun(t), x0, x2)
     crosses = fmin < 0
     endpoint = (cols == 0) | (cols == m - 1)
     np.add.at(extra, rows[crosses], np.where(endpoint[crosses], 2, 4))
@@ -233,7 +257,6 @@ def count_cusps(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> CuspCounts:
     c2 = np.cos(theta2)
     D3, D4, R2 = d3[:, None], d4[:, None], r2[:, None]
     counts = {}
-    four = np.zeros(d3.shape, dtype=bool)
     for name, sigma in (("S1", -1.0), ("S2", 1.0)):
         k = kappa(c2, D3, D4, R2, sigma)
         neg = np.signbit(_circle(k))
@@ -244,8 +267,13 @@ def count_cusps(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> CuspCounts:
 
         extra, _ = _dips(theta2, k, fun_for)
         counts[name] = zeros + extra
-        four |= np.any(four_solution_margin(c2, D3, D4, R2, sigma) > _TOL_MARGIN, axis=-1)
-    four |= (counts["S1"] + counts["S2"]) > 0
+    # a cusp implies four solutions nearby; the others need the margin along the curves
+    four = (counts["S1"] + counts["S2"]) > 0
+    rest = np.flatnonzero(~four)
+    if rest.size:
+        c2r, d3r, d4r, r2r = c2[rest], D3[rest], D4[rest], R2[rest]
+        four[rest] = np.any(four_solution_margin(c2r, d3r, d4r, r2r, -1.0) > _TOL_MARGIN, axis=-1) | np.any(
+            four_solution_margin(c2r, d3r, d4r, r2r, 1.0) > _TOL_MARGIN, axis=-1)
     return CuspCounts(inner=counts["S1"], outer=counts["S2"], max_iks=np.where(four, 4, 2))
 
 

@@ -31,7 +31,9 @@ import numpy as np
 
 from ._arrays import as_triples
 from .design import Design
-from .errors import UnreachablePointError
+from .errors import DegenerateDesignError, UnreachablePointError
+from .forward import forward_kinematics
+from .jacobian import jacobian
 
 __all__ = [
     "IKSolutions",
@@ -39,16 +41,24 @@ __all__ = [
     "ik_residual",
     "inverse_kinematics",
     "solve_point",
+    "TOL_FK",
     "TOL_ROOT_MERGE",
 ]
 
+#: A solution is kept only if |FK(q) - p| <= TOL_FK * reach (issue 2: 1e-9 relative).
+TOL_FK = 1e-9
 #: Roots of f closer than this (rad) are one solution of higher multiplicity.
 TOL_ROOT_MERGE = 1e-6
 #: Eigenvalues with | |w| - 1 | below this are candidate real roots.
 _TOL_CIRCLE = 1e-4
 #: A polished root is accepted when |f| <= this times the size of f's coefficients.
 _TOL_F = 1e-11
+#: Two roots closer than this are also merged where f is flat between them
+#: (|f'| <= _TOL_FLAT * size of f): a triple root spreads to ~eps^(1/3) ~ 1e-5 numerically.
+_TOL_CLUSTER = 1e-4
+_TOL_FLAT = 1e-6
 _NEWTON_STEPS = 6
+_GN_STEPS = 8
 
 
 def ik_coefficients(design: Design, R: object, z: object) -> np.ndarray:
@@ -122,6 +132,52 @@ def _wrap(a: np.ndarray) -> np.ndarray:
     return (a + np.pi) % (2 * np.pi) - np.pi
 
 
+def _configurations(design: Design, p: np.ndarray, t3: np.ndarray) -> np.ndarray:
+    """theta1, theta2 in closed form for each root theta3; p (n, 3), t3 (n, k) -> q (n, k, 3).
+
+    s2 A = -z and c2 A = W = (R - d2^2 - A^2 - v^2) / (2 d2), so theta2 =
+    atan2(-z sgn(A), W sgn(A)) needs no division by A; then theta1 =
+    atan2(y, x) - atan2(v, u) with u = d2 + c2 A, v = r2 + s3 d4.
+    """
+    d2, d3, d4, r2 = design.lengths
+    x, y, z = p[:, :1], p[:, 1:2], p[:, 2:3]
+    R = x**2 + y**2 + z**2
+    A = d3 + np.cos(t3) * d4
+    v = r2 + np.sin(t3) * d4
+    W = (R - d2**2 - A**2 - v**2) / (2 * d2)
+    sA = np.where(A < 0, -1.0, 1.0)
+    t2 = np.arctan2(-z * sA, W * sA)
+    u = d2 + np.cos(t2) * A
+    t1 = _wrap(np.arctan2(y, x) - np.arctan2(v, u))
+    return np.stack([t1, t2, t3], axis=-1)
+
+
+def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> np.ndarray:
+    """Gauss-Newton steps q += pinv(J) (p - FK(q)) on the full FK, kept only where they help.
+
+    The closed form is exact up to the accuracy of theta3; near multiple roots
+    (singular points, d3 = d4 with theta3 = pi) that accuracy is ~sqrt(eps),
+    and these steps (pseudo-inverse, so singular J is fine) recover it.
+    """
+    qq = np.where(used[..., None], q, 0.0)
+    target = p[:, None, :]
+    res = np.linalg.norm(forward_kinematics(design, qq) - target, axis=-1)
+    for _ in range(_GN_STEPS):
+        if not np.any(used & (res > 1e-13 * design.reach)):
+            break
+        r = target - forward_kinematics(design, qq)
+        dq = np.einsum("...ij,...j->...i", np.linalg.pinv(jacobian(design, qq), rcond=1e-12), r)
+        trial = qq + np.clip(dq, -1e-3, 1e-3)
+        res_t = np.linalg.norm(forward_kinematics(design, trial) - target, axis=-1)
+        better = res_t < res
+        qq = np.where(better[..., None], trial, qq)
+        res = np.where(better, res_t, res)
+    qq[..., 0] = _wrap(qq[..., 0])
+    qq[..., 1] = _wrap(qq[..., 1])
+    qq[..., 2] = _wrap(qq[..., 2])
+    return np.where(used[..., None], qq, np.nan)
+
+
 def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     """Every IK solution of each point.
 
@@ -149,8 +205,6 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     lead = P[:, 4]
     if np.any(np.abs(lead) <= 1e-14 * scale):
         # r2 = 0 and d3 = d2: f has degree < 2 and the companion matrix below is undefined.
-        from .errors import DegenerateDesignError
-
         raise DegenerateDesignError(
             "inverse kinematics is undefined for r2 = 0 with d3 = d2 (non-generic design); got "
             f"d2={d2}, d3={d3}, r2={r2}"
@@ -169,38 +223,52 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     ok = cand & (np.abs(_f(c[:, None, :], t)) <= _TOL_F * scale[:, None])
     t = np.where(ok, _wrap(t), np.inf)
     t.sort(axis=-1)
-    # merge coinciding roots (on the circle, so the last may equal the first + 2 pi)
-    q = np.full((n, 4, 3), np.nan)
-    mult = np.zeros((n, 4), dtype=int)
-    count = np.zeros(n, dtype=int)
-    nroots = ok.sum(axis=-1)
-    for i in range(n):
-        roots = t[i, : nroots[i]]
-        groups: list[list[float]] = []
-        for r in roots:
-            if groups and r - groups[-1][-1] < TOL_ROOT_MERGE:
-                groups[-1].append(r)
-            else:
-                groups.append([r])
-        if len(groups) > 1 and groups[0][0] + 2 * np.pi - groups[-1][-1] < TOL_ROOT_MERGE:
-            groups[0] = groups.pop() + groups[0]
-        count[i] = len(groups)
-        for k, g in enumerate(groups):
-            q[i, k, 2] = g[0] if len(g) == 1 else float(np.angle(np.mean(np.exp(1j * np.array(g)))))
-            mult[i, k] = len(g)
-    t3 = q[:, :, 2]
-    c3, s3 = np.cos(t3), np.sin(t3)
-    A = d3 + c3 * d4
-    v = r2 + s3 * d4
-    W = (R[:, None] - d2**2 - A**2 - v**2) / (2 * d2)  # = c2 A
-    sA = np.where(A < 0, -1.0, 1.0)
-    t2 = np.arctan2(-z[:, None] * sA, W * sA)
-    u = d2 + np.cos(t2) * A
-    t1 = _wrap(np.arctan2(y, x)[:, None] - np.arctan2(v, u))
-    q[:, :, 0], q[:, :, 1] = t1, t2
+    valid = np.isfinite(t)
+    q = _configurations(design, p, np.where(valid, t, np.nan))
+    # merge coinciding solutions: consecutive roots on the circle (the last one is
+    # followed by the first) whose whole configurations nearly coincide
+    nroots = valid.sum(axis=-1)
+    last = np.arange(4)[None, :] == (nroots[:, None] - 1)
+    nxt = np.where(last[..., None], q[:, :1, :], np.roll(q, -1, axis=-2))
+    gap = np.max(np.abs(_wrap(nxt - q)), axis=-1)
+    gap = np.where(valid & (nroots[:, None] > 1), gap, np.inf)
+    mid = t + 0.5 * np.where(np.isfinite(gap), _wrap(nxt[..., 2] - q[..., 2]), 0.0)
+    flat = np.abs(_f(c[:, None, :], np.where(valid, mid, 0.0), 1)) <= _TOL_FLAT * scale[:, None]
+    merge = (gap < TOL_ROOT_MERGE) | ((gap < _TOL_CLUSTER) & flat)
+    mult = valid.astype(int)
+    for i in np.flatnonzero(np.any(merge, axis=-1)):
+        k = int(nroots[i])
+        # start a group after a non-merging gap (if every gap merges, all roots form one group)
+        breaks = [j for j in range(k) if not merge[i, j]]
+        first = (breaks[0] + 1) % k if breaks else 0
+        groups: list[list[int]] = [[]]
+        for step in range(k):
+            j = (first + step) % k
+            groups[-1].append(j)
+            if not merge[i, j] and step < k - 1:
+                groups.append([])
+        reps = [np.angle(np.mean(np.exp(1j * q[i, g, :]), axis=0)) for g in groups]
+        order = np.argsort([r[2] for r in reps])
+        q[i] = np.nan
+        mult[i] = 0
+        for g_idx, o in enumerate(order):
+            q[i, g_idx] = reps[o]
+            mult[i, g_idx] = len(groups[o])
+    count = np.count_nonzero(mult, axis=-1)
+    q = _polish(design, q, p, mult > 0)
+    # a root accepted from a flat cluster of f that does not map back to p is spurious
+    res = np.linalg.norm(forward_kinematics(design, np.nan_to_num(q)) - p[:, None, :], axis=-1)
+    spurious = (mult > 0) & ~(res <= TOL_FK * design.reach)
+    if np.any(spurious):
+        mult = np.where(spurious, 0, mult)
+        q = np.where(spurious[..., None], np.nan, q)
+        order = np.argsort(mult == 0, axis=-1, kind="stable")
+        mult = np.take_along_axis(mult, order, axis=-1)
+        q = np.take_along_axis(q, order[..., None], axis=-2)
+        count = np.count_nonzero(mult, axis=-1)
     tiny = 1e-9 * design.reach
     on_axis1 = np.hypot(x, y) < tiny
-    on_axis2 = np.any((np.abs(A) < tiny) & (mult > 0), axis=-1)
+    on_axis2 = np.any((np.abs(d3 + np.cos(q[..., 2]) * d4) < tiny) & (mult > 0), axis=-1)
     return IKSolutions(
         q=q.reshape(batch + (4, 3)),
         multiplicity=mult.reshape(batch + (4,)),

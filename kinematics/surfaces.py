@@ -43,7 +43,7 @@ __all__ = [
     "TOL_ON_SURFACE",
 ]
 
-#: |d4 - C| <= TOL_ON_SURFACE * d2 puts a design on surface C: no domain is assigned.
+#: |d4 - C| <= TOL_ON_SURFACE * C puts a design on surface C: no domain is assigned.
 TOL_ON_SURFACE = 1e-9
 
 
@@ -102,10 +102,10 @@ def surfaces(d2, d3, r2) -> dict[str, np.ndarray]:
     return {"C1": c1(d2, d3, r2), "C2": c2(d2, d3, r2), "C3": c3(d2, d3, r2), "C4": c4(d2, d3, r2)}
 
 
-def _on_surface(d2, d4, S, tol):
+def _on_surface(d4, S, tol):
     on = np.zeros(np.shape(d4), dtype="<U2")
     for name, val in S.items():
-        hit = np.isfinite(val) & (np.abs(d4 - val) <= tol * d2)
+        hit = np.isfinite(val) & (np.abs(d4 - val) <= tol * val)
         on = np.where(hit & (on == ""), name, on)
     return on
 
@@ -127,7 +127,7 @@ def analytic_domain(d2, d3, d4, r2, tol: float = TOL_ON_SURFACE):
     dom = np.where(d4 < S["C1"], 1, np.where(d4 < S["C2"], 2, 3))
     dom = np.where((dom == 3) & (d3 > d2) & (d4 > S["C3"]), 4, dom)
     dom = np.where((dom == 3) & (d3 < d2) & (d4 > S["C4"]), 5, dom)
-    on = _on_surface(d2, d4, S, tol)
+    on = _on_surface(d4, S, tol)
     on = np.where(r2 == 0, "r2", on)
     dom = np.where(on != "", 0, dom)
     return dom, on

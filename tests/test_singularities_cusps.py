@@ -1,0 +1,144 @@
+"""Singular curves and numeric cusp detection, checked against independent identities."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+
+from kinematics import Design, DegenerateDesignError, det_jacobian, forward_kinematics, inverse_kinematics
+from kinematics.cusps import count_cusps, find_cusps
+from kinematics.inverse import _f, ik_coefficients
+from kinematics.singularities import branch_theta3, singular_curves
+from kinematics.surfaces import c1, c2
+
+from .conftest import designs
+
+TOL_DET = 1e-12  # relative to reach^3
+
+
+@given(designs())
+def test_curves_are_singular(design):
+    sc = singular_curves(design, n=257)
+    for name in ("S1", "S2"):
+        t2, t3 = sc.joint[name].T
+        q = np.stack([np.zeros_like(t2), t2, t3], axis=-1)
+        assert np.abs(det_jacobian(design, q)).max() <= TOL_DET * design.reach**3
+        ends = sc.joint[name][-1] - sc.joint[name][0]
+        assert np.allclose((ends + np.pi) % (2 * np.pi) - np.pi, 0.0, atol=1e-12)  # closed curve
+    for t3 in sc.line_theta3:
+        q = np.array([0.0, 0.4, t3])
+        assert abs(det_jacobian(design, q)) <= TOL_DET * design.reach**3
+
+
+@given(designs())
+def test_external_boundary_holds_the_farthest_point(design):
+    sc = singular_curves(design, n=1025)
+    r_ws2 = np.hypot(*sc.section["WS2"].T).max()
+    assert np.isclose(r_ws2, design.reach, rtol=1e-9)
+    assert np.hypot(*sc.section["WS1"].T).max() < r_ws2
+
+
+def test_singular_lines_exist_only_when_d3_le_d4():
+    assert singular_curves(Design(2, 1.5, 1)).line_theta3.size == 0
+    sc = singular_curves(Design(3, 4, 3))
+    assert np.allclose(sc.line_theta3, [-np.arccos(-0.75), np.arccos(-0.75)])
+    assert np.allclose(sc.line_points[:, 1], 0.0)
+
+
+def test_degenerate_r2_zero():
+    with pytest.raises(DegenerateDesignError, match="r2 = 0"):
+        branch_theta3(Design(2, 1.5, 0), 0.3, "S1")
+    with pytest.raises(DegenerateDesignError):
+        find_cusps(Design(2, 1.5, 0))
+
+
+@pytest.mark.parametrize("design, inner, outer", [(Design(2, 1.5, 1), 4, 0), (Design(3, 4, 3), 2, 0)])
+def test_paper_examples(design, inner, outer):
+    """Fig. 2a: four cusps on the internal boundary; Fig. 2b: two."""
+    cusps = find_cusps(design)
+    assert sum(c.boundary == "WS1" for c in cusps) == inner
+    assert sum(c.boundary == "WS2" for c in cusps) == outer
+    n = count_cusps([design.d3], [design.d4], [design.r2])
+    assert (n.inner[0], n.outer[0], n.max_iks[0]) == (inner, outer, 4)
+
+
+@given(designs())
+def test_every_cusp_is_a_triple_root(design):
+    """At each detected cusp, f, f' and f'' vanish at the cusp's theta3 (three equal IK solutions)."""
+    for cusp in find_cusps(design, samples=512):
+        p = forward_kinematics(design, cusp.q)
+        c = ik_coefficients(design, p @ p, p[2])
+        size = np.abs(c).sum()
+        for order in (0, 1, 2):
+            assert abs(_f(c, cusp.q[2], order)) <= 1e-8 * size
+
+
+@given(designs())
+def test_cusps_come_in_mirror_pairs_and_counts_agree(design):
+    cusps = find_cusps(design, samples=512)
+    z = sorted(round(c.z, 6) for c in cusps)
+    assert z == sorted(-v for v in z)
+    nd = design.normalized()
+    n = count_cusps([nd.d3], [nd.d4], [nd.r2])
+    assert n.inner[0] == sum(c.boundary == "WS1" for c in cusps)
+    assert n.outer[0] == sum(c.boundary == "WS2" for c in cusps)
+
+
+def test_corner_at_rho_zero_is_not_a_cusp():
+    """WS2 of Fig. 2a passes through the axis rho = 0 (P on axis 1: s3 = -r2/d4, c2 = -d2/A).
+
+    The half-section shows a corner there (the polyline turns back), which a
+    detector looking for reversals of the drawn curve would take for a cusp;
+    the paper (and this detector) give WS2 no cusp.
+    """
+    d = Design(2, 1.5, 1)
+    sc = singular_curves(d, n=20001)
+    rho = sc.section["WS2"][:, 0]
+    k = int(np.argmin(rho))
+    assert rho[k] < 1e-3 * d.reach  # the curve does reach the axis
+    v_in = sc.section["WS2"][k] - sc.section["WS2"][k - 5]
+    v_out = sc.section["WS2"][k + 5] - sc.section["WS2"][k]
+    assert v_in[0] * v_out[0] < 0  # the drawn curve turns back at the axis
+    cusps = find_cusps(d)
+    assert [c.boundary for c in cusps] == ["WS1"] * 4
+    assert min(c.rho for c in cusps) > 0.1
+
+
+@pytest.mark.parametrize("rel", [1e-3, 1e-5])
+@pytest.mark.parametrize("d3, r2", [(2.0, 1.0), (0.6, 0.5), (3.5, 2.0), (1.2, 0.05)])
+def test_close_cusps_just_above_c1(d3, r2, rel):
+    """Just above C1 the four cusps are very close in pairs; they are all found."""
+    C1 = float(c1(1.0, d3, r2))
+    above = count_cusps([d3], [C1 * (1 + rel)], [r2], samples=64)
+    below = count_cusps([d3], [C1 * (1 - rel)], [r2], samples=64)
+    assert (above.inner[0], above.outer[0]) == (4, 0)
+    assert (below.inner[0], below.outer[0], below.max_iks[0]) == (0, 0, 2)
+    cusps = find_cusps(Design(d3, C1 * (1 + rel), r2))
+    assert len(cusps) == 4
+    gaps = [np.hypot(a.rho - b.rho, a.z - b.z) for a in cusps for b in cusps if a is not b]
+    assert min(gaps) < 0.1  # they really are close together
+
+
+def test_cusps_vanish_across_c2():
+    d3, r2 = 2.0, 1.0
+    C2 = float(c2(1.0, d3, r2))
+    assert count_cusps([d3], [C2 * 0.999], [r2]).inner[0] == 4
+    assert count_cusps([d3], [C2 * 1.001], [r2]).inner[0] == 2
+
+
+def test_counts_do_not_depend_on_sampling(rng):
+    n = 3000
+    d3, d4, r2 = rng.uniform(0.05, 5, n), rng.uniform(0.05, 6, n), rng.uniform(0.01, 3, n)
+    a = count_cusps(d3, d4, r2, samples=48)
+    b = count_cusps(d3, d4, r2, samples=1024)
+    assert np.array_equal(a.inner, b.inner)
+    assert np.array_equal(a.outer, b.outer)
+    assert np.array_equal(a.max_iks, b.max_iks)
+
+
+@pytest.mark.parametrize("design", [Design(2, 1.5, 1), Design(3, 4, 3), Design(0.5, 0.1, 1), Design(0.4, 3.0, 1)])
+def test_max_iks_matches_brute_force_sampling(design, rng):
+    """Sampling configurations and counting the IK solutions of their points finds the same maximum."""
+    q = rng.uniform(-np.pi, np.pi, (20000, 3))
+    sampled = inverse_kinematics(design, forward_kinematics(design, q)).count.max()
+    nd = design.normalized()
+    assert count_cusps([nd.d3], [nd.d4], [nd.r2]).max_iks[0] == sampled
