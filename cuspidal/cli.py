@@ -8,11 +8,11 @@ import sys
 
 from kinematics import CuspidalError
 
-from . import cmd_classify
+from . import cmd_atlas, cmd_classify, cmd_oracle, cmd_posture
 from ._io import fail
 
 #: Sub-command modules; each has add_parser(subparsers) that sets ``run``.
-COMMANDS = [cmd_classify]
+COMMANDS = [cmd_classify, cmd_atlas, cmd_oracle, cmd_posture]
 
 
 def build_parser() -> argparse.ArgumentParser:

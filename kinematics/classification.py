@@ -194,7 +194,10 @@ def classify(design: Design, samples: int = 1024) -> Classification:
     nd = design.normalized()
     c = count_cusps([nd.d3], [nd.d4], [nd.r2], samples=samples)
     cusps = find_cusps(design, samples=samples)
-    inner, outer, iks = int(c.inner[0]), int(c.outer[0]), int(c.max_iks[0])
+    # counts from the located cusps, so that the record is self-consistent
+    inner = sum(cp.boundary == "WS1" for cp in cusps)
+    outer = sum(cp.boundary == "WS2" for cp in cusps)
+    iks = 4 if cusps else int(c.max_iks[0])
     return Classification(
         design=design,
         analytic_domain=int(dom_a[0] if np.ndim(dom_a) else dom_a),

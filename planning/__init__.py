@@ -1,1 +1,36 @@
-"""Nonsingular posture changes: aspects, OMPL search, CasADi optimisation, certification, the oracle."""
+"""Nonsingular posture changes: aspects, OMPL search, CasADi optimisation, certification, the oracle.
+
+Modules (one concept each):
+
+* :mod:`planning.aspects`  - label_aspects: connected components of det(J) != 0 on the torus
+* :mod:`planning.search`   - search_path: OMPL search with s det(J) >= margin
+* :mod:`planning.optimize` - optimize_path: CasADi/IPOPT optimisation with certifiable steps
+* :mod:`planning.certify`  - certify_path: proof that a path is a nonsingular posture change
+* :mod:`planning.oracle`   - cuspidality_oracle: certified witness or evidence
+* :mod:`planning.posture`  - posture_change: plan, optimise, certify for one point
+* :mod:`planning.paths`    - path conventions (continuous angles, steps <= 0.1 rad)
+"""
+
+from .aspects import AspectMap, label_aspects
+from .certify import Certificate, certify_path
+from .optimize import OptimizationResult, optimize_path
+from .oracle import OracleBudget, OracleResult, Witness, cuspidality_oracle
+from .posture import PostureChange, posture_change
+from .search import SearchResult, search_path
+
+__all__ = [
+    "AspectMap",
+    "Certificate",
+    "OptimizationResult",
+    "OracleBudget",
+    "OracleResult",
+    "PostureChange",
+    "SearchResult",
+    "Witness",
+    "certify_path",
+    "cuspidality_oracle",
+    "label_aspects",
+    "optimize_path",
+    "posture_change",
+    "search_path",
+]

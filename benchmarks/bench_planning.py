@@ -1,0 +1,123 @@
+"""Planning benchmarks (issue 3): witness search + certification, CasADi optimisation, oracle throughput.
+
+    python benchmarks/bench_planning.py [--n 40] [--seed 0]
+
+A fixed seeded set of designs: n per analytic domain 1..5 (d4 uniform inside
+the domain for random d3, r2), plus the hard designs just above C1 and just
+below C4 (relative offset 1e-3). Reported:
+
+* witness: median wall time of ``find_witness`` (cusps and aspects given, no
+  optimisation) + ``certify_path`` per cuspidal design; target < 50 ms;
+* optimisation: median IPOPT solve time of ``optimize_path`` (length
+  objective) on those witness paths, and the median including problem build
+  and conversions; target < 200 ms;
+* oracle: designs per second of ``cuspidality_oracle`` over the whole set
+  (everything included: cusps, aspects, witness or evidence); target >= 5.
+
+Correctness is checked along the way (every verdict against condition (7),
+every witness certified); a disagreement is reported and makes the exit status 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from kinematics import Design
+from kinematics.cusps import find_cusps
+from kinematics.surfaces import analytic_domain, c1, c2, c3, c4, condition7
+from planning.aspects import label_aspects
+from planning.certify import certify_path
+from planning.optimize import optimize_path
+from planning.oracle import OracleBudget, cuspidality_oracle, find_witness
+
+
+def _designs(n: int, seed: int) -> list[Design]:
+    rng = np.random.default_rng(seed)
+    out: list[Design] = []
+    for domain in (1, 2, 3, 4, 5):
+        made = 0
+        while made < n:
+            d3 = rng.uniform(1.1, 4.0) if domain == 4 else rng.uniform(0.15, 0.9 if domain == 5 else 4.0)
+            r2 = rng.uniform(0.1, 3.0) * rng.choice([-1.0, 1.0])
+            C1, C2, C3, C4 = (float(f(1.0, d3, r2)) for f in (c1, c2, c3, c4))
+            lo, hi = {1: (0.0, C1), 2: (C1, C2), 3: (C2, C3 if d3 > 1 else C4), 4: (C3, 3 * C3),
+                      5: (C4, 3 * C4)}[domain]
+            if not (np.isfinite(lo) and np.isfinite(hi) and hi > 1.02 * lo):
+                continue
+            out.append(Design(d3=d3, d4=lo + rng.uniform(0.05, 0.95) * (hi - lo), r2=r2))
+            made += 1
+    for d3, r2 in ((2.0, 1.0), (0.5, 0.4), (3.0, 0.3), (1.2, 2.0)):
+        out.append(Design(d3=d3, d4=float(c1(1.0, d3, r2)) * 1.001, r2=r2))
+    for d3, r2 in ((0.5, 0.4), (0.7, 0.5), (0.3, 1.5)):
+        out.append(Design(d3=d3, d4=float(c4(1.0, d3, r2)) * 0.999, r2=r2))
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, default=40, help="designs per domain")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    designs = _designs(args.n, args.seed)
+    cusp_designs = [d for d in designs if condition7(1.0, d.d3, d.d4, d.r2)]
+    bad = 0
+
+    # warm-up: import OMPL/CasADi, build the cached IPOPT problems of the common sizes
+    warm = Design(d3=2.0, d4=1.5, r2=1.0)
+    cuspidality_oracle(warm)
+
+    # 1. witness search + certification (cusps and aspects precomputed: they belong to the design)
+    witness_times, paths = [], []
+    budget = OracleBudget(optimize=False)
+    for d in cusp_designs:
+        cusps, aspects = find_cusps(d, samples=512), label_aspects(d)
+        t0 = time.perf_counter()
+        w = find_witness(d, cusps, aspects, seed=0, budget=budget)
+        cert = None if w is None else certify_path(d, w.path, point=w.point, max_step=0.1)
+        witness_times.append(time.perf_counter() - t0)
+        if cert is None or not cert.certified:
+            bad += 1
+            print(f"NO CERTIFIED WITNESS for {d}")
+        else:
+            paths.append((d, w.path))
+
+    # 2. CasADi optimisation of the witness paths
+    solve, wall, failed = [], [], 0
+    for d, p in paths:
+        t0 = time.perf_counter()
+        o = optimize_path(d, p, objective="length")
+        wall.append(time.perf_counter() - t0)
+        solve.append(o.solve_time)
+        failed += not o.success
+
+    # 3. oracle throughput over the whole set
+    verdicts = {}
+    t0 = time.perf_counter()
+    for d in designs:
+        verdicts[d] = cuspidality_oracle(d, seed=0).verdict
+    total = time.perf_counter() - t0
+    for d, v in verdicts.items():
+        expected = "cuspidal" if condition7(1.0, d.d3, d.d4, d.r2) else "noncuspidal"
+        if v != expected:
+            bad += 1
+            dom = int(analytic_domain(1.0, d.d3, d.d4, d.r2)[0][()])
+            print(f"DISAGREEMENT domain {dom}: {d} -> {v}, expected {expected}")
+
+    ms = (lambda xs: 1e3 * statistics.median(xs))  # noqa: E731
+    print(f"designs: {len(designs)} ({args.n} per domain + 7 hard), cuspidal: {len(cusp_designs)}")
+    print(f"witness search + certification: median {ms(witness_times):.2f} ms, max "
+          f"{1e3 * max(witness_times):.1f} ms (target < 50 ms)")
+    print(f"CasADi optimisation: median IPOPT solve {ms(solve):.2f} ms, median with build/conversion "
+          f"{ms(wall):.2f} ms, max {1e3 * max(wall):.1f} ms, {failed} failed (target < 200 ms)")
+    print(f"oracle throughput: {len(designs) / total:.1f} designs/s ({total:.2f} s for {len(designs)}; "
+          f"target >= 5)")
+    print(f"disagreements or missing witnesses: {bad}")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,195 @@
+"""The planning oracle on designs sampled across an atlas grid, against condition (7).
+
+Sampling (seeded): the grid designs are grouped by analytic domain (1..5;
+designs on a surface are left out), each group is shuffled by
+``numpy.random.default_rng(seed)``, and designs are taken from the groups in
+turn (1, 2, 3, 4, 5, 1, 2, ...) until N are drawn, so every domain present
+gets about N / 5 designs and the non-cuspidal domains 1 and 5 are not
+swamped by the large cuspidal ones. Design i of the sample runs the oracle
+with its own seed, ``SeedSequence(seed).spawn(N)[i]``.
+
+Each oracle run is a task on the sweep's backend; its JSON result is kept in
+the cache directory (keyed by the design, its seed, the budget and a
+fingerprint of the planning code), so a rerun of the same atlas does not
+replan. The oracle is seeded, so a cached verdict is the one a new run would
+give, unless the run's time limit is what stopped it (then the verdict is
+'inconclusive' and its evidence says so).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import logging
+import os
+import tempfile
+import threading
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from kinematics import CuspidalError, Design
+from kinematics.surfaces import condition7
+
+from .atlas import AtlasResult
+
+__all__ = ["sample_designs", "oracle_task", "run_oracle", "oracle_available"]
+
+log = logging.getLogger(__name__)
+
+_ORACLE_MODULE = "planning.oracle"
+_ORACLE_LOCK = threading.Lock()
+
+
+def oracle_available() -> bool:
+    try:
+        importlib.import_module(_ORACLE_MODULE)
+    except ImportError:
+        return False
+    return True
+
+
+def _planning_fingerprint() -> str:
+    import planning
+
+    h = hashlib.sha256()
+    for p in sorted(Path(planning.__file__).parent.glob("*.py")):
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def sample_designs(result: AtlasResult, n: int, seed: int) -> np.ndarray:
+    """Flat grid indices of n designs, stratified by analytic domain (see the module doc)."""
+    if n < 0:
+        raise CuspidalError(f"--oracle must be >= 0, got {n}")
+    rng = np.random.default_rng(seed)
+    dom = result.fields["analytic_domain"].ravel()
+    groups = [rng.permutation(np.flatnonzero(dom == k)) for k in range(1, 6)]
+    groups = [g for g in groups if g.size]
+    total = sum(g.size for g in groups)
+    if n > total:
+        raise CuspidalError(f"--oracle {n}: the grid has only {total} designs off the surfaces")
+    picked: list[int] = []
+    depth = 0
+    while len(picked) < n:
+        for g in groups:
+            if depth < g.size and len(picked) < n:
+                picked.append(int(g[depth]))
+        depth += 1
+    return np.array(picked, dtype=np.int64)
+
+
+def oracle_task(d2: float, d3: float, d4: float, r2: float, seed: int, time_limit: float | None) -> dict:
+    """One oracle run (a dask task): the verdict and the oracle's JSON record.
+
+    ``time_limit`` (s) replaces the default of ``planning.oracle.OracleBudget``.
+    Warnings raised during the run are recorded (message and count) in the
+    result rather than printed by the worker.
+    """
+    oracle = importlib.import_module(_ORACLE_MODULE)
+    design = Design(d3=d3, d4=d4, r2=r2, d2=d2)
+    budget = None if time_limit is None else oracle.OracleBudget(time_limit=float(time_limit))
+    # One run at a time per process: the planner's RNG (OMPL) and the warnings filters are
+    # process-global, so concurrent runs in threads of one worker would not be reproducible.
+    with _ORACLE_LOCK, warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = oracle.cuspidality_oracle(design, seed=int(seed), budget=budget)
+    seen: dict[str, int] = {}
+    for w in caught:
+        key = f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
+        seen[key] = seen.get(key, 0) + 1
+    return {"verdict": str(res.verdict), "record": res.as_dict(), "warnings": seen}
+
+
+class _OracleCache:
+    def __init__(self, root: Path | None):
+        self.dir = None if root is None else Path(root) / "oracle"
+        if self.dir is not None:
+            self.dir.mkdir(parents=True, exist_ok=True)
+        self.code = _planning_fingerprint()
+
+    def _path(self, args: tuple) -> Path | None:
+        if self.dir is None:
+            return None
+        key = hashlib.sha256(json.dumps([self.code, *args]).encode()).hexdigest()[:24]
+        return self.dir / f"{key}.json"
+
+    def load(self, args: tuple) -> dict | None:
+        p = self._path(args)
+        if p is None or not p.exists():
+            return None
+        try:
+            out = json.loads(p.read_text())
+            if out.get("args") != list(args):
+                raise ValueError("arguments differ")
+            return out["result"]
+        except (OSError, ValueError, KeyError) as exc:
+            log.warning("oracle cache file %s is unreadable (%s): replanning", p, exc)
+            p.unlink(missing_ok=True)
+            return None
+
+    def save(self, args: tuple, result: dict) -> None:
+        p = self._path(args)
+        if p is None:
+            return
+        fd, tmp = tempfile.mkstemp(dir=self.dir, suffix=".tmp")
+        with os.fdopen(fd, "w") as f:
+            json.dump({"args": list(args), "result": result}, f, allow_nan=False)
+        os.replace(tmp, p)
+
+
+def run_oracle(result: AtlasResult, n: int, seed: int, backend, time_limit: float | None = None,
+               cache_root: str | os.PathLike | None = None,
+               on_start: Callable[[int, int], None] | None = None,
+               on_done: Callable[[int], None] | None = None) -> tuple[dict[str, np.ndarray], list[dict]]:
+    """Run the oracle on n sampled designs; returns (arrays for the npz, JSON records).
+
+    The arrays: index (flat grid index), d3, d4, r2, seed (of the run), sample_seed, verdict, condition7,
+    numeric_domain, analytic_domain; one row per design in sample order.
+    """
+    if not oracle_available():
+        raise CuspidalError("--oracle needs planning.oracle (the planning oracle), which is not installed")
+    spec = result.spec
+    idx = sample_designs(result, n, seed)
+    d3, d4, r2 = spec.designs(idx)
+    seeds = [int(s.generate_state(1)[0]) for s in np.random.SeedSequence(seed).spawn(n)]
+    cache = _OracleCache(None if cache_root is None else Path(cache_root))
+    args = [(float(spec.d2), float(d3[i]), float(d4[i]), float(r2[i]), seeds[i],
+             None if time_limit is None else float(time_limit)) for i in range(n)]
+    done: dict[int, dict] = {}
+    todo = []
+    for i, a in enumerate(args):
+        hit = cache.load(a)
+        if hit is None:
+            todo.append(i)
+        else:
+            done[i] = hit
+    if on_start is not None:
+        on_start(n, len(done))
+    position = {a: i for i, a in enumerate(args)}
+    for a, res in backend.map_unordered(oracle_task, [args[i] for i in todo]):
+        i = position[a]
+        cache.save(a, res)
+        done[i] = res
+        if on_done is not None:
+            on_done(i)
+    verdict = np.array([done[i]["verdict"] for i in range(n)], dtype="U12")
+    f = result.fields
+    arrays = {
+        "index": idx,
+        "d3": d3.astype(float), "d4": d4.astype(float), "r2": r2.astype(float),
+        "seed": np.array(seeds, dtype=np.uint64),
+        "sample_seed": np.full(n, seed, dtype=np.int64),
+        "verdict": verdict,
+        "condition7": np.asarray(condition7(spec.d2, d3, d4, r2), dtype=bool),
+        "numeric_domain": f["numeric_domain"].ravel()[idx],
+        "analytic_domain": f["analytic_domain"].ravel()[idx],
+    }
+    records = [{"design": {"d2": a[0], "d3": a[1], "d4": a[2], "r2": a[3]}, "seed": a[4],
+                "condition7": bool(arrays["condition7"][i]), "numeric_domain": int(arrays["numeric_domain"][i]),
+                **done[i]} for i, a in enumerate(args)]
+    return arrays, records

@@ -1,0 +1,178 @@
+"""The atlas as a rerun recording (``.rrd`` with its blueprint), for rerun-sdk 0.41.
+
+Section (d3, d4) at each r2 of the grid: the numeric domains as a
+``SegmentationImage`` (class ids 0..5 named and coloured by an
+``AnnotationContext``), the curves C1..C4, the disagreements and the oracle
+verdicts, in pixel coordinates (column i: d3 = d3[i]; row j from the top:
+d4 = d4[n - 1 - j], so d4 grows upwards as in the paper). A volume (several
+r2) also gets point clouds at (d3, d4, r2): ``volume/interfaces/domain_k``
+(the designs of domain k with a grid neighbour in another domain: they trace
+the separating surfaces; shown) and ``volume/domains/domain_k`` (all of them;
+hidden by the blueprint, tick them in the viewer), and the sections on the
+timeline ``r2_index``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from kinematics.surfaces import surfaces
+
+from .atlas import AtlasResult
+from .atlas_figures import DOMAIN_COLORS, DOMAIN_NAMES, SURFACE_STYLES
+
+__all__ = ["write_recording", "APP_ID"]
+
+APP_ID = "cuspidal_atlas"
+
+_SURFACE_RGB = {k: tuple(int(c[i:i + 2], 16) for i in (1, 3, 5)) for k, (c, _) in SURFACE_STYLES.items()}
+_VERDICT_RGB = {"cuspidal": (255, 255, 255), "noncuspidal": (20, 20, 20), "inconclusive": (241, 196, 15)}
+
+
+def _pixel(result: AtlasResult, d3, d4) -> np.ndarray:
+    s = result.spec
+    u = (np.asarray(d3) - s.d3.lo) / s.d3.step + 0.5
+    v = (s.d4.hi - np.asarray(d4)) / s.d4.step + 0.5
+    return np.stack([u, v], axis=-1)
+
+
+def _strips(result: AtlasResult, r2: float) -> dict[str, list[np.ndarray]]:
+    """Each curve C1..C4 as pixel polylines, cut where it leaves the image or does not exist."""
+    s = result.spec
+    d3 = np.linspace(s.d3.lo, s.d3.hi, 1200)
+    d3 = np.union1d(d3, s.d2 + np.array([-1, 1])[:, None] * np.geomspace(1e-4, 0.05, 40)[None, :]).ravel()
+    d3 = d3[(d3 >= s.d3.lo) & (d3 <= s.d3.hi)]
+    lo, hi = s.d4.lo - s.d4.step / 2, s.d4.hi + s.d4.step / 2
+    out = {}
+    for k, C in surfaces(s.d2, d3, r2).items():
+        ok = np.isfinite(C) & (C >= lo) & (C <= hi)
+        pieces = []
+        idx = np.flatnonzero(ok)
+        if idx.size:
+            for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
+                if run.size >= 2:
+                    pieces.append(_pixel(result, d3[run], C[run]).astype(np.float32))
+        out[k] = pieces
+    return out
+
+
+def _interface(dom: np.ndarray) -> np.ndarray:
+    """Voxels with a face neighbour of another numeric domain (they trace the separating surfaces)."""
+    edge = np.zeros(dom.shape, dtype=bool)
+    for axis in range(dom.ndim):
+        if dom.shape[axis] < 2:
+            continue
+        diff = np.diff(dom, axis=axis) != 0
+        lo = [slice(None)] * dom.ndim
+        hi = [slice(None)] * dom.ndim
+        lo[axis], hi[axis] = slice(0, -1), slice(1, None)
+        edge[tuple(lo)] |= diff
+        edge[tuple(hi)] |= diff
+    return edge
+
+
+def _blueprint(volume: bool) -> rrb.Blueprint:
+    section = rrb.Spatial2DView(origin="/section", name="section (d3 right, d4 up)")
+    notes = rrb.TextDocumentView(origin="/notes", name="summary")
+    if volume:
+        body = rrb.Horizontal(
+            rrb.Spatial3DView(origin="/volume", name="volume (d3, d4, r2 up)",
+                              overrides={"volume/domains": rrb.EntityBehavior(visible=False)}),
+            rrb.Vertical(section, notes, row_shares=[3, 1]),
+            column_shares=[3, 2],
+        )
+    else:
+        body = rrb.Horizontal(section, notes, column_shares=[3, 1])
+    return rrb.Blueprint(body, collapse_panels=True)
+
+
+def _log_section(rec: rr.RecordingStream, result: AtlasResult, ir: int) -> None:
+    f = result.fields
+    r2 = float(result.spec.r2.values[ir])
+    dom = f["numeric_domain"][:, :, ir]
+    rec.log("section/domains", rr.SegmentationImage(np.ascontiguousarray(dom[:, ::-1].T).astype(np.uint8)))
+    width = max(dom.shape) / 650.0  # line and marker sizes in pixels of the section image
+    for k, pieces in _strips(result, r2).items():
+        rec.log(f"section/curves/{k}", rr.LineStrips2D(pieces, colors=_SURFACE_RGB[k], radii=width,
+                                                          labels=k if pieces else None))
+    D3, D4 = np.meshgrid(result.spec.d3.values, result.spec.d4.values, indexing="ij")
+    dis = dom != f["analytic_domain"][:, :, ir]
+    labels = [f"numeric {a} / analytic {b}" for a, b in zip(dom[dis].tolist(), f["analytic_domain"][:, :, ir][dis].tolist())]
+    rec.log("section/disagreements", rr.Points2D(_pixel(result, D3[dis], D4[dis]).reshape(-1, 2), radii=2.5 * width,
+                                                 colors=(227, 26, 28), labels=labels or None))
+    o = result.oracle
+    if o is not None:
+        here = np.isclose(o["r2"], r2)
+        verdict = o["verdict"][here].astype(str)
+        cond = o["condition7"][here].astype(bool)
+        bad = (verdict != "inconclusive") & ((verdict == "cuspidal") != cond)
+        colors = np.array([(227, 26, 28) if b else _VERDICT_RGB[v] for v, b in zip(verdict, bad)], dtype=np.uint8)
+        rec.log("section/oracle", rr.Points2D(_pixel(result, o["d3"][here], o["d4"][here]).reshape(-1, 2),
+                                              radii=5 * width, colors=colors.reshape(-1, 3),
+                                              labels=[f"{v}; condition (7): {'cuspidal' if c else 'noncuspidal'}"
+                                                      for v, c in zip(verdict, cond)] or None))
+
+
+def write_recording(result: AtlasResult, path: str | os.PathLike, summary: dict,
+                    recording_id: str | None = None) -> Path:
+    """Write the atlas to ``path`` (.rrd) with a default blueprint stored in the file."""
+    path = Path(path)
+    spec = result.spec
+    volume = spec.is_volume
+    rec = rr.RecordingStream(APP_ID, recording_id=recording_id or f"atlas-{spec.key()}")
+    rec.save(str(path), default_blueprint=_blueprint(volume))
+    rec.set_log_time_enabled(False)
+    classes = [rr.AnnotationInfo(id=k, label=DOMAIN_NAMES[k], color=tuple(int(c) for c in DOMAIN_COLORS[k]))
+               for k in range(6)]
+    rec.log("/", rr.AnnotationContext(classes), static=True)
+    a = summary["agreement"]
+    text = (f"# Atlas\n\n`{spec.describe()}`\n\n"
+            f"* numeric domains: {summary['numeric_domains']}\n"
+            f"* agree: {a['agree']} / {summary['designs']}; disagree: {a['disagree']}\n"
+            f"* farther than {a['far_threshold']:.0%} from every surface: {a['far_agree']} / "
+            f"{a['far_from_surfaces']} agree\n\n"
+            f"Section pixels: column i is d3 = {spec.d3.lo:g} + i * {spec.d3.step:.6g}; row j from the top is "
+            f"d4 = {spec.d4.hi:g} - j * {spec.d4.step:.6g}.\n\n```json\n{json.dumps(summary, indent=1)}\n```\n")
+    rec.log("notes", rr.TextDocument(text, media_type="text/markdown"), static=True)
+    if not volume:
+        _log_section(rec, result, 0)
+    else:
+        f = result.fields
+        D3, D4, R2 = spec.grid()
+        dom = f["numeric_domain"]
+        radius = 0.35 * min(spec.d3.step, spec.d4.step, spec.r2.step)
+        rec.log("volume", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        edge = _interface(dom)
+        for k in range(6):
+            m = dom == k
+            if not np.any(m):
+                continue
+            for sub, mask in (("domains", m), ("interfaces", m & edge)):
+                pts = np.stack([D3[mask], D4[mask], R2[mask]], axis=1).astype(np.float32)
+                rec.log(f"volume/{sub}/domain_{k}",
+                        rr.Points3D(pts, radii=radius, class_ids=np.full(len(pts), k, dtype=np.uint16)), static=True)
+        dis = dom != f["analytic_domain"]
+        rec.log("volume/disagreements", rr.Points3D(np.stack([D3[dis], D4[dis], R2[dis]], axis=1).astype(np.float32),
+                                                    radii=2 * radius, colors=(227, 26, 28)), static=True)
+        if result.oracle is not None:
+            o = result.oracle
+            rec.log("volume/oracle", rr.Points3D(np.stack([o["d3"], o["d4"], o["r2"]], axis=1).astype(np.float32),
+                                                 radii=3 * radius,
+                                                 colors=[_VERDICT_RGB[str(v)] for v in o["verdict"]] or None,
+                                                 labels=[str(v) for v in o["verdict"]] or None), static=True)
+        x0, x1, y0, y1 = spec.d3.lo, spec.d3.hi, spec.d4.lo, spec.d4.hi
+        for ir, r2 in enumerate(spec.r2.values):
+            rec.set_time("r2_index", sequence=ir)
+            rec.log("volume/slice", rr.LineStrips3D([[(x0, y0, r2), (x1, y0, r2), (x1, y1, r2), (x0, y1, r2),
+                                                      (x0, y0, r2)]], colors=(40, 40, 40), radii=radius,
+                                                    labels=f"r2 = {r2:.4g}"))
+            _log_section(rec, result, ir)
+    rec.flush()
+    rec.disconnect()
+    return path

@@ -1,0 +1,62 @@
+"""``cuspidal posture-change``: plan, optimise and certify one nonsingular posture change."""
+
+from __future__ import annotations
+
+import argparse
+
+from planning.optimize import OBJECTIVES
+from planning.posture import PostureChange, posture_change
+from planning.search import PLANNERS
+
+from ._io import add_design_arguments, design_from_args, dump_json, fail
+
+HELP = "plan (OMPL), optimise (CasADi) and certify a nonsingular posture change"
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("posture-change", help=HELP, description=HELP)
+    add_design_arguments(p, csv_batch=False)
+    p.add_argument("--point", type=float, nargs=3, metavar=("X", "Y", "Z"),
+                   help="operation point (default: one the oracle picks near a cusp)")
+    p.add_argument("--objective", choices=OBJECTIVES, default="length",
+                   help="optimisation objective: shortest smooth path or largest clearance (default length)")
+    p.add_argument("--planner", choices=PLANNERS, default="RRTConnect", help="OMPL planner (default RRTConnect)")
+    p.add_argument("--seed", type=int, default=0, help="planner seed (default 0)")
+    p.add_argument("--time-limit", type=float, default=5.0, metavar="S", help="time limit per search (default 5 s)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=run)
+
+
+def summary(r: PostureChange) -> str:
+    d = r.as_dict()
+    fmt = (lambda v: "-" if v is None else "[" + ", ".join(f"{x:.6g}" for x in v) + "]")
+    lines = [f"posture change  {'found' if r.success else 'NOT found'}: {r.reason}",
+             f"point  {fmt(d['point'])}", f"start  {fmt(d['start'])}", f"goal   {fmt(d['goal'])}"]
+    st = d["statistics"]
+    if r.path is not None:
+        lines.append(f"path   {st['waypoints']} waypoints, length {st['length']:.4g} rad, max step "
+                     f"{st['max_step']:.3g} rad, det sign {d['det_sign']:+d}, min |det J| {d['min_abs_det']:.3g}")
+    if "optimization" in st:
+        o = st["optimization"]
+        lines.append(f"ipopt  {o['status']}, {o['iterations']} iterations, {1e3 * o['solve_time']:.1f} ms, "
+                     f"length {o['initial_length']:.4g} -> {o['length']:.4g} rad ({r.objective})")
+    if r.path is not None:
+        lines.append("waypoints (theta1, theta2, theta3) rad:")
+        lines += ["  " + " ".join(f"{x: .6f}" for x in row) for row in r.path]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    if not args.time_limit > 0:
+        raise ValueError(f"--time-limit must be > 0, got {args.time_limit}")
+    r = posture_change(design_from_args(args), args.point, objective=args.objective, seed=args.seed,
+                       planner=args.planner, time_limit=args.time_limit)
+    if args.json:
+        dump_json(r.as_dict())
+    else:
+        print(summary(r))
+    if not r.success:
+        return fail(r.reason, 1)
+    return 0

@@ -1,0 +1,276 @@
+"""Aspects: the connected components of {det J > 0} and {det J < 0} in joint space.
+
+det(J) does not depend on theta1 (eq. (1)), so the aspects are products of
+the theta1 circle with the components of the nonsingular set on the torus
+(theta2, theta3) in [-pi, pi)^2. This module labels them on an n x n grid.
+
+Why the grid labelling is right
+-------------------------------
+The singular set is exactly the zero set of det; two points lie in the same
+aspect iff a path joins them along which det keeps its (strict) sign. The
+grid labelling only ever joins two grid points by a *certified* straight
+edge, so it never merges two aspects:
+
+1. Every grid point gets the sign of det there (computed exactly, not
+   interpolated). A point is *safe* when ``s det > B + tol`` with
+   ``B = max(M2(h e2), M2(h e3)) / 8`` the interpolation bound of
+   :mod:`planning.certify` for one grid step ``h = 2 pi / n`` (``M2`` bounds the
+   second derivative of det along a step, from its trigonometric
+   coefficients). Between two 4-adjacent safe points of one sign the bound
+   (LB) of :mod:`planning.certify` proves det keeps its sign on the edge.
+2. ``scipy.ndimage.label`` (4-connectivity) labels the safe points of each
+   sign; components are therefore subsets of aspects.
+3. The periodic wrap-around: edges across the seams theta2 = +-pi and
+   theta3 = +-pi, and every edge touching a non-safe point, are added as
+   graph edges when the same bound certifies them edge by edge (a point next
+   to the zero set certifies as soon as its distance to it exceeds a small
+   fraction of h, because the bound is quadratic in h). The components of
+   that graph (``scipy.sparse.csgraph.connected_components``) are merged.
+4. Necks: where two zero curves cross or come close, det has a saddle and a
+   one-pixel neck of an aspect may have no certified 4-edge. Components of one
+   sign that face each other across such a spot (grid points one diagonal or
+   two steps apart) are merged when the straight segment between them is
+   certified by adaptive bisection (:func:`planning.certify.certify_segments`).
+
+Points that no certified edge reaches (a fraction of a pixel around a
+crossing point of two singular curves, or exactly on det = 0) get label 0,
+"unresolved"; ``AspectMap.unresolved`` counts them. What the grid cannot
+prove is a *separation*: an aspect whose only connection is narrower than the
+bisection can certify would be split in two. The singular set of these
+manipulators is a union of at most four smooth closed curves (S1, S2 and the
+lines theta3 = +-arccos(-d3/d4)), so such necks exist only within a pixel of
+a tangency (a design on a separating surface C2, C3 or C4); the tests compare
+the counts at several resolutions.
+
+:meth:`AspectMap.aspect_of` classifies arbitrary configurations the same way:
+exact sign of det at q, then the label of a nearby labelled grid point of the
+same sign joined to q by a certified segment (so points arbitrarily close to
+the singular set, e.g. near a cusp, are classified correctly).
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from kinematics import Design, det_jacobian
+from kinematics._arrays import as_triples
+from kinematics.errors import DegenerateDesignError, InvalidInputError
+
+from .certify import _rounding_allowance, certify_segments, derivative_bound, wrap_angle
+
+__all__ = ["AspectMap", "label_aspects", "DEFAULT_RESOLUTION"]
+
+log = logging.getLogger(__name__)
+
+#: Grid points per axis of the (theta2, theta3) torus.
+DEFAULT_RESOLUTION = 256
+#: Search radius (grid steps) of :meth:`AspectMap.aspect_of` for a certified neighbour.
+_SEARCH_RADIUS = 4
+
+
+@dataclass(frozen=True, eq=False)
+class AspectMap:
+    """Aspects of a design on the (theta2, theta3) torus grid.
+
+    Attributes
+    ----------
+    design : Design
+    resolution : int, n grid points per axis
+    theta : ndarray (n,), grid angles -pi + i 2 pi / n (rad), for theta2 (axis 0) and theta3 (axis 1)
+    labels : ndarray (n, n) int, aspect label of grid point (theta2_i, theta3_j);
+        1..count, 0 = unresolved (on or within a fraction of a pixel of det = 0)
+    signs : ndarray (count + 1,) int, sign of det on each label (signs[0] = 0), so
+        ``signs[labels]`` is the sign grid
+    count : int, number of aspects
+    sizes : ndarray (count + 1,) float, fraction of the torus covered by each label
+    unresolved : int, grid points with label 0
+    neck_merges : int, merges made by certified segments across necks (step 4)
+    """
+
+    design: Design
+    resolution: int
+    theta: np.ndarray
+    labels: np.ndarray
+    signs: np.ndarray
+    count: int
+    sizes: np.ndarray
+    unresolved: int
+    neck_merges: int
+
+    @property
+    def step(self) -> float:
+        return 2 * np.pi / self.resolution
+
+    def aspect_of(self, q: object) -> np.ndarray:
+        """Aspect label of configurations q (..., 3) rad (theta1 ignored); 0 if unresolved.
+
+        The label is that of a labelled grid point of the same sign joined to q
+        by a certified straight segment (module docstring).
+        """
+        q = as_triples("q", q)
+        shape = q.shape[:-1]
+        q = q.reshape(-1, 3)
+        n, h = self.resolution, self.step
+        s = np.sign(det_jacobian(self.design, q)).astype(int)
+        out = np.zeros(q.shape[0], dtype=int)
+        t = wrap_angle(q[:, 1:])
+        base = np.floor((t + np.pi) / h).astype(int)  # lower-left grid point of q's cell
+        frac = (t + np.pi) / h - base
+        todo = np.flatnonzero(s != 0)
+        offsets = [(i, j) for i in range(-_SEARCH_RADIUS + 1, _SEARCH_RADIUS + 1)
+                   for j in range(-_SEARCH_RADIUS + 1, _SEARCH_RADIUS + 1)]
+        for oi, oj in sorted(offsets, key=lambda o: (o[0] - 0.5) ** 2 + (o[1] - 0.5) ** 2):
+            if todo.size == 0:
+                break
+            gi, gj = (base[todo, 0] + oi) % n, (base[todo, 1] + oj) % n
+            lab = self.labels[gi, gj]
+            cand = (lab != 0) & (self.signs[lab] == s[todo])
+            if not np.any(cand):
+                continue
+            sel = todo[cand]
+            # grid point as the nearest copy to q (unwrapped): q + (offset - frac) h
+            g = q[sel].copy()
+            g[:, 1] = q[sel, 1] + (oi - frac[sel, 0]) * h
+            g[:, 2] = q[sel, 2] + (oj - frac[sel, 1]) * h
+            cert = certify_segments(self.design, q[sel], g, s[sel], max_depth=24)
+            ok = sel[cert.certified]
+            out[ok] = lab[cand][cert.certified]
+            todo = np.setdiff1d(todo, ok, assume_unique=True)
+        return out.reshape(shape)
+
+    def as_dict(self) -> dict:
+        """Summary for JSON output."""
+        return {
+            "count": int(self.count),
+            "signs": [int(x) for x in self.signs[1:]],
+            "sizes": [round(float(x), 6) for x in self.sizes[1:]],
+            "resolution": int(self.resolution),
+            "unresolved_points": int(self.unresolved),
+        }
+
+
+def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> tuple[np.ndarray, np.ndarray]:
+    """Certified 4-edges along ``axis`` (with wrap-around): boolean mask on the first end."""
+    Dn = np.roll(D, -1, axis=axis)
+    Sn = np.roll(S, -1, axis=axis)
+    ok = (S != 0) & (S == Sn) & (np.minimum(S * D, Sn * Dn) > bound)
+    return ok, Sn
+
+
+@functools.lru_cache(maxsize=64)
+def _label(design: Design, n: int) -> AspectMap:
+    h = 2 * np.pi / n
+    theta = -np.pi + h * np.arange(n)
+    T2, T3 = np.meshgrid(theta, theta, indexing="ij")
+    q = np.stack([np.zeros_like(T2), T2, T3], axis=-1)
+    D = det_jacobian(design, q)
+    S = np.sign(D).astype(int)
+    tol = _rounding_allowance(design, np.pi)
+    B = [float(derivative_bound(design, [h, 0.0])) / 8 + tol, float(derivative_bound(design, [0.0, h])) / 8 + tol]
+    safe = (S != 0) & (S * D > max(B))
+    lab_pos, n_pos = ndimage.label(safe & (S > 0))
+    lab_neg, n_neg = ndimage.label(safe & (S < 0))
+    comp = np.where(lab_pos > 0, lab_pos, np.where(lab_neg > 0, lab_neg + n_pos, 0))
+    n_safe = n_pos + n_neg
+    # graph nodes: safe components 1..n_safe, then one node per non-safe nonzero grid point
+    unsafe = (~safe) & (S != 0)
+    node = comp.copy()
+    node[unsafe] = n_safe + 1 + np.arange(np.count_nonzero(unsafe))
+    n_nodes = n_safe + 1 + np.count_nonzero(unsafe)
+    rows, cols = [], []
+    idx = np.indices((n, n))
+    for axis in (0, 1):
+        ok, _ = _edges(D, S, B[axis], axis)
+        seam = idx[axis] == n - 1
+        keep = ok & (seam | unsafe | np.roll(unsafe, -1, axis=axis))
+        rows.append(node[keep])
+        cols.append(np.roll(node, -1, axis=axis)[keep])
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    # neck merges: same-sign points a diagonal or two steps apart in different groups
+    g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
+    _, group = connected_components(g, directed=False)
+    group_grid = np.where(S != 0, group[node], -1)
+    neck_r, neck_c, merges = [], [], 0
+    cand_a, cand_b = [], []
+    for di, dj in ((1, 1), (1, -1), (2, 0), (0, 2)):
+        other = np.roll(group_grid, (-di, -dj), axis=(0, 1))
+        So = np.roll(S, (-di, -dj), axis=(0, 1))
+        m = (S != 0) & (S == So) & (group_grid != other) & (other >= 0)
+        ii, jj = np.nonzero(m)
+        if ii.size:
+            a = np.stack([np.zeros(ii.size), theta[ii], theta[jj]], axis=-1)
+            b = a + np.array([0.0, di * h, dj * h])
+            cand_a.append(a)
+            cand_b.append(b)
+            neck_r.append(node[ii, jj])
+            neck_c.append(node[(ii + di) % n, (jj + dj) % n])
+    if cand_a:
+        a, b = np.concatenate(cand_a), np.concatenate(cand_b)
+        nr, nc = np.concatenate(neck_r), np.concatenate(neck_c)
+        # one test per pair of groups is enough to merge; test up to 8 per pair
+        key = np.minimum(group[nr], group[nc]) * n_nodes + np.maximum(group[nr], group[nc])
+        order = np.argsort(key, kind="stable")
+        rank = np.arange(order.size) - np.searchsorted(key[order], key[order])
+        pick = order[rank < 8]
+        sgn = np.sign(det_jacobian(design, a[pick]))
+        cert = certify_segments(design, a[pick], b[pick], sgn, max_depth=16)
+        good = pick[cert.certified]
+        merges = int(np.unique(key[good]).size)
+        r = np.concatenate([r, nr[good]])
+        c = np.concatenate([c, nc[good]])
+        g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
+        _, group = connected_components(g, directed=False)
+    # groups that contain a safe component are aspects; the rest is unresolved
+    has_safe = np.zeros(group.max() + 1, dtype=bool)
+    has_safe[group[1 : n_safe + 1]] = True
+    gg = np.where(S != 0, group[node], -1)
+    resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
+    uniq, first = np.unique(gg[resolved], return_index=True)
+    # number aspects in order of their first grid point (row-major), for stable labels
+    order = np.argsort(np.flatnonzero(resolved.ravel())[first])
+    mapping = np.zeros(group.max() + 1, dtype=int)
+    mapping[uniq[order]] = np.arange(1, uniq.size + 1)
+    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0)
+    count = int(uniq.size)
+    signs = np.zeros(count + 1, dtype=int)
+    signs[labels[resolved]] = S[resolved]
+    sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
+    unresolved = int(np.count_nonzero(labels == 0))
+    if unresolved:
+        log.debug("label_aspects(%s, %d): %d unresolved grid points", design, n, unresolved)
+    for arr in (theta, labels, signs, sizes):
+        arr.flags.writeable = False
+    return AspectMap(design=design, resolution=n, theta=theta, labels=labels, signs=signs, count=count,
+                     sizes=sizes, unresolved=unresolved, neck_merges=merges)
+
+
+def label_aspects(design: Design, resolution: int = DEFAULT_RESOLUTION) -> AspectMap:
+    """Label the aspects of ``design`` on a ``resolution`` x ``resolution`` torus grid.
+
+    Parameters
+    ----------
+    design : Design (r2 != 0)
+    resolution : int >= 16, grid points per axis (step 2 pi / resolution rad)
+
+    Returns
+    -------
+    AspectMap (cached per design and resolution; its arrays are read-only)
+
+    Raises
+    ------
+    DegenerateDesignError for r2 = 0; InvalidInputError for a bad resolution.
+    """
+    if not isinstance(design, Design):
+        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    if design.r2 == 0.0:
+        raise DegenerateDesignError("r2 = 0 is a non-generic design: aspects are not defined generically")
+    if isinstance(resolution, bool) or not isinstance(resolution, (int, np.integer)) or resolution < 16:
+        raise InvalidInputError(f"resolution must be an integer >= 16, got {resolution!r}")
+    return _label(design, int(resolution))

@@ -1,0 +1,186 @@
+"""One nonsingular posture change: plan (OMPL), optimise (CasADi), certify, for a point.
+
+Used by ``cuspidal posture-change``. For a given point, every pair of IK
+solutions with the same sign of det(J) is a candidate (pairs that
+:meth:`planning.aspects.AspectMap.aspect_of` puts in one aspect first, in
+order of increasing joint distance; pairs in different aspects are skipped,
+no nonsingular path joins them). Each candidate is searched with a margin
+of 0.3 times the smaller |det| of its two ends, the path optimised with the
+chosen objective and certified; the first certified one is returned. Without
+a point, the oracle's witness (found near a cusp) supplies the point and the
+two solutions, and its planner path is re-optimised with the objective.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinematics import Design, det_jacobian, solve_point
+from kinematics.errors import InvalidInputError
+
+from .aspects import label_aspects
+from .certify import Certificate, certify_path, wrap_angle
+from .optimize import OBJECTIVES, OptimizationResult, optimize_path
+from .oracle import OracleBudget, cuspidality_oracle
+from .paths import MAX_STEP, as_configuration
+from .search import SearchResult, search_path
+
+__all__ = ["PostureChange", "posture_change"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class PostureChange:
+    """Outcome of :func:`posture_change`.
+
+    success : bool, a certified nonsingular posture change was found
+    reason : str
+    design : Design; point : ndarray (3,) or None; objective : str
+    start, goal : ndarray (3,) or None, the two IK solutions joined
+    path : ndarray (k, 3) or None, the final (optimised if that succeeded) path, rad
+    search : SearchResult or None; optimization : OptimizationResult or None
+    certificate : Certificate or None, of ``path``
+    candidates : int, same-sign pairs considered
+    """
+
+    success: bool
+    reason: str
+    design: Design
+    point: np.ndarray | None
+    objective: str
+    start: np.ndarray | None = None
+    goal: np.ndarray | None = None
+    path: np.ndarray | None = None
+    search: SearchResult | None = None
+    optimization: OptimizationResult | None = None
+    certificate: Certificate | None = None
+    candidates: int = 0
+
+    def as_dict(self) -> dict:
+        """JSON object of ``cuspidal posture-change --json``."""
+        vec = (lambda a: None if a is None else [float(x) for x in a])
+        out = {
+            "design": self.design.as_dict(),
+            "success": self.success,
+            "reason": self.reason,
+            "point": vec(self.point),
+            "start": vec(self.start),
+            "goal": vec(self.goal),
+            "objective": self.objective,
+            "path": None if self.path is None else [[float(x) for x in row] for row in self.path],
+            "det_sign": None,
+            "min_abs_det": None,
+            "certified": bool(self.certificate is not None and self.certificate.certified),
+            "statistics": {"candidates": self.candidates},
+        }
+        if self.path is not None:
+            d = det_jacobian(self.design, self.path)
+            out["det_sign"] = int(np.sign(d[0]))
+            out["min_abs_det"] = float(np.min(np.abs(d)))
+            steps = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
+            out["statistics"].update({"waypoints": int(len(self.path)), "length": float(steps.sum()),
+                                      "max_step": float(steps.max())})
+        if self.search is not None:
+            out["statistics"]["search"] = {"status": self.search.status, "planner": self.search.planner,
+                                           "planning_time": self.search.planning_time,
+                                           "iterations": self.search.iterations, "margin": self.search.margin}
+        if self.optimization is not None:
+            o = self.optimization
+            out["statistics"]["optimization"] = {
+                "success": o.success, "status": o.status, "iterations": o.iterations, "solve_time": o.solve_time,
+                "n_waypoints": o.n_waypoints, "eps": o.eps, "initial_length": o.initial_length,
+                "length": o.length, "min_signed_det": o.min_signed_det}
+        if self.certificate is not None:
+            out["statistics"]["certificate"] = {
+                "reason": self.certificate.reason,
+                "min_abs_det_lower_bound": self.certificate.min_abs_det_lower_bound,
+                "segments": self.certificate.segments}
+        return out
+
+
+def _finish(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, r: SearchResult, objective: str,
+            n_waypoints: int | None, candidates: int) -> PostureChange | None:
+    o = optimize_path(design, r.path, objective=objective, n_waypoints=n_waypoints)
+    if o.success:
+        c = certify_path(design, o.path, point=point, max_step=MAX_STEP)
+        if c.certified:
+            return PostureChange(True, f"certified ({objective}-optimised): {c.reason}", design, point, objective,
+                                 a, b, o.path, r, o, c, candidates)
+        log.info("optimised path not certified: %s", c.reason)
+    c = certify_path(design, r.path, point=point, max_step=MAX_STEP)
+    if c.certified:
+        return PostureChange(True, f"certified (planner path; optimisation: {o.status}): {c.reason}", design, point,
+                             objective, a, b, r.path, r, o, c, candidates)
+    return None
+
+
+def posture_change(design: Design, point: object = None, *, objective: str = "length", seed: int = 0,
+                   planner: str = "RRTConnect", time_limit: float = 5.0, n_waypoints: int | None = None
+                   ) -> PostureChange:
+    """Plan, optimise and certify a nonsingular posture change (module docstring).
+
+    Parameters
+    ----------
+    design : Design
+    point : array_like (3,) or None (design unit); None: the oracle picks one near a cusp
+    objective : 'length' or 'clearance'
+    seed : int >= 0; planner : name of an OMPL planner (see planning.search.PLANNERS)
+    time_limit : s, per search; n_waypoints : N for the optimiser (default automatic)
+
+    Returns
+    -------
+    PostureChange (success False, with the reason, when no certified posture change is found)
+
+    Raises
+    ------
+    UnreachablePointError if the point is outside the workspace; InvalidInputError for bad arguments.
+    """
+    if not isinstance(design, Design):
+        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    if objective not in OBJECTIVES:
+        raise InvalidInputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
+    if point is None:
+        res = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=time_limit, optimize=False))
+        if res.witness is None:
+            return PostureChange(False, f"the oracle found no witness ({res.verdict}): "
+                                 f"{res.evidence.get('reason', '')}", design, None, objective)
+        w = res.witness
+        r = SearchResult(True, "EXACT_SOLUTION", w.source, w.path, res.timings.get("witness_search", 0.0), w.det_sign,
+                         0.0, "RRTConnect", seed, 0, 0.0)
+        done = _finish(design, w.point, w.start, w.goal, r, objective, n_waypoints, 1)
+        if done is None:  # the witness itself is certified: keep it
+            return PostureChange(True, f"certified witness: {w.certificate.reason}", design, w.point, objective,
+                                 w.start, w.goal, w.path, r, None, w.certificate, 1)
+        return done
+    p = as_configuration("point", point)
+    Q = solve_point(design, p)
+    dets = det_jacobian(design, Q)
+    labels = label_aspects(design).aspect_of(Q)
+    pairs = []
+    for i in range(len(Q)):
+        for j in range(i + 1, len(Q)):
+            if np.sign(dets[i]) == np.sign(dets[j]) != 0 and not (labels[i] and labels[j] and labels[i] != labels[j]):
+                dist = float(np.linalg.norm(wrap_angle(Q[j] - Q[i])[1:]))
+                pairs.append((0 if labels[i] and labels[i] == labels[j] else 1, dist, i, j))
+    if not pairs:
+        why = ("the IK solutions of this point all lie in different aspects or have opposite signs of det(J)"
+               if len(Q) > 1 else "the point has a single IK solution")
+        return PostureChange(False, f"no nonsingular posture change at this point: {why}", design, p, objective,
+                             candidates=0)
+    last = None
+    for k, (_, _, i, j) in enumerate(sorted(pairs)):
+        margin = 0.3 * float(min(abs(dets[i]), abs(dets[j])))
+        r = search_path(design, Q[i], Q[j], margin=margin, planner=planner, time_limit=time_limit, seed=seed + k)
+        last = r
+        if r.success:
+            done = _finish(design, p, Q[i], Q[j], r, objective, n_waypoints, len(pairs))
+            if done is not None:
+                return done
+    return PostureChange(False, f"no certified path for the {len(pairs)} same-sign pair(s): {last.reason}", design, p,
+                         objective, search=last, candidates=len(pairs))

@@ -1,0 +1,309 @@
+"""Singularity-free joint-space path search with OMPL (2.x nanobind bindings).
+
+Problem: given two configurations ``start`` and ``goal`` (typically two IK
+solutions of one point) with the same sign s of det(J), find a path along which
+``s det(J) >= margin``.
+
+Planning space. det(J) does not depend on theta1 (eq. (1)), so the validity
+of a configuration is a property of (theta2, theta3) alone. The search runs
+on the torus SO(2) x SO(2) of (theta2, theta3) (two ``ob.SO2StateSpace``
+subspaces: unbounded revolute joints, motions and interpolation go the short
+way across +-pi). theta1 is then carried along: it is interpolated linearly
+in the (theta2, theta3) arc length from start[0] to the representative of
+goal[0] nearest to it (goal[0] + 2 pi k). Any continuous theta1 is as good as
+another, since it changes neither det(J) nor its sign; two IK solutions of
+one point generally have different theta1, and this makes the path end at
+the goal modulo 2 pi.
+
+Motion checking. OMPL's default motion validator checks states at a fixed
+resolution, which cannot follow the tiny margins needed near a cusp without
+millions of checks. The search installs its own ``ob.MotionValidator``
+(conservative advancement): on a motion ``q(t) = a + t Delta`` (Delta taken the
+short way round on each SO2 joint), ``|d^2 det/dt^2| <= M2(Delta) = sum_j A_j (k_j . Delta)^2``
+(the trigonometric coefficients of :mod:`planning.certify`). From a state with
+``s det = f >= margin`` and exact derivative ``f'`` along the motion, Taylor's
+bound ``s det(t + h) >= f + f' h - M2 h^2 / 2`` gives the largest jump h that
+keeps every skipped state at ``s det >= margin / 2``. Steps grow with the
+clearance and with the slope, so a motion costs a handful of evaluations
+even when the margin is 1e-9. The result is
+nevertheless certified independently by :func:`planning.certify.certify_path`,
+which uses a different (second-order, bisection) argument on the returned
+waypoints.
+
+Reproducibility. ``ompl.util.RNG.setSeed(seed)`` is called before any OMPL
+object of the search is created, so that the planner's and sampler's RNGs
+are seeded from it (re-seeding inside one process resets the seed generator,
+see ``shared/notes/ompl.md``). The planner stops at ``max_iterations`` planner
+iterations (or at the first exact solution, for RRTConnect and RRT), with
+``time_limit`` only as a safety net: the same seed gives the same path as
+long as the time limit is not what stopped the search. The OMPL path is
+shortened by a fixed number of ``reduceVertices`` steps (deterministic too).
+
+Returned path: continuous (unwrapped) angles, shape (k, 3), path[0] = start,
+path[-1] = goal modulo 2 pi, steps <= ``max_step`` (rad, Euclidean).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinematics import Design, det_jacobian
+from kinematics.errors import InvalidInputError
+
+from .certify import det_terms, wrap_angle
+from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
+
+__all__ = ["SearchResult", "search_path", "PLANNERS"]
+
+log = logging.getLogger(__name__)
+
+#: Planners that can be selected by name. (PRM and PRMstar grow their roadmap in a helper thread
+#: that calls the Python validity checker while solve() holds the GIL: they deadlock, so are excluded.)
+PLANNERS = ("RRTConnect", "RRT", "RRTstar")
+
+try:  # OMPL is a hard dependency; imported lazily-safe so that `import planning` stays cheap to inspect
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LOG_WARN)  # the wheel's default LOG_DEBUG writes Info lines to stdout on every solve
+except ImportError as exc:  # pragma: no cover - reported at the first search
+    ob = og = ou = None
+    _OMPL_IMPORT_ERROR = exc
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Outcome of :func:`search_path` (never None, never an exception for a failed search).
+
+    Attributes
+    ----------
+    success : bool, an exact solution was found
+    status : str, OMPL's PlannerStatusType name (EXACT_SOLUTION, TIMEOUT, APPROXIMATE_SOLUTION, ...)
+        or INVALID_START / INVALID_GOAL (s det < margin there) / SIGN_MISMATCH (det has different signs)
+    reason : str, one line for humans
+    path : ndarray (k, 3) rad or None, continuous angles, steps <= max_step
+    planning_time : float, s (wall clock of the OMPL solve, simplification and conversion)
+    sign : int, the sign s of det(J) the search keeps
+    margin : float, the bound s det >= margin of the validity checker (design unit^3)
+    planner : str; seed : int; iterations : int, planner iterations used
+    range : float, planner range (rad) or 0 (OMPL's default)
+    motion_checks : int, det evaluations made by the motion validator
+    waypoints : ndarray (m, 3) or None, the (simplified) OMPL states, unwrapped, before densifying
+    """
+
+    success: bool
+    status: str
+    reason: str
+    path: np.ndarray | None
+    planning_time: float
+    sign: int
+    margin: float
+    planner: str
+    seed: int
+    iterations: int
+    range: float
+    motion_checks: int = 0
+    waypoints: np.ndarray | None = None
+
+
+def _validity_checker(design: Design, sign: int, margin: float):
+    d2, d3, d4, r2 = design.lengths
+    k = sign * d4
+    cos, sin = math.cos, math.sin
+
+    def valid(state) -> bool:  # s det(J) >= margin, eq. (1) times d4; returns a Python bool
+        t3 = state[1].value
+        c3, s3 = cos(t3), sin(t3)
+        return k * (d3 + c3 * d4) * (s3 * d2 + cos(state[0].value) * (s3 * d3 - c3 * r2)) >= margin
+
+    return valid
+
+
+def _motion_validator_class():
+    class ConservativeMotionValidator(ob.MotionValidator):
+        """s det >= margin at every visited state and >= margin / 2 in between (module docstring)."""
+
+        def __init__(self, si, design: Design, sign: int, margin: float, max_evaluations: int = 200_000):
+            super().__init__(si)
+            amp, freq, phase = det_terms(design)
+            self._terms = [(float(A), float(k[0]), float(k[1])) for A, k in zip(amp, freq)]
+            d2, d3, d4, r2 = design.lengths
+            self._c = (sign * d4, d2, d3, d4, r2)
+            self._margin = margin
+            self._max = max_evaluations
+            self.evaluations = 0
+
+        def checkMotion(self, s1, s2) -> bool:
+            k, d2, d3, d4, r2 = self._c
+            cos, sin, pi, tau, sqrt = math.cos, math.sin, math.pi, 2 * math.pi, math.sqrt
+            a2, a3 = s1[0].value, s1[1].value
+            D2 = (s2[0].value - a2 + pi) % tau - pi
+            D3 = (s2[1].value - a3 + pi) % tau - pi
+            M2 = sum(A * (k2 * D2 + k3 * D3) ** 2 for A, k2, k3 in self._terms) * (1 + 1e-12)
+            m, half = self._margin, 0.5 * self._margin
+            t, n = 0.0, 0
+            while True:
+                t2, t3 = a2 + t * D2, a3 + t * D3
+                c2, s2_, c3, s3 = cos(t2), sin(t2), cos(t3), sin(t3)
+                first, w = d3 + c3 * d4, s3 * d3 - c3 * r2
+                second = s3 * d2 + c2 * w
+                f = k * first * second
+                n += 1
+                if f < m or n > self._max:
+                    self.evaluations += n
+                    return False
+                if t >= 1.0:
+                    self.evaluations += n
+                    return True
+                # exact derivative along the motion, then the largest step with
+                # f + f' h - M2 h^2 / 2 >= margin / 2 (Taylor bound, |f''| <= M2)
+                g2 = -first * s2_ * w
+                g3 = -s3 * d4 * second + first * (c3 * d2 + c2 * (c3 * d3 + s3 * r2))
+                fp = k * (g2 * D2 + g3 * D3)
+                slack = f - half
+                if M2 > 0.0:
+                    h = (fp + sqrt(fp * fp + 2.0 * M2 * slack)) / M2
+                else:
+                    h = 1.0 if fp >= 0.0 else slack / -fp
+                t = min(1.0, t + h * (1 - 1e-9))
+
+    return ConservativeMotionValidator
+
+
+def _make_planner(name: str, si):
+    cls = getattr(og, name)
+    return cls(si)
+
+
+def _seed_ompl(seed: int) -> None:
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)  # re-seeding after RNGs exist logs an error, but does reset the generator
+    try:
+        ou.RNG.setSeed(int(seed) % 2_147_483_646 + 1)  # OMPL rejects seed 0
+    finally:
+        ou.setLogLevel(level)
+
+
+def search_path(design: Design, start: object, goal: object, *, margin: float, planner: str = "RRTConnect",
+                time_limit: float = 1.0, seed: int = 0, max_iterations: int = 20_000,
+                range: float | None = None,
+                simplify_steps: int = 50, max_step: float = MAX_STEP) -> SearchResult:
+    """Search a path from start to goal with s det(J) >= margin (module docstring).
+
+    Parameters
+    ----------
+    design : Design
+    start, goal : array_like (3,), rad, any real angles (continuous values are kept for start)
+    margin : float > 0, design unit^3, required s det(J) along the path
+    planner : one of PLANNERS
+    time_limit : float > 0, s, safety net on the solve
+    seed : int >= 0
+    max_iterations : planner iterations before giving up (deterministic termination)
+    range : planner's extension range (rad) for RRT-type planners; default OMPL's
+    simplify_steps : reduceVertices steps on the solution (0: none)
+    max_step : largest step of the returned path (rad)
+
+    Returns
+    -------
+    SearchResult
+    """
+    if ob is None:  # pragma: no cover
+        raise ImportError(f"OMPL is required for planning: {_OMPL_IMPORT_ERROR}")
+    if not isinstance(design, Design):
+        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    q0 = as_configuration("start", start)
+    q1 = as_configuration("goal", goal)
+    for name, val in (("margin", margin), ("time_limit", time_limit), ("max_step", max_step)):
+        if isinstance(val, bool) or not isinstance(val, (int, float, np.floating)) or not (
+                math.isfinite(val) and val > 0):
+            raise InvalidInputError(f"{name} must be a finite number > 0, got {val!r}")
+    if planner not in PLANNERS:
+        raise InvalidInputError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)) or max_iterations < 1:
+        raise InvalidInputError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
+    if range is not None and not (math.isfinite(range) and range > 0):
+        raise InvalidInputError(f"range must be > 0, got {range!r}")
+    margin = float(margin)
+    dets = det_jacobian(design, np.stack([q0, q1]))
+    s = int(np.sign(dets[0]))
+    common = dict(planning_time=0.0, sign=s, margin=margin, planner=planner, seed=int(seed), iterations=0,
+                  range=float(range or 0.0))
+    if s == 0 or np.sign(dets[1]) != s:
+        return SearchResult(False, "SIGN_MISMATCH", f"det(J) is {dets[0]:.3g} at start and {dets[1]:.3g} at goal: "
+                            "no nonsingular path can join them", None, **common)
+    if s * dets[0] < margin:
+        return SearchResult(False, "INVALID_START", f"s det(J) = {s * dets[0]:.3g} < margin {margin:.3g} at start",
+                            None, **common)
+    if s * dets[1] < margin:
+        return SearchResult(False, "INVALID_GOAL", f"s det(J) = {s * dets[1]:.3g} < margin {margin:.3g} at goal",
+                            None, **common)
+    t_start = time.perf_counter()
+    _seed_ompl(seed)
+    space = ob.CompoundStateSpace()
+    for _ in (0, 1):
+        space.addSubspace(ob.SO2StateSpace(), 1.0)
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(_validity_checker(design, s, margin))
+    si = ss.getSpaceInformation()
+    mv = _motion_validator_class()(si, design, s, margin)
+    si.setMotionValidator(mv)
+    a, b = si.allocState(), si.allocState()
+    w0, w1 = wrap_angle(q0[1:]), wrap_angle(q1[1:])
+    a[0].value, a[1].value = float(w0[0]), float(w0[1])
+    b[0].value, b[1].value = float(w1[0]), float(w1[1])
+    ss.setStartAndGoalStates(a, b)
+    pl = _make_planner(planner, si)
+    if range is not None and hasattr(pl, "setRange"):
+        pl.setRange(float(range))
+    ss.setPlanner(pl)
+    counter = [0]
+    deadline = t_start + float(time_limit)
+
+    def stop() -> bool:
+        counter[0] += 1
+        return counter[0] > max_iterations or time.perf_counter() > deadline
+
+    ss.setup()
+    if si.checkMotion(a, b):
+        states = np.array([w0, w1])
+        status_name, exact = "EXACT_SOLUTION", True
+        reason = "the direct motion is valid"
+    else:
+        st = ss.solve(ob.PlannerTerminationCondition(stop))
+        status_name = st.getStatus().name
+        exact = bool(ss.haveExactSolutionPath())
+        states = None
+        if exact:
+            path = ss.getSolutionPath()
+            if simplify_steps > 0:
+                ss.getPathSimplifier().reduceVertices(path, int(simplify_steps))
+            states = np.array([[st_[0].value, st_[1].value] for st_ in path.getStates()])
+            reason = f"{planner} found a path with {len(states)} states in {counter[0]} iterations"
+        elif time.perf_counter() > deadline:
+            status_name = "TIMEOUT"
+            reason = f"no exact solution within the time limit of {time_limit:g} s"
+        else:
+            reason = f"no exact solution within {max_iterations} iterations ({status_name})"
+    iterations = counter[0]
+    if not exact:
+        elapsed = time.perf_counter() - t_start
+        log.debug("search_path failed: %s", reason)
+        return SearchResult(False, status_name if status_name != "EXACT_SOLUTION" else "TIMEOUT", reason, None,
+                            **{**common, "planning_time": elapsed, "iterations": iterations,
+                               "motion_checks": mv.evaluations})
+    p23 = unwrap_short(q0[1:], states)
+    t1_end = q0[0] + float(wrap_angle(q1[0] - q0[0]))
+    way = np.column_stack([theta1_along(p23, q0[0], t1_end), p23])
+    out = densify(way, max_step)
+    elapsed = time.perf_counter() - t_start
+    return SearchResult(True, "EXACT_SOLUTION", reason, out,
+                        **{**common, "planning_time": elapsed, "iterations": iterations,
+                               "motion_checks": mv.evaluations}, waypoints=way)

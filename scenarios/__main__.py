@@ -1,0 +1,61 @@
+"""``python -m scenarios``: run every scenario, write the paper figures, print the summary table.
+
+Writes ``<out>/<scenario>.rrd`` for the five scenarios, ``<out>/figures/<scenario>.png``
+and the paper figures ``<out>/figures/fig*.png``, then prints one row per
+scenario (design, analytic domain, numeric cusps, oracle verdict,
+certification, path length, certified min |det(J)|, recording file).
+
+Exit status: 0 if every scenario agrees with the analytic classification
+(a certified nonsingular posture change in domains 2-4; no witness, no
+aspect holding two IK solutions of a sampled point and no successful planner
+attempt in domains 1 and 5; numeric domain = analytic domain), 1 if one does
+not, 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from ._cli import OneLineParser, add_budget_arguments, budget_from_args, guarded
+from .report import summary_table
+from .suite import SCENARIOS, run_suite
+
+PROG = "python -m scenarios"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_budget_arguments(parser)
+    parser.add_argument("--only", action="append", choices=[m.NAME for m in SCENARIOS], metavar="NAME",
+                        help="run only this scenario (repeatable); choices: " + ", ".join(m.NAME for m in SCENARIOS))
+    parser.add_argument("--no-paper-figures", action="store_true", help="skip the figures fig2a ... fig7")
+    parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2; 1: run in this process)")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(None if argv is None else list(argv))
+
+    def run() -> int:
+        t0 = time.perf_counter()
+        names = [m.NAME for m in SCENARIOS if not args.only or m.NAME in args.only]
+        results, figs = run_suite(names, args.out, args.seed, budget_from_args(args), jobs=args.jobs,
+                                  paper_figures=not args.no_paper_figures, figure_pixels=max(args.grid, 240))
+        print(summary_table(results))
+        for r in results:
+            for note in r.notes:
+                print(f"note: {r.name}: {note}")
+            for p in r.problems:
+                print(f"CONTRADICTION: {r.name}: {p}")
+        n_figs = len(figs) + sum(r.figure is not None for r in results)
+        print(f"{len(results)} recordings and {n_figs} figures in {args.out} ({time.perf_counter() - t0:.1f} s); "
+              f"open one with: rerun {results[0].recording}")
+        return 0 if all(r.consistent for r in results) else 1
+
+    return guarded(PROG, run)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

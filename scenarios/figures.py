@@ -1,0 +1,254 @@
+"""Static figures for papers (matplotlib, Agg canvas, PNG).
+
+* :func:`half_section_figure`: the half cross-section (rho, z) of the
+  workspace with the regions by number of IK solutions, the internal
+  boundary WS1 (red), the external boundary WS2 (blue), the cusps (black
+  dots), the images of the singular lines (crosses), and optionally the trace
+  of the operation point along a path and the target point.
+* :func:`joint_space_figure`: the square (theta2, theta3) in [-pi, pi)^2 with
+  the aspects (blue shades: det(J) > 0, orange shades: det(J) < 0), S1, S2,
+  the singular lines, the IK solutions of a point, and paths.
+* :data:`PAPER_FIGURES` / :func:`write_paper_figures`: the paper's Figures
+  2a, 2b (its two designs) and one design per domain in the spirit of
+  Figures 3-6, plus the section (d3, d4) of the parameter space at r2 = 1
+  with C1..C4 (Fig. 7).
+
+No pyplot: figures are built on :class:`matplotlib.figure.Figure` with an
+Agg canvas, so nothing depends on (or changes) a global backend.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+
+from kinematics import Design
+from kinematics.classification import classify
+from kinematics.singularities import singular_curves
+from kinematics.surfaces import surfaces
+
+from .analysis import ik_count_grid, split_wrapped, wrap
+
+__all__ = [
+    "PaperFigure",
+    "PAPER_FIGURES",
+    "REGION_COLORS",
+    "half_section_figure",
+    "joint_space_figure",
+    "parameter_section_figure",
+    "save",
+    "write_paper_figures",
+]
+
+#: Colours (RGB 0-255) of the regions by number of IK solutions 0..4.
+REGION_COLORS = {
+    0: (255, 255, 255),
+    1: (200, 200, 200),
+    2: (222, 235, 247),
+    3: (160, 160, 160),
+    4: (158, 202, 225),
+}
+WS_COLORS = {"WS1": "#d62728", "WS2": "#1f77b4"}
+S_COLORS = {"S1": "#d62728", "S2": "#1f77b4"}
+
+
+@dataclass(frozen=True)
+class PaperFigure:
+    """One design drawn for the paper-figure set."""
+
+    name: str
+    design: Design
+    caption: str
+
+
+#: The figure set written by :func:`write_paper_figures`. Figures 2a and 2b
+#: use the paper's designs; the paper does not print the lengths of the
+#: designs of Figures 3-6, so one design per case is chosen well inside its
+#: domain (checked by ``tests/test_scenarios.py`` against the analytic and
+#: numeric classification).
+PAPER_FIGURES: tuple[PaperFigure, ...] = (
+    PaperFigure("fig2a", Design(d3=2.0, d4=1.5, r2=1.0), "Fig. 2a: d3 > d4 (d3=2, d4=1.5, r2=1), domain 2"),
+    PaperFigure("fig2b", Design(d3=3.0, d4=4.0, r2=3.0), "Fig. 2b: d3 < d4 (d3=3, d4=4, r2=3), domain 3"),
+    PaperFigure("fig3_domain1", Design(d3=1.5, d4=0.2, r2=1.0), "Case 1 (domain 1): binary, no cusp, a hole"),
+    PaperFigure("fig4_domain2", Design(d3=1.5, d4=0.6, r2=1.0), "Case 2 (domain 2): four cusps on WS1, a hole"),
+    PaperFigure("fig5_domain4", Design(d3=3.0, d4=6.0, r2=1.0), "Case 4 (domain 4): two cusps on WS1, two on WS2"),
+    PaperFigure("fig6_domain5", Design(d3=0.5, d4=2.0, r2=0.5), "Case 5 (domain 5): quaternary, no cusp"),
+)
+
+
+def _region_image(counts: np.ndarray) -> np.ndarray:
+    lut = np.array([REGION_COLORS[k] for k in range(5)], dtype=np.uint8)
+    return lut[np.clip(counts, 0, 4)]
+
+
+def _design_title(design: Design) -> str:
+    d2, d3, d4, r2 = design.lengths
+    return f"d2={d2:g}, d3={d3:g}, d4={d4:g}, r2={r2:g}"
+
+
+def draw_half_section(ax, design: Design, *, n_rho: int = 240, trace: np.ndarray | None = None,
+                      target: np.ndarray | None = None, legend: bool = True) -> None:
+    """Draw the half cross-section of ``design`` on a matplotlib Axes."""
+    grid = ik_count_grid(design, n_rho)
+    ax.imshow(_region_image(grid.counts), extent=grid.extent, origin="upper", interpolation="nearest", zorder=0)
+    curves = singular_curves(design, 1025)
+    for name, pts in curves.section.items():
+        ax.plot(pts[:, 0], pts[:, 1], color=WS_COLORS[name], lw=1.4, label=name, zorder=2)
+    cusps = classify(design).cusps
+    if cusps:
+        ax.plot([c.rho for c in cusps], [c.z for c in cusps], "o", color="k", ms=5, label=f"cusps ({len(cusps)})",
+                zorder=4)
+    if curves.line_points.size:
+        ax.plot(curves.line_points[:, 0], curves.line_points[:, 1], "x", color="k", ms=7, mew=1.6,
+                label="singular lines", zorder=4)
+    if trace is not None:
+        ax.plot(trace[:, 0], trace[:, 1], color="#ff7f0e", lw=1.6, label="operation point", zorder=3)
+    if target is not None:
+        ax.plot([target[0]], [target[1]], "*", color="#2ca02c", ms=12, mec="k", label="target", zorder=5)
+    counts_present = sorted(set(np.unique(grid.counts).tolist()) & {2, 4})
+    for k in counts_present:
+        ax.plot([], [], "s", color=np.array(REGION_COLORS[k]) / 255, ms=9, label=f"{k} IK solutions")
+    ax.set_xlim(grid.extent[0], grid.extent[1])
+    ax.set_ylim(grid.extent[2], grid.extent[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"$\rho$")
+    ax.set_ylabel("z")
+    if legend:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
+
+
+def draw_joint_space(ax, design: Design, *, aspects=None, ik: np.ndarray | None = None,
+                     paths: dict[str, np.ndarray] | None = None, legend: bool = True) -> None:
+    """Draw the square (theta2, theta3) of ``design`` on a matplotlib Axes.
+
+    Parameters
+    ----------
+    aspects : planning.aspects.AspectMap, optional: its aspects are drawn in shades of
+        blue (det(J) > 0) and orange (det(J) < 0), unresolved grid points in white.
+    ik : (m, 3) IK solutions to mark.
+    paths : name -> (k, 3) joint paths (continuous angles); drawn wrapped.
+    """
+    if aspects is not None:
+        signs = np.asarray(aspects.signs)
+        blues = [(0.62, 0.79, 0.88), (0.42, 0.68, 0.84), (0.78, 0.86, 0.94), (0.26, 0.57, 0.78)]
+        oranges = [(0.99, 0.73, 0.52), (0.99, 0.55, 0.35), (0.99, 0.84, 0.68), (0.95, 0.41, 0.07)]
+        colors, nb, no = [(1.0, 1.0, 1.0)], 0, 0
+        for s in signs[1:]:
+            if s > 0:
+                colors.append(blues[nb % len(blues)])
+                nb += 1
+            else:
+                colors.append(oranges[no % len(oranges)])
+                no += 1
+        h = 2 * np.pi / aspects.labels.shape[0]
+        ax.imshow(np.asarray(aspects.labels).T, extent=(-np.pi - h / 2, np.pi - h / 2, -np.pi - h / 2, np.pi - h / 2),
+                  origin="lower", interpolation="nearest", cmap=ListedColormap(colors), vmin=-0.5,
+                  vmax=len(colors) - 0.5, zorder=0)
+        for k in range(1, len(signs)):
+            ax.plot([], [], "s", color=colors[k], ms=9, label=f"aspect {k} (det {'>' if signs[k] > 0 else '<'} 0)")
+    curves = singular_curves(design, 1025)
+    for name, pts in curves.joint.items():
+        for k, seg in enumerate(split_wrapped(pts)):
+            ax.plot(seg[:, 0], seg[:, 1], color=S_COLORS[name], lw=1.4, label=name if k == 0 else None, zorder=2)
+    for k, t3 in enumerate(curves.line_theta3):
+        ax.axhline(t3, color="k", lw=1.0, ls="--", label="singular lines" if k == 0 else None, zorder=2)
+    styles = {"OMPL path": dict(color="#4d4d4d", lw=1.2, ls="--"), "optimised path": dict(color="k", lw=1.8)}
+    for name, path in (paths or {}).items():
+        q = wrap(np.asarray(path)[:, 1:3])
+        for k, seg in enumerate(split_wrapped(q)):
+            ax.plot(seg[:, 0], seg[:, 1], label=name if k == 0 else None, zorder=3,
+                    **styles.get(name, dict(color="#ff7f0e", lw=1.5)))
+    if ik is not None and len(ik):
+        q = wrap(np.asarray(ik)[:, 1:3])
+        ax.plot(q[:, 0], q[:, 1], "o", color="#2ca02c", mec="k", ms=7, label="IK solutions", zorder=5)
+        for i, (a, b) in enumerate(q):
+            ax.annotate(f"q{i + 1}", (a, b), textcoords="offset points", xytext=(5, 4), fontsize=8, zorder=6)
+    ax.set_xlim(-np.pi, np.pi)
+    ax.set_ylim(-np.pi, np.pi)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"$\theta_2$ (rad)")
+    ax.set_ylabel(r"$\theta_3$ (rad)")
+    if legend:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
+
+
+def half_section_figure(design: Design, *, title: str | None = None, **kwargs) -> Figure:
+    """A one-panel figure of :func:`draw_half_section`."""
+    fig = Figure(figsize=(6.4, 5.6), dpi=150, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    draw_half_section(ax, design, **kwargs)
+    ax.set_title(title or _design_title(design), fontsize=9)
+    return fig
+
+
+def joint_space_figure(design: Design, *, title: str | None = None, **kwargs) -> Figure:
+    """A one-panel figure of :func:`draw_joint_space`."""
+    fig = Figure(figsize=(6.6, 5.0), dpi=150, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    draw_joint_space(ax, design, **kwargs)
+    ax.set_title(title or _design_title(design), fontsize=9)
+    return fig
+
+
+def posture_change_figure(design: Design, *, title: str, section: dict, joint: dict) -> Figure:
+    """Half-section and joint space side by side (the figure of a posture-change scenario)."""
+    fig = Figure(figsize=(13.0, 5.6), dpi=150, layout="constrained")
+    FigureCanvasAgg(fig)
+    a, b = fig.subplots(1, 2)
+    draw_half_section(a, design, **section)
+    draw_joint_space(b, design, **joint)
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def parameter_section_figure(r2: float = 1.0, d3_max: float = 4.0, d4_max: float = 6.0) -> Figure:
+    """The section (d3, d4) of the parameter space at the given r2 (d2 = 1), with C1..C4 (paper, Fig. 7)."""
+    fig = Figure(figsize=(5.6, 5.0), dpi=150, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    d3 = np.linspace(1e-3, d3_max, 801)
+    S = surfaces(1.0, d3, r2)
+    colors = {"C1": "#2ca02c", "C2": "#9467bd", "C3": "#8c564b", "C4": "#e377c2"}
+    for name, values in S.items():
+        ax.plot(d3, np.where(values <= d4_max * 1.05, values, np.nan), color=colors[name], lw=1.6, label=name)
+    labels = {2: (2.6, 1.4), 3: (2.0, 2.6), 4: (1.3, 4.8), 5: (0.3, 4.8)}
+    box = dict(boxstyle="round,pad=0.2", fc="white", ec="0.7")
+    for dom, (x, y) in labels.items():
+        ax.text(x, y, f"domain {dom}", fontsize=8, ha="center", va="center", bbox=box)
+    ax.annotate("domain 1 (below C1)", xy=(3.2, 0.04), xytext=(3.2, 0.75), fontsize=8, ha="center", bbox=box,
+                arrowprops=dict(arrowstyle="->", color="0.3"))
+    ax.set_xlim(0, d3_max)
+    ax.set_ylim(0, d4_max)
+    ax.set_xlabel("d3")
+    ax.set_ylabel("d4")
+    ax.set_title(f"Separating surfaces C1..C4 at r2 = {r2:g} (d2 = 1)", fontsize=9)
+    ax.legend(loc="upper right", fontsize=8)
+    return fig
+
+
+def save(fig: Figure, path: Path) -> Path:
+    """Write a figure as PNG (creating the folder) and return its path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, format="png")
+    return path
+
+
+def write_paper_figures(folder: Path, n_rho: int = 240) -> list[Path]:
+    """Write the half-sections of :data:`PAPER_FIGURES` and the parameter section; return the paths."""
+    folder = Path(folder)
+    out = []
+    for item in PAPER_FIGURES:
+        c = classify(item.design)
+        title = (f"{item.caption}\n{_design_title(item.design)}; analytic domain {c.analytic_domain}, "
+                 f"cusps {c.inner} on WS1 / {c.outer} on WS2")
+        out.append(save(half_section_figure(item.design, title=title, n_rho=n_rho), folder / f"{item.name}.png"))
+    out.append(save(parameter_section_figure(), folder / "fig7_parameter_section.png"))
+    return out

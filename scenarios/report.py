@@ -1,0 +1,186 @@
+"""Text of the scenarios: the markdown panel of a recording and the summary table."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from kinematics.classification import Classification
+from kinematics.surfaces import condition7
+
+__all__ = ["classification_markdown", "posture_change_markdown", "no_posture_change_markdown", "summary_table"]
+
+
+def _fmt(x, digits: int = 6) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, (bool, np.bool_)):
+        return "yes" if x else "no"
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    if isinstance(x, (float, np.floating)):
+        return format(float(x), f".{digits}g")
+    return str(x)
+
+
+def _vec(v, digits: int = 5) -> str:
+    return "(" + ", ".join(format(float(x), f".{digits}g") for x in np.asarray(v, dtype=float).ravel()) + ")"
+
+
+def _flat(v, depth: int = 0) -> str:
+    """A compact one-line rendering of a JSON-like value (nested dicts as k=v lists)."""
+    if isinstance(v, dict):
+        inner = ", ".join(f"{k}={_flat(x, depth + 1)}" for k, x in v.items())
+        return inner if depth == 0 else "{" + inner + "}"
+    if isinstance(v, (list, tuple)):
+        text = "[" + ", ".join(_flat(x, depth + 1) for x in v[:8]) + (", ..." if len(v) > 8 else "") + "]"
+        return text
+    return _fmt(v, 4)
+
+
+def classification_markdown(c: Classification) -> str:
+    """Design, analytic classification (domain, C1..C4, condition (7)) and the numeric one."""
+    d = c.design
+    cond = bool(condition7(*d.lengths))
+    lines = [
+        "## Design",
+        f"d2 = {d.d2:g}, d3 = {d.d3:g}, d4 = {d.d4:g}, r2 = {d.r2:g} (modified DH; alpha2 = -90 deg, alpha3 = 90 deg)",
+        "",
+        "## Analytic classification (Baili, Wenger, Chablat 2004)",
+        f"* **domain {c.analytic_domain}**" + (f" (on surface {c.on_surface})" if c.on_surface else ""),
+        "* separating surfaces at this (d3, r2): "
+        + ", ".join(f"{k} = {_fmt(v, 5)}" for k, v in c.surfaces.items()) + f"; d4 = {d.d4:g}",
+        f"* condition (7) `d4 > C1 and (d3 >= d2 or d4 < C4)`: **{cond}** -> "
+        + ("cuspidal" if cond else "noncuspidal"),
+        "",
+        "## Numeric classification (cusps on the singular curves)",
+        f"* **domain {c.numeric_domain or 'unclassified'}**; cusps on WS1: {c.inner}, on WS2: {c.outer}; "
+        f"max IK solutions: {c.max_iks}; agrees with the analytic one: {_fmt(c.agree)}",
+    ]
+    for cp in c.cusps:
+        lines.append(f"  * cusp on {cp.boundary}: (rho, z) = ({cp.rho:.5g}, {cp.z:.5g})")
+    return "\n".join(lines)
+
+
+def _oracle_lines(oracle) -> list[str]:
+    lines = ["## Cuspidality oracle (planning.oracle)", f"* verdict: **{oracle.verdict}**"]
+    w = oracle.witness
+    if w is not None:
+        lines += [
+            f"* witness point {_vec(w.point)}",
+            f"* start {_vec(w.start)}, goal {_vec(w.goal)} (rad)",
+            f"* det(J) sign {int(w.det_sign):+d}, min |det(J)| {_fmt(w.min_abs_det, 4)}, "
+            f"{len(w.path)} waypoints, certified: {_fmt(bool(w.certified))}",
+        ]
+    ev = oracle.evidence or {}
+    for k, v in ev.items():
+        if k in ("cusp_points", "seed"):
+            continue  # listed with the numeric classification / in the title
+        lines.append(f"* {k.replace('_', ' ')}: {_flat(v)}")
+    return lines
+
+
+def _views_lines() -> list[str]:
+    return [
+        "## Views",
+        "* **3-D**: links (white), joints (yellow), joint axes 1-3 (grey, purple, cyan arrows), "
+        "operation point P (orange) and its trace; target (green); WS1 (red) / WS2 (blue) drawn in the "
+        "vertical plane of the target.",
+        "* **half-section (rho, z)**: regions by number of IK solutions (0: not coloured, 2: light blue, 4: blue), "
+        "WS1 (red), WS2 (blue), cusps (black), images of the singular lines (grey), trace of P (orange).",
+        "* **joint space (theta2, theta3)**: aspects (blue: det(J) > 0, orange: det(J) < 0), S1 (red), S2 (blue), "
+        "singular lines (black), IK solutions of the target (green), OMPL path (magenta), optimised path (black), "
+        "oracle witness or straight motion (orange), current state (black).",
+        "* Scrub the `step` timeline to move the manipulator.",
+    ]
+
+
+def posture_change_markdown(job, title: str) -> str:
+    """The text panel of a posture-change scenario (a :class:`scenarios.core._PostureChange`)."""
+    lines = [f"# {title}", "", classification_markdown(job.cls), "", *_oracle_lines(job.oracle), ""]
+    lines.append("## This recording's posture change")
+    lines.append(f"* target point {_vec(job.point)}: {getattr(job, 'point_source', '-')}; {len(job.solutions)} IK "
+                 "solutions, labelled in the joint view")
+    pc = job.change
+    if pc is not None:
+        i, j = job.solution_index(pc.start), job.solution_index(pc.goal)
+        lines += job.solution_rows()
+        lines.append(f"* posture change q{i + 1} -> q{j + 1} (planning.posture): {pc.reason}")
+    for point, why in job.tried[:-1] if pc is not None else job.tried:
+        lines.append(f"  * point {_vec(point)} not used: {why}")
+    s = job.search
+    if s is not None:
+        lines.append(f"* OMPL {s.planner} (seed {s.seed}, margin {s.margin:.3g}): {s.status}, {s.reason}; "
+                     f"{s.planning_time * 1e3:.1f} ms")
+    o = job.optimized
+    if o is not None:
+        lines.append(f"* CasADi/IPOPT, objective '{o.objective}', {o.n_waypoints} waypoints: {o.status}, "
+                     f"{o.iterations} iterations, {o.solve_time * 1e3:.1f} ms, success: {_fmt(o.success)}; "
+                     f"min s det(J) {o.min_signed_det:.4g} (eps {o.eps:.3g}); length {o.length:.4g} rad "
+                     f"(OMPL path {o.initial_length:.4g} rad)")
+    c = job.certificate
+    if c is not None:
+        lines.append(f"* **independent certification** (planning.certify): **{_fmt(c.certified)}** - {c.reason}")
+        lines.append(f"  * rigorous lower bound of |det(J)| on every segment: {c.min_abs_det_lower_bound:.4g}; "
+                     f"smallest sampled |det(J)|: {c.min_abs_det_sampled:.4g}")
+    if job.problems:
+        lines += ["", "## Problems"] + [f"* {p}" for p in job.problems]
+    return "\n".join(lines + [""] + _views_lines())
+
+
+def no_posture_change_markdown(job, title: str) -> str:
+    """The text panel of a no-posture-change scenario (a :class:`scenarios.core._NoPostureChange`)."""
+    ev = job.evidence
+    lines = [f"# {title}", "", classification_markdown(job.cls), "", *_oracle_lines(job.oracle), ""]
+    lines += [
+        "## Evidence that no nonsingular posture change exists",
+        f"* aspects: {job.amap.count} ({', '.join(f'{k}: det {s:+d}' for k, s in enumerate(job.amap.signs) if k)}); "
+        f"grid {job.amap.resolution} x {job.amap.resolution}",
+        f"* {len(ev.points)} seeded workspace points (seed {job.seed}, green dots in the half-section): "
+        f"largest number of IK solutions of one point in one aspect = **{int(ev.max_per_aspect.max())}** "
+        f"(IK counts seen: {sorted(set(int(n) for n in ev.solutions))}; solutions with an uncertified aspect: "
+        f"{ev.unresolved})",
+        f"* point {_vec(job.point)} with {len(job.solutions)} IK solutions (labelled in the joint view)",
+        *job.solution_rows(),
+    ]
+    if job.attempts:
+        for i, j, r in job.attempts:
+            lines.append(f"  * planner attempt q{i + 1} -> q{j + 1} (same sign of det(J)): **{r.status}** - "
+                         f"{r.reason} ({r.iterations} iterations, {r.planning_time * 1e3:.0f} ms)")
+    else:
+        lines.append("  * no two IK solutions of this point have the same sign of det(J): every path between "
+                     "them crosses det(J) = 0, so there is nothing for the planner to try")
+    i, j = job.pair
+    lines.append(f"* timeline: the straight joint motion q{i + 1} -> q{j + 1}; det(J) changes sign "
+                 f"{len(job.crossings)} times along it (red dots: the crossings, in both 2-D views)")
+    if job.problems:
+        lines += ["", "## Problems"] + [f"* {p}" for p in job.problems]
+    return "\n".join(lines + [""] + _views_lines())
+
+
+def summary_table(results: Sequence) -> str:
+    """A fixed-width table of :class:`scenarios.core.ScenarioResult` rows."""
+    head = ["scenario", "design (d2,d3,d4,r2)", "analytic", "numeric cusps", "oracle", "certified",
+            "length rad", "min|det J|", "ok", "recording"]
+    rows = []
+    for r in results:
+        c = r.classification
+        d = r.design
+        rows.append([
+            r.name,
+            f"{d.d2:g},{d.d3:g},{d.d4:g},{d.r2:g}",
+            f"{c.analytic_domain} ({'cusp.' if r.expected_cuspidal else 'non-cusp.'})",
+            f"{c.inner}+{c.outer} (dom {c.numeric_domain})",
+            r.verdict,
+            _fmt(r.certified),
+            "-" if r.path_length is None else f"{r.path_length:.3f}",
+            "-" if r.min_abs_det is None else f"{r.min_abs_det:.3g}",
+            "yes" if r.consistent else "NO",
+            str(r.recording),
+        ])
+    widths = [max(len(str(x)) for x in col) for col in zip(head, *rows)]
+    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
+    out = [fmt.format(*head), fmt.format(*("-" * w for w in widths))]
+    out += [fmt.format(*row) for row in rows]
+    return "\n".join(out)

@@ -1,0 +1,129 @@
+"""The cuspidality oracle against the analytic classification (condition (7)), on all five domains."""
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from kinematics import DegenerateDesignError, Design, InvalidInputError, det_jacobian, forward_kinematics
+from kinematics.surfaces import analytic_domain, condition7
+from planning.certify import certify_path, wrap_angle
+from planning.oracle import OracleBudget, cuspidality_oracle
+
+from ._designs import HARD, random_design
+
+
+def _sample():
+    rng = np.random.default_rng(2004)
+    return HARD + [random_design(rng, dom) for dom in (1, 2, 3, 4, 5) for _ in range(16)]
+
+
+SAMPLE = _sample()
+
+
+def _check_witness(design, w):
+    """Independent re-check of everything the JSON promises about a witness."""
+    d = w.as_dict()
+    assert set(d) == {"point", "start", "goal", "path", "det_sign", "min_abs_det", "certified"}
+    path = np.array(d["path"])
+    assert d["certified"] is True and d["det_sign"] in (1, -1)
+    assert np.array_equal(path[0], d["start"])
+    assert np.allclose(wrap_angle(path[-1] - np.array(d["goal"])), 0.0, atol=1e-12)
+    assert np.linalg.norm(np.diff(path, axis=0), axis=1).max() <= 0.1
+    fk = forward_kinematics(design, np.array([d["start"], d["goal"]]))
+    assert np.allclose(fk, d["point"], atol=1e-9 * design.reach)
+    assert np.max(np.abs(wrap_angle(np.subtract(d["start"], d["goal"])))) > 1e-6
+    cert = certify_path(design, path, sign=d["det_sign"], point=d["point"], max_step=0.1)
+    assert cert.certified, cert.reason
+    dets = det_jacobian(design, path)
+    assert np.all(np.sign(dets) == d["det_sign"])
+    assert d["min_abs_det"] == pytest.approx(np.abs(dets).min())
+
+
+@pytest.mark.parametrize("design", SAMPLE, ids=lambda d: f"{d.d3:.4g}-{d.d4:.6g}-{d.r2:.4g}")
+def test_oracle_agrees_with_condition_7(design):
+    domain = int(analytic_domain(1.0, design.d3, design.d4, design.r2)[0][()])
+    cuspidal = bool(condition7(1.0, design.d3, design.d4, design.r2))
+    assert domain in (1, 2, 3, 4, 5)
+    r = cuspidality_oracle(design, seed=0)
+    if cuspidal:
+        assert r.verdict == "cuspidal", r.evidence
+        _check_witness(design, r.witness)
+    else:
+        assert r.verdict == "noncuspidal", r.evidence
+        assert r.witness is None
+        s = r.evidence["sample"]
+        assert s["points_with_two_solutions_in_one_aspect"] == 0 and s["planner_successes"] == 0
+        assert r.evidence["cusps"] == 0
+
+
+def test_every_part_of_the_cuspidal_domains_is_sampled():
+    doms = [int(analytic_domain(1.0, d.d3, d.d4, d.r2)[0][()]) for d in SAMPLE]
+    assert {1, 2, 3, 4, 5} <= set(doms)
+    cusp = [d for d in SAMPLE if condition7(1.0, d.d3, d.d4, d.r2)]
+    assert any(d.d3 < 1 for d in cusp) and any(d.d3 > 1 for d in cusp)
+
+
+def test_json_object_and_reproducibility():
+    design = HARD[0]
+    a = cuspidality_oracle(design, seed=3).as_dict()
+    b = cuspidality_oracle(design, seed=3).as_dict()
+    assert a == b
+    assert set(a) == {"design", "verdict", "witness", "evidence"}
+    assert a["design"] == {"d2": 1.0, "d3": design.d3, "d4": design.d4, "r2": design.r2}
+    json.dumps(a, allow_nan=False)
+    n = cuspidality_oracle(Design(d3=0.5, d4=2.0, r2=0.5), seed=3).as_dict()
+    assert n["witness"] is None and n["verdict"] == "noncuspidal"
+    json.dumps(n, allow_nan=False)
+
+
+def test_scale_invariance():
+    d = Design(d3=2.0, d4=1.5, r2=1.0)
+    r = cuspidality_oracle(d.scaled(7.5))
+    assert r.verdict == "cuspidal"
+    _check_witness(d.scaled(7.5), r.witness)
+
+
+def test_time_limit_gives_inconclusive_not_a_wrong_verdict():
+    r = cuspidality_oracle(Design(d3=0.5, d4=2.0, r2=0.5), budget=OracleBudget(time_limit=1e-6))
+    assert r.verdict == "inconclusive" and r.witness is None
+    assert "time limit" in r.evidence["reason"]
+
+
+def test_bad_inputs():
+    with pytest.raises(DegenerateDesignError):
+        cuspidality_oracle(Design(d3=2.0, d4=1.0, r2=0.0))
+    with pytest.raises(InvalidInputError):
+        cuspidality_oracle(HARD[0], seed=-1)
+    with pytest.raises(InvalidInputError):
+        cuspidality_oracle(HARD[0], budget=5.0)
+    with pytest.raises(InvalidInputError):
+        cuspidality_oracle((2.0, 1.0, 1.0))
+    for bad in (dict(time_limit=0.0), dict(tau_levels=0), dict(sample_points=True), dict(planner_iterations=1.5)):
+        with pytest.raises(InvalidInputError):
+            OracleBudget(**bad)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(1, 5), st.integers(0, 2**32 - 1))
+def test_oracle_on_hypothesis_designs(domain, seed):
+    design = random_design(np.random.default_rng(seed), domain)
+    r = cuspidality_oracle(design, seed=seed % 1000)
+    assert r.verdict == ("cuspidal" if domain in (2, 3, 4) else "noncuspidal"), (design, r.evidence)
+    if r.witness is not None:
+        _check_witness(design, r.witness)
+
+
+def test_same_seed_same_path_across_processes():
+    """OMPL is re-seeded before every search: a fresh process gives the very same witness."""
+    import subprocess
+    import sys
+
+    design = Design(d3=2.0, d4=1.5, r2=1.0)
+    here = cuspidality_oracle(design, seed=5).as_dict()
+    code = ("import json; from kinematics import Design; from planning.oracle import cuspidality_oracle; "
+            "print(json.dumps(cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), seed=5).as_dict()))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert json.loads(out) == json.loads(json.dumps(here))
