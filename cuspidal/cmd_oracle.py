@@ -29,7 +29,10 @@ def summary(r: OracleResult) -> str:
     lines.append(f"cusps    {ev['cusps']}   aspects {ev['aspects']['count']} (signs {ev['aspects']['signs']})")
     w = r.witness
     if w is not None:
-        fmt = (lambda v: "[" + ", ".join(f"{x:.6g}" for x in v) + "]")
+
+        def fmt(v):
+            return "[" + ", ".join(f"{x:.6g}" for x in v) + "]"
+
         lines += [
             f"witness  point {fmt(w.point)}",
             f"         start {fmt(w.start)}",

@@ -29,7 +29,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def summary(r: PostureChange) -> str:
     d = r.as_dict()
-    fmt = (lambda v: "-" if v is None else "[" + ", ".join(f"{x:.6g}" for x in v) + "]")
+
+    def fmt(v):
+        return "-" if v is None else "[" + ", ".join(f"{x:.6g}" for x in v) + "]"
+
     lines = [f"posture change  {'found' if r.success else 'NOT found'}: {r.reason}",
              f"point  {fmt(d['point'])}", f"start  {fmt(d['start'])}", f"goal   {fmt(d['goal'])}"]
     st = d["statistics"]

@@ -156,12 +156,11 @@ class AspectMap:
         }
 
 
-def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> tuple[np.ndarray, np.ndarray]:
+def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
     """Certified 4-edges along ``axis`` (with wrap-around): boolean mask on the first end."""
     Dn = np.roll(D, -1, axis=axis)
     Sn = np.roll(S, -1, axis=axis)
-    ok = (S != 0) & (S == Sn) & (np.minimum(S * D, Sn * Dn) > bound)
-    return ok, Sn
+    return (S != 0) & (S == Sn) & (np.minimum(S * D, Sn * Dn) > bound)
 
 
 @functools.lru_cache(maxsize=64)
@@ -187,7 +186,7 @@ def _label(design: Design, n: int) -> AspectMap:
     rows, cols = [], []
     idx = np.indices((n, n))
     for axis in (0, 1):
-        ok, _ = _edges(D, S, B[axis], axis)
+        ok = _edges(D, S, B[axis], axis)
         seam = idx[axis] == n - 1
         keep = ok & (seam | unsafe | np.roll(unsafe, -1, axis=axis))
         rows.append(node[keep])

@@ -229,7 +229,7 @@ def find_witness(design: Design, cusps: list[Cusp], aspects: AspectMap, *, seed:
     for i in order:
         cusp = cusps[i]
         tau = min(0.2, 0.45 * _cusp_gap(cusp, cusps))
-        for level in range(budget.tau_levels):
+        for _ in range(budget.tau_levels):
             if time.perf_counter() > deadline:
                 stats["time_limit_reached"] = True
                 return None
@@ -393,7 +393,11 @@ def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | 
         evidence["reason"] = "an aspect holds two IK solutions of a sampled point, but no witness was certified"
     else:
         verdict = "noncuspidal"
-        evidence["reason"] = ("no cusp; no aspect holds two IK solutions of any sampled point; "
-                              f"{sample['planner_attempts']} planner attempts between same-sign solutions failed")
+        if sample["same_sign_pairs"] == 0:
+            tail = ("no two IK solutions of a sampled point share the sign of det(J), so no nonsingular path "
+                    "can join them")
+        else:
+            tail = f"{sample['planner_attempts']} planner attempts between same-sign solutions failed"
+        evidence["reason"] = f"no cusp; no aspect holds two IK solutions of any sampled point; {tail}"
     log.info("oracle %s: %s (%.1f ms)", design, verdict, 1e3 * timings["total"])
     return OracleResult(design=design, verdict=verdict, witness=witness, evidence=evidence, timings=timings)

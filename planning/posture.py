@@ -62,7 +62,9 @@ class PostureChange:
 
     def as_dict(self) -> dict:
         """JSON object of ``cuspidal posture-change --json``."""
-        vec = (lambda a: None if a is None else [float(x) for x in a])
+        def vec(a):
+            return None if a is None else [float(x) for x in a]
+
         out = {
             "design": self.design.as_dict(),
             "success": self.success,

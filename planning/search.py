@@ -51,6 +51,9 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
 
 from kinematics import Design, det_jacobian
 from kinematics.errors import InvalidInputError
@@ -66,15 +69,8 @@ log = logging.getLogger(__name__)
 #: that calls the Python validity checker while solve() holds the GIL: they deadlock, so are excluded.)
 PLANNERS = ("RRTConnect", "RRT", "RRTstar")
 
-try:  # OMPL is a hard dependency; imported lazily-safe so that `import planning` stays cheap to inspect
-    from ompl import base as ob
-    from ompl import geometric as og
-    from ompl import util as ou
-
-    ou.setLogLevel(ou.LOG_WARN)  # the wheel's default LOG_DEBUG writes Info lines to stdout on every solve
-except ImportError as exc:  # pragma: no cover - reported at the first search
-    ob = og = ou = None
-    _OMPL_IMPORT_ERROR = exc
+# the wheel's default level LOG_DEBUG writes Info lines to stdout on every solve; warnings go to stderr
+ou.setLogLevel(ou.LOG_WARN)
 
 
 @dataclass(frozen=True)
@@ -125,55 +121,52 @@ def _validity_checker(design: Design, sign: int, margin: float):
     return valid
 
 
-def _motion_validator_class():
-    class ConservativeMotionValidator(ob.MotionValidator):
-        """s det >= margin at every visited state and >= margin / 2 in between (module docstring)."""
+class ConservativeMotionValidator(ob.MotionValidator):
+    """s det >= margin at every visited state and >= margin / 2 in between (module docstring)."""
 
-        def __init__(self, si, design: Design, sign: int, margin: float, max_evaluations: int = 200_000):
-            super().__init__(si)
-            amp, freq, phase = det_terms(design)
-            self._terms = [(float(A), float(k[0]), float(k[1])) for A, k in zip(amp, freq)]
-            d2, d3, d4, r2 = design.lengths
-            self._c = (sign * d4, d2, d3, d4, r2)
-            self._margin = margin
-            self._max = max_evaluations
-            self.evaluations = 0
+    def __init__(self, si, design: Design, sign: int, margin: float, max_evaluations: int = 200_000):
+        super().__init__(si)
+        amp, freq, _ = det_terms(design)
+        self._terms = [(float(A), float(k[0]), float(k[1])) for A, k in zip(amp, freq, strict=True)]
+        d2, d3, d4, r2 = design.lengths
+        self._c = (sign * d4, d2, d3, d4, r2)
+        self._margin = margin
+        self._max = max_evaluations
+        self.evaluations = 0
 
-        def checkMotion(self, s1, s2) -> bool:
-            k, d2, d3, d4, r2 = self._c
-            cos, sin, pi, tau, sqrt = math.cos, math.sin, math.pi, 2 * math.pi, math.sqrt
-            a2, a3 = s1[0].value, s1[1].value
-            D2 = (s2[0].value - a2 + pi) % tau - pi
-            D3 = (s2[1].value - a3 + pi) % tau - pi
-            M2 = sum(A * (k2 * D2 + k3 * D3) ** 2 for A, k2, k3 in self._terms) * (1 + 1e-12)
-            m, half = self._margin, 0.5 * self._margin
-            t, n = 0.0, 0
-            while True:
-                t2, t3 = a2 + t * D2, a3 + t * D3
-                c2, s2_, c3, s3 = cos(t2), sin(t2), cos(t3), sin(t3)
-                first, w = d3 + c3 * d4, s3 * d3 - c3 * r2
-                second = s3 * d2 + c2 * w
-                f = k * first * second
-                n += 1
-                if f < m or n > self._max:
-                    self.evaluations += n
-                    return False
-                if t >= 1.0:
-                    self.evaluations += n
-                    return True
-                # exact derivative along the motion, then the largest step with
-                # f + f' h - M2 h^2 / 2 >= margin / 2 (Taylor bound, |f''| <= M2)
-                g2 = -first * s2_ * w
-                g3 = -s3 * d4 * second + first * (c3 * d2 + c2 * (c3 * d3 + s3 * r2))
-                fp = k * (g2 * D2 + g3 * D3)
-                slack = f - half
-                if M2 > 0.0:
-                    h = (fp + sqrt(fp * fp + 2.0 * M2 * slack)) / M2
-                else:
-                    h = 1.0 if fp >= 0.0 else slack / -fp
-                t = min(1.0, t + h * (1 - 1e-9))
-
-    return ConservativeMotionValidator
+    def checkMotion(self, s1, s2) -> bool:
+        k, d2, d3, d4, r2 = self._c
+        cos, sin, pi, tau, sqrt = math.cos, math.sin, math.pi, 2 * math.pi, math.sqrt
+        a2, a3 = s1[0].value, s1[1].value
+        D2 = (s2[0].value - a2 + pi) % tau - pi
+        D3 = (s2[1].value - a3 + pi) % tau - pi
+        M2 = sum(A * (k2 * D2 + k3 * D3) ** 2 for A, k2, k3 in self._terms) * (1 + 1e-12)
+        m, half = self._margin, 0.5 * self._margin
+        t, n = 0.0, 0
+        while True:
+            t2, t3 = a2 + t * D2, a3 + t * D3
+            c2, s2_, c3, s3 = cos(t2), sin(t2), cos(t3), sin(t3)
+            first, w = d3 + c3 * d4, s3 * d3 - c3 * r2
+            second = s3 * d2 + c2 * w
+            f = k * first * second
+            n += 1
+            if f < m or n > self._max:
+                self.evaluations += n
+                return False
+            if t >= 1.0:
+                self.evaluations += n
+                return True
+            # exact derivative along the motion, then the largest step with
+            # f + f' h - M2 h^2 / 2 >= margin / 2 (Taylor bound, |f''| <= M2)
+            g2 = -first * s2_ * w
+            g3 = -s3 * d4 * second + first * (c3 * d2 + c2 * (c3 * d3 + s3 * r2))
+            fp = k * (g2 * D2 + g3 * D3)
+            slack = f - half
+            if M2 > 0.0:
+                h = (fp + sqrt(fp * fp + 2.0 * M2 * slack)) / M2
+            else:
+                h = 1.0 if fp >= 0.0 else slack / -fp
+            t = min(1.0, t + h * (1 - 1e-9))
 
 
 def _make_planner(name: str, si):
@@ -213,8 +206,6 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     -------
     SearchResult
     """
-    if ob is None:  # pragma: no cover
-        raise ImportError(f"OMPL is required for planning: {_OMPL_IMPORT_ERROR}")
     if not isinstance(design, Design):
         raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
     q0 = as_configuration("start", start)
@@ -253,7 +244,7 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     ss = og.SimpleSetup(space)
     ss.setStateValidityChecker(_validity_checker(design, s, margin))
     si = ss.getSpaceInformation()
-    mv = _motion_validator_class()(si, design, s, margin)
+    mv = ConservativeMotionValidator(si, design, s, margin)
     si.setMotionValidator(mv)
     a, b = si.allocState(), si.allocState()
     w0, w1 = wrap_angle(q0[1:]), wrap_angle(q1[1:])

@@ -52,9 +52,9 @@ def test_clearance_objective_moves_away_from_the_singular_set(planned):
 
 
 def test_near_a_cusp_tiny_eps_is_handled_by_scaling():
+    from kinematics.cusps import find_cusps
     from planning.aspects import label_aspects
     from planning.oracle import OracleBudget, find_witness
-    from kinematics.cusps import find_cusps
 
     design = HARD[2]  # d3 = 3, just above C1: |det| ~ 1e-8 at the ends
     w = find_witness(design, find_cusps(design), label_aspects(design), budget=OracleBudget(optimize=False))

@@ -104,7 +104,8 @@ def test_every_planner_solves_an_easy_problem(planner):
 
 
 @pytest.mark.parametrize("kwargs", [dict(margin=0.0), dict(margin=-1.0), dict(margin=np.nan), dict(margin=True),
-                                    dict(margin=0.1, planner="KPIECE1"), dict(margin=0.1, planner="PRM"), dict(margin=0.1, seed=-1),
+                                    dict(margin=0.1, planner="KPIECE1"), dict(margin=0.1, planner="PRM"),
+                                    dict(margin=0.1, seed=-1),
                                     dict(margin=0.1, seed=1.5), dict(margin=0.1, time_limit=0),
                                     dict(margin=0.1, max_iterations=0), dict(margin=0.1, range=-1.0)])
 def test_bad_arguments(kwargs):
@@ -117,3 +118,20 @@ def test_bad_arguments(kwargs):
 def test_bad_configurations(bad):
     with pytest.raises(InvalidInputError):
         search_path(FIG2A, bad, [0.0, 1.0, 1.0], margin=0.1)
+
+
+def test_same_seed_same_path_in_a_fresh_process():
+    import json
+    import subprocess
+    import sys
+
+    Q, d, same, _ = _pairs()
+    i, j = same[0]
+    m = float(0.3 * min(abs(d[i]), abs(d[j])))
+    here = search_path(FIG2A, Q[i], Q[j], margin=m, seed=11, range=0.3)
+    assert here.iterations > 1
+    code = ("import json, numpy as np; from kinematics import Design; from planning.search import search_path; "
+            f"r = search_path(Design(d3=2.0, d4=1.5, r2=1.0), np.array({Q[i].tolist()}), np.array({Q[j].tolist()}), "
+            f"margin={m!r}, seed=11, range=0.3); print(json.dumps(r.path.tolist()))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert np.array_equal(np.array(json.loads(out)), here.path)
