@@ -12,9 +12,20 @@ from typing import TextIO
 
 from kinematics import CuspidalError, Design
 
-__all__ = ["add_design_arguments", "design_from_args", "iter_csv_designs", "run_csv_batch", "fail", "dump_json"]
+__all__ = ["parse_finite", "add_design_arguments", "design_from_args", "iter_csv_designs", "run_csv_batch", "fail", "dump_json"]
 
 CSV_COLUMNS = ("d2", "d3", "d4", "r2")
+
+
+def parse_finite(text: str, label: str) -> float:
+    """float(text), or CuspidalError "<label> must be a number / finite, got '<text>'"."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise CuspidalError(f"{label} must be a number, got {text!r}") from None
+    if not math.isfinite(x):
+        raise CuspidalError(f"{label} must be finite, got {text!r}")
+    return x
 
 
 def add_design_arguments(parser: argparse.ArgumentParser, *, csv_batch: bool = True) -> None:
@@ -57,15 +68,8 @@ def iter_csv_designs(stream: TextIO) -> Iterator[tuple[int, Design | None, str |
             yield n, None, f"expected {len(names)} fields, got {len(row)}"
             continue
         try:
-            values = {c: row[i].strip() for c, i in index.items()}
-            for c, v in values.items():
-                try:
-                    x = float(v)
-                except ValueError:
-                    raise CuspidalError(f"{c} must be a number, got {v!r}") from None
-                if not math.isfinite(x):
-                    raise CuspidalError(f"{c} must be finite, got {v!r}")
-            yield n, Design(d2=values["d2"], d3=values["d3"], d4=values["d4"], r2=values["r2"]), None
+            values = {c: parse_finite(row[i].strip(), c) for c, i in index.items()}
+            yield n, Design(**values), None
         except (CuspidalError, ValueError) as exc:
             yield n, None, str(exc)
 

@@ -45,6 +45,8 @@ from kinematics.classification import classify_batch
 from kinematics.cusps import DEFAULT_SAMPLES
 from kinematics.surfaces import condition7, surfaces
 
+from ._io import parse_finite
+
 __all__ = [
     "Axis",
     "parse_axis",
@@ -123,13 +125,7 @@ class Axis:
 
 
 def _number(name: str, text: str, what: str) -> float:
-    try:
-        x = float(text)
-    except ValueError:
-        raise CuspidalError(f"--{name}: {what} must be a number, got {text!r}") from None
-    if not math.isfinite(x):
-        raise CuspidalError(f"--{name}: {what} must be finite, got {text!r}")
-    return x
+    return parse_finite(text, f"--{name}: {what}")
 
 
 def parse_axis(name: str, text: str, *, allow_single: bool = True, positive: bool = True) -> Axis:

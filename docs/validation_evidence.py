@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from kinematics.cusps import count_cusps
-from kinematics.classification import domain_from_counts
+from kinematics.classification import domain_from_counts, locate_transition
 from kinematics.surfaces import c1, c1_as_printed_in_eq2, c1_as_printed_in_eq7, c2, c3, c4
 
 HERE = Path(__file__).resolve().parent
@@ -34,15 +34,11 @@ def numeric_domain(d3: float, d4: np.ndarray, r2: float) -> np.ndarray:
 
 
 def numeric_c1(d3: float, r2: float) -> float:
-    """The smallest d4 with cusps, by bisection on the numeric cusp count (d2 = 1)."""
-    lo, hi = 1e-9, float(c2(1.0, d3, r2))
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        if count_cusps([d3], [mid], [r2]).inner[0] > 0:
-            hi = mid
-        else:
-            lo = mid
-    return 0.5 * (lo + hi)
+    """The smallest d4 with cusps: the 1 -> 2 transition of the numeric domain (d2 = 1).
+
+    C2 only brackets the search (just below it the design is in domain 2).
+    """
+    return locate_transition(d3, r2, 1e-9, float(c2(1.0, d3, r2)) * (1 - 1e-3), steps=80)
 
 
 def transitions(d3: float, r2: float, d4_max: float = 12.0, n: int = 24001) -> list[dict]:
@@ -53,14 +49,7 @@ def transitions(d3: float, r2: float, d4_max: float = 12.0, n: int = 24001) -> l
          "C3": float(c3(1.0, d3, r2)), "C4": float(c4(1.0, d3, r2))}
     out = []
     for k in np.flatnonzero(dom[1:] != dom[:-1]):
-        lo, hi = d4[k], d4[k + 1]
-        for _ in range(60):  # refine the transition by bisection
-            mid = 0.5 * (lo + hi)
-            if numeric_domain(d3, np.array([mid]), r2)[0] == dom[k]:
-                lo = mid
-            else:
-                hi = mid
-        at = 0.5 * (lo + hi)
+        at = locate_transition(d3, r2, d4[k], d4[k + 1])
         name, value = min(((k_, v) for k_, v in S.items() if np.isfinite(v)), key=lambda kv: abs(kv[1] - at))
         out.append({"from": int(dom[k]), "to": int(dom[k + 1]), "d4": at, "surface": name,
                     "surface_d4": value, "rel_gap": abs(value - at) / at})

@@ -38,6 +38,7 @@ __all__ = [
     "classify",
     "classify_batch",
     "domain_from_counts",
+    "locate_transition",
 ]
 
 CUSPIDAL_DOMAINS = frozenset({2, 3, 4})
@@ -135,6 +136,37 @@ def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int 
     dom_n[~valid | (r2 == 0)] = 0
     return BatchClassification(analytic_domain=dom_a, numeric_domain=dom_n, on_surface=on,
                                inner=inner, outer=outer, max_iks=iks)
+
+
+def locate_transition(d3: float, r2: float, lo: float, hi: float, *, steps: int = 60,
+                      samples: int = DEFAULT_SAMPLES) -> float:
+    """The d4 in (lo, hi) where the numeric domain changes, by bisection (normalised, d2 = 1).
+
+    Uses the numeric classification only. The domains at ``lo`` and ``hi`` must
+    differ; with several transitions in between, one of them is returned.
+
+    Raises
+    ------
+    InvalidInputError
+        If lo >= hi, or the numeric domain is the same at both ends.
+    """
+    if not (0 < lo < hi):
+        raise InvalidInputError(f"expected 0 < lo < hi, got lo={lo}, hi={hi}")
+
+    def domain(d4: float) -> int:
+        c = count_cusps([d3], [d4], [r2], samples=samples)
+        return int(domain_from_counts(c.inner, c.outer, c.max_iks)[0])
+
+    at_lo = domain(lo)
+    if domain(hi) == at_lo:
+        raise InvalidInputError(f"the numeric domain is {at_lo} at both d4={lo} and d4={hi}")
+    for _ in range(int(steps)):
+        mid = 0.5 * (lo + hi)
+        if domain(mid) == at_lo:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
 
 
 @dataclass(frozen=True)

@@ -53,10 +53,12 @@ TOL_ROOT_MERGE = 1e-6
 _TOL_CIRCLE = 1e-4
 #: A polished root is accepted when |f| <= this times the size of f's coefficients.
 _TOL_F = 1e-11
-#: Two roots closer than this are also merged where f is flat between them
-#: (|f'| <= _TOL_FLAT * size of f): a triple root spreads to ~eps^(1/3) ~ 1e-5 numerically.
+#: Two roots closer than this (in every joint) are also merged where f stays at
+#: rounding level between them (|f| <= _TOL_FLAT * size of f): a triple root
+#: spreads to ~eps^(1/3) ~ 1e-5 rad numerically, two distinct simple roots
+#: 1e-4 apart make |f| ~ 1e-9 of the size of f between them.
 _TOL_CLUSTER = 1e-4
-_TOL_FLAT = 1e-6
+_TOL_FLAT = 1e-13
 _NEWTON_STEPS = 6
 _GN_STEPS = 8
 
@@ -232,8 +234,12 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     nxt = np.where(last[..., None], q[:, :1, :], np.roll(q, -1, axis=-2))
     gap = np.max(np.abs(_wrap(nxt - q)), axis=-1)
     gap = np.where(valid & (nroots[:, None] > 1), gap, np.inf)
-    mid = t + 0.5 * np.where(np.isfinite(gap), _wrap(nxt[..., 2] - q[..., 2]), 0.0)
-    flat = np.abs(_f(c[:, None, :], np.where(valid, mid, 0.0), 1)) <= _TOL_FLAT * scale[:, None]
+    # f numerically zero all the way between two roots: they are not separable
+    # (the spread of a multiple root), as opposed to two distinct nearby roots
+    step = np.where(valid & np.isfinite(gap), _wrap(nxt[..., 2] - q[..., 2]), 0.0)
+    base = np.where(valid, t, 0.0)
+    between = np.stack([_f(c[:, None, :], base + frac * step) for frac in (0.25, 0.5, 0.75)])
+    flat = np.max(np.abs(between), axis=0) <= _TOL_FLAT * scale[:, None]
     merge = (gap < TOL_ROOT_MERGE) | ((gap < _TOL_CLUSTER) & flat)
     mult = valid.astype(int)
     for i in np.flatnonzero(np.any(merge, axis=-1)):

@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from kinematics import Design, InvalidInputError
-from kinematics.classification import classify, classify_batch, domain_from_counts
+from kinematics.classification import classify, classify_batch, domain_from_counts, locate_transition
 from kinematics.cusps import count_cusps
 from kinematics.singularities import branch_theta3
 from kinematics.surfaces import (
@@ -83,15 +83,8 @@ def test_mirror_r2_gives_the_same_classification(design):
 
 
 def _numeric_c1(d3, r2):
-    """The d4 where cusps appear (bisection on the numeric count alone)."""
-    lo, hi = 1e-6, float(c2(1.0, d3, r2))
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if count_cusps([d3], [mid], [r2]).inner[0] > 0:
-            hi = mid
-        else:
-            lo = mid
-    return 0.5 * (lo + hi)
+    """The d4 where cusps appear (bisection on the numeric domain alone; C2 only brackets it)."""
+    return locate_transition(d3, r2, 1e-6, float(c2(1.0, d3, r2)) * (1 - 1e-3))
 
 
 @pytest.mark.parametrize("d3, r2", [(0.3, 0.5), (1.5, 0.5), (0.6, 1.0), (2.5, 1.0), (1.5, 2.0), (3.5, 2.0)])
@@ -168,6 +161,13 @@ def test_r2_zero_is_reported_non_generic():
     assert c.on_surface == "r2" and c.numeric_domain == 0 and c.analytic_domain == 0
     b = classify_batch([1, 1], [2, 2], [1, 1], [0.0, 1.0])
     assert b.on_surface.tolist() == ["r2", ""] and b.numeric_domain.tolist() == [0, 2]
+
+
+def test_locate_transition_rejects_a_bracket_without_change():
+    with pytest.raises(InvalidInputError, match="both"):
+        locate_transition(2.0, 1.0, 0.5, 1.0)
+    with pytest.raises(InvalidInputError):
+        locate_transition(2.0, 1.0, 1.0, 0.5)
 
 
 def test_domain_table():
