@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
@@ -9,8 +11,16 @@ from hypothesis import strategies as st
 
 from kinematics import Design
 
-settings.register_profile("ci", max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-settings.load_profile("ci")
+# Under CI (CI=true) the examples are derandomised, so a run is reproducible;
+# locally each run explores new examples (``--hypothesis-seed=N`` to replay one).
+settings.register_profile(
+    "project",
+    max_examples=100,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=bool(os.environ.get("CI")),
+)
+settings.load_profile("project")
 
 #: Relative tolerance of FK(IK(p)) = p (issue 2).
 TOL_ROUND_TRIP = 1e-9

@@ -71,8 +71,10 @@ def test_classification_is_scale_invariant(design, k):
     b = classify_batch(s.d2, s.d3, s.d4, s.r2)
     for field in ("analytic_domain", "numeric_domain", "inner", "outer", "max_iks"):
         assert getattr(a, field)[0] == getattr(b, field)[0]
+    # C3 and C4 divide by d3 - d2: scaling rounds d2, d3, so allow for that conditioning
+    rtol = 1e-12 * max(1.0, design.d2 / max(abs(design.d3 - design.d2), 1e-300))
     for name, v in surfaces(s.d2, s.d3, s.r2).items():
-        assert np.allclose(v, k * surfaces(design.d2, design.d3, design.r2)[name], rtol=1e-12, equal_nan=True)
+        assert np.allclose(v, k * surfaces(design.d2, design.d3, design.r2)[name], rtol=rtol, equal_nan=True)
 
 
 @given(designs())
