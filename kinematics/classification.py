@@ -223,13 +223,16 @@ def classify(design: Design, samples: int = 1024) -> Classification:
     S = {k: (None if not np.isfinite(v) else float(v)) for k, v in surfaces(d2, d3, r2).items()}
     if r2 == 0:
         return Classification(design, 0, "r2", S, 0, 0, 0, 0, [])
-    nd = design.normalized()
-    c = count_cusps([nd.d3], [nd.d4], [nd.r2], samples=samples)
     cusps = find_cusps(design, samples=samples)
-    # counts from the located cusps, so that the record is self-consistent
+    # counts from the located cusps, so that the record is self-consistent;
+    # a cusp implies four IK solutions nearby, otherwise the margin decides
     inner = sum(cp.boundary == "WS1" for cp in cusps)
     outer = sum(cp.boundary == "WS2" for cp in cusps)
-    iks = 4 if cusps else int(c.max_iks[0])
+    if cusps:
+        iks = 4
+    else:
+        nd = design.normalized()
+        iks = int(count_cusps([nd.d3], [nd.d4], [nd.r2], samples=samples).max_iks[0])
     return Classification(
         design=design,
         analytic_domain=int(dom_a[0] if np.ndim(dom_a) else dom_a),

@@ -48,7 +48,7 @@ __all__ = [
 #: A solution is kept only if |FK(q) - p| <= TOL_FK * reach (issue 2: 1e-9 relative).
 TOL_FK = 1e-9
 #: Roots of f closer than this (rad) are one solution of higher multiplicity.
-TOL_ROOT_MERGE = 1e-6
+TOL_ROOT_MERGE = 1e-9
 #: Eigenvalues with | |w| - 1 | below this are candidate real roots.
 _TOL_CIRCLE = 1e-4
 #: A polished root is accepted when |f| <= this times the size of f's coefficients.

@@ -177,24 +177,23 @@ def draw_joint_space(ax, design: Design, *, aspects=None, ik: np.ndarray | None 
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
 
 
-def half_section_figure(design: Design, *, title: str | None = None, **kwargs) -> Figure:
-    """A one-panel figure of :func:`draw_half_section`."""
-    fig = Figure(figsize=(6.4, 5.6), dpi=150, layout="constrained")
+def _one_panel(draw, size: tuple[float, float], design: Design, title: str | None, **kwargs) -> Figure:
+    fig = Figure(figsize=size, dpi=150, layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    draw_half_section(ax, design, **kwargs)
+    draw(ax, design, **kwargs)
     ax.set_title(title or _design_title(design), fontsize=9)
     return fig
+
+
+def half_section_figure(design: Design, *, title: str | None = None, **kwargs) -> Figure:
+    """A one-panel figure of :func:`draw_half_section`."""
+    return _one_panel(draw_half_section, (6.4, 5.6), design, title, **kwargs)
 
 
 def joint_space_figure(design: Design, *, title: str | None = None, **kwargs) -> Figure:
     """A one-panel figure of :func:`draw_joint_space`."""
-    fig = Figure(figsize=(6.6, 5.0), dpi=150, layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    draw_joint_space(ax, design, **kwargs)
-    ax.set_title(title or _design_title(design), fontsize=9)
-    return fig
+    return _one_panel(draw_joint_space, (6.6, 5.0), design, title, **kwargs)
 
 
 def posture_change_figure(design: Design, *, title: str, section: dict, joint: dict) -> Figure:

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 
 from kinematics import Design, DegenerateDesignError, det_jacobian, forward_kinematics, inverse_kinematics
-from kinematics.cusps import count_cusps, find_cusps
+from kinematics.cusps import _grid, _kappa_f2, count_cusps, find_cusps, kappa
 from kinematics.inverse import _f, ik_coefficients
 from kinematics.singularities import branch_theta3, singular_curves
 from kinematics.surfaces import c1, c2
@@ -59,6 +59,18 @@ def test_paper_examples(design, inner, outer):
     assert sum(c.boundary == "WS2" for c in cusps) == outer
     n = count_cusps([design.d3], [design.d4], [design.r2])
     assert (n.inner[0], n.outer[0], n.max_iks[0]) == (inner, outer, 4)
+
+
+@given(designs())
+def test_kappa_is_n2_f2_over_8d4(design):
+    """The division-free cusp function equals N^2 f''/(8 d4), f'' taken from (c3, s3) directly."""
+    nd = design.normalized()
+    d3, d4, r2 = np.array([nd.d3]), np.array([nd.d4]), np.array([nd.r2])
+    c2 = np.cos(_grid(d3, r2, 64))
+    N2 = (1 + c2 * d3) ** 2 + (c2 * r2) ** 2
+    for sigma in (-1.0, 1.0):
+        k = kappa(c2, d3, d4, r2, sigma)
+        assert np.allclose(k, N2 * _kappa_f2(c2, d3, d4, r2, sigma) / 2, atol=1e-12 * np.abs(k).max())
 
 
 @given(designs())
