@@ -49,7 +49,9 @@ def design_from_args(args: argparse.Namespace) -> Design:
 def iter_csv_designs(stream: TextIO) -> Iterator[tuple[int, Design | None, str | None]]:
     """(row number, design or None, error or None) for each data row (rows counted from 1).
 
-    The header must name the columns d2, d3, d4, r2 (any order, extra columns ignored).
+    The header must name the columns d2, d3, d4, r2 (any order, extra columns ignored); a row
+    must have as many fields as the header (a decimal comma, ``1,5``, would otherwise shift
+    the values silently).
     """
     reader = csv.reader(stream)
     header = next(reader, None)
@@ -64,7 +66,7 @@ def iter_csv_designs(stream: TextIO) -> Iterator[tuple[int, Design | None, str |
         if not row or all(not cell.strip() for cell in row):
             yield n, None, "empty row"
             continue
-        if len(row) < len(names):
+        if len(row) != len(names):
             yield n, None, f"expected {len(names)} fields, got {len(row)}"
             continue
         try:

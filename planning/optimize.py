@@ -27,11 +27,17 @@ start follow the same metric: the initial path is resampled uniformly in
 
 Constraints are scaled (``s det / eps`` and ``|dq|^2 / max_step^2``) so that
 IPOPT's tolerances are relative even when eps is 1e-9 (near a cusp). The
-problem is built once per (N, objective) with the design, sign, eps and
+problem is built once per (N, objective, caps) with the design, sign, eps and
 bounds as CasADi parameters (``Opti.to_function``) and cached, so repeated
 solves cost only IPOPT's iterations. IPOPT runs silently with an iteration
-cap (deterministic); a failed solve returns ``success=False`` with the
-unoptimised path in ``path``.
+cap (deterministic) and a wall-clock cap, with the adaptive barrier update
+and the Hessian regularisation capped at 1e8: on badly conditioned problems
+(a thousand waypoints within a few milliradians of a cusp, ends with
+|det| ~ 1e-11) the default monotone update drove the regularisation to 1e20,
+each iteration then refactorising a nearly dense KKT matrix for seconds
+(57 iterations in 57 s, stopped only by the wall-clock cap); with these two
+options the same problems solve in 10 iterations, 0.1-0.2 s. A failed
+solve returns ``success=False`` with the unoptimised path in ``path``.
 """
 
 from __future__ import annotations
@@ -104,7 +110,7 @@ def _c2(design: Design) -> float:
 
 
 @functools.lru_cache(maxsize=32)
-def _problem(n: int, objective: str, max_iter: int):
+def _problem(n: int, objective: str, max_iter: int, time_limit: float):
     """CasADi function (Y0, t0, Xref, qa, qb, prm) -> (X, t) for N = n.
 
     prm = (d2, d3, d4, r2, s, eps, max_step, len_scale, t_ref, C2, x_scale); X = Xref + x_scale Y.
@@ -140,7 +146,8 @@ def _problem(n: int, objective: str, max_iter: int):
         opti.minimize(-t + 1e-3 * energy)
     opti.solver("ipopt", {"print_time": False, "record_time": True, "expand": True},
                 {"print_level": 0, "sb": "yes", "max_iter": max_iter, "tol": 1e-8, "acceptable_tol": 1e-6,
-                 "constr_viol_tol": 1e-7})
+                 "constr_viol_tol": 1e-7, "max_wall_time": time_limit,
+                 "mu_strategy": "adaptive", "max_hessian_perturbation": 1e8})
     return opti.to_function("optimize_path", [Y, t, Xref, qa, qb, prm], [X, t],
                             ["Y0", "t0", "Xref", "qa", "qb", "prm"], ["X", "t"])
 
@@ -170,8 +177,8 @@ def _metric_resample(design: Design, s: int, dense: np.ndarray, n: int, cap: flo
 
 
 def optimize_path(design: Design, path: object, *, n_waypoints: int | None = None, eps: float | None = None,
-                  objective: str = "length", max_step: float | None = None, max_iter: int = 300
-                  ) -> OptimizationResult:
+                  objective: str = "length", max_step: float | None = None, max_iter: int = 300,
+                  time_limit: float = 10.0) -> OptimizationResult:
     """Optimise a nonsingular path with fixed ends (module docstring).
 
     Parameters
@@ -179,12 +186,16 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     design : Design
     path : array_like (k, 3), rad, the warm start (e.g. ``SearchResult.path``); path[0], path[-1] are kept
     n_waypoints : N >= 3; default: 1.25 times the steps the certifiable-step metric needs along
-        the warm start, rounded up to a cached size
+        the warm start, rounded up to a cached size, at most the largest (1024: beyond it IPOPT's
+        iterations grow costly; with fewer waypoints than the warm start needs, the solver must
+        move the path away from det = 0, and the result is checked as always)
     eps : required s det(J) at the interior waypoints (design unit^3); default half the smallest
         s det(J) along the warm start, so the warm start is feasible for it
     objective : 'length' or 'clearance'
     max_step : cap on every step (rad), at most and by default 0.1 (the path convention)
     max_iter : IPOPT iteration cap
+    time_limit : s, IPOPT's wall-clock cap (``max_wall_time``); reaching it is a failed solve
+        (status ``Maximum_WallTime_Exceeded``)
 
     Returns
     -------
@@ -195,7 +206,7 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     p0 = as_path(path)
     if objective not in OBJECTIVES:
         raise InvalidInputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
-    for name, val in (("eps", eps), ("max_step", max_step)):
+    for name, val in (("eps", eps), ("max_step", max_step), ("time_limit", time_limit)):
         if val is not None and (isinstance(val, bool) or not isinstance(val, (int, float, np.floating))
                                 or not (math.isfinite(val) and val > 0)):
             raise InvalidInputError(f"{name} must be a finite number > 0, got {val!r}")
@@ -225,11 +236,11 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
         h = np.maximum(_allowed_step(design, s, dense, step), 1e-300)
         ds = np.linalg.norm(np.diff(dense, axis=0), axis=1)
         need = int(math.ceil(1.25 * float(np.sum(ds / np.minimum(h[:-1], h[1:]))))) + 1
-        n = next((b for b in _BUCKETS if b >= need), need)
+        n = next((b for b in _BUCKETS if b >= need), _BUCKETS[-1])
     init = _metric_resample(design, s, dense, n, step)
     if np.linalg.norm(goal - start) > (n - 1) * step:
         return fail("STEP_BOUND_INFEASIBLE", init, e, n)
-    fn = _problem(n, objective, int(max_iter))
+    fn = _problem(n, objective, int(max_iter), float(time_limit))
     lscale = max(L0, 1e-12)
     sd0 = _signed_det(design, s, init[1:-1])
     tref = max(1.0, float(np.min(sd0)) / e)

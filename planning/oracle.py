@@ -37,7 +37,7 @@ solutions in different aspects, which must fail. ``'noncuspidal'`` requires no
 cusp, no point with two solutions in one aspect and no successful attempt;
 anything else is ``'inconclusive'`` (also when ``budget.time_limit`` runs out).
 Everything is seeded: the same design, seed and budget give the same result
-(unless the time limit is what stopped the search).
+(unless a time limit is what stopped the search or the optimisation).
 """
 
 from __future__ import annotations
@@ -76,6 +76,8 @@ class OracleBudget:
     sample_points : seeded random configurations examined for the evidence
     planner_attempts : planner attempts between same-sign solutions in different aspects (evidence)
     optimize : optimise the witness path with CasADi
+    optimize_time_limit : s, IPOPT's wall-clock cap per optimisation; the optimisation is skipped
+        (the certified planner path is the witness) when less than this remains of time_limit
     """
 
     time_limit: float = 10.0
@@ -84,10 +86,13 @@ class OracleBudget:
     sample_points: int = 64
     planner_attempts: int = 3
     optimize: bool = True
+    optimize_time_limit: float = 2.0
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.time_limit, (int, float)) and math.isfinite(self.time_limit) and self.time_limit > 0):
-            raise InvalidInputError(f"time_limit must be a finite number > 0, got {self.time_limit!r}")
+        for name in ("time_limit", "optimize_time_limit"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise InvalidInputError(f"{name} must be a finite number > 0, got {v!r}")
         for name in ("tau_levels", "planner_iterations", "sample_points", "planner_attempts"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (1 if name != "planner_attempts"
@@ -203,8 +208,10 @@ def _plan_pair(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, 
         log.info("planner path not certified (%s): %s", source, cert.reason)
         return None
     witness = _make_witness(design, point, a, b, r.path, cert, source, False)
-    if budget.optimize:
-        o = optimize_path(design, r.path, objective="length")
+    if budget.optimize and deadline - time.perf_counter() < budget.optimize_time_limit:
+        stats["optimization"] = {"status": "skipped: less than optimize_time_limit left", "success": False}
+    elif budget.optimize:
+        o = optimize_path(design, r.path, objective="length", time_limit=budget.optimize_time_limit)
         stats["optimization"] = {"status": o.status, "success": o.success, "iterations": o.iterations,
                                  "n_waypoints": o.n_waypoints}
         stats["optimization_time"] = o.solve_time

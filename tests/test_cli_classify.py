@@ -61,16 +61,18 @@ def test_bad_single_design(args, message, capsys):
 
 def test_csv_batch_keeps_going(tmp_path, capsys):
     f = tmp_path / "designs.csv"
-    f.write_text("d2,d3,d4,r2\n1,2,1.5,1\n1,x,2,3\n1,3,4,3\n\n1,2,2\n1,2,nan,1\n2,4,3,0\n1,2,-1,1\n")
+    f.write_text("d2,d3,d4,r2\n1,2,1.5,1\n1,x,2,3\n1,3,4,3\n\n1,2,2\n1,2,nan,1\n2,4,3,0\n1,2,-1,1\n1,2,1,5,1\n")
     status, out, _ = run_cli(["classify", "--csv", str(f), "--json"], capsys)
     rows = [json.loads(line) for line in out.splitlines()]
     assert status == 1
-    assert len(rows) == 8
+    assert len(rows) == 9
     assert rows[0]["numeric"]["domain"] == 2 and rows[2]["numeric"]["domain"] == 3
     assert rows[1] == {"row": 2, "error": "d3 must be a number, got 'x'"}
     assert rows[3]["row"] == 4 and rows[4]["row"] == 5 and rows[5]["row"] == 6
     assert rows[6]["analytic"]["on_surface"] == "r2" and rows[6]["agree"] is False  # r2 = 0: explicit verdict
     assert rows[7] == {"row": 8, "error": "d4 must be > 0, got -1.0"}
+    # a decimal comma splits a field: one field too many is an error, not a silently shifted design
+    assert rows[8] == {"row": 9, "error": "expected 4 fields, got 5"}
 
 
 def test_csv_all_good_exits_zero(tmp_path, capsys):

@@ -63,6 +63,28 @@ def test_near_a_cusp_tiny_eps_is_handled_by_scaling():
     assert certify_path(design, o.path, point=w.point, max_step=0.1).certified
 
 
+def test_automatic_waypoints_are_capped_near_a_cusp():
+    # a certified planner path of 2 mrad, 1.2e-5 below C4, whose ends have |det| ~ 1e-12: the
+    # certifiable-step metric asks for ~1855 waypoints; beyond 1024 IPOPT's iterations took
+    # seconds each (250 s for 50), so the automatic N stops at the largest cached size
+    design = Design(d3=0.7175938526256714, d4=1.0843029541896019, r2=0.3199120349359847)
+    path = np.array([[-0.8475824251944246, -3.1386179780705987, 2.2940120661693335],
+                     [-0.8475888404719316, -3.14064774460863, 2.2940031261619556]])
+    assert certify_path(design, path).certified
+    o = optimize_path(design, path, time_limit=5.0)
+    assert o.n_waypoints == 1024
+    if o.success:
+        assert certify_path(design, o.path).certified
+    else:
+        assert np.array_equal(o.path, o.initial_path)
+
+
+def test_wall_time_cap_is_a_typed_failure(planned):
+    o = optimize_path(FIG2A, planned.path, n_waypoints=1024, time_limit=1e-6)
+    assert not o.success and "WallTime" in o.status
+    assert np.array_equal(o.path, o.initial_path)
+
+
 def test_failures_keep_the_unoptimised_path(planned):
     o = optimize_path(FIG2A, planned.path, n_waypoints=3)
     assert not o.success and o.status == "STEP_BOUND_INFEASIBLE"
@@ -83,7 +105,7 @@ def test_same_input_same_output(planned):
 
 @pytest.mark.parametrize("kwargs", [dict(objective="fastest"), dict(eps=0.0), dict(eps=-1.0), dict(max_step=0.0),
                                     dict(n_waypoints=2), dict(n_waypoints=10.5), dict(max_iter=0),
-                                    dict(eps=True)])
+                                    dict(eps=True), dict(time_limit=0.0), dict(time_limit=float("nan"))])
 def test_bad_arguments(planned, kwargs):
     with pytest.raises(InvalidInputError):
         optimize_path(FIG2A, planned.path, **kwargs)

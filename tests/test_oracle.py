@@ -92,6 +92,13 @@ def test_time_limit_gives_inconclusive_not_a_wrong_verdict():
     assert "time limit" in r.evidence["reason"]
 
 
+def test_optimisation_is_skipped_when_its_time_cap_does_not_fit():
+    r = cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), budget=OracleBudget(time_limit=5.0, optimize_time_limit=4.99))
+    assert r.verdict == "cuspidal" and not r.witness.optimized
+    assert r.evidence["search"]["optimization"]["status"].startswith("skipped")
+    _check_witness(Design(d3=2.0, d4=1.5, r2=1.0), r.witness)
+
+
 def test_bad_inputs():
     with pytest.raises(DegenerateDesignError):
         cuspidality_oracle(Design(d3=2.0, d4=1.0, r2=0.0))
@@ -101,7 +108,8 @@ def test_bad_inputs():
         cuspidality_oracle(HARD[0], budget=5.0)
     with pytest.raises(InvalidInputError):
         cuspidality_oracle((2.0, 1.0, 1.0))
-    for bad in (dict(time_limit=0.0), dict(tau_levels=0), dict(sample_points=True), dict(planner_iterations=1.5)):
+    for bad in (dict(time_limit=0.0), dict(tau_levels=0), dict(sample_points=True), dict(planner_iterations=1.5),
+                dict(optimize_time_limit=-1.0), dict(optimize_time_limit=float("inf")), dict(time_limit=True)):
         with pytest.raises(InvalidInputError):
             OracleBudget(**bad)
 
