@@ -6,7 +6,7 @@ r2 in (0.05, 3) and d3 in the range where the surface exists; the oracle's
 verdict (default budget, seed 0) against condition (7) (``kinematics.surfaces``).
 Prints one line per design with ``--verbose`` and a table per band: verdicts,
 wrong verdicts, the smallest distance between two cusps (half-section, d2
-units) and the oracle time. Exit status 1 if any verdict is wrong
+units) and the oracle time; then each inconclusive design. Exit status 1 if any verdict is wrong
 (inconclusive is not wrong: it is the oracle saying it could not decide).
 
     python docs/oracle_near_surfaces.py [--seed 7] [--per-band 12] [--verbose]
@@ -72,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     rng = np.random.default_rng(args.seed)
     header = (f"{'band':<5} {'rel. distance':<15} {'n':>3} {'cusp.':>5} {'noncusp.':>8} {'inconcl.':>8} "
               f"{'wrong':>5} {'min cusp gap':>12} {'median s':>8} {'max s':>6}")
-    rows, wrong_total = [], 0
+    rows, wrong_total, undecided = [], 0, []
     for surface, side, lo, hi, d3_range in BANDS:
         verdicts, times, gaps, wrong = [], [], [], 0
         for design, rel in band_designs(rng, surface, side, lo, hi, d3_range, args.per_band):
@@ -84,9 +84,12 @@ def main(argv: list[str] | None = None) -> int:
             wrong += bad
             verdicts.append(r.verdict)
             gaps.append(_min_cusp_distance(r.evidence["cusp_points"]))
+            line = (f"{surface}{'+' if side > 0 else '-'} rel={rel:.2e} {design!r} cusp gap={gaps[-1]:.1e}: "
+                    f"cuspidal={truth} -> {r.verdict}{' WRONG' if bad else ''} ({times[-1]:.2f} s)")
+            if r.verdict == "inconclusive":
+                undecided.append(line)
             if args.verbose:
-                print(f"{surface}{'+' if side > 0 else '-'} rel={rel:.2e} {design!r} "
-                      f"cuspidal={truth} -> {r.verdict}{' WRONG' if bad else ''} ({times[-1]:.2f} s)", flush=True)
+                print(line, flush=True)
         finite = [g for g in gaps if np.isfinite(g)]
         rows.append(f"{surface + ('+' if side > 0 else '-'):<5} {f'{lo:.0e}..{hi:.0e}':<15} {len(verdicts):>3} "
                     f"{verdicts.count('cuspidal'):>5} {verdicts.count('noncuspidal'):>8} "
@@ -96,7 +99,9 @@ def main(argv: list[str] | None = None) -> int:
         wrong_total += wrong
     print(header)
     print("\n".join(rows))
-    print(f"wrong verdicts: {wrong_total}")
+    print(f"wrong verdicts: {wrong_total}; inconclusive: {len(undecided)}")
+    for line in undecided:
+        print("  inconclusive:", line)
     return 1 if wrong_total else 0
 
 
