@@ -109,7 +109,7 @@ def _c2(design: Design) -> float:
     return float(amp @ np.sum(freq**2, axis=1)) * (1 + 1e-12)
 
 
-@functools.lru_cache(maxsize=32)
+@functools.lru_cache(maxsize=64)
 def _problem(n: int, objective: str, max_iter: int, time_limit: float):
     """CasADi function (Y0, t0, Xref, qa, qb, prm) -> (X, t) for N = n.
 
