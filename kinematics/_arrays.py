@@ -8,9 +8,14 @@ from .errors import InvalidInputError
 
 
 def as_triples(name: str, value: object) -> np.ndarray:
-    """Convert ``value`` to a float array of shape (..., 3) with finite entries."""
+    """Convert ``value`` to a float array of shape (..., 3) with finite entries.
+
+    float64, except that a ``np.longdouble`` array stays extended precision (the
+    certification evaluates residuals in it, :mod:`planning.certify`).
+    """
+    dtype = np.longdouble if getattr(value, "dtype", None) == np.longdouble else float
     try:
-        a = np.asarray(value, dtype=float)
+        a = np.asarray(value, dtype=dtype)
     except (TypeError, ValueError):
         raise InvalidInputError(f"{name} must be an array of numbers with shape (..., 3), got {value!r}") from None
     if a.ndim == 0 or a.shape[-1] != 3:

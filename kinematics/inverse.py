@@ -154,29 +154,39 @@ def _configurations(design: Design, p: np.ndarray, t3: np.ndarray) -> np.ndarray
     return np.stack([t1, t2, t3], axis=-1)
 
 
+def _residual(design: Design, q: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """target - FK(q) evaluated in extended precision (np.longdouble), and its norm (float64)."""
+    r = target.astype(np.longdouble) - forward_kinematics(design, q.astype(np.longdouble))
+    return r.astype(float), np.sqrt(np.sum(r * r, axis=-1)).astype(float)
+
+
 def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> np.ndarray:
     """Gauss-Newton steps q += pinv(J) (p - FK(q)) on the full FK, kept only where they help.
 
     The closed form is exact up to the accuracy of theta3; near multiple roots
     (singular points, d3 = d4 with theta3 = pi) that accuracy is ~sqrt(eps),
-    and these steps (pseudo-inverse, so singular J is fine) recover it.
+    and these steps (pseudo-inverse, so singular J is fine) recover it. The
+    residual is evaluated in extended precision (mixed-precision iterative
+    refinement), so the result is the float64 configuration closest to a
+    solution, not only one within float64 rounding of the point: the
+    certification's Newton-Kantorovich radii (:mod:`planning.certify`) need it
+    near singularities.
     """
-    qq = np.where(used[..., None], q, 0.0)
-    target = p[:, None, :]
-    res = np.linalg.norm(forward_kinematics(design, qq) - target, axis=-1)
+    qq = _wrap(np.where(used[..., None], q, 0.0))  # wrapped first: wrapping rounds
+    target = np.broadcast_to(p[:, None, :], qq.shape)
+    r, res = _residual(design, qq, target)
     for _ in range(_GN_STEPS):
-        if not np.any(used & (res > 1e-13 * design.reach)):
-            break
-        r = target - forward_kinematics(design, qq)
         dq = np.einsum("...ij,...j->...i", np.linalg.pinv(jacobian(design, qq), rcond=1e-12), r)
         trial = qq + np.clip(dq, -1e-3, 1e-3)
-        res_t = np.linalg.norm(forward_kinematics(design, trial) - target, axis=-1)
-        better = res_t < res
+        r_t, res_t = _residual(design, trial, target)
+        better = used & (res_t < res)
+        if not np.any(better):
+            break
         qq = np.where(better[..., None], trial, qq)
+        r = np.where(better[..., None], r_t, r)
         res = np.where(better, res_t, res)
-    qq[..., 0] = _wrap(qq[..., 0])
-    qq[..., 1] = _wrap(qq[..., 1])
-    qq[..., 2] = _wrap(qq[..., 2])
+    outside = (qq < -np.pi) | (qq >= np.pi)  # a step across +-pi (rare)
+    qq = np.where(outside, _wrap(qq), qq)
     return np.where(used[..., None], qq, np.nan)
 
 
@@ -205,7 +215,8 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     P = np.stack([(a2 + 1j * b2) / 2, (a1 + 1j * b1) / 2, a0 + 0j, (a1 - 1j * b1) / 2, (a2 - 1j * b2) / 2], axis=-1)
     scale = np.sum(np.abs(c), axis=-1)
     lead = P[:, 4]
-    if np.any(np.abs(lead) <= 1e-14 * scale):
+    # the leading coefficient (a2 - i b2) / 2 depends on the design only
+    if abs(d3**2 - r2**2 - d2**2) + abs(2 * d3 * r2) <= 1e-14 * (d2**2 + d3**2 + r2**2):
         # r2 = 0 and d3 = d2: f has degree < 2 and the companion matrix below is undefined.
         raise DegenerateDesignError(
             "inverse kinematics is undefined for r2 = 0 with d3 = d2 (non-generic design); got "
@@ -223,6 +234,20 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
         step = np.where(np.abs(f1) > 1e-300, f0 / np.where(f1 == 0, 1.0, f1), 0.0)
         t = t - np.clip(step, -0.1, 0.1)
     ok = cand & (np.abs(_f(c[:, None, :], t)) <= _TOL_F * scale[:, None])
+    # a double root (a point on WS1 or WS2) splits numerically into a complex pair (or two close
+    # real roots) where f' ~ 0 and the Newton steps on f wander off: take the stationary point
+    # of f next to the eigenvalue instead (Newton on f'), accepted on the same test
+    retry = cand & ~ok
+    if np.any(retry):
+        ts = np.where(retry, np.angle(w), 0.0)
+        for _ in range(_NEWTON_STEPS):
+            f1 = _f(c[:, None, :], ts, 1)
+            f2 = _f(c[:, None, :], ts, 2)
+            step = np.where(np.abs(f2) > 1e-300, f1 / np.where(f2 == 0, 1.0, f2), 0.0)
+            ts = ts - np.clip(step, -0.1, 0.1)
+        ok_s = retry & (np.abs(_f(c[:, None, :], ts)) <= _TOL_F * scale[:, None])
+        t = np.where(ok_s, ts, t)
+        ok = ok | ok_s
     t = np.where(ok, _wrap(t), np.inf)
     t.sort(axis=-1)
     valid = np.isfinite(t)

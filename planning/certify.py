@@ -42,6 +42,26 @@ quadratically, so a segment whose ends have ``s det >= eps`` needs no
 bisection at all when ``|Delta|^2 < 8 eps / C2`` with ``C2 = sum_j A_j |k_j|^2``
 (:func:`certified_step`): the step bound of :mod:`planning.optimize`.
 
+The ends
+--------
+"Two distinct IK solutions of one point" is proven, not read off a
+tolerance: near a singularity, a configuration moved by 1e-6 rad along the
+null direction of J reaches the same point to 1e-11, so |FK(a) - FK(b)| small
+and |a - b| > 1e-6 do not make a and b two solutions. With ``p`` the target
+(FK of the start, in extended precision), each end q gets a Newton-Kantorovich radius:
+``beta = 1 / sigma_min(J(q))``, ``eta = beta (|FK(q) - p| + rounding)``, ``L``
+a Lipschitz constant of J (:func:`jacobian_lipschitz`); if
+``h = beta L eta <= 1/2`` an exact solution of FK = p lies within
+``r = 2 eta`` of q (:func:`end_radius`). The residual is evaluated in
+``np.longdouble``; a float64 goal is at best ~1e-16 |J| from an exact
+solution (the IK returns the closest float64 configurations), so this proves
+ends whose sigma_min(J) is above about ``sqrt(2 L 1e-16)``, a few 1e-8 for
+unit lengths: ends closer to a singularity are not certified. The ends are distinct solutions when
+their distance modulo 2 pi exceeds ``r_start + r_goal`` (and ``TOL_DISTINCT``),
+and the short segments from each exact solution to its end keep the sign of
+det(J) when ``|det(q)| > M1 r`` (``M1 = sum_j A_j |k_j|`` bounds the gradient of
+det): the path, extended by them, is then an exact nonsingular posture change.
+
 Rounding: every computed value of ``s f`` is lowered by an allowance
 ``64 u (1 + max|q|) (sum_j A_j) (1 + sum_j |k_j|)`` (u the unit roundoff),
 which dominates the floating-point error of evaluating det at a rounded point
@@ -56,7 +76,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kinematics import Design, det_jacobian, forward_kinematics
+from kinematics import Design, det_jacobian, forward_kinematics, jacobian
 from kinematics.errors import InvalidInputError
 
 __all__ = [
@@ -67,6 +87,8 @@ __all__ = [
     "certify_segments",
     "det_terms",
     "derivative_bound",
+    "end_radius",
+    "jacobian_lipschitz",
     "wrap_angle",
 ]
 
@@ -151,6 +173,52 @@ def _rounding_allowance(design: Design, qmax: float) -> float:
     return 64 * _UNIT_ROUNDOFF * (1.0 + qmax) * float(amp.sum()) * (1.0 + float(np.abs(freq).sum()))
 
 
+def jacobian_lipschitz(design: Design) -> float:
+    """L with ||J(x) - J(y)|| <= L |x - y| (2-norms, rad), everywhere.
+
+    FK = Rz(theta1) g(theta2, theta3), g = (u, v, z) (:mod:`kinematics.forward`), so for a
+    unit direction h = (h1, h') ``|D2 FK[h, h]| <= |D2 g[h', h']| + 2 |h1| |Dg h'| + h1^2 |(u, v)|``
+    with ``|D2 g[h', h']| <= (d3 + 2 d4) |h'|^2``, ``|Dg h'| <= c |h'|``,
+    ``c = sqrt((d3 + d4)^2 + d4^2)``, ``|(u, v)| <= R = sqrt((d2 + d3 + d4)^2 + (|r2| + d4)^2)``;
+    hence ``|D2 FK[h, h]| <=`` the largest eigenvalue of ``[[R, c], [c, d3 + 2 d4]]``, which
+    bounds ``|D2 FK[h, k]|`` too (polarisation) and so the Lipschitz constant of J.
+    """
+    d2, d3, d4, r2 = design.lengths
+    R = float(np.hypot(d2 + d3 + d4, abs(r2) + d4))
+    c = float(np.hypot(d3 + d4, d4))
+    b = d3 + 2 * d4
+    return float(0.5 * (R + b) + np.hypot(0.5 * (R - b), c)) * (1 + 1e-12)
+
+
+def end_radius(design: Design, q: object, target: object) -> np.ndarray:
+    """Newton-Kantorovich radius (rad) of a ball around q holding an exact solution of FK = target.
+
+    Parameters
+    ----------
+    q : array_like (..., 3), rad; target : array_like (..., 3), design unit (broadcast; may be
+        np.longdouble, e.g. FK of a configuration evaluated in extended precision)
+
+    Returns
+    -------
+    ndarray (...): ``2 eta`` where ``h = beta L eta <= 1/2`` (module docstring, "The ends"),
+    ``inf`` where the theorem does not apply (J too close to singular for the residual).
+    """
+    q = np.asarray(q, dtype=float)
+    sv = np.linalg.svd(jacobian(design, q), compute_uv=False)  # (..., 3), descending
+    smin = sv[..., -1] - 16 * _UNIT_ROUNDOFF * sv[..., 0]  # lowered by the SVD's rounding error
+    beta = np.where(smin > 0, 1.0 / np.where(smin > 0, smin, 1.0), np.inf)
+    # the residual in extended precision: |FK(q)| <= d2 + d3 + d4 + |r2| and each evaluation
+    # errs by a few of its ulps, so the allowance is 64 ulps of that (in np.longdouble)
+    diff = forward_kinematics(design, q.astype(np.longdouble)) - np.asarray(target, dtype=np.longdouble)
+    residual = np.sqrt(np.sum(diff * diff, axis=-1)).astype(float)
+    u = float(np.finfo(np.longdouble).eps) / 2
+    eta = beta * (residual + 64 * u * (design.d2 + design.d3 + design.d4 + abs(design.r2)))
+    L = jacobian_lipschitz(design)
+    with np.errstate(invalid="ignore"):
+        ok = beta * L * eta <= 0.5
+    return np.where(ok, 2.0 * eta, np.inf)
+
+
 @dataclass(frozen=True)
 class SegmentCertificate:
     """Per-segment outcome of :func:`certify_segments`; every field has shape (m,).
@@ -190,6 +258,9 @@ def certify_segments(design: Design, a: object, b: object, sign: object, *, max_
         raise InvalidInputError(f"a and b must both have shape (m, 3), got {a.shape} and {b.shape}")
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
         raise InvalidInputError("segment ends must be finite")
+    for name, v, low in (("max_depth", max_depth, 0), ("max_work", max_work, 1)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
+            raise InvalidInputError(f"{name} must be an integer >= {low}, got {v!r}")
     m = a.shape[0]
     s = np.broadcast_to(np.asarray(sign, dtype=float), (m,)).copy()
     if not np.all(np.isin(s, (-1.0, 1.0))):
@@ -261,7 +332,9 @@ class Certificate:
         Smallest |det J| at the waypoints and at every bisection point examined.
     endpoints_ok : bool, the ends reach one point and are distinct solutions
     same_point : bool; point_gap : float, |FK(q_0) - FK(q_end)| (design unit)
-    distinct : bool, q_0 != q_end modulo 2 pi
+    distinct : bool, q_0 and q_end are proven to be near two different exact solutions
+        (module docstring, "The ends")
+    end_radii : (float, float), Newton-Kantorovich radii of the two ends (rad; inf: not proven)
     point_ok : bool, FK(q_0) equals the given point (True when none is given)
     steps_ok : bool, every step <= max_step (True when max_step is None)
     max_step_taken : float, largest Euclidean step between waypoints (rad)
@@ -286,6 +359,7 @@ class Certificate:
     intervals: int
     crossing_segments: list[int] = field(default_factory=list)
     uncertified_segments: list[int] = field(default_factory=list)
+    end_radii: tuple[float, float] = (float("inf"), float("inf"))
 
     def as_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -322,22 +396,37 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
     Certificate (never raises for a path that merely fails; raises
     InvalidInputError for malformed arguments).
     """
+    if not isinstance(design, Design):
+        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
     p = as_path(path)
     if sign is not None and sign not in (1, -1):
         raise InvalidInputError(f"sign must be +1, -1 or None, got {sign!r}")
-    d_end = det_jacobian(design, p[[0, -1]])
+    if max_step is not None and (isinstance(max_step, bool) or not isinstance(max_step, (int, float, np.floating))
+                                 or not (np.isfinite(max_step) and max_step > 0)):
+        raise InvalidInputError(f"max_step must be a finite number > 0 or None, got {max_step!r}")
+    pt = None
+    if point is not None:
+        try:
+            pt = np.asarray(point, dtype=float)
+        except (TypeError, ValueError):
+            pt = None
+        if pt is None or pt.shape != (3,) or not np.all(np.isfinite(pt)):
+            raise InvalidInputError(f"point must be 3 finite numbers, got {point!r}")
+    ends = p[[0, -1]]
+    d_end = det_jacobian(design, ends)
     s = int(sign) if sign is not None else int(np.sign(d_end[0]))
-    fk = forward_kinematics(design, p[[0, -1]])
+    fk = forward_kinematics(design, ends)
     gap = float(np.linalg.norm(fk[0] - fk[1]))
     tol_pt = TOL_SAME_POINT * design.reach
     same_point = gap <= tol_pt
-    distinct = bool(np.max(np.abs(wrap_angle(p[-1] - p[0]))) > TOL_DISTINCT)
-    point_ok = True
-    if point is not None:
-        pt = np.asarray(point, dtype=float)
-        if pt.shape != (3,) or not np.all(np.isfinite(pt)):
-            raise InvalidInputError(f"point must be 3 finite numbers, got {point!r}")
-        point_ok = bool(np.linalg.norm(fk[0] - pt) <= tol_pt)
+    point_ok = pt is None or bool(np.linalg.norm(fk[0] - pt) <= tol_pt)
+    # the exact point of the start (extended precision): the start solves it, the goal nearly
+    radii = end_radius(design, ends, forward_kinematics(design, ends[0].astype(np.longdouble)))
+    amp, freq, _ = det_terms(design)
+    m1 = float(amp @ np.linalg.norm(freq, axis=1)) * (1 + 1e-12)
+    separation = float(np.linalg.norm(wrap_angle(ends[1] - ends[0])))
+    distinct = bool(np.all(np.isfinite(radii)) and separation > max(TOL_DISTINCT, float(radii.sum()))
+                    and np.all(np.abs(d_end) > m1 * radii))
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
     max_taken = float(steps.max())
     steps_ok = True if max_step is None else bool(max_taken <= max_step * (1 + 1e-12))
@@ -363,7 +452,8 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
     elif not same_point:
         reason = f"the ends reach different points (gap {gap:.3g} > {tol_pt:.3g})"
     elif not distinct:
-        reason = "the ends are the same configuration modulo 2 pi"
+        reason = (f"the ends are not proven to be two distinct IK solutions (distance {separation:.3g} rad "
+                  f"modulo 2 pi; Newton-Kantorovich radii {radii[0]:.3g}, {radii[1]:.3g})")
     elif not point_ok:
         reason = "the ends do not reach the given point"
     elif not steps_ok:
@@ -379,4 +469,5 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
         max_step_taken=max_taken, segments=len(steps),
         intervals=int(seg.intervals.sum()) if seg is not None else 0,
         crossing_segments=crossing, uncertified_segments=unc,
+        end_radii=(float(radii[0]), float(radii[1])),
     )

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinematics import Design, InvalidInputError, det_jacobian, solve_point
+from kinematics import Design, InvalidInputError, det_jacobian, forward_kinematics, jacobian, solve_point
 from kinematics.singularities import branch_theta3
 from planning.certify import (
     certified_step,
@@ -13,6 +13,8 @@ from planning.certify import (
     certify_segments,
     derivative_bound,
     det_terms,
+    end_radius,
+    jacobian_lipschitz,
 )
 
 from .conftest import designs
@@ -158,9 +160,49 @@ def test_bad_paths(bad):
 
 def test_bad_arguments():
     path = np.zeros((2, 3))
+    for kwargs in (dict(sign=2), dict(point=[1, 2]), dict(point="xyz"), dict(max_step=float("nan")),
+                   dict(max_step=-1.0)):
+        with pytest.raises(InvalidInputError):
+            certify_path(FIG2A, path, **kwargs)
     with pytest.raises(InvalidInputError):
-        certify_path(FIG2A, path, sign=2)
-    with pytest.raises(InvalidInputError):
-        certify_path(FIG2A, path, point=[1, 2])
+        certify_path(None, path)
     with pytest.raises(InvalidInputError):
         certify_segments(FIG2A, np.zeros((2, 3)), np.zeros((3, 3)), 1)
+    for kwargs in (dict(max_depth=-1), dict(max_depth=2.5), dict(max_work=0)):
+        with pytest.raises(InvalidInputError):
+            certify_segments(FIG2A, np.zeros((1, 3)), np.ones((1, 3)), 1, **kwargs)
+
+
+def test_rejects_one_solution_moved_along_the_null_direction():
+    # near det = 0 a configuration moved 3e-6 rad along the null vector of J reaches the same
+    # point to 2e-11 (within the same-point tolerance) and det keeps its sign: it is not a
+    # second IK solution, and the Newton-Kantorovich radius of the moved end says so
+    q0 = np.array([0.3, -2.3985602956058827, 1.0])
+    v = np.linalg.svd(jacobian(FIG2A, q0))[2][-1]
+    path = np.stack([q0, q0 + 3e-6 * v / np.max(np.abs(v))])
+    gap = np.linalg.norm(np.diff(forward_kinematics(FIG2A, path), axis=0))
+    assert gap < 1e-9 * FIG2A.reach and abs(det_jacobian(FIG2A, q0)) < 1e-4
+    cert = certify_path(FIG2A, path)
+    assert not cert.certified and not cert.distinct and cert.same_point
+    assert "not proven to be two distinct IK solutions" in cert.reason
+
+
+@settings(max_examples=30, deadline=None)
+@given(designs(), st.integers(0, 2**32 - 1))
+def test_jacobian_lipschitz_bounds_the_second_derivative(design, seed):
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(-4, 4, size=(200, 3))
+    h = rng.normal(size=(200, 3))
+    h /= np.linalg.norm(h, axis=1)[:, None]
+    e = 1e-5
+    second = (jacobian(design, q + e * h) - jacobian(design, q - e * h)) / (2 * e)  # D2 FK[h, .]
+    assert np.linalg.norm(second, ord=2, axis=(1, 2)).max() <= jacobian_lipschitz(design) * (1 + 1e-6)
+
+
+def test_end_radius_is_small_for_ik_solutions_and_infinite_near_singular_ones():
+    point = np.array([2.5, 0.3, 0.1])
+    Q = solve_point(FIG2A, point)
+    r = end_radius(FIG2A, Q, point)
+    assert np.all(r < 1e-12)
+    q = np.array([0.0, 0.8, float(branch_theta3(FIG2A, 0.8, "S1"))])  # on S1: J singular
+    assert np.isinf(end_radius(FIG2A, q, forward_kinematics(FIG2A, q)))

@@ -17,6 +17,7 @@ from kinematics import (
     solve_point,
 )
 from kinematics.cusps import find_cusps
+from kinematics.inverse import TOL_FK
 from kinematics.singularities import branch_theta3
 
 from .conftest import TOL_ROUND_TRIP, designs
@@ -73,11 +74,34 @@ def test_double_root_on_singular_curve():
         assert _angle_diff(sol.q[k], q).max() < 1e-5
 
 
+def test_points_on_the_boundaries_are_reachable():
+    # FK of configurations on S1 and S2 lies on WS1 / WS2 up to rounding: the IK must find it
+    # (a double root that rounding may split into a complex pair), with residual within TOL_FK
+    rng = np.random.default_rng(11)
+    for _ in range(40):
+        d = Design(d3=rng.uniform(0.05, 5), d4=rng.uniform(0.05, 6), r2=rng.uniform(0.02, 3) * rng.choice([-1, 1]))
+        t2 = rng.uniform(-np.pi, np.pi, 100)
+        for branch in ("S1", "S2"):
+            q = np.stack([rng.uniform(-np.pi, np.pi, 100), t2, branch_theta3(d, t2, branch)], axis=-1)
+            p = forward_kinematics(d, q)
+            sol = inverse_kinematics(d, p)
+            assert np.all(sol.count >= 1), (d, branch, q[sol.count == 0])
+            used = sol.multiplicity > 0
+            res = np.linalg.norm(forward_kinematics(d, np.nan_to_num(sol.q)) - p[:, None, :], axis=-1)
+            assert np.all(res[used] <= TOL_FK * d.reach)
+
+
 def test_triple_root_at_cusp():
     d = Design(d3=2, d4=1.5, r2=1)
     for cusp in find_cusps(d):
         sol = inverse_kinematics(d, forward_kinematics(d, cusp.q))
         assert 3 in sol.multiplicity.tolist(), sol.multiplicity
+
+
+def test_far_points_do_not_spoil_the_batch():
+    d = Design(d3=2, d4=1.5, r2=1)
+    sol = inverse_kinematics(d, [[2.5, 0.3, 0.1], [1e4, 0.0, 0.0], [1e12, 5.0, -3.0]])
+    assert sol.count.tolist()[1:] == [0, 0] and sol.count[0] in (2, 4)
 
 
 def test_continuum_on_joint_axes():

@@ -64,17 +64,21 @@ def test_near_a_cusp_tiny_eps_is_handled_by_scaling():
 
 
 def test_automatic_waypoints_are_capped_near_a_cusp():
-    # a certified planner path of 2 mrad, 1.2e-5 below C4, whose ends have |det| ~ 1e-12: the
-    # certifiable-step metric asks for ~1855 waypoints; beyond 1024 IPOPT's iterations took
-    # seconds each (250 s for 50), so the automatic N stops at the largest cached size
+    # a planner path of 2 mrad, 1.2e-5 below C4, whose ends have |det| ~ 1e-12 (too close to
+    # the singular set for the ends to be proven exact solutions, but det keeps its sign along
+    # it): the certifiable-step metric asks for ~1855 waypoints; beyond 1024 IPOPT's
+    # iterations took seconds each (250 s for 50), so the automatic N stops at the largest
+    # cached size
+    from planning.certify import certify_segments
+
     design = Design(d3=0.7175938526256714, d4=1.0843029541896019, r2=0.3199120349359847)
     path = np.array([[-0.8475824251944246, -3.1386179780705987, 2.2940120661693335],
                      [-0.8475888404719316, -3.14064774460863, 2.2940031261619556]])
-    assert certify_path(design, path).certified
+    assert certify_segments(design, path[:-1], path[1:], 1).certified.all()
     o = optimize_path(design, path, time_limit=5.0)
     assert o.n_waypoints == 1024
     if o.success:
-        assert certify_path(design, o.path).certified
+        assert certify_segments(design, o.path[:-1], o.path[1:], o.sign).certified.all()
     else:
         assert np.array_equal(o.path, o.initial_path)
 
