@@ -301,6 +301,8 @@ def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
     """
     if design.r2 == 0.0:
         raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
+    if int(samples) < 16:
+        raise InvalidInputError(f"samples must be >= 16, got {samples}")
     nd = design.normalized()
     d3, d4, r2 = nd.d3, nd.d4, nd.r2
     theta2 = _grid(np.array([d3]), np.array([r2]), int(samples))

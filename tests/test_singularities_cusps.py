@@ -3,8 +3,10 @@
 import numpy as np
 import pytest
 from hypothesis import given
+from hypothesis import strategies as st
 
-from kinematics import Design, DegenerateDesignError, det_jacobian, forward_kinematics, inverse_kinematics
+from kinematics import (Design, DegenerateDesignError, InvalidInputError, det_jacobian, forward_kinematics,
+                        inverse_kinematics)
 from kinematics.cusps import _grid, _kappa_f2, count_cusps, find_cusps, kappa
 from kinematics.inverse import _f, ik_coefficients
 from kinematics.singularities import branch_theta3, singular_curves
@@ -154,3 +156,101 @@ def test_max_iks_matches_brute_force_sampling(design, rng):
     sampled = inverse_kinematics(design, forward_kinematics(design, q)).count.max()
     nd = design.normalized()
     assert count_cusps([nd.d3], [nd.d4], [nd.r2]).max_iks[0] == sampled
+
+
+# -- density of the polylines (tiny r2, d3 near d2) ----------------------------------------
+
+
+@st.composite
+def near_degenerate_designs(draw) -> Design:
+    """Designs with |r2| / d2 down to 1e-6 (log-uniform), d3 / d2 anywhere or within 1e-12..1e-1 of 1."""
+    d2 = draw(st.floats(0.2, 5.0))
+    if draw(st.booleans()):
+        d3 = draw(st.floats(0.05, 5.0))
+    else:
+        d3 = 1.0 + draw(st.sampled_from([-1.0, 1.0])) * 10.0 ** draw(st.floats(-12.0, -1.0))
+    d4 = draw(st.floats(0.05, 6.0))
+    r2 = 10.0 ** draw(st.floats(-6.0, 0.5)) * draw(st.sampled_from([-1.0, 1.0]))
+    return Design(d3=d3 * d2, d4=d4 * d2, r2=r2 * d2, d2=d2)
+
+
+#: Relative slack on the documented step bounds (rounding of theta2, see singular_curves).
+_STEP_SLACK = 1e-3
+TINY_R2 = [Design(2, 1.5, 0.01), Design(2, 1.5, 0.001), Design(2, 1.5, 1e-6), Design(1, 1.5, 1e-6),
+           Design(1 + 1e-9, 0.5, -1e-6), Design(0.999, 1.5, 1e-6), Design(d3=5, d4=6, r2=2e-7, d2=0.2)]
+
+
+def _wrapped_steps(joint):
+    d = np.diff(joint, axis=0)
+    d[:, 1] = (d[:, 1] + np.pi) % (2 * np.pi) - np.pi
+    return d
+
+
+def _check_density(design, n):
+    sc = singular_curves(design, n=n)
+    bound = 4 * np.pi / (n - 1) * (1 + _STEP_SLACK)
+    for name in ("S1", "S2"):
+        joint, section = sc.joint[name], sc.section["W" + name]
+        assert joint.shape == (n, 2) and section.shape == (n, 2)
+        d = _wrapped_steps(joint)
+        assert np.all(d[:, 0] > 0)  # theta2 strictly increasing
+        assert (joint[0, 0], joint[-1, 0]) == (-np.pi, np.pi)
+        assert np.abs(d).sum(axis=1).max() <= bound  # L1, hence also Euclidean, joint-space step
+        assert np.hypot(*np.diff(section, axis=0).T).max() <= bound * design.reach
+        assert np.allclose(section[0], section[-1], rtol=0, atol=1e-12 * design.reach)  # closed image
+    assert np.array_equal(sc.joint["S1"][:, 0], sc.joint["S2"][:, 0])
+
+
+@given(near_degenerate_designs(), st.sampled_from([16, 17, 256, 257, 2049]))
+def test_polyline_steps_are_bounded(design, n):
+    _check_density(design, n)
+
+
+@pytest.mark.parametrize("design", TINY_R2)
+@pytest.mark.parametrize("n", [16, 1025, 2049, 20001])
+def test_polyline_steps_are_bounded_for_tiny_r2(design, n):
+    _check_density(design, n)
+
+
+@pytest.mark.parametrize("design", TINY_R2[:3])
+def test_tiny_r2_regression(design):
+    """Uniform theta2 sampling gave WS1 steps of 0.26 (r2 = 0.01) and 0.56 (r2 <= 0.001) x reach at n = 2049."""
+    sc = singular_curves(design)
+    for name in ("S1", "S2"):
+        assert np.abs(_wrapped_steps(sc.joint[name])[:, 1]).max() < 0.01
+        assert np.hypot(*np.diff(sc.section["W" + name], axis=0).T).max() < 0.01 * design.reach
+
+
+@given(near_degenerate_designs(), st.sampled_from([17, 256, 1025]))
+def test_near_degenerate_curves_are_singular_and_closed(design, n):
+    """det(J) vanishes at every sample, relative to its scale d4 (d3 + d4) hypot(d2 + d3, r2) >= max |det J|."""
+    sc = singular_curves(design, n=n)
+    scale = design.d4 * (design.d3 + design.d4) * np.hypot(design.d2 + design.d3, design.r2)
+    for name in ("S1", "S2"):
+        t2, t3 = sc.joint[name].T
+        q = np.stack([np.zeros_like(t2), t2, t3], axis=-1)
+        assert np.abs(det_jacobian(design, q)).max() <= 1e-12 * scale
+        assert t3[0] == t3[-1]  # theta2 = -pi and pi: the same configuration
+
+
+def test_theta2_grid_is_symmetric():
+    """theta2 samples are exactly mirror symmetric; theta2 = 0 (|OP| = reach on WS2) is one for odd n."""
+    for n in (16, 17, 1025):
+        t2 = singular_curves(Design(2, 1.5, 1e-3), n=n).joint["S2"][:, 0]
+        assert np.array_equal(t2, -t2[::-1])
+        assert (0.0 in t2) == (n % 2 == 1)
+
+
+def test_singular_curves_validation():
+    with pytest.raises(InvalidInputError, match="n must be >= 16"):
+        singular_curves(Design(2, 1.5, 1), n=15)
+    with pytest.raises(DegenerateDesignError):
+        singular_curves(Design(2, 1.5, 0), n=64)
+
+
+@pytest.mark.parametrize("samples", [0, -3, 15])
+def test_find_cusps_validates_samples(samples):
+    with pytest.raises(InvalidInputError, match="samples must be >= 16"):
+        find_cusps(Design(2, 1.5, 1), samples=samples)
+    with pytest.raises(InvalidInputError, match="samples must be >= 16"):
+        count_cusps([2.0], [1.5], [1.0], samples=samples)
