@@ -186,3 +186,124 @@ def test_batch_keeps_good_rows_around_bad_ones():
 def test_batch_rejects_non_numeric_input():
     with pytest.raises(InvalidInputError):
         classify_batch(["a"], [2.0], [1.5], [1.0])
+
+
+# --- accuracy against a high-precision reference, and scale invariance -------------------------
+
+#: Digits of the decimal reference. Eq. (2) as printed loses about log10(s / C1^2) digits to
+#: cancellation (up to ~42 in the sample below: d3 = 1e3, r2 = 1e-12), so 60 digits would leave
+#: only ~18; 120 leave more than 70. The conjugate form is evaluated too, as a check of the reference.
+REF_DIGITS = 120
+C1_RTOL = 1e-13
+
+
+def _decimal_surfaces(d2, d3, r2):
+    """C1..C4 of the floats d2, d3, r2 (exactly converted), in REF_DIGITS-digit decimal arithmetic.
+
+    C1 is eq. (2) as printed, with d2 restored (no normalisation, no choice of form).
+    """
+    from decimal import Decimal, localcontext
+
+    with localcontext() as ctx:
+        ctx.prec = REF_DIGITS
+        d2, d3, r2 = Decimal(float(d2)), Decimal(float(d3)), Decimal(float(r2))
+        s = d3 * d3 + r2 * r2
+        A = ((d3 + d2) ** 2 + r2 * r2).sqrt()
+        B = ((d3 - d2) ** 2 + r2 * r2).sqrt()
+        S = s * s - d2 * d2 * (d3 * d3 - r2 * r2)
+        C1 = ((s - S / (A * B)) / 2).sqrt()
+        conj = d2 * d2 * abs(d3 * r2) * (2 / (A * B * (s * A * B + S))).sqrt()
+        assert abs(C1 - conj) <= Decimal("1e-40") * conj, (d2, d3, r2)
+        C2 = d3 * A / (d2 + d3)
+        C3 = d3 * B / (d3 - d2) if d3 > d2 else None
+        C4 = d3 * B / (d2 - d3) if d3 < d2 else None
+        return [float(C1), float(C2), np.nan if C3 is None else float(C3), np.nan if C4 is None else float(C4)]
+
+
+def _reference_sample(n=1500):
+    """Seeded: d3 log-uniform in (1e-3, 1e3) d2, r2 log-uniform in (1e-12, 1e3) d2 with both signs
+    (d2 = 1); d3 within 1e-8 of d2 (d2 log-uniform in (0.1, 10), a tenth with d3 = d2); both at
+    scales 1e-150 and 1e150."""
+    rng = np.random.default_rng(20240611)
+    sign = lambda m: rng.choice([-1.0, 1.0], m)  # noqa: E731
+    d3 = 10 ** rng.uniform(-3, 3, n)
+    r2 = 10 ** rng.uniform(-12, 3, n) * sign(n)
+    d2n = 10 ** rng.uniform(-1, 1, n)
+    d3n = d2n * (1 + rng.uniform(-1e-8, 1e-8, n))
+    d3n[: n // 10] = d2n[: n // 10]
+    r2n = 10 ** rng.uniform(-12, 3, n) * sign(n) * d2n
+    groups = {"log-uniform": (np.ones(n), d3, r2), "d3~d2": (d2n, d3n, r2n)}
+    for k in (1e-150, 1e150):
+        groups[f"log-uniform x{k:g}"] = (np.full(n, k), k * d3, k * r2)
+        groups[f"d3~d2 x{k:g}"] = (k * d2n, k * d3n, k * r2n)
+    return groups
+
+
+REFERENCE_SAMPLE = _reference_sample()
+
+
+@pytest.mark.parametrize("group", list(REFERENCE_SAMPLE))
+def test_surfaces_match_a_high_precision_reference(group):
+    d2, d3, r2 = REFERENCE_SAMPLE[group]
+    ref = np.array([_decimal_surfaces(*t) for t in zip(d2, d3, r2)]).T
+    got = np.stack(list(surfaces(d2, d3, r2).values()))
+    assert np.array_equal(np.isnan(got), np.isnan(ref))
+    with np.errstate(invalid="ignore"):
+        rel = np.abs(got - ref) / ref
+    rel = np.where(np.isnan(ref), 0.0, rel)
+    worst = np.unravel_index(np.argmax(rel), rel.shape)
+    assert rel.max() <= C1_RTOL, (rel.max(), "C" + str(worst[0] + 1), d2[worst[1]], d3[worst[1]], r2[worst[1]])
+    assert np.array_equal(c1(d2, d3, r2), got[0])
+    assert np.array_equal(c2(d2, d3, r2), got[1])
+    assert np.array_equal(c3(d2, d3, r2), got[2], equal_nan=True)
+    assert np.array_equal(c4(d2, d3, r2), got[3], equal_nan=True)
+
+
+def test_c1_for_small_r2_below_d2():
+    """The conjugate form alone cancels here (relative error 4e-8, 6e-4, inf for r2 = 1e-5, 1e-7, 1e-9)."""
+    for r2 in (1e-5, 1e-7, 1e-9, 1e-12):
+        assert np.isclose(c1(1.0, 0.8, r2), _decimal_surfaces(1.0, 0.8, r2)[0], rtol=1e-15, atol=0)
+        assert int(analytic_domain(1, 0.8, 2.7, r2)[0]) == 5
+        assert not condition7(1, 0.8, 2.7, r2)
+    assert int(analytic_domain(1, 0.8, 2.7, 1e-9)[0]) == 5
+    assert classify_batch(1, 0.8, 2.7, 1e-9).numeric_domain[0] == 5
+
+
+def test_c1_limits_as_r2_vanishes():
+    """C1 -> d3 (d3 < d2), -> d2 / sqrt(2) (d3 = d2), -> 0 (d3 > d2; ~ |r2| / 3 at d3 = 2 d2)."""
+    for d2 in (1e-150, 1.0, 7.0, 1e150):
+        assert np.isclose(c1(d2, 0.5 * d2, 1e-100 * d2), 0.5 * d2, rtol=1e-15, atol=0)
+        assert np.isclose(c1(d2, d2, 1e-100 * d2), d2 / np.sqrt(2), rtol=1e-15, atol=0)
+        assert np.isclose(c1(d2, 2 * d2, 1e-100 * d2), 1e-100 * d2 / 3, rtol=1e-15, atol=0)
+        with np.errstate(invalid="ignore"):
+            at_zero = c1(d2, np.array([0.5, 1.0, 2.0]) * d2, 0.0)
+        assert at_zero[0] == 0.5 * d2 and np.isnan(at_zero[1]) and at_zero[2] == 0.0
+
+
+SCALES = [1e-300, 1e-150, 1e-60, 1e60, 1e150, 1e300]
+
+
+@pytest.mark.parametrize("k", SCALES)
+def test_analytic_domain_is_scale_invariant_at_extreme_scales(rng, k):
+    d2, d3, d4, r2 = _sweep(rng, 20_000, random_d2=True)
+    dom, on = analytic_domain(d2, d3, d4, r2)
+    dom_k, on_k = analytic_domain(k * d2, k * d3, k * d4, k * r2)
+    assert set(np.unique(dom)) == {1, 2, 3, 4, 5}
+    assert np.array_equal(dom, dom_k) and np.array_equal(on, on_k)
+    assert np.array_equal(condition7(d2, d3, d4, r2), condition7(k * d2, k * d3, k * d4, k * r2))
+    # scaling rounds d2 and d3 separately: allow for the conditioning in d3 - d2
+    rtol = 1e-13 * np.maximum(1.0, d2 / np.abs(d3 - d2))
+    S, S_k = surfaces(d2, d3, r2), surfaces(k * d2, k * d3, k * r2)
+    for name in S:
+        with np.errstate(invalid="ignore"):
+            assert np.all((np.abs(S_k[name] / k - S[name]) <= rtol * S[name]) | np.isnan(S[name])), name
+        assert np.array_equal(np.isnan(S[name]), np.isnan(S_k[name]))
+
+
+@pytest.mark.parametrize("k", SCALES)
+def test_scaled_design_keeps_its_domain(k):
+    d = Design(2.0, 1.5, 1.0)
+    assert classify(d).analytic_domain == 2
+    assert int(analytic_domain(*d.scaled(k).lengths)[0]) == 2
+    assert np.isclose(float(c1(*[v for i, v in enumerate(d.scaled(k).lengths) if i != 2])) / k,
+                      float(c1(1.0, 2.0, 1.0)), rtol=1e-15, atol=0)
