@@ -12,9 +12,16 @@ from typing import TextIO
 
 from kinematics import CuspidalError, Design
 
-__all__ = ["parse_finite", "add_design_arguments", "design_from_args", "iter_csv_designs", "run_csv_batch", "fail", "dump_json"]
+__all__ = ["OneLineParser", "parse_finite", "add_design_arguments", "design_from_args", "iter_csv_designs", "run_csv_batch", "fail", "dump_json"]
 
 CSV_COLUMNS = ("d2", "d3", "d4", "r2")
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr (exit status 2)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
 def parse_finite(text: str, label: str) -> float:

@@ -160,6 +160,11 @@ def parse_axis(name: str, text: str, *, allow_single: bool = True, positive: boo
     return Axis(name, lo, hi, n)
 
 
+#: Largest grid one command sweeps (the result arrays, ~BYTES_PER_DESIGN per design, stay in memory).
+MAX_DESIGNS = 200_000_000
+BYTES_PER_DESIGN = 40
+
+
 @dataclass(frozen=True)
 class SweepSpec:
     """A grid of designs d2 = const, d3 x d4 x r2 (each axis a range or a single value)."""
@@ -182,6 +187,9 @@ class SweepSpec:
             raise CuspidalError(f"--samples must be >= 16, got {self.samples}")
         if int(self.chunk) < 1:
             raise CuspidalError(f"--chunk must be >= 1, got {self.chunk}")
+        if self.size > MAX_DESIGNS:
+            raise CuspidalError(f"the grid has {self.size:,} designs, more than {MAX_DESIGNS:,}: its result arrays "
+                                f"(~{BYTES_PER_DESIGN} bytes per design) would not fit in memory; sweep it in parts")
 
     @property
     def shape(self) -> tuple[int, int, int]:

@@ -143,7 +143,11 @@ def summarize(result: AtlasResult) -> dict:
         },
         "transitions": trans,
         "surfaces": _surface_checks(trans),
-        "transitions_4_5": sum(t["count"] for t in trans if t["domains"] == "4|5"),
+        # neighbours in domains 4 and 5 across a single surface would mean a shared boundary;
+        # across C3 and C4 together they only straddle d3 = d2, where both surfaces diverge
+        "transitions_4_5": sum(t["count"] for t in trans if t["domains"] == "4|5" and t["surfaces"] != "C3+C4"),
+        "transitions_4_5_across_d3_eq_d2": sum(t["count"] for t in trans
+                                               if t["domains"] == "4|5" and t["surfaces"] == "C3+C4"),
         "changes_without_surface": sum(t["count"] for t in trans if t["surfaces"] == ""),
         "condition7": {
             "classified": int(classified.sum()),
@@ -203,7 +207,10 @@ def format_summary(s: dict) -> str:
         lines.append(f"{k} {c['equation']:<8} crossed alone {c['crossings_alone']:>6} times, "
                      f"{c['crossings_with_expected_pair']} as {c['expected_pair']} (paper: {c['paper_pair']}), "
                      f"other {c['crossings_other'] or 0}; {c['expected_pair']} changes not across {k} alone: {c['expected_changes_not_across_it_alone']}")
-    lines.append(f"4|5 transitions: {s['transitions_4_5']}; domain changes across no surface: {s['changes_without_surface']}")
+    lines.append(f"4|5 transitions across one surface (a shared boundary): {s['transitions_4_5']}; "
+                 f"4|5 neighbours straddling d3 = d2 (C3 and C4 crossed together, a coarse-grid artefact): "
+                 f"{s['transitions_4_5_across_d3_eq_d2']}; domain changes across no surface: "
+                 f"{s['changes_without_surface']}")
     c7 = s["condition7"]
     pr = c7["as_printed_in_eq7"]
     lines.append(f"cond (7)  vs numeric cuspidality on {c7['classified']} designs: both {c7['both']}, neither "

@@ -50,6 +50,36 @@ class DistributedBackend:
                 self.client.cancel(list(pending))
 
 
+#: Seconds to wait for an external scheduler's handshake (a silent peer would block for ever).
+CONNECT_TIMEOUT = 15.0
+
+
+def _connect(client_class, scheduler: str):
+    """A dask Client for ``scheduler``, or CuspidalError within CONNECT_TIMEOUT.
+
+    The handshake runs in a daemon thread: a peer that accepts the connection and stays
+    silent (not a dask scheduler) blocks ``Client`` past its own timeout, and a peer
+    that answers garbage makes it fail with arbitrary exceptions (a 3 EiB allocation
+    from an HTTP reply); both become one clear error.
+    """
+    outcome: dict = {}
+
+    def attempt() -> None:
+        try:
+            outcome["client"] = client_class(scheduler, timeout=10)
+        except Exception as exc:  # any failure of the foreign peer becomes the error below
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=attempt, name="dask-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_TIMEOUT)
+    if "client" in outcome:
+        return outcome["client"]
+    why = (f"{type(outcome['error']).__name__}: {outcome['error']}" if "error" in outcome
+           else f"no dask scheduler answered within {CONNECT_TIMEOUT:g} s")
+    raise CuspidalError(f"cannot connect to the dask scheduler at {scheduler!r} (is one listening there?): {why}")
+
+
 @contextmanager
 def _workers_ignore_sigint(processes: bool):
     """Start worker processes with SIGINT ignored (inherited through spawn).
@@ -107,10 +137,7 @@ def open_backend(scheduler: str | None = None, workers: int | None = None, proce
             kind = "processes" if processes else "threads"
             yield DistributedBackend(client, name=f"local dask.distributed cluster ({n} {kind})")
         return
-    try:
-        client = Client(scheduler, timeout=10)
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise CuspidalError(f"cannot connect to the dask scheduler at {scheduler!r}: {exc}") from None
+    client = _connect(Client, scheduler)
     try:
         yield DistributedBackend(client, name=f"dask.distributed scheduler {scheduler}")
     finally:

@@ -10,16 +10,16 @@ import sys
 from kinematics import CuspidalError
 
 from . import cmd_atlas, cmd_classify, cmd_oracle, cmd_posture
-from ._io import fail
+from ._io import OneLineParser, fail
 
 #: Sub-command modules; each has add_parser(subparsers) that sets ``run``.
 COMMANDS = [cmd_classify, cmd_atlas, cmd_oracle, cmd_posture]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cuspidal", description="Cuspidal orthogonal 3R manipulators toolkit")
+    parser = OneLineParser(prog="cuspidal", description="Cuspidal orthogonal 3R manipulators toolkit")
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     for module in COMMANDS:
         module.add_parser(sub)
     return parser

@@ -134,6 +134,8 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     spec = _spec(args)
     n_oracle = _int("oracle", args.oracle, 0)
+    if n_oracle > spec.size:
+        raise CuspidalError(f"--oracle {n_oracle}: the grid has only {spec.size} designs")
     seed = _int("seed", args.seed, 0)
     time_limit = None if args.oracle_time is None else _float("oracle-time", args.oracle_time, positive=True)
     workers = None if args.workers is None else _int("workers", args.workers, 1)

@@ -7,6 +7,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from cuspidal._io import OneLineParser
 from kinematics import CuspidalError, Design
 
 __all__ = ["DEFAULT_OUT", "OneLineParser", "add_budget_arguments", "budget_from_args", "build_parser",
@@ -14,13 +15,6 @@ __all__ = ["DEFAULT_OUT", "OneLineParser", "add_budget_arguments", "budget_from_
 
 #: Default output folder (relative to the working directory: run from the repository root).
 DEFAULT_OUT = Path("recordings")
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are one line on stderr (exit status 2)."""
-
-    def error(self, message: str):  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
 def _int_at_least(minimum: int, what: str) -> Callable[[str], int]:

@@ -188,6 +188,9 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
     notes: list[str] = []
     if cls.analytic_domain != nominal_domain:
         notes.append(f"the design is in domain {cls.analytic_domain}, not the scenario's domain {nominal_domain}")
+        # the title follows what is shown, not the scenario's name
+        title = (f"domain {cls.analytic_domain}: {'a' if expected else 'no'} nonsingular posture change "
+                 f"(design given to the domain-{nominal_domain} scenario)")
     oracle = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=budget.oracle_budget))
     amap = label_aspects(design, budget.aspect_resolution)
     regions = ik_count_grid(design, budget.grid)

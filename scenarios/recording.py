@@ -22,7 +22,8 @@ The 2-D views of rerun draw y downwards; the entities ``section/plane`` and
 below them is logged in its true coordinates (rho, z) and (theta2, theta3)
 and shown with z and theta3 pointing up.
 
-Log time is disabled, so the same inputs give the same recording content.
+Log time is disabled, so the same inputs give the same geometry, images and series; only the
+timings in `/info` (planner, CasADi, oracle, in ms) and rerun's own recording start time differ.
 """
 
 from __future__ import annotations

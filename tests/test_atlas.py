@@ -339,6 +339,9 @@ def test_cli_volume_writes_slices_and_volume(tmp_path, capsys):
     (["--chunk", "0"], "--chunk must be >= 1"),
     (["--samples", "8"], "--samples must be >= 16"),
     (["--workers", "2", "--scheduler", "tcp://127.0.0.1:8786"], "do not go with --scheduler"),
+    (["--d3", "0.05:4:10", "--d4", "0.05:5:10", "--oracle", "1000"], "--oracle 1000: the grid has only 100 designs"),
+    (["--d3", "0.05:4:1000000", "--d4", "0.05:5:1000000"], "more than 200,000,000"),
+    (["--bogus"], "unrecognized arguments: --bogus"),
 ])
 def test_cli_bad_input_is_one_line_and_exit_2(argv, message, capsys, tmp_path):
     try:
@@ -349,6 +352,47 @@ def test_cli_bad_input_is_one_line_and_exit_2(argv, message, capsys, tmp_path):
     assert rc == 2
     assert err.count("\n") == 1 and err.startswith("cuspidal: error: ") and message in err, err
     assert not (tmp_path / "never").exists()
+
+
+@pytest.mark.parametrize("reply", [None, b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n"])
+def test_scheduler_that_is_not_dask_is_one_clear_error(reply, capsys, tmp_path, monkeypatch):
+    # a peer that accepts and stays silent (would block dask's handshake for ever), or that
+    # answers something else (made dask allocate 3 EiB): one line, exit 2, within the timeout
+    import socket
+    import threading
+
+    from cuspidal import atlas_backends
+
+    monkeypatch.setattr(atlas_backends, "CONNECT_TIMEOUT", 2.0)
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    conns = []
+
+    def serve():
+        while True:
+            try:
+                c, _ = server.accept()
+            except OSError:
+                return
+            conns.append(c)
+            if reply:
+                c.sendall(reply)
+
+    threading.Thread(target=serve, daemon=True).start()
+    address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    try:
+        t0 = time.perf_counter()
+        rc = cli.main(["atlas", "--d3", "0.05:4:5", "--d4", "0.05:5:5", "--scheduler", address,
+                       "--out", str(tmp_path / "out"), "--no-progress"])
+        elapsed = time.perf_counter() - t0
+    finally:
+        server.close()
+        for c in conns:
+            c.close()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and elapsed < 30
+    assert err[-1].startswith("cuspidal: error: cannot connect to the dask scheduler") and "Traceback" not in err[-1]
 
 
 def test_progress_bar_counts_and_eta():
