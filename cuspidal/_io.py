@@ -12,7 +12,7 @@ from typing import TextIO
 
 from kinematics import CuspidalError, Design
 
-__all__ = ["OneLineParser", "parse_finite", "add_design_arguments", "design_from_args", "iter_csv_designs", "run_csv_batch", "fail", "dump_json"]
+__all__ = ["OneLineParser", "csv_source", "parse_finite", "add_design_arguments", "design_from_args", "iter_csv_designs", "run_csv_batch", "fail", "dump_json"]
 
 CSV_COLUMNS = ("d2", "d3", "d4", "r2")
 
@@ -38,7 +38,7 @@ def parse_finite(text: str, label: str) -> float:
 def add_design_arguments(parser: argparse.ArgumentParser, *, csv_batch: bool = True) -> None:
     """--d2 --d3 --d4 --r2 (and --csv FILE when the command runs batches)."""
     g = parser.add_argument_group("design (modified DH, any consistent length unit)")
-    g.add_argument("--d2", type=float, default=1.0, help="link length d2 (default 1, the paper's unit)")
+    g.add_argument("--d2", type=float, default=None, help="link length d2 (default 1, the paper's unit)")
     g.add_argument("--d3", type=float, help="link length d3 (> 0)")
     g.add_argument("--d4", type=float, help="link length d4 (> 0)")
     g.add_argument("--r2", type=float, help="offset r2 of joint 2 (finite; 0 is non-generic)")
@@ -50,7 +50,17 @@ def design_from_args(args: argparse.Namespace) -> Design:
     missing = [k for k in ("d3", "d4", "r2") if getattr(args, k) is None]
     if missing:
         raise CuspidalError("missing design parameter(s): " + ", ".join("--" + k for k in missing))
-    return Design(d3=args.d3, d4=args.d4, r2=args.r2, d2=args.d2)
+    return Design(d3=args.d3, d4=args.d4, r2=args.r2, d2=1.0 if args.d2 is None else args.d2)
+
+
+def csv_source(args: argparse.Namespace) -> str | None:
+    """The --csv FILE of a batch, or None; the design flags do not go with it (they would be ignored)."""
+    if getattr(args, "csv", None) is None:
+        return None
+    given = [k for k in CSV_COLUMNS if getattr(args, k) is not None]
+    if given:
+        raise CuspidalError("--csv takes the designs from the file; drop " + ", ".join("--" + k for k in given))
+    return args.csv
 
 
 def iter_csv_designs(stream: TextIO) -> Iterator[tuple[int, Design | None, str | None]]:

@@ -7,7 +7,7 @@ import argparse
 from kinematics import Design
 from kinematics.classification import Classification, classify
 
-from ._io import add_design_arguments, design_from_args, dump_json, run_csv_batch
+from ._io import add_design_arguments, csv_source, design_from_args, dump_json, run_csv_batch
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
 
@@ -39,7 +39,7 @@ def _record(design: Design) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.csv:
+    if csv_source(args) is not None:
         return run_csv_batch(args.csv, _record)
     c = classify(design_from_args(args))
     if args.json:

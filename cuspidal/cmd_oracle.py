@@ -7,7 +7,7 @@ import argparse
 from kinematics import Design
 from planning.oracle import OracleBudget, OracleResult, cuspidality_oracle
 
-from ._io import add_design_arguments, design_from_args, dump_json, run_csv_batch
+from ._io import add_design_arguments, csv_source, design_from_args, dump_json, run_csv_batch
 
 HELP = "decide empirically whether a design is cuspidal (certified posture-change witness or evidence)"
 
@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
     budget = _budget(args)
-    if args.csv:
+    if csv_source(args) is not None:
         def record(design: Design) -> dict:
             return cuspidality_oracle(design, seed=args.seed, budget=budget).as_dict()
 

@@ -27,7 +27,7 @@ import os
 import numpy as np
 
 from .cusps import DEFAULT_SAMPLES, Cusp, count_cusps, find_cusps
-from .design import Design
+from .design import Design, require_design
 from .errors import InvalidInputError
 from .surfaces import analytic_domain, surfaces
 
@@ -218,7 +218,7 @@ class Classification:
 
 def classify(design: Design, samples: int = 1024) -> Classification:
     """Numeric and analytic classification of one design, with the cusp locations."""
-    d2, d3, d4, r2 = design.lengths
+    d2, d3, d4, r2 = require_design(design).lengths
     dom_a, on = analytic_domain(d2, d3, d4, r2)
     S = {k: (None if not np.isfinite(v) else float(v)) for k, v in surfaces(d2, d3, r2).items()}
     if r2 == 0:

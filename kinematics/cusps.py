@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .design import Design
+from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidInputError
 from .forward import half_section
 from .singularities import BRANCHES
@@ -299,6 +299,7 @@ def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
 
     Sorted by boundary, then by theta2 over [-pi, pi).
     """
+    require_design(design)
     if design.r2 == 0.0:
         raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
     if int(samples) < 16:

@@ -21,9 +21,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import InvalidDesignError
+from .errors import InvalidDesignError, InvalidInputError
 
-__all__ = ["Design", "PAPER_EXAMPLES"]
+__all__ = ["Design", "PAPER_EXAMPLES", "require_design"]
 
 
 def _as_length(name: str, value: object, *, positive: bool) -> float:
@@ -96,3 +96,10 @@ PAPER_EXAMPLES: dict[str, Design] = {
     "fig2a": Design(d3=2.0, d4=1.5, r2=1.0),
     "fig2b": Design(d3=3.0, d4=4.0, r2=3.0),
 }
+
+
+def require_design(design: object) -> Design:
+    """``design`` if it is a :class:`Design`, else InvalidInputError (what the public functions take)."""
+    if not isinstance(design, Design):
+        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    return design

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._arrays import as_triples
-from .design import Design
+from .design import Design, require_design
 
 __all__ = ["forward_kinematics", "half_section", "dh_transforms", "joint_positions"]
 
@@ -47,6 +47,7 @@ def forward_kinematics(design: Design, q: object) -> np.ndarray:
     ndarray, shape (..., 3)
         (x, y, z) of P in the base frame, in the design's unit.
     """
+    require_design(design)
     q = as_triples("q", q)
     u, v, z = _uvz(design, q[..., 1], q[..., 2])
     c1, s1 = np.cos(q[..., 0]), np.sin(q[..., 0])
@@ -64,6 +65,7 @@ def half_section(design: Design, q: object) -> np.ndarray:
     -------
     ndarray, shape (..., 2): rho = sqrt(x^2 + y^2) >= 0 and z.
     """
+    require_design(design)
     q = as_triples("q", q)
     u, v, z = _uvz(design, q[..., 1], q[..., 2])
     return np.stack([np.hypot(u, v), z], axis=-1)
@@ -90,6 +92,7 @@ def dh_transforms(design: Design, q: object) -> np.ndarray:
         ``T[..., k, :, :]`` is the pose of frame k+1 (k = 0, 1, 2) and of the
         frame at P (k = 3), from the product of modified DH matrices.
     """
+    require_design(design)
     q = as_triples("q", q)
     d2, d3, d4, r2 = design.lengths
     T1 = _mdh(0.0, 0.0, q[..., 0], 0.0)

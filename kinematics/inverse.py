@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._arrays import as_triples
-from .design import Design
+from .design import Design, require_design
 from .errors import DegenerateDesignError, UnreachablePointError
 from .forward import forward_kinematics
 from .jacobian import jacobian
@@ -102,6 +102,7 @@ def _f(c: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
 
 def ik_residual(design: Design, point: object, theta3: object) -> np.ndarray:
     """f(theta3) for the point (for tests and diagnostics); shape broadcast of both."""
+    require_design(design)
     p = as_triples("point", point)
     c = ik_coefficients(design, np.sum(p**2, axis=-1), p[..., 2])
     return _f(c[..., None, :] if np.ndim(theta3) > np.ndim(c) - 1 else c, np.asarray(theta3, dtype=float))
@@ -121,7 +122,7 @@ class IKSolutions:
         Number of distinct solutions (0, 2 or 4 for a generic point; 1 or 3
         on a singular curve).
     continuum : ndarray, shape (...), bool
-        True where P lies on the axis of joint 1 or of joint 2 (a joint is free).
+        True where a reachable P lies on the axis of joint 1 or of joint 2 (a joint is free).
     """
 
     q: np.ndarray
@@ -202,6 +203,7 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     -------
     IKSolutions
     """
+    require_design(design)
     p = as_triples("point", point)
     batch = p.shape[:-1]
     p = p.reshape(-1, 3)
@@ -304,7 +306,7 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
         q=q.reshape(batch + (4, 3)),
         multiplicity=mult.reshape(batch + (4,)),
         count=count.reshape(batch),
-        continuum=(on_axis1 | on_axis2).reshape(batch),
+        continuum=((on_axis1 | on_axis2) & (count > 0)).reshape(batch),
     )
 
 
@@ -316,6 +318,7 @@ def solve_point(design: Design, point: object) -> np.ndarray:
     UnreachablePointError
         If the point has no solution (outside the workspace or in a hole).
     """
+    require_design(design)
     p = as_triples("point", point)
     if p.shape != (3,):
         raise ValueError(f"point must have shape (3,), got {p.shape}")

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._arrays import as_triples
-from .design import Design
+from .design import Design, require_design
 
 __all__ = ["jacobian", "det_jacobian", "det_eq1", "det_gradient"]
 
@@ -33,6 +33,7 @@ def jacobian(design: Design, q: object) -> np.ndarray:
     ndarray, shape (..., 3, 3)
         ``J[..., i, j] = d x_i / d theta_j`` in design units per rad.
     """
+    require_design(design)
     q = as_triples("q", q)
     d2, d3, d4, r2 = design.lengths
     c1, s1 = np.cos(q[..., 0]), np.sin(q[..., 0])
@@ -75,6 +76,7 @@ def det_jacobian(design: Design, q: object) -> np.ndarray:
     -------
     ndarray, shape (...), in (design unit)^3.
     """
+    require_design(design)
     q = as_triples("q", q)
     return design.d4 * det_eq1(design, q[..., 1], q[..., 2])
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .design import Design
+from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidInputError
 from .forward import half_section
 
@@ -38,6 +38,7 @@ BRANCHES: dict[str, float] = {"S1": np.pi, "S2": 0.0}
 
 
 def _require_generic(design: Design) -> None:
+    require_design(design)
     if design.r2 == 0.0:
         raise DegenerateDesignError(
             "r2 = 0 is a non-generic design: the singular curves S1 and S2 meet and "

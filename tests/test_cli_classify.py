@@ -90,6 +90,13 @@ def test_csv_bad_header(tmp_path, capsys, content, message):
     assert status == 2 and message in err
 
 
+def test_csv_with_design_flags_is_refused(tmp_path, capsys):
+    f = tmp_path / "ok.csv"
+    f.write_text("d2,d3,d4,r2\n1,2,1.5,1\n")
+    status, out, err = run_cli(["classify", "--csv", str(f), "--d3", "2", "--json"], capsys)
+    assert status == 2 and out == "" and "drop --d3" in err and err.count("\n") == 1
+
+
 def test_missing_csv_file(capsys):
     status, _, err = run_cli(["classify", "--csv", "/nonexistent/x.csv", "--json"], capsys)
     assert status == 2 and "No such file" in err

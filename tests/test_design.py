@@ -2,7 +2,18 @@ import math
 
 import pytest
 
-from kinematics import Design, InvalidDesignError
+from kinematics import (
+    Design,
+    InvalidDesignError,
+    InvalidInputError,
+    det_jacobian,
+    forward_kinematics,
+    inverse_kinematics,
+    jacobian,
+)
+from kinematics.classification import classify
+from kinematics.cusps import find_cusps
+from kinematics.singularities import singular_curves
 
 
 def test_valid_design_and_normalisation():
@@ -35,3 +46,18 @@ def test_bad_designs_raise_clear_errors(kwargs, message):
 def test_invalid_design_error_is_a_value_error():
     with pytest.raises(ValueError):
         Design(d3=-1, d4=1, r2=1)
+
+
+@pytest.mark.parametrize("call", [
+    lambda d: forward_kinematics(d, [0.0, 0.0, 0.0]),
+    lambda d: jacobian(d, [0.0, 0.0, 0.0]),
+    lambda d: det_jacobian(d, [0.0, 0.0, 0.0]),
+    lambda d: inverse_kinematics(d, [1.0, 0.0, 0.0]),
+    lambda d: singular_curves(d),
+    lambda d: find_cusps(d),
+    lambda d: classify(d),
+])
+@pytest.mark.parametrize("not_a_design", [(1.0, 2.0, 1.5, 1.0), None, "d3=2"])
+def test_public_functions_reject_what_is_not_a_design(call, not_a_design):
+    with pytest.raises(InvalidInputError, match="design must be a kinematics.Design"):
+        call(not_a_design)

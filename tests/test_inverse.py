@@ -106,8 +106,18 @@ def test_far_points_do_not_spoil_the_batch():
 
 def test_continuum_on_joint_axes():
     d = Design(d3=2, d4=1.5, r2=1)
-    # on the axis of joint 1: theta1 is free
-    assert inverse_kinematics(d, [0.0, 0.0, 0.5]).continuum
+    # on the axis of joint 1 (u = v = 0: s3 = -r2 / d4, c2 = -d2 / A): theta1 is free
+    t3 = float(np.arcsin(-1.0 / 1.5))
+    t2 = float(np.arccos(-1.0 / (2.0 + np.cos(t3) * 1.5)))
+    on_axis = forward_kinematics(d, [0.0, t2, t3])
+    assert np.hypot(on_axis[0], on_axis[1]) < 1e-12
+    sol = inverse_kinematics(d, on_axis)
+    assert sol.continuum and sol.count >= 1
+    res = np.linalg.norm(forward_kinematics(d, sol.q[: int(sol.count)]) - on_axis, axis=-1)
+    assert np.all(res <= TOL_FK * d.reach)
+    # an unreachable point of the axis has no solution at all, hence no continuum
+    far = inverse_kinematics(d, [0.0, 0.0, 0.5])
+    assert far.count == 0 and not far.continuum
     # d3 <= d4: on the axis of joint 2 (A = 0), theta2 is free
     d2 = Design(d3=3, d4=4, r2=3)
     q = np.array([0.0, 0.7, np.arccos(-3 / 4)])
