@@ -220,8 +220,11 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
         raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
     if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)) or max_iterations < 1:
         raise InvalidInputError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
-    if range is not None and not (math.isfinite(range) and range > 0):
-        raise InvalidInputError(f"range must be > 0, got {range!r}")
+    if range is not None and (isinstance(range, bool) or not isinstance(range, (int, float, np.floating))
+                              or not (math.isfinite(range) and range > 0)):
+        raise InvalidInputError(f"range must be a finite number > 0 or None, got {range!r}")
+    if isinstance(simplify_steps, bool) or not isinstance(simplify_steps, (int, np.integer)) or simplify_steps < 0:
+        raise InvalidInputError(f"simplify_steps must be an integer >= 0, got {simplify_steps!r}")
     margin = float(margin)
     dets = det_jacobian(design, np.stack([q0, q1]))
     s = int(np.sign(dets[0]))

@@ -107,7 +107,9 @@ def test_every_planner_solves_an_easy_problem(planner):
                                     dict(margin=0.1, planner="KPIECE1"), dict(margin=0.1, planner="PRM"),
                                     dict(margin=0.1, seed=-1),
                                     dict(margin=0.1, seed=1.5), dict(margin=0.1, time_limit=0),
-                                    dict(margin=0.1, max_iterations=0), dict(margin=0.1, range=-1.0)])
+                                    dict(margin=0.1, max_iterations=0), dict(margin=0.1, range=-1.0),
+                                    dict(margin=0.1, range="a"), dict(margin=0.1, simplify_steps=-1),
+                                    dict(margin=0.1, simplify_steps="x")])
 def test_bad_arguments(kwargs):
     Q, *_ = _pairs()
     with pytest.raises(InvalidInputError):
