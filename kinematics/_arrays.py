@@ -10,8 +10,8 @@ from .errors import InvalidInputError
 def as_triples(name: str, value: object) -> np.ndarray:
     """Convert ``value`` to a float array of shape (..., 3) with finite entries.
 
-    float64, except that a ``np.longdouble`` array stays extended precision (the
-    certification evaluates residuals in it, :mod:`planning.certify`).
+    float64, except that a ``np.longdouble`` array stays extended precision (the inverse
+    kinematics' polishing and the certification's end-point proof evaluate residuals in it).
     """
     dtype = np.longdouble if getattr(value, "dtype", None) == np.longdouble else float
     try:

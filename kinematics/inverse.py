@@ -169,9 +169,9 @@ def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> n
     and these steps (pseudo-inverse, so singular J is fine) recover it. The
     residual is evaluated in extended precision (mixed-precision iterative
     refinement), so the result is the float64 configuration closest to a
-    solution, not only one within float64 rounding of the point: the
-    certification's Newton-Kantorovich radii (:mod:`planning.certify`) need it
-    near singularities.
+    solution, not only one within float64 rounding of the point (near a
+    singularity the two differ by far more than an ulp; the certification goes
+    further still, :func:`planning.exact.snap`).
     """
     qq = _wrap(np.where(used[..., None], q, 0.0))  # wrapped first: wrapping rounds
     target = np.broadcast_to(p[:, None, :], qq.shape)

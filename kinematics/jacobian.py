@@ -44,7 +44,7 @@ def jacobian(design: Design, q: object) -> np.ndarray:
     v = r2 + s3 * d4
     du2, dz2 = -s2 * A, -c2 * A  # d/dtheta2 of u and z (v does not depend on theta2)
     du3, dv3, dz3 = -c2 * s3 * d4, c3 * d4, s2 * s3 * d4
-    J = np.empty(q.shape[:-1] + (3, 3))
+    J = np.empty(q.shape[:-1] + (3, 3), dtype=q.dtype)  # float64, or np.longdouble for a longdouble q
     J[..., 0, 0], J[..., 1, 0], J[..., 2, 0] = -s1 * u - c1 * v, c1 * u - s1 * v, 0.0
     J[..., 0, 1], J[..., 1, 1], J[..., 2, 1] = c1 * du2, s1 * du2, dz2
     J[..., 0, 2], J[..., 1, 2], J[..., 2, 2] = c1 * du3 - s1 * dv3, s1 * du3 + c1 * dv3, dz3

@@ -48,15 +48,16 @@ The ends
 tolerance: near a singularity, a configuration moved by 1e-6 rad along the
 null direction of J reaches the same point to 1e-11, so |FK(a) - FK(b)| small
 and |a - b| > 1e-6 do not make a and b two solutions. With ``p`` the target
-(FK of the start, in extended precision), each end q gets a Newton-Kantorovich radius:
-``beta = 1 / sigma_min(J(q))``, ``eta = beta (|FK(q) - p| + rounding)``, ``L``
+(the exact FK of the start), each end q gets a Newton-Kantorovich radius:
+``beta = 1 / sigma_min(J(q))``, ``eta >= |J(q)^-1 (FK(q) - p)|`` (the Newton
+step, with the residual in 60-digit arithmetic, :mod:`planning.exact`), ``L``
 a Lipschitz constant of J (:func:`jacobian_lipschitz`); if
 ``h = beta L eta <= 1/2`` an exact solution of FK = p lies within
-``r = 2 eta`` of q (:func:`end_radius`). The residual is evaluated in
-``np.longdouble``; a float64 goal is at best ~1e-16 |J| from an exact
-solution (the IK returns the closest float64 configurations), so this proves
-ends whose sigma_min(J) is above about ``sqrt(2 L 1e-16)``, a few 1e-8 for
-unit lengths: ends closer to a singularity are not certified. The ends are distinct solutions when
+``r = 2 eta`` of q (:func:`end_radius`). For a goal snapped onto the start's
+point (:func:`planning.exact.snap`), eta is about the float64 rounding of the
+goal, ~1e-16 rad, so ends with sigma_min(J) down to ~1e-13 are proven; a goal
+that is only an IK solution of the rounded point has eta ~ beta 1e-16 and
+needs sigma_min(J) above ~1e-8. The ends are distinct solutions when
 their distance modulo 2 pi exceeds ``r_start + r_goal`` (and ``TOL_DISTINCT``),
 and the short segments from each exact solution to its end keep the sign of
 det(J) when ``|det(q)| > M1 r`` (``M1 = sum_j A_j |k_j|`` bounds the gradient of
@@ -78,6 +79,8 @@ import numpy as np
 
 from kinematics import Design, det_jacobian, forward_kinematics, jacobian
 from kinematics.errors import InvalidInputError
+
+from .exact import REL_ERROR, residual_exact
 
 __all__ = [
     "Certificate",
@@ -190,32 +193,47 @@ def jacobian_lipschitz(design: Design) -> float:
     return float(0.5 * (R + b) + np.hypot(0.5 * (R - b), c)) * (1 + 1e-12)
 
 
-def end_radius(design: Design, q: object, target: object) -> np.ndarray:
-    """Newton-Kantorovich radius (rad) of a ball around q holding an exact solution of FK = target.
+def end_radius(design: Design, q: object, reference: object) -> np.ndarray:
+    """Newton-Kantorovich radius (rad) of a ball around q holding an exact solution of FK = FK(reference).
 
     Parameters
     ----------
-    q : array_like (..., 3), rad; target : array_like (..., 3), design unit (broadcast; may be
-        np.longdouble, e.g. FK of a configuration evaluated in extended precision)
+    q, reference : array_like (..., 3), float64 configurations, rad (broadcast)
 
     Returns
     -------
     ndarray (...): ``2 eta`` where ``h = beta L eta <= 1/2`` (module docstring, "The ends"),
     ``inf`` where the theorem does not apply (J too close to singular for the residual).
+
+    ``F = FK(q) - FK(reference)`` is evaluated in 60-digit arithmetic (:mod:`planning.exact`).
+    ``x ~ J^-1 F`` is solved in float64 and refined once with the residual ``F - J x`` in
+    ``np.longdouble``; then ``|J^-1 F| <= |x| + beta |F - J x|``, the latter bounded by its
+    computed value plus the rounding of the extended Jacobian and of F.
     """
     q = np.asarray(q, dtype=float)
-    sv = np.linalg.svd(jacobian(design, q), compute_uv=False)  # (..., 3), descending
-    smin = sv[..., -1] - 16 * _UNIT_ROUNDOFF * sv[..., 0]  # lowered by the SVD's rounding error
+    ref = np.broadcast_to(np.asarray(reference, dtype=float), q.shape)
+    J = jacobian(design, q)
+    J_ext = jacobian(design, q.astype(np.longdouble))
+    sv = np.linalg.svd(J, compute_uv=False)  # (..., 3), descending
+    # sigma_min of the true J: lowered by the SVD's rounding and by |J - J64| (a few ulps of J)
+    smin = sv[..., -1] - 32 * _UNIT_ROUNDOFF * np.linalg.norm(J, axis=(-2, -1))
     beta = np.where(smin > 0, 1.0 / np.where(smin > 0, smin, 1.0), np.inf)
-    # the residual in extended precision: |FK(q)| <= d2 + d3 + d4 + |r2| and each evaluation
-    # errs by a few of its ulps, so the allowance is 64 ulps of that (in np.longdouble)
-    diff = forward_kinematics(design, q.astype(np.longdouble)) - np.asarray(target, dtype=np.longdouble)
-    residual = np.sqrt(np.sum(diff * diff, axis=-1)).astype(float)
-    u = float(np.finfo(np.longdouble).eps) / 2
-    eta = beta * (residual + 64 * u * (design.d2 + design.d3 + design.d4 + abs(design.r2)))
-    L = jacobian_lipschitz(design)
-    with np.errstate(invalid="ignore"):
-        ok = beta * L * eta <= 0.5
+    F = residual_exact(design, q, ref)
+    u_ext = float(np.finfo(np.longdouble).eps) / 2
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        J_inv = np.linalg.pinv(J, rcond=0.0)  # finite even where J is singular (beta is inf there)
+        x = np.einsum("...ij,...j->...i", J_inv, F)
+        for _ in range(2):
+            r = F.astype(np.longdouble) - np.einsum("...ij,...j->...i", J_ext, x.astype(np.longdouble))
+            x = x + np.einsum("...ij,...j->...i", J_inv, r.astype(float))
+        r = F.astype(np.longdouble) - np.einsum("...ij,...j->...i", J_ext, x.astype(np.longdouble))
+        r_norm = np.sqrt(np.sum(r * r, axis=-1)).astype(float)
+        x_norm = np.linalg.norm(x, axis=-1)
+        lengths = design.d2 + design.d3 + design.d4 + abs(design.r2)
+        bound_r = (r_norm * (1 + 1e-3) + 64 * u_ext * np.linalg.norm(J, axis=(-2, -1)) * x_norm
+                   + 4 * _UNIT_ROUNDOFF * np.linalg.norm(F, axis=-1) + REL_ERROR * lengths)
+        eta = x_norm + beta * bound_r
+        ok = np.isfinite(eta) & (beta * jacobian_lipschitz(design) * eta <= 0.5)
     return np.where(ok, 2.0 * eta, np.inf)
 
 
@@ -420,8 +438,8 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
     tol_pt = TOL_SAME_POINT * design.reach
     same_point = gap <= tol_pt
     point_ok = pt is None or bool(np.linalg.norm(fk[0] - pt) <= tol_pt)
-    # the exact point of the start (extended precision): the start solves it, the goal nearly
-    radii = end_radius(design, ends, forward_kinematics(design, ends[0].astype(np.longdouble)))
+    # the exact point of the start: the start solves it, the goal nearly
+    radii = end_radius(design, ends, ends[0])
     amp, freq, _ = det_terms(design)
     m1 = float(amp @ np.linalg.norm(freq, axis=1)) * (1 + 1e-12)
     separation = float(np.linalg.norm(wrap_angle(ends[1] - ends[0])))

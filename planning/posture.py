@@ -23,6 +23,7 @@ from kinematics.errors import InvalidInputError
 
 from .aspects import label_aspects
 from .certify import Certificate, certify_path, wrap_angle
+from .exact import snap
 from .optimize import OBJECTIVES, OptimizationResult, optimize_path
 from .oracle import OracleBudget, cuspidality_oracle
 from .paths import MAX_STEP, as_configuration
@@ -178,10 +179,11 @@ def posture_change(design: Design, point: object = None, *, objective: str = "le
     last = None
     for k, (_, _, i, j) in enumerate(sorted(pairs)):
         margin = 0.3 * float(min(abs(dets[i]), abs(dets[j])))
-        r = search_path(design, Q[i], Q[j], margin=margin, planner=planner, time_limit=time_limit, seed=seed + k)
+        goal = snap(design, Q[j], Q[i])  # onto the exact point of the start (the certification's end proof)
+        r = search_path(design, Q[i], goal, margin=margin, planner=planner, time_limit=time_limit, seed=seed + k)
         last = r
         if r.success:
-            done = _finish(design, p, Q[i], Q[j], r, objective, n_waypoints, len(pairs))
+            done = _finish(design, p, Q[i], goal, r, objective, n_waypoints, len(pairs))
             if done is not None:
                 return done
     return PostureChange(False, f"no certified path for the {len(pairs)} same-sign pair(s): {last.reason}", design, p,

@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 
 from kinematics import Design, InvalidInputError, det_jacobian, forward_kinematics, jacobian, solve_point
 from kinematics.singularities import branch_theta3
+from planning.exact import snap
 from planning.certify import (
     certified_step,
     certify_path,
@@ -200,9 +201,11 @@ def test_jacobian_lipschitz_bounds_the_second_derivative(design, seed):
 
 
 def test_end_radius_is_small_for_ik_solutions_and_infinite_near_singular_ones():
-    point = np.array([2.5, 0.3, 0.1])
-    Q = solve_point(FIG2A, point)
-    r = end_radius(FIG2A, Q, point)
+    Q = solve_point(FIG2A, np.array([2.5, 0.3, 0.1]))
+    assert end_radius(FIG2A, Q[0], Q[0]) < 1e-30  # the reference solves its own point exactly
+    r = end_radius(FIG2A, Q, Q[0])
     assert np.all(r < 1e-12)
+    g = snap(FIG2A, Q[1], Q[0])  # snapped onto the exact point of Q[0]: eta ~ the rounding of g
+    assert end_radius(FIG2A, g, Q[0]) < 1e-14
     q = np.array([0.0, 0.8, float(branch_theta3(FIG2A, 0.8, "S1"))])  # on S1: J singular
-    assert np.isinf(end_radius(FIG2A, q, forward_kinematics(FIG2A, q)))
+    assert np.isinf(end_radius(FIG2A, q + [0.0, 0.0, 1e-9], q))

@@ -8,9 +8,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinematics import DegenerateDesignError, Design, InvalidInputError, det_jacobian, forward_kinematics
-from kinematics.surfaces import analytic_domain, condition7
+from kinematics.cusps import find_cusps
+from kinematics.surfaces import analytic_domain, c2, c4, condition7
 from planning.certify import certify_path, wrap_angle
-from planning.oracle import OracleBudget, cuspidality_oracle
+from planning.exact import residual_exact, snap
+from planning.oracle import OracleBudget, _lens_pair, _lens_site, cuspidality_oracle
 
 from ._designs import HARD, random_design
 
@@ -135,3 +137,74 @@ def test_same_seed_same_path_across_processes():
             "print(json.dumps(cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), seed=5).as_dict()))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert json.loads(out) == json.loads(json.dumps(here))
+
+
+def _just_below_c4(seed, n, d3_range, r2_range, log_rel_range):
+    """n seeded designs with d4 = C4 (1 - rel), rel log-uniform (condition (7): cuspidal)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        d3, r2, rel = rng.uniform(*d3_range), rng.uniform(*r2_range), 10 ** rng.uniform(*log_rel_range)
+        out.append(Design(d3=d3, d4=float(c4(1.0, d3, r2)) * (1 - rel), r2=r2))
+    return out
+
+
+#: d3 near d2 and d4 a few thousandths below C4: the two cusps of WS1 sit beside the singular line
+#: theta3 = arccos(-d3/d4) near theta2 = pi (lens construction of planning.oracle); closer to C4 no
+#: float64 witness passes the Newton-Kantorovich check of the ends (module docstring of planning.oracle).
+NEAR_C4 = _just_below_c4(31, 4, (0.9, 0.98), (0.1, 0.4), (-2.3, -2.0))
+
+
+@pytest.mark.parametrize("design", NEAR_C4, ids=lambda d: f"{d.d3:.4g}-{d.d4:.6g}-{d.r2:.4g}")
+def test_just_below_c4_with_d3_near_d2_is_cuspidal(design):
+    assert condition7(1.0, design.d3, design.d4, design.r2)
+    r = cuspidality_oracle(design, seed=0)
+    assert r.verdict == "cuspidal", r.evidence
+    _check_witness(design, r.witness)
+    assert "lens" in r.witness.source
+    # ends comfortably away from the singular set (above the rounding allowance of the certificate)
+    assert min(abs(det_jacobian(design, np.stack([r.witness.start, r.witness.goal])))) > 1e-9
+    assert r.evidence["search"]["lens_sites"] >= 1
+
+
+def test_lens_pair_is_two_solutions_of_one_point_in_one_aspect():
+    design = NEAR_C4[1]
+    cusps = find_cusps(design, samples=512)
+    site = _lens_site(design, cusps[0])
+    assert site is not None and site.theta0 == pytest.approx(np.pi)
+    a, b = _lens_pair(design, site, 0.0765, 1.067)
+    assert np.linalg.norm(forward_kinematics(design, a) - forward_kinematics(design, b)) < 1e-12 * design.reach
+    A = design.d3 + design.d4 * np.cos(np.array([a[2], b[2]]))
+    assert np.all(A * site.mu > 0)  # the same side of the singular line
+    dets = det_jacobian(design, np.stack([a, b]))
+    assert np.sign(dets[0]) == np.sign(dets[1])
+    assert np.linalg.norm(wrap_angle(a - b)) > 1e-3
+    # the snapped goal reaches the start's exact point far below float64 rounding
+    g = snap(design, b, a)
+    assert np.linalg.norm(residual_exact(design, g, a)) < 1e-17 * design.reach
+
+
+def test_lens_witness_at_theta2_zero():
+    """Just below C2 the same lens forms at theta2 = 0 (S1 beside a singular line): the construction works there."""
+    import time
+
+    from planning.oracle import _lens_witness, _new_stats
+
+    design = Design(d3=0.243, d4=float(c2(1.0, 0.243, 1.792)) * (1 - 1e-2), r2=1.792)
+    sites = [(c, _lens_site(design, c)) for c in find_cusps(design, samples=512)]
+    c, site = next((c, s) for c, s in sites if s is not None and s.theta0 == 0.0)
+    w = _lens_witness(design, c, site, budget=OracleBudget(optimize=False), deadline=time.perf_counter() + 10,
+                      stats=_new_stats())
+    assert w is not None
+    _check_witness(design, w)
+
+
+def test_closer_to_c4_is_never_a_wrong_verdict():
+    """1e-5 below C4 with d3 = 0.95: every witness would have |det J| ~ 1e-11, too close to singular to be
+    proven with float64 ends, so 'inconclusive' is expected; a verdict, if any, must be right and certified."""
+    design = _just_below_c4(0, 1, (0.95, 0.95), (0.3, 0.3), (-5.0, -5.0))[0]
+    r = cuspidality_oracle(design, seed=0)
+    assert r.verdict in ("cuspidal", "inconclusive")
+    assert r.evidence["search"]["lens_sites"] >= 1
+    if r.witness is not None:
+        _check_witness(design, r.witness)
