@@ -9,7 +9,7 @@ wrong verdicts, the smallest distance between two cusps (half-section, d2
 units) and the oracle time; then each inconclusive design. Exit status 1 if any verdict is wrong
 (inconclusive is not wrong: it is the oracle saying it could not decide).
 
-    python docs/oracle_near_surfaces.py [--seed 7] [--per-band 12] [--verbose]
+    python docs/oracle_near_surfaces.py [--seed 7] [--per-band 12] [--d4-max 6] [--bands 0,9] [--verbose]
 
 The numbers are quoted in ``docs/validation.md`` (the oracle near the surfaces).
 """
@@ -39,18 +39,19 @@ BANDS = (
     ("C3", -1, 1e-5, 1e-3, (1.05, 5.0)),
     ("C4", +1, 1e-6, 1e-4, (0.05, 0.95)),
     ("C4", -1, 1e-6, 1e-4, (0.05, 0.95)),
+    ("C4", -1, 1e-5, 1e-2, (0.9, 0.999)),  # d3 near d2: C4 large, the cusps beside the singular line
 )
 
 
 def band_designs(rng: np.random.Generator, surface: str, side: int, lo: float, hi: float,
-                 d3_range: tuple[float, float], n: int) -> list[tuple[Design, float]]:
-    """n designs at relative distance in [lo, hi] on ``side`` of ``surface`` (d4 in (0.05, 6), a domain)."""
+                 d3_range: tuple[float, float], n: int, d4_max: float = 6.0) -> list[tuple[Design, float]]:
+    """n designs at relative distance in [lo, hi] on ``side`` of ``surface`` (d4 in (0.05, d4_max), a domain)."""
     out: list[tuple[Design, float]] = []
     while len(out) < n:
         d3, r2 = rng.uniform(*d3_range), rng.uniform(0.05, 3.0)
         rel = 10 ** rng.uniform(np.log10(lo), np.log10(hi))
         d4 = float(surfaces(1.0, d3, r2)[surface]) * (1 + side * rel)
-        if 0.05 < d4 < 6.0 and int(analytic_domain(1.0, d3, d4, r2)[0]) > 0:
+        if 0.05 < d4 < d4_max and int(analytic_domain(1.0, d3, d4, r2)[0]) > 0:
             out.append((Design(d3=d3, d4=d4, r2=r2), rel))
     return out
 
@@ -66,16 +67,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=7, help="seed of the design sample (default 7)")
     ap.add_argument("--per-band", type=int, default=12, help="designs per band (default 12)")
     ap.add_argument("--verbose", action="store_true", help="one line per design")
+    ap.add_argument("--d4-max", type=float, default=6.0, help="largest d4 of a design (default 6, the sweep's range)")
+    ap.add_argument("--bands", default=None, help="comma-separated band indices to run (default: all)")
     args = ap.parse_args(argv)
-    if args.per_band < 1 or args.seed < 0:
-        ap.error("--per-band must be >= 1 and --seed >= 0")
+    if args.per_band < 1 or args.seed < 0 or not args.d4_max > 0.05:
+        ap.error("--per-band must be >= 1, --seed >= 0 and --d4-max > 0.05")
+    try:
+        chosen = set(range(len(BANDS))) if args.bands is None else {int(b) for b in args.bands.split(",")}
+    except ValueError:
+        ap.error(f"--bands must be comma-separated integers, got {args.bands!r}")
+    if not chosen <= set(range(len(BANDS))):
+        ap.error(f"--bands must be indices in 0..{len(BANDS) - 1}")
     rng = np.random.default_rng(args.seed)
     header = (f"{'band':<5} {'rel. distance':<15} {'n':>3} {'cusp.':>5} {'noncusp.':>8} {'inconcl.':>8} "
               f"{'wrong':>5} {'min cusp gap':>12} {'median s':>8} {'max s':>6}")
     rows, wrong_total, undecided = [], 0, []
-    for surface, side, lo, hi, d3_range in BANDS:
+    for index, (surface, side, lo, hi, d3_range) in enumerate(BANDS):
+        designs = band_designs(rng, surface, side, lo, hi, d3_range, args.per_band, args.d4_max)
+        if index not in chosen:
+            continue  # drawn anyway, so that a band's designs do not depend on the bands chosen
         verdicts, times, gaps, wrong = [], [], [], 0
-        for design, rel in band_designs(rng, surface, side, lo, hi, d3_range, args.per_band):
+        for design, rel in designs:
             t = time.perf_counter()
             r = cuspidality_oracle(design, seed=0)
             times.append(time.perf_counter() - t)
