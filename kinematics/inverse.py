@@ -61,6 +61,8 @@ _TOL_CLUSTER = 1e-4
 _TOL_FLAT = 1e-13
 _NEWTON_STEPS = 6
 _GN_STEPS = 8
+#: Solutions with |FK(q) - p| above this times the reach are polished (float64 rounding is ~1e-16).
+_TOL_POLISH = 1e-15
 
 
 def ik_coefficients(design: Design, R: object, z: object) -> np.ndarray:
@@ -168,24 +170,28 @@ def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> n
     (singular points, d3 = d4 with theta3 = pi) that accuracy is ~sqrt(eps),
     and these steps (pseudo-inverse, so singular J is fine) recover it. The
     residual is evaluated in extended precision (mixed-precision iterative
-    refinement), so the result is the float64 configuration closest to a
-    solution, not only one within float64 rounding of the point (near a
-    singularity the two differ by far more than an ulp; the certification goes
-    further still, :func:`planning.exact.snap`).
+    refinement), and only solutions whose residual is above ``_TOL_POLISH`` times
+    the reach take steps (most need none; the certification goes further for the
+    few configurations it proves things about, :func:`planning.exact.snap`).
     """
     qq = _wrap(np.where(used[..., None], q, 0.0))  # wrapped first: wrapping rounds
     target = np.broadcast_to(p[:, None, :], qq.shape)
     r, res = _residual(design, qq, target)
     for _ in range(_GN_STEPS):
-        dq = np.einsum("...ij,...j->...i", np.linalg.pinv(jacobian(design, qq), rcond=1e-12), r)
-        trial = qq + np.clip(dq, -1e-3, 1e-3)
-        r_t, res_t = _residual(design, trial, target)
-        better = used & (res_t < res)
+        active = used & (res > _TOL_POLISH * design.reach)
+        if not np.any(active):
+            break
+        qa = qq[active]
+        dq = np.einsum("...ij,...j->...i", np.linalg.pinv(jacobian(design, qa), rcond=1e-12), r[active])
+        trial = qa + np.clip(dq, -1e-3, 1e-3)
+        r_t, res_t = _residual(design, trial, target[active])
+        better = res_t < res[active]
         if not np.any(better):
             break
-        qq = np.where(better[..., None], trial, qq)
-        r = np.where(better[..., None], r_t, r)
-        res = np.where(better, res_t, res)
+        idx = tuple(ix[better] for ix in np.nonzero(active))
+        qq[idx] = trial[better]
+        r[idx] = r_t[better]
+        res[idx] = res_t[better]
     outside = (qq < -np.pi) | (qq >= np.pi)  # a step across +-pi (rare)
     qq = np.where(outside, _wrap(qq), qq)
     return np.where(used[..., None], qq, np.nan)
