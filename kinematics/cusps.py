@@ -43,7 +43,6 @@ from scipy.optimize import brentq
 from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidInputError
 from .forward import half_section
-from .singularities import BRANCHES
 
 __all__ = ["Cusp", "CuspCounts", "count_cusps", "find_cusps", "kappa", "four_solution_margin", "DEFAULT_SAMPLES"]
 

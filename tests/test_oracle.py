@@ -12,7 +12,8 @@ from kinematics.cusps import find_cusps
 from kinematics.surfaces import analytic_domain, c2, c4, condition7
 from planning.certify import certify_path, wrap_angle
 from planning.exact import residual_exact, snap
-from planning.oracle import OracleBudget, _lens_pair, _lens_site, cuspidality_oracle
+from planning.lens import lens_pair, lens_site
+from planning.oracle import OracleBudget, cuspidality_oracle
 
 from ._designs import HARD, random_design
 
@@ -170,9 +171,9 @@ def test_just_below_c4_with_d3_near_d2_is_cuspidal(design):
 def test_lens_pair_is_two_solutions_of_one_point_in_one_aspect():
     design = NEAR_C4[1]
     cusps = find_cusps(design, samples=512)
-    site = _lens_site(design, cusps[0])
+    site = lens_site(design, cusps[0])
     assert site is not None and site.theta0 == pytest.approx(np.pi)
-    a, b = _lens_pair(design, site, 0.0765, 1.067)
+    a, b = lens_pair(design, site, 0.0765, 1.067)
     assert np.linalg.norm(forward_kinematics(design, a) - forward_kinematics(design, b)) < 1e-12 * design.reach
     A = design.d3 + design.d4 * np.cos(np.array([a[2], b[2]]))
     assert np.all(A * site.mu > 0)  # the same side of the singular line
@@ -191,7 +192,7 @@ def test_lens_witness_at_theta2_zero():
     from planning.oracle import _lens_witness, _new_stats
 
     design = Design(d3=0.243, d4=float(c2(1.0, 0.243, 1.792)) * (1 - 1e-2), r2=1.792)
-    sites = [(c, _lens_site(design, c)) for c in find_cusps(design, samples=512)]
+    sites = [(c, lens_site(design, c)) for c in find_cusps(design, samples=512)]
     c, site = next((c, s) for c, s in sites if s is not None and s.theta0 == 0.0)
     w = _lens_witness(design, c, site, budget=OracleBudget(optimize=False), deadline=time.perf_counter() + 10,
                       stats=_new_stats())

@@ -7,7 +7,6 @@ from hypothesis import strategies as st
 
 from kinematics import Design, InvalidInputError
 from kinematics.classification import classify, classify_batch, domain_from_counts, locate_transition
-from kinematics.cusps import count_cusps
 from kinematics.singularities import branch_theta3
 from kinematics.surfaces import (
     analytic_domain,
