@@ -39,8 +39,9 @@ def _record(design: Design) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    if csv_source(args) is not None:
-        return run_csv_batch(args.csv, _record)
+    path = csv_source(args)
+    if path is not None:
+        return run_csv_batch(path, _record)
     c = classify(design_from_args(args))
     if args.json:
         dump_json(c.as_dict())

@@ -59,11 +59,12 @@ def run(args: argparse.Namespace) -> int:
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
     budget = _budget(args)
-    if csv_source(args) is not None:
+    path = csv_source(args)
+    if path is not None:
         def record(design: Design) -> dict:
             return cuspidality_oracle(design, seed=args.seed, budget=budget).as_dict()
 
-        return run_csv_batch(args.csv, record)
+        return run_csv_batch(path, record)
     r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget)
     if args.json:
         dump_json(r.as_dict())

@@ -145,6 +145,11 @@ def _validate_normalised(d3, d4, r2):
     return d3, d4, r2
 
 
+def _require_samples(samples: int) -> None:
+    if int(samples) < 16:
+        raise InvalidInputError(f"samples must be >= 16, got {samples}")
+
+
 def _golden_min(fun, lo, hi):
     """Vectorised golden-section minimisation of fun on [lo, hi]; returns (x, fun(x))."""
     a, b = lo.copy(), hi.copy()
@@ -250,8 +255,7 @@ def count_cusps(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> CuspCounts:
     CuspCounts
     """
     d3, d4, r2 = _validate_normalised(d3, d4, r2)
-    if int(samples) < 16:
-        raise InvalidInputError(f"samples must be >= 16, got {samples}")
+    _require_samples(samples)
     theta2 = _grid(d3, r2, int(samples))
     c2 = np.cos(theta2)
     D3, D4, R2 = d3[:, None], d4[:, None], r2[:, None]
@@ -301,8 +305,7 @@ def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
     require_design(design)
     if design.r2 == 0.0:
         raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
-    if int(samples) < 16:
-        raise InvalidInputError(f"samples must be >= 16, got {samples}")
+    _require_samples(samples)
     nd = design.normalized()
     d3, d4, r2 = nd.d3, nd.d4, nd.r2
     theta2 = _grid(np.array([d3]), np.array([r2]), int(samples))

@@ -102,6 +102,15 @@ def _f(c: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
     raise ValueError(f"order must be 0, 1 or 2, got {order}")
 
 
+def _newton(c: np.ndarray, t: np.ndarray, order: int) -> np.ndarray:
+    """_NEWTON_STEPS clipped Newton steps on the ``order``-th derivative of f (0: a root, 1: a stationary point)."""
+    for _ in range(_NEWTON_STEPS):
+        num, den = _f(c, t, order), _f(c, t, order + 1)
+        step = np.where(np.abs(den) > 1e-300, num / np.where(den == 0, 1.0, den), 0.0)
+        t = t - np.clip(step, -0.1, 0.1)
+    return t
+
+
 def ik_residual(design: Design, point: object, theta3: object) -> np.ndarray:
     """f(theta3) for the point (for tests and diagnostics); shape broadcast of both."""
     require_design(design)
@@ -235,24 +244,14 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
     w = np.linalg.eigvals(comp) if n else np.zeros((0, 4), dtype=complex)
     cand = np.abs(np.abs(w) - 1.0) < _TOL_CIRCLE
-    t = np.where(cand, np.angle(w), 0.0)
-    for _ in range(_NEWTON_STEPS):
-        f0 = _f(c[:, None, :], t)
-        f1 = _f(c[:, None, :], t, 1)
-        step = np.where(np.abs(f1) > 1e-300, f0 / np.where(f1 == 0, 1.0, f1), 0.0)
-        t = t - np.clip(step, -0.1, 0.1)
+    t = _newton(c[:, None, :], np.where(cand, np.angle(w), 0.0), 0)
     ok = cand & (np.abs(_f(c[:, None, :], t)) <= _TOL_F * scale[:, None])
     # a double root (a point on WS1 or WS2) splits numerically into a complex pair (or two close
     # real roots) where f' ~ 0 and the Newton steps on f wander off: take the stationary point
     # of f next to the eigenvalue instead (Newton on f'), accepted on the same test
     retry = cand & ~ok
     if np.any(retry):
-        ts = np.where(retry, np.angle(w), 0.0)
-        for _ in range(_NEWTON_STEPS):
-            f1 = _f(c[:, None, :], ts, 1)
-            f2 = _f(c[:, None, :], ts, 2)
-            step = np.where(np.abs(f2) > 1e-300, f1 / np.where(f2 == 0, 1.0, f2), 0.0)
-            ts = ts - np.clip(step, -0.1, 0.1)
+        ts = _newton(c[:, None, :], np.where(retry, np.angle(w), 0.0), 1)
         ok_s = retry & (np.abs(_f(c[:, None, :], ts)) <= _TOL_F * scale[:, None])
         t = np.where(ok_s, ts, t)
         ok = ok | ok_s

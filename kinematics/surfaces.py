@@ -129,11 +129,17 @@ def c1(d2, d3, r2):
     return _homogeneous(_c1_unit, d2, d3, r2)
 
 
-def _eq7_unit(x, y, e):
+def _printed_c1_unit(x, y, e, numerator, clamp: bool):
+    """sqrt((s - numerator(s, x, y) / (A B)) / 2) at d2 = 1, the printed shape of eqs. (2) and (7)."""
     s = x**2 + y**2
     AB = np.hypot(1.0 + x, y) * np.hypot(e, y)
+    radicand = 0.5 * (s - numerator(s, x, y) / AB)
     with np.errstate(invalid="ignore"):
-        return np.sqrt(0.5 * (s - (s**2 - s) / AB))
+        return np.sqrt(np.maximum(radicand, 0.0) if clamp else radicand)
+
+
+def _eq7_unit(x, y, e):
+    return _printed_c1_unit(x, y, e, lambda s, x, y: s**2 - s, clamp=False)
 
 
 def c1_as_printed_in_eq7(d2, d3, r2):
@@ -142,10 +148,7 @@ def c1_as_printed_in_eq7(d2, d3, r2):
 
 
 def _eq2_unit(x, y, e):
-    s = x**2 + y**2
-    AB = np.hypot(1.0 + x, y) * np.hypot(e, y)
-    with np.errstate(invalid="ignore"):
-        return np.sqrt(np.maximum(0.5 * (s - (s**2 - x**2 + y**2) / AB), 0.0))
+    return _printed_c1_unit(x, y, e, lambda s, x, y: s**2 - x**2 + y**2, clamp=True)
 
 
 def c1_as_printed_in_eq2(d2, d3, r2):

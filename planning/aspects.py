@@ -61,6 +61,7 @@ from scipy.sparse.csgraph import connected_components
 
 from kinematics import Design, det_jacobian
 from kinematics._arrays import as_triples
+from kinematics.design import require_design
 from kinematics.errors import DegenerateDesignError, InvalidInputError
 
 from .certify import _rounding_allowance, certify_segments, derivative_bound, wrap_angle
@@ -266,8 +267,7 @@ def label_aspects(design: Design, resolution: int = DEFAULT_RESOLUTION) -> Aspec
     ------
     DegenerateDesignError for r2 = 0; InvalidInputError for a bad resolution.
     """
-    if not isinstance(design, Design):
-        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    require_design(design)
     if design.r2 == 0.0:
         raise DegenerateDesignError("r2 = 0 is a non-generic design: aspects are not defined generically")
     if isinstance(resolution, bool) or not isinstance(resolution, (int, np.integer)) or resolution < 16:

@@ -78,6 +78,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from kinematics import Design, det_jacobian, forward_kinematics, jacobian
+from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
 
 from .exact import REL_ERROR, residual_exact
@@ -215,8 +216,9 @@ def end_radius(design: Design, q: object, reference: object) -> np.ndarray:
     J = jacobian(design, q)
     J_ext = jacobian(design, q.astype(np.longdouble))
     sv = np.linalg.svd(J, compute_uv=False)  # (..., 3), descending
+    J_norm = np.linalg.norm(J, axis=(-2, -1))
     # sigma_min of the true J: lowered by the SVD's rounding and by |J - J64| (a few ulps of J)
-    smin = sv[..., -1] - 32 * _UNIT_ROUNDOFF * np.linalg.norm(J, axis=(-2, -1))
+    smin = sv[..., -1] - 32 * _UNIT_ROUNDOFF * J_norm
     beta = np.where(smin > 0, 1.0 / np.where(smin > 0, smin, 1.0), np.inf)
     F = residual_exact(design, q, ref)
     u_ext = float(np.finfo(np.longdouble).eps) / 2
@@ -230,7 +232,7 @@ def end_radius(design: Design, q: object, reference: object) -> np.ndarray:
         r_norm = np.sqrt(np.sum(r * r, axis=-1)).astype(float)
         x_norm = np.linalg.norm(x, axis=-1)
         lengths = design.d2 + design.d3 + design.d4 + abs(design.r2)
-        bound_r = (r_norm * (1 + 1e-3) + 64 * u_ext * np.linalg.norm(J, axis=(-2, -1)) * x_norm
+        bound_r = (r_norm * (1 + 1e-3) + 64 * u_ext * J_norm * x_norm
                    + 4 * _UNIT_ROUNDOFF * np.linalg.norm(F, axis=-1) + REL_ERROR * lengths)
         eta = x_norm + beta * bound_r
         ok = np.isfinite(eta) & (beta * jacobian_lipschitz(design) * eta <= 0.5)
@@ -414,8 +416,7 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
     Certificate (never raises for a path that merely fails; raises
     InvalidInputError for malformed arguments).
     """
-    if not isinstance(design, Design):
-        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    require_design(design)
     p = as_path(path)
     if sign is not None and sign not in (1, -1):
         raise InvalidInputError(f"sign must be +1, -1 or None, got {sign!r}")

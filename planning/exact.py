@@ -35,7 +35,7 @@ REL_ERROR = 1e-50
 
 
 def _pi() -> Decimal:
-    """pi to DIGITS + 10 digits (the decimal module's recipe)."""
+    """pi to DIGITS + 12 digits (the decimal module's recipe)."""
     with localcontext() as ctx:
         ctx.prec = DIGITS + 12
         three = Decimal(3)
@@ -51,6 +51,8 @@ def _pi() -> Decimal:
 
 _PI = _pi()
 _TWO_PI = 2 * _PI
+#: A Taylor term below this no longer changes a DIGITS-digit sine or cosine.
+_NEGLIGIBLE = Decimal(10) ** -(DIGITS + 8)
 
 
 def _sin_cos(x: Decimal) -> tuple[Decimal, Decimal]:
@@ -66,7 +68,7 @@ def _sin_cos(x: Decimal) -> tuple[Decimal, Decimal]:
         while True:
             term_c = -term_c * y2 / ((2 * i - 1) * (2 * i))
             term_s = -term_s * y2 / ((2 * i) * (2 * i + 1))
-            if term_c == 0 and term_s == 0 or max(abs(term_c), abs(term_s)) < Decimal(10) ** -(DIGITS + 8):
+            if max(abs(term_c), abs(term_s)) < _NEGLIGIBLE:
                 break
             c += term_c
             s += term_s
@@ -87,14 +89,14 @@ def _fk(lengths: tuple[Decimal, ...], q: list[Decimal]) -> list[Decimal]:
         return [c1 * u - s1 * v, s1 * u + c1 * v, -s2 * A]
 
 
-def _lengths(design: Design) -> tuple[Decimal, ...]:
-    return tuple(Decimal(float(x)) for x in design.lengths)
+def _decimals(values: object) -> list[Decimal]:
+    """The float64 values (exactly) as Decimals."""
+    return [Decimal(float(x)) for x in np.asarray(values, dtype=float).ravel()]
 
 
 def fk_exact(design: Design, q: object) -> list[Decimal]:
     """FK of the float64 configuration q (rad), shape (3,), as three Decimals (design unit)."""
-    qq = np.asarray(q, dtype=float).reshape(3)
-    return _fk(_lengths(design), [Decimal(float(x)) for x in qq])
+    return _fk(tuple(_decimals(design.lengths)), _decimals(np.reshape(q, 3)))
 
 
 def residual_exact(design: Design, q: object, reference: object) -> np.ndarray:
@@ -105,12 +107,9 @@ def residual_exact(design: Design, q: object, reference: object) -> np.ndarray:
     qs = np.asarray(q, dtype=float)
     refs = np.broadcast_to(np.asarray(reference, dtype=float), qs.shape)
     flat_q, flat_r = qs.reshape(-1, 3), refs.reshape(-1, 3)
-    L = _lengths(design)
     out = np.empty(flat_q.shape)
     for i, (a, b) in enumerate(zip(flat_q, flat_r)):
-        pa = _fk(L, [Decimal(float(x)) for x in a])
-        pb = _fk(L, [Decimal(float(x)) for x in b])
-        out[i] = [float(x - y) for x, y in zip(pa, pb)]
+        out[i] = [float(x - y) for x, y in zip(fk_exact(design, a), fk_exact(design, b))]
     return out.reshape(qs.shape)
 
 
@@ -123,9 +122,9 @@ def snap(design: Design, q: object, reference: object, steps: int = 4) -> np.nda
     (least squares) after each. q must be close to a solution (e.g. an IK solution of the
     reference's point); a step that does not reduce the residual ends the refinement.
     """
-    L = _lengths(design)
-    target = _fk(L, [Decimal(float(x)) for x in np.asarray(reference, dtype=float).reshape(3)])
-    x = [Decimal(float(v)) for v in np.asarray(q, dtype=float).reshape(3)]
+    L = tuple(_decimals(design.lengths))
+    target = fk_exact(design, reference)
+    x = _decimals(np.reshape(q, 3))
 
     def norm(r: list[Decimal]) -> Decimal:
         return max(abs(c) for c in r)

@@ -51,6 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinematics import Design, det_jacobian
+from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
 
 from .certify import as_path, det_terms
@@ -201,8 +202,7 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     -------
     OptimizationResult
     """
-    if not isinstance(design, Design):
-        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    require_design(design)
     p0 = as_path(path)
     if objective not in OBJECTIVES:
         raise InvalidInputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")

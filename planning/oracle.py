@@ -63,6 +63,7 @@ import numpy as np
 
 from kinematics import Design, det_jacobian, forward_kinematics, half_section, inverse_kinematics, jacobian
 from kinematics.cusps import Cusp, find_cusps
+from kinematics.design import require_design
 from kinematics.errors import DegenerateDesignError, InvalidInputError
 from kinematics.singularities import branch_theta3
 
@@ -195,11 +196,10 @@ def _point_inside(design: Design, cusp: Cusp, tau: float) -> np.ndarray:
     return np.array([rho, 0.0, z])
 
 
-
 def _lens_witness(design: Design, cusp: Cusp, site: LensSite, *, budget: OracleBudget, deadline: float,
                   stats: dict) -> Witness | None:
     """Certified witness for a cusp beside a singular line (module docstring), or None."""
-    d2, d3, d4, r2 = design.lengths
+    d3, d4 = design.d3, design.d4
     away = -math.copysign(1.0, site.delta)
     # a configuration of the aspect that holds both ends: beyond S and the line at theta2 = theta0
     ref = float(np.sign(det_jacobian(design, np.array([0.0, site.theta0, site.t3s + away * abs(site.delta)]))))
@@ -415,8 +415,7 @@ def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | 
     ------
     DegenerateDesignError for r2 = 0; InvalidInputError for a bad seed or budget.
     """
-    if not isinstance(design, Design):
-        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    require_design(design)
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
     budget = budget or OracleBudget()

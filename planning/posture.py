@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinematics import Design, det_jacobian, solve_point
+from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
 
 from .aspects import label_aspects
@@ -142,8 +143,7 @@ def posture_change(design: Design, point: object = None, *, objective: str = "le
     ------
     UnreachablePointError if the point is outside the workspace; InvalidInputError for bad arguments.
     """
-    if not isinstance(design, Design):
-        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    require_design(design)
     if objective not in OBJECTIVES:
         raise InvalidInputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:

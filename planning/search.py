@@ -56,6 +56,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from kinematics import Design, det_jacobian
+from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
 
 from .certify import det_terms, wrap_angle
@@ -206,8 +207,7 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     -------
     SearchResult
     """
-    if not isinstance(design, Design):
-        raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
+    require_design(design)
     q0 = as_configuration("start", start)
     q1 = as_configuration("goal", goal)
     for name, val in (("margin", margin), ("time_limit", time_limit), ("max_step", max_step)):
