@@ -40,9 +40,12 @@ def _as_length(name: str, value: object, *, positive: bool) -> float:
     return x
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Design:
     """A validated orthogonal 3R design (d2, d3, d4 > 0; r2 any finite real).
+
+    Keyword arguments only (``Design(d3=2, d4=1.5, r2=1)``): a positional
+    order would read differently from :attr:`lengths` (d2 first).
 
     Parameters
     ----------

@@ -31,7 +31,7 @@ def test_oracle_json_cuspidal(capsys):
     assert w["certified"] is True
     path = np.array(w["path"])
     assert path.shape[1] == 3 and np.linalg.norm(np.diff(path, axis=0), axis=1).max() <= 0.1
-    assert certify_path(Design(2.0, 1.5, 1.0), path, sign=w["det_sign"], point=w["point"]).certified
+    assert certify_path(Design(d3=2.0, d4=1.5, r2=1.0), path, sign=w["det_sign"], point=w["point"]).certified
 
 
 def test_oracle_text_and_noncuspidal(capsys):
@@ -61,7 +61,7 @@ def test_posture_change_with_a_point(capsys):
     assert obj["success"] and obj["certified"] and obj["objective"] == "clearance"
     assert obj["statistics"]["max_step"] <= 0.1
     assert obj["statistics"]["optimization"]["status"] == "Solve_Succeeded"
-    assert certify_path(Design(2.0, 1.5, 1.0), obj["path"], point=obj["point"]).certified
+    assert certify_path(Design(d3=2.0, d4=1.5, r2=1.0), obj["path"], point=obj["point"]).certified
 
 
 def test_posture_change_without_a_point_uses_the_oracle(capsys):

@@ -61,3 +61,9 @@ def test_invalid_design_error_is_a_value_error():
 def test_public_functions_reject_what_is_not_a_design(call, not_a_design):
     with pytest.raises(InvalidInputError, match="design must be a kinematics.Design"):
         call(not_a_design)
+
+
+def test_design_refuses_positional_lengths():
+    # Design(2, 1.5, 1) would read as d2 = 2 beside .lengths (d2 first); only keywords are accepted.
+    with pytest.raises(TypeError):
+        Design(2.0, 1.5, 1.0)  # type: ignore[misc]

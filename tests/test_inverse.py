@@ -148,7 +148,7 @@ def brute_force_count(design, target, n=600):
     return len(found)
 
 
-@pytest.mark.parametrize("design", [Design(2, 1.5, 1), Design(3, 4, 3), Design(0.5, 0.3, 1), Design(0.4, 3, 1)])
+@pytest.mark.parametrize("design", [Design(d3=2, d4=1.5, r2=1), Design(d3=3, d4=4, r2=3), Design(d3=0.5, d4=0.3, r2=1), Design(d3=0.4, d4=3, r2=1)])
 def test_iks_count_matches_brute_force(design, rng):
     grid = rng.uniform(-np.pi, np.pi, (4000, 3))
     det_max = np.abs(det_jacobian(design, grid)).max()

@@ -40,20 +40,20 @@ def test_external_boundary_holds_the_farthest_point(design):
 
 
 def test_singular_lines_exist_only_when_d3_le_d4():
-    assert singular_curves(Design(2, 1.5, 1)).line_theta3.size == 0
-    sc = singular_curves(Design(3, 4, 3))
+    assert singular_curves(Design(d3=2, d4=1.5, r2=1)).line_theta3.size == 0
+    sc = singular_curves(Design(d3=3, d4=4, r2=3))
     assert np.allclose(sc.line_theta3, [-np.arccos(-0.75), np.arccos(-0.75)])
     assert np.allclose(sc.line_points[:, 1], 0.0)
 
 
 def test_degenerate_r2_zero():
     with pytest.raises(DegenerateDesignError, match="r2 = 0"):
-        branch_theta3(Design(2, 1.5, 0), 0.3, "S1")
+        branch_theta3(Design(d3=2, d4=1.5, r2=0), 0.3, "S1")
     with pytest.raises(DegenerateDesignError):
-        find_cusps(Design(2, 1.5, 0))
+        find_cusps(Design(d3=2, d4=1.5, r2=0))
 
 
-@pytest.mark.parametrize("design, inner, outer", [(Design(2, 1.5, 1), 4, 0), (Design(3, 4, 3), 2, 0)])
+@pytest.mark.parametrize("design, inner, outer", [(Design(d3=2, d4=1.5, r2=1), 4, 0), (Design(d3=3, d4=4, r2=3), 2, 0)])
 def test_paper_examples(design, inner, outer):
     """Fig. 2a: four cusps on the internal boundary; Fig. 2b: two."""
     cusps = find_cusps(design)
@@ -104,7 +104,7 @@ def test_corner_at_rho_zero_is_not_a_cusp():
     detector looking for reversals of the drawn curve would take for a cusp;
     the paper (and this detector) give WS2 no cusp.
     """
-    d = Design(2, 1.5, 1)
+    d = Design(d3=2, d4=1.5, r2=1)
     sc = singular_curves(d, n=20001)
     rho = sc.section["WS2"][:, 0]
     k = int(np.argmin(rho))
@@ -126,7 +126,7 @@ def test_close_cusps_just_above_c1(d3, r2, rel):
     below = count_cusps([d3], [C1 * (1 - rel)], [r2], samples=64)
     assert (above.inner[0], above.outer[0]) == (4, 0)
     assert (below.inner[0], below.outer[0], below.max_iks[0]) == (0, 0, 2)
-    cusps = find_cusps(Design(d3, C1 * (1 + rel), r2))
+    cusps = find_cusps(Design(d3=d3, d4=C1 * (1 + rel), r2=r2))
     assert len(cusps) == 4
     gaps = [np.hypot(a.rho - b.rho, a.z - b.z) for a in cusps for b in cusps if a is not b]
     assert min(gaps) < 0.1  # they really are close together
@@ -149,7 +149,7 @@ def test_counts_do_not_depend_on_sampling(rng):
     assert np.array_equal(a.max_iks, b.max_iks)
 
 
-@pytest.mark.parametrize("design", [Design(2, 1.5, 1), Design(3, 4, 3), Design(0.5, 0.1, 1), Design(0.4, 3.0, 1)])
+@pytest.mark.parametrize("design", [Design(d3=2, d4=1.5, r2=1), Design(d3=3, d4=4, r2=3), Design(d3=0.5, d4=0.1, r2=1), Design(d3=0.4, d4=3.0, r2=1)])
 def test_max_iks_matches_brute_force_sampling(design, rng):
     """Sampling configurations and counting the IK solutions of their points finds the same maximum."""
     q = rng.uniform(-np.pi, np.pi, (20000, 3))
@@ -176,8 +176,8 @@ def near_degenerate_designs(draw) -> Design:
 
 #: Relative slack on the documented step bounds (rounding of theta2, see singular_curves).
 _STEP_SLACK = 1e-3
-TINY_R2 = [Design(2, 1.5, 0.01), Design(2, 1.5, 0.001), Design(2, 1.5, 1e-6), Design(1, 1.5, 1e-6),
-           Design(1 + 1e-9, 0.5, -1e-6), Design(0.999, 1.5, 1e-6), Design(d3=5, d4=6, r2=2e-7, d2=0.2)]
+TINY_R2 = [Design(d3=2, d4=1.5, r2=0.01), Design(d3=2, d4=1.5, r2=0.001), Design(d3=2, d4=1.5, r2=1e-6), Design(d3=1, d4=1.5, r2=1e-6),
+           Design(d3=1 + 1e-9, d4=0.5, r2=-1e-6), Design(d3=0.999, d4=1.5, r2=1e-6), Design(d3=5, d4=6, r2=2e-7, d2=0.2)]
 
 
 def _wrapped_steps(joint):
@@ -236,21 +236,21 @@ def test_near_degenerate_curves_are_singular_and_closed(design, n):
 def test_theta2_grid_is_symmetric():
     """theta2 samples are exactly mirror symmetric; theta2 = 0 (|OP| = reach on WS2) is one for odd n."""
     for n in (16, 17, 1025):
-        t2 = singular_curves(Design(2, 1.5, 1e-3), n=n).joint["S2"][:, 0]
+        t2 = singular_curves(Design(d3=2, d4=1.5, r2=1e-3), n=n).joint["S2"][:, 0]
         assert np.array_equal(t2, -t2[::-1])
         assert (0.0 in t2) == (n % 2 == 1)
 
 
 def test_singular_curves_validation():
     with pytest.raises(InvalidInputError, match="n must be >= 16"):
-        singular_curves(Design(2, 1.5, 1), n=15)
+        singular_curves(Design(d3=2, d4=1.5, r2=1), n=15)
     with pytest.raises(DegenerateDesignError):
-        singular_curves(Design(2, 1.5, 0), n=64)
+        singular_curves(Design(d3=2, d4=1.5, r2=0), n=64)
 
 
 @pytest.mark.parametrize("samples", [0, -3, 15])
 def test_find_cusps_validates_samples(samples):
     with pytest.raises(InvalidInputError, match="samples must be >= 16"):
-        find_cusps(Design(2, 1.5, 1), samples=samples)
+        find_cusps(Design(d3=2, d4=1.5, r2=1), samples=samples)
     with pytest.raises(InvalidInputError, match="samples must be >= 16"):
         count_cusps([2.0], [1.5], [1.0], samples=samples)

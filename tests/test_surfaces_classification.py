@@ -106,16 +106,16 @@ def _line_crossings(design, branch, sign):
 def test_geometric_meaning_of_c2_c3_c4(d3, r2):
     """C2: line -arccos(-d3/d4) tangent to S1; C3: the same line tangent to S2; C4: +arccos tangent to S1."""
     C2 = float(c2(1.0, d3, r2))
-    assert _line_crossings(Design(d3, C2 * 0.999, r2), "S1", -1) == 2
-    assert _line_crossings(Design(d3, C2 * 1.001, r2), "S1", -1) == 0
+    assert _line_crossings(Design(d3=d3, d4=C2 * 0.999, r2=r2), "S1", -1) == 2
+    assert _line_crossings(Design(d3=d3, d4=C2 * 1.001, r2=r2), "S1", -1) == 0
     if d3 > 1:
         C3 = float(c3(1.0, d3, r2))
-        assert _line_crossings(Design(d3, C3 * 0.999, r2), "S2", -1) == 0
-        assert _line_crossings(Design(d3, C3 * 1.001, r2), "S2", -1) == 2
+        assert _line_crossings(Design(d3=d3, d4=C3 * 0.999, r2=r2), "S2", -1) == 0
+        assert _line_crossings(Design(d3=d3, d4=C3 * 1.001, r2=r2), "S2", -1) == 2
     else:
         C4 = float(c4(1.0, d3, r2))
-        assert _line_crossings(Design(d3, C4 * 0.999, r2), "S1", 1) == 2
-        assert _line_crossings(Design(d3, C4 * 1.001, r2), "S1", 1) == 0
+        assert _line_crossings(Design(d3=d3, d4=C4 * 0.999, r2=r2), "S1", 1) == 2
+        assert _line_crossings(Design(d3=d3, d4=C4 * 1.001, r2=r2), "S1", 1) == 0
 
 
 @pytest.mark.parametrize("d3", [0.2, 0.5, 0.8, 0.95])
@@ -123,8 +123,8 @@ def test_c4_separates_domains_3_and_5_not_4_and_5(d3):
     """The paper says C4 separates cases 4 and 5; numerically it separates 3 and 5."""
     r2 = 1.0
     C4 = float(c4(1.0, d3, r2))
-    below = classify(Design(d3, C4 * (1 - 1e-4), r2))
-    above = classify(Design(d3, C4 * (1 + 1e-4), r2))
+    below = classify(Design(d3=d3, d4=C4 * (1 - 1e-4), r2=r2))
+    above = classify(Design(d3=d3, d4=C4 * (1 + 1e-4), r2=r2))
     assert (below.numeric_domain, below.inner, below.outer) == (3, 2, 0)
     assert (above.numeric_domain, above.inner, above.outer, above.max_iks) == (5, 0, 0, 4)
 
@@ -151,14 +151,14 @@ def test_designs_on_a_surface_get_an_explicit_verdict():
     for name, fn in (("C1", c1), ("C2", c2), ("C3", c3)):
         dom, on = analytic_domain(1.0, d3, float(fn(1.0, d3, r2)), r2)
         assert int(dom) == 0 and str(on) == name
-    c = classify(Design(d3, float(c2(1.0, d3, r2)), r2))
+    c = classify(Design(d3=d3, d4=float(c2(1.0, d3, r2)), r2=r2))
     assert c.analytic_domain == 0 and c.on_surface == "C2" and c.analytic_cuspidal is None
     assert not c.agree
     assert c.as_dict()["analytic"]["domain"] is None
 
 
 def test_r2_zero_is_reported_non_generic():
-    c = classify(Design(2.0, 1.0, 0.0))
+    c = classify(Design(d3=2.0, d4=1.0, r2=0.0))
     assert c.on_surface == "r2" and c.numeric_domain == 0 and c.analytic_domain == 0
     b = classify_batch([1, 1], [2, 2], [1, 1], [0.0, 1.0])
     assert b.on_surface.tolist() == ["r2", ""] and b.numeric_domain.tolist() == [0, 2]
@@ -301,7 +301,7 @@ def test_analytic_domain_is_scale_invariant_at_extreme_scales(rng, k):
 
 @pytest.mark.parametrize("k", SCALES)
 def test_scaled_design_keeps_its_domain(k):
-    d = Design(2.0, 1.5, 1.0)
+    d = Design(d3=2.0, d4=1.5, r2=1.0)
     assert classify(d).analytic_domain == 2
     assert int(analytic_domain(*d.scaled(k).lengths)[0]) == 2
     assert np.isclose(float(c1(*[v for i, v in enumerate(d.scaled(k).lengths) if i != 2])) / k,
