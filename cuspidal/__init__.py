@@ -1,1 +1,1 @@
-"""Command-line front end and the parameter-space atlas of the cuspidal3r toolkit."""
+"""The ``cuspidal`` command-line tool (the package holds only the command line: see ``cuspidal.cli``)."""

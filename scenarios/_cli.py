@@ -7,7 +7,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from cuspidal._io import OneLineParser
+from cuspidal.cli._io import OneLineParser
 from kinematics import CuspidalError, Design
 
 __all__ = ["DEFAULT_OUT", "OneLineParser", "add_budget_arguments", "budget_from_args", "build_parser",

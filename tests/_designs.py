@@ -1,8 +1,9 @@
-"""Seeded designs from the paper's five domains, for the planning tests (not a test module)."""
+"""Shared test data: seeded designs from the five domains, the hypothesis design strategy, tolerances (not a test module)."""
 
 from __future__ import annotations
 
 import numpy as np
+from hypothesis import strategies as st
 
 from kinematics import Design
 from kinematics.surfaces import analytic_domain, c1, c2, c3, c4
@@ -71,3 +72,17 @@ HARD = [
     near_surface(1.05, 0.3, "C2", 5e-2),
     near_surface(0.95, 0.3, "C2", 5e-2),
 ]
+
+
+#: Relative tolerance of FK(IK(p)) = p (issue 2).
+TOL_ROUND_TRIP = 1e-9
+
+
+@st.composite
+def designs(draw, min_r2: float = 0.02) -> Design:
+    """Designs over the issue's sweep ranges, any d2, r2 of either sign away from 0."""
+    d2 = draw(st.floats(0.2, 5.0))
+    d3 = draw(st.floats(0.05, 5.0))
+    d4 = draw(st.floats(0.05, 6.0))
+    r2 = draw(st.floats(min_r2, 3.0)) * draw(st.sampled_from([-1.0, 1.0]))
+    return Design(d3=d3 * d2, d4=d4 * d2, r2=r2 * d2, d2=d2)

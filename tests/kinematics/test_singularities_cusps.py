@@ -12,7 +12,7 @@ from kinematics.inverse import _f, ik_coefficients
 from kinematics.singularities import branch_theta3, singular_curves
 from kinematics.surfaces import c1, c2
 
-from .conftest import designs
+from tests._designs import designs
 
 TOL_DET = 1e-12  # relative to reach^3
 

@@ -1,4 +1,4 @@
-"""The ``cuspidal`` command: one sub-command per module ``cuspidal.cmd_*``."""
+"""The ``cuspidal`` command: one sub-command per module of this package (classify, atlas, oracle, posture)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import sys
 
 from kinematics import CuspidalError
 
-from . import cmd_atlas, cmd_classify, cmd_oracle, cmd_posture
+from . import atlas as cmd_atlas, classify as cmd_classify, oracle as cmd_oracle, posture as cmd_posture
 from ._io import OneLineParser, fail
 
 #: Sub-command modules; each has add_parser(subparsers) that sets ``run``.
@@ -40,6 +40,3 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         return fail("interrupted", 130)
 
-
-if __name__ == "__main__":
-    sys.exit(main())

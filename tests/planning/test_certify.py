@@ -18,7 +18,7 @@ from planning.certify import (
     jacobian_lipschitz,
 )
 
-from .conftest import designs
+from tests._designs import designs
 
 FIG2A = Design(d3=2.0, d4=1.5, r2=1.0)
 

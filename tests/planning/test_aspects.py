@@ -9,7 +9,7 @@ from kinematics import DegenerateDesignError, Design, InvalidInputError, det_jac
 from kinematics.singularities import branch_theta3
 from planning.aspects import label_aspects
 
-from ._designs import HARD, random_design
+from tests._designs import HARD, random_design
 
 FIG2A = Design(d3=2.0, d4=1.5, r2=1.0)
 

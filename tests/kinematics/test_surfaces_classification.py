@@ -20,7 +20,7 @@ from kinematics.surfaces import (
     surfaces,
 )
 
-from .conftest import designs
+from tests._designs import designs
 
 #: Designs closer than this (relative) to a surface are left out of the sweep.
 BAND = 1e-6

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .atlas import FIELDS, SweepSpec, code_fingerprint
+from .sweep import FIELDS, SweepSpec, code_fingerprint
 
 __all__ = ["ChunkCache"]
 

@@ -15,7 +15,7 @@ from matplotlib.patches import Patch  # noqa: E402
 
 from kinematics.surfaces import surfaces  # noqa: E402
 
-from .atlas import AtlasResult  # noqa: E402
+from .sweep import AtlasResult  # noqa: E402
 
 __all__ = ["DOMAIN_COLORS", "DOMAIN_NAMES", "SURFACE_STYLES", "plot_section", "figure7", "slices_figure", "slice_indices"]
 

@@ -18,7 +18,7 @@ from kinematics import (
     joint_positions,
 )
 
-from .conftest import designs
+from tests._designs import designs
 
 TOL_FK = 1e-12  # relative to the reach
 TOL_FD = 1e-7  # central differences with step 1e-5

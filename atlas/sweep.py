@@ -6,11 +6,11 @@ sampling and the chunk size). Its designs are the points of the grid
 indices ``[i * chunk, (i + 1) * chunk)``. Each chunk is classified by
 :func:`compute_chunk` (numeric domain from the cusp counts, analytic domain from
 the surfaces, and the relative distance to the nearest surface), on whatever
-*backend* runs the tasks (:mod:`cuspidal.atlas_backends`: the calling thread,
+*backend* runs the tasks (:mod:`atlas.backends`: the calling thread,
 or a ``dask.distributed`` client, local or remote).
 
 Finished chunks are written by the calling process to a
-:class:`cuspidal.atlas_cache.ChunkCache`,
+:class:`atlas.cache.ChunkCache`,
 a directory keyed by :meth:`SweepSpec.key` (the sweep parameters and a
 fingerprint of the classification code), so an interrupted sweep resumes where
 it stopped and a different sweep never reuses another one's chunks.
@@ -45,7 +45,7 @@ from kinematics.classification import classify_batch
 from kinematics.cusps import DEFAULT_SAMPLES
 from kinematics.surfaces import condition7, surfaces
 
-from ._io import parse_finite
+from cuspidal.cli._io import parse_finite  # moved out by the atlas refactor
 
 __all__ = [
     "Axis",
@@ -364,8 +364,8 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None,
     Parameters
     ----------
     spec : the sweep
-    cache : a :class:`cuspidal.atlas_cache.ChunkCache` keeping the finished chunks (None: none kept)
-    backend : :class:`cuspidal.atlas_backends.InProcessBackend` (default) or ``DistributedBackend``
+    cache : a :class:`atlas.cache.ChunkCache` keeping the finished chunks (None: none kept)
+    backend : :class:`atlas.backends.InProcessBackend` (default) or ``DistributedBackend``
     on_start : called once with (total chunks, chunks already cached)
     on_chunk : called with the chunk index after each computed chunk is stored;
         an exception it raises (e.g. KeyboardInterrupt) stops the sweep, and the
@@ -377,7 +377,7 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None,
     """
     t0 = time.perf_counter()
     if backend is None:
-        from .atlas_backends import InProcessBackend
+        from .backends import InProcessBackend
 
         backend = InProcessBackend()
     if cache is not None and cache.spec != spec:

@@ -8,7 +8,7 @@ from planning.certify import certify_path
 from planning.optimize import optimize_path
 from planning.search import search_path
 
-from ._designs import HARD
+from tests._designs import HARD
 
 FIG2A = Design(d3=2.0, d4=1.5, r2=1.0)
 POINT = np.array([2.51853, 0.0, 1.70936])

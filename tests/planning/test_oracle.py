@@ -15,7 +15,7 @@ from planning.exact import residual_exact, snap
 from planning.lens import lens_pair, lens_site
 from planning.oracle import OracleBudget, cuspidality_oracle
 
-from ._designs import HARD, random_design
+from tests._designs import HARD, random_design
 
 
 def _sample():

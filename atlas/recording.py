@@ -24,8 +24,8 @@ import rerun.blueprint as rrb
 
 from kinematics.surfaces import surfaces
 
-from .atlas import AtlasResult
-from .atlas_figures import DOMAIN_COLORS, DOMAIN_NAMES, SURFACE_STYLES
+from .sweep import AtlasResult
+from .figures import DOMAIN_COLORS, DOMAIN_NAMES, SURFACE_STYLES
 
 __all__ = ["write_recording", "APP_ID"]
 

@@ -34,7 +34,7 @@ import numpy as np
 from kinematics import CuspidalError, Design
 from kinematics.surfaces import condition7
 
-from .atlas import AtlasResult
+from .sweep import AtlasResult
 
 __all__ = ["sample_designs", "oracle_task", "run_oracle", "oracle_available"]
 

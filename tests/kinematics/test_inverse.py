@@ -20,7 +20,7 @@ from kinematics.cusps import find_cusps
 from kinematics.inverse import TOL_FK
 from kinematics.singularities import branch_theta3
 
-from .conftest import TOL_ROUND_TRIP, designs
+from tests._designs import TOL_ROUND_TRIP, designs
 
 TOL_SAME_Q = 1e-6  # rad, recovering the configuration a point came from
 

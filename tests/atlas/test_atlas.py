@@ -15,19 +15,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cuspidal import atlas as atlas_mod
+from atlas import sweep as atlas_mod
 from cuspidal import cli
-from cuspidal._progress import ProgressBar
-from cuspidal.atlas import FIELDS, AtlasResult, SweepSpec, parse_axis, run_sweep, surface_distance
-from cuspidal.atlas_backends import DistributedBackend, InProcessBackend
-from cuspidal.atlas_cache import ChunkCache
-from cuspidal.atlas_analysis import summarize, transitions
-from cuspidal.atlas_oracle import run_oracle, sample_designs
+from cuspidal.cli._progress import ProgressBar
+from atlas.sweep import FIELDS, AtlasResult, SweepSpec, parse_axis, run_sweep, surface_distance
+from atlas.backends import DistributedBackend, InProcessBackend
+from atlas.cache import ChunkCache
+from atlas.analysis import summarize, transitions
+from atlas.oracle_sample import run_oracle, sample_designs
 from kinematics import CuspidalError
 from kinematics.classification import classify_batch
 from kinematics.surfaces import c2, c3
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def small_spec(**kw) -> SweepSpec:
@@ -255,7 +255,7 @@ def test_oracle_sample_is_seeded_and_stratified():
 
 
 def test_oracle_runs_are_reproducible_and_cached(tmp_path, monkeypatch):
-    from cuspidal import atlas_oracle
+    from atlas import oracle_sample as atlas_oracle
 
     res = run_sweep(small_spec(), None, InProcessBackend())
     first, rec1 = run_oracle(res, 4, seed=7, backend=InProcessBackend(), cache_root=tmp_path)
@@ -361,7 +361,7 @@ def test_scheduler_that_is_not_dask_is_one_clear_error(reply, capsys, tmp_path, 
     import socket
     import threading
 
-    from cuspidal import atlas_backends
+    from atlas import backends as atlas_backends
 
     monkeypatch.setattr(atlas_backends, "CONNECT_TIMEOUT", 2.0)
     server = socket.socket()

@@ -15,7 +15,7 @@ import numpy as np
 
 from kinematics.surfaces import c1_as_printed_in_eq7, surfaces
 
-from .atlas import FAR_FROM_SURFACE, AtlasResult
+from .sweep import FAR_FROM_SURFACE, AtlasResult
 
 __all__ = ["summarize", "transitions", "format_summary", "CLAIMS"]
 

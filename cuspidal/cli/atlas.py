@@ -98,7 +98,7 @@ def _float(name: str, text: str, positive: bool = False) -> float:
 
 
 def _spec(args):
-    from .atlas import SweepSpec, parse_axis
+    from atlas.sweep import SweepSpec, parse_axis
 
     return SweepSpec(d2=_float("d2", args.d2, positive=True),
                      d3=parse_axis("d3", args.d3, allow_single=False),
@@ -143,10 +143,10 @@ def run(args: argparse.Namespace) -> int:
     if args.scheduler is not None and (workers is not None or args.threads):
         raise CuspidalError("--workers and --threads configure the local cluster; they do not go with --scheduler")
 
-    from .atlas import run_sweep
-    from .atlas_backends import open_backend
-    from .atlas_cache import ChunkCache
-    from .atlas_analysis import format_summary, summarize
+    from atlas.sweep import run_sweep
+    from atlas.backends import open_backend
+    from atlas.cache import ChunkCache
+    from atlas.analysis import format_summary, summarize
 
     if not getattr(args, "verbose", False):
         _quiet_distributed()
@@ -164,7 +164,7 @@ def run(args: argparse.Namespace) -> int:
             result = run_sweep(spec, cache, backend, on_chunk=bars.advance, on_start=bars.start("atlas", "chunks"))
             bars.close()
             if n_oracle:
-                from .atlas_oracle import run_oracle
+                from atlas.oracle_sample import run_oracle
 
                 result.oracle, oracle_records = run_oracle(
                     result, n_oracle, seed, backend, time_limit=time_limit, cache_root=cache.dir,
@@ -183,7 +183,7 @@ def run(args: argparse.Namespace) -> int:
     result.meta = {"command": "cuspidal atlas " + " ".join(_argv_of(args)), "cache_key": cache.key,
                    "summary": summary}
     written = [result.save(out / "atlas.npz")]
-    from .atlas_figures import figure7, slice_indices, slices_figure
+    from atlas.figures import figure7, slice_indices, slices_figure
 
     if spec.is_volume:
         idx = slice_indices(spec.r2.n, n_slices)
@@ -197,7 +197,7 @@ def run(args: argparse.Namespace) -> int:
         p.write_text(json.dumps(oracle_records, indent=1, allow_nan=False) + "\n")
         written.append(p)
     if not args.no_rerun:
-        from .atlas_rerun import write_recording
+        from atlas.recording import write_recording
 
         written.append(write_recording(result, out / "atlas.rrd", summary))
     summary["seconds_total"] = round(time.perf_counter() - t0, 3)

@@ -1,0 +1,1 @@
+"""The parameter-space atlas: sweeps of designs, numeric vs analytic domains, figures, recordings."""
