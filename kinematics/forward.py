@@ -22,7 +22,7 @@ import numpy as np
 from ._arrays import as_triples
 from .design import Design, require_design
 
-__all__ = ["forward_kinematics", "half_section", "dh_transforms", "joint_positions"]
+__all__ = ["forward_kinematics", "half_section", "rho_z", "dh_transforms", "joint_positions"]
 
 
 def _uvz(design: Design, theta2: np.ndarray, theta3: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -69,6 +69,21 @@ def half_section(design: Design, q: object) -> np.ndarray:
     q = as_triples("q", q)
     u, v, z = _uvz(design, q[..., 1], q[..., 2])
     return np.stack([np.hypot(u, v), z], axis=-1)
+
+
+def rho_z(points: object) -> np.ndarray:
+    """Operation points (x, y, z) -> half cross-section coordinates (rho, z), rho = sqrt(x^2 + y^2).
+
+    Parameters
+    ----------
+    points : array_like, shape (..., 3), any length unit.
+
+    Returns
+    -------
+    ndarray, shape (..., 2), same unit.
+    """
+    p = as_triples("points", points)
+    return np.stack([np.hypot(p[..., 0], p[..., 1]), p[..., 2]], axis=-1)
 
 
 def _mdh(alpha: float, d: float, theta: np.ndarray, r: float) -> np.ndarray:

@@ -31,6 +31,7 @@ import numpy as np
 
 from ._arrays import as_triples
 from .design import Design, require_design
+from .angles import wrap_angle
 from .errors import DegenerateDesignError, UnreachablePointError
 from .forward import forward_kinematics
 from .jacobian import jacobian
@@ -142,10 +143,6 @@ class IKSolutions:
     continuum: np.ndarray
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def _configurations(design: Design, p: np.ndarray, t3: np.ndarray) -> np.ndarray:
     """theta1, theta2 in closed form for each root theta3; p (n, 3), t3 (n, k) -> q (n, k, 3).
 
@@ -162,7 +159,7 @@ def _configurations(design: Design, p: np.ndarray, t3: np.ndarray) -> np.ndarray
     sA = np.where(A < 0, -1.0, 1.0)
     t2 = np.arctan2(-z * sA, W * sA)
     u = d2 + np.cos(t2) * A
-    t1 = _wrap(np.arctan2(y, x) - np.arctan2(v, u))
+    t1 = wrap_angle(np.arctan2(y, x) - np.arctan2(v, u))
     return np.stack([t1, t2, t3], axis=-1)
 
 
@@ -183,7 +180,7 @@ def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> n
     the reach take steps (most need none; the certification goes further for the
     few configurations it proves things about, :func:`planning.exact.snap`).
     """
-    qq = _wrap(np.where(used[..., None], q, 0.0))  # wrapped first: wrapping rounds
+    qq = wrap_angle(np.where(used[..., None], q, 0.0))  # wrapped first: wrapping rounds
     target = np.broadcast_to(p[:, None, :], qq.shape)
     r, res = _residual(design, qq, target)
     for _ in range(_GN_STEPS):
@@ -202,7 +199,7 @@ def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> n
         r[idx] = r_t[better]
         res[idx] = res_t[better]
     outside = (qq < -np.pi) | (qq >= np.pi)  # a step across +-pi (rare)
-    qq = np.where(outside, _wrap(qq), qq)
+    qq = np.where(outside, wrap_angle(qq), qq)
     return np.where(used[..., None], qq, np.nan)
 
 
@@ -255,7 +252,7 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
         ok_s = retry & (np.abs(_f(c[:, None, :], ts)) <= _TOL_F * scale[:, None])
         t = np.where(ok_s, ts, t)
         ok = ok | ok_s
-    t = np.where(ok, _wrap(t), np.inf)
+    t = np.where(ok, wrap_angle(t), np.inf)
     t.sort(axis=-1)
     valid = np.isfinite(t)
     q = _configurations(design, p, np.where(valid, t, np.nan))
@@ -264,11 +261,11 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     nroots = valid.sum(axis=-1)
     last = np.arange(4)[None, :] == (nroots[:, None] - 1)
     nxt = np.where(last[..., None], q[:, :1, :], np.roll(q, -1, axis=-2))
-    gap = np.max(np.abs(_wrap(nxt - q)), axis=-1)
+    gap = np.max(np.abs(wrap_angle(nxt - q)), axis=-1)
     gap = np.where(valid & (nroots[:, None] > 1), gap, np.inf)
     # f numerically zero all the way between two roots: they are not separable
     # (the spread of a multiple root), as opposed to two distinct nearby roots
-    step = np.where(valid & np.isfinite(gap), _wrap(nxt[..., 2] - q[..., 2]), 0.0)
+    step = np.where(valid & np.isfinite(gap), wrap_angle(nxt[..., 2] - q[..., 2]), 0.0)
     base = np.where(valid, t, 0.0)
     between = np.stack([_f(c[:, None, :], base + frac * step) for frac in (0.25, 0.5, 0.75)])
     flat = np.max(np.abs(between), axis=0) <= _TOL_FLAT * scale[:, None]

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import Design, require_design
+from .angles import wrap_angle
 from .errors import DegenerateDesignError, InvalidInputError
 from .forward import half_section
 
@@ -54,7 +55,7 @@ def branch_theta3(design: Design, theta2: object, branch: str) -> np.ndarray:
     t2 = np.asarray(theta2, dtype=float)
     c2 = np.cos(t2)
     psi = np.arctan2(c2 * design.r2, design.d2 + c2 * design.d3) + BRANCHES[branch]
-    return (psi + np.pi) % (2 * np.pi) - np.pi
+    return wrap_angle(psi)
 
 
 def singular_line_angles(design: Design) -> np.ndarray:

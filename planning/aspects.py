@@ -63,8 +63,9 @@ from kinematics import Design, det_jacobian
 from kinematics._arrays import as_triples
 from kinematics.design import require_design
 from kinematics.errors import DegenerateDesignError, InvalidInputError
+from kinematics.angles import wrap_angle
 
-from .certify import _rounding_allowance, certify_segments, derivative_bound, wrap_angle
+from .certify import _rounding_allowance, certify_segments, derivative_bound
 
 __all__ = ["AspectMap", "label_aspects", "DEFAULT_RESOLUTION"]
 

@@ -78,6 +78,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from kinematics import Design, det_jacobian, forward_kinematics, jacobian
+from kinematics.angles import wrap_angle
 from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
 
@@ -93,7 +94,6 @@ __all__ = [
     "derivative_bound",
     "end_radius",
     "jacobian_lipschitz",
-    "wrap_angle",
 ]
 
 log = logging.getLogger(__name__)
@@ -103,11 +103,6 @@ TOL_SAME_POINT = 1e-9
 #: Two configurations closer than this (rad, max norm modulo 2 pi) are the same solution.
 TOL_DISTINCT = 1e-6
 _UNIT_ROUNDOFF = np.finfo(float).eps / 2
-
-
-def wrap_angle(a: object) -> np.ndarray:
-    """Angles wrapped to [-pi, pi)."""
-    return (np.asarray(a, dtype=float) + np.pi) % (2 * np.pi) - np.pi
 
 
 def det_terms(design: Design) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

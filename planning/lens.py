@@ -54,8 +54,9 @@ import numpy as np
 from kinematics import Design, forward_kinematics
 from kinematics.cusps import Cusp
 from kinematics.singularities import branch_theta3, singular_line_angles
+from kinematics.angles import wrap_angle
 
-from .certify import wrap_angle
+
 from .paths import MAX_STEP, densify, theta1_along
 
 __all__ = ["LENS_ENDS", "LensSite", "lens_pair", "lens_path", "lens_site"]

@@ -66,9 +66,10 @@ from kinematics.cusps import Cusp, find_cusps
 from kinematics.design import require_design
 from kinematics.errors import DegenerateDesignError, InvalidInputError
 from kinematics.singularities import branch_theta3
+from kinematics.angles import wrap_angle
 
 from .aspects import AspectMap, label_aspects
-from .certify import Certificate, certify_path, wrap_angle
+from .certify import Certificate, certify_path
 from .exact import snap
 from .lens import LENS_ENDS, LensSite, lens_pair, lens_path, lens_site
 from .optimize import optimize_path

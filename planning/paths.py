@@ -11,8 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics.errors import InvalidInputError
+from kinematics.angles import wrap_angle
 
-from .certify import as_path, wrap_angle
+from .certify import as_path
 
 __all__ = ["MAX_STEP", "as_path", "densify", "resample", "unwrap_short", "path_length", "theta1_along",
            "as_configuration"]

@@ -21,9 +21,10 @@ import numpy as np
 from kinematics import Design, det_jacobian, solve_point
 from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
+from kinematics.angles import wrap_angle
 
 from .aspects import label_aspects
-from .certify import Certificate, certify_path, wrap_angle
+from .certify import Certificate, certify_path
 from .exact import snap
 from .optimize import OBJECTIVES, OptimizationResult, optimize_path
 from .oracle import OracleBudget, cuspidality_oracle

@@ -58,8 +58,9 @@ from ompl import util as ou
 from kinematics import Design, det_jacobian
 from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
+from kinematics.angles import wrap_angle
 
-from .certify import det_terms, wrap_angle
+from .certify import det_terms
 from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
 
 __all__ = ["SearchResult", "search_path", "PLANNERS"]

@@ -12,6 +12,7 @@ from functools import lru_cache
 import numpy as np
 
 from kinematics import Design, det_jacobian, forward_kinematics, inverse_kinematics
+from kinematics.angles import wrap_angle
 from kinematics.errors import InvalidInputError
 
 __all__ = [
@@ -28,11 +29,6 @@ __all__ = [
 ]
 
 TWO_PI = 2.0 * np.pi
-
-
-def wrap(a: object) -> np.ndarray:
-    """Angles wrapped to [-pi, pi)."""
-    return (np.asarray(a, dtype=float) + np.pi) % TWO_PI - np.pi
 
 
 def section_extent(design: Design) -> tuple[float, float, float, float]:
@@ -120,7 +116,7 @@ def straight_joint_path(q_start: object, q_goal: object, max_step: float = 0.05)
     Returns continuous (unwrapped) angles, shape (k, 3), starting at q_start.
     """
     a = np.asarray(q_start, dtype=float)
-    b = a + wrap(np.asarray(q_goal, dtype=float) - a)
+    b = a + wrap_angle(np.asarray(q_goal, dtype=float) - a)
     k = max(2, int(np.ceil(np.max(np.abs(b - a)) / max_step)) + 1)
     s = np.linspace(0.0, 1.0, k)[:, None]
     return a + s * (b - a)

@@ -46,7 +46,8 @@ from planning.posture import PostureChange, posture_change
 from planning.search import SearchResult, search_path
 
 from . import figures, report
-from .analysis import det_along, ik_count_grid, path_length, sign_changes, straight_joint_path, wrap
+from .analysis import det_along, ik_count_grid, path_length, sign_changes, straight_joint_path
+from kinematics.angles import wrap_angle
 from .recording import ScenarioRecorder
 
 __all__ = ["Budget", "ScenarioResult", "run_scenario", "pick_point", "aspect_evidence"]
@@ -247,7 +248,7 @@ class _Job:
 
     def solution_index(self, q: np.ndarray) -> int:
         """Index of the IK solution equal to q modulo 2 pi (-1 if none)."""
-        d = np.max(np.abs(wrap(self.solutions - np.asarray(q, dtype=float))), axis=1)
+        d = np.max(np.abs(wrap_angle(self.solutions - np.asarray(q, dtype=float))), axis=1)
         k = int(np.argmin(d))
         return k if d[k] < 1e-6 else -1
 
@@ -380,7 +381,7 @@ class _NoPostureChange(_Job):
         rec.log_joint_path("crossing_path", self.motion, (255, 127, 14),
                            f"straight motion q{i + 1} -> q{j + 1} (crosses det(J) = 0)")
         if len(self.crossings):
-            rec.log_joint_points("crossings", wrap(self.crossings[:, 1:3]), (214, 39, 40),
+            rec.log_joint_points("crossings", wrap_angle(self.crossings[:, 1:3]), (214, 39, 40),
                                  [f"det(J) = 0 crossing {k + 1}" for k in range(len(self.crossings))])
             p = forward_kinematics(self.design, self.crossings)
             rec.log_section_points("crossings", np.stack([np.hypot(p[:, 0], p[:, 1]), p[:, 2]], axis=-1),

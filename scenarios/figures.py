@@ -32,7 +32,8 @@ from kinematics.classification import classify
 from kinematics.singularities import singular_curves
 from kinematics.surfaces import surfaces
 
-from .analysis import ik_count_grid, split_wrapped, wrap
+from .analysis import ik_count_grid, split_wrapped
+from kinematics.angles import wrap_angle
 
 __all__ = [
     "PaperFigure",
@@ -159,12 +160,12 @@ def draw_joint_space(ax, design: Design, *, aspects=None, ik: np.ndarray | None 
         ax.axhline(t3, color="k", lw=1.0, ls="--", label="singular lines" if k == 0 else None, zorder=2)
     styles = {"OMPL path": dict(color="#4d4d4d", lw=1.2, ls="--"), "optimised path": dict(color="k", lw=1.8)}
     for name, path in (paths or {}).items():
-        q = wrap(np.asarray(path)[:, 1:3])
+        q = wrap_angle(np.asarray(path)[:, 1:3])
         for k, seg in enumerate(split_wrapped(q)):
             ax.plot(seg[:, 0], seg[:, 1], label=name if k == 0 else None, zorder=3,
                     **styles.get(name, dict(color="#ff7f0e", lw=1.5)))
     if ik is not None and len(ik):
-        q = wrap(np.asarray(ik)[:, 1:3])
+        q = wrap_angle(np.asarray(ik)[:, 1:3])
         ax.plot(q[:, 0], q[:, 1], "o", color="#2ca02c", mec="k", ms=7, label="IK solutions", zorder=5)
         for i, (a, b) in enumerate(q):
             ax.annotate(f"q{i + 1}", (a, b), textcoords="offset points", xytext=(5, 4), fontsize=8, zorder=6)

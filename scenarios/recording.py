@@ -37,7 +37,8 @@ import rerun.blueprint as rrb
 from kinematics import Design, det_jacobian, dh_transforms, forward_kinematics, joint_positions
 from kinematics.singularities import SingularCurves
 
-from .analysis import RegionGrid, split_wrapped, wrap
+from .analysis import RegionGrid, split_wrapped
+from kinematics.angles import wrap_angle
 from .figures import REGION_COLORS
 
 __all__ = ["APPLICATION_ID", "COMMON_ENTITIES", "ScenarioRecorder", "scenario_blueprint"]
@@ -249,13 +250,13 @@ class ScenarioRecorder:
 
     def log_ik_solutions(self, solutions: np.ndarray, labels: list[str]) -> None:
         """The IK solutions (m, 3) of the target, as points of the joint-space square."""
-        q = wrap(np.asarray(solutions)[:, 1:3])
+        q = wrap_angle(np.asarray(solutions)[:, 1:3])
         self.rec.log("joint/plane/ik_solutions", rr.Points2D(q, colors=[_GREEN], radii=0.07, labels=labels),
                      static=True)
 
     def log_joint_path(self, entity: str, path: np.ndarray, color, label: str, radius: float = 0.02) -> None:
         """A joint path (k, 3) in continuous angles, drawn wrapped onto the square."""
-        strips = split_wrapped(wrap(np.asarray(path)[:, 1:3]))
+        strips = split_wrapped(wrap_angle(np.asarray(path)[:, 1:3]))
         self.rec.log(f"joint/plane/{entity}", rr.LineStrips2D(strips, colors=[color], radii=radius,
                                                                labels=[label], show_labels=False), static=True)
 
@@ -292,7 +293,7 @@ class ScenarioRecorder:
             rec.log("world/trace", rr.LineStrips3D([P[: k + 1]], colors=[_ORANGE], radii=0.005 * s))
             rec.log("section/plane/trace", rr.LineStrips2D([plane[: k + 1]], colors=[_ORANGE], radii=0.006 * s))
             rec.log("section/plane/operation_point", rr.Points2D([plane[k]], colors=[_ORANGE], radii=0.02 * s))
-            rec.log("joint/plane/state", rr.Points2D([wrap(path[k, 1:3])], colors=[_BLACK], radii=0.06))
+            rec.log("joint/plane/state", rr.Points2D([wrap_angle(path[k, 1:3])], colors=[_BLACK], radii=0.06))
         steps = rr.TimeColumn(TIMELINE, sequence=np.arange(path.shape[0]))
         rec.log("series/det", rr.SeriesLines(colors=[_ORANGE], names="det(J)", widths=2.5), static=True)
         rec.send_columns("series/det", indexes=[steps], columns=rr.Scalars.columns(scalars=det))

@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from kinematics import DegenerateDesignError, Design, InvalidInputError, det_jacobian, forward_kinematics
 from kinematics.cusps import find_cusps
 from kinematics.surfaces import analytic_domain, c2, c4, condition7
-from planning.certify import certify_path, wrap_angle
+from kinematics.angles import wrap_angle
+from planning.certify import certify_path
 from planning.exact import residual_exact, snap
 from planning.lens import lens_pair, lens_site
 from planning.oracle import OracleBudget, cuspidality_oracle

@@ -5,7 +5,8 @@ import pytest
 
 from kinematics import Design, InvalidInputError, det_jacobian, forward_kinematics, solve_point
 from planning.aspects import label_aspects
-from planning.certify import certify_path, wrap_angle
+from kinematics.angles import wrap_angle
+from planning.certify import certify_path
 from planning.paths import densify
 from planning.search import PLANNERS, search_path
 

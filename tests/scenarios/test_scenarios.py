@@ -13,6 +13,8 @@ from __future__ import annotations
 import importlib
 
 import numpy as np
+
+from kinematics.angles import wrap_angle
 import pytest
 
 from kinematics import Design, det_jacobian, forward_kinematics
@@ -104,7 +106,7 @@ def test_logged_det_series(runs, module):
         assert np.all(det != 0) and (np.all(det > 0) or np.all(det < 0))
         assert analysis.sign_changes(det) == 0
         # a posture change: the two ends are distinct configurations
-        assert np.max(np.abs(analysis.wrap(q[-1] - q[0]))) > 1e-3
+        assert np.max(np.abs(wrap_angle(q[-1] - q[0]))) > 1e-3
     else:
         assert analysis.sign_changes(det) >= 1
 
@@ -222,7 +224,7 @@ def test_split_wrapped_and_straight_path():
     a, b = np.array([0.0, 3.0, -3.0]), np.array([0.5, -3.0, 3.0])
     path = analysis.straight_joint_path(a, b, max_step=0.05)
     np.testing.assert_allclose(path[0], a)
-    np.testing.assert_allclose(analysis.wrap(path[-1] - b), 0.0, atol=1e-12)
+    np.testing.assert_allclose(wrap_angle(path[-1] - b), 0.0, atol=1e-12)
     assert np.max(np.linalg.norm(np.diff(path, axis=0), axis=1)) <= 0.05 * np.sqrt(3) + 1e-12
     assert np.max(np.abs(path[-1] - a)) < np.pi  # the short way round
     assert analysis.sign_changes([1.0, 0.0, 2.0, -1.0, -3.0, 4.0]) == 2

@@ -1,0 +1,14 @@
+"""Angle conventions shared by every module: joint angles in rad, wrapped to [-pi, pi)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["TWO_PI", "wrap_angle"]
+
+TWO_PI = 2.0 * np.pi
+
+
+def wrap_angle(a: object) -> np.ndarray:
+    """Angles wrapped to [-pi, pi) (rad), elementwise; any shape, returns float ndarray."""
+    return (np.asarray(a, dtype=float) + np.pi) % TWO_PI - np.pi

@@ -1,0 +1,83 @@
+"""Argument checks of the public functions: one place, the same rule and message everywhere.
+
+Every check converts and validates one scalar argument and raises
+:class:`~kinematics.errors.InvalidInputError` (a ``ValueError``) naming the
+argument, what was expected and what was received. Booleans are refused where
+a number is expected (``True`` is not a count). Array checks live in
+:mod:`kinematics._arrays`.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+
+from .errors import InvalidInputError
+
+__all__ = ["as_integer", "as_real", "as_optional_real", "as_choice", "as_sign", "as_bool"]
+
+
+def as_integer(name: str, value: object, *, minimum: int | None = None, maximum: int | None = None) -> int:
+    """``value`` as an int in [minimum, maximum] (either bound optional); a bool or a float is refused."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InvalidInputError(f"{name} must be an integer{_bounds(minimum, maximum)}, got {value!r}")
+    v = int(value)
+    if (minimum is not None and v < minimum) or (maximum is not None and v > maximum):
+        raise InvalidInputError(f"{name} must be an integer{_bounds(minimum, maximum)}, got {v}")
+    return v
+
+
+def as_real(name: str, value: object, *, positive: bool = False, non_negative: bool = False) -> float:
+    """``value`` as a finite float (``> 0`` with ``positive``, ``>= 0`` with ``non_negative``)."""
+    what = "a finite number" + (" > 0" if positive else " >= 0" if non_negative else "")
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InvalidInputError(f"{name} must be {what}, got {value!r}")
+    x = float(value)
+    if not math.isfinite(x) or (positive and x <= 0.0) or (non_negative and x < 0.0):
+        raise InvalidInputError(f"{name} must be {what}, got {value!r}")
+    return x
+
+
+def as_optional_real(name: str, value: object, *, positive: bool = False) -> float | None:
+    """None, or :func:`as_real` of ``value`` (the error says that None is allowed too)."""
+    if value is None:
+        return None
+    try:
+        return as_real(name, value, positive=positive)
+    except InvalidInputError:
+        raise InvalidInputError(f"{name} must be a finite number{' > 0' if positive else ''} or None, "
+                                f"got {value!r}") from None
+
+
+def as_choice(name: str, value: object, choices: Sequence[str]) -> str:
+    """``value`` if it is one of ``choices`` (strings), else an error listing them."""
+    if not isinstance(value, str) or value not in choices:
+        raise InvalidInputError(f"{name} must be one of {', '.join(choices)}, got {value!r}")
+    return value
+
+
+def as_sign(name: str, value: object, *, allow_none: bool = False) -> int | None:
+    """+1 or -1 (or None with ``allow_none``)."""
+    if value is None and allow_none:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or value not in (1, -1):
+        raise InvalidInputError(f"{name} must be +1 or -1{' or None' if allow_none else ''}, got {value!r}")
+    return int(value)
+
+
+def as_bool(name: str, value: object) -> bool:
+    """``value`` if it is a bool (or numpy bool); 0/1 and strings are refused."""
+    if isinstance(value, bool) or type(value).__name__ == "bool_":
+        return bool(value)
+    raise InvalidInputError(f"{name} must be True or False, got {value!r}")
+
+
+def _bounds(minimum: int | None, maximum: int | None) -> str:
+    if minimum is not None and maximum is not None:
+        return f" in [{minimum}, {maximum}]"
+    if minimum is not None:
+        return f" >= {minimum}"
+    if maximum is not None:
+        return f" <= {maximum}"
+    return ""
