@@ -13,6 +13,8 @@ import math
 import numbers
 from collections.abc import Sequence
 
+import numpy as np
+
 from .errors import InvalidInputError
 
 __all__ = ["as_integer", "as_real", "as_optional_real", "as_choice", "as_sign", "as_bool"]
@@ -68,7 +70,7 @@ def as_sign(name: str, value: object, *, allow_none: bool = False) -> int | None
 
 def as_bool(name: str, value: object) -> bool:
     """``value`` if it is a bool (or numpy bool); 0/1 and strings are refused."""
-    if isinstance(value, bool) or type(value).__name__ == "bool_":
+    if isinstance(value, (bool, np.bool_)):
         return bool(value)
     raise InvalidInputError(f"{name} must be True or False, got {value!r}")
 
