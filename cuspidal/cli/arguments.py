@@ -1,0 +1,113 @@
+"""Number parsing of every command and scenario script: argparse ``type=`` callables and one-line errors.
+
+Each parser turns the text of one option into a value or raises
+``argparse.ArgumentTypeError`` saying what was expected and what was received;
+:class:`OneLineParser` prints that as one line (``prog: error: ...``) with exit
+status 2. The same rules hold everywhere: a number is finite (no ``nan``,
+``inf``), an integer is written as one (``3``, not ``3.0``), Python's
+underscores and the like are refused as users do not write them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+from collections.abc import Callable
+
+__all__ = ["OneLineParser", "fail", "finite_float", "positive_float", "optional_positive_float",
+           "integer_at_least", "positive_int", "seed", "parse_number", "parse_integer"]
+
+#: Seeds go to numpy's Generator and to OMPL's RNG (an unsigned 32-bit seed).
+MAX_SEED = 2**32 - 1
+
+_INT = re.compile(r"[+-]?[0-9]+")
+_FLOAT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr (exit status 2)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        if message.startswith("argument --") and message.endswith("expected one argument"):
+            opt = message.split()[1].rstrip(":").split("/")[-1]
+            message += f" (a value starting with '-' is written {opt}=VALUE)"
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def fail(prog: str, message: str, status: int = 2) -> int:
+    """Write ``prog: error: message`` (one line) on stderr and return ``status``."""
+    sys.stderr.write(f"{prog}: error: {' '.join(str(message).split())}\n")
+    return status
+
+
+def parse_number(text: str, what: str = "a number") -> float:
+    """A finite float written in decimal or scientific notation; ValueError naming ``what`` otherwise."""
+    s = text.strip() if isinstance(text, str) else text
+    if not isinstance(s, str) or not _FLOAT.fullmatch(s):
+        raise ValueError(f"expected {what}, got {text!r}")
+    x = float(s)
+    if not math.isfinite(x):
+        raise ValueError(f"expected {what} within the float range (|x| < 1.8e308), got {text!r}")
+    return x
+
+
+def parse_integer(text: str, what: str = "an integer") -> int:
+    """An integer written in decimal digits; ValueError naming ``what`` otherwise."""
+    s = text.strip() if isinstance(text, str) else text
+    if not isinstance(s, str) or not _INT.fullmatch(s):
+        raise ValueError(f"expected {what}, got {text!r}")
+    return int(s)
+
+
+def _argparse_type(fn: Callable[[str], object], name: str) -> Callable[[str], object]:
+    def parse(text: str):
+        try:
+            return fn(text)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = name  # argparse names the type in some messages
+    return parse
+
+
+def finite_float(text: str) -> float:
+    """argparse type: any finite number."""
+    return _argparse_type(lambda t: parse_number(t, "a finite number"), "number")(text)
+
+
+def _positive(text: str) -> float:
+    x = parse_number(text, "a positive finite number")
+    if x <= 0:
+        raise ValueError(f"expected a positive finite number, got {text!r}")
+    return x
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    return _argparse_type(_positive, "positive number")(text)
+
+
+def optional_positive_float(text: str) -> float | None:
+    """argparse type: a finite number > 0, or ``none``/``off`` for no limit."""
+    if text.strip().lower() in ("none", "off"):
+        return None
+    return positive_float(text)
+
+
+def integer_at_least(minimum: int, what: str | None = None, maximum: int | None = None) -> Callable[[str], int]:
+    """argparse type: an integer in [minimum, maximum]."""
+    label = what or (f"an integer >= {minimum}" if maximum is None else f"an integer in [{minimum}, {maximum}]")
+
+    def check(text: str) -> int:
+        n = parse_integer(text, label)
+        if n < minimum or (maximum is not None and n > maximum):
+            raise ValueError(f"expected {label}, got {n}")
+        return n
+
+    return _argparse_type(check, "integer")
+
+
+positive_int = integer_at_least(1, "a positive integer")
+seed = integer_at_least(0, f"a seed, an integer in [0, {MAX_SEED}]", MAX_SEED)

@@ -1,0 +1,66 @@
+"""cuspidal.cli.arguments: every string gives a value or one ArgumentTypeError, never another exception."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from cuspidal.cli.arguments import (
+    MAX_SEED,
+    finite_float,
+    integer_at_least,
+    optional_positive_float,
+    positive_float,
+    positive_int,
+    seed,
+)
+
+PARSERS = [finite_float, positive_float, optional_positive_float, positive_int, seed, integer_at_least(16)]
+
+
+@given(st.text(), st.sampled_from(PARSERS))
+def test_any_text_gives_a_value_or_one_argument_error(text, parse):
+    try:
+        v = parse(text)
+    except argparse.ArgumentTypeError as exc:
+        assert str(exc)
+    else:
+        assert v is None or math.isfinite(v)
+
+
+@pytest.mark.parametrize("text, value", [("1", 1.0), (" -2.5e-3 ", -2.5e-3), (".5", 0.5), ("1e308", 1e308)])
+def test_finite_numbers(text, value):
+    assert finite_float(text) == value
+
+
+@pytest.mark.parametrize("text", ["nan", "inf", "-inf", "1e309", "", "1,5", "0x10", "1_000", "one"])
+def test_not_finite_numbers(text):
+    with pytest.raises(argparse.ArgumentTypeError):
+        finite_float(text)
+
+
+@pytest.mark.parametrize("text", ["0", "-1", "1e-400"])
+def test_positive_numbers_refuse_zero_and_below(text):
+    with pytest.raises(argparse.ArgumentTypeError):
+        positive_float(text)
+
+
+def test_integers():
+    assert positive_int("3") == 3 and seed("0") == 0 and seed(str(MAX_SEED)) == MAX_SEED
+    for bad in ("0", "3.0", "1e3", "-1", ""):
+        with pytest.raises(argparse.ArgumentTypeError):
+            positive_int(bad)
+    for bad in ("-1", str(MAX_SEED + 1), "99999999999999999999999"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            seed(bad)
+    assert integer_at_least(16)("16") == 16
+    with pytest.raises(argparse.ArgumentTypeError):
+        integer_at_least(16)("15")
+
+
+def test_optional_positive_float_takes_none():
+    assert optional_positive_float("none") is None and optional_positive_float("2") == 2.0
