@@ -10,14 +10,16 @@ import sys
 from kinematics import CuspidalError
 
 from . import atlas as cmd_atlas, classify as cmd_classify, oracle as cmd_oracle, posture as cmd_posture
-from ._io import OneLineParser, fail
+from .arguments import OneLineParser, fail
+
+PROG = "cuspidal"
 
 #: Sub-command modules; each has add_parser(subparsers) that sets ``run``.
 COMMANDS = [cmd_classify, cmd_atlas, cmd_oracle, cmd_posture]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog="cuspidal", description="Cuspidal orthogonal 3R manipulators toolkit")
+    parser = OneLineParser(prog=PROG, description="Cuspidal orthogonal 3R manipulators toolkit")
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     for module in COMMANDS:
@@ -26,8 +28,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; the exit status (0 done, 1 some rows or the search failed, 2 bad input)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse's --help (0) or its one-line usage error (2)
+        return exc.code if isinstance(exc.code, int) else 2
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(name)s: %(message)s")
     try:
         return int(args.run(args))
@@ -35,8 +41,8 @@ def main(argv: list[str] | None = None) -> int:
         # the reader went away (e.g. `| head`): stop quietly, as Unix tools do
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
-    except (CuspidalError, ValueError, OSError) as exc:
-        return fail(str(exc))
+    except (CuspidalError, ValueError, ArithmeticError, OSError) as exc:
+        return fail(PROG, str(exc))
     except KeyboardInterrupt:
-        return fail("interrupted", 130)
+        return fail(PROG, "interrupted", 130)
 

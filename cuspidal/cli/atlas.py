@@ -12,7 +12,8 @@ from pathlib import Path
 
 from kinematics import CuspidalError
 
-from ._io import dump_json, fail
+from .arguments import fail
+from .output import write_json as dump_json
 from ._progress import ProgressBar
 
 HELP = "sweep a grid of designs: numeric vs analytic domains, Figure 7, oracle verdicts"
@@ -173,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         bars.close()
         done = len(cache.present())
-        return fail(f"interrupted: {done} of {spec.n_chunks} chunks are kept in {cache.dir}; "
+        return fail("cuspidal", f"interrupted: {done} of {spec.n_chunks} chunks are kept in {cache.dir}; "
                     "run the same command again to resume", 130)
     sweep_seconds = result.stats.seconds
     summary = summarize(result)

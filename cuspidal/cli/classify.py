@@ -1,21 +1,31 @@
-"""``cuspidal classify``: analytic and numeric classification of a design."""
+"""``cuspidal classify``: analytic and numeric classification of a design, or of a CSV batch."""
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
 
-from kinematics import Design
+import numpy as np
+
+from kinematics import CuspidalError, Design
 from kinematics.classification import Classification, classify
 
-from ._io import add_design_arguments, csv_source, design_from_args, dump_json, run_csv_batch
+from .batch import Block, error_record, one_line, run_batch
+from .csv_rows import Row, chunked
+from .designs import add_design_arguments, csv_source, design_from_args
+from .output import write_json
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
+
+#: Rows classified (and written) together: large enough for the vectorised path, small
+#: enough that a batch streams in constant memory and the first results come soon.
+CHUNK = 4096
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("classify", help=HELP, description=HELP)
     add_design_arguments(p)
-    p.add_argument("--json", action="store_true", help="one JSON object per design")
+    p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv)")
     p.set_defaults(run=run)
 
 
@@ -34,17 +44,38 @@ def summary(c: Classification) -> str:
     return "\n".join(lines)
 
 
-def _record(design: Design) -> dict:
-    return classify(design).as_dict()
+def classify_records(d2: np.ndarray, d3: np.ndarray, d4: np.ndarray, r2: np.ndarray) -> list[dict]:
+    """The ``classify --json`` record of each design, or ``{"error": ...}`` for a design that fails."""
+    records = []
+    for lengths in zip(d2.tolist(), d3.tolist(), d4.tolist(), r2.tolist()):
+        try:
+            records.append(classify(Design(**dict(zip(("d2", "d3", "d4", "r2"), lengths)))).as_dict())
+        except (CuspidalError, ValueError, ArithmeticError) as exc:
+            records.append({"error": one_line(exc)})
+    return records
+
+
+def _classify_chunk(chunk: list[Row]) -> Block:
+    """The records of one chunk of rows, in order (rows that could not be read keep their error)."""
+    good = [row for row in chunk if row.lengths is not None]
+    lengths = np.array([row.lengths for row in good], dtype=float).reshape(-1, 4)
+    records = iter(classify_records(*lengths.T) if good else [])
+    return [(row.number, next(records) if row.lengths is not None else error_record(row)) for row in chunk]
+
+
+def classified(rows: Iterator[Row]) -> Iterator[Block]:
+    """Blocks of classified rows, in input order, one chunk of :data:`CHUNK` rows at a time."""
+    for chunk in chunked(rows, CHUNK):
+        yield _classify_chunk(chunk)
 
 
 def run(args: argparse.Namespace) -> int:
     path = csv_source(args)
     if path is not None:
-        return run_csv_batch(path, _record)
+        return run_batch(path, classified)
     c = classify(design_from_args(args))
     if args.json:
-        dump_json(c.as_dict())
+        write_json(c.as_dict())
     else:
         print(summary(c))
     return 0

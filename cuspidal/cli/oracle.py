@@ -3,11 +3,17 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
 
-from kinematics import Design
+from kinematics import CuspidalError, Design
 from planning.oracle import OracleBudget, OracleResult, cuspidality_oracle
+from planning.parallel import parallel_map
 
-from ._io import add_design_arguments, csv_source, design_from_args, dump_json, run_csv_batch
+from .arguments import positive_float, positive_int, seed
+from .batch import Block, error_record, one_line, run_batch
+from .csv_rows import Row
+from .designs import add_design_arguments, csv_source, design_from_args
+from .output import write_json
 
 HELP = "decide empirically whether a design is cuspidal (certified posture-change witness or evidence)"
 
@@ -15,9 +21,11 @@ HELP = "decide empirically whether a design is cuspidal (certified posture-chang
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("oracle", help=HELP, description=HELP)
     add_design_arguments(p)
-    p.add_argument("--seed", type=int, default=0, help="seed of the planner and of the evidence sample (default 0)")
-    p.add_argument("--time-limit", type=float, default=10.0, metavar="S",
+    p.add_argument("--seed", type=seed, default=0, help="seed of the planner and of the evidence sample (default 0)")
+    p.add_argument("--time-limit", type=positive_float, default=10.0, metavar="S",
                    help="wall-clock limit per design in seconds (default 10)")
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                   help="with --csv: worker processes, one design each at a time (default: the CPUs)")
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv)")
     p.set_defaults(run=run)
 
@@ -51,23 +59,34 @@ def summary(r: OracleResult) -> str:
     return "\n".join(lines)
 
 
-def _budget(args: argparse.Namespace) -> OracleBudget:
-    return OracleBudget(time_limit=args.time_limit)
+def oracle_row(task: tuple[Row, int, float]) -> Block:
+    """The oracle's record of one CSV row (run in a worker process), or the row's error record.
+
+    Every error of the row's design is caught here, so that a bad row costs only its own result.
+    """
+    row, seed_, time_limit = task
+    if row.lengths is None:
+        return [(row.number, error_record(row))]
+    try:
+        design = Design(**dict(zip(("d2", "d3", "d4", "r2"), row.lengths)))
+        result = cuspidality_oracle(design, seed=seed_, budget=OracleBudget(time_limit=time_limit))
+        return [(row.number, result.as_dict())]
+    except (CuspidalError, ValueError, ArithmeticError) as exc:
+        return [(row.number, {"error": one_line(exc)})]
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
-    budget = _budget(args)
+    budget = OracleBudget(time_limit=args.time_limit)
     path = csv_source(args)
     if path is not None:
-        def record(design: Design) -> dict:
-            return cuspidality_oracle(design, seed=args.seed, budget=budget).as_dict()
+        def process(rows: Iterator[Row]) -> Iterator[Block]:
+            tasks = ((row, args.seed, budget.time_limit) for row in rows)
+            return parallel_map(oracle_row, tasks, workers=args.workers)
 
-        return run_csv_batch(path, record)
+        return run_batch(path, process)
     r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget)
     if args.json:
-        dump_json(r.as_dict())
+        write_json(r.as_dict())
     else:
         print(summary(r))
     return 0

@@ -8,7 +8,9 @@ from planning.optimize import OBJECTIVES
 from planning.posture import PostureChange, posture_change
 from planning.search import PLANNERS
 
-from ._io import add_design_arguments, design_from_args, dump_json, fail
+from .arguments import fail, finite_float, positive_float, seed
+from .designs import add_design_arguments, design_from_args
+from .output import write_json
 
 HELP = "plan (OMPL), optimise (CasADi) and certify a nonsingular posture change"
 
@@ -16,13 +18,13 @@ HELP = "plan (OMPL), optimise (CasADi) and certify a nonsingular posture change"
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("posture-change", help=HELP, description=HELP)
     add_design_arguments(p, csv_batch=False)
-    p.add_argument("--point", type=float, nargs=3, metavar=("X", "Y", "Z"),
+    p.add_argument("--point", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
                    help="operation point (default: one the oracle picks near a cusp)")
     p.add_argument("--objective", choices=OBJECTIVES, default="length",
                    help="optimisation objective: shortest smooth path or largest clearance (default length)")
     p.add_argument("--planner", choices=PLANNERS, default="RRTConnect", help="OMPL planner (default RRTConnect)")
-    p.add_argument("--seed", type=int, default=0, help="planner seed (default 0)")
-    p.add_argument("--time-limit", type=float, default=5.0, metavar="S", help="time limit per search (default 5 s)")
+    p.add_argument("--seed", type=seed, default=0, help="planner seed (default 0)")
+    p.add_argument("--time-limit", type=positive_float, default=5.0, metavar="S", help="time limit per search (default 5 s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
@@ -50,16 +52,12 @@ def summary(r: PostureChange) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
-    if not args.time_limit > 0:
-        raise ValueError(f"--time-limit must be > 0, got {args.time_limit}")
     r = posture_change(design_from_args(args), args.point, objective=args.objective, seed=args.seed,
                        planner=args.planner, time_limit=args.time_limit)
     if args.json:
-        dump_json(r.as_dict())
+        write_json(r.as_dict())
     else:
         print(summary(r))
     if not r.success:
-        return fail(r.reason, 1)
+        return fail("cuspidal", r.reason, 1)
     return 0

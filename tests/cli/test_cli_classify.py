@@ -45,18 +45,21 @@ def test_d2_scales(capsys):
 
 
 @pytest.mark.parametrize(
-    "args, message",
+    "args, names",
     [
-        (["--d3", "2", "--d4", "-1", "--r2", "1"], "d4 must be > 0"),
-        (["--d3", "2", "--d4", "nan", "--r2", "1"], "d4 must be finite"),
-        (["--d3", "2", "--r2", "1"], "missing design parameter"),
-        (["--d3", "0", "--d4", "1", "--r2", "1"], "d3 must be > 0"),
+        (["--d3", "2", "--d4", "-1", "--r2", "1"], "d4"),
+        (["--d3", "2", "--d4", "nan", "--r2", "1"], "--d4"),
+        (["--d3", "1e999", "--d4", "1", "--r2", "1"], "--d3"),
+        (["--d3", "2", "--r2", "1"], "--d4"),
+        (["--d3", "0", "--d4", "1", "--r2", "1"], "d3"),
+        (["--d3", "2", "--d4", "1", "--r2", "inf"], "--r2"),
+        (["--d3", "2", "--d4", "1", "--r2", "1", "--d2", "-inf"], "--d2"),
     ],
 )
-def test_bad_single_design(args, message, capsys):
+def test_bad_single_design_is_one_line_naming_the_parameter(args, names, capsys):
     status, out, err = run_cli(["classify", *args], capsys)
     assert status == 2 and out == ""
-    assert err.count("\n") == 1 and message in err and "Traceback" not in err
+    assert err.count("\n") == 1 and err.startswith("cuspidal") and names in err and "Traceback" not in err
 
 
 def test_csv_batch_keeps_going(tmp_path, capsys):
@@ -65,14 +68,14 @@ def test_csv_batch_keeps_going(tmp_path, capsys):
     status, out, _ = run_cli(["classify", "--csv", str(f), "--json"], capsys)
     rows = [json.loads(line) for line in out.splitlines()]
     assert status == 1
-    assert len(rows) == 9
+    assert len(rows) == 8  # the blank line (line 5) is skipped; row n is line n + 1
     assert rows[0]["numeric"]["domain"] == 2 and rows[2]["numeric"]["domain"] == 3
-    assert rows[1] == {"row": 2, "error": "d3 must be a number, got 'x'"}
-    assert rows[3]["row"] == 4 and rows[4]["row"] == 5 and rows[5]["row"] == 6
-    assert rows[6]["analytic"]["on_surface"] == "r2" and rows[6]["agree"] is False  # r2 = 0: explicit verdict
-    assert rows[7] == {"row": 8, "error": "d4 must be > 0, got -1.0"}
+    assert set(rows[1]) == {"row", "error"} and rows[1]["row"] == 2 and "d3" in rows[1]["error"]
+    assert [r.get("row") for r in rows[3:5]] == [5, 6]  # too few fields; nan
+    assert rows[5]["analytic"]["on_surface"] == "r2" and rows[5]["agree"] is False  # r2 = 0: explicit verdict
+    assert set(rows[6]) == {"row", "error"} and rows[6]["row"] == 8 and "d4" in rows[6]["error"]
     # a decimal comma splits a field: one field too many is an error, not a silently shifted design
-    assert rows[8] == {"row": 9, "error": "expected 4 fields, got 5"}
+    assert set(rows[7]) == {"row", "error"} and rows[7]["row"] == 9
 
 
 def test_csv_all_good_exits_zero(tmp_path, capsys):
@@ -82,12 +85,12 @@ def test_csv_all_good_exits_zero(tmp_path, capsys):
     assert status == 0 and len(out.splitlines()) == 2
 
 
-@pytest.mark.parametrize("content, message", [("", "CSV is empty"), ("a,b,c\n1,2,3\n", "header must contain")])
-def test_csv_bad_header(tmp_path, capsys, content, message):
+@pytest.mark.parametrize("content", ["", "a,b,c\n1,2,3\n", "d2,d3,d4\n1,2,3\n", "\n", '"d2,d3,d4,r2\n1,2,3,4\n'])
+def test_csv_bad_header(tmp_path, capsys, content):
     f = tmp_path / "bad.csv"
     f.write_text(content)
-    status, _, err = run_cli(["classify", "--csv", str(f), "--json"], capsys)
-    assert status == 2 and message in err
+    status, out, err = run_cli(["classify", "--csv", str(f), "--json"], capsys)
+    assert status == 2 and out == "" and err.count("\n") == 1 and err.startswith("cuspidal: error: ")
 
 
 def test_csv_with_design_flags_is_refused(tmp_path, capsys):
@@ -99,7 +102,7 @@ def test_csv_with_design_flags_is_refused(tmp_path, capsys):
 
 def test_missing_csv_file(capsys):
     status, _, err = run_cli(["classify", "--csv", "/nonexistent/x.csv", "--json"], capsys)
-    assert status == 2 and "No such file" in err
+    assert status == 2 and err.count("\n") == 1 and "/nonexistent/x.csv" in err
 
 
 def test_console_script_entry_point():

@@ -89,7 +89,7 @@ def test_posture_change_impossible_is_exit_1(capsys):
 def test_bad_input_is_one_stderr_line_and_exit_2(capsys, argv):
     code, out, err = _run(capsys, argv)
     assert code == 2 and out == ""
-    assert err.count("\n") == 1 and err.startswith("cuspidal: error: ")
+    assert err.count("\n") == 1 and err.startswith("cuspidal") and ": error: " in err and "Traceback" not in err
 
 
 def test_csv_missing_file_is_exit_2(capsys, tmp_path):

@@ -1,0 +1,63 @@
+"""JSON Lines output of the commands (orjson): one object per line, never NaN or Infinity.
+
+orjson would write a NaN or an infinity as ``null``, silently; :func:`encode`
+refuses them instead, so a result that is not finite becomes an error, never a
+wrong value in the output.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Iterable
+
+import numpy as np
+import orjson
+
+from kinematics.errors import InvalidInputError
+
+__all__ = ["encode", "write_json", "write_lines"]
+
+_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE
+
+
+def _finite(obj: object) -> bool:
+    """True if no float inside ``obj`` (dicts, lists, tuples, numpy arrays) is NaN or infinite."""
+    if isinstance(obj, float):
+        return math.isfinite(obj)
+    if isinstance(obj, dict):
+        return all(_finite(v) for v in obj.values())
+    if isinstance(obj, (list, tuple)):
+        return all(_finite(v) for v in obj)
+    if isinstance(obj, np.ndarray) and obj.dtype.kind in "fc":
+        return bool(np.isfinite(obj).all())
+    return True
+
+
+def encode(obj: object) -> bytes:
+    """One JSON line (with its newline) for ``obj``; InvalidInputError if it holds NaN or infinity."""
+    if not _finite(obj):
+        raise InvalidInputError("the result holds a number that is not finite (NaN or infinity)")
+    try:
+        return orjson.dumps(obj, option=_OPTIONS)
+    except orjson.JSONEncodeError as exc:
+        raise InvalidInputError(f"the result cannot be written as JSON: {exc}") from None
+
+
+def write_lines(lines: Iterable[bytes]) -> None:
+    """Write encoded lines to standard output at once and flush (a reader sees them now)."""
+    data = b"".join(lines)
+    out = sys.stdout
+    out.flush()
+    buffer = getattr(out, "buffer", None)
+    if buffer is None:  # standard output replaced by a text-only stream (e.g. io.StringIO)
+        out.write(data.decode("utf-8"))
+        out.flush()
+    else:
+        buffer.write(data)
+        buffer.flush()
+
+
+def write_json(obj: object) -> None:
+    """Write one object as one JSON line on standard output."""
+    write_lines([encode(obj)])
