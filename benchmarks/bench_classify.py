@@ -1,11 +1,20 @@
-"""Batch classification throughput (issue 2): numeric + analytic, designs per second.
+"""Classification throughput, designs per second: the library, and the command a user runs.
 
-    python benchmarks/bench_classify.py [--n 200000] [--repeat 5] [--seed 0]
+    python benchmarks/bench_classify.py [--n 200000] [--repeat 5] [--seed 0]   # classify_batch
+    python benchmarks/bench_classify.py --cli [--n 20000] [--repeat 3]         # cuspidal classify --csv
 
-Designs are drawn over the issue's sweep ranges (d3 in (0.05, 5), d4 in
-(0.05, 6), r2 in [0, 3], random d2). The agreement between the numeric and
-analytic domains is checked on every design off a 1e-6 relative band around
-the surfaces, and reported with the timing: speed may not cost agreement.
+Designs are drawn over the sweep ranges (d3 in (0.05, 5), d4 in (0.05, 6),
+r2 in [0, 3], random d2, all in units of d2).
+
+Library mode times ``classify_batch`` (domains only) and checks the agreement
+between the numeric and analytic domains on every design off a 1e-6 relative band
+around the surfaces: speed may not cost agreement.
+
+``--cli`` writes the designs to a CSV and times the command itself as a
+subprocess, ``cuspidal classify --csv FILE --json > /dev/null`` (interpreter start,
+imports, reading, classification, JSON), and reports it beside the library
+function that the command calls for its records, ``classify_records`` (with cusp
+points), and the command's fixed start-up cost (the same command on one design).
 """
 
 from __future__ import annotations
@@ -13,7 +22,11 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -22,17 +35,16 @@ from kinematics.cusps import DEFAULT_SAMPLES
 from kinematics.surfaces import surfaces
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", type=int, default=200_000, help="designs per run")
-    ap.add_argument("--repeat", type=int, default=5, help="timed runs (median reported)")
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--samples", type=int, default=DEFAULT_SAMPLES, help="samples per curve")
-    args = ap.parse_args(argv)
-    rng = np.random.default_rng(args.seed)
-    n = args.n
+def random_designs(n: int, seed: int) -> tuple[np.ndarray, ...]:
+    """(d2, d3, d4, r2), each shape (n,), seeded."""
+    rng = np.random.default_rng(seed)
     d2 = rng.uniform(0.2, 5.0, n)
-    d3, d4, r2 = rng.uniform(0.05, 5, n) * d2, rng.uniform(0.05, 6, n) * d2, rng.uniform(0, 3, n) * d2
+    return d2, rng.uniform(0.05, 5, n) * d2, rng.uniform(0.05, 6, n) * d2, rng.uniform(0, 3, n) * d2
+
+
+def library(args: argparse.Namespace) -> int:
+    n = args.n
+    d2, d3, d4, r2 = random_designs(n, args.seed)
     classify_batch(d2[:1000], d3[:1000], d4[:1000], r2[:1000], samples=args.samples)  # warm-up
     times = []
     for _ in range(args.repeat):
@@ -49,6 +61,65 @@ def main(argv: list[str] | None = None) -> int:
           f"(in the band: {int((~off).sum())} designs)")
     print("domains:", {int(k): int(v) for k, v in zip(*np.unique(b.numeric_domain, return_counts=True))})
     return 0 if np.all(b.agree[off]) else 1
+
+
+def _time_command(csv: Path, expected_lines: int) -> float:
+    """Wall time of ``cuspidal classify --csv csv --json > /dev/null``; the lines are counted, not kept."""
+    cmd = [sys.executable, "-m", "cuspidal.cli", "classify", "--csv", str(csv), "--json"]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=False)
+    wall = time.perf_counter() - t0
+    lines = proc.stdout.count(b"\n")
+    if proc.returncode != 0 or lines != expected_lines:
+        sys.stderr.write(proc.stderr.decode(errors="replace"))
+        raise SystemExit(f"command failed (status {proc.returncode}, {lines} of {expected_lines} lines)")
+    return wall
+
+
+def command(args: argparse.Namespace) -> int:
+    from kinematics.classification import classify_records
+
+    n = args.n
+    d2, d3, d4, r2 = random_designs(n, args.seed)
+    with tempfile.TemporaryDirectory(prefix="bench-classify-") as tmp:
+        csv = Path(tmp) / "designs.csv"
+        one = Path(tmp) / "one.csv"
+        with csv.open("w") as f:
+            f.write("d2,d3,d4,r2\n")
+            f.writelines(f"{a!r},{b!r},{c!r},{d!r}\n" for a, b, c, d in zip(*(x.tolist() for x in (d2, d3, d4, r2))))
+        one.write_text("d2,d3,d4,r2\n1,2,1.5,1\n")
+        print(f"cpus: {os.cpu_count()}  designs: {n}  load average before: {os.getloadavg()[0]:.2f}")
+        start = statistics.median(_time_command(one, 1) for _ in range(args.repeat))
+        walls = [_time_command(csv, n) for _ in range(args.repeat)]
+    wall = statistics.median(walls)
+    print(f"command  cuspidal classify --csv FILE --json > /dev/null: median {wall:.3f} s  ->  "
+          f"{n / wall:,.0f} designs/s end to end (runs: {', '.join(f'{w:.2f}' for w in walls)} s; "
+          f"start-up, one design: {start:.2f} s)")
+    classify_records(d2[:100], d3[:100], d4[:100], r2[:100])  # warm-up
+    times = []
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        records = classify_records(d2, d3, d4, r2)
+        times.append(time.perf_counter() - t0)
+    t = statistics.median(times)
+    bad = sum("error" in r for r in records)
+    print(f"library  classify_records (records with cusp points, no JSON): median {t:.3f} s  ->  "
+          f"{n / t:,.0f} designs/s  ({bad} error records)")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cli", action="store_true", help="time the command `cuspidal classify --csv` (and the "
+                                                       "library function it calls)")
+    ap.add_argument("--n", type=int, default=None, help="designs per run (default 200,000; 20,000 with --cli)")
+    ap.add_argument("--repeat", type=int, default=None, help="timed runs, median reported (default 5; 3 with --cli)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--samples", type=int, default=DEFAULT_SAMPLES, help="samples per curve (library mode)")
+    args = ap.parse_args(argv)
+    args.n = args.n or (20_000 if args.cli else 200_000)
+    args.repeat = args.repeat or (3 if args.cli else 5)
+    return command(args) if args.cli else library(args)
 
 
 if __name__ == "__main__":

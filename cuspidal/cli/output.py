@@ -22,15 +22,32 @@ _OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE
 
 
 def _finite(obj: object) -> bool:
-    """True if no float inside ``obj`` (dicts, lists, tuples, numpy arrays) is NaN or infinite."""
-    if isinstance(obj, float):
+    """True if no number inside ``obj`` (dicts, lists, tuples, numpy arrays and scalars) is NaN or infinite.
+
+    Exact type checks first: this runs on every record of a batch (about 2.5 us for a
+    ``classify`` record).
+    """
+    t = type(obj)
+    if t is float:
         return math.isfinite(obj)
-    if isinstance(obj, dict):
-        return all(_finite(v) for v in obj.values())
-    if isinstance(obj, (list, tuple)):
-        return all(_finite(v) for v in obj)
+    if t is dict:
+        for v in obj.values():  # type: ignore[union-attr]
+            if not _finite(v):
+                return False
+        return True
+    if t is list or t is tuple:
+        for v in obj:  # type: ignore[union-attr]
+            if not _finite(v):
+                return False
+        return True
+    if t is str or t is int or t is bool or obj is None:
+        return True
+    if isinstance(obj, (float, np.floating, np.complexfloating)):
+        return bool(np.isfinite(obj))
     if isinstance(obj, np.ndarray) and obj.dtype.kind in "fc":
         return bool(np.isfinite(obj).all())
+    if isinstance(obj, (dict, list, tuple)):  # subclasses
+        return _finite(dict(obj) if isinstance(obj, dict) else list(obj))
     return True
 
 
