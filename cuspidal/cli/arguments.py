@@ -17,7 +17,7 @@ import sys
 from collections.abc import Callable
 
 __all__ = ["OneLineParser", "fail", "finite_float", "positive_float", "optional_positive_float",
-           "integer_at_least", "positive_int", "seed", "parse_number", "parse_integer"]
+           "integer_at_least", "positive_int", "seed", "parse_number", "parse_integer", "number_line"]
 
 #: Seeds go to numpy's Generator and to OMPL's RNG (an unsigned 32-bit seed).
 MAX_SEED = 2**32 - 1
@@ -59,6 +59,26 @@ def parse_integer(text: str, what: str = "an integer") -> int:
     if not isinstance(s, str) or not _INT.fullmatch(s):
         raise ValueError(f"expected {what}, got {text!r}")
     return int(s)
+
+
+def number_line(count: int) -> Callable[[str], tuple[float, ...] | None]:
+    """A reader of one CSV line of exactly ``count`` numbers (the syntax of :func:`parse_number`).
+
+    The reader returns the finite values, or None when the line is anything else (then
+    parse its fields one by one for the error). It is the fast path of the CSV batches:
+    one regular-expression match per line instead of one per field.
+    """
+    field = rf"\s*({_FLOAT.pattern})\s*"
+    match = re.compile(",".join([field] * count)).fullmatch
+
+    def read(text: str) -> tuple[float, ...] | None:
+        m = match(text)
+        if m is None:
+            return None
+        values = tuple(map(float, m.groups()))
+        return values if all(map(math.isfinite, values)) else None
+
+    return read
 
 
 def _argparse_type(fn: Callable[[str], object], name: str) -> Callable[[str], object]:

@@ -30,7 +30,7 @@ from typing import BinaryIO
 
 from kinematics.errors import InvalidInputError
 
-from .arguments import parse_number
+from .arguments import number_line, parse_number
 
 __all__ = ["CSV_COLUMNS", "Row", "open_source", "read_rows", "chunked"]
 
@@ -110,9 +110,14 @@ def read_rows(stream: Iterable[bytes]) -> Iterator[Row]:
 
 
 def _rows(lines: Iterator[bytes], width: int, columns: list[tuple[str, int]]) -> Iterator[Row]:
+    numbers = number_line(width)
     for number, line in enumerate(lines, start=1):
         try:
             text = _text(line)
+            values = numbers(text)
+            if values is not None:  # the common case: a line of numbers, read at once
+                yield Row(number, lengths=tuple(values[i] for _, i in columns))
+                continue
             if not text.strip():
                 continue
             fields = _fields(text)

@@ -13,7 +13,9 @@ from cuspidal.cli.arguments import (
     MAX_SEED,
     finite_float,
     integer_at_least,
+    number_line,
     optional_positive_float,
+    parse_number,
     positive_float,
     positive_int,
     seed,
@@ -64,3 +66,19 @@ def test_integers():
 
 def test_optional_positive_float_takes_none():
     assert optional_positive_float("none") is None and optional_positive_float("2") == 2.0
+
+
+_CELL = st.one_of(st.text(max_size=8), st.floats().map(repr), st.integers().map(str),
+                  st.sampled_from(["1e308", "1e309", "-0", ".5", " 2 ", "nan", "1_0", "0x1", ""]))
+
+
+@given(st.lists(_CELL, min_size=1, max_size=5), st.integers(1, 5))
+def test_number_line_agrees_with_parse_number_field_by_field(cells, count):
+    text = ",".join(cells)
+    values = number_line(count)(text)
+    fields = text.split(",")
+    try:
+        expected = tuple(parse_number(f) for f in fields) if len(fields) == count else None
+    except ValueError:
+        expected = None
+    assert values == expected
