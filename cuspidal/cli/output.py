@@ -18,7 +18,8 @@ from kinematics.errors import InvalidInputError
 
 __all__ = ["encode", "write_json", "write_lines"]
 
-_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE
+#: numpy values as numbers; int keys written as strings, as the json module does
+_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE | orjson.OPT_NON_STR_KEYS
 
 
 def _finite(obj: object) -> bool:

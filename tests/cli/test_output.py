@@ -48,6 +48,6 @@ def test_numpy_and_nested_nonfinite_values_are_refused(obj):
         encode(obj)
 
 
-def test_numpy_values_are_written_as_numbers():
-    assert json.loads(encode({"i": np.int64(3), "x": np.float64(0.5), "a": np.array([1.0, 2.0])})) == {
-        "i": 3, "x": 0.5, "a": [1.0, 2.0]}
+def test_numpy_values_and_int_keys_are_written_as_the_json_module_does():
+    obj = {"i": np.int64(3), "x": np.float64(0.5), "a": np.array([1.0, 2.0]), "counts": {1: 2, 5: 0}}
+    assert json.loads(encode(obj)) == {"i": 3, "x": 0.5, "a": [1.0, 2.0], "counts": {"1": 2, "5": 0}}
