@@ -27,9 +27,9 @@ import os
 import numpy as np
 
 from .cusps import DEFAULT_SAMPLES, Cusp, count_cusps, find_cusps
-from .design import Design, require_design
-from .errors import InvalidInputError
-from .surfaces import analytic_domain, surfaces
+from .design import Design, require_design, unsupported_ratio
+from .errors import InvalidDesignError, InvalidInputError
+from .surfaces import TOL_ON_SURFACE, analytic_domain, surfaces
 
 __all__ = [
     "CUSPIDAL_DOMAINS",
@@ -37,6 +37,9 @@ __all__ = [
     "BatchClassification",
     "classify",
     "classify_batch",
+    "classify_records",
+    "transition_name",
+    "TRANSITIONS",
     "domain_from_counts",
     "locate_transition",
 ]
@@ -169,9 +172,27 @@ def locate_transition(d3: float, r2: float, lo: float, hi: float, *, steps: int 
     return 0.5 * (lo + hi)
 
 
+#: Numeric transitions between adjacent domains, named after the analytic surface they cross.
+TRANSITIONS = {(1, 2): "C1", (2, 3): "C2", (3, 4): "C3", (3, 5): "C4"}
+
+
+def transition_name(below: int, above: int) -> str:
+    """Name of the numeric transition between the domains at d4 (1 - tol) and d4 (1 + tol).
+
+    'C1'..'C4' for the four transitions of the paper (named by the domains on either side
+    only, not from the surfaces); 'i|j' for any other pair (never observed).
+    """
+    pair = (min(below, above), max(below, above))
+    return TRANSITIONS.get(pair, f"{pair[0]}|{pair[1]}")
+
+
 @dataclass(frozen=True)
 class Classification:
-    """Full classification of one design (the ``cuspidal classify`` record)."""
+    """Full classification of one design (the ``cuspidal classify`` record).
+
+    numeric_on_surface : '' or the numeric transition the design lies on ('C1'..'C4',
+    see :func:`classify`), or 'r2' (r2 = 0); there the numeric domain is 0 (null).
+    """
 
     design: Design
     analytic_domain: int
@@ -182,6 +203,7 @@ class Classification:
     outer: int
     max_iks: int
     cusps: list[Cusp] = field(default_factory=list)
+    numeric_on_surface: str = ""
 
     @property
     def analytic_cuspidal(self) -> bool | None:
@@ -193,7 +215,8 @@ class Classification:
 
     @property
     def agree(self) -> bool:
-        return self.analytic_domain == self.numeric_domain and self.analytic_domain != 0
+        """Same domain, or both on the same surface C1..C4 (r2 = 0, no domain at all: False)."""
+        return agree(self.analytic_domain, self.on_surface, self.numeric_domain, self.numeric_on_surface)
 
     def as_dict(self) -> dict:
         """The JSON object of ``cuspidal classify --json``."""
@@ -208,6 +231,7 @@ class Classification:
             "numeric": {
                 "domain": self.numeric_domain or None,
                 "cuspidal": self.numeric_cuspidal,
+                "on_surface": self.numeric_on_surface or None,
                 "cusps": {"inner": self.inner, "outer": self.outer},
                 "cusp_points": [[c.rho, c.z] for c in self.cusps],
                 "max_iks": self.max_iks,
@@ -216,31 +240,90 @@ class Classification:
         }
 
 
-def classify(design: Design, samples: int = 1024) -> Classification:
-    """Numeric and analytic classification of one design, with the cusp locations."""
-    d2, d3, d4, r2 = require_design(design).lengths
+def agree(analytic: int, on_surface: str, numeric: int, numeric_on_surface: str) -> bool:
+    """The verdicts agree: the same domain 1..5, or the same surface C1..C4 with no domain."""
+    if analytic != 0:
+        return analytic == numeric
+    return numeric == 0 and on_surface == numeric_on_surface and on_surface.startswith("C")
+
+
+def supported_lengths(design: Design) -> tuple[float, float, float, float]:
+    """(d2, d3, d4, r2) of a design the classification supports (ratios in SUPPORTED_RATIOS).
+
+    Raises InvalidDesignError naming the ratio outside the supported range.
+    """
+    lengths = require_design(design).lengths
+    reason = unsupported_ratio(*lengths)
+    if reason is not None:
+        raise InvalidDesignError(reason)
+    return lengths
+
+
+def scaled_surfaces(d2, d3, r2) -> dict[str, float | None]:
+    """C1..C4 in the design's unit (None where a surface does not exist).
+
+    Raises InvalidDesignError if one is beyond the float range (never inf in a record).
+    """
+    S = {k: float(v) for k, v in surfaces(d2, d3, r2).items()}
+    if any(np.isinf(v) for v in S.values()):
+        raise InvalidDesignError(_UNREPRESENTABLE)
+    return {k: (None if np.isnan(v) else v) for k, v in S.items()}
+
+
+_UNREPRESENTABLE = ("a separating surface is beyond the float range in the design's unit: "
+                    "express the lengths in a larger unit")
+
+
+def classify(design: Design, samples: int = DEFAULT_SAMPLES) -> Classification:
+    """Numeric and analytic classification of one design, with the cusp locations.
+
+    The numeric side (:func:`kinematics.cusps.find_cusps`, count_cusps) never uses the
+    surfaces. It says that a design lies on a transition when its numeric domain differs
+    between d4 (1 - TOL_ON_SURFACE) and d4 (1 + TOL_ON_SURFACE) (the tolerance of the
+    analytic on-surface verdict): then the numeric domain is 0 (null) and
+    ``numeric_on_surface`` names the transition by the domains on either side
+    (:func:`transition_name`); the counts and cusps are still those at d4.
+
+    Parameters
+    ----------
+    design : Design, ratios d3/d2, d4/d2, |r2|/d2 in :data:`kinematics.design.SUPPORTED_RATIOS`
+    samples : samples per singular curve over theta2 in [0, pi] (and as many over theta3)
+
+    Raises
+    ------
+    InvalidDesignError
+        A ratio outside the supported range, or a result (surface, cusp location) beyond
+        the float range in the design's unit.
+    """
+    d2, d3, d4, r2 = supported_lengths(design)
     dom_a, on = analytic_domain(d2, d3, d4, r2)
-    S = {k: (None if not np.isfinite(v) else float(v)) for k, v in surfaces(d2, d3, r2).items()}
+    S = scaled_surfaces(d2, d3, r2)
     if r2 == 0:
-        return Classification(design, 0, "r2", S, 0, 0, 0, 0, [])
+        return Classification(design, 0, "r2", S, 0, 0, 0, 0, [], "r2")
     cusps = find_cusps(design, samples=samples)
     # counts from the located cusps, so that the record is self-consistent;
     # a cusp implies four IK solutions nearby, otherwise the margin decides
     inner = sum(cp.boundary == "WS1" for cp in cusps)
     outer = sum(cp.boundary == "WS2" for cp in cusps)
-    if cusps:
-        iks = 4
-    else:
-        nd = design.normalized()
-        iks = int(count_cusps([nd.d3], [nd.d4], [nd.r2], samples=samples).max_iks[0])
+    nd = design.normalized()
+    d4s = nd.d4 * np.array([1.0 - TOL_ON_SURFACE, 1.0, 1.0 + TOL_ON_SURFACE])
+    c = count_cusps(np.full(3, nd.d3), d4s, np.full(3, nd.r2), samples=samples)
+    iks = 4 if cusps else int(c.max_iks[1])
+    dom_n = int(domain_from_counts(inner, outer, iks))
+    below, above = domain_from_counts(c.inner, c.outer, c.max_iks)[[0, 2]]
+    on_n = transition_name(int(below), int(above)) if below != above else ""
     return Classification(
         design=design,
-        analytic_domain=int(dom_a[0] if np.ndim(dom_a) else dom_a),
-        on_surface=str(on[0] if np.ndim(on) else on),
+        analytic_domain=int(dom_a[()]),
+        on_surface=str(on[()]),
         surfaces=S,
-        numeric_domain=int(domain_from_counts(inner, outer, iks)),
+        numeric_domain=0 if on_n else dom_n,
         inner=inner,
         outer=outer,
         max_iks=iks,
         cusps=cusps,
+        numeric_on_surface=on_n,
     )
+
+
+from .records import classify_records  # noqa: E402  (records builds on the definitions above)

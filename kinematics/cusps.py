@@ -41,10 +41,11 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .design import Design, require_design
-from .errors import DegenerateDesignError, InvalidInputError
+from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
 from .forward import half_section
 
-__all__ = ["Cusp", "CuspCounts", "count_cusps", "find_cusps", "kappa", "four_solution_margin", "DEFAULT_SAMPLES"]
+__all__ = ["Cusp", "CuspCounts", "count_cusps", "find_cusps", "kappa", "four_solution_margin",
+           "four_solutions_somewhere", "DEFAULT_SAMPLES"]
 
 #: Samples of theta2 over [0, pi] per singular curve in the batch counter.
 DEFAULT_SAMPLES = 128
@@ -52,6 +53,8 @@ _GOLDEN_STEPS = 48
 _INVPHI = (np.sqrt(5.0) - 1.0) / 2.0
 #: A four-solution margin (relative) above this counts as "two more real roots".
 _TOL_MARGIN = 1e-9
+#: Why a design whose cusp locations overflow in its own unit is refused.
+CUSP_OVERFLOW = "a cusp location is beyond the float range in the design's unit: express the lengths in a larger unit"
 
 
 def _branch_trig(c2, d3, r2, sigma):
@@ -274,10 +277,40 @@ def count_cusps(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> CuspCounts:
     four = (counts["S1"] + counts["S2"]) > 0
     rest = np.flatnonzero(~four)
     if rest.size:
-        c2r, d3r, d4r, r2r = c2[rest], D3[rest], D4[rest], R2[rest]
-        four[rest] = np.any(four_solution_margin(c2r, d3r, d4r, r2r, -1.0) > _TOL_MARGIN, axis=-1) | np.any(
-            four_solution_margin(c2r, d3r, d4r, r2r, 1.0) > _TOL_MARGIN, axis=-1)
+        four[rest] = _four_solutions_on_grid(c2[rest], D3[rest], D4[rest], R2[rest])
     return CuspCounts(inner=counts["S1"], outer=counts["S2"], max_iks=np.where(four, 4, 2))
+
+
+def _four_solutions_on_grid(c2, d3, d4, r2):
+    """True where the four-solution margin exceeds _TOL_MARGIN at a sample of either curve.
+
+    c2 : (n, m) cos(theta2) samples; d3, d4, r2 : (n, 1) normalised lengths. S2 is only
+    evaluated for the designs that S1 does not settle.
+    """
+    four = np.any(four_solution_margin(c2, d3, d4, r2, -1.0) > _TOL_MARGIN, axis=-1)
+    rest = np.flatnonzero(~four)
+    if rest.size:
+        four[rest] = np.any(four_solution_margin(c2[rest], d3[rest], d4[rest], r2[rest], 1.0) > _TOL_MARGIN, axis=-1)
+    return four
+
+
+def four_solutions_somewhere(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> np.ndarray:
+    """Whether some point has four IK solutions, from the margin along the singular curves alone.
+
+    Parameters
+    ----------
+    d3, d4, r2 : array_like, shape (n,), normalised lengths (d2 = 1, r2 != 0)
+    samples : samples per curve, on the grid of :func:`count_cusps`
+
+    Returns
+    -------
+    ndarray (n,) bool. :func:`count_cusps` uses it for the designs without cusps (a cusp
+    implies four solutions nearby); so does the polynomial classifier.
+    """
+    d3, d4, r2 = _validate_normalised(d3, d4, r2)
+    _require_samples(samples)
+    c2 = np.cos(_grid(d3, r2, int(samples)))
+    return _four_solutions_on_grid(c2, d3[:, None], d4[:, None], r2[:, None])
 
 
 @dataclass(frozen=True)
@@ -300,14 +333,22 @@ class Cusp:
 def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
     """Every cusp of the design, located to ~1e-12 rad in theta2.
 
-    Sorted by boundary, then by theta2 over [-pi, pi).
+    Sorted by boundary, then by theta2 over [-pi, pi). (rho, z) are computed on the
+    normalised design and multiplied by d2, so that no intermediate overflows.
+
+    Raises
+    ------
+    DegenerateDesignError
+        If r2 = 0.
+    InvalidDesignError
+        If a cusp's (rho, z) is beyond the float range in the design's unit (d2 near 1e308).
     """
     require_design(design)
     if design.r2 == 0.0:
         raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
     _require_samples(samples)
     nd = design.normalized()
-    d3, d4, r2 = nd.d3, nd.d4, nd.r2
+    d2, d3, d4, r2 = design.d2, nd.d3, nd.d4, nd.r2
     theta2 = _grid(np.array([d3]), np.array([r2]), int(samples))
     out: list[Cusp] = []
     for name, sigma in (("S1", -1.0), ("S2", 1.0)):
@@ -331,6 +372,9 @@ def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
         for t2 in full:
             c3, s3 = _branch_trig(np.cos(t2), d3, r2, sigma)
             q = np.array([0.0, t2, np.arctan2(s3, c3)])
-            rho, z = half_section(design, q)
+            with np.errstate(over="ignore"):
+                rho, z = d2 * half_section(nd, q)
+            if not (np.isfinite(rho) and np.isfinite(z)):
+                raise InvalidDesignError(CUSP_OVERFLOW)
             out.append(Cusp(boundary="W" + name, q=q, rho=float(rho), z=float(z)))
     return out

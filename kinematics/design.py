@@ -14,6 +14,22 @@ P      0        d4      0       0
 Lengths are in any consistent unit. The paper normalises ``d2 = 1``; every
 result of this toolkit is invariant under scaling all four lengths, and the
 numerics work internally on the normalised design :meth:`Design.normalized`.
+
+Any positive finite scale is accepted (d2 = 1e-300 or 1e300), but the
+classification is trusted only for the ratios in :data:`SUPPORTED_RATIOS`:
+d3/d2 and |r2|/d2 in [1e-6, 1e3] (r2 = 0 too: the non-generic verdict), d4/d2
+in [1e-12, 1e12]; :func:`unsupported_ratio` says which ratio is outside.
+Evidence (seeded sweeps, d4 at 1e-3 and 1e-6 relative on either side of a
+surface; ``tests/kinematics/test_design.py`` keeps the edges): with d3/d2 or
+|r2|/d2 at 10^k and the other in (0.1, 10), the surfaces match an 80-digit
+mpmath reference to 1e-15 for k in -12..11, and both numeric classifications
+(sampled, :mod:`kinematics.cusps`, and polynomial, :mod:`kinematics.cusp_polynomial`)
+equal the analytic one for k in -12..3; at k = 4 the sampled one misses 1 in
+6,000 designs at 1e-6 off a surface, at k = 5 about 1 in 40, and at k >= 6 one
+in ten or more (the cusp function cancels in float64). Below 1e-6 nothing failed
+down to 1e-12, but such a design is a different one in all but name (a length
+a millionth of d2), so the range stops there. d4/d2 alone at 10^k, k in
+-12..12 (with d3 near d2, so that C3 or C4 is that large): no disagreement.
 """
 
 from __future__ import annotations
@@ -23,7 +39,11 @@ from dataclasses import dataclass
 
 from .errors import InvalidDesignError, InvalidInputError
 
-__all__ = ["Design", "PAPER_EXAMPLES", "require_design"]
+__all__ = ["Design", "PAPER_EXAMPLES", "SUPPORTED_RATIOS", "require_design", "unsupported_ratio"]
+
+#: ratio -> (low, high): the classification is supported for d3/d2, d4/d2 and |r2|/d2 in these
+#: closed ranges (r2 = 0 is allowed as well); see the module docstring for the evidence.
+SUPPORTED_RATIOS = {"d3": (1e-6, 1e3), "d4": (1e-12, 1e12), "|r2|": (1e-6, 1e3)}
 
 
 def _as_length(name: str, value: object, *, positive: bool) -> float:
@@ -106,3 +126,20 @@ def require_design(design: object) -> Design:
     if not isinstance(design, Design):
         raise InvalidInputError(f"design must be a kinematics.Design, got {type(design).__name__}")
     return design
+
+
+def unsupported_ratio(d2: float, d3: float, d4: float, r2: float) -> str | None:
+    """None if the ratios d3/d2, d4/d2, |r2|/d2 (r2 != 0) lie in SUPPORTED_RATIOS, else one line saying which.
+
+    The lengths must already be valid (finite, d2, d3, d4 > 0).
+    """
+    for name, value in (("d3", d3), ("d4", d4), ("|r2|", abs(r2))):
+        if name == "|r2|" and value == 0.0:
+            continue
+        lo, hi = SUPPORTED_RATIOS[name]
+        ratio = value / d2  # a quotient beyond the float range is inf or 0.0: out of range
+        if not lo <= ratio <= hi:
+            return (f"{name}/d2 = {ratio:.3g} is outside the supported range [{lo:g}, {hi:g}] "
+                    f"of the classification (the lengths may have any common scale)")
+    return None
+

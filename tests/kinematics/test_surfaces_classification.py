@@ -153,8 +153,9 @@ def test_designs_on_a_surface_get_an_explicit_verdict():
         assert int(dom) == 0 and str(on) == name
     c = classify(Design(d3=d3, d4=float(c2(1.0, d3, r2)), r2=r2))
     assert c.analytic_domain == 0 and c.on_surface == "C2" and c.analytic_cuspidal is None
-    assert not c.agree
-    assert c.as_dict()["analytic"]["domain"] is None
+    # the numeric side finds the transition itself (domains 2 | 3 within d4 (1 +- tol)): both null, agree
+    assert c.numeric_domain == 0 and c.numeric_on_surface == "C2" and c.agree
+    assert c.as_dict()["analytic"]["domain"] is None and c.as_dict()["numeric"]["on_surface"] == "C2"
 
 
 def test_r2_zero_is_reported_non_generic():
