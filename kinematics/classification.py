@@ -191,7 +191,9 @@ class Classification:
     """Full classification of one design (the ``cuspidal classify`` record).
 
     numeric_on_surface : '' or the numeric transition the design lies on ('C1'..'C4',
-    see :func:`classify`), or 'r2' (r2 = 0); there the numeric domain is 0 (null).
+    see :func:`classify`), or 'r2' (r2 = 0); there the numeric domain is 0 (null). On a
+    transition the cusps are degenerate (two of them merge): inner and outer are None and
+    cusps is empty (``cusp_points`` null in :meth:`as_dict`).
     """
 
     design: Design
@@ -199,8 +201,8 @@ class Classification:
     on_surface: str
     surfaces: dict[str, float | None]
     numeric_domain: int
-    inner: int
-    outer: int
+    inner: int | None
+    outer: int | None
     max_iks: int
     cusps: list[Cusp] = field(default_factory=list)
     numeric_on_surface: str = ""
@@ -233,7 +235,7 @@ class Classification:
                 "cuspidal": self.numeric_cuspidal,
                 "on_surface": self.numeric_on_surface or None,
                 "cusps": {"inner": self.inner, "outer": self.outer},
-                "cusp_points": [[c.rho, c.z] for c in self.cusps],
+                "cusp_points": None if self.inner is None else [[c.rho, c.z] for c in self.cusps],
                 "max_iks": self.max_iks,
             },
             "agree": self.agree,
@@ -312,12 +314,14 @@ def classify(design: Design, samples: int = DEFAULT_SAMPLES) -> Classification:
     dom_n = int(domain_from_counts(inner, outer, iks))
     below, above = domain_from_counts(c.inner, c.outer, c.max_iks)[[0, 2]]
     on_n = transition_name(int(below), int(above)) if below != above else ""
+    if on_n:  # degenerate cusps: not reported; the most IK solutions of either side
+        inner, outer, cusps, dom_n, iks = None, None, [], 0, int(max(c.max_iks[0], c.max_iks[2]))
     return Classification(
         design=design,
         analytic_domain=int(dom_a[()]),
         on_surface=str(on[()]),
         surfaces=S,
-        numeric_domain=0 if on_n else dom_n,
+        numeric_domain=dom_n,
         inner=inner,
         outer=outer,
         max_iks=iks,

@@ -140,10 +140,13 @@ def _classify_rows(d2, d3, d4, r2, samples):
         # on a transition: the numeric domain changes within d4 (1 +- TOL_ON_SURFACE)
         near = np.flatnonzero(roots.near)
         if near.size:
-            below = _domains(g3[near], g4[near] * (1.0 - TOL_ON_SURFACE), gy[near], samples)[0]
-            above = _domains(g3[near], g4[near] * (1.0 + TOL_ON_SURFACE), gy[near], samples)[0]
+            below, iks_below, _ = _domains(g3[near], g4[near] * (1.0 - TOL_ON_SURFACE), gy[near], samples)
+            above, iks_above, _ = _domains(g3[near], g4[near] * (1.0 + TOL_ON_SURFACE), gy[near], samples)
             for j in np.flatnonzero(below != above).tolist():
-                on_n[generic[near[j]]] = transition_name(int(below[j]), int(above[j]))
+                i = generic[near[j]]
+                on_n[i] = transition_name(int(below[j]), int(above[j]))
+                dom_n[i], iks[i] = 0, max(iks_below[j], iks_above[j])
+                theta2[i] = np.nan  # degenerate cusps are not reported (as classify)
     rz, count = _cusp_points(x3, x4, y, theta2, sigma, d2)
     bad = np.zeros(n, dtype=bool)
     bad[np.repeat(np.arange(n), count)[~np.all(np.isfinite(rz), axis=1)]] = True
@@ -206,10 +209,11 @@ def _build(d2, d3, d4, r2, dom_a, on_a, S, dom_n, on_n, inner, outer, iks, rz, c
     ends = np.cumsum(count).tolist()
     starts = [0] + ends[:-1]
     out = []
-    for (e2, e3, e4, er2, da, oa, c1, c2, c3, c4, dn, onn, ni, no, k, p0, p1) in zip(
+    on_transition = ((on_n != "") & (on_n != "r2")).tolist()
+    for (e2, e3, e4, er2, da, oa, c1, c2, c3, c4, dn, onn, ni, no, k, p0, p1, deg) in zip(
             d2.tolist(), d3.tolist(), d4.tolist(), r2.tolist(), dom_a.tolist(), on_a.tolist(),
             surf["C1"], surf["C2"], surf["C3"], surf["C4"], dom_n.tolist(), on_n.tolist(),
-            inner.tolist(), outer.tolist(), iks.tolist(), starts, ends):
+            inner.tolist(), outer.tolist(), iks.tolist(), starts, ends, on_transition):
         out.append({
             "design": {"d2": e2, "d3": e3, "d4": e4, "r2": er2},
             "analytic": {
@@ -222,8 +226,8 @@ def _build(d2, d3, d4, r2, dom_a, on_a, S, dom_n, on_n, inner, outer, iks, rz, c
                 "domain": dn or None,
                 "cuspidal": None if dn == 0 else dn in CUSPIDAL_DOMAINS,
                 "on_surface": onn or None,
-                "cusps": {"inner": ni, "outer": no},
-                "cusp_points": flat[p0:p1],
+                "cusps": {"inner": None, "outer": None} if deg else {"inner": ni, "outer": no},
+                "cusp_points": None if deg else flat[p0:p1],
                 "max_iks": k,
             },
             "agree": agree(da, oa, dn, onn),
