@@ -7,10 +7,9 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from kinematics import CuspidalError, Design
-from kinematics.classification import Classification, classify
+from kinematics.classification import Classification, classify, classify_records
 
-from .batch import Block, error_record, one_line, run_batch
+from .batch import Block, error_record, run_batch
 from .csv_rows import Row, chunked
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import write_json
@@ -42,17 +41,6 @@ def summary(c: Classification) -> str:
         lines.append(f"  cusp on {cp.boundary}: rho={cp.rho:.6g} z={cp.z:.6g}  q={[round(float(x), 6) for x in cp.q]}")
     lines.append("agree     " + ("yes" if c.agree else "NO"))
     return "\n".join(lines)
-
-
-def classify_records(d2: np.ndarray, d3: np.ndarray, d4: np.ndarray, r2: np.ndarray) -> list[dict]:
-    """The ``classify --json`` record of each design, or ``{"error": ...}`` for a design that fails."""
-    records = []
-    for lengths in zip(d2.tolist(), d3.tolist(), d4.tolist(), r2.tolist()):
-        try:
-            records.append(classify(Design(**dict(zip(("d2", "d3", "d4", "r2"), lengths)))).as_dict())
-        except (CuspidalError, ValueError, ArithmeticError) as exc:
-            records.append({"error": one_line(exc)})
-    return records
 
 
 def _classify_chunk(chunk: list[Row]) -> Block:

@@ -63,7 +63,6 @@ def test_json_never_holds_nan_or_infinity():
         assert r.stdout == b"" and r.stderr.decode().endswith("\n") and "cuspidal: error: " in r.stderr.decode()
 
 
-@pytest.mark.xfail(strict=True, reason="kinematics.classification does not normalise the lengths yet (helper E)")
 def test_a_scaled_design_gives_no_warning():
     r = cuspidal(*SCALED_1E308)
     assert r.stderr.decode().count("\n") <= 1 and b"Warning" not in r.stderr
