@@ -4,16 +4,18 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Iterator
+from typing import TYPE_CHECKING
 
 from kinematics import CuspidalError, Design
-from planning.oracle import OracleBudget, OracleResult, cuspidality_oracle
-from planning.parallel import parallel_map
 
 from .arguments import positive_float, positive_int, seed
 from .batch import Block, error_record, one_line, run_batch
 from .csv_rows import Row
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import write_json
+
+if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
+    from planning.oracle import OracleResult
 
 HELP = "decide empirically whether a design is cuspidal (certified posture-change witness or evidence)"
 
@@ -64,6 +66,8 @@ def oracle_row(task: tuple[Row, int, float]) -> Block:
 
     Every error of the row's design is caught here, so that a bad row costs only its own result.
     """
+    from planning.oracle import OracleBudget, cuspidality_oracle
+
     row, seed_, time_limit = task
     if row.lengths is None:
         return [(row.number, error_record(row))]
@@ -76,6 +80,9 @@ def oracle_row(task: tuple[Row, int, float]) -> Block:
 
 
 def run(args: argparse.Namespace) -> int:
+    from planning.oracle import OracleBudget, cuspidality_oracle
+    from planning.parallel import parallel_map
+
     budget = OracleBudget(time_limit=args.time_limit)
     path = csv_source(args)
     if path is not None:

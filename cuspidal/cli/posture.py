@@ -3,16 +3,39 @@
 from __future__ import annotations
 
 import argparse
-
-from planning.optimize import OBJECTIVES
-from planning.posture import PostureChange, posture_change
-from planning.search import PLANNERS
+import importlib
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from .arguments import fail, finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
 from .output import write_json
 
+if TYPE_CHECKING:
+    from planning.posture import PostureChange
+
 HELP = "plan (OMPL), optimise (CasADi) and certify a nonsingular posture change"
+
+
+class PlanningNames(Sequence):
+    """The names ``planning.<module>.<name>`` (e.g. the planners), imported when first read.
+
+    argparse reads ``choices`` only to check a value given on the command line or to print
+    help, so the other commands (``classify``) start without importing planning (OMPL,
+    CasADi, scipy.ndimage: about 0.15 s).
+    """
+
+    def __init__(self, module: str, name: str):
+        self.module, self.name = module, name
+
+    def _names(self) -> tuple[str, ...]:
+        return tuple(getattr(importlib.import_module(f"planning.{self.module}"), self.name))
+
+    def __getitem__(self, i):
+        return self._names()[i]
+
+    def __len__(self) -> int:
+        return len(self._names())
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -20,9 +43,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_design_arguments(p, csv_batch=False)
     p.add_argument("--point", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
                    help="operation point (default: one the oracle picks near a cusp)")
-    p.add_argument("--objective", choices=OBJECTIVES, default="length",
+    p.add_argument("--objective", choices=PlanningNames("optimize", "OBJECTIVES"), default="length",
                    help="optimisation objective: shortest smooth path or largest clearance (default length)")
-    p.add_argument("--planner", choices=PLANNERS, default="RRTConnect", help="OMPL planner (default RRTConnect)")
+    p.add_argument("--planner", choices=PlanningNames("search", "PLANNERS"), default="RRTConnect", help="OMPL planner (default RRTConnect)")
     p.add_argument("--seed", type=seed, default=0, help="planner seed (default 0)")
     p.add_argument("--time-limit", type=positive_float, default=5.0, metavar="S", help="time limit per search (default 5 s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -52,6 +75,8 @@ def summary(r: PostureChange) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from planning.posture import posture_change
+
     r = posture_change(design_from_args(args), args.point, objective=args.objective, seed=args.seed,
                        planner=args.planner, time_limit=args.time_limit)
     if args.json:

@@ -112,3 +112,11 @@ def test_console_script_entry_point():
     r = subprocess.run([sys.executable, "-m", "cuspidal.cli", "classify", "--d3", "2", "--d4", "-1.5", "--r2", "1"],
                        capture_output=True, text=True, check=False)
     assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.strip().startswith("cuspidal: error:")
+
+
+def test_classify_does_not_import_planning():
+    """The command a batch user runs starts without OMPL, CasADi and the rest of planning."""
+    code = ("import sys; from cuspidal.cli import main; main(['classify', '--d3', '2', '--d4', '1.5', '--r2', '1']); "
+            "sys.exit(int(any(m == 'planning' or m.startswith('planning.') for m in sys.modules)))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert r.returncode == 0, r.stderr
