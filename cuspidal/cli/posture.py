@@ -43,11 +43,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_design_arguments(p, csv_batch=False)
     p.add_argument("--point", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
                    help="operation point (default: one the oracle picks near a cusp)")
-    p.add_argument("--objective", choices=PlanningNames("optimize", "OBJECTIVES"), default="length",
-                   help="optimisation objective: shortest smooth path or largest clearance (default length)")
-    p.add_argument("--planner", choices=PlanningNames("search", "PLANNERS"), default="RRTConnect", help="OMPL planner (default RRTConnect)")
+    # a metavar, so that argparse does not read the choices (and import planning) to build the parser
+    p.add_argument("--objective", choices=PlanningNames("optimize", "OBJECTIVES"), default="length", metavar="NAME",
+                   help="optimisation objective (%(choices)s): shortest smooth path or largest clearance "
+                        "(default length)")
+    p.add_argument("--planner", choices=PlanningNames("search", "PLANNERS"), default="RRTConnect", metavar="NAME",
+                   help="OMPL planner, one of %(choices)s (default RRTConnect)")
     p.add_argument("--seed", type=seed, default=0, help="planner seed (default 0)")
-    p.add_argument("--time-limit", type=positive_float, default=5.0, metavar="S", help="time limit per search (default 5 s)")
+    p.add_argument("--time-limit", type=positive_float, default=5.0, metavar="S",
+                   help="time limit per search (default 5 s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
