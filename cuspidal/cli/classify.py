@@ -34,9 +34,12 @@ def summary(c: Classification) -> str:
     surf = "  ".join(f"{k}={'-' if v is None else format(v, '.6g')}" for k, v in c.surfaces.items())
     a = "on surface " + c.on_surface if c.on_surface else f"domain {c.analytic_domain}"
     lines.append(f"analytic  {a}  cuspidal={c.analytic_cuspidal}  ({surf})")
-    n = f"domain {c.numeric_domain}" if c.numeric_domain else "unclassified"
-    lines.append(f"numeric   {n}  cuspidal={c.numeric_cuspidal}  cusps inner={c.inner} outer={c.outer}  "
-                 f"max IKS={c.max_iks}")
+    if c.numeric_domain:
+        n = f"domain {c.numeric_domain}"
+    else:
+        n = f"on surface {c.numeric_on_surface}" if c.numeric_on_surface else "unclassified"
+    counts = "-" if c.inner is None else f"inner={c.inner} outer={c.outer}"
+    lines.append(f"numeric   {n}  cuspidal={c.numeric_cuspidal}  cusps {counts}  max IKS={c.max_iks}")
     for cp in c.cusps:
         lines.append(f"  cusp on {cp.boundary}: rho={cp.rho:.6g} z={cp.z:.6g}  q={[round(float(x), 6) for x in cp.q]}")
     lines.append("agree     " + ("yes" if c.agree else "NO"))

@@ -120,3 +120,8 @@ def test_classify_does_not_import_planning():
             "sys.exit(int(any(m == 'planning' or m.startswith('planning.') for m in sys.modules)))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert r.returncode == 0, r.stderr
+
+
+def test_readable_summary_on_a_surface(capsys):
+    status, out, _ = run_cli(["classify", "--d3", "2", "--d4", "0.2008114158862273", "--r2", "1"], capsys)
+    assert status == 0 and "analytic  on surface C1" in out and "numeric   on surface C1" in out

@@ -50,7 +50,7 @@ def test_oracle_csv_batch_reports_bad_rows_and_goes_on(capsys, tmp_path):
     assert len(rows) == 5
     assert [r.get("verdict") for r in rows] == ["cuspidal", None, "noncuspidal", None, "cuspidal"]
     assert rows[1]["row"] == 2 and "d3" in rows[1]["error"]
-    assert rows[3]["row"] == 4 and "r2 = 0" in rows[3]["error"]
+    assert set(rows[3]) == {"row", "error"} and rows[3]["row"] == 4  # r2 = 0: the oracle needs r2 != 0
 
 
 def test_posture_change_with_a_point(capsys):
