@@ -11,6 +11,7 @@ from kinematics import CuspidalError
 
 from . import atlas as cmd_atlas, classify as cmd_classify, oracle as cmd_oracle, posture as cmd_posture
 from .arguments import OneLineParser, fail
+from .batch import one_line
 
 PROG = "cuspidal"
 
@@ -42,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
     except (CuspidalError, ValueError, ArithmeticError, OSError) as exc:
-        return fail(PROG, str(exc))
+        return fail(PROG, one_line(exc))
     except KeyboardInterrupt:
         return fail(PROG, "interrupted", 130)
 

@@ -24,8 +24,13 @@ Block = list[tuple[int, dict]]
 
 
 def one_line(message: object) -> str:
-    """``message`` as one line (newlines and runs of spaces become one space)."""
-    return " ".join(str(message).split())
+    """``message`` (or an exception) as one line: newlines and runs of spaces become one space.
+
+    An arithmetic error keeps its type (``OverflowError: (34, 'Numerical result out of
+    range')``), which says more than its bare message.
+    """
+    text = f"{type(message).__name__}: {message}" if isinstance(message, ArithmeticError) else str(message)
+    return " ".join(text.split())
 
 
 def error_record(row: Row) -> dict:
