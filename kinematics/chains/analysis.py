@@ -1,0 +1,201 @@
+"""Cusps, nodes, maximal IK count and the numeric cuspidality verdict of any 3R chain.
+
+Along the singular set (kinematics.chains.singular) the point P(q2, q3) is a double
+root theta3 of the IK polynomial f (kinematics.chains.polynomials, eq. (IK)). It is a
+cusp (three equal IK solutions) where the root is triple, i.e. where
+
+    kappa(q2, q3) = f''(theta3; R(q2, q3), Z(q2, q3)) / |f|_1
+
+changes sign along a component (the same criterion as kinematics.cusps for the
+orthogonal family). A generic 3R chain is cuspidal if and only if it has a cusp
+(Salunkhe, Spartalis, Capco, Chablat, Wenger 2022), which is the numeric verdict.
+
+Where the double root is theta0, f = (1 - cos(theta - theta0)) g with g = alpha +
+beta cos + gamma sin; the two other IK solutions are real iff 1 - alpha^2 / (beta^2 +
+gamma^2) > 0, so a point with four IK solutions exists iff this margin is positive
+somewhere along the boundary (or there is a cusp).
+
+Nodes are the crossings of the images of the singular components in the half
+cross-section (rho, z): proper crossings of the sampled image polylines (not counting
+neighbouring segments, nor lines of the singular set whose image is a single point,
+the seed's points on axis 2). Counting them on a polyline is approximate where the
+image turns sharply (next to a cusp) or where two branches touch.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .forward import as_mdh, chain_forward
+from .inverse import require_generic_shoulder
+from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
+from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
+
+__all__ = ["ChainCusp", "ChainAnalysis", "analyse_chain", "TOL_MARGIN"]
+
+#: Four IK solutions exist where the margin exceeds this.
+TOL_MARGIN = 1e-9
+#: A component whose image spans less than this times the length scale is a point.
+TOL_POINT_IMAGE = 1e-9
+_NEWTON_STEPS = 8
+_FD_STEP = 1e-7
+#: Image samples per component for the crossing count (pairs of segments grow quadratically).
+_NODE_SAMPLES = 384
+
+
+@dataclass(frozen=True)
+class ChainCusp:
+    """A cusp: the triple IK solution ``q`` (3,) rad with q1 = 0, and its (rho, z) in the half cross-section."""
+
+    q: np.ndarray
+    rho: float
+    z: float
+
+
+@dataclass(frozen=True)
+class ChainAnalysis:
+    """Numeric analysis of one chain.
+
+    components : the singular components (kinematics.chains.singular)
+    boundary : (rho, z) images of the components, arrays (m, 2), same order
+    point_image : per component, True if its image is a single point
+    cusps : every cusp found; max_iks : 2 or 4; nodes : crossings of the boundary images
+    cuspidal : a cusp exists (numeric verdict); generic : the singular set is a smooth curve
+    """
+
+    components: list[SingularComponent]
+    boundary: list[np.ndarray]
+    point_image: list[bool]
+    cusps: list[ChainCusp]
+    nodes: int
+    max_iks: int
+    cuspidal: bool
+    generic: bool
+
+
+class _Kappa:
+    """kappa(q2, q3) and the IK polynomial coefficients at the points P(0, q2, q3) of one chain."""
+
+    def __init__(self, c):
+        self.c, self.M = c, ik_polynomial_map(c)
+
+    def coefficients(self, q2, q3):
+        q = np.stack([np.zeros_like(q2), q2, q3], axis=-1)
+        g1 = joint1_coordinates(self.c, chain_forward(self.c, q))
+        return ik_coefficients(self.M, np.sum(g1**2, axis=-1), g1[..., 2])
+
+    def __call__(self, q2, q3):
+        coef = self.coefficients(q2, q3)
+        return trig2(coef, q3 + self.c.theta_offset[2], 2) / np.sum(np.abs(coef), axis=-1)
+
+
+def _margin(coef: np.ndarray, theta0: np.ndarray) -> np.ndarray:
+    a1, b1, a2, b2 = coef[..., 1], coef[..., 2], coef[..., 3], coef[..., 4]
+    c0, s0 = np.cos(theta0), np.sin(theta0)
+    beta, gamma = -2 * (c0 * a2 + s0 * b2), -2 * (c0 * b2 - s0 * a2)
+    alpha = (beta - a1) * c0 + (gamma - b1) * s0
+    return 1.0 - alpha**2 / (beta**2 + gamma**2)
+
+
+def _refine_cusps(kappa: _Kappa, det, q2: np.ndarray, q3: np.ndarray):
+    """Newton steps on (det, kappa) = 0 with a finite-difference Jacobian, vectorised over cusps."""
+    for _ in range(_NEWTON_STEPS):
+        F = np.stack([det(q2, q3), kappa(q2, q3)], axis=-1)
+        J = np.empty(q2.shape + (2, 2))
+        J[..., 0, 0], J[..., 0, 1] = det(q2, q3, d2=1), det(q2, q3, d3=1)
+        h = _FD_STEP
+        J[..., 1, 0] = (kappa(q2 + h, q3) - kappa(q2 - h, q3)) / (2 * h)
+        J[..., 1, 1] = (kappa(q2, q3 + h) - kappa(q2, q3 - h)) / (2 * h)
+        step = np.linalg.solve(J, F[..., None])[..., 0]
+        step = np.clip(step, -0.05, 0.05)
+        q2, q3 = q2 - step[..., 0], q3 - step[..., 1]
+    return q2, q3
+
+
+def _crossings(images: list[np.ndarray]) -> int:
+    """Proper crossings between the closed polylines (self and mutual), neighbouring segments excluded."""
+    segs, owner, index, sizes = [], [], [], []
+    for k, im in enumerate(images):
+        a, b = im, np.roll(im, -1, axis=0)
+        segs.append(np.stack([a, b], axis=1))
+        owner.append(np.full(len(im), k))
+        index.append(np.arange(len(im)))
+        sizes.append(np.full(len(im), len(im)))
+    if not segs:
+        return 0
+    S, O, I, N = (np.concatenate(x) for x in (segs, owner, index, sizes))
+    i, j = np.triu_indices(len(S), k=1)
+    same = O[i] == O[j]
+    gap = np.abs(I[i] - I[j])
+    neighbour = same & ((gap <= 1) | (gap >= N[i] - 1))
+    i, j = i[~neighbour], j[~neighbour]
+    # bounding boxes first
+    lo_i, hi_i = S[i].min(axis=1), S[i].max(axis=1)
+    lo_j, hi_j = S[j].min(axis=1), S[j].max(axis=1)
+    box = np.all((lo_i <= hi_j) & (lo_j <= hi_i), axis=-1)
+    i, j = i[box], j[box]
+    p, r = S[i, 0], S[i, 1] - S[i, 0]
+    q, s = S[j, 0], S[j, 1] - S[j, 0]
+    cross = r[:, 0] * s[:, 1] - r[:, 1] * s[:, 0]
+    qp = q - p
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / cross
+        u = (qp[:, 0] * r[:, 1] - qp[:, 1] * r[:, 0]) / cross
+    proper = (cross != 0) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
+    return int(np.count_nonzero(proper))
+
+
+def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysis:
+    """Cusps, nodes, max IKS and the numeric cuspidality verdict of ``chain`` (module docstring).
+
+    Parameters
+    ----------
+    chain : MDHChain | DHChain | POEChain
+    samples : int, grid points over q3 for the singular set (kinematics.chains.singular)
+
+    Raises
+    ------
+    DegenerateDesignError
+        Axes 1 and 2 parallel or meeting (eq. (IK) does not apply).
+    """
+    c = as_mdh(chain)
+    require_generic_shoulder(c)
+    components = singular_components(c, samples)
+    P = det_polynomial(c)
+    kappa = _Kappa(c)
+    L = c.length_scale
+    boundary, point_image, cusps = [], [], []
+    four, smooth = False, True
+    for comp in components:
+        q2, q3 = comp.q[:, 0], comp.q[:, 1]
+        q = np.stack([np.zeros_like(q2), q2, q3], axis=-1)
+        g1 = joint1_coordinates(c, chain_forward(c, q))
+        image = np.stack([np.hypot(g1[:, 0], g1[:, 1]), g1[:, 2]], axis=-1)
+        boundary.append(image)
+        is_point = bool(np.ptp(image, axis=0).max() <= TOL_POINT_IMAGE * L)
+        point_image.append(is_point)
+        grad = np.hypot(P(q2, q3, d2=1), P(q2, q3, d3=1))
+        smooth &= bool(grad.min() > 1e-6 * L**3)
+        if is_point:
+            continue
+        coef = kappa.coefficients(q2, q3)
+        four |= bool(np.any(_margin(coef, q3 + c.theta_offset[2]) > TOL_MARGIN))
+        k = trig2(coef, q3 + c.theta_offset[2], 2)
+        neg = np.signbit(k)
+        idx = np.flatnonzero(neg != np.roll(neg, -1))
+        if idx.size:
+            nxt = (idx + 1) % len(q2)
+            w = k[idx] / (k[idx] - k[nxt])
+            d2 = np.angle(np.exp(1j * (q2[nxt] - q2[idx])))
+            d3 = np.angle(np.exp(1j * (q3[nxt] - q3[idx])))
+            c2, c3 = _refine_cusps(kappa, P, q2[idx] + w * d2, q3[idx] + w * d3)
+            for a, b in zip(c2, c3):
+                qc = np.array([0.0, a, b])
+                gc = joint1_coordinates(c, chain_forward(c, qc))
+                cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])),
+                                       z=float(gc[2])))
+    nodes = _crossings([b[:: max(1, len(b) // _NODE_SAMPLES)] for b, pt in zip(boundary, point_image) if not pt])
+    return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=cusps,
+                         nodes=nodes, max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth)

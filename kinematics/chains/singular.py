@@ -1,0 +1,173 @@
+"""The singular set det(J) = 0 of a 3R chain on the (q2, q3) torus, sampled component by component.
+
+det(J) = a(q3) cos q2 + b(q3) sin q2 + c(q3) (kinematics.chains.polynomials: degree 1 in
+q2), so for each q3 the singular q2 are ``phi +- arccos(-c / N)``, phi = atan2(b, a),
+N = sqrt(a^2 + b^2), real where D = (N^2 - c^2) / (N^2 + c^2) >= 0. On a grid of q3:
+
+* the vector (a, b, c) is normalised and its sign kept continuous from sample to
+  sample, so a common factor of a, b, c that changes sign (the seed's lines
+  d3 + c3 d4 = 0) does not swap the two branches;
+* q3 where a = b = c = 0 are *lines* q3 = const of the singular set (every q2);
+* the roots of D (bisection between samples) are *turning points* where the two
+  branches join: each interval of D > 0 between two of them is one closed loop
+  (branch + forward, branch - back); without turning points the two branches are
+  two loops over the whole circle (or one, twice around, if the sign of (a, b, c)
+  is reversed after one turn).
+
+Limitation: a loop of the singular set narrower than the q3 spacing (D > 0 only
+between two samples) is missed; the default 2048 samples resolve loops wider than
+3e-3 rad in q3.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import as_integer
+from .forward import as_mdh
+from .polynomials import DetPolynomial, det_polynomial
+
+__all__ = ["SingularComponent", "singular_components", "DEFAULT_SAMPLES"]
+
+DEFAULT_SAMPLES = 2048
+#: q3 is a line of the singular set where |(a, b, c)| <= this times its maximum over q3.
+TOL_LINE = 1e-9
+_BISECTION_STEPS = 60
+_GOLDEN_STEPS = 60
+#: Extra samples next to each turning point of a loop.
+_TURN_SAMPLES = 24
+
+
+@dataclass(frozen=True)
+class SingularComponent:
+    """One component of det(J) = 0: ``q`` (m, 2) samples (q2, q3) in rad along it, closed (last joins first).
+
+    kind : 'loop' (a closed curve traced through theta2 = phi +- beta) or 'line' (q3 = const, q2 over the circle)
+    """
+
+    kind: str
+    q: np.ndarray
+
+
+def _unit(P: DetPolynomial, q3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    a, b, c = P.theta2_form(q3)
+    v = np.stack([a, b, c], axis=-1)
+    n = np.linalg.norm(v, axis=-1)
+    return v / np.where(n == 0, 1.0, n)[..., None], n
+
+
+def _D(P: DetPolynomial, q3: np.ndarray) -> np.ndarray:
+    a, b, c = P.theta2_form(q3)
+    N2, c2 = a * a + b * b, c * c
+    return (N2 - c2) / np.where(N2 + c2 == 0, 1.0, N2 + c2)
+
+
+def _branches(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """q2 of branch + and - for sign-continuous unit vectors nu (..., 3)."""
+    phi = np.arctan2(nu[..., 1], nu[..., 0])
+    N = np.hypot(nu[..., 0], nu[..., 1])
+    beta = np.arccos(np.clip(-nu[..., 2] / np.where(N == 0, 1.0, N), -1.0, 1.0))
+    return phi + beta, phi - beta
+
+
+def _lines(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> list[float]:
+    """q3 of the lines: local minima of |(a, b, c)| refined by golden sections, kept if <= TOL_LINE * max."""
+    M = q3.size
+    h = q3[1] - q3[0]
+    left, right = np.roll(norm, 1), np.roll(norm, -1)
+    cols = np.flatnonzero((norm <= left) & (norm <= right))
+    if cols.size == 0:
+        return []
+    lo, hi = q3[cols] - h, q3[cols] + h
+    g = (np.sqrt(5.0) - 1.0) / 2.0
+    fun = lambda t: _unit(P, t)[1]  # noqa: E731
+    for _ in range(_GOLDEN_STEPS):
+        x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+        left_better = fun(x1) < fun(x2)
+        hi, lo = np.where(left_better, x2, hi), np.where(left_better, lo, x1)
+    t = 0.5 * (lo + hi)
+    keep = fun(t) <= TOL_LINE * norm.max()
+    return sorted({float(np.angle(np.exp(1j * x))) for x in t[keep]})[: M]
+
+
+def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[SingularComponent]:
+    """Every component of the singular set on the (q2, q3) torus (module docstring), q2 wrapped to [-pi, pi).
+
+    Parameters
+    ----------
+    chain : MDHChain | DHChain | POEChain
+    samples : int >= 64, grid points over q3 (and samples of q2 along a line)
+    """
+    M = as_integer("samples", samples, minimum=64)
+    P = det_polynomial(as_mdh(chain))
+    q3 = -np.pi + 2 * np.pi * np.arange(M) / M
+    nu, norm = _unit(P, q3)
+    flips = np.where(np.sum(nu * np.roll(nu, 1, axis=0), axis=-1) < 0, -1.0, 1.0)
+    flips[0] = 1.0
+    sign = np.cumprod(flips)
+    nu = nu * sign[:, None]
+    parity = 1.0 if np.dot(nu[-1], nu[0]) >= 0 else -1.0
+    D = _D(P, q3)
+    out: list[SingularComponent] = []
+    for t in _lines(P, q3, norm):
+        q2 = -np.pi + 2 * np.pi * np.arange(M) / M
+        out.append(SingularComponent("line", np.stack([q2, np.full(M, t)], axis=-1)))
+    pos = D > 0
+    if np.all(pos):
+        plus, minus = _branches(nu)
+        if parity > 0:
+            for br in (plus, minus):
+                out.append(SingularComponent("loop", _wrap(np.stack([br, q3], axis=-1))))
+        else:
+            qq = np.concatenate([np.stack([plus, q3], -1), np.stack([minus, q3], -1)])
+            out.append(SingularComponent("loop", _wrap(qq)))
+        return out
+    if not np.any(pos):
+        return out
+    # turning points between samples j and j+1 (cyclic) where the sign of D changes
+    j = np.flatnonzero(pos != np.roll(pos, -1))
+    lo, hi = q3[j], q3[j] + 2 * np.pi / M
+    f_lo = D[j]
+    for _ in range(_BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        same = np.signbit(_D(P, mid)) == np.signbit(f_lo)
+        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+    turning = dict(zip(j.tolist(), (0.5 * (lo + hi)).tolist()))
+    starts = [k for k in j.tolist() if not pos[k]]  # D <= 0 at k, > 0 at k+1: an interval begins
+    for k in starts:
+        idx, s = [], []
+        m, factor = (k + 1) % M, 1.0
+        while pos[m]:
+            idx.append(m)
+            s.append(factor)
+            if m == M - 1:
+                factor *= parity
+            m = (m + 1) % M
+            if len(idx) > M:
+                break
+        end = (m - 1) % M
+        t_start, t_end = turning[k], turning[end]
+        lift = np.unwrap(q3[idx])
+        t_start = lift[0] - np.angle(np.exp(1j * (lift[0] - t_start)))
+        t_end = lift[-1] + np.angle(np.exp(1j * (t_end - lift[-1])))
+        # q2 - phi ~ sqrt(q3 - turning point): extra samples uniform in sqrt next to both turning points
+        u = np.linspace(0.0, 1.0, _TURN_SAMPLES + 2)[1:-1] ** 2
+        q3_all = np.concatenate([[t_start], t_start + (lift[0] - t_start) * u, lift,
+                                 t_end + (lift[-1] - t_end) * u[::-1], [t_end]])
+        v, _ = _unit(P, q3_all)
+        ref = np.concatenate([np.repeat(nu[idx[0]][None] * s[0], _TURN_SAMPLES + 1, axis=0),
+                              nu[idx] * np.array(s)[:, None],
+                              np.repeat(nu[idx[-1]][None] * s[-1], _TURN_SAMPLES + 1, axis=0)])
+        v = v * np.where(np.sum(v * ref, axis=-1) < 0, -1.0, 1.0)[:, None]
+        plus, minus = _branches(v)
+        plus[0], plus[-1] = _branches(v[[0, -1]])[0]
+        q2_path = np.concatenate([plus, minus[-2:0:-1]])
+        q3_path = np.concatenate([q3_all, q3_all[-2:0:-1]])
+        out.append(SingularComponent("loop", _wrap(np.stack([q2_path, q3_path], axis=-1))))
+    return out
+
+
+def _wrap(q: np.ndarray) -> np.ndarray:
+    return (q + np.pi) % (2 * np.pi) - np.pi
