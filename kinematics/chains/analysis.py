@@ -1,4 +1,4 @@
-"""Cusps, nodes, maximal IK count and the numeric cuspidality verdict of any 3R chain.
+"""Cusps, maximal IK count and the numeric cuspidality verdict of any 3R chain.
 
 Along the singular set (kinematics.chains.singular) the point P(q2, q3) is a double
 root theta3 of the IK polynomial f (kinematics.chains.polynomials, eq. (IK)). It is a
@@ -7,7 +7,10 @@ cusp (three equal IK solutions) where the root is triple, i.e. where
     kappa(q2, q3) = f''(theta3; R(q2, q3), Z(q2, q3)) / |f|_1
 
 changes sign along a component (the same criterion as kinematics.cusps for the
-orthogonal family). A generic 3R chain is cuspidal if and only if it has a cusp
+orthogonal family). A zero of kappa where grad det(J) = 0 is a crossing of two
+singular components (a quadruple root, e.g. elbow and shoulder singularities of a
+chain with parallel axes 2 and 3), not a cusp: it is not counted and the chain is
+reported non-generic. A generic 3R chain is cuspidal if and only if it has a cusp
 (Salunkhe, Spartalis, Capco, Chablat, Wenger 2022), which is the numeric verdict.
 
 Where the double root is theta0, f = (1 - cos(theta - theta0)) g with g = alpha +
@@ -15,11 +18,9 @@ beta cos + gamma sin; the two other IK solutions are real iff 1 - alpha^2 / (bet
 gamma^2) > 0, so a point with four IK solutions exists iff this margin is positive
 somewhere along the boundary (or there is a cusp).
 
-Nodes are the crossings of the images of the singular components in the half
-cross-section (rho, z): proper crossings of the sampled image polylines (not counting
-neighbouring segments, nor lines of the singular set whose image is a single point,
-the seed's points on axis 2). Counting them on a polyline is approximate where the
-image turns sharply (next to a cusp) or where two branches touch.
+Nodes (crossings of the boundary images) are not counted here yet: a crossing count on
+the sampled polylines was tried and found unreliable (spurious crossings off the mirror
+symmetry of the orthogonal family), see the report of the chains branch.
 """
 
 from __future__ import annotations
@@ -41,8 +42,10 @@ TOL_MARGIN = 1e-9
 TOL_POINT_IMAGE = 1e-9
 _NEWTON_STEPS = 8
 _FD_STEP = 1e-7
-#: Image samples per component for the crossing count (pairs of segments grow quadratically).
-_NODE_SAMPLES = 384
+#: |grad det(J)| below this times length scale^3: a crossing of singular components (not a cusp).
+_TOL_GRADIENT = 1e-6
+#: A sign change of kappa where |grad det(J)| is below this times its median along the component is a crossing.
+_TOL_CROSSING = 1e-2
 
 
 @dataclass(frozen=True)
@@ -61,7 +64,7 @@ class ChainAnalysis:
     components : the singular components (kinematics.chains.singular)
     boundary : (rho, z) images of the components, arrays (m, 2), same order
     point_image : per component, True if its image is a single point
-    cusps : every cusp found; max_iks : 2 or 4; nodes : crossings of the boundary images
+    cusps : every cusp found; max_iks : 2 or 4
     cuspidal : a cusp exists (numeric verdict); generic : the singular set is a smooth curve
     """
 
@@ -69,7 +72,6 @@ class ChainAnalysis:
     boundary: list[np.ndarray]
     point_image: list[bool]
     cusps: list[ChainCusp]
-    nodes: int
     max_iks: int
     cuspidal: bool
     generic: bool
@@ -114,41 +116,8 @@ def _refine_cusps(kappa: _Kappa, det, q2: np.ndarray, q3: np.ndarray):
     return q2, q3
 
 
-def _crossings(images: list[np.ndarray]) -> int:
-    """Proper crossings between the closed polylines (self and mutual), neighbouring segments excluded."""
-    segs, owner, index, sizes = [], [], [], []
-    for k, im in enumerate(images):
-        a, b = im, np.roll(im, -1, axis=0)
-        segs.append(np.stack([a, b], axis=1))
-        owner.append(np.full(len(im), k))
-        index.append(np.arange(len(im)))
-        sizes.append(np.full(len(im), len(im)))
-    if not segs:
-        return 0
-    S, O, I, N = (np.concatenate(x) for x in (segs, owner, index, sizes))
-    i, j = np.triu_indices(len(S), k=1)
-    same = O[i] == O[j]
-    gap = np.abs(I[i] - I[j])
-    neighbour = same & ((gap <= 1) | (gap >= N[i] - 1))
-    i, j = i[~neighbour], j[~neighbour]
-    # bounding boxes first
-    lo_i, hi_i = S[i].min(axis=1), S[i].max(axis=1)
-    lo_j, hi_j = S[j].min(axis=1), S[j].max(axis=1)
-    box = np.all((lo_i <= hi_j) & (lo_j <= hi_i), axis=-1)
-    i, j = i[box], j[box]
-    p, r = S[i, 0], S[i, 1] - S[i, 0]
-    q, s = S[j, 0], S[j, 1] - S[j, 0]
-    cross = r[:, 0] * s[:, 1] - r[:, 1] * s[:, 0]
-    qp = q - p
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / cross
-        u = (qp[:, 0] * r[:, 1] - qp[:, 1] * r[:, 0]) / cross
-    proper = (cross != 0) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
-    return int(np.count_nonzero(proper))
-
-
 def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysis:
-    """Cusps, nodes, max IKS and the numeric cuspidality verdict of ``chain`` (module docstring).
+    """Cusps, max IKS and the numeric cuspidality verdict of ``chain`` (module docstring).
 
     Parameters
     ----------
@@ -177,7 +146,7 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
         is_point = bool(np.ptp(image, axis=0).max() <= TOL_POINT_IMAGE * L)
         point_image.append(is_point)
         grad = np.hypot(P(q2, q3, d2=1), P(q2, q3, d3=1))
-        smooth &= bool(grad.min() > 1e-6 * L**3)
+        smooth &= bool(grad.min() > _TOL_GRADIENT * L**3)
         if is_point:
             continue
         coef = kappa.coefficients(q2, q3)
@@ -191,11 +160,13 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
             d2 = np.angle(np.exp(1j * (q2[nxt] - q2[idx])))
             d3 = np.angle(np.exp(1j * (q3[nxt] - q3[idx])))
             c2, c3 = _refine_cusps(kappa, P, q2[idx] + w * d2, q3[idx] + w * d3)
-            for a, b in zip(c2, c3):
+            grad_c = np.hypot(P(c2, c3, d2=1), P(c2, c3, d3=1))
+            crossing = grad_c <= _TOL_CROSSING * np.median(grad)
+            smooth &= not bool(np.any(crossing))
+            for a, b in zip(c2[~crossing], c3[~crossing]):
                 qc = np.array([0.0, a, b])
                 gc = joint1_coordinates(c, chain_forward(c, qc))
                 cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])),
                                        z=float(gc[2])))
-    nodes = _crossings([b[:: max(1, len(b) // _NODE_SAMPLES)] for b, pt in zip(boundary, point_image) if not pt])
     return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=cusps,
-                         nodes=nodes, max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth)
+ max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth)

@@ -1,0 +1,22 @@
+"""Generic 3R positioning chains: descriptions (MDH, DH, POE), exact conversions, FK, Jacobian,
+det(J) as a trigonometric polynomial, every IK solution, the singular set and the cusps.
+
+The seed's orthogonal :class:`kinematics.Design` is the special case
+:func:`chain_from_design`.
+"""
+
+from .analysis import ChainAnalysis, ChainCusp, analyse_chain
+from .catalogue import CATALOGUE, CatalogueEntry
+from .conversions import chain_from_design, to_dh, to_mdh, to_poe
+from .description import Chain, DHChain, MDHChain, POEChain
+from .forward import chain_forward, chain_frames, chain_jacobian
+from .inverse import ChainIKSolutions, chain_inverse
+from .polynomials import DetPolynomial, det_polynomial
+from .singular import SingularComponent, singular_components
+
+__all__ = [
+    "CATALOGUE", "CatalogueEntry", "Chain", "ChainAnalysis", "ChainCusp", "ChainIKSolutions", "DHChain",
+    "DetPolynomial", "MDHChain", "POEChain", "SingularComponent", "analyse_chain", "chain_forward",
+    "chain_frames", "chain_from_design", "chain_inverse", "chain_jacobian", "det_polynomial",
+    "singular_components", "to_dh", "to_mdh", "to_poe",
+]
