@@ -10,7 +10,7 @@ from kinematics import CuspidalError, Design
 
 from .arguments import positive_float, positive_int, seed
 from .batch import Block, error_record, one_line, run_batch
-from .csv_rows import Row
+from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import write_json
 
@@ -72,7 +72,7 @@ def oracle_row(task: tuple[Row, int, float]) -> Block:
     if row.lengths is None:
         return [(row.number, error_record(row))]
     try:
-        design = Design(**dict(zip(("d2", "d3", "d4", "r2"), row.lengths)))
+        design = Design(**dict(zip(CSV_COLUMNS, row.lengths)))
         result = cuspidality_oracle(design, seed=seed_, budget=OracleBudget(time_limit=time_limit))
         return [(row.number, result.as_dict())]
     except (CuspidalError, ValueError, ArithmeticError) as exc:
