@@ -93,6 +93,8 @@ class SearchResult:
     range : float, planner range (rad) or 0 (OMPL's default)
     motion_checks : int, det evaluations made by the motion validator
     waypoints : ndarray (m, 3) or None, the (simplified) OMPL states, unwrapped, before densifying
+    explored : ndarray (e, 2, 2) or None, rad: on a failed OMPL solve, the edges of the planner's
+        graph (trees) as segments ((theta2, theta3), (theta2, theta3)) in [-pi, pi), to show what it tried
     """
 
     success: bool
@@ -108,6 +110,17 @@ class SearchResult:
     range: float
     motion_checks: int = 0
     waypoints: np.ndarray | None = None
+    explored: np.ndarray | None = None
+
+
+def _explored_edges(planner, si) -> np.ndarray:
+    """The edges of the planner's graph, (e, 2, 2) segments of (theta2, theta3) in [-pi, pi)."""
+    data = ob.PlannerData(si)
+    planner.getPlannerData(data)
+    states = [data.getVertex(i).getState() for i in range(data.numVertices())]
+    xy = np.array([[st[0].value, st[1].value] for st in states]).reshape(-1, 2)
+    edges = [(i, j) for i in range(len(states)) for j in data.getEdges(i)]
+    return xy[np.array(edges, dtype=int).reshape(-1, 2)]
 
 
 def _validity_checker(design: Design, sign: int, margin: float):
@@ -293,7 +306,7 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
         log.debug("search_path failed: %s", reason)
         return SearchResult(False, status_name if status_name != "EXACT_SOLUTION" else "TIMEOUT", reason, None,
                             **{**common, "planning_time": elapsed, "iterations": iterations,
-                               "motion_checks": mv.evaluations})
+                               "motion_checks": mv.evaluations}, explored=_explored_edges(pl, si))
     p23 = unwrap_short(q0[1:], states)
     t1_end = q0[0] + float(wrap_angle(q1[0] - q0[0]))
     way = np.column_stack([theta1_along(p23, q0[0], t1_end), p23])

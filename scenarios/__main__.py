@@ -9,7 +9,8 @@ Exit status: 0 if every scenario agrees with the analytic classification
 (a certified nonsingular posture change in domains 2-4; no witness, no
 aspect holding two IK solutions of a sampled point and no successful planner
 attempt in domains 1 and 5; numeric domain = analytic domain), 1 if one does
-not, 2 on bad input.
+not, 2 on bad input, 130 when interrupted (Ctrl-C or SIGTERM: every worker
+stops at once, and only whole files are left in the output folder).
 """
 
 from __future__ import annotations
@@ -18,9 +19,10 @@ import argparse
 import sys
 import time
 
-from ._cli import OneLineParser, add_budget_arguments, budget_from_args, guarded
-from .report import summary_table
-from .suite import SCENARIOS, run_suite
+from cuspidal.cli.arguments import OneLineParser, positive_int
+
+from ._cli import add_budget_arguments, budget_from_args, guarded
+from .catalogue import SCENARIOS
 
 PROG = "python -m scenarios"
 
@@ -28,10 +30,11 @@ PROG = "python -m scenarios"
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_budget_arguments(parser)
-    parser.add_argument("--only", action="append", choices=[m.NAME for m in SCENARIOS], metavar="NAME",
-                        help="run only this scenario (repeatable); choices: " + ", ".join(m.NAME for m in SCENARIOS))
+    parser.add_argument("--only", action="append", choices=[s.name for s in SCENARIOS], metavar="NAME",
+                        help="run only this scenario (repeatable); choices: " + ", ".join(s.name for s in SCENARIOS))
     parser.add_argument("--no-paper-figures", action="store_true", help="skip the figures fig2a ... fig7")
-    parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2; 1: run in this process)")
+    parser.add_argument("--jobs", type=positive_int, default=2,
+                        help="worker processes (default 2; 1: run in this process)")
     return parser
 
 
@@ -39,8 +42,11 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(None if argv is None else list(argv))
 
     def run() -> int:
+        from .report import summary_table
+        from .runner import run_suite
+
         t0 = time.perf_counter()
-        names = [m.NAME for m in SCENARIOS if not args.only or m.NAME in args.only]
+        names = [s.name for s in SCENARIOS if not args.only or s.name in args.only]
         results, figs = run_suite(names, args.out, args.seed, budget_from_args(args), jobs=args.jobs,
                                   paper_figures=not args.no_paper_figures, figure_pixels=max(args.grid, 240))
         print(summary_table(results))

@@ -11,21 +11,19 @@ from functools import lru_cache
 
 import numpy as np
 
-from kinematics import Design, det_jacobian, forward_kinematics, inverse_kinematics
+from kinematics import Design, det_jacobian, inverse_kinematics
 from kinematics.angles import wrap_angle
 from kinematics.errors import InvalidInputError
 
 __all__ = [
     "RegionGrid",
     "ik_count_grid",
-    "wrap",
     "split_wrapped",
     "path_length",
     "straight_joint_path",
     "det_along",
     "sign_changes",
     "section_extent",
-    "operation_point_trace",
 ]
 
 TWO_PI = 2.0 * np.pi
@@ -55,11 +53,6 @@ class RegionGrid:
     counts: np.ndarray
     extent: tuple[float, float, float, float]
     pixel: float
-
-    def fractions(self) -> dict[int, float]:
-        """Share of the pixels of each count (over the bounding box)."""
-        values, n = np.unique(self.counts, return_counts=True)
-        return {int(v): float(k) / self.counts.size for v, k in zip(values, n)}
 
 
 def _ik_count_grid(design: Design, n_rho: int) -> RegionGrid:
@@ -132,9 +125,3 @@ def sign_changes(values: object) -> int:
     v = np.asarray(values, dtype=float)
     s = np.sign(v[v != 0.0])
     return int(np.count_nonzero(s[1:] != s[:-1]))
-
-
-def operation_point_trace(design: Design, path: object) -> tuple[np.ndarray, np.ndarray]:
-    """(P (k, 3), (rho, z) (k, 2)) of the operation point along a joint path."""
-    p = forward_kinematics(design, np.asarray(path, dtype=float))
-    return p, np.stack([np.hypot(p[:, 0], p[:, 1]), p[:, 2]], axis=-1)

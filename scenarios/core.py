@@ -1,25 +1,25 @@
-"""The two kinds of scenario, shared by the scripts: computation, recording, figure, verdict.
+"""The two kinds of scenario: what each computes, records, draws and concludes.
 
-:func:`run_scenario` picks the kind from the **analytic** classification of
-the design (condition (7) of the paper), so a design override never makes a
-script show the wrong thing:
+The runner (:func:`scenarios.runner.run_scenario`) picks the kind from the
+**analytic** classification of the design (condition (7) of the paper), so a
+design override never makes a script show the wrong thing:
 
-* cuspidal design (domains 2, 3, 4): :func:`planning.oracle.cuspidality_oracle`
-  gives its verdict and a certified witness (a point near a cusp and two IK
-  solutions of it in one aspect); the scenario then makes a posture change
-  at a seeded point well inside the region of the largest IK count (a larger
-  motion, easier to see; the witness point if none works) with
-  :func:`planning.posture.posture_change`: OMPL search
-  (:mod:`planning.search`), CasADi optimisation (:mod:`planning.optimize`),
-  and certifies the recorded path again with
-  :func:`planning.certify.certify_path`. The recording shows the manipulator
-  moving along the certified path: a nonsingular posture change.
-* noncuspidal design (domains 1, 5): the evidence that no nonsingular posture
-  change exists: the oracle's verdict and evidence; the aspects; seeded
-  workspace points whose IK solutions all lie in different aspects; the
-  planner's failed attempts between the same-sign IK solutions of a point of
-  the largest IK count; and, on the timeline, the straight joint-space motion
-  between two IK solutions of that point, along which det(J) changes sign.
+* cuspidal design (domains 2, 3, 4), :class:`PostureChangeJob`:
+  :func:`planning.oracle.cuspidality_oracle` gives its verdict and a
+  certified witness (a point near a cusp and two IK solutions of it in one
+  aspect); the scenario then makes a posture change at a seeded point well
+  inside the region of the largest IK count (a larger motion, easier to see;
+  the witness point if none works) with :func:`planning.posture.posture_change`
+  (OMPL search, CasADi optimisation) and certifies the recorded path again
+  with :func:`planning.certify.certify_path`. The recording shows the
+  manipulator moving along the certified path: a nonsingular posture change.
+* noncuspidal design (domains 1, 5), :class:`NoPostureChangeJob`: the
+  evidence that no nonsingular posture change exists: the oracle's verdict
+  and evidence; the aspects; seeded workspace points whose IK solutions all
+  lie in different aspects; the planner's failed attempts (the trees it grew)
+  between the same-sign IK solutions of a point of the largest IK count; and,
+  on the timeline, the straight joint-space motion between two IK solutions
+  of that point, along which det(J) changes sign.
 
 The result (:class:`ScenarioResult`) says whether the outcome agrees with the
 analytic classification; ``python -m scenarios`` exits non-zero when one
@@ -28,29 +28,27 @@ does not.
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from kinematics import Design, forward_kinematics, inverse_kinematics
-from kinematics.classification import CUSPIDAL_DOMAINS, Classification, classify
-from kinematics.errors import InvalidDesignError
-from kinematics.singularities import singular_curves
-from planning.aspects import AspectMap, label_aspects
+from kinematics.angles import wrap_angle
+from kinematics.forward import rho_z
+from kinematics.classification import Classification
+from planning.aspects import AspectMap
 from planning.certify import Certificate, certify_path
 from planning.optimize import OptimizationResult
-from planning.oracle import OracleBudget, cuspidality_oracle
 from planning.posture import PostureChange, posture_change
 from planning.search import SearchResult, search_path
 
 from . import figures, report
-from .analysis import det_along, ik_count_grid, path_length, sign_changes, straight_joint_path
-from kinematics.angles import wrap_angle
-from .recording import ScenarioRecorder
+from .analysis import det_along, ik_count_grid, path_length, straight_joint_path
+from .recording import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET, ScenarioRecorder
 
-__all__ = ["Budget", "ScenarioResult", "run_scenario", "pick_point", "aspect_evidence"]
+__all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioResult", "aspect_evidence",
+           "pick_point", "zero_crossings"]
 
 
 @dataclass(frozen=True)
@@ -81,7 +79,7 @@ class ScenarioResult:
     path_length: float | None
     min_abs_det: float | None
     det_sign_changes: int
-    recording: Path
+    recording: Path | None  # None: streamed to a viewer (rerun's --connect, --serve, --stdout)
     figure: Path | None
     seconds: float
     problems: list[str] = field(default_factory=list)
@@ -166,59 +164,12 @@ def aspect_evidence(design: Design, amap: AspectMap, n_points: int, seed: int, n
                           max_per_aspect=max_per, unresolved=unresolved)
 
 
-def _zero_crossings(design: Design, path: np.ndarray) -> np.ndarray:
+def zero_crossings(design: Design, path: np.ndarray) -> np.ndarray:
     """Configurations (linear interpolation) where det(J) changes sign along a sampled path."""
     d = det_along(design, path)
     i = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
     t = d[i] / (d[i] - d[i + 1])
     return path[i] + t[:, None] * (path[i + 1] - path[i])
-
-
-def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed: int, budget: Budget,
-                 title: str) -> ScenarioResult:
-    """Run one scenario, write ``out/<name>.rrd`` (and ``out/figures/<name>.png``); return its result."""
-    t0 = time.perf_counter()
-    cls = classify(design)
-    if cls.analytic_domain == 0:
-        where = "r2 = 0 (non-generic)" if cls.on_surface == "r2" else f"the separating surface {cls.on_surface}"
-        raise InvalidDesignError(f"the design lies on {where}: choose one inside a domain")
-    expected = cls.analytic_domain in CUSPIDAL_DOMAINS
-    out = Path(out)
-    rrd = out / f"{name}.rrd"
-    fig_path = out / "figures" / f"{name}.png" if budget.figure else None
-    notes: list[str] = []
-    if cls.analytic_domain != nominal_domain:
-        notes.append(f"the design is in domain {cls.analytic_domain}, not the scenario's domain {nominal_domain}")
-        # the title follows what is shown, not the scenario's name
-        title = (f"domain {cls.analytic_domain}: {'a' if expected else 'no'} nonsingular posture change "
-                 f"(design given to the domain-{nominal_domain} scenario)")
-    oracle = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=budget.oracle_budget))
-    amap = label_aspects(design, budget.aspect_resolution)
-    regions = ik_count_grid(design, budget.grid)
-    curves = singular_curves(design, 1025)
-    kind = _PostureChange if expected else _NoPostureChange
-    job = kind(name, design, cls, oracle, amap, seed, budget)
-    job.compute()
-    azimuth = float(np.arctan2(job.point[1], job.point[0]))
-    with ScenarioRecorder(rrd, name, design, seed, title, azimuth) as rec:
-        rec.log_workspace(curves, cls.cusps, regions, job.point)
-        rec.log_joint_space(curves, amap.labels, amap.signs)
-        rec.log_ik_solutions(job.solutions, job.solution_labels())
-        job.log_extra(rec)
-        det = rec.log_motion(job.motion)
-        rec.log_info(job.markdown(title))
-    if fig_path is not None:
-        figures.save(job.figure(title, budget), fig_path)
-    problems = list(job.problems)
-    if cls.numeric_domain != cls.analytic_domain:
-        problems.append(f"numeric domain {cls.numeric_domain} != analytic domain {cls.analytic_domain}")
-    changes = sign_changes(det)
-    if expected and changes:
-        problems.append(f"det(J) changes sign {changes} times along the logged posture change")
-    return ScenarioResult(
-        name=name, design=design, classification=cls, expected_cuspidal=expected, verdict=oracle.verdict,
-        certified=job.certified, path_length=job.length, min_abs_det=job.min_abs_det, det_sign_changes=changes,
-        recording=rrd, figure=fig_path, seconds=time.perf_counter() - t0, problems=problems, notes=notes)
 
 
 class _Job:
@@ -243,8 +194,7 @@ class _Job:
                 for i, (q, d, a) in enumerate(zip(self.solutions, dets, aspects))]
 
     def section_trace(self) -> np.ndarray:
-        p = forward_kinematics(self.design, self.motion)
-        return np.stack([np.hypot(p[:, 0], p[:, 1]), p[:, 2]], axis=-1)
+        return rho_z(forward_kinematics(self.design, self.motion))
 
     def solution_index(self, q: np.ndarray) -> int:
         """Index of the IK solution equal to q modulo 2 pi (-1 if none)."""
@@ -253,10 +203,10 @@ class _Job:
         return k if d[k] < 1e-6 else -1
 
     def target_section(self) -> np.ndarray:
-        return np.array([np.hypot(self.point[0], self.point[1]), self.point[2]])
+        return rho_z(self.point)
 
 
-class _PostureChange(_Job):
+class PostureChangeJob(_Job):
     #: Seeded workspace points (of the largest IK count) tried before the oracle's witness point.
     POINT_TRIES = 4
 
@@ -314,16 +264,20 @@ class _PostureChange(_Job):
         if not self.certified:
             self.problems.append(f"the posture change is not certified: {self.certificate.reason}")
 
+    def motion_name(self) -> str:
+        return "the posture change" if self.change is not None else "the straight motion (no posture change found)"
+
     def log_extra(self, rec: ScenarioRecorder) -> None:
         w = self.oracle.witness
         if self.search is not None and self.search.success:
-            rec.log_joint_path("ompl_path", self.search.path, (200, 0, 200), "OMPL path", radius=0.015)
+            rec.log_joint_path("ompl_path", "the OMPL path", self.search.path, MAGENTA, radius=0.015)
         if self.optimized is not None and self.optimized.success:
-            rec.log_joint_path("optimised_path", self.optimized.path, (20, 20, 20),
-                               f"optimised path ({self.optimized.objective}, {self.optimized.status})", radius=0.025)
+            rec.log_joint_path("optimised_path", f"the CasADi-optimised path ({self.optimized.objective}, "
+                               f"{self.optimized.status}), the posture change of the timeline", self.optimized.path,
+                               BLACK, radius=0.025)
         if w is not None:
-            rec.log_joint_path("oracle_witness_path", np.asarray(w.path), (255, 127, 14),
-                               "the oracle's witness path (near a cusp)", radius=0.015)
+            rec.log_joint_path("oracle_witness_path", "the oracle's witness path (near a cusp)", np.asarray(w.path),
+                               VIOLET, radius=0.015)
 
     def figure(self, title: str, budget: Budget):
         paths = {}
@@ -342,7 +296,7 @@ class _PostureChange(_Job):
         return report.posture_change_markdown(self, title)
 
 
-class _NoPostureChange(_Job):
+class NoPostureChangeJob(_Job):
     def compute(self) -> None:
         if self.oracle.verdict == "cuspidal":
             self.problems.append(f"noncuspidal design (domain {self.cls.analytic_domain}) but the oracle found a "
@@ -373,23 +327,35 @@ class _NoPostureChange(_Job):
             i, j = 0, 1
         self.pair = (i, j)
         self.motion = straight_joint_path(self.solutions[i], self.solutions[j])
-        self.crossings = _zero_crossings(self.design, self.motion)
-        self.crossing_length = path_length(self.motion)  # not a posture change: no path length in the table
+        self.crossings = zero_crossings(self.design, self.motion)
+
+    def motion_name(self) -> str:
+        i, j = self.pair
+        return f"the straight motion q{i + 1} -> q{j + 1}"
 
     def log_extra(self, rec: ScenarioRecorder) -> None:
         i, j = self.pair
-        rec.log_joint_path("crossing_path", self.motion, (255, 127, 14),
-                           f"straight motion q{i + 1} -> q{j + 1} (crosses det(J) = 0)")
+        rec.log_joint_path("crossing_path", f"the straight motion q{i + 1} -> q{j + 1} of the timeline, which "
+                           "crosses det(J) = 0", self.motion, VIOLET)
+        for k, (a, b, res) in enumerate(self.attempts):
+            if res.explored is not None and len(res.explored):
+                pair = f"q{a + 1} -> q{b + 1}"
+                rec.log_joint_segments(f"planner_attempts/q{a + 1}_q{b + 1}", f"the trees the planner grew in its "
+                                       f"failed attempt {pair} ({res.status}, {len(res.explored)} edges)",
+                                       res.explored, ATTEMPT_COLORS[k % len(ATTEMPT_COLORS)],
+                                       f"planner attempt {pair}: {res.status}")
         if len(self.crossings):
-            rec.log_joint_points("crossings", wrap_angle(self.crossings[:, 1:3]), (214, 39, 40),
-                                 [f"det(J) = 0 crossing {k + 1}" for k in range(len(self.crossings))])
-            p = forward_kinematics(self.design, self.crossings)
-            rec.log_section_points("crossings", np.stack([np.hypot(p[:, 0], p[:, 1]), p[:, 2]], axis=-1),
-                                   (214, 39, 40), [f"singular crossing {k + 1}" for k in range(len(p))])
+            names = [f"det(J) = 0 crossing {k + 1}" for k in range(len(self.crossings))]
+            rec.log_joint_points("crossings", "where the straight motion crosses det(J) = 0",
+                                 wrap_angle(self.crossings[:, 1:3]), RED, names)
+            rec.log_section_points("crossings", f"images of the det(J) = 0 crossings ({RED[1]})",
+                                   rho_z(forward_kinematics(self.design, self.crossings)), RED[0], names)
         ev = self.evidence
         ok = ev.max_per_aspect <= 1
-        colors = np.where(ok[:, None], np.array([[44, 160, 44]]), np.array([[214, 39, 40]])).astype(np.uint8)
-        rec.log_section_points("aspect_evidence", ev.section, colors,
+        colors = np.where(ok[:, None], np.array([[0, 120, 0]]), np.array([RED[0]])).astype(np.uint8)
+        rec.log_section_points("aspect_evidence", f"{len(ok)} seeded workspace points: dark green if their IK "
+                               "solutions lie in different aspects, red if two share one "
+                               f"({int(np.count_nonzero(~ok))} red)", ev.section, colors,
                                [f"{n} IK solutions, at most {k} per aspect" for n, k in
                                 zip(ev.solutions, ev.max_per_aspect)])
 

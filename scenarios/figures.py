@@ -32,8 +32,10 @@ from kinematics.classification import classify
 from kinematics.singularities import singular_curves
 from kinematics.surfaces import surfaces
 
-from .analysis import ik_count_grid, split_wrapped
 from kinematics.angles import wrap_angle
+
+from .analysis import ik_count_grid, split_wrapped
+from .output import atomic_output
 
 __all__ = [
     "PaperFigure",
@@ -70,7 +72,7 @@ class PaperFigure:
 #: The figure set written by :func:`write_paper_figures`. Figures 2a and 2b
 #: use the paper's designs; the paper does not print the lengths of the
 #: designs of Figures 3-6, so one design per case is chosen well inside its
-#: domain (checked by ``tests/test_scenarios.py`` against the analytic and
+#: domain (checked by ``tests/scenarios`` against the analytic and
 #: numeric classification).
 PAPER_FIGURES: tuple[PaperFigure, ...] = (
     PaperFigure("fig2a", Design(d3=2.0, d4=1.5, r2=1.0), "Fig. 2a: d3 > d4 (d3=2, d4=1.5, r2=1), domain 2"),
@@ -233,15 +235,18 @@ def parameter_section_figure(r2: float = 1.0, d3_max: float = 4.0, d4_max: float
     return fig
 
 
-def save(fig: Figure, path: Path) -> Path:
-    """Write a figure as PNG (creating the folder) and return its path."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, format="png")
-    return path
+def save(fig: Figure, path: Path, token: str | None = None) -> Path:
+    """Write a figure as PNG (creating the folder) and return its path.
+
+    Written to a temporary name and renamed when complete (:func:`scenarios.output.atomic_output`,
+    ``token`` tags the temporary name).
+    """
+    with atomic_output(path, token) as tmp:
+        fig.savefig(tmp, format="png")
+    return Path(path)
 
 
-def write_paper_figures(folder: Path, n_rho: int = 240) -> list[Path]:
+def write_paper_figures(folder: Path, n_rho: int = 240, token: str | None = None) -> list[Path]:
     """Write the half-sections of :data:`PAPER_FIGURES` and the parameter section; return the paths."""
     folder = Path(folder)
     out = []
@@ -249,6 +254,7 @@ def write_paper_figures(folder: Path, n_rho: int = 240) -> list[Path]:
         c = classify(item.design)
         title = (f"{item.caption}\n{_design_title(item.design)}; analytic domain {c.analytic_domain}, "
                  f"cusps {c.inner} on WS1 / {c.outer} on WS2")
-        out.append(save(half_section_figure(item.design, title=title, n_rho=n_rho), folder / f"{item.name}.png"))
-    out.append(save(parameter_section_figure(), folder / "fig7_parameter_section.png"))
+        out.append(save(half_section_figure(item.design, title=title, n_rho=n_rho), folder / f"{item.name}.png",
+                        token))
+    out.append(save(parameter_section_figure(), folder / "fig7_parameter_section.png", token))
     return out

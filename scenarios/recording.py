@@ -1,33 +1,42 @@
-"""Logging of one scenario to a rerun recording (``.rrd``) with its blueprint.
+"""Logging of one scenario to rerun (a ``.rrd`` file, or a viewer) with its blueprint.
 
-One explicit :class:`rerun.RecordingStream` per recording (no global state),
-written to a file whose default blueprint lays out five panels:
+The default blueprint lays out five panels:
 
 * ``/world`` (3-D): the manipulator (links, joints, joint axes, operation
   point) moving along the path on the ``step`` timeline, the end-effector
   trace, the target point, the axis of joint 1 and the singular curves WS1,
   WS2 drawn in the vertical plane through the target;
-* ``/section`` (2-D): the half cross-section (rho, z) with the regions by
-  number of IK solutions (a segmentation image), WS1, WS2, the cusps, the
-  images of the singular lines, the target and the trace of P;
-* ``/joint`` (2-D): the square (theta2, theta3) with the aspects (a
-  segmentation image), S1, S2, the singular lines, the IK solutions of the
-  target, the paths and the current state;
-* ``/series/det`` and ``/series/joints`` (time series): det(J) and the three
-  joint angles along the path;
-* ``/info`` (markdown): the design, the classifications, the verdicts.
+* ``/section`` (2-D): the half cross-section (rho, z): the regions by number
+  of IK solutions (a segmentation image), WS1, WS2, the cusps, the images of
+  the singular lines, the target and the trace of P;
+* ``/joint`` (2-D): the square (theta2, theta3): the aspects (a segmentation
+  image), S1, S2, the singular lines, the IK solutions of the target, the
+  paths and the current state;
+* ``/series/det`` and ``/series/joints`` (time series): det(J) and the joint
+  angles along the path, the legend in a band above the curves;
+* ``/info`` (markdown): the design, the classifications, the verdicts, and
+  "what you see": one line per entity of this recording.
 
-The 2-D views of rerun draw y downwards; the entities ``section/plane`` and
-``joint/plane`` carry a mirror transform (scale y by -1) so that everything
-below them is logged in its true coordinates (rho, z) and (theta2, theta3)
-and shown with z and theta3 pointing up.
+Data coordinates: the entities ``section/plane`` and ``joint/plane`` carry a
+mirror transform (y scaled by -1, as rerun's 2-D views draw y downwards);
+everything below them is logged in (rho, z) and (theta2, theta3), so z and
+theta3 point up and hovering reads real values. The rasters (regions,
+aspects) are placed in those coordinates by their own transform (pixel ->
+data). Labels are white text on their own entities (``.../label``), so they
+stay readable on any background.
 
-Log time is disabled, so the same inputs give the same geometry, images and series; only the
-timings in `/info` (planner, CasADi, oracle, in ms) and rerun's own recording start time differ.
+Completeness: the last entity written is the static ``/complete``, listing
+every other entity of the recording; :func:`scenarios.readback.read_recording`
+refuses a file without it. A file is written under a temporary name and
+renamed when whole (:mod:`scenarios.output`). Log time is disabled, so the
+same inputs give the same geometry, images and series.
 """
 
 from __future__ import annotations
 
+import argparse
+import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -35,117 +44,136 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from kinematics import Design, det_jacobian, dh_transforms, forward_kinematics, joint_positions
+from kinematics.angles import wrap_angle
+from kinematics.forward import rho_z
 from kinematics.singularities import SingularCurves
 
 from .analysis import RegionGrid, split_wrapped
-from kinematics.angles import wrap_angle
 from .figures import REGION_COLORS
+from .output import temporary_path
 
-__all__ = ["APPLICATION_ID", "COMMON_ENTITIES", "ScenarioRecorder", "scenario_blueprint"]
+__all__ = ["APPLICATION_ID", "ATTEMPT_COLORS", "COMMON_ENTITIES", "COMPLETE", "Sink", "ScenarioRecorder", "scenario_blueprint"]
 
 APPLICATION_ID = "cuspidal3r"
 TIMELINE = "step"
+#: The completeness marker: written last, it lists every other entity of the recording.
+COMPLETE = "/complete"
 
 #: Entities present in every scenario recording (tests check them).
 COMMON_ENTITIES = (
-    "/info",
-    "/world/robot/links",
-    "/world/robot/joints",
-    "/world/robot/axes",
-    "/world/robot/operation_point",
-    "/world/trace",
-    "/world/target",
-    "/section/plane/regions",
-    "/section/plane/WS1",
-    "/section/plane/WS2",
-    "/section/plane/target",
-    "/section/plane/trace",
-    "/joint/plane/aspects",
-    "/joint/plane/S1",
-    "/joint/plane/S2",
-    "/joint/plane/ik_solutions",
-    "/joint/plane/state",
-    "/series/det",
-    "/series/joints",
+    "/info", COMPLETE,
+    "/world/robot/links", "/world/robot/joints", "/world/robot/axes", "/world/robot/operation_point",
+    "/world/robot/operation_point/label", "/world/trace", "/world/target", "/world/target/label",
+    "/section/plane/regions", "/section/plane/WS1", "/section/plane/WS2", "/section/plane/target",
+    "/section/plane/target/label", "/section/plane/trace", "/section/plane/operation_point",
+    "/joint/plane/aspects", "/joint/plane/S1", "/joint/plane/S2", "/joint/plane/ik_solutions",
+    "/joint/plane/ik_solutions/label", "/joint/plane/state",
+    "/series/det", "/series/det/zero", "/series/joints",
 )
 
-_RED, _BLUE = (214, 39, 40), (31, 119, 180)
-_GREEN, _ORANGE, _BLACK, _GREY = (44, 160, 44), (255, 127, 14), (20, 20, 20), (127, 127, 127)
-_LINK, _JOINT, _MAGENTA = (230, 230, 230), (250, 200, 50), (200, 0, 200)
+#: (RGB, name in the legend) of every colour used.
+RED, BLUE = ((214, 39, 40), "red"), ((31, 119, 180), "blue")
+GREEN, ORANGE = ((0, 190, 0), "green"), ((255, 127, 14), "orange")
+BLACK, GREY = ((20, 20, 20), "black"), ((127, 127, 127), "grey")
+MAGENTA, VIOLET = ((200, 0, 200), "magenta"), ((84, 39, 143), "dark violet")
+YELLOW = ((250, 200, 50), "yellow")
+#: Colours of the planner's failed attempts (one per attempt, in turn).
+ATTEMPT_COLORS = (MAGENTA, ((0, 100, 0), "dark green"))
+_LINK, _LABEL = (230, 230, 230), (255, 255, 255)
+_AXES = [(120, 120, 120), (148, 103, 189), (23, 190, 207)]
 _ASPECT_POS = [(158, 202, 225), (107, 174, 214), (198, 219, 239), (66, 146, 198)]
 _ASPECT_NEG = [(253, 187, 132), (252, 141, 89), (253, 212, 158), (241, 105, 19)]
+_VIEWS = ("3-D", "half-section (rho, z)", "joint space (theta2, theta3)", "det(J) along the path", "joint angles")
 
 
-def scenario_blueprint(design: Design, title: str, azimuth: float = 0.0) -> rrb.Blueprint:
-    """The layout of a scenario recording (see the module docstring).
+def _series_axis(values: np.ndarray) -> rrb.ScalarAxis:
+    """A y range with an empty band above the data (a third of its span) for the legend."""
+    lo, hi = float(np.min(values)), float(np.max(values))
+    span = max(hi - lo, 1e-9 * max(1.0, abs(hi)))
+    return rrb.ScalarAxis(range=(lo - 0.05 * span, hi + 0.45 * span), zoom_lock=False)
 
-    ``azimuth`` (rad) is the angle of the vertical plane of the target: the 3-D
-    camera looks at that plane from its side, so WS1 and WS2 drawn there show
-    the same picture as the half-section view.
+
+def scenario_blueprint(design: Design, title: str, azimuth: float, det: np.ndarray, path: np.ndarray) -> rrb.Blueprint:
+    """The layout of a scenario recording (module docstring).
+
+    ``azimuth`` (rad) is the angle of the target's vertical plane: the 3-D camera looks at it
+    from its side. ``det`` (k,) and ``path`` (k, 3) set the time series' y ranges.
     """
-    zmax = design.d3 + design.d4
-    reach = design.reach
+    zmax, reach = design.d3 + design.d4, design.reach
     centre = np.array([0.45 * reach * np.cos(azimuth), 0.45 * reach * np.sin(azimuth), 0.0])
     normal = np.array([-np.sin(azimuth), np.cos(azimuth), 0.0])
     eye = rrb.EyeControls3D(kind="Orbital", position=centre + 2.4 * reach * normal + [0.0, 0.0, 0.8 * reach],
                             look_target=centre, eye_up=[0.0, 0.0, 1.0])
-    section = rrb.Spatial2DView(
-        origin="/section", name="half-section (rho, z)",
-        visual_bounds=rrb.VisualBounds2D(x_range=[-0.05 * design.reach, 1.05 * design.reach],
-                                         y_range=[-1.05 * zmax, 1.05 * zmax]),
-    )
-    joint = rrb.Spatial2DView(
-        origin="/joint", name="joint space (theta2, theta3)",
-        visual_bounds=rrb.VisualBounds2D(x_range=[-3.3, 3.3], y_range=[-3.3, 3.3]),
-    )
+    section = rrb.Spatial2DView(origin="/section", name=_VIEWS[1], visual_bounds=rrb.VisualBounds2D(
+        x_range=[-0.05 * reach, 1.05 * reach], y_range=[-1.05 * zmax, 1.05 * zmax]))
+    joint = rrb.Spatial2DView(origin="/joint", name=_VIEWS[2],
+                              visual_bounds=rrb.VisualBounds2D(x_range=[-3.3, 3.3], y_range=[-3.3, 3.3]))
+    legend = rrb.PlotLegend(corner=rrb.components.Corner2D.LeftTop, visible=True)
+    det_view = rrb.TimeSeriesView(origin="/series/det", name=_VIEWS[3], plot_legend=legend,
+                                  axis_y=_series_axis(np.append(det, 0.0)))
+    joints_view = rrb.TimeSeriesView(origin="/series/joints", name=_VIEWS[4] + " (rad)", plot_legend=legend,
+                                     axis_y=_series_axis(path))
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Vertical(
-                rrb.Spatial3DView(origin="/world", name=f"3-D: {title}", eye_controls=eye),
-                rrb.TextDocumentView(origin="/info", name="classification and verdicts"),
-                row_shares=[3, 2],
-            ),
-            rrb.Vertical(
-                rrb.Horizontal(section, joint),
-                rrb.Horizontal(
-                    rrb.TimeSeriesView(origin="/series/det", name="det(J) along the path"),
-                    rrb.TimeSeriesView(origin="/series/joints", name="joint angles (rad)"),
-                ),
-                row_shares=[3, 2],
-            ),
-            column_shares=[2, 3],
-        ),
-        rrb.BlueprintPanel(state="collapsed"),
-        rrb.SelectionPanel(state="collapsed"),
-        rrb.TimePanel(state="collapsed", timeline=TIMELINE),
-    )
+            rrb.Vertical(rrb.Spatial3DView(origin="/world", name=f"3-D: {title}", eye_controls=eye),
+                         rrb.TextDocumentView(origin="/info", name="classification and verdicts"), row_shares=[3, 2]),
+            rrb.Vertical(rrb.Horizontal(section, joint), rrb.Horizontal(det_view, joints_view), row_shares=[3, 2]),
+            column_shares=[2, 3]),
+        rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(state="collapsed", timeline=TIMELINE))
 
 
-def _plane_point(point: np.ndarray) -> np.ndarray:
-    return np.array([np.hypot(point[0], point[1]), point[2]])
+@dataclass(frozen=True)
+class Sink:
+    """Where a recording goes.
+
+    path : the .rrd file (written under a temporary name, renamed when whole); None when streaming
+    script_args : rerun's script options (``rr.script_add_args``); with ``connect``, ``serve`` or
+        ``stdout`` set the recording is streamed by ``rr.script_setup`` instead of written to ``path``
+    token : tag of the temporary file name (:func:`scenarios.output.temporary_path`)
+    """
+
+    path: Path | None
+    script_args: argparse.Namespace | None = None
+    token: str | None = None
+
+    @property
+    def streams(self) -> bool:
+        a = self.script_args
+        return a is not None and bool(a.connect or a.serve or a.stdout)
+
+
+def _script_options(args: argparse.Namespace | None, save: Path | None) -> argparse.Namespace:
+    ns = argparse.Namespace(headless=True, connect=False, serve=False, url=None, save=None, stdout=False)
+    if args is not None:
+        ns = argparse.Namespace(**{**vars(ns), **{k: getattr(args, k) for k in vars(ns) if hasattr(args, k)}})
+    if save is not None:
+        ns.connect = ns.serve = ns.stdout = False
+        ns.save = str(save)
+    return ns
 
 
 class ScenarioRecorder:
-    """Writes one scenario to ``path``; use as a context manager (closes the file on exit).
+    """Records one scenario; a context manager: the file is renamed to its final name only on success.
 
-    Parameters
-    ----------
-    path : output .rrd file (its folder is created)
-    name : scenario name (the recording id is ``<name>-seed<seed>``)
-    design : the manipulator
-    seed : the scenario's seed (only part of the recording id)
-    title : shown in the 3-D view's title
-    azimuth : angle (rad) of the target's vertical plane, for the 3-D camera
+    name : scenario name (recording id ``<name>-seed<seed>``); title : the 3-D view's title;
+    azimuth : angle (rad) of the target's vertical plane; motion : (k, 3) the path of the timeline.
     """
 
-    def __init__(self, path: Path, name: str, design: Design, seed: int, title: str, azimuth: float = 0.0) -> None:
-        self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.design = design
-        self.scale = design.reach
-        self.rec = rr.RecordingStream(APPLICATION_ID, recording_id=f"{name}-seed{seed}")
+    def __init__(self, sink: Sink, name: str, design: Design, seed: int, title: str, azimuth: float,
+                 motion: np.ndarray) -> None:
+        self.sink, self.design, self.scale = sink, design, design.reach
+        self.motion = np.asarray(motion, dtype=float)
+        self.det = np.asarray(det_jacobian(design, self.motion), dtype=float)
+        self.legend: list[tuple[int, str, str]] = []  # (view index, entity, what it shows)
+        self._tmp = None
+        if not sink.streams:
+            self._tmp = temporary_path(sink.path, sink.token)
+            self._tmp.parent.mkdir(parents=True, exist_ok=True)
+        blueprint = scenario_blueprint(design, title, azimuth, self.det, self.motion)
+        self.rec = rr.script_setup(_script_options(sink.script_args, self._tmp), APPLICATION_ID,
+                                   recording_id=f"{name}-seed{seed}", default_blueprint=blueprint)
         self.rec.set_log_time_enabled(False)
-        self.rec.save(str(self.path), default_blueprint=scenario_blueprint(design, title, azimuth))
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         flip = rr.Transform3D(scale=[1.0, -1.0, 1.0])
         self.rec.log("section/plane", flip, static=True)
@@ -153,72 +181,102 @@ class ScenarioRecorder:
 
     # -- life cycle -------------------------------------------------------------------------
 
-    def close(self) -> None:
-        """Flush everything and write the file's footer."""
-        self.rec.flush()
-        self.rec.disconnect()
-
     def __enter__(self) -> "ScenarioRecorder":
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.rec.log(COMPLETE.lstrip("/"), rr.AnyValues(entities=sorted({"/" + e for _, e, _ in self.legend}
+                                                                           | {"/info"})), static=True)
+        self.rec.flush()
+        if self._tmp is None:
+            return
+        self.rec.disconnect()
+        if exc_type is None:
+            os.replace(self._tmp, self.sink.path)
+        else:
+            self._tmp.unlink(missing_ok=True)
+
+    def _log(self, view: int, entity: str, what: str | None, *archetypes, static: bool = True) -> None:
+        self.rec.log(entity, *archetypes, static=static)
+        if what is not None and all(e != entity for _, e, _ in self.legend):
+            self.legend.append((view, entity, what))
+
+    def _points(self, view: int, entity: str, what: str, pos, color, radius: float, labels=None,
+                static: bool = True) -> None:
+        """Points (k, 2) or (k, 3); their labels, if any, in white on the child entity ``label``."""
+        kind = rr.Points3D if np.shape(pos)[-1] == 3 else rr.Points2D
+        self._log(view, entity, what, kind(pos, colors=[color], radii=radius, labels=labels, show_labels=False),
+                  static=static)
+        if labels is not None:
+            self._log(view, f"{entity}/label", "its label", kind(pos, colors=[_LABEL], radii=0.25 * radius,
+                                                                 labels=labels, show_labels=True), static=static)
+
+    def _strips(self, view: int, entity: str, what: str, strips, color, radius: float, label: str | None = None):
+        kind = rr.LineStrips3D if np.shape(strips[0])[-1] == 3 else rr.LineStrips2D
+        self._log(view, entity, what, kind(strips, colors=[color], radii=radius,
+                                           labels=None if label is None else [label] * len(strips), show_labels=False))
+
+    # -- the text panel ---------------------------------------------------------------------
+
+    def what_you_see(self) -> str:
+        """Markdown: for each view, one line per entity of this recording (``entity``: what it shows)."""
+        lines = ["## What you see"]
+        for v, view in enumerate(_VIEWS):
+            rows = [f"  * `/{e}`: {what}" for k, e, what in self.legend if k == v and not e.endswith("/label")]
+            if rows:
+                lines += [f"* **{view}**", *rows]
+        lines.append("* Labels are white; hover any item for its values (in rho, z or theta2, theta3 in the 2-D "
+                     "views). Scrub the `step` timeline to move the manipulator.")
+        return "\n".join(lines)
+
+    def log_info(self, markdown: str) -> None:
+        """The text panel: ``markdown`` followed by :meth:`what_you_see` (log it after everything else)."""
+        self.rec.log("info", rr.TextDocument(markdown + "\n\n" + self.what_you_see(), media_type="text/markdown"),
+                     static=True)
 
     # -- static content ---------------------------------------------------------------------
 
-    def log_info(self, markdown: str) -> None:
-        self.rec.log("info", rr.TextDocument(markdown, media_type="text/markdown"), static=True)
-
     def log_workspace(self, curves: SingularCurves, cusps: list, regions: RegionGrid, target: np.ndarray) -> None:
-        """Half-section: regions, WS1, WS2, cusps, singular-line points; and the same curves in 3-D."""
-        rec, r = self.rec, 0.004 * self.scale
-        ctx = rr.AnnotationContext([
-            (k, f"{k} IK solutions", (*REGION_COLORS[k], 0 if k == 0 else 255)) for k in range(5)
-        ])
+        """Half-section: regions, WS1, WS2, cusps, singular-line points, target; and the curves in 3-D."""
+        r = 0.004 * self.scale
+        ctx = rr.AnnotationContext([(k, f"{k} IK solutions", (*REGION_COLORS[k], 0 if k == 0 else 255))
+                                    for k in range(5)])
         rho0, _, _, z1 = regions.extent
-        rec.log("section/plane/regions", ctx, static=True)
-        rec.log("section/plane/regions",
-                rr.SegmentationImage(regions.counts.astype(np.uint8), draw_order=-10.0),
-                rr.Transform3D(translation=[rho0, z1, 0.0], scale=[regions.pixel, -regions.pixel, 1.0]),
-                static=True)
-        for name, color in (("WS1", _RED), ("WS2", _BLUE)):
-            pts = curves.section[name]
-            rec.log(f"section/plane/{name}", rr.LineStrips2D([pts], colors=[color], radii=r, labels=[name],
-                                                              show_labels=False), static=True)
+        present = sorted(int(k) for k in np.unique(regions.counts) if k)
+        self._log(1, "section/plane/regions", "regions by number of IK solutions ("
+                  + ", ".join(f"{k}: {'light blue' if k == 2 else 'blue'}" for k in present)
+                  + "; none outside the workspace or in a hole); hover for the count", ctx,
+                  rr.SegmentationImage(regions.counts.astype(np.uint8), draw_order=-10.0),
+                  rr.Transform3D(translation=[rho0, z1, 0.0], scale=[regions.pixel, -regions.pixel, 1.0]))
+        for name, (color, cname) in (("WS1", RED), ("WS2", BLUE)):
+            self._strips(1, f"section/plane/{name}", f"{name} ({cname})", [curves.section[name]], color, r, name)
         if cusps:
-            rec.log("section/plane/cusps", rr.Points2D(
-                [[c.rho, c.z] for c in cusps], colors=[_BLACK], radii=3 * r,
-                labels=[f"cusp on {c.boundary}" for c in cusps], show_labels=False), static=True)
+            self._points(1, "section/plane/cusps", f"the {len(cusps)} cusps ({BLACK[1]})",
+                         [[c.rho, c.z] for c in cusps], BLACK[0], 3 * r)
         if curves.line_points.size:
-            rec.log("section/plane/singular_line_points", rr.Points2D(
-                curves.line_points, colors=[_GREY], radii=3 * r,
-                labels=[f"theta3 = {t:+.4f} (P on axis 2)" for t in curves.line_theta3], show_labels=False),
-                static=True)
-        t = _plane_point(target)
-        rec.log("section/plane/target", rr.Points2D([t], colors=[_GREEN], radii=4 * r, labels=["target"]),
-                static=True)
-        # 3-D: the base axis, the target and WS1 / WS2 in the vertical plane through the target
+            self._points(1, "section/plane/singular_line_points",
+                         f"images of the singular lines, P on axis 2 ({GREY[1]})", curves.line_points, GREY[0], 3 * r)
+        self._points(1, "section/plane/target", f"the target point ({GREEN[1]})", rho_z(target)[None], GREEN[0],
+                     4 * r, ["target"])
         phi = float(np.arctan2(target[1], target[0]))
         zmax = self.design.d3 + self.design.d4
-        rec.log("world/base_axis", rr.LineStrips3D([[[0, 0, -zmax], [0, 0, zmax]]], colors=[_GREY],
-                                                   radii=0.003 * self.scale, labels=["axis of joint 1"],
-                                                   show_labels=False), static=True)
-        for name, color in (("WS1", _RED), ("WS2", _BLUE)):
+        self._strips(0, "world/base_axis", f"the axis of joint 1 ({GREY[1]})", [[[0, 0, -zmax], [0, 0, zmax]]],
+                     GREY[0], 0.003 * self.scale)
+        for name, (color, cname) in (("WS1", RED), ("WS2", BLUE)):
             pts = curves.section[name]
             xyz = np.stack([pts[:, 0] * np.cos(phi), pts[:, 0] * np.sin(phi), pts[:, 1]], axis=-1)
-            rec.log(f"world/section_plane/{name}", rr.LineStrips3D([xyz], colors=[color], radii=0.002 * self.scale,
-                                                                   labels=[name], show_labels=False), static=True)
-        rec.log("world/target", rr.Points3D([target], colors=[_GREEN], radii=0.02 * self.scale, labels=["target"]),
-                static=True)
+            self._strips(0, f"world/section_plane/{name}", f"{name} ({cname}) in the vertical plane of the target",
+                         [xyz], color, 0.002 * self.scale, name)
+        self._points(0, "world/target", f"the target point ({GREEN[1]})", np.asarray(target)[None], GREEN[0],
+                     0.02 * self.scale, ["target"])
 
     def log_joint_space(self, curves: SingularCurves, labels: np.ndarray, signs: np.ndarray) -> None:
         """Joint space: the aspects, S1, S2 and the singular lines.
 
-        ``labels`` (n, n) are the aspect labels of the grid points (theta2_i, theta3_j),
-        theta = -pi + i 2 pi / n, 1..count (0: unresolved); ``signs[k]`` the sign of det(J)
-        on aspect k (:class:`planning.aspects.AspectMap`).
+        ``labels`` (n, n): aspect labels of the grid points (theta2_i, theta3_j), theta = -pi + i 2 pi / n,
+        1..count (0: unresolved); ``signs[k]``: sign of det(J) on aspect k (planning.aspects.AspectMap).
         """
-        rec, r = self.rec, 0.012
         n2, n3 = labels.shape
         entries, npos, nneg = [(0, "unresolved (at det(J) = 0)", (0, 0, 0, 0))], 0, 0
         for k in range(1, len(signs)):
@@ -227,80 +285,87 @@ class ScenarioRecorder:
             else:
                 color, nneg = _ASPECT_NEG[nneg % len(_ASPECT_NEG)], nneg + 1
             entries.append((k, f"aspect {k} (det(J) {'>' if signs[k] > 0 else '<'} 0)", color))
-        rec.log("joint/plane/aspects", rr.AnnotationContext(entries), static=True)
         h2, h3 = 2 * np.pi / n2, 2 * np.pi / n3
-        rec.log("joint/plane/aspects", rr.SegmentationImage(np.ascontiguousarray(labels.T).astype(np.uint16),
-                                                            draw_order=-10.0),
-                rr.Transform3D(translation=[-np.pi - h2 / 2, -np.pi - h3 / 2, 0.0], scale=[h2, h3, 1.0]),
-                static=True)
-        for name, color in (("S1", _RED), ("S2", _BLUE)):
-            strips = split_wrapped(curves.joint[name])
-            rec.log(f"joint/plane/{name}", rr.LineStrips2D(strips, colors=[color], radii=r, labels=[name],
-                                                            show_labels=False), static=True)
+        self._log(2, "joint/plane/aspects", f"the {len(signs) - 1} aspects (blue shades: det(J) > 0, orange "
+                  "shades: det(J) < 0); hover for the label", rr.AnnotationContext(entries),
+                  rr.SegmentationImage(np.ascontiguousarray(labels.T).astype(np.uint16), draw_order=-10.0),
+                  rr.Transform3D(translation=[-np.pi - h2 / 2, -np.pi - h3 / 2, 0.0], scale=[h2, h3, 1.0]))
+        for name, (color, cname) in (("S1", RED), ("S2", BLUE)):
+            self._strips(2, f"joint/plane/{name}", f"{name}, the preimage of WS{name[1]} ({cname})",
+                         split_wrapped(curves.joint[name]), color, 0.012, name)
         if curves.line_theta3.size:
-            lines = [[[-np.pi, t], [np.pi, t]] for t in curves.line_theta3]
-            rec.log("joint/plane/singular_lines", rr.LineStrips2D(
-                lines, colors=[_BLACK], radii=r, labels=[f"theta3 = {t:+.4f}" for t in curves.line_theta3],
-                show_labels=False), static=True)
-
-    def log_joint_points(self, entity: str, points: np.ndarray, color, labels: list[str]) -> None:
-        """Points (k, 2) of the joint-space square (theta2, theta3)."""
-        self.rec.log(f"joint/plane/{entity}", rr.Points2D(points, colors=[color], radii=0.05, labels=labels,
-                                                           show_labels=False), static=True)
+            self._strips(2, "joint/plane/singular_lines", "the singular lines theta3 = +-arccos(-d3/d4) "
+                         f"({BLACK[1]})", [[[-np.pi, t], [np.pi, t]] for t in curves.line_theta3], BLACK[0], 0.012,
+                         "singular line")
 
     def log_ik_solutions(self, solutions: np.ndarray, labels: list[str]) -> None:
         """The IK solutions (m, 3) of the target, as points of the joint-space square."""
-        q = wrap_angle(np.asarray(solutions)[:, 1:3])
-        self.rec.log("joint/plane/ik_solutions", rr.Points2D(q, colors=[_GREEN], radii=0.07, labels=labels),
-                     static=True)
+        self._points(2, "joint/plane/ik_solutions", f"the IK solutions of the target, {labels[0]}..{labels[-1]} "
+                     f"({GREEN[1]})", wrap_angle(np.asarray(solutions)[:, 1:3]), GREEN[0], 0.07, labels)
 
-    def log_joint_path(self, entity: str, path: np.ndarray, color, label: str, radius: float = 0.02) -> None:
-        """A joint path (k, 3) in continuous angles, drawn wrapped onto the square."""
-        strips = split_wrapped(wrap_angle(np.asarray(path)[:, 1:3]))
-        self.rec.log(f"joint/plane/{entity}", rr.LineStrips2D(strips, colors=[color], radii=radius,
-                                                               labels=[label], show_labels=False), static=True)
+    def log_joint_points(self, entity: str, what: str, points: np.ndarray, color, labels: list[str]) -> None:
+        """Points (k, 2) of the joint-space square (theta2, theta3); ``color`` is (RGB, name)."""
+        self._log(2, f"joint/plane/{entity}", f"{what} ({color[1]})", rr.Points2D(
+            points, colors=[color[0]], radii=0.05, labels=labels, show_labels=False))
 
-    def log_section_points(self, entity: str, points: np.ndarray, colors, labels: list[str] | None = None) -> None:
-        """Points (k, 2) of the half-section (rho, z)."""
-        self.rec.log(f"section/plane/{entity}", rr.Points2D(points, colors=colors, radii=0.008 * self.scale,
-                                                             labels=labels, show_labels=False), static=True)
+    def log_joint_path(self, entity: str, what: str, path: np.ndarray, color, radius: float = 0.02) -> None:
+        """A joint path (k, 3) in continuous angles, drawn wrapped onto the square; ``color`` is (RGB, name)."""
+        self._strips(2, f"joint/plane/{entity}", f"{what} ({color[1]})", split_wrapped(
+            wrap_angle(np.asarray(path)[:, 1:3])), color[0], radius, what)
+
+    def log_joint_segments(self, entity: str, what: str, segments: np.ndarray, color, label: str) -> None:
+        """Segments (e, 2, 2) of [-pi, pi)^2, each drawn the short way round the torus (split at the edge)."""
+        a, b = segments[:, 0], segments[:, 1]
+        d = wrap_angle(b - a)
+        strips = [np.stack([a, a + d], axis=1), np.stack([b - d, b], axis=1)]
+        seam = np.any(np.abs(b - a) > np.pi, axis=1)
+        pieces = np.concatenate([strips[0], strips[1][seam]])
+        self._strips(2, f"joint/plane/{entity}", f"{what} ({color[1]})", list(pieces), color[0], 0.008, label)
+
+    def log_section_points(self, entity: str, what: str, points: np.ndarray, colors, labels: list[str]) -> None:
+        """Points (k, 2) of the half-section (rho, z); ``colors`` (k, 3) or one RGB."""
+        self._log(1, f"section/plane/{entity}", what, rr.Points2D(
+            points, colors=colors, radii=0.008 * self.scale, labels=labels, show_labels=False))
 
     # -- the motion -------------------------------------------------------------------------
 
-    def log_motion(self, path: np.ndarray) -> np.ndarray:
-        """The manipulator moving along ``path`` (k, 3) on the ``step`` timeline; returns det(J) (k,)."""
-        rec, design, s = self.rec, self.design, self.scale
-        path = np.asarray(path, dtype=float)
-        chain = joint_positions(design, path)
-        frames = dh_transforms(design, path)
+    def log_motion(self, what: str) -> np.ndarray:
+        """The manipulator moving along the motion (``what`` it is) on the ``step`` timeline; returns det(J) (k,)."""
+        design, s, path = self.design, self.scale, self.motion
+        chain, frames = joint_positions(design, path), dh_transforms(design, path)
         P = forward_kinematics(design, path)
-        plane = np.stack([np.hypot(P[:, 0], P[:, 1]), P[:, 2]], axis=-1)
-        det = np.asarray(det_jacobian(design, path), dtype=float)
+        plane = rho_z(P)
         axis_len = 0.25 * s
-        axis_colors = [(120, 120, 120), (148, 103, 189), (23, 190, 207)]
         origins = [chain[:, 0], chain[:, 2], chain[:, 3]]
         for k in range(path.shape[0]):
-            rec.set_time(TIMELINE, sequence=k)
-            rec.log("world/robot/links", rr.LineStrips3D([chain[k]], colors=[_LINK], radii=0.012 * s))
-            rec.log("world/robot/joints", rr.Points3D(chain[k, :4], colors=[_JOINT], radii=0.025 * s))
+            self.rec.set_time(TIMELINE, sequence=k)
+            self._log(0, "world/robot/links", "links (white)", rr.LineStrips3D([chain[k]], colors=[_LINK],
+                                                                               radii=0.012 * s), static=False)
+            self._log(0, "world/robot/joints", f"joints ({YELLOW[1]})", rr.Points3D(
+                chain[k, :4], colors=[YELLOW[0]], radii=0.025 * s), static=False)
             axes = np.stack([frames[k, j, :3, 2] for j in range(3)])
             starts = np.stack([o[k] for o in origins]) - 0.5 * axis_len * axes
-            rec.log("world/robot/axes", rr.Arrows3D(origins=starts, vectors=axis_len * axes, colors=axis_colors,
-                                                    radii=0.006 * s, labels=["axis 1", "axis 2", "axis 3"],
-                                                    show_labels=False))
-            rec.log("world/robot/operation_point", rr.Points3D([P[k]], colors=[_ORANGE], radii=0.03 * s,
-                                                               labels=["P"]))
-            rec.log("world/trace", rr.LineStrips3D([P[: k + 1]], colors=[_ORANGE], radii=0.005 * s))
-            rec.log("section/plane/trace", rr.LineStrips2D([plane[: k + 1]], colors=[_ORANGE], radii=0.006 * s))
-            rec.log("section/plane/operation_point", rr.Points2D([plane[k]], colors=[_ORANGE], radii=0.02 * s))
-            rec.log("joint/plane/state", rr.Points2D([wrap_angle(path[k, 1:3])], colors=[_BLACK], radii=0.06))
+            self._log(0, "world/robot/axes", "joint axes 1, 2, 3 (grey, purple, cyan arrows)", rr.Arrows3D(
+                origins=starts, vectors=axis_len * axes, colors=_AXES, radii=0.006 * s,
+                labels=["axis 1", "axis 2", "axis 3"], show_labels=False), static=False)
+            self._points(0, "world/robot/operation_point", f"the operation point P ({ORANGE[1]})", P[k][None],
+                         ORANGE[0], 0.03 * s, ["P"], static=False)
+            self._log(0, "world/trace", f"the trace of P ({ORANGE[1]})", rr.LineStrips3D(
+                [P[: k + 1]], colors=[ORANGE[0]], radii=0.005 * s), static=False)
+            self._log(1, "section/plane/trace", f"the trace of P along {what} ({ORANGE[1]})", rr.LineStrips2D(
+                [plane[: k + 1]], colors=[ORANGE[0]], radii=0.006 * s), static=False)
+            self._log(1, "section/plane/operation_point", f"P now ({ORANGE[1]})", rr.Points2D(
+                [plane[k]], colors=[ORANGE[0]], radii=0.02 * s), static=False)
+            self._log(2, "joint/plane/state", f"the current state on {what} ({BLACK[1]})", rr.Points2D(
+                [wrap_angle(path[k, 1:3])], colors=[BLACK[0]], radii=0.06), static=False)
         steps = rr.TimeColumn(TIMELINE, sequence=np.arange(path.shape[0]))
-        rec.log("series/det", rr.SeriesLines(colors=[_ORANGE], names="det(J)", widths=2.5), static=True)
-        rec.send_columns("series/det", indexes=[steps], columns=rr.Scalars.columns(scalars=det))
-        rec.log("series/det/zero", rr.SeriesLines(colors=[_GREY], names="det(J) = 0", widths=1), static=True)
-        rec.send_columns("series/det/zero", indexes=[steps],
-                         columns=rr.Scalars.columns(scalars=np.zeros(path.shape[0])))
-        rec.log("series/joints", rr.SeriesLines(colors=[(120, 120, 120), (148, 103, 189), (23, 190, 207)],
-                                                names=["theta1", "theta2", "theta3"], widths=2), static=True)
-        rec.send_columns("series/joints", indexes=[steps], columns=rr.Scalars.columns(scalars=path))
-        return det
+        for entity, what, style, values in (
+                ("series/det", f"det(J) along {what} ({ORANGE[1]})",
+                 rr.SeriesLines(colors=[ORANGE[0]], names="det(J)", widths=2.5), self.det),
+                ("series/det/zero", f"the line det(J) = 0 ({GREY[1]})",
+                 rr.SeriesLines(colors=[GREY[0]], names="det(J) = 0", widths=1), np.zeros(path.shape[0])),
+                ("series/joints", "theta1, theta2, theta3 (grey, purple, cyan), rad, continuous",
+                 rr.SeriesLines(colors=_AXES, names=["theta1", "theta2", "theta3"], widths=2), path)):
+            self._log(3 if entity.startswith("series/det") else 4, entity, what, style)
+            self.rec.send_columns(entity, indexes=[steps], columns=rr.Scalars.columns(scalars=values))
+        return self.det

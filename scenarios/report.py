@@ -81,23 +81,8 @@ def _oracle_lines(oracle) -> list[str]:
     return lines
 
 
-def _views_lines() -> list[str]:
-    return [
-        "## Views",
-        "* **3-D**: links (white), joints (yellow), joint axes 1-3 (grey, purple, cyan arrows), "
-        "operation point P (orange) and its trace; target (green); WS1 (red) / WS2 (blue) drawn in the "
-        "vertical plane of the target.",
-        "* **half-section (rho, z)**: regions by number of IK solutions (0: not coloured, 2: light blue, 4: blue), "
-        "WS1 (red), WS2 (blue), cusps (black), images of the singular lines (grey), trace of P (orange).",
-        "* **joint space (theta2, theta3)**: aspects (blue: det(J) > 0, orange: det(J) < 0), S1 (red), S2 (blue), "
-        "singular lines (black), IK solutions of the target (green), OMPL path (magenta), optimised path (black), "
-        "oracle witness or straight motion (orange), current state (black).",
-        "* Scrub the `step` timeline to move the manipulator.",
-    ]
-
-
 def posture_change_markdown(job, title: str) -> str:
-    """The text panel of a posture-change scenario (a :class:`scenarios.core._PostureChange`)."""
+    """The text panel of a posture-change scenario (a :class:`scenarios.core.PostureChangeJob`)."""
     lines = [f"# {title}", "", classification_markdown(job.cls), "", *_oracle_lines(job.oracle), ""]
     lines.append("## This recording's posture change")
     lines.append(f"* target point {_vec(job.point)}: {getattr(job, 'point_source', '-')}; {len(job.solutions)} IK "
@@ -126,18 +111,18 @@ def posture_change_markdown(job, title: str) -> str:
                      f"smallest sampled |det(J)|: {c.min_abs_det_sampled:.4g}")
     if job.problems:
         lines += ["", "## Problems"] + [f"* {p}" for p in job.problems]
-    return "\n".join(lines + [""] + _views_lines())
+    return "\n".join(lines)
 
 
 def no_posture_change_markdown(job, title: str) -> str:
-    """The text panel of a no-posture-change scenario (a :class:`scenarios.core._NoPostureChange`)."""
+    """The text panel of a no-posture-change scenario (a :class:`scenarios.core.NoPostureChangeJob`)."""
     ev = job.evidence
     lines = [f"# {title}", "", classification_markdown(job.cls), "", *_oracle_lines(job.oracle), ""]
     lines += [
         "## Evidence that no nonsingular posture change exists",
         f"* aspects: {job.amap.count} ({', '.join(f'{k}: det {s:+d}' for k, s in enumerate(job.amap.signs) if k)}); "
         f"grid {job.amap.resolution} x {job.amap.resolution}",
-        f"* {len(ev.points)} seeded workspace points (seed {job.seed}, green dots in the half-section): "
+        f"* {len(ev.points)} seeded workspace points (seed {job.seed}, dots in the half-section): "
         f"largest number of IK solutions of one point in one aspect = **{int(ev.max_per_aspect.max())}** "
         f"(IK counts seen: {sorted(set(int(n) for n in ev.solutions))}; solutions with an uncertified aspect: "
         f"{ev.unresolved})",
@@ -147,16 +132,17 @@ def no_posture_change_markdown(job, title: str) -> str:
     if job.attempts:
         for i, j, r in job.attempts:
             lines.append(f"  * planner attempt q{i + 1} -> q{j + 1} (same sign of det(J)): **{r.status}** - "
-                         f"{r.reason} ({r.iterations} iterations, {r.planning_time * 1e3:.0f} ms)")
+                         f"{r.reason} ({r.iterations} iterations, {r.planning_time * 1e3:.0f} ms; its trees are drawn in the "
+                         "joint view)")
     else:
         lines.append("  * no two IK solutions of this point have the same sign of det(J): every path between "
                      "them crosses det(J) = 0, so there is nothing for the planner to try")
     i, j = job.pair
     lines.append(f"* timeline: the straight joint motion q{i + 1} -> q{j + 1}; det(J) changes sign "
-                 f"{len(job.crossings)} times along it (red dots: the crossings, in both 2-D views)")
+                 f"{len(job.crossings)} times along it (red dots in both 2-D views)")
     if job.problems:
         lines += ["", "## Problems"] + [f"* {p}" for p in job.problems]
-    return "\n".join(lines + [""] + _views_lines())
+    return "\n".join(lines)
 
 
 def summary_table(results: Sequence) -> str:

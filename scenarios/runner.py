@@ -1,0 +1,131 @@
+"""The one runner: a scenario of the catalogue, or the whole suite in worker processes.
+
+:func:`run_scenario` computes one scenario (its kind chosen by the analytic
+classification of the design, :mod:`scenarios.core`), records it and draws
+its figure; :func:`run_suite` runs several, and the paper figures, with
+:func:`planning.parallel.parallel_map`. Every file is written under a
+temporary name tagged with the run's token and renamed when whole
+(:mod:`scenarios.output`); when a run is interrupted (Ctrl-C, SIGTERM, an
+error) the workers are terminated at once and the run's temporaries removed,
+so the output folder holds only whole files.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+import time
+from pathlib import Path
+
+import numpy as np
+
+from kinematics import Design
+from kinematics.classification import CUSPIDAL_DOMAINS, classify
+from kinematics.errors import InvalidDesignError
+from kinematics.singularities import singular_curves
+from planning.aspects import label_aspects
+from planning.oracle import OracleBudget, cuspidality_oracle
+from planning.parallel import parallel_map
+
+from . import figures
+from .analysis import ik_count_grid, sign_changes
+from .catalogue import scenario
+from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
+from .output import remove_temporaries
+from .recording import ScenarioRecorder, Sink
+
+__all__ = ["new_token", "run_one", "run_scenario", "run_suite"]
+
+
+def new_token() -> str:
+    """A fresh tag for the temporary files of one run (process id and 6 random hex digits)."""
+    return f"{os.getpid()}x{secrets.token_hex(3)}"
+
+
+def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed: int, budget: Budget,
+                 title: str, *, sink: Sink | None = None, token: str | None = None) -> ScenarioResult:
+    """Run one scenario, write ``out/<name>.rrd`` (and ``out/figures/<name>.png``); return its result.
+
+    ``sink`` sends the recording elsewhere (another file, a viewer); ``token`` tags the temporary
+    names of the files being written (:mod:`scenarios.output`). InvalidDesignError for a design on
+    a separating surface.
+    """
+    t0 = time.perf_counter()
+    cls = classify(design)
+    if cls.analytic_domain == 0:
+        where = "r2 = 0 (non-generic)" if cls.on_surface == "r2" else f"the separating surface {cls.on_surface}"
+        raise InvalidDesignError(f"the design lies on {where}: choose one inside a domain")
+    expected = cls.analytic_domain in CUSPIDAL_DOMAINS
+    out = Path(out)
+    sink = sink or Sink(out / f"{name}.rrd", token=token)
+    fig_path = out / "figures" / f"{name}.png" if budget.figure else None
+    notes: list[str] = []
+    if cls.analytic_domain != nominal_domain:
+        notes.append(f"the design is in domain {cls.analytic_domain}, not the scenario's domain {nominal_domain}")
+        # the title follows what is shown, not the scenario's name
+        title = (f"domain {cls.analytic_domain}: {'a' if expected else 'no'} nonsingular posture change "
+                 f"(design given to the domain-{nominal_domain} scenario)")
+    oracle = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=budget.oracle_budget))
+    amap = label_aspects(design, budget.aspect_resolution)
+    regions = ik_count_grid(design, budget.grid)
+    curves = singular_curves(design, 1025)
+    job = (PostureChangeJob if expected else NoPostureChangeJob)(name, design, cls, oracle, amap, seed, budget)
+    job.compute()
+    azimuth = float(np.arctan2(job.point[1], job.point[0]))
+    with ScenarioRecorder(sink, name, design, seed, title, azimuth, job.motion) as rec:
+        rec.log_workspace(curves, cls.cusps, regions, job.point)
+        rec.log_joint_space(curves, amap.labels, amap.signs)
+        rec.log_ik_solutions(job.solutions, job.solution_labels())
+        job.log_extra(rec)
+        det = rec.log_motion(job.motion_name())
+        rec.log_info(job.markdown(title))
+    if fig_path is not None:
+        figures.save(job.figure(title, budget), fig_path, token)
+    problems = list(job.problems)
+    if cls.numeric_domain != cls.analytic_domain:
+        problems.append(f"numeric domain {cls.numeric_domain} != analytic domain {cls.analytic_domain}")
+    changes = sign_changes(det)
+    if expected and changes:
+        problems.append(f"det(J) changes sign {changes} times along the logged posture change")
+    return ScenarioResult(
+        name=name, design=design, classification=cls, expected_cuspidal=expected, verdict=oracle.verdict,
+        certified=job.certified, path_length=job.length, min_abs_det=job.min_abs_det, det_sign_changes=changes,
+        recording=None if sink.streams else sink.path, figure=fig_path, seconds=time.perf_counter() - t0,
+        problems=problems, notes=notes)
+
+
+def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None = None) -> ScenarioResult:
+    """Run the catalogue's scenario ``name`` with its default design."""
+    row = scenario(name)
+    return run_scenario(row.name, row.domain, row.design, out, seed, budget, row.title, token=token)
+
+
+def _task(task: tuple) -> ScenarioResult | list[Path]:
+    """One unit of the suite (module level, so that worker processes can run it)."""
+    what, out, seed, budget, token, pixels = task
+    if what is None:
+        return figures.write_paper_figures(Path(out) / "figures", n_rho=pixels, token=token)
+    return run_one(what, out, seed, budget, token)
+
+
+def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: int = 2,
+              paper_figures: bool = True, figure_pixels: int = 240) -> tuple[list[ScenarioResult], list[Path]]:
+    """Run the scenarios ``names`` and (optionally) write the paper figures.
+
+    ``jobs`` worker processes (1: in this process) of :func:`planning.parallel.parallel_map`.
+    Returns the results in the order of ``names`` and the figure paths. On any exception
+    (KeyboardInterrupt included) the workers are terminated at once, the run's temporary
+    files removed, and the exception propagates.
+    """
+    out, token = Path(out), new_token()
+    tasks = ([(None, out, seed, budget, token, figure_pixels)] if paper_figures else []) + [
+        (n, out, seed, budget, token, figure_pixels) for n in names]
+    results = parallel_map(_task, tasks, workers=jobs)
+    try:
+        done = list(results)
+    except BaseException:
+        results.close()  # terminates the workers (if the exception did not already)
+        remove_temporaries(out, token)
+        raise
+    figs = done.pop(0) if paper_figures else []
+    return done, figs
