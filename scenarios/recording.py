@@ -78,7 +78,7 @@ BLACK, GREY = ((20, 20, 20), "black"), ((127, 127, 127), "grey")
 MAGENTA, VIOLET = ((200, 0, 200), "magenta"), ((84, 39, 143), "dark violet")
 YELLOW = ((250, 200, 50), "yellow")
 #: Colours of the planner's failed attempts (one per attempt, in turn).
-ATTEMPT_COLORS = (MAGENTA, ((0, 100, 0), "dark green"))
+ATTEMPT_COLORS = (((200, 0, 200, 150), "magenta"), ((0, 100, 0, 150), "dark green"))
 _LINK, _LABEL = (230, 230, 230), (255, 255, 255)
 _AXES = [(120, 120, 120), (148, 103, 189), (23, 190, 207)]
 _ASPECT_POS = [(158, 202, 225), (107, 174, 214), (198, 219, 239), (66, 146, 198)]
@@ -320,7 +320,7 @@ class ScenarioRecorder:
         strips = [np.stack([a, a + d], axis=1), np.stack([b - d, b], axis=1)]
         seam = np.any(np.abs(b - a) > np.pi, axis=1)
         pieces = np.concatenate([strips[0], strips[1][seam]])
-        self._strips(2, f"joint/plane/{entity}", f"{what} ({color[1]})", list(pieces), color[0], 0.008, label)
+        self._strips(2, f"joint/plane/{entity}", f"{what} ({color[1]})", list(pieces), color[0], 0.005, label)
 
     def log_section_points(self, entity: str, what: str, points: np.ndarray, colors, labels: list[str]) -> None:
         """Points (k, 2) of the half-section (rho, z); ``colors`` (k, 3) or one RGB."""

@@ -1,0 +1,79 @@
+"""The scenario scripts and ``python -m scenarios``: exit status, outputs, rerun's script options."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from scenarios.__main__ import main as main_all
+from scenarios._cli import scenario_main
+from scenarios.readback import read_recording, scalar_series
+
+from .conftest import SMALL
+
+DOMAIN1, DOMAIN2, DOMAIN3 = "domain1_no_posture_change", "domain2_posture_change", "domain3_posture_change"
+
+
+def _one_error_line(err: str) -> bool:
+    return err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_bad_design_gives_one_error_line_and_no_file(tmp_path, capsys):
+    assert scenario_main(DOMAIN2, ["--out", str(tmp_path), "--d4", "-1.5"]) == 2
+    assert _one_error_line(capsys.readouterr().err)
+    assert not list(tmp_path.iterdir())
+
+
+def test_design_on_a_surface_is_refused(tmp_path, capsys):
+    c2 = 2 * np.sqrt(10.0) / 3  # C2 at d3 = 2, r2 = 1 (eq. (4))
+    assert scenario_main(DOMAIN2, ["--out", str(tmp_path), "--d3", "2", "--d4", repr(float(c2)), "--r2", "1"]) == 2
+    assert _one_error_line(capsys.readouterr().err)
+    assert scenario_main(DOMAIN2, ["--out", str(tmp_path), "--r2", "0"]) == 2
+    assert _one_error_line(capsys.readouterr().err)
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("option", [["--seed", "-3"], ["--grid", "2.5"], ["--time-limit", "nan"], ["--d3", "inf"],
+                                    ["--points", "0"]])
+def test_bad_numbers_are_usage_errors(tmp_path, capsys, option):
+    with pytest.raises(SystemExit) as exc:
+        scenario_main(DOMAIN2, ["--out", str(tmp_path), *option])
+    assert exc.value.code == 2 and _one_error_line(capsys.readouterr().err)
+
+
+def test_override_moves_the_scenario_to_the_design_domain(tmp_path, capsys):
+    """A domain-2 script given a domain-5 design records the evidence of domain 5, and notes it."""
+    code = scenario_main(DOMAIN2, ["--out", str(tmp_path), "--d3", "0.5", "--d4", "2", "--r2", "0.5", *SMALL])
+    assert code == 0 and "note:" in capsys.readouterr().err
+    entities = read_recording(tmp_path / f"{DOMAIN2}.rrd").entities
+    assert "/joint/plane/crossing_path" in entities and "/joint/plane/optimised_path" not in entities
+
+
+def test_save_writes_the_recording_there_and_headless_writes_the_default(tmp_path):
+    target = tmp_path / "elsewhere" / "mine.rrd"
+    assert scenario_main(DOMAIN1, ["--out", str(tmp_path / "out"), "--save", str(target), *SMALL]) == 0
+    assert read_recording(target).recording_id == f"{DOMAIN1}-seed0"
+    assert not (tmp_path / "out" / f"{DOMAIN1}.rrd").exists()
+    assert sorted(p.name for p in target.parent.iterdir()) == ["mine.rrd"]  # no temporary left
+    assert scenario_main(DOMAIN1, ["--out", str(tmp_path / "out"), "--headless", *SMALL]) == 0
+    assert read_recording(tmp_path / "out" / f"{DOMAIN1}.rrd").blueprints == 1
+
+
+def test_main_runs_selected_scenarios_and_prints_the_table(tmp_path, capsys):
+    code = main_all(["--out", str(tmp_path), "--only", DOMAIN1, "--jobs", "1", *SMALL[:-1], "--no-paper-figures"])
+    lines = capsys.readouterr().out.splitlines()
+    assert code == 0
+    assert len(lines) == 4 and lines[2].split()[0] == DOMAIN1  # header, rule, one row, summary
+    assert read_recording(tmp_path / f"{DOMAIN1}.rrd").entities
+    assert (tmp_path / "figures" / f"{DOMAIN1}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.rglob("*")) == sorted([f"{DOMAIN1}.rrd", "figures", f"{DOMAIN1}.png"])
+
+
+def test_same_seed_same_recording_content(tmp_path):
+    """Seeded: two runs of a scenario log the same joint path."""
+    series = []
+    for k in range(2):
+        out = tmp_path / f"run{k}"
+        assert scenario_main(DOMAIN3, ["--out", str(out), "--seed", "7", *SMALL]) == 0
+        series.append(scalar_series(out / f"{DOMAIN3}.rrd", "/series/joints")[1])
+    np.testing.assert_array_equal(series[0], series[1])
