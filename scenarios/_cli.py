@@ -137,7 +137,7 @@ def scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
             raise
         for note in result.notes:
             sys.stderr.write(f"{prog}: note: {note}\n")
-        print(result_line(result))
+        print(result_line(result), file=sys.stderr if args.stdout else sys.stdout)  # --stdout: the stream
         rr.script_teardown(args)
         return 0 if result.consistent else 1
 

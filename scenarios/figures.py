@@ -165,7 +165,7 @@ def draw_joint_space(ax, design: Design, *, aspects=None, ik: np.ndarray | None 
         q = wrap_angle(np.asarray(path)[:, 1:3])
         for k, seg in enumerate(split_wrapped(q)):
             ax.plot(seg[:, 0], seg[:, 1], label=name if k == 0 else None, zorder=3,
-                    **styles.get(name, dict(color="#ff7f0e", lw=1.5)))
+                    **styles.get(name, dict(color="#54278f", lw=1.5)))
     if ik is not None and len(ik):
         q = wrap_angle(np.asarray(ik)[:, 1:3])
         ax.plot(q[:, 0], q[:, 1], "o", color="#2ca02c", mec="k", ms=7, label="IK solutions", zorder=5)
