@@ -118,11 +118,13 @@ def _first_output(out: Path, proc: subprocess.Popen, limit: float) -> None:
 
 
 def test_interrupted_suite_leaves_only_whole_files(tmp_path):
-    """SIGINT (as Ctrl-C sends it, to the process group) at seeded moments after the first output file
-    appears: every process stops at once, every file at a final name is whole, no temporary is left."""
+    """SIGINT to the process group (as Ctrl-C sends it), then SIGTERM to the parent alone, each at a seeded
+    moment after the first output file appears: every process stops at once, every file at a final name
+    is whole, no temporary is left."""
     offsets = np.random.default_rng(FAULT_SEED).uniform(0.0, 1.5, size=2)
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
-    for k, offset in enumerate(offsets):
+    kills = [lambda pid: os.killpg(pid, signal.SIGINT), lambda pid: os.kill(pid, signal.SIGTERM)]
+    for k, (offset, kill) in enumerate(zip(offsets, kills, strict=True)):
         out = tmp_path / f"run{k}"
         proc = subprocess.Popen([sys.executable, "-m", "scenarios", "--out", str(out), "--jobs", "2", *SMALL[:-1],
                                  "--grid", "240"], start_new_session=True, env=env,
@@ -131,7 +133,7 @@ def test_interrupted_suite_leaves_only_whole_files(tmp_path):
         time.sleep(offset)
         sent = time.monotonic()
         if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGINT)
+            kill(proc.pid)
         try:
             code = proc.wait(timeout=STOP_WITHIN)
         finally:
