@@ -7,7 +7,7 @@ import pytest
 
 from scenarios._cli import scenario_main
 from scenarios.catalogue import SCENARIOS
-from scenarios.readback import open_whole
+from scenarios.readback import open_whole, static_component
 
 #: Small budgets: the scenarios' logic is unchanged, only grids, samples and iteration caps shrink.
 SMALL = ["--grid", "64", "--aspect-resolution", "128", "--points", "60", "--oracle-budget", "5",
@@ -23,13 +23,8 @@ def runs(tmp_path_factory):
 
 
 def static_values(path, entity: str, column: str) -> list:
-    """The instances of one component of a static entity (a list, one item per instance)."""
-    for chunk in open_whole(path).stream():
-        if chunk.entity_path == entity and chunk.is_static:
-            batch = chunk.to_record_batch()
-            if column in batch.schema.names:
-                return batch.column(column).to_pylist()[-1]
-    raise KeyError(f"no static {column} at {entity} in {path}")
+    """The instances of one component of a static entity (its last row)."""
+    return static_component(path, entity, column)[-1]
 
 
 def temporal_values(path, entity: str, column: str) -> tuple[np.ndarray, list]:
