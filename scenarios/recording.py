@@ -226,8 +226,9 @@ class ScenarioRecorder:
             rows = [f"  * `/{e}`: {what}" for k, e, what in self.legend if k == v and not e.endswith("/label")]
             if rows:
                 lines += [f"* **{view}**", *rows]
-        lines.append("* Labels are white; hover any item for its values (in rho, z or theta2, theta3 in the 2-D "
-                     "views). Scrub the `step` timeline to move the manipulator.")
+        lines.append("* Labels are white. Hover an item for its logged values, in rho, z or theta2, theta3 in the "
+                     "2-D views (their vertical axis is mirrored so that z and theta3 point up: the tooltip's "
+                     "'Hover position' line reads -z or -theta3). Scrub the `step` timeline to move the manipulator.")
         return "\n".join(lines)
 
     def log_info(self, markdown: str) -> None:
