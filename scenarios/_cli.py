@@ -120,7 +120,7 @@ def scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
     args = build_parser(name).parse_args(None if argv is None else list(argv))
 
     def run() -> int:
-        from .output import remove_temporaries
+        from .output import remove_stale_temporaries, remove_temporaries
         from .recording import Sink
         from .runner import new_token, run_scenario
 
@@ -128,6 +128,8 @@ def scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
         token = new_token()
         path = Path(args.save) if args.save else args.out / f"{name}.rrd"
         sink = Sink(path, script_args=args, token=token)
+        for folder in {path.parent, args.out}:
+            remove_stale_temporaries(folder)
         try:
             result = run_scenario(name, row.domain, design, args.out, args.seed, budget_from_args(args), row.title,
                                   sink=sink, token=token)

@@ -31,7 +31,7 @@ from . import figures
 from .analysis import ik_count_grid, sign_changes
 from .catalogue import scenario
 from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
-from .output import remove_temporaries
+from .output import remove_stale_temporaries, remove_temporaries
 from .recording import ScenarioRecorder, Sink
 
 __all__ = ["new_token", "run_one", "run_scenario", "run_suite"]
@@ -118,6 +118,7 @@ def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: i
     files removed, and the exception propagates.
     """
     out, token = Path(out), new_token()
+    remove_stale_temporaries(out)
     tasks = ([(None, out, seed, budget, token, figure_pixels)] if paper_figures else []) + [
         (n, out, seed, budget, token, figure_pixels) for n in names]
     results = parallel_map(_task, tasks, workers=jobs)

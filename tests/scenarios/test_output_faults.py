@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from kinematics import Design
-from scenarios.output import TEMPORARY_SUFFIX, atomic_output, remove_temporaries, temporary_path
+from scenarios.output import (TEMPORARY_SUFFIX, atomic_output, remove_stale_temporaries, remove_temporaries,
+                              temporary_path)
 from scenarios.readback import IncompleteRecordingError, read_recording
 from scenarios.recording import ScenarioRecorder, Sink
 
@@ -44,6 +45,17 @@ def test_remove_temporaries_takes_only_the_run_token(tmp_path):
         p.write_bytes(b"")
     assert remove_temporaries(tmp_path, "111x1") == [mine]
     assert other.exists() and not mine.exists()
+
+
+def test_remove_stale_temporaries_takes_only_those_of_dead_processes(tmp_path):
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True).stdout.strip()
+    stale = temporary_path(tmp_path / "a.rrd", f"{dead}x0a0b0c")
+    live = temporary_path(tmp_path / "b.rrd", f"{os.getpid()}x0a0b0c")
+    for p in (stale, live):
+        p.write_bytes(b"")
+    assert remove_stale_temporaries(tmp_path) == [stale]
+    assert live.exists()
 
 
 def _record(tmp_path: Path, fail: bool) -> Path:
