@@ -4,7 +4,8 @@
 
 Designs are drawn as in bench_classify.py (d3 in (0.05, 5), d4 in (0.05, 6), r2 in
 [-3, 3], times a random d2 in (0.2, 5)). Reports rows per second of the function
-alone (dicts built, no JSON encoding), the median of --repeat runs, and checks
+alone (dicts built, no JSON encoding), the median of --repeat runs, with the CPU
+time (the speed on one free core, when other jobs share the machine), and checks
 every record against the single-design path on --check rows (speed may not cost
 correctness). Target (issue 9): >= 40,000 rows/s on the 2-core machine.
 """
@@ -48,17 +49,21 @@ def main(argv: list[str] | None = None) -> int:
     d3, d4 = rng.uniform(0.05, 5, n) * d2, rng.uniform(0.05, 6, n) * d2
     r2 = rng.uniform(-3, 3, n) * d2
     classify_records(d2[:2000], d3[:2000], d4[:2000], r2[:2000], workers=args.workers)  # warm-up
-    times = []
+    times, cpu = [], []
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         records = classify_records(d2, d3, d4, r2, workers=args.workers)
         times.append(time.perf_counter() - t0)
-    t = statistics.median(times)
+        cpu.append(time.process_time() - c0)
+    t, c = statistics.median(times), statistics.median(cpu)
     check = rng.choice(n, size=min(args.check, n), replace=False)
     same = sum(_close(classify(Design(d2=d2[i], d3=d3[i], d4=d4[i], r2=r2[i])).as_dict(), records[i])
                for i in check.tolist())
     print(f"cpus: {os.cpu_count()}  rows per run: {n}  load average: {os.getloadavg()[0]:.2f}")
     print(f"median time: {t:.3f} s  ->  {n / t:,.0f} rows/s (classify_records, dicts, no JSON)")
+    # on a machine shared with other jobs the wall time says little; CPU time (all threads) is the
+    # cost of the work itself: rows per CPU-second is the speed on one free core
+    print(f"median CPU time: {c:.3f} s  ->  {n / c:,.0f} rows per CPU-second")
     print(f"equal to classify(): {same}/{check.size} checked rows")
     return 0 if same == check.size else 1
 

@@ -15,7 +15,7 @@ import os
 
 import numpy as np
 
-from .classification import CUSPIDAL_DOMAINS, agree, domain_from_counts, scaled_surfaces, supported_lengths, transition_name
+from .classification import CUSPIDAL_DOMAINS, domain_from_counts, scaled_surfaces, supported_lengths, transition_name
 from .cusp_polynomial import cusp_roots
 from .cusps import CUSP_OVERFLOW, DEFAULT_SAMPLES, four_solutions_somewhere
 from .design import SUPPORTED_RATIOS, Design
@@ -198,38 +198,34 @@ def _cusp_points(x3, x4, y, theta2, sigma, d2):
     return rz, np.count_nonzero(used, axis=1)
 
 
+def _nullable(values: np.ndarray, null: np.ndarray) -> list:
+    """values.tolist() with None where null is True."""
+    obj = values.astype(object)
+    obj[null] = None
+    return obj.tolist()
+
+
 def _build(d2, d3, d4, r2, dom_a, on_a, S, dom_n, on_n, inner, outer, iks, rz, count):
-    """The dicts of Classification.as_dict, from columns (the loop holds no arithmetic)."""
-    surf = {}
-    for k, v in S.items():
-        obj = v.astype(object)
-        obj[np.isnan(v)] = None
-        surf[k] = obj.tolist()
+    """The dicts of Classification.as_dict, from columns (every field prepared vectorised: the loop
+    only assembles)."""
+    surf = [_nullable(v, np.isnan(v)) for v in S.values()]
+    cuspidal = np.isin(np.arange(6), list(CUSPIDAL_DOMAINS))
+    degenerate = (on_n != "") & (on_n != "r2")
     flat = rz.tolist()  # the cusps of all rows in order, as [rho, z] lists
     ends = np.cumsum(count).tolist()
-    starts = [0] + ends[:-1]
-    out = []
-    on_transition = ((on_n != "") & (on_n != "r2")).tolist()
-    for (e2, e3, e4, er2, da, oa, c1, c2, c3, c4, dn, onn, ni, no, k, p0, p1, deg) in zip(
-            d2.tolist(), d3.tolist(), d4.tolist(), r2.tolist(), dom_a.tolist(), on_a.tolist(),
-            surf["C1"], surf["C2"], surf["C3"], surf["C4"], dom_n.tolist(), on_n.tolist(),
-            inner.tolist(), outer.tolist(), iks.tolist(), starts, ends, on_transition):
-        out.append({
-            "design": {"d2": e2, "d3": e3, "d4": e4, "r2": er2},
-            "analytic": {
-                "domain": da or None,
-                "cuspidal": None if da == 0 else da in CUSPIDAL_DOMAINS,
-                "surfaces": {"C1": c1, "C2": c2, "C3": c3, "C4": c4},
-                "on_surface": oa or None,
-            },
-            "numeric": {
-                "domain": dn or None,
-                "cuspidal": None if dn == 0 else dn in CUSPIDAL_DOMAINS,
-                "on_surface": onn or None,
-                "cusps": {"inner": None, "outer": None} if deg else {"inner": ni, "outer": no},
-                "cusp_points": None if deg else flat[p0:p1],
-                "max_iks": k,
-            },
-            "agree": agree(da, oa, dn, onn),
-        })
-    return out
+    points = [None if deg else flat[p0:p1] for deg, p0, p1 in zip(degenerate.tolist(), [0] + ends[:-1], ends)]
+    same = np.where(dom_a != 0, dom_a == dom_n, (dom_n == 0) & (on_a == on_n) & np.char.startswith(on_a, "C"))
+    columns = (
+        d2.tolist(), d3.tolist(), d4.tolist(), r2.tolist(),
+        _nullable(dom_a, dom_a == 0), _nullable(cuspidal[dom_a], dom_a == 0), *surf, _nullable(on_a, on_a == ""),
+        _nullable(dom_n, dom_n == 0), _nullable(cuspidal[dom_n], dom_n == 0), _nullable(on_n, on_n == ""),
+        _nullable(inner, degenerate), _nullable(outer, degenerate), points, iks.tolist(), same.tolist(),
+    )
+    return [{
+        "design": {"d2": e2, "d3": e3, "d4": e4, "r2": er2},
+        "analytic": {"domain": da, "cuspidal": ca, "surfaces": {"C1": c1, "C2": c2, "C3": c3, "C4": c4},
+                     "on_surface": oa},
+        "numeric": {"domain": dn, "cuspidal": cn, "on_surface": onn, "cusps": {"inner": ni, "outer": no},
+                    "cusp_points": pts, "max_iks": k},
+        "agree": ag,
+    } for e2, e3, e4, er2, da, ca, c1, c2, c3, c4, oa, dn, cn, onn, ni, no, pts, k, ag in zip(*columns)]
