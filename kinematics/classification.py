@@ -27,7 +27,7 @@ import os
 import numpy as np
 
 from .cusps import DEFAULT_SAMPLES, Cusp, count_cusps, find_cusps
-from .design import Design, require_design, unsupported_ratio
+from .design import Design, require_design, supported_ratios, unsupported_ratio
 from .errors import InvalidDesignError, InvalidInputError
 from .surfaces import TOL_ON_SURFACE, analytic_domain, surfaces
 
@@ -63,7 +63,8 @@ class BatchClassification:
 
     analytic_domain / numeric_domain : int, 1..5 (0: on a surface / unclassified)
     on_surface : str, the surface a design lies on ('' if none; 'r2' for r2 = 0;
-        'invalid' for a row with a non-finite or non-positive length)
+        'invalid' for a row with a non-finite or non-positive length; 'range' for a row
+        whose ratios are outside :data:`kinematics.design.SUPPORTED_RATIOS`)
     inner, outer : int, cusps on WS1 and WS2; max_iks : int, 2 or 4
     """
 
@@ -111,10 +112,12 @@ def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int 
     """
     d2, d3, d4, r2, valid = _as_lengths(d2, d3, d4, r2)
     n = d2.size
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(all="ignore"):
         dom_a, on = analytic_domain(d2, d3, d4, r2)
+        supported = supported_ratios(d2, d3, d4, r2)
+    on = np.where(valid, np.where(supported, on, "range"), "invalid").astype("<U7")
+    valid &= supported
     dom_a = np.where(valid, dom_a, 0)
-    on = np.where(valid, on, "invalid").astype("<U7")
     inner = np.zeros(n, dtype=int)
     outer = np.zeros(n, dtype=int)
     iks = np.zeros(n, dtype=int)

@@ -54,13 +54,13 @@ def kappa_polynomial(x, d3, d4, r2, sigma):
 
 
 def _kappa_and_slope(x, d3, d4, r2, sigma):
-    """kappa_sigma(x) and its derivative in x."""
-    s = d3 * d3 + r2 * r2
-    P = (1.0 + r2 * r2) + x * (3.0 * d3 + x * (3.0 * d3 * d3 + x * (d3 * s)))
-    dP = 3.0 * d3 + x * (6.0 * d3 * d3 + x * (3.0 * d3 * s))
-    R = 1.0 + x * (2.0 * d3 + x * s)
+    """kappa_sigma(x) and its derivative in x (from a and b, so that R >= 0 where a ~ 0)."""
+    a, b = 1.0 + d3 * x, r2 * x
+    P = a * a * a + r2 * r2 * (1.0 + d3 * x * x * x)
+    dP = 3.0 * d3 * (a * a + r2 * r2 * x * x)
+    R = a * a + b * b
     sR = np.sqrt(R)
-    return d4 * P + sigma * d3 * R * sR, d4 * dP + sigma * 3.0 * d3 * sR * (d3 + s * x)
+    return d4 * P + sigma * d3 * R * sR, d4 * dP + sigma * 3.0 * d3 * sR * (a * d3 + b * r2)
 
 
 def cusp_trig_cubic(phi, d3, d4, r2):

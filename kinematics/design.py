@@ -17,7 +17,7 @@ numerics work internally on the normalised design :meth:`Design.normalized`.
 
 Any positive finite scale is accepted (d2 = 1e-300 or 1e300), but the
 classification is trusted only for the ratios in :data:`SUPPORTED_RATIOS`:
-d3/d2 and |r2|/d2 in [1e-6, 1e3] (r2 = 0 too: the non-generic verdict), d4/d2
+d3/d2 and |r2|/d2 in [1e-9, 1e3] (r2 = 0 too: the non-generic verdict), d4/d2
 in [1e-12, 1e12]; :func:`unsupported_ratio` says which ratio is outside.
 Evidence (seeded sweeps, d4 at 1e-3 and 1e-6 relative on either side of a
 surface; ``tests/kinematics/test_design.py`` keeps the edges): with d3/d2 or
@@ -26,9 +26,8 @@ mpmath reference to 1e-15 for k in -12..11, and both numeric classifications
 (sampled, :mod:`kinematics.cusps`, and polynomial, :mod:`kinematics.cusp_polynomial`)
 equal the analytic one for k in -12..3; at k = 4 the sampled one misses 1 in
 6,000 designs at 1e-6 off a surface, at k = 5 about 1 in 40, and at k >= 6 one
-in ten or more (the cusp function cancels in float64). Below 1e-6 nothing failed
-down to 1e-12, but such a design is a different one in all but name (a length
-a millionth of d2), so the range stops there. d4/d2 alone at 10^k, k in
+in ten or more (the cusp function cancels in float64). Below, nothing failed
+down to k = -12; the range stops at 1e-9, a margin of a thousand. d4/d2 alone at 10^k, k in
 -12..12 (with d3 near d2, so that C3 or C4 is that large): no disagreement.
 """
 
@@ -37,13 +36,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import InvalidDesignError, InvalidInputError
 
-__all__ = ["Design", "PAPER_EXAMPLES", "SUPPORTED_RATIOS", "require_design", "unsupported_ratio"]
+__all__ = ["Design", "PAPER_EXAMPLES", "SUPPORTED_RATIOS", "require_design", "supported_ratios", "unsupported_ratio"]
 
 #: ratio -> (low, high): the classification is supported for d3/d2, d4/d2 and |r2|/d2 in these
 #: closed ranges (r2 = 0 is allowed as well); see the module docstring for the evidence.
-SUPPORTED_RATIOS = {"d3": (1e-6, 1e3), "d4": (1e-12, 1e12), "|r2|": (1e-6, 1e3)}
+SUPPORTED_RATIOS = {"d3": (1e-9, 1e3), "d4": (1e-12, 1e12), "|r2|": (1e-9, 1e3)}
 
 
 def _as_length(name: str, value: object, *, positive: bool) -> float:
@@ -143,3 +144,17 @@ def unsupported_ratio(d2: float, d3: float, d4: float, r2: float) -> str | None:
                     f"of the classification (the lengths may have any common scale)")
     return None
 
+
+
+def supported_ratios(d2, d3, d4, r2) -> np.ndarray:
+    """Vectorised :func:`unsupported_ratio` is None: a bool array (broadcast), False also where a
+    length is not finite or d2 <= 0. No floating-point warning is raised."""
+    d2, d3, d4, r2 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (d2, d3, d4, r2)))
+
+    def within(name, v):
+        lo, hi = SUPPORTED_RATIOS[name]
+        q = v / d2
+        return (q >= lo) & (q <= hi)
+
+    with np.errstate(all="ignore"):
+        return within("d3", d3) & within("d4", d4) & ((r2 == 0) | within("|r2|", np.abs(r2))) & (d2 > 0)

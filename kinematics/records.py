@@ -18,7 +18,7 @@ import numpy as np
 from .classification import CUSPIDAL_DOMAINS, domain_from_counts, scaled_surfaces, supported_lengths, transition_name
 from .cusp_polynomial import cusp_roots
 from .cusps import CUSP_OVERFLOW, DEFAULT_SAMPLES, four_solutions_somewhere
-from .design import SUPPORTED_RATIOS, Design
+from .design import Design, supported_ratios
 from .errors import CuspidalError, InvalidInputError
 from .surfaces import TOL_ON_SURFACE, analytic_domain, surfaces
 from .validation import as_integer
@@ -89,16 +89,11 @@ def classify_records(d2, d3, d4, r2, *, samples: int = DEFAULT_SAMPLES, workers:
 
 def _row_errors(d2, d3, d4, r2) -> list[str | None]:
     """One line per row that cannot be classified (the message of Design / classify), else None."""
-    def within(name, v):
-        lo, hi = SUPPORTED_RATIOS[name]
-        return (v / d2 >= lo) & (v / d2 <= hi)
-
     with np.errstate(all="ignore"):
         finite = np.isfinite(d2) & np.isfinite(d3) & np.isfinite(d4) & np.isfinite(r2)
-        ok = finite & (d2 > 0) & (d3 > 0) & (d4 > 0)
-        ratios_ok = within("d3", d3) & within("d4", d4) & ((r2 == 0) | within("|r2|", np.abs(r2)))
+        ok = finite & (d2 > 0) & (d3 > 0) & (d4 > 0) & supported_ratios(d2, d3, d4, r2)
     errors: list[str | None] = [None] * d2.size
-    for i in np.flatnonzero(~(ok & ratios_ok)).tolist():
+    for i in np.flatnonzero(~ok).tolist():
         try:  # the same checks and messages as the single-design path
             supported_lengths(Design(d2=float(d2[i]), d3=float(d3[i]), d4=float(d4[i]), r2=float(r2[i])))
         except CuspidalError as exc:

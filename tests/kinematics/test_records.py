@@ -19,23 +19,25 @@ from kinematics.surfaces import TOL_ON_SURFACE, surfaces
 
 from tests._designs import designs, random_design
 
-#: Records are equal when their floats agree to this (relative; ABS_TOL x d2 absolute, for z ~ 0).
+#: Records are equal when their floats agree to REL_TOL (relative) or ABS_TOL x reach (absolute: a
+#: cusp's z near 0, where theta2 is near 0 or pi, has the relative error of sin(theta2); the root
+#: theta2 itself is only defined to ~1e-13 rad where the curves S1, S2 nearly meet, d3 ~ d2, r2 ~ 0).
 REL_TOL = 1e-9
 ABS_TOL = 1e-12
 
 
-def assert_same_record(single, batch, d2, path="record"):
+def assert_same_record(single, batch, reach, path="record"):
     """Same keys, nesting and types; floats to REL_TOL; bools, ints, strings and None equal."""
     if isinstance(single, dict):
         assert isinstance(batch, dict) and single.keys() == batch.keys(), (path, single, batch)
         for k in single:
-            assert_same_record(single[k], batch[k], d2, f"{path}/{k}")
+            assert_same_record(single[k], batch[k], reach, f"{path}/{k}")
     elif isinstance(single, list):
         assert isinstance(batch, list) and len(single) == len(batch), (path, single, batch)
         for i, (a, b) in enumerate(zip(single, batch)):
-            assert_same_record(a, b, d2, f"{path}[{i}]")
+            assert_same_record(a, b, reach, f"{path}[{i}]")
     elif isinstance(single, float):
-        assert isinstance(batch, float) and math.isclose(single, batch, rel_tol=REL_TOL, abs_tol=ABS_TOL * d2), (
+        assert isinstance(batch, float) and math.isclose(single, batch, rel_tol=REL_TOL, abs_tol=ABS_TOL * reach), (
             path, single, batch)
     else:
         assert type(single) is type(batch) and single == batch, (path, single, batch)
@@ -65,8 +67,8 @@ def _sample():
     for _ in range(200):  # tiny and large |r2|, d3 near d2, small and large d3
         kind = rng.integers(4)
         d3 = [rng.uniform(0.1, 5), 1 + rng.choice([-1, 1]) * 10 ** rng.uniform(-9, -2),
-              10 ** rng.uniform(-6, -2), 10 ** rng.uniform(2, 3)][kind]
-        r2 = rng.choice([-1, 1]) * (10 ** rng.uniform(-6, -2) if rng.random() < 0.5 else 10 ** rng.uniform(1, 3))
+              10 ** rng.uniform(-9, -2), 10 ** rng.uniform(2, 3)][kind]
+        r2 = rng.choice([-1, 1]) * (10 ** rng.uniform(-9, -2) if rng.random() < 0.5 else 10 ** rng.uniform(1, 3))
         rows.append((1.0, d3, 10 ** rng.uniform(-2, 2) * max(d3, abs(r2), 1.0) ** rng.uniform(0, 1), r2))
     for _ in range(100):  # any common scale
         d = random_design(rng, int(rng.integers(1, 6)))
@@ -83,9 +85,10 @@ def test_records_equal_the_single_design_path():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         records = classify_records(d2, d3, d4, r2)
-        singles = [classify(Design(d2=a, d3=b, d4=c, r2=e)).as_dict() for a, b, c, e in zip(*SAMPLE)]
+        designs_ = [Design(d2=a, d3=b, d4=c, r2=e) for a, b, c, e in zip(*SAMPLE)]
+        singles = [classify(d).as_dict() for d in designs_]
     for i, (single, batch) in enumerate(zip(singles, records)):
-        assert_same_record(single, batch, d2[i], f"row {i}")
+        assert_same_record(single, batch, designs_[i].reach, f"row {i}")
     domains = {r["numeric"]["domain"] for r in records}
     assert domains == {None, 1, 2, 3, 4, 5}
     assert {r["numeric"]["on_surface"] for r in records} >= {"C1", "C2", "C3", "C4"}
@@ -154,7 +157,8 @@ def test_bad_rows_get_one_line_errors_and_the_others_are_kept():
     assert errors == [1, 2, 3, 4, 5, 6, 7]
     assert all(isinstance(records[i]["error"], str) and "\n" not in records[i]["error"] for i in errors)
     for i in (0, 8, 9):
-        assert_same_record(classify(Design(d2=d2[i], d3=d3[i], d4=d4[i], r2=r2[i])).as_dict(), records[i], d2[i])
+        design = Design(d2=d2[i], d3=d3[i], d4=d4[i], r2=r2[i])
+        assert_same_record(classify(design).as_dict(), records[i], design.reach)
     assert records[0]["numeric"]["domain"] == 2 and records[8]["numeric"]["domain"] == 3
     assert records[9]["numeric"]["on_surface"] == "r2" and records[9]["agree"] is False
     json.dumps(records, allow_nan=False)
@@ -185,7 +189,7 @@ def test_on_every_surface_the_numeric_domain_is_null_too(surface, d3, r2, rel):
     assert single.on_surface == surface and single.numeric_on_surface == surface
     assert single.numeric_domain == 0 and single.numeric_cuspidal is None and single.agree
     record = classify_records(*([v] for v in row))[0]
-    assert_same_record(single.as_dict(), record, 1.0)
+    assert_same_record(single.as_dict(), record, single.design.reach)
 
 
 @pytest.mark.parametrize("surface, d3, r2", [("C1", 2.0, 1.0), ("C2", 0.6, 0.8), ("C3", 2.0, 0.5), ("C4", 0.5, 0.4)])
@@ -226,7 +230,7 @@ def test_records_and_classify_are_scale_invariant(design, exponent):
 
 @pytest.mark.parametrize("lengths", [
     dict(d3=1e308, d4=1.5, r2=1.0), dict(d3=1e-308, d4=1.5, r2=1.0), dict(d3=1e20, d4=1.5, r2=1.0),
-    dict(d3=2.0, d4=1.5, r2=1e-9), dict(d3=2.0, d4=1.5, r2=-1e4), dict(d3=2.0, d4=1e13, r2=1.0),
+    dict(d3=2.0, d4=1.5, r2=1e-10), dict(d3=2.0, d4=1.5, r2=-1e4), dict(d3=2.0, d4=1e13, r2=1.0),
     dict(d2=1e308, d3=1e308, d4=1e308, r2=1e308),  # ratios fine, but the cusps lie beyond 1.8e308
 ])
 def test_extremes_are_refused_with_invalid_design_error(lengths):

@@ -307,3 +307,14 @@ def test_scaled_design_keeps_its_domain(k):
     assert int(analytic_domain(*d.scaled(k).lengths)[0]) == 2
     assert np.isclose(float(c1(*[v for i, v in enumerate(d.scaled(k).lengths) if i != 2])) / k,
                       float(c1(1.0, 2.0, 1.0)), rtol=1e-15, atol=0)
+
+
+def test_batch_marks_unsupported_ratios_without_warnings():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        b = classify_batch([1, 1, 1, 1e308, 1], [1e308, 1e-308, 1e20, 1e308, 2], [1.5, 1.5, 1.5, 1e308, 1.5],
+                           [1, 1, 1, 1e308, 1])
+    assert b.on_surface.tolist() == ["range", "range", "range", "", ""]
+    assert b.numeric_domain.tolist() == [0, 0, 0, 2, 2] and b.analytic_domain.tolist() == [0, 0, 0, 2, 2]
