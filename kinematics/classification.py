@@ -16,6 +16,19 @@ The numeric domain comes from :func:`kinematics.cusps.count_cusps` alone;
 the analytic one from :func:`kinematics.surfaces.analytic_domain`. A design
 whose counts match no row is reported with numeric domain 0 ("unclassified"),
 never forced into a domain.
+
+On a surface both verdicts are null. The analytic side knows the surfaces
+(|d4 - C| <= TOL_ON_SURFACE C); the numeric side never uses them: a design is
+on a numeric transition when its numeric domain differs between
+d4 (1 - TOL_ON_SURFACE) and d4 (1 + TOL_ON_SURFACE), and the transition is
+named by the two domains (1|2: C1, 2|3: C2, 3|4: C3, 3|5: C4). ``agree`` is
+true for the same domain, or for both null on the same surface.
+
+:func:`classify` (one design: sampled brackets, Brent's method) and
+:func:`classify_records` (many designs: :mod:`kinematics.records`) give the
+same records by different routes. Both refuse designs whose ratios are outside
+:data:`kinematics.design.SUPPORTED_RATIOS` or whose results do not fit in
+float64 in the design's unit.
 """
 
 from __future__ import annotations
