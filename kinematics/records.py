@@ -11,6 +11,8 @@ method per design. The two agree to 1e-9 (tests/kinematics/test_records.py).
 from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
+import gc
 import os
 
 import numpy as np
@@ -200,27 +202,41 @@ def _nullable(values: np.ndarray, null: np.ndarray) -> list:
     return obj.tolist()
 
 
+@contextmanager
+def _collector_paused():
+    """Pause the cyclic garbage collector while millions of small acyclic containers are made
+    (it would scan them again and again: ~40 % of the time of building the records)."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def _build(d2, d3, d4, r2, dom_a, on_a, S, dom_n, on_n, inner, outer, iks, rz, count):
     """The dicts of Classification.as_dict, from columns (every field prepared vectorised: the loop
     only assembles)."""
-    surf = [_nullable(v, np.isnan(v)) for v in S.values()]
     cuspidal = np.isin(np.arange(6), list(CUSPIDAL_DOMAINS))
     degenerate = (on_n != "") & (on_n != "r2")
-    flat = rz.tolist()  # the cusps of all rows in order, as [rho, z] lists
-    ends = np.cumsum(count).tolist()
-    points = [None if deg else flat[p0:p1] for deg, p0, p1 in zip(degenerate.tolist(), [0] + ends[:-1], ends)]
     same = np.where(dom_a != 0, dom_a == dom_n, (dom_n == 0) & (on_a == on_n) & np.char.startswith(on_a, "C"))
-    columns = (
-        d2.tolist(), d3.tolist(), d4.tolist(), r2.tolist(),
-        _nullable(dom_a, dom_a == 0), _nullable(cuspidal[dom_a], dom_a == 0), *surf, _nullable(on_a, on_a == ""),
-        _nullable(dom_n, dom_n == 0), _nullable(cuspidal[dom_n], dom_n == 0), _nullable(on_n, on_n == ""),
-        _nullable(inner, degenerate), _nullable(outer, degenerate), points, iks.tolist(), same.tolist(),
-    )
-    return [{
-        "design": {"d2": e2, "d3": e3, "d4": e4, "r2": er2},
-        "analytic": {"domain": da, "cuspidal": ca, "surfaces": {"C1": c1, "C2": c2, "C3": c3, "C4": c4},
-                     "on_surface": oa},
-        "numeric": {"domain": dn, "cuspidal": cn, "on_surface": onn, "cusps": {"inner": ni, "outer": no},
-                    "cusp_points": pts, "max_iks": k},
-        "agree": ag,
-    } for e2, e3, e4, er2, da, ca, c1, c2, c3, c4, oa, dn, cn, onn, ni, no, pts, k, ag in zip(*columns)]
+    ends = np.cumsum(count).tolist()
+    with _collector_paused():
+        flat = rz.tolist()  # the cusps of all rows in order, as [rho, z] lists
+        points = [None if deg else flat[p0:p1] for deg, p0, p1 in zip(degenerate.tolist(), [0] + ends[:-1], ends)]
+        columns = (
+            d2.tolist(), d3.tolist(), d4.tolist(), r2.tolist(),
+            _nullable(dom_a, dom_a == 0), _nullable(cuspidal[dom_a], dom_a == 0),
+            *(_nullable(v, np.isnan(v)) for v in S.values()), _nullable(on_a, on_a == ""),
+            _nullable(dom_n, dom_n == 0), _nullable(cuspidal[dom_n], dom_n == 0), _nullable(on_n, on_n == ""),
+            _nullable(inner, degenerate), _nullable(outer, degenerate), points, iks.tolist(), same.tolist(),
+        )
+        return [{
+            "design": {"d2": e2, "d3": e3, "d4": e4, "r2": er2},
+            "analytic": {"domain": da, "cuspidal": ca, "surfaces": {"C1": c1, "C2": c2, "C3": c3, "C4": c4},
+                         "on_surface": oa},
+            "numeric": {"domain": dn, "cuspidal": cn, "on_surface": onn, "cusps": {"inner": ni, "outer": no},
+                        "cusp_points": pts, "max_iks": k},
+            "agree": ag,
+        } for e2, e3, e4, er2, da, ca, c1, c2, c3, c4, oa, dn, cn, onn, ni, no, pts, k, ag in zip(*columns)]
