@@ -20,6 +20,7 @@ points), and the command's fixed start-up cost (the same command on one design).
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
 import subprocess
@@ -63,16 +64,29 @@ def library(args: argparse.Namespace) -> int:
     return 0 if np.all(b.agree[off]) else 1
 
 
-def _time_command(csv: Path, expected_lines: int) -> float:
-    """Wall time of ``cuspidal classify --csv csv --json > /dev/null``; the lines are counted, not kept."""
-    cmd = [sys.executable, "-m", "cuspidal.cli", "classify", "--csv", str(csv), "--json"]
-    t0 = time.perf_counter()
-    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=False)
-    wall = time.perf_counter() - t0
-    lines = proc.stdout.count(b"\n")
-    if proc.returncode != 0 or lines != expected_lines:
+def _command(csv: Path) -> list[str]:
+    return [sys.executable, "-m", "cuspidal.cli", "classify", "--csv", str(csv), "--json"]
+
+
+def _check_command(csv: Path, expected_lines: int) -> None:
+    """One untimed run: status 0 and one JSON object with a numeric verdict per design."""
+    proc = subprocess.run(_command(csv), capture_output=True, check=False)
+    lines = proc.stdout.splitlines()
+    if proc.returncode != 0 or len(lines) != expected_lines:
         sys.stderr.write(proc.stderr.decode(errors="replace"))
-        raise SystemExit(f"command failed (status {proc.returncode}, {lines} of {expected_lines} lines)")
+        raise SystemExit(f"command failed (status {proc.returncode}, {len(lines)} of {expected_lines} lines)")
+    bad = [i for i, line in enumerate(lines) if "numeric" not in json.loads(line)]
+    if bad:
+        raise SystemExit(f"{len(bad)} rows without a classification, the first: row {bad[0] + 1}")
+
+
+def _time_command(csv: Path) -> float:
+    """Wall time of ``cuspidal classify --csv csv --json > /dev/null``."""
+    t0 = time.perf_counter()
+    proc = subprocess.run(_command(csv), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, check=False)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise SystemExit(f"command failed (status {proc.returncode}): {proc.stderr.decode(errors='replace')}")
     return wall
 
 
@@ -89,8 +103,9 @@ def command(args: argparse.Namespace) -> int:
             f.writelines(f"{a!r},{b!r},{c!r},{d!r}\n" for a, b, c, d in zip(*(x.tolist() for x in (d2, d3, d4, r2))))
         one.write_text("d2,d3,d4,r2\n1,2,1.5,1\n")
         print(f"cpus: {os.cpu_count()}  designs: {n}  load average before: {os.getloadavg()[0]:.2f}")
-        start = statistics.median(_time_command(one, 1) for _ in range(args.repeat))
-        walls = [_time_command(csv, n) for _ in range(args.repeat)]
+        _check_command(csv, n)
+        start = statistics.median(_time_command(one) for _ in range(args.repeat))
+        walls = [_time_command(csv) for _ in range(args.repeat)]
     wall = statistics.median(walls)
     print(f"command  cuspidal classify --csv FILE --json > /dev/null: median {wall:.3f} s  ->  "
           f"{n / wall:,.0f} designs/s end to end (runs: {', '.join(f'{w:.2f}' for w in walls)} s; "
