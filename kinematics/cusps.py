@@ -38,7 +38,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
@@ -343,6 +342,8 @@ def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
     InvalidDesignError
         If a cusp's (rho, z) is beyond the float range in the design's unit (d2 near 1e308).
     """
+    from scipy.optimize import brentq  # here, not at import: scipy.optimize takes ~0.3 s to import
+
     require_design(design)
     if design.r2 == 0.0:
         raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")

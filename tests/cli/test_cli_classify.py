@@ -114,12 +114,14 @@ def test_console_script_entry_point():
     assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.strip().startswith("cuspidal: error:")
 
 
-def test_classify_does_not_import_planning():
-    """The command a batch user runs starts without OMPL, CasADi and the rest of planning."""
-    code = ("import sys; from cuspidal.cli import main; main(['classify', '--d3', '2', '--d4', '1.5', '--r2', '1']); "
-            "sys.exit(int(any(m == 'planning' or m.startswith('planning.') for m in sys.modules)))")
+def test_classify_batch_starts_without_planning_or_scipy_optimize(tmp_path):
+    """The command a batch user runs imports neither planning (OMPL, CasADi) nor scipy.optimize (0.3 s)."""
+    f = tmp_path / "designs.csv"
+    f.write_text("d2,d3,d4,r2\n1,2,1.5,1\n1,0.5,2,0.5\n")
+    code = (f"import sys; from cuspidal.cli import main; main(['classify', '--csv', {str(f)!r}, '--json']); "
+            "sys.exit(int(any(m.split('.')[0] == 'planning' or m == 'scipy.optimize' for m in sys.modules)))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
-    assert r.returncode == 0, r.stderr
+    assert r.returncode == 0 and r.stdout.count("\n") == 2, r.stderr
 
 
 def test_readable_summary_on_a_surface(capsys):
