@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -80,14 +81,19 @@ def _check_command(csv: Path, expected_lines: int) -> None:
         raise SystemExit(f"{len(bad)} rows without a classification, the first: row {bad[0] + 1}")
 
 
-def _time_command(csv: Path) -> float:
-    """Wall time of ``cuspidal classify --csv csv --json > /dev/null``."""
+def _time_command(csv: Path) -> tuple[float, float]:
+    """(wall, CPU) seconds of ``cuspidal classify --csv csv --json > /dev/null``.
+
+    The CPU time (user + system, all threads) says less about other processes' load than the wall time.
+    """
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run(_command(csv), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, check=False)
     wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
         raise SystemExit(f"command failed (status {proc.returncode}): {proc.stderr.decode(errors='replace')}")
-    return wall
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def command(args: argparse.Namespace) -> int:
@@ -104,22 +110,24 @@ def command(args: argparse.Namespace) -> int:
         one.write_text("d2,d3,d4,r2\n1,2,1.5,1\n")
         print(f"cpus: {os.cpu_count()}  designs: {n}  load average before: {os.getloadavg()[0]:.2f}")
         _check_command(csv, n)
-        start = statistics.median(_time_command(one) for _ in range(args.repeat))
-        walls = [_time_command(csv) for _ in range(args.repeat)]
-    wall = statistics.median(walls)
+        start = statistics.median(_time_command(one)[0] for _ in range(args.repeat))
+        runs = [_time_command(csv) for _ in range(args.repeat)]
+    wall = statistics.median(w for w, _ in runs)
+    cpu = statistics.median(c for _, c in runs)
     print(f"command  cuspidal classify --csv FILE --json > /dev/null: median {wall:.3f} s  ->  "
-          f"{n / wall:,.0f} designs/s end to end (runs: {', '.join(f'{w:.2f}' for w in walls)} s; "
-          f"start-up, one design: {start:.2f} s)")
+          f"{n / wall:,.0f} designs/s end to end (runs: {', '.join(f'{w:.2f}' for w, _ in runs)} s; "
+          f"{cpu:.2f} CPU-s; start-up, one design: {start:.2f} s)")
     classify_records(d2[:100], d3[:100], d4[:100], r2[:100])  # warm-up
-    times = []
+    times, cpus = [], []
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         records = classify_records(d2, d3, d4, r2)
         times.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
     t = statistics.median(times)
     bad = sum("error" in r for r in records)
     print(f"library  classify_records (records with cusp points, no JSON): median {t:.3f} s  ->  "
-          f"{n / t:,.0f} designs/s  ({bad} error records)")
+          f"{n / t:,.0f} designs/s  ({statistics.median(cpus):.2f} CPU-s; {bad} error records)")
     return 0
 
 
