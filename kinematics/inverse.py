@@ -32,21 +32,23 @@ import numpy as np
 from ._arrays import as_triples
 from .design import Design, require_design
 from .angles import wrap_angle
-from .errors import DegenerateDesignError, UnreachablePointError
+from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError, UnreachablePointError
 from .forward import forward_kinematics
 from .jacobian import jacobian
 
 __all__ = [
     "IKSolutions",
     "ik_coefficients",
-    "ik_residual",
     "inverse_kinematics",
     "solve_point",
     "TOL_FK",
+    "MAX_IK_RATIO",
     "TOL_ROOT_MERGE",
 ]
 
-#: A solution is kept only if |FK(q) - p| <= TOL_FK * reach (issue 2: 1e-9 relative).
+#: Largest d3/d2, d4/d2, |r2|/d2 for which the IK polynomial's coefficients (~ lengths^4) fit in float64.
+MAX_IK_RATIO = 1e70
+#: A solution is kept only if |FK(q) - p| <= TOL_FK * reach (1e-9 relative).
 TOL_FK = 1e-9
 #: Roots of f closer than this (rad) are one solution of higher multiplicity.
 TOL_ROOT_MERGE = 1e-9
@@ -110,14 +112,6 @@ def _newton(c: np.ndarray, t: np.ndarray, order: int) -> np.ndarray:
         step = np.where(np.abs(den) > 1e-300, num / np.where(den == 0, 1.0, den), 0.0)
         t = t - np.clip(step, -0.1, 0.1)
     return t
-
-
-def ik_residual(design: Design, point: object, theta3: object) -> np.ndarray:
-    """f(theta3) for the point (for tests and diagnostics); shape broadcast of both."""
-    require_design(design)
-    p = as_triples("point", point)
-    c = ik_coefficients(design, np.sum(p**2, axis=-1), p[..., 2])
-    return _f(c[..., None, :] if np.ndim(theta3) > np.ndim(c) - 1 else c, np.asarray(theta3, dtype=float))
 
 
 @dataclass(frozen=True)
@@ -206,6 +200,11 @@ def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> n
 def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     """Every IK solution of each point.
 
+    The solutions are computed for the normalised design (d2 = 1) and the point divided by d2:
+    the angles do not depend on the scale, and no square of a length overflows. A point farther
+    from the origin than the reach (however far, even where its squared norm would overflow)
+    has no solution.
+
     Parameters
     ----------
     design : Design
@@ -214,11 +213,38 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     Returns
     -------
     IKSolutions
+
+    Raises
+    ------
+    InvalidDesignError if a length exceeds ``MAX_IK_RATIO`` times d2 (the polynomial's
+    coefficients, of degree 4 in the lengths, would overflow float64).
     """
     require_design(design)
     p = as_triples("point", point)
     batch = p.shape[:-1]
-    p = p.reshape(-1, 3)
+    d2 = design.d2
+    norm = design.normalized()
+    if max(norm.d3, norm.d4, abs(norm.r2)) > MAX_IK_RATIO:
+        raise InvalidDesignError(f"inverse kinematics needs d3/d2, d4/d2 and |r2|/d2 <= {MAX_IK_RATIO:g} (float64), "
+                                 f"got {design}")
+    with np.errstate(over="ignore"):
+        p = p.reshape(-1, 3) / d2
+    # beyond the reach in one coordinate: unreachable, and kept out of the arithmetic (no overflow)
+    near = np.max(np.abs(p), axis=-1, initial=0.0) <= norm.reach * (1 + 1e-9)
+    q = np.full(p.shape[:1] + (4, 3), np.nan)
+    mult = np.zeros(p.shape[:1] + (4,), dtype=int)
+    continuum = np.zeros(p.shape[:1], dtype=bool)
+    if np.any(near):
+        sol = _solve(norm, p[near])
+        q[near], mult[near], continuum[near] = sol.q, sol.multiplicity, sol.continuum
+    count = np.count_nonzero(mult, axis=-1)
+    return IKSolutions(q=q.reshape(batch + (4, 3)), multiplicity=mult.reshape(batch + (4,)),
+                       count=count.reshape(batch), continuum=continuum.reshape(batch))
+
+
+def _solve(design: Design, p: np.ndarray) -> IKSolutions:
+    """IK of points p (n, 3) for the normalised design (:func:`inverse_kinematics`), flat arrays."""
+    batch = p.shape[:-1]
     n = p.shape[0]
     d2, d3, d4, r2 = design.lengths
     x, y, z = p[:, 0], p[:, 1], p[:, 2]
@@ -323,7 +349,7 @@ def solve_point(design: Design, point: object) -> np.ndarray:
     require_design(design)
     p = as_triples("point", point)
     if p.shape != (3,):
-        raise ValueError(f"point must have shape (3,), got {p.shape}")
+        raise InvalidInputError(f"point must have shape (3,), got {p.shape}")
     sol = inverse_kinematics(design, p)
     if sol.count == 0:
         raise UnreachablePointError(f"point {p.tolist()} is not reachable by {design}")

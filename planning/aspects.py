@@ -62,10 +62,12 @@ from scipy.sparse.csgraph import connected_components
 from kinematics import Design, det_jacobian
 from kinematics._arrays import as_triples
 from kinematics.design import require_design
-from kinematics.errors import DegenerateDesignError, InvalidInputError
+from kinematics.errors import DegenerateDesignError
 from kinematics.angles import wrap_angle
+from kinematics.det_form import derivative_bound, rounding_allowance
+from kinematics.validation import as_integer
 
-from .certify import _rounding_allowance, certify_segments, derivative_bound
+from .certify import certify_segments
 
 __all__ = ["AspectMap", "label_aspects", "DEFAULT_RESOLUTION"]
 
@@ -173,7 +175,7 @@ def _label(design: Design, n: int) -> AspectMap:
     q = np.stack([np.zeros_like(T2), T2, T3], axis=-1)
     D = det_jacobian(design, q)
     S = np.sign(D).astype(int)
-    tol = _rounding_allowance(design, np.pi)
+    tol = rounding_allowance(design, np.pi)
     B = [float(derivative_bound(design, [h, 0.0])) / 8 + tol, float(derivative_bound(design, [0.0, h])) / 8 + tol]
     safe = (S != 0) & (S * D > max(B))
     lab_pos, n_pos = ndimage.label(safe & (S > 0))
@@ -271,6 +273,4 @@ def label_aspects(design: Design, resolution: int = DEFAULT_RESOLUTION) -> Aspec
     require_design(design)
     if design.r2 == 0.0:
         raise DegenerateDesignError("r2 = 0 is a non-generic design: aspects are not defined generically")
-    if isinstance(resolution, bool) or not isinstance(resolution, (int, np.integer)) or resolution < 16:
-        raise InvalidInputError(f"resolution must be an integer >= 16, got {resolution!r}")
-    return _label(design, int(resolution))
+    return _label(design, as_integer("resolution", resolution, minimum=16))

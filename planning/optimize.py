@@ -16,7 +16,7 @@ energy to keep the waypoints evenly spaced.
 
 The last constraint is the step bound that makes the result certifiable:
 ``C2 = sum_j A_j |k_j|^2`` bounds the second derivative of det along a unit
-step (:mod:`planning.certify`), so on the segment (q_k, q_{k+1}) the
+step (:mod:`kinematics.det_form`), so on the segment (q_k, q_{k+1}) the
 interpolation bound (LB) gives ``s det >= min(f_k, f_{k+1}) - C2 |dq|^2 / 8 >=
 (1 - rho) min(f_k, f_{k+1}) > 0``: every successful result passes
 :func:`planning.certify.certify_path` without bisection. The bound is local,
@@ -52,10 +52,10 @@ import numpy as np
 
 from kinematics import Design, det_jacobian
 from kinematics.design import require_design
+from kinematics.det_form import det_from_trig, second_derivative_constant
 from kinematics.errors import InvalidInputError
 
-from .certify import as_path, det_terms
-from .paths import MAX_STEP, densify, path_length, resample
+from .paths import MAX_STEP, as_path, densify, path_length, resample
 
 __all__ = ["OptimizationResult", "optimize_path", "OBJECTIVES"]
 
@@ -105,11 +105,6 @@ class OptimizationResult:
 RHO = 0.81
 
 
-def _c2(design: Design) -> float:
-    amp, freq, _ = det_terms(design)
-    return float(amp @ np.sum(freq**2, axis=1)) * (1 + 1e-12)
-
-
 @functools.lru_cache(maxsize=64)
 def _problem(n: int, objective: str, max_iter: int, time_limit: float):
     """CasADi function (Y0, t0, Xref, qa, qb, prm) -> (X, t) for N = n.
@@ -128,8 +123,7 @@ def _problem(n: int, objective: str, max_iter: int, time_limit: float):
     X = Xref + xs * Y
     opti.subject_to((X[0, :] - qa) / xs == 0)
     opti.subject_to((X[n - 1, :] - qb) / xs == 0)
-    c2, c3, s3 = ca.cos(X[:, 1]), ca.cos(X[:, 2]), ca.sin(X[:, 2])
-    f = s * d4 * (d3 + c3 * d4) * (s3 * d2 + c2 * (s3 * d3 - c3 * r2)) / eps  # s det / eps, (n, 1)
+    f = s * det_from_trig(d2, d3, d4, r2, ca.cos(X[:, 1]), ca.cos(X[:, 2]), ca.sin(X[:, 2])) / eps  # (n, 1)
     dX = X[1:, :] - X[:-1, :]
     step2 = ca.sum2(dX**2)
     opti.subject_to(step2 / dmax**2 <= 1)
@@ -160,7 +154,7 @@ def _signed_det(design: Design, s: int, path: np.ndarray) -> np.ndarray:
 def _allowed_step(design: Design, s: int, path: np.ndarray, cap: float) -> np.ndarray:
     """h = min(cap, sqrt(8 rho f / C2)) at each point (0 where f <= 0)."""
     f = np.maximum(_signed_det(design, s, path), 0.0)
-    return np.minimum(cap, np.sqrt(8 * RHO * f / _c2(design)))
+    return np.minimum(cap, np.sqrt(8 * RHO * f / second_derivative_constant(design)))
 
 
 def _metric_resample(design: Design, s: int, dense: np.ndarray, n: int, cap: float) -> np.ndarray:
@@ -246,7 +240,7 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     tref = max(1.0, float(np.min(sd0)) / e)
     xs = max(L0 / (n - 1), 1e-12)
     # the step cap is imposed 1e-5 below max_step so that IPOPT's constraint tolerance cannot exceed it
-    prm = np.array([*design.lengths, s, e, step * (1 - 1e-5), lscale, tref, _c2(design), xs])
+    prm = np.array([*design.lengths, s, e, step * (1 - 1e-5), lscale, tref, second_derivative_constant(design), xs])
     t0 = 0.0 if objective == "length" else 1.0
     t_wall = time.perf_counter()
     X, t = fn(np.zeros_like(init), t0, init, start[None, :], goal[None, :], prm)
@@ -260,7 +254,7 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     steps2 = np.sum(np.diff(X, axis=0) ** 2, axis=1)
     feasible = bool(np.all(np.isfinite(X)) and float(np.min(sd[1:-1], initial=np.inf)) >= e * (1 - 1e-6)
                     and float(np.max(steps2)) <= step**2
-                    and np.all(_c2(design) * steps2 / 8 < np.minimum(sd[:-1], sd[1:])))
+                    and np.all(second_derivative_constant(design) * steps2 / 8 < np.minimum(sd[:-1], sd[1:])))
     success = bool(st.get("success", False)) and feasible
     if not success:
         log.debug("optimize_path: IPOPT %s, feasible=%s", status, feasible)

@@ -12,14 +12,27 @@ import numpy as np
 
 from kinematics.errors import InvalidInputError
 from kinematics.angles import wrap_angle
+from kinematics.validation import as_integer, as_real
 
-from .certify import as_path
 
 __all__ = ["MAX_STEP", "as_path", "densify", "resample", "unwrap_short", "path_length", "theta1_along",
            "as_configuration"]
 
 #: Largest step between consecutive waypoints of every path this package returns (rad).
 MAX_STEP = 0.1
+
+
+def as_path(path: object, name: str = "path") -> np.ndarray:
+    """Validate a path: finite float array of shape (k, 3), k >= 2 (rad)."""
+    try:
+        p = np.asarray(path, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be an array of numbers of shape (k, 3)") from None
+    if p.ndim != 2 or p.shape[1] != 3 or p.shape[0] < 2:
+        raise InvalidInputError(f"{name} must have shape (k, 3) with k >= 2, got {p.shape}")
+    if not np.all(np.isfinite(p)):
+        raise InvalidInputError(f"{name} must hold finite values only")
+    return p
 
 
 def as_configuration(name: str, value: object) -> np.ndarray:
@@ -61,8 +74,7 @@ def densify(path: np.ndarray, max_step: float = MAX_STEP) -> np.ndarray:
 
     The polyline (and so the motion) is unchanged; existing waypoints are kept.
     """
-    if not max_step > 0:
-        raise InvalidInputError(f"max_step must be > 0, got {max_step!r}")
+    max_step = as_real("max_step", max_step, positive=True)
     steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
     pieces = np.maximum(1, np.ceil(steps / max_step * (1 + 1e-12)).astype(int))
     out = [path[:1]]
@@ -76,8 +88,7 @@ def densify(path: np.ndarray, max_step: float = MAX_STEP) -> np.ndarray:
 
 def resample(path: np.ndarray, n: int) -> np.ndarray:
     """n points equally spaced in arc length along the polyline (ends kept exactly)."""
-    if n < 2:
-        raise InvalidInputError(f"n must be >= 2, got {n}")
+    n = as_integer("n", n, minimum=2)
     steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(steps)])
     if s[-1] == 0.0:

@@ -9,27 +9,35 @@ of 0.3 times the smaller |det| of its two ends, the path optimised with the
 chosen objective and certified; the first certified one is returned. Without
 a point, the oracle's witness (found near a cusp) supplies the point and the
 two solutions, and its planner path is re-optimised with the objective.
+
+The computation runs on the normalised design (:mod:`planning.scale`): the
+point and det(J) values are in the design's unit (None where float64 cannot
+hold a det value).
 """
 
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from kinematics import Design, det_jacobian, solve_point
-from kinematics.design import require_design
-from kinematics.errors import InvalidInputError
+from kinematics._arrays import as_triples
 from kinematics.angles import wrap_angle
+from kinematics.design import require_design
+from kinematics.errors import InvalidInputError, UnreachablePointError
+from kinematics.validation import as_choice, as_integer, as_real
 
 from .aspects import label_aspects
 from .certify import Certificate, certify_path
 from .exact import snap
 from .optimize import OBJECTIVES, OptimizationResult, optimize_path
 from .oracle import OracleBudget, cuspidality_oracle
-from .paths import MAX_STEP, as_configuration
-from .search import SearchResult, search_path
+from .paths import MAX_STEP
+from .scale import normalize, scale_det
+from .search import PLANNERS, SearchResult, search_path
+from .witness import Witness
 
 __all__ = ["PostureChange", "posture_change"]
 
@@ -42,12 +50,16 @@ class PostureChange:
 
     success : bool, a certified nonsingular posture change was found
     reason : str
-    design : Design; point : ndarray (3,) or None; objective : str
+    design : Design (as given); point : ndarray (3,) or None, design unit; objective : str
     start, goal : ndarray (3,) or None, the two IK solutions joined
     path : ndarray (k, 3) or None, the final (optimised if that succeeded) path, rad
-    search : SearchResult or None; optimization : OptimizationResult or None
-    certificate : Certificate or None, of ``path``
+    search, optimization and certificate are those of the normalised design (:mod:`planning.scale`;
+    ``as_dict`` gives their det(J) values in the design's unit)
+    search : SearchResult or None, the OMPL search that found the path (None when the oracle's
+        witness supplied it); optimization : OptimizationResult or None
+    certificate : Certificate or None, of ``path`` (for the normalised design)
     candidates : int, same-sign pairs considered
+    witness : Witness or None, the oracle's witness when no point was given
     """
 
     success: bool
@@ -62,11 +74,14 @@ class PostureChange:
     optimization: OptimizationResult | None = None
     certificate: Certificate | None = None
     candidates: int = 0
+    witness: Witness | None = None
 
     def as_dict(self) -> dict:
         """JSON object of ``cuspidal posture-change --json``."""
         def vec(a):
             return None if a is None else [float(x) for x in a]
+
+        k = self.design.d2  # search, optimisation and certificate are of the normalised design
 
         out = {
             "design": self.design.as_dict(),
@@ -83,43 +98,52 @@ class PostureChange:
             "statistics": {"candidates": self.candidates},
         }
         if self.path is not None:
-            d = det_jacobian(self.design, self.path)
+            d = det_jacobian(self.design.normalized(), self.path)  # scaled back by d2^3 (planning.scale)
             out["det_sign"] = int(np.sign(d[0]))
-            out["min_abs_det"] = float(np.min(np.abs(d)))
+            out["min_abs_det"] = scale_det(float(np.min(np.abs(d))), k)
             steps = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
             out["statistics"].update({"waypoints": int(len(self.path)), "length": float(steps.sum()),
                                       "max_step": float(steps.max())})
         if self.search is not None:
             out["statistics"]["search"] = {"status": self.search.status, "planner": self.search.planner,
                                            "planning_time": self.search.planning_time,
-                                           "iterations": self.search.iterations, "margin": self.search.margin}
+                                           "iterations": self.search.iterations,
+                                           "margin": scale_det(self.search.margin, k)}
+        if self.witness is not None:
+            out["statistics"]["witness"] = {"source": self.witness.source, "optimized": self.witness.optimized}
         if self.optimization is not None:
             o = self.optimization
             out["statistics"]["optimization"] = {
                 "success": o.success, "status": o.status, "iterations": o.iterations, "solve_time": o.solve_time,
-                "n_waypoints": o.n_waypoints, "eps": o.eps, "initial_length": o.initial_length,
-                "length": o.length, "min_signed_det": o.min_signed_det}
+                "n_waypoints": o.n_waypoints, "eps": scale_det(o.eps, k), "initial_length": o.initial_length,
+                "length": o.length, "min_signed_det": scale_det(o.min_signed_det, k)}
         if self.certificate is not None:
             out["statistics"]["certificate"] = {
                 "reason": self.certificate.reason,
-                "min_abs_det_lower_bound": self.certificate.min_abs_det_lower_bound,
+                "min_abs_det_lower_bound": scale_det(self.certificate.min_abs_det_lower_bound, k),
                 "segments": self.certificate.segments}
         return out
 
 
-def _finish(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, r: SearchResult, objective: str,
-            n_waypoints: int | None, candidates: int) -> PostureChange | None:
-    o = optimize_path(design, r.path, objective=objective, n_waypoints=n_waypoints)
+def _finish(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, objective: str,
+            n_waypoints: int | None, candidates: int, search: SearchResult | None = None,
+            witness: Witness | None = None) -> PostureChange | None:
+    """Optimise ``path`` (from a to b) and certify it (else the path itself); a PostureChange or None.
+
+    ``design`` is the normalised design; the PostureChange reports the design as given.
+    """
+    given = dict(search=search, witness=witness, candidates=candidates)
+    o = optimize_path(design, path, objective=objective, n_waypoints=n_waypoints)
     if o.success:
         c = certify_path(design, o.path, point=point, max_step=MAX_STEP)
         if c.certified:
             return PostureChange(True, f"certified ({objective}-optimised): {c.reason}", design, point, objective,
-                                 a, b, o.path, r, o, c, candidates)
+                                 a, b, o.path, optimization=o, certificate=c, **given)
         log.info("optimised path not certified: %s", c.reason)
-    c = certify_path(design, r.path, point=point, max_step=MAX_STEP)
+    c = certify_path(design, path, point=point, max_step=MAX_STEP)
     if c.certified:
         return PostureChange(True, f"certified (planner path; optimisation: {o.status}): {c.reason}", design, point,
-                             objective, a, b, r.path, r, o, c, candidates)
+                             objective, a, b, path, optimization=o, certificate=c, **given)
     return None
 
 
@@ -142,27 +166,50 @@ def posture_change(design: Design, point: object = None, *, objective: str = "le
 
     Raises
     ------
-    UnreachablePointError if the point is outside the workspace; InvalidInputError for bad arguments.
+    UnreachablePointError if the point is outside the workspace (however far); InvalidInputError for
+    bad arguments; InvalidDesignError for length ratios outside :data:`planning.scale.MAX_LENGTH_RATIO`.
     """
     require_design(design)
-    if objective not in OBJECTIVES:
-        raise InvalidInputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
-    if point is None:
-        res = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=time_limit, optimize=False))
-        if res.witness is None:
-            return PostureChange(False, f"the oracle found no witness ({res.verdict}): "
-                                 f"{res.evidence.get('reason', '')}", design, None, objective)
-        w = res.witness
-        r = SearchResult(True, "EXACT_SOLUTION", w.source, w.path, res.timings.get("witness_search", 0.0), w.det_sign,
-                         0.0, "RRTConnect", seed, 0, 0.0)
-        done = _finish(design, w.point, w.start, w.goal, r, objective, n_waypoints, 1)
-        if done is None:  # the witness itself is certified: keep it
-            return PostureChange(True, f"certified witness: {w.certificate.reason}", design, w.point, objective,
-                                 w.start, w.goal, w.path, r, None, w.certificate, 1)
-        return done
-    p = as_configuration("point", point)
+    objective = as_choice("objective", objective, OBJECTIVES)
+    seed = as_integer("seed", seed, minimum=0)
+    planner = as_choice("planner", planner, PLANNERS)
+    time_limit = as_real("time_limit", time_limit, positive=True)
+    if n_waypoints is not None:
+        n_waypoints = as_integer("n_waypoints", n_waypoints, minimum=3)
+    p = None if point is None else as_triples("point", point)
+    if p is not None and p.shape != (3,):
+        raise InvalidInputError(f"point must be 3 numbers (x, y, z), got shape {p.shape}")
+    norm, d2 = normalize(design)
+    if p is None:
+        res = _from_witness(norm, objective=objective, seed=seed, time_limit=time_limit, n_waypoints=n_waypoints)
+    else:
+        with np.errstate(over="ignore"):
+            p_norm = p / d2
+        if not np.all(np.isfinite(p_norm)):
+            raise UnreachablePointError(f"point {p.tolist()} is not reachable by {design}")
+        res = _at_point(norm, p_norm, objective=objective, seed=seed, planner=planner, time_limit=time_limit,
+                        n_waypoints=n_waypoints)
+    return replace(res, design=design, point=None if res.point is None else (p if p is not None else res.point * d2))
+
+
+def _from_witness(design: Design, *, objective: str, seed: int, time_limit: float,
+                  n_waypoints: int | None) -> PostureChange:
+    """The oracle's witness (normalised design), re-optimised with the objective."""
+    res = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=time_limit, optimize=False))
+    w = res.witness
+    if w is None:
+        return PostureChange(False, f"the oracle found no witness ({res.verdict}): "
+                             f"{res.evidence.get('reason', '')}", design, None, objective)
+    done = _finish(design, w.point, w.start, w.goal, w.path, objective, n_waypoints, 1, witness=w)
+    if done is None:  # the witness itself is certified: keep it
+        return PostureChange(True, f"certified witness: {w.certificate.reason}", design, w.point, objective,
+                             w.start, w.goal, w.path, certificate=w.certificate, candidates=1, witness=w)
+    return done
+
+
+def _at_point(design: Design, p: np.ndarray, *, objective: str, seed: int, planner: str, time_limit: float,
+              n_waypoints: int | None) -> PostureChange:
+    """Every same-sign pair of IK solutions of p (normalised design), nearest first (module docstring)."""
     Q = solve_point(design, p)
     dets = det_jacobian(design, Q)
     labels = label_aspects(design).aspect_of(Q)
@@ -184,7 +231,7 @@ def posture_change(design: Design, point: object = None, *, objective: str = "le
         r = search_path(design, Q[i], goal, margin=margin, planner=planner, time_limit=time_limit, seed=seed + k)
         last = r
         if r.success:
-            done = _finish(design, p, Q[i], goal, r, objective, n_waypoints, len(pairs))
+            done = _finish(design, p, Q[i], goal, r.path, objective, n_waypoints, len(pairs), search=r)
             if done is not None:
                 return done
     return PostureChange(False, f"no certified path for the {len(pairs)} same-sign pair(s): {last.reason}", design, p,

@@ -20,7 +20,7 @@ resolution, which cannot follow the tiny margins needed near a cusp without
 millions of checks. The search installs its own ``ob.MotionValidator``
 (conservative advancement): on a motion ``q(t) = a + t Delta`` (Delta taken the
 short way round on each SO2 joint), ``|d^2 det/dt^2| <= M2(Delta) = sum_j A_j (k_j . Delta)^2``
-(the trigonometric coefficients of :mod:`planning.certify`). From a state with
+(the trigonometric coefficients of :mod:`kinematics.det_form`). From a state with
 ``s det = f >= margin`` and exact derivative ``f'`` along the motion, Taylor's
 bound ``s det(t + h) >= f + f' h - M2 h^2 / 2`` gives the largest jump h that
 keeps every skipped state at ``s det >= margin / 2``. Steps grow with the
@@ -59,8 +59,8 @@ from kinematics import Design, det_jacobian
 from kinematics.design import require_design
 from kinematics.errors import InvalidInputError
 from kinematics.angles import wrap_angle
+from kinematics.det_form import det_terms, scalar_det, scalar_det_and_gradient
 
-from .certify import det_terms
 from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
 
 __all__ = ["SearchResult", "search_path", "PLANNERS"]
@@ -111,14 +111,10 @@ class SearchResult:
 
 
 def _validity_checker(design: Design, sign: int, margin: float):
-    d2, d3, d4, r2 = design.lengths
-    k = sign * d4
-    cos, sin = math.cos, math.sin
+    det = scalar_det(design)
 
-    def valid(state) -> bool:  # s det(J) >= margin, eq. (1) times d4; returns a Python bool
-        t3 = state[1].value
-        c3, s3 = cos(t3), sin(t3)
-        return k * (d3 + c3 * d4) * (s3 * d2 + cos(state[0].value) * (s3 * d3 - c3 * r2)) >= margin
+    def valid(state) -> bool:  # s det(J) >= margin; returns a Python bool
+        return sign * det(state[0].value, state[1].value) >= margin
 
     return valid
 
@@ -130,15 +126,15 @@ class ConservativeMotionValidator(ob.MotionValidator):
         super().__init__(si)
         amp, freq, _ = det_terms(design)
         self._terms = [(float(A), float(k[0]), float(k[1])) for A, k in zip(amp, freq, strict=True)]
-        d2, d3, d4, r2 = design.lengths
-        self._c = (sign * d4, d2, d3, d4, r2)
+        self._det = scalar_det_and_gradient(design)
+        self._sign = sign
         self._margin = margin
         self._max = max_evaluations
         self.evaluations = 0
 
     def checkMotion(self, s1, s2) -> bool:
-        k, d2, d3, d4, r2 = self._c
-        cos, sin, pi, tau, sqrt = math.cos, math.sin, math.pi, 2 * math.pi, math.sqrt
+        det, sign = self._det, self._sign
+        pi, tau, sqrt = math.pi, 2 * math.pi, math.sqrt
         a2, a3 = s1[0].value, s1[1].value
         D2 = (s2[0].value - a2 + pi) % tau - pi
         D3 = (s2[1].value - a3 + pi) % tau - pi
@@ -146,11 +142,8 @@ class ConservativeMotionValidator(ob.MotionValidator):
         m, half = self._margin, 0.5 * self._margin
         t, n = 0.0, 0
         while True:
-            t2, t3 = a2 + t * D2, a3 + t * D3
-            c2, s2_, c3, s3 = cos(t2), sin(t2), cos(t3), sin(t3)
-            first, w = d3 + c3 * d4, s3 * d3 - c3 * r2
-            second = s3 * d2 + c2 * w
-            f = k * first * second
+            value, g2, g3 = det(a2 + t * D2, a3 + t * D3)
+            f = sign * value
             n += 1
             if f < m or n > self._max:
                 self.evaluations += n
@@ -160,9 +153,7 @@ class ConservativeMotionValidator(ob.MotionValidator):
                 return True
             # exact derivative along the motion, then the largest step with
             # f + f' h - M2 h^2 / 2 >= margin / 2 (Taylor bound, |f''| <= M2)
-            g2 = -first * s2_ * w
-            g3 = -s3 * d4 * second + first * (c3 * d2 + c2 * (c3 * d3 + s3 * r2))
-            fp = k * (g2 * D2 + g3 * D3)
+            fp = sign * (g2 * D2 + g3 * D3)
             slack = f - half
             if M2 > 0.0:
                 h = (fp + sqrt(fp * fp + 2.0 * M2 * slack)) / M2

@@ -8,15 +8,9 @@ from hypothesis import strategies as st
 from kinematics import Design, InvalidInputError, det_jacobian, forward_kinematics, jacobian, solve_point
 from kinematics.singularities import branch_theta3
 from planning.exact import snap
-from planning.certify import (
-    certified_step,
-    certify_path,
-    certify_segments,
-    derivative_bound,
-    det_terms,
-    end_radius,
-    jacobian_lipschitz,
-)
+from kinematics.det_form import certified_step, derivative_bound, det_terms
+from planning.certify import certify_path, certify_segments
+from planning.endpoints import end_radius, jacobian_lipschitz
 
 from tests._designs import designs
 
@@ -65,8 +59,25 @@ def test_certified_segments_are_sign_definite(design, seed):
         sd = s[i] * det_jacobian(design, a[i] + t[:, None] * (b[i] - a[i]))
         assert sd.min() > 0
         assert sd.min() >= cert.lower_bound[i] - 1e-12
-    for i in np.flatnonzero(cert.crossing):
-        assert not cert.certified[i]
+    # completeness for visible crossings: where dense sampling sees the other sign, bisection must find it
+    for i in range(len(a)):
+        sd = s[i] * det_jacobian(design, a[i] + t[:, None] * (b[i] - a[i]))
+        if sd.min() < -1e-9 * det_terms(design)[0].sum():
+            assert cert.crossing[i] and not cert.certified[i]
+
+
+def test_a_segment_whose_ends_straddle_det_zero_is_a_crossing():
+    """Ends of opposite signs: whatever sign is claimed, the segment is refused as a proven crossing."""
+    rng = np.random.default_rng(11)
+    a = rng.uniform(-np.pi, np.pi, (400, 3))
+    b = a + rng.normal(size=(400, 3)) * 0.3
+    da, db = det_jacobian(FIG2A, a), det_jacobian(FIG2A, b)
+    straddle = np.sign(da) * np.sign(db) < 0
+    assert straddle.sum() > 20
+    for s in (1, -1):
+        cert = certify_segments(FIG2A, a[straddle], b[straddle], s)
+        assert np.all(cert.crossing) and not np.any(cert.certified)
+        assert np.all(cert.lower_bound == -np.inf)
 
 
 def _band_crossing_path():

@@ -190,13 +190,13 @@ def test_lens_witness_at_theta2_zero():
     """Just below C2 the same lens forms at theta2 = 0 (S1 beside a singular line): the construction works there."""
     import time
 
-    from planning.oracle import _lens_witness, _new_stats
+    from planning.witness import SearchStats, _lens_witness
 
     design = Design(d3=0.243, d4=float(c2(1.0, 0.243, 1.792)) * (1 - 1e-2), r2=1.792)
     sites = [(c, lens_site(design, c)) for c in find_cusps(design, samples=512)]
     c, site = next((c, s) for c, s in sites if s is not None and s.theta0 == 0.0)
     w = _lens_witness(design, c, site, budget=OracleBudget(optimize=False), deadline=time.perf_counter() + 10,
-                      stats=_new_stats())
+                      stats=SearchStats())
     assert w is not None
     _check_witness(design, w)
 

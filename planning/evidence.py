@@ -1,0 +1,126 @@
+"""Evidence about posture changes from a seeded sample of workspace points.
+
+:func:`sample_evidence` draws configurations uniformly (seeded) on the joint
+torus, takes their points (so every point is reachable, each point drawn with
+the density of the joint-space measure), computes every IK solution of each
+point and the aspect of each solution (:meth:`planning.aspects.AspectMap.aspect_of`).
+A point with two IK solutions in one aspect is the signature of a posture
+change; pairs of solutions with the same sign of det(J) in different aspects
+are what a planner may try to join, and must fail to
+(:func:`gather_evidence`, used by :func:`planning.oracle.cuspidality_oracle`;
+the scenarios draw the same sample).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinematics import Design, det_jacobian, forward_kinematics, inverse_kinematics
+from kinematics.forward import rho_z
+from kinematics.validation import as_integer
+
+from .aspects import AspectMap
+from .budget import OracleBudget
+from .witness import SearchStats, Witness, plan_pair
+
+__all__ = ["AspectEvidence", "gather_evidence", "sample_evidence"]
+
+
+@dataclass(frozen=True)
+class AspectEvidence:
+    """Seeded workspace points and how their IK solutions fall into the aspects (m points).
+
+    points : ndarray (m, 3), design unit; section : ndarray (m, 2), their (rho, z)
+    solutions : ndarray (m,) int, IK counts; q : ndarray (m, 4, 3) rad, the solutions (NaN rows unused)
+    labels : ndarray (m, 4) int, aspect of each solution (0: unresolved or unused)
+    max_per_aspect : ndarray (m,) int, largest number of solutions of one point in one aspect
+    unresolved : int, solutions whose aspect could not be certified (label 0)
+    same_sign_pairs : list of (point i, solution a, solution b), a < b, with the same nonzero sign of
+        det(J) (points with a continuum of solutions excluded)
+    """
+
+    points: np.ndarray
+    section: np.ndarray
+    solutions: np.ndarray
+    q: np.ndarray
+    labels: np.ndarray
+    max_per_aspect: np.ndarray
+    unresolved: int
+    same_sign_pairs: list[tuple[int, int, int]]
+
+    @property
+    def shared(self) -> int:
+        """Points with two IK solutions in one aspect."""
+        return int(np.count_nonzero(self.max_per_aspect > 1))
+
+
+def sample_evidence(design: Design, aspects: AspectMap, n_points: int,
+                    seed: int | np.random.Generator) -> AspectEvidence:
+    """The seeded sample of ``n_points`` points and the aspects of their IK solutions (module docstring).
+
+    ``seed`` is an int >= 0, or a numpy Generator that the sample draws from (and advances).
+    """
+    n_points = as_integer("n_points", n_points, minimum=1)
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(as_integer("seed", seed, minimum=0))
+    points = forward_kinematics(design, rng.uniform(-np.pi, np.pi, size=(n_points, 3)))
+    ik = inverse_kinematics(design, points)
+    counts = ik.count
+    valid = ~np.isnan(ik.q[..., 0])
+    labels = np.zeros(valid.shape, dtype=int)
+    labels[valid] = aspects.aspect_of(ik.q[valid])
+    max_per = np.zeros(n_points, dtype=int)
+    pairs: list[tuple[int, int, int]] = []
+    for i in range(n_points):
+        lab = labels[i, : counts[i]]
+        lab = lab[lab > 0]
+        if lab.size:
+            max_per[i] = int(np.bincount(lab).max())
+        if ik.continuum[i]:
+            continue
+        sg = np.sign(det_jacobian(design, ik.q[i, : counts[i]]))
+        pairs += [(i, a, b) for a in range(counts[i]) for b in range(a + 1, counts[i]) if sg[a] == sg[b] != 0]
+    return AspectEvidence(points=points, section=rho_z(points), solutions=counts, q=ik.q, labels=labels,
+                          max_per_aspect=max_per, unresolved=int(np.count_nonzero(valid & (labels == 0))),
+                          same_sign_pairs=pairs)
+
+
+def gather_evidence(design: Design, aspects: AspectMap, *, seed: int, budget: OracleBudget, deadline: float,
+                    stats: SearchStats) -> tuple[dict, Witness | None]:
+    """The oracle's evidence: :func:`sample_evidence` and planner attempts, as a JSON-ready dict.
+
+    Up to ``budget.planner_attempts`` same-sign pairs that share an aspect (a posture change should
+    exist there) are tried first, then as many seeded ones in different aspects (no path should be
+    found). Returns the dict and the first certified Witness found by an attempt (or None).
+    """
+    rng = np.random.default_rng(seed)
+    ev = sample_evidence(design, aspects, budget.sample_points, rng)
+    out = {
+        "points_examined": int(ev.points.shape[0]),
+        "solutions_examined": int(np.count_nonzero(~np.isnan(ev.q[..., 0]))),
+        "unresolved_solutions": ev.unresolved,
+        "points_with_two_solutions_in_one_aspect": ev.shared,
+        "same_sign_pairs": len(ev.same_sign_pairs),
+        "planner_attempts": 0,
+        "planner_successes": 0,
+    }
+    lab = ev.labels
+    same = [p for p in ev.same_sign_pairs if lab[p[0], p[1]] and lab[p[0], p[1]] == lab[p[0], p[2]]]
+    same_set = set(same)
+    other = [p for p in ev.same_sign_pairs if p not in same_set]
+    k = budget.planner_attempts
+    order = same[:k] + [other[m] for m in rng.permutation(len(other))[:k]]
+    witness = None
+    for j, (i, a, b) in enumerate(order):
+        if time.perf_counter() > deadline:
+            stats.time_limit_reached = True
+            break
+        out["planner_attempts"] += 1
+        w = plan_pair(design, ev.points[i], ev.q[i, a], ev.q[i, b], seed=seed + 1000 + j, budget=budget,
+                      deadline=deadline, range_=None, source=f"sampled point {i}", stats=stats)
+        if w is not None:
+            out["planner_successes"] += 1
+            witness = witness or w
+    return out, witness

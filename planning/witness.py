@@ -1,0 +1,303 @@
+"""Witness search near the cusps: a certified nonsingular posture change, or None.
+
+Where must a nonsingular posture change exist? Near a cusp. At a cusp three
+IK solutions coincide in a configuration ``q_c`` on a singular curve S (S1 or
+S2, :mod:`kinematics.singularities`). Locally the map (theta2, theta3) ->
+(rho, z) is a Whitney cusp: for a point just inside the cusp (between the two
+branches of its image), three IK solutions lie close to ``q_c``; the middle one
+is on one side of S, the two outer ones on the other side, in the same aspect,
+and they are joined by a short path around ``q_c`` that never meets det = 0.
+This holds at every scale below the distance to the next cusp and to the
+other singular curves, so it works for the hard designs too (d4 just above C1,
+where the cusps are a few thousandths apart and the four-solution region is
+tiny), except where a singular line runs beside the cusp (below).
+
+Witness search (:func:`find_witness`), for each cusp of
+:func:`kinematics.cusps.find_cusps` (numeric; the analytic surfaces are not
+used), easiest first (largest gap to the next cusp on its curve):
+
+0. If the cusp lies beside a singular line (next section), the lens
+   construction there; then, or otherwise:
+1. For tau = tau0, tau0 / 3, ... (tau0 = min(0.2, 0.45 gap), rad of theta2),
+   take the two points of S at theta2 = theta2_c +- tau, and the midpoint of
+   their images *in the half cross-section* (rho, z); this chord midpoint lies
+   inside the cusp for small tau (the branches are a t^2 +- b t^3). The
+   point is P = (rho, 0, z).
+2. Compute every IK solution of P; keep the three nearest q_c; the two with the
+   same sign of det(J) are start and goal if :meth:`AspectMap.aspect_of` does
+   not put them in different aspects.
+3. Plan with OMPL (:func:`planning.search.search_path`) with a margin of 0.3
+   times the smaller |det| of the two (the local scale) and a range of three
+   times their distance; certify (:func:`planning.certify.certify_path`, with
+   the point); optimise (:func:`planning.optimize.optimize_path`, length) and
+   keep the optimised path if it certifies too.
+
+Cusps beside a singular line
+----------------------------
+Just below C4 (and at C2, C3) a cusp sits in a thin lens between its
+singular curve and a singular line, where the local scale is the distance to
+the line, not the gap between the cusps; the geometry and the construction
+of the two ends and the path are in :mod:`planning.lens`. Its witness
+(:func:`_lens_witness`) is certified and optimised as in step 3; the start
+defines the point and the goal is snapped onto it (:func:`planning.exact.snap`).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from kinematics import Design, det_jacobian, forward_kinematics, half_section, inverse_kinematics, jacobian
+from kinematics.angles import wrap_angle
+from kinematics.cusps import Cusp
+from kinematics.singularities import branch_theta3
+
+from .aspects import AspectMap
+from .budget import OracleBudget
+from .certify import Certificate, certify_path
+from .exact import snap
+from .lens import LENS_ENDS, LensSite, lens_pair, lens_path, lens_site
+from .optimize import optimize_path
+from .paths import MAX_STEP
+from .search import search_path
+
+__all__ = ["SearchStats", "Witness", "find_witness", "plan_pair"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class SearchStats:
+    """What the witness search (and the evidence's planner attempts) did; mutable, filled as it runs.
+
+    points_tried : points inside a cusp examined; different_aspects : candidate pairs in two aspects
+    searches, search_successes : OMPL searches run and succeeded
+    certification_failures : planner paths that did not certify
+    lens_sites, lens_pairs : cusps beside a singular line tried, and their end pairs
+    time_limit_reached : the budget's time limit stopped the search
+    optimization : {status, success, iterations, n_waypoints} of the last optimisation, or None
+    optimization_time : s, of the last optimisation (a timing: not in :meth:`as_dict`)
+    witness_tau : the scale tau of the witness found inside a cusp, or None
+    """
+
+    points_tried: int = 0
+    different_aspects: int = 0
+    searches: int = 0
+    search_successes: int = 0
+    certification_failures: int = 0
+    lens_sites: int = 0
+    lens_pairs: int = 0
+    time_limit_reached: bool = False
+    optimization: dict | None = None
+    optimization_time: float | None = None
+    witness_tau: float | None = None
+
+    def as_dict(self) -> dict:
+        """JSON-ready (no timings); ``optimization`` and ``witness_tau`` only when set."""
+        out = asdict(self)
+        del out["optimization_time"]
+        for key in ("optimization", "witness_tau"):
+            if out[key] is None:
+                del out[key]
+        return out
+
+
+@dataclass(frozen=True)
+class Witness:
+    """A certified nonsingular posture change.
+
+    point : ndarray (3,), the common point of start and goal (design unit)
+    start, goal : ndarray (3,), two distinct IK solutions of point (rad); path[0] = start,
+        path[-1] = goal modulo 2 pi
+    path : ndarray (k, 3), continuous joint angles (rad), steps <= 0.1
+    det_sign : +1 or -1; min_abs_det : float, smallest |det J| over the waypoints (design unit^3;
+        None where float64 cannot hold it, :func:`planning.scale.scale_det`)
+    certified : bool (always True for a witness returned by the oracle)
+    certificate : Certificate; source : str, how it was found; optimized : bool
+    """
+
+    point: np.ndarray
+    start: np.ndarray
+    goal: np.ndarray
+    path: np.ndarray
+    det_sign: int
+    min_abs_det: float | None
+    certified: bool
+    certificate: Certificate
+    source: str
+    optimized: bool
+
+    def as_dict(self) -> dict:
+        """The witness object of the JSON output."""
+        return {
+            "point": [float(x) for x in self.point],
+            "start": [float(x) for x in self.start],
+            "goal": [float(x) for x in self.goal],
+            "path": [[float(x) for x in row] for row in self.path],
+            "det_sign": int(self.det_sign),
+            "min_abs_det": None if self.min_abs_det is None else float(self.min_abs_det),
+            "certified": bool(self.certified),
+        }
+
+
+def _cusp_gap(cusp: Cusp, cusps: list[Cusp]) -> float:
+    """Distance in theta2 (rad, on the circle) to the nearest other cusp on the same curve."""
+    others = [c.q[1] for c in cusps if c.boundary == cusp.boundary and c is not cusp]
+    if not others:
+        return math.pi
+    return float(np.min(np.abs(wrap_angle(np.array(others) - cusp.q[1]))))
+
+
+def _point_inside(design: Design, cusp: Cusp, tau: float) -> np.ndarray:
+    """P = (rho, 0, z): midpoint in the half-section of the images of S at theta2_c +- tau."""
+    branch = "S1" if cusp.boundary == "WS1" else "S2"
+    t2 = cusp.q[1] + np.array([-tau, tau])
+    q = np.stack([np.zeros(2), t2, branch_theta3(design, t2, branch)], axis=-1)
+    rho, z = half_section(design, q).mean(axis=0)
+    return np.array([rho, 0.0, z])
+
+
+def _lens_witness(design: Design, cusp: Cusp, site: LensSite, *, budget: OracleBudget, deadline: float,
+                  stats: SearchStats) -> Witness | None:
+    """Certified witness for a cusp beside a singular line (module docstring), or None."""
+    d3, d4 = design.d3, design.d4
+    away = -math.copysign(1.0, site.delta)
+    # a configuration of the aspect that holds both ends: beyond S and the line at theta2 = theta0
+    ref = float(np.sign(det_jacobian(design, np.array([0.0, site.theta0, site.t3s + away * abs(site.delta)]))))
+    for xa, xb in LENS_ENDS:
+        if time.perf_counter() > deadline:
+            stats.time_limit_reached = True
+            return None
+        pair = lens_pair(design, site, xa, xb)
+        stats.lens_pairs += 1
+        if pair is None:
+            continue
+        ends = np.stack(pair)
+        A = d3 + d4 * np.cos(ends[:, 2])
+        if not (np.all(A * site.mu > 0) and np.all(np.sign(det_jacobian(design, ends)) == ref)):
+            continue
+        # the start defines the point exactly; the goal (refined onto it) is the better conditioned end
+        smin = np.linalg.svd(jacobian(design, ends), compute_uv=False)[:, -1]
+        start, goal = (ends[0], ends[1]) if smin[0] <= smin[1] else (ends[1], ends[0])
+        goal = snap(design, goal, start)
+        point = forward_kinematics(design, start)
+        path = lens_path(site, start, goal)
+        source = (f"cusp on {cusp.boundary} at theta2={cusp.q[1]:.6g}, beside the singular line "
+                  f"theta3={site.t3s + site.delta:.6g} (lens, ends at A/mu={xa:g}, {xb:g})")
+        w = _certify_and_optimize(design, point, start, goal, path, budget=budget, deadline=deadline,
+                                  source=source, stats=stats)
+        if w is not None:
+            return w
+    return None
+
+
+def _make_witness(design: Design, point: np.ndarray, start: np.ndarray, goal: np.ndarray, path: np.ndarray,
+                  cert: Certificate, source: str, optimized: bool) -> Witness:
+    dets = det_jacobian(design, path)
+    return Witness(point=point, start=start, goal=goal, path=path, det_sign=cert.sign,
+                   min_abs_det=float(np.min(np.abs(dets))), certified=cert.certified, certificate=cert,
+                   source=source, optimized=optimized)
+
+
+def plan_pair(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, *, seed: int, budget: OracleBudget,
+               deadline: float, range_: float | None, source: str, stats: SearchStats) -> Witness | None:
+    """Search, certify and optimise one candidate pair; a certified Witness or None."""
+    b = snap(design, b, a)  # onto the exact point of a: what the certification's end proof needs
+    dets = det_jacobian(design, np.stack([a, b]))
+    margin = 0.3 * float(np.min(np.abs(dets)))
+    remaining = deadline - time.perf_counter()
+    if remaining <= 0 or margin <= 0:
+        return None
+    stats.searches += 1
+    r = search_path(design, a, b, margin=margin, seed=seed, time_limit=remaining,
+                    max_iterations=budget.planner_iterations, range=range_)
+    if not r.success:
+        return None
+    stats.search_successes += 1
+    return _certify_and_optimize(design, point, a, b, r.path, budget=budget, deadline=deadline, source=source,
+                                 stats=stats)
+
+
+def _certify_and_optimize(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, *,
+                          budget: OracleBudget, deadline: float, source: str, stats: SearchStats) -> Witness | None:
+    """Certify ``path`` (from a to b, through the point) and optimise it; a certified Witness or None."""
+    cert = certify_path(design, path, point=point, max_step=MAX_STEP)
+    if not cert.certified:
+        stats.certification_failures += 1
+        log.info("path not certified (%s): %s", source, cert.reason)
+        return None
+    witness = _make_witness(design, point, a, b, path, cert, source, False)
+    if budget.optimize and deadline - time.perf_counter() < budget.optimize_time_limit:
+        stats.optimization = {"status": "skipped: less than optimize_time_limit left", "success": False}
+    elif budget.optimize:
+        o = optimize_path(design, path, objective="length", time_limit=budget.optimize_time_limit)
+        stats.optimization = {"status": o.status, "success": o.success, "iterations": o.iterations,
+                                 "n_waypoints": o.n_waypoints}
+        stats.optimization_time = o.solve_time
+        if o.success:
+            c2 = certify_path(design, o.path, point=point, max_step=MAX_STEP)
+            if c2.certified:
+                witness = _make_witness(design, point, a, b, o.path, c2, source, True)
+            else:
+                log.info("optimised path not certified: %s", c2.reason)
+    return witness
+
+
+def find_witness(design: Design, cusps: list[Cusp], aspects: AspectMap, *, seed: int = 0,
+                 budget: OracleBudget | None = None, deadline: float | None = None,
+                 stats: SearchStats | None = None) -> Witness | None:
+    """Certified witness near one of ``cusps`` (module docstring, steps 1-3), or None."""
+    budget = budget or OracleBudget()
+    deadline = deadline if deadline is not None else time.perf_counter() + budget.time_limit
+    stats = stats if stats is not None else SearchStats()
+    order = sorted(range(len(cusps)), key=lambda i: (-_cusp_gap(cusps[i], cusps), i))
+    attempt = 0
+    lens_tried: set[tuple] = set()
+    for i in order:
+        cusp = cusps[i]
+        site = lens_site(design, cusp)
+        if site is not None and site.key not in lens_tried:
+            # its mirror image (theta2 -> -theta2) has the same site and the mirrored witness
+            lens_tried.add(site.key)
+            stats.lens_sites += 1
+            w = _lens_witness(design, cusp, site, budget=budget, deadline=deadline, stats=stats)
+            if w is not None:
+                return w
+        tau = min(0.2, 0.45 * _cusp_gap(cusp, cusps))
+        for _ in range(budget.tau_levels):
+            if time.perf_counter() > deadline:
+                stats.time_limit_reached = True
+                return None
+            stats.points_tried += 1
+            point = _point_inside(design, cusp, tau)
+            ik = inverse_kinematics(design, point)
+            n = int(ik.count)
+            tau_here, tau = tau, tau / 3
+            if n < 3 or bool(ik.continuum):
+                continue
+            Q = ik.q[:n]
+            dist = np.linalg.norm(wrap_angle(Q[:, 1:] - cusp.q[1:]), axis=1)
+            near = np.argsort(dist)[:3]
+            sg = np.sign(det_jacobian(design, Q[near])).astype(int)
+            major = 1 if np.count_nonzero(sg > 0) >= 2 else -1
+            pair = [int(k) for k in near if np.sign(det_jacobian(design, Q[k])) == major][:2]
+            if len(pair) < 2:
+                continue
+            a, b = Q[pair[0]], Q[pair[1]]
+            la, lb = aspects.aspect_of(np.stack([a, b]))
+            if la and lb and la != lb:
+                stats.different_aspects += 1
+                continue
+            sep = float(np.linalg.norm(wrap_angle(b - a)[1:]))
+            source = f"cusp on {cusp.boundary} at theta2={cusp.q[1]:.6g}, tau={tau_here:.3g}"
+            w = plan_pair(design, point, a, b, seed=seed + attempt, budget=budget, deadline=deadline,
+                           range_=min(1.25, max(3 * sep, 1e-6)), source=source, stats=stats)
+            attempt += 1
+            if w is not None:
+                stats.witness_tau = tau_here
+                return w
+    return None
