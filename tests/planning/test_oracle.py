@@ -12,11 +12,12 @@ from kinematics.cusps import find_cusps
 from kinematics.surfaces import analytic_domain, c2, c4, condition7
 from kinematics.angles import wrap_angle
 from planning.certify import certify_path
-from planning.exact import residual_exact, snap
+from planning.exact import snap
 from planning.lens import lens_pair, lens_site
 from planning.oracle import OracleBudget, cuspidality_oracle
 
 from tests._designs import HARD, random_design
+from tests.planning.test_exact import fk_dh
 
 
 def _sample():
@@ -181,9 +182,14 @@ def test_lens_pair_is_two_solutions_of_one_point_in_one_aspect():
     dets = det_jacobian(design, np.stack([a, b]))
     assert np.sign(dets[0]) == np.sign(dets[1])
     assert np.linalg.norm(wrap_angle(a - b)) > 1e-3
-    # the snapped goal reaches the start's exact point far below float64 rounding
+    # the snapped goal reaches the start's exact point far below float64 rounding (checked with the
+    # independent 80-digit DH-product evaluation, not with planning.exact itself)
     g = snap(design, b, a)
-    assert np.linalg.norm(residual_exact(design, g, a)) < 1e-17 * design.reach
+    fa, _ = fk_dh(design, a)
+    fg, _ = fk_dh(design, g)
+    assert float(max(abs(x - y) for x, y in zip(fa, fg))) < 1e-17 * design.reach
+    fb, _ = fk_dh(design, b)
+    assert max(abs(x - y) for x, y in zip(fa, fg)) < max(abs(x - y) for x, y in zip(fa, fb))
 
 
 def test_lens_witness_at_theta2_zero():
