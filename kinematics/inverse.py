@@ -6,7 +6,7 @@ Eliminating theta1 and theta2 (``rho^2 + z^2 = R``, ``z = -s2 A``,
     W(theta3)^2 + d2^2 z^2 - d2^2 A(theta3)^2 = 0,
     W = (R - d2^2 - d3^2 - d4^2 - r2^2 - 2 d4 (d3 c3 + r2 s3)) / 2,
 
-a trigonometric polynomial of degree 2 (eq. (IK) in ``docs/validation.md``):
+a trigonometric polynomial of degree 2 (eq. (IK), used in ``docs/validation.md``):
 
     f(theta3) = a0 + a1 c3 + b1 s3 + a2 cos(2 theta3) + b2 sin(2 theta3).
 

@@ -8,7 +8,8 @@ has the determinant
 i.e. **d4 times** the right-hand side of the paper's eq. (1): eq. (1) omits the
 constant factor d4 > 0, which changes neither the singular set nor the sign
 of det(J). This is checked against a central finite-difference Jacobian in
-the tests (``tests/test_jacobian.py``).
+the tests (``tests/kinematics/test_forward_jacobian.py``). Its expanded
+trigonometric-polynomial form and the bounds on it are :mod:`kinematics.det_form`.
 """
 
 from __future__ import annotations

@@ -53,7 +53,7 @@ import numpy as np
 from kinematics import Design, det_jacobian
 from kinematics.design import require_design
 from kinematics.det_form import det_from_trig, second_derivative_constant
-from kinematics.errors import InvalidInputError
+from kinematics.validation import as_choice, as_integer, as_optional_real, as_real
 
 from .paths import MAX_STEP, as_path, densify, path_length, resample
 
@@ -198,17 +198,13 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     """
     require_design(design)
     p0 = as_path(path)
-    if objective not in OBJECTIVES:
-        raise InvalidInputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
-    for name, val in (("eps", eps), ("max_step", max_step), ("time_limit", time_limit)):
-        if val is not None and (isinstance(val, bool) or not isinstance(val, (int, float, np.floating))
-                                or not (math.isfinite(val) and val > 0)):
-            raise InvalidInputError(f"{name} must be a finite number > 0, got {val!r}")
-    if n_waypoints is not None and (isinstance(n_waypoints, bool) or not isinstance(n_waypoints, (int, np.integer))
-                                    or n_waypoints < 3):
-        raise InvalidInputError(f"n_waypoints must be an integer >= 3, got {n_waypoints!r}")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise InvalidInputError(f"max_iter must be an integer >= 1, got {max_iter!r}")
+    objective = as_choice("objective", objective, OBJECTIVES)
+    eps = as_optional_real("eps", eps, positive=True)
+    max_step = as_optional_real("max_step", max_step, positive=True)
+    time_limit = as_real("time_limit", time_limit, positive=True)
+    if n_waypoints is not None:
+        n_waypoints = as_integer("n_waypoints", n_waypoints, minimum=3)
+    max_iter = as_integer("max_iter", max_iter, minimum=1)
     s = int(np.sign(det_jacobian(design, p0[0])))
     start, goal = p0[0], p0[-1]
     step = min(float(max_step) if max_step is not None else MAX_STEP, MAX_STEP)

@@ -27,7 +27,7 @@ import numpy as np
 from kinematics import Design
 from kinematics.cusps import find_cusps
 from kinematics.design import require_design
-from kinematics.errors import DegenerateDesignError, InvalidInputError
+from kinematics.errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
 from kinematics.validation import as_integer
 
 from .aspects import label_aspects
@@ -69,6 +69,14 @@ class OracleResult:
         }
 
 
+def _scaled_or_none(p: list[float], d2: float) -> list[float] | None:
+    """A cusp point (rho, z) in the design's unit, or None where float64 cannot hold it (lengths near 1e308)."""
+    try:
+        return scale_point(np.array(p), d2, "cusp point").tolist()
+    except InvalidDesignError:
+        return None
+
+
 def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | None = None) -> OracleResult:
     """Decide empirically whether ``design`` is cuspidal (module docstring).
 
@@ -105,8 +113,7 @@ def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | 
     evidence: dict = {
         "seed": int(seed),
         "cusps": len(cusps),
-        "cusp_points": scale_point(np.array([[c.rho, c.z] for c in cusps]).reshape(-1, 2), d2,
-                                   "cusp points").tolist(),
+        "cusp_points": [_scaled_or_none([c.rho, c.z], d2) for c in cusps],
         "aspects": aspects.as_dict(),
     }
     sample = None

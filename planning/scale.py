@@ -12,13 +12,15 @@ value leaves float64's range (d2 beyond ~1e100 or below ~1e-100) the value is
 reported as None: it exists, but float64 cannot hold it.
 
 What normalisation cannot fix is a design whose *ratios* are extreme. The
-supported range, :data:`MAX_LENGTH_RATIO`: d3/d2 and d4/d2 in [1e-6, 1e6],
-|r2|/d2 <= 1e6 (r2 != 0, any smaller ratio). Evidence (``docs/validation.md``
-is the place for the table; ``tests/planning/test_scale.py`` keeps its ends):
-with d2 = 1 the oracle gives a clear verdict for d3, d4 or r2 = 1e4 and an
-explicit 'inconclusive' at 1e6 (d3) without any floating-point warning; at
+supported range: the largest of d2, d3, d4, |r2| at most :data:`MAX_LENGTH_RATIO`
+(1e6) times the smallest (r2 != 0). Evidence (``tests/planning/test_scale.py``
+keeps the ends of the range): with d2 = 1, the oracle and posture_change
+answer without any floating-point warning for d3, d4 or r2 at 1e-6 and 1e6 and
+for seeded designs spread over the whole range (a clear verdict, or an explicit
+'inconclusive' where the cusps become too thin to certify, e.g. d3 = 1e6); at
 d3 = 1e8 the IK polynomial's coefficients (~ d3^4) lose every digit of the
-point and numpy warns of invalid values; at ratios beyond ~1e77 they overflow.
+point, and at r2 = 1e-300 or d3/d4 = 1e-12 the cusp search divides 0 by 0
+(numpy warns of invalid values); beyond ~1e77 the coefficients overflow.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from kinematics.errors import InvalidDesignError
 
 __all__ = ["MAX_LENGTH_RATIO", "normalize", "scale_det", "scale_point"]
 
-#: Largest supported d3/d2, d4/d2, |r2|/d2 and d2/d3, d2/d4 (module docstring).
+#: Largest supported ratio of two of the lengths d2, d3, d4, |r2| (module docstring).
 MAX_LENGTH_RATIO = 1e6
 
 
@@ -40,17 +42,18 @@ def normalize(design: Design) -> tuple[Design, float]:
 
     Raises
     ------
-    InvalidDesignError if a ratio lies outside the supported range (module docstring).
+    InvalidDesignError if the lengths' ratio lies outside the supported range (module docstring);
+    r2 = 0 is left to the callers (a non-generic design, DegenerateDesignError).
     """
     require_design(design)
     d2, d3, d4, r2 = design.lengths
-    ratios = {"d3/d2": d3 / d2, "d4/d2": d4 / d2, "|r2|/d2": abs(r2) / d2}
-    for name, x in ratios.items():
-        low = 0.0 if name == "|r2|/d2" else 1.0 / MAX_LENGTH_RATIO
-        if not (low <= x <= MAX_LENGTH_RATIO) or (name != "|r2|/d2" and x == 0.0):
-            raise InvalidDesignError(
-                f"{name} = {x:.3g} is outside the range that planning supports in float64: d3/d2 and d4/d2 "
-                f"in [{1 / MAX_LENGTH_RATIO:g}, {MAX_LENGTH_RATIO:g}], |r2|/d2 <= {MAX_LENGTH_RATIO:g}")
+    lengths = [x for x in (d2, d3, d4, abs(r2)) if x != 0.0]
+    with np.errstate(over="ignore"):
+        ratio = max(lengths) / min(lengths)
+    if not ratio <= MAX_LENGTH_RATIO * (1 + 1e-9):  # 1e3 / 1e-3 rounds above 1e6
+        raise InvalidDesignError(
+            f"the lengths d2, d3, d4, |r2| span a ratio of {ratio:.3g}: planning in float64 supports designs whose "
+            f"largest length is at most {MAX_LENGTH_RATIO:g} times the smallest")
     return design.normalized(), d2
 
 

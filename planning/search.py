@@ -33,8 +33,8 @@ waypoints.
 Reproducibility. ``ompl.util.RNG.setSeed(seed)`` is called before any OMPL
 object of the search is created, so that the planner's and sampler's RNGs
 are seeded from it (re-seeding inside one process resets the seed generator,
-see ``shared/notes/ompl.md``). The planner stops at ``max_iterations`` planner
-iterations (or at the first exact solution, for RRTConnect and RRT), with
+OMPL's documented behaviour of ``RNG::setSeed``). The planner stops at
+``max_iterations`` planner iterations (or at the first exact solution, for RRTConnect and RRT), with
 ``time_limit`` only as a safety net: the same seed gives the same path as
 long as the time limit is not what stopped the search. The OMPL path is
 shortened by a fixed number of ``reduceVertices`` steps (deterministic too).
@@ -57,9 +57,9 @@ from ompl import util as ou
 
 from kinematics import Design, det_jacobian
 from kinematics.design import require_design
-from kinematics.errors import InvalidInputError
 from kinematics.angles import wrap_angle
 from kinematics.det_form import det_terms, scalar_det, scalar_det_and_gradient
+from kinematics.validation import as_choice, as_integer, as_optional_real, as_real
 
 from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
 
@@ -202,22 +202,14 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     require_design(design)
     q0 = as_configuration("start", start)
     q1 = as_configuration("goal", goal)
-    for name, val in (("margin", margin), ("time_limit", time_limit), ("max_step", max_step)):
-        if isinstance(val, bool) or not isinstance(val, (int, float, np.floating)) or not (
-                math.isfinite(val) and val > 0):
-            raise InvalidInputError(f"{name} must be a finite number > 0, got {val!r}")
-    if planner not in PLANNERS:
-        raise InvalidInputError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)) or max_iterations < 1:
-        raise InvalidInputError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
-    if range is not None and (isinstance(range, bool) or not isinstance(range, (int, float, np.floating))
-                              or not (math.isfinite(range) and range > 0)):
-        raise InvalidInputError(f"range must be a finite number > 0 or None, got {range!r}")
-    if isinstance(simplify_steps, bool) or not isinstance(simplify_steps, (int, np.integer)) or simplify_steps < 0:
-        raise InvalidInputError(f"simplify_steps must be an integer >= 0, got {simplify_steps!r}")
-    margin = float(margin)
+    margin = as_real("margin", margin, positive=True)
+    time_limit = as_real("time_limit", time_limit, positive=True)
+    max_step = as_real("max_step", max_step, positive=True)
+    planner = as_choice("planner", planner, PLANNERS)
+    seed = as_integer("seed", seed, minimum=0)
+    max_iterations = as_integer("max_iterations", max_iterations, minimum=1)
+    range = as_optional_real("range", range, positive=True)
+    simplify_steps = as_integer("simplify_steps", simplify_steps, minimum=0)
     dets = det_jacobian(design, np.stack([q0, q1]))
     s = int(np.sign(dets[0]))
     common = dict(planning_time=0.0, sign=s, margin=margin, planner=planner, seed=int(seed), iterations=0,

@@ -38,7 +38,8 @@ from kinematics import Design, forward_kinematics, inverse_kinematics
 from kinematics.classification import CUSPIDAL_DOMAINS, Classification, classify
 from kinematics.errors import InvalidDesignError
 from kinematics.singularities import singular_curves
-from planning.aspects import AspectMap, label_aspects
+from planning.aspects import label_aspects
+from planning.evidence import sample_evidence
 from planning.certify import Certificate, certify_path
 from planning.optimize import OptimizationResult
 from planning.oracle import OracleBudget, cuspidality_oracle
@@ -50,7 +51,7 @@ from .analysis import det_along, ik_count_grid, path_length, sign_changes, strai
 from kinematics.angles import wrap_angle
 from .recording import ScenarioRecorder
 
-__all__ = ["Budget", "ScenarioResult", "run_scenario", "pick_point", "aspect_evidence"]
+__all__ = ["Budget", "ScenarioResult", "run_scenario", "pick_point"]
 
 
 @dataclass(frozen=True)
@@ -117,53 +118,6 @@ def pick_point(design: Design, seed: int, n_rho: int = 160) -> np.ndarray:
     z = z1 - grid.pixel * (rows[k] + 0.5)
     phi = float(rng.uniform(-np.pi, np.pi))
     return np.array([rho * np.cos(phi), rho * np.sin(phi), z])
-
-
-@dataclass(frozen=True)
-class AspectEvidence:
-    """Seeded workspace points and how their IK solutions fall into the aspects."""
-
-    points: np.ndarray  # (m, 3)
-    section: np.ndarray  # (m, 2) (rho, z)
-    solutions: np.ndarray  # (m,) IK counts
-    max_per_aspect: np.ndarray  # (m,) largest number of solutions of one point in one aspect
-    unresolved: int  # solutions whose aspect could not be certified (label 0)
-
-
-def aspect_evidence(design: Design, amap: AspectMap, n_points: int, seed: int, n_rho: int = 160) -> AspectEvidence:
-    """Count the IK solutions per aspect of seeded workspace points.
-
-    ``n_points`` points are drawn uniformly among the pixels of the half-section
-    with at least one IK solution (jittered within the pixel, at a random theta1);
-    the few that the jitter pushes out of the workspace are dropped.
-    """
-    grid = ik_count_grid(design, n_rho)
-    rows, cols = np.nonzero(grid.counts > 0)
-    rng = np.random.default_rng(seed)
-    pick = rng.integers(rows.size, size=n_points)
-    jitter = rng.uniform(-0.5, 0.5, size=(n_points, 2))
-    rho0, _, _, z1 = grid.extent
-    rho = rho0 + grid.pixel * (cols[pick] + 0.5 + jitter[:, 0])
-    z = z1 - grid.pixel * (rows[pick] + 0.5 + jitter[:, 1])
-    phi = rng.uniform(-np.pi, np.pi, size=n_points)
-    pts = np.stack([np.abs(rho) * np.cos(phi), np.abs(rho) * np.sin(phi), z], axis=-1)
-    ik = inverse_kinematics(design, pts)
-    keep = ik.count > 0
-    pts, rho, z = pts[keep], rho[keep], z[keep]
-    q, count = ik.q[keep], ik.count[keep]
-    n_points = pts.shape[0]
-    valid = ~np.isnan(q[..., 0])
-    labels = np.zeros(valid.shape, dtype=int)
-    labels[valid] = amap.aspect_of(q[valid])
-    max_per = np.zeros(n_points, dtype=int)
-    for i in range(n_points):
-        lab = labels[i][valid[i]]
-        lab = lab[lab > 0]
-        if lab.size:
-            max_per[i] = int(np.bincount(lab).max())
-    unresolved = int(np.count_nonzero(valid & (labels == 0)))
-    return AspectEvidence(points=pts, section=np.stack([np.abs(rho), z], axis=-1), solutions=count,
-                          max_per_aspect=max_per, unresolved=unresolved)
 
 
 def _zero_crossings(design: Design, path: np.ndarray) -> np.ndarray:
@@ -347,7 +301,7 @@ class _NoPostureChange(_Job):
         if self.oracle.verdict == "cuspidal":
             self.problems.append(f"noncuspidal design (domain {self.cls.analytic_domain}) but the oracle found a "
                                  "witness of a nonsingular posture change")
-        self.evidence = aspect_evidence(self.design, self.amap, self.budget.points, self.seed, self.budget.grid)
+        self.evidence = sample_evidence(self.design, self.amap, self.budget.points, self.seed)
         shared = int(np.count_nonzero(self.evidence.max_per_aspect > 1))
         if shared:
             self.problems.append(f"{shared} sampled points have two IK solutions in one aspect")

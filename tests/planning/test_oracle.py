@@ -98,7 +98,7 @@ def test_time_limit_gives_inconclusive_not_a_wrong_verdict():
 
 
 def test_optimisation_is_skipped_when_its_time_cap_does_not_fit():
-    r = cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), budget=OracleBudget(time_limit=5.0, optimize_time_limit=4.99))
+    r = cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), budget=OracleBudget(time_limit=5.0, optimize_time_limit=5.0))
     assert r.verdict == "cuspidal" and not r.witness.optimized
     assert r.evidence["search"]["optimization"]["status"].startswith("skipped")
     _check_witness(Design(d3=2.0, d4=1.5, r2=1.0), r.witness)
