@@ -6,9 +6,19 @@ Modules (one concept each):
 * :mod:`planning.search`   - search_path: OMPL search with s det(J) >= margin
 * :mod:`planning.optimize` - optimize_path: CasADi/IPOPT optimisation with certifiable steps
 * :mod:`planning.certify`  - certify_path: proof that a path is a nonsingular posture change
-* :mod:`planning.oracle`   - cuspidality_oracle: certified witness or evidence
+* :mod:`planning.endpoints` - the ends are two distinct exact IK solutions (Newton-Kantorovich)
+* :mod:`planning.exact`    - 60-digit FK (mpmath) and snapping a configuration onto a point
+* :mod:`planning.lens`     - the witness construction for cusps beside a singular line
+* :mod:`planning.witness`  - find_witness: certified witness near the cusps
+* :mod:`planning.evidence` - sample_evidence: seeded points and the aspects of their IK solutions
+* :mod:`planning.budget`   - OracleBudget: the limits of one oracle run
+* :mod:`planning.oracle`   - cuspidality_oracle: the verdict, with a witness or evidence
 * :mod:`planning.posture`  - posture_change: plan, optimise, certify for one point
 * :mod:`planning.paths`    - path conventions (continuous angles, steps <= 0.1 rad)
+* :mod:`planning.scale`    - the normalised design and the supported range of length ratios
+* :mod:`planning.parallel` - parallel_map: the one ordered process map
+
+det(J) and its bounds are :mod:`kinematics.det_form`.
 """
 
 from .aspects import AspectMap, label_aspects
