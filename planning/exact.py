@@ -38,10 +38,7 @@ _CTX.dps = DIGITS + 10
 def _fk(lengths: tuple, q: list) -> list:
     """FK (kinematics.forward's closed form) in the context's precision; lengths and q are mpf."""
     d2, d3, d4, r2 = lengths
-    cos, sin = _CTX.cos, _CTX.sin
-    c1, s1 = cos(q[0]), sin(q[0])
-    c2, s2 = cos(q[1]), sin(q[1])
-    c3, s3 = cos(q[2]), sin(q[2])
+    (c1, s1), (c2, s2), (c3, s3) = (_CTX.cos_sin(x) for x in q)
     A = d3 + c3 * d4
     u = d2 + c2 * A
     v = r2 + s3 * d4
