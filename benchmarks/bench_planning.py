@@ -1,4 +1,4 @@
-"""Planning benchmarks (issue 3): witness search + certification, CasADi optimisation, oracle throughput.
+"""Planning benchmarks: witness search + certification, CasADi optimisation, oracle throughput.
 
     python benchmarks/bench_planning.py [--n 40] [--seed 0]
 
@@ -32,7 +32,9 @@ from kinematics.surfaces import analytic_domain, c1, c2, c3, c4, condition7
 from planning.aspects import label_aspects
 from planning.certify import certify_path
 from planning.optimize import optimize_path
-from planning.oracle import OracleBudget, cuspidality_oracle, find_witness
+from planning.budget import OracleBudget
+from planning.oracle import cuspidality_oracle
+from planning.witness import find_witness
 
 
 def _designs(n: int, seed: int) -> list[Design]:

@@ -31,12 +31,14 @@ import math
 import numpy as np
 
 from .design import Design
-from .errors import InvalidInputError
+from .errors import InvalidDesignError, InvalidInputError
 
 __all__ = ["fourier_coefficients", "det_from_trig", "scalar_det", "scalar_det_and_gradient", "det_terms", "derivative_bound", "second_derivative_constant",
            "gradient_constant", "certified_step", "rounding_allowance"]
 
 _UNIT_ROUNDOFF = np.finfo(float).eps / 2
+#: Smallest sum of amplitudes for which the bounds keep their relative accuracy (far above underflow).
+_SMALLEST_SCALE = 1e-200
 #: Relative margin on the bounds (they are sums of a few positive float64 terms).
 _BOUND_MARGIN = 1e-12
 
@@ -127,6 +129,12 @@ def det_terms(design: Design) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     amplitude : ndarray (8,), A_j >= 0, design unit^3
     frequency : ndarray (8, 2), integer k_j = (k2, k3) (as floats)
     phase : ndarray (8,), rad
+
+    Raises
+    ------
+    InvalidDesignError if the amplitudes (products of three lengths) leave float64's range: such a
+    design must be normalised first (:meth:`kinematics.Design.normalized`; the planning entry
+    points do it).
     """
     d2, d3, d4, r2 = design.lengths
     amp, freq, phase = [], [], []
@@ -140,7 +148,12 @@ def det_terms(design: Design) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             amp.append(d4 * R)
             freq.append((0, m))
             phase.append(phi)
-    return np.array(amp), np.array(freq, dtype=float), np.array(phase)
+    amplitude = np.array(amp)
+    total = float(amplitude.sum())
+    if not (np.isfinite(total) and total >= _SMALLEST_SCALE):
+        raise InvalidDesignError(f"det(J) of {design} is out of float64's range (its coefficients sum to {total:.3g}); "
+                                 "use the normalised design (d2 = 1)")
+    return amplitude, np.array(freq, dtype=float), np.array(phase)
 
 
 def derivative_bound(design: Design, delta: object, order: int = 2) -> np.ndarray:

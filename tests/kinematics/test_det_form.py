@@ -76,3 +76,13 @@ def test_certified_step_and_allowance_scale_as_claimed():
     assert certified_step(d, 0.05) == pytest.approx(np.sqrt(8 * 0.05 / second_derivative_constant(d)))
     assert certified_step(d.scaled(2.0), 8 * 0.05) == pytest.approx(certified_step(d, 0.05))
     assert rounding_allowance(d, 10.0) > rounding_allowance(d, 1.0) > 0
+
+
+@pytest.mark.parametrize("k", [1e120, 1e-120])
+def test_a_design_whose_det_leaves_float64_is_refused(k):
+    from kinematics import Design, InvalidDesignError
+
+    d = Design(d3=2.0, d4=1.5, r2=1.0).scaled(k)
+    with pytest.raises(InvalidDesignError):
+        det_terms(d)
+    assert np.all(np.isfinite(det_terms(d.normalized())[0]))
