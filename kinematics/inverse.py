@@ -46,7 +46,8 @@ __all__ = [
     "TOL_ROOT_MERGE",
 ]
 
-#: Largest d3/d2, d4/d2, |r2|/d2 for which the IK polynomial's coefficients (~ lengths^4) fit in float64.
+#: Largest d3/d2, d4/d2, |r2|/d2 (and d2/d3, d2/d4) for which the IK polynomial's coefficients
+#: (~ lengths^4) fit in float64.
 MAX_IK_RATIO = 1e70
 #: A solution is kept only if |FK(q) - p| <= TOL_FK * reach (1e-9 relative).
 TOL_FK = 1e-9
@@ -109,7 +110,9 @@ def _newton(c: np.ndarray, t: np.ndarray, order: int) -> np.ndarray:
     """_NEWTON_STEPS clipped Newton steps on the ``order``-th derivative of f (0: a root, 1: a stationary point)."""
     for _ in range(_NEWTON_STEPS):
         num, den = _f(c, t, order), _f(c, t, order + 1)
-        step = np.where(np.abs(den) > 1e-300, num / np.where(den == 0, 1.0, den), 0.0)
+        flat = ~(np.abs(den) > 1e-300)
+        with np.errstate(over="ignore"):  # a huge step is clipped to 0.1 below
+            step = np.where(flat, 0.0, num / np.where(flat, 1.0, den))
         t = t - np.clip(step, -0.1, 0.1)
     return t
 
@@ -216,17 +219,18 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
 
     Raises
     ------
-    InvalidDesignError if a length exceeds ``MAX_IK_RATIO`` times d2 (the polynomial's
-    coefficients, of degree 4 in the lengths, would overflow float64).
+    InvalidDesignError if d3/d2 or d4/d2 lies outside [1 / MAX_IK_RATIO, MAX_IK_RATIO] or |r2|/d2
+    exceeds MAX_IK_RATIO (the polynomial's coefficients, of degree 4 in the lengths, would
+    overflow or underflow float64).
     """
     require_design(design)
     p = as_triples("point", point)
     batch = p.shape[:-1]
     d2 = design.d2
     norm = design.normalized()
-    if max(norm.d3, norm.d4, abs(norm.r2)) > MAX_IK_RATIO:
-        raise InvalidDesignError(f"inverse kinematics needs d3/d2, d4/d2 and |r2|/d2 <= {MAX_IK_RATIO:g} (float64), "
-                                 f"got {design}")
+    if not (max(norm.d3, norm.d4, abs(norm.r2)) <= MAX_IK_RATIO and min(norm.d3, norm.d4) >= 1 / MAX_IK_RATIO):
+        raise InvalidDesignError(f"inverse kinematics needs d3/d2 and d4/d2 in [{1 / MAX_IK_RATIO:g}, {MAX_IK_RATIO:g}] "
+                                 f"and |r2|/d2 <= {MAX_IK_RATIO:g} (float64), got {design}")
     with np.errstate(over="ignore"):
         p = p.reshape(-1, 3) / d2
     # beyond the reach in one coordinate: unreachable, and kept out of the arithmetic (no overflow)

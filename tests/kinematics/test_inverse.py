@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import ndimage
 from scipy.optimize import least_squares
@@ -164,3 +164,22 @@ def test_iks_count_matches_brute_force(design, rng):
         if len(counts) == 6:
             break
     assert len(counts) == 6
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(min_value=5e-324, max_value=1.7e308), st.floats(min_value=5e-324, max_value=1.7e308),
+       st.floats(min_value=5e-324, max_value=1.7e308), st.floats(allow_nan=False, allow_infinity=False),
+       st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=3, max_size=3))
+def test_any_finite_design_and_point_give_solutions_or_a_toolkit_error(d2, d3, d4, r2, point):
+    """Whatever the magnitudes: a result (no warning) or a CuspidalError, never an overflow or a numpy error."""
+    import warnings
+
+    from kinematics.errors import CuspidalError
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            ik = inverse_kinematics(Design(d2=d2, d3=d3, d4=d4, r2=r2), point)
+        except CuspidalError:
+            return
+    assert int(ik.count) in (0, 1, 2, 3, 4)
