@@ -12,15 +12,20 @@ value leaves float64's range (d2 beyond ~1e100 or below ~1e-100) the value is
 reported as None: it exists, but float64 cannot hold it.
 
 What normalisation cannot fix is a design whose *ratios* are extreme. The
-supported range: the largest of d2, d3, d4, |r2| at most :data:`MAX_LENGTH_RATIO`
-(1e6) times the smallest (r2 != 0). Evidence (``tests/planning/test_scale.py``
-keeps the ends of the range): with d2 = 1, the oracle and posture_change
-answer without any floating-point warning for d3, d4 or r2 at 1e-6 and 1e6 and
-for seeded designs spread over the whole range (a clear verdict, or an explicit
-'inconclusive' where the cusps become too thin to certify, e.g. d3 = 1e6); at
-d3 = 1e8 the IK polynomial's coefficients (~ d3^4) lose every digit of the
-point, and at r2 = 1e-300 or d3/d4 = 1e-12 the cusp search divides 0 by 0
-(numpy warns of invalid values); beyond ~1e77 the coefficients overflow.
+supported range (:data:`RATIO_RANGES`, :data:`MAX_LENGTH_RATIO`): d3/d2 and
+|r2|/d2 in [1e-6, 1e3], d4/d2 in [1e-6, 1e6], and the largest of d2, d3, d4, |r2|
+at most 1e6 times the smallest. The bounds on d3/d2 and |r2|/d2 are those of the
+classification (``kinematics.design.SUPPORTED_RATIOS``, helper E's evidence):
+beyond 1e3 the sampled cusp search (:func:`kinematics.cusps.find_cusps`, which
+the oracle's 'no cusp' relies on) starts to miss cusps near the separating
+surfaces. The rest is planning's own evidence (``tests/planning/test_scale.py``
+keeps the ends of the range): with d2 = 1, the oracle and posture_change answer
+without any floating-point warning for seeded designs spread over the range (a
+clear verdict, or an explicit 'inconclusive' where the cusps become too thin to
+certify, e.g. d3 = 1e6); at d3 = 1e8 the IK polynomial's coefficients (~ d3^4)
+lose every digit of the point, and at r2 = 1e-300 or d3/d4 = 1e-12 the cusp
+search divides 0 by 0 (numpy warns of invalid values); beyond ~1e77 the
+coefficients overflow.
 """
 
 from __future__ import annotations
@@ -31,10 +36,12 @@ from kinematics import Design
 from kinematics.design import require_design
 from kinematics.errors import InvalidDesignError
 
-__all__ = ["MAX_LENGTH_RATIO", "normalize", "scale_det", "scale_point"]
+__all__ = ["MAX_LENGTH_RATIO", "RATIO_RANGES", "normalize", "scale_det", "scale_point"]
 
 #: Largest supported ratio of two of the lengths d2, d3, d4, |r2| (module docstring).
 MAX_LENGTH_RATIO = 1e6
+#: Supported (low, high) of each ratio to d2 (module docstring; d3 and |r2| as the classification's).
+RATIO_RANGES = {"d3/d2": (1e-6, 1e3), "d4/d2": (1e-6, 1e6), "|r2|/d2": (1e-6, 1e3)}
 
 
 def normalize(design: Design) -> tuple[Design, float]:
@@ -47,10 +54,16 @@ def normalize(design: Design) -> tuple[Design, float]:
     """
     require_design(design)
     d2, d3, d4, r2 = design.lengths
+    slack = 1 + 1e-9  # 1e3 / 1e-3 rounds above 1e6
+    for (name, (low, high)), x in zip(RATIO_RANGES.items(), (d3, d4, abs(r2))):
+        ratio = x / d2  # beyond float64: inf or 0.0, out of range
+        if x != 0.0 and not low / slack <= ratio <= high * slack:
+            raise InvalidDesignError(f"{name} = {ratio:.3g} is outside the range [{low:g}, {high:g}] that planning "
+                                     "supports in float64 (the lengths may have any common scale)")
     lengths = [x for x in (d2, d3, d4, abs(r2)) if x != 0.0]
     with np.errstate(over="ignore"):
         ratio = max(lengths) / min(lengths)
-    if not ratio <= MAX_LENGTH_RATIO * (1 + 1e-9):  # 1e3 / 1e-3 rounds above 1e6
+    if not ratio <= MAX_LENGTH_RATIO * slack:
         raise InvalidDesignError(
             f"the lengths d2, d3, d4, |r2| span a ratio of {ratio:.3g}: planning in float64 supports designs whose "
             f"largest length is at most {MAX_LENGTH_RATIO:g} times the smallest")

@@ -50,7 +50,8 @@ def test_all_four_lengths_at_1e308():
 
 @pytest.mark.parametrize("lengths", [dict(d3=1e308, d4=1.5, r2=1.0), dict(d3=2.0, d4=1e-308, r2=1.0),
                                      dict(d3=2.0, d4=1.5, r2=1e-300), dict(d3=1e-6, d4=1e6, r2=1e6),
-                                     dict(d2=1e-300, d3=1e300, d4=1.0, r2=1.0)])
+                                     dict(d2=1e-300, d3=1e300, d4=1.0, r2=1.0), dict(d3=1e4, d4=1.5, r2=1.0),
+                                     dict(d3=2.0, d4=1.5, r2=1e-7), dict(d3=1e-3, d4=1e4, r2=1.0)])
 def test_ratios_beyond_the_supported_range_are_refused(lengths):
     d = Design(**lengths)
     for run in (lambda: cuspidality_oracle(d), lambda: posture_change(d), lambda: normalize(d)):
@@ -58,15 +59,15 @@ def test_ratios_beyond_the_supported_range_are_refused(lengths):
             run()
 
 
-@pytest.mark.parametrize("lengths", [dict(d3=1e6, d4=1.5, r2=1.0), dict(d3=1e-6, d4=1.0, r2=1.0),
-                                     dict(d3=2.0, d4=1e6, r2=1.0), dict(d3=2.0, d4=1.5, r2=1e6),
-                                     dict(d3=1e3, d4=1e-3, r2=1.0)])
+@pytest.mark.parametrize("lengths", [dict(d3=1e3, d4=1.5, r2=1.0), dict(d3=1e-6, d4=1.0, r2=1.0),
+                                     dict(d3=2.0, d4=1e6, r2=1.0), dict(d3=2.0, d4=1.5, r2=1e3),
+                                     dict(d3=1.0, d4=1.0, r2=1e-6), dict(d3=1e3, d4=1e-3, r2=1.0)])
 def test_the_ends_of_the_supported_range_answer_without_warnings(lengths):
     d = Design(**lengths)
     r = cuspidality_oracle(d, budget=OracleBudget(time_limit=3))
     assert r.verdict in ("cuspidal", "noncuspidal", "inconclusive")
     json.dumps(r.as_dict(), allow_nan=False)
-    assert normalize(d)[0].d2 == 1.0 and max(d.d3, d.d4, abs(d.r2)) <= MAX_LENGTH_RATIO * (1 + 1e-9)
+    assert normalize(d)[0].d2 == 1.0 and max(d.d3, d.d4, abs(d.r2)) <= MAX_LENGTH_RATIO
 
 
 @pytest.mark.parametrize("point", [[1e308, 1e308, 1e308], [1e200, 0.0, 0.0], [-1e160, 1e160, 0.0], [7.0, 0.0, 0.0]])
