@@ -33,8 +33,9 @@ import numpy as np
 from .design import Design
 from .errors import InvalidDesignError, InvalidInputError
 
-__all__ = ["fourier_coefficients", "det_from_trig", "scalar_det", "scalar_det_and_gradient", "det_terms", "derivative_bound", "second_derivative_constant",
-           "gradient_constant", "certified_step", "rounding_allowance"]
+__all__ = ["fourier_coefficients", "det_from_trig", "scalar_det", "scalar_det_and_gradient", "det_terms",
+           "derivative_bound", "second_derivative_constant", "gradient_constant", "certified_step",
+           "rounding_allowance"]
 
 _UNIT_ROUNDOFF = np.finfo(float).eps / 2
 #: Smallest sum of amplitudes for which the bounds keep their relative accuracy (far above underflow).

@@ -229,8 +229,8 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
     d2 = design.d2
     norm = design.normalized()
     if not (max(norm.d3, norm.d4, abs(norm.r2)) <= MAX_IK_RATIO and min(norm.d3, norm.d4) >= 1 / MAX_IK_RATIO):
-        raise InvalidDesignError(f"inverse kinematics needs d3/d2 and d4/d2 in [{1 / MAX_IK_RATIO:g}, {MAX_IK_RATIO:g}] "
-                                 f"and |r2|/d2 <= {MAX_IK_RATIO:g} (float64), got {design}")
+        raise InvalidDesignError(f"inverse kinematics needs d3/d2 and d4/d2 in [{1 / MAX_IK_RATIO:g}, "
+                                 f"{MAX_IK_RATIO:g}] and |r2|/d2 <= {MAX_IK_RATIO:g} (float64), got {design}")
     with np.errstate(over="ignore"):
         p = p.reshape(-1, 3) / d2
     # beyond the reach in one coordinate: unreachable, and kept out of the arithmetic (no overflow)

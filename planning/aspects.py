@@ -14,7 +14,7 @@ edge, so it never merges two aspects:
 1. Every grid point gets the sign of det there (computed exactly, not
    interpolated). A point is *safe* when ``s det > B + tol`` with
    ``B = max(M2(h e2), M2(h e3)) / 8`` the interpolation bound of
-   :mod:`planning.certify` for one grid step ``h = 2 pi / n`` (``M2`` bounds the
+   :mod:`kinematics.det_form` for one grid step ``h = 2 pi / n`` (``M2`` bounds the
    second derivative of det along a step, from its trigonometric
    coefficients). Between two 4-adjacent safe points of one sign the bound
    (LB) of :mod:`planning.certify` proves det keeps its sign on the edge.

@@ -37,7 +37,8 @@ The two ends must be two distinct exact IK solutions of one point; the proof
 (Newton-Kantorovich radii in 60-digit arithmetic) is in :mod:`planning.endpoints`.
 
 Rounding: every computed value of ``s f`` is lowered by the allowance of
-:func:`kinematics.det_form.rounding_allowance`, which dominates the floating-point error of evaluating det at a rounded point
+:func:`kinematics.det_form.rounding_allowance`, which dominates the
+floating-point error of evaluating det at a rounded point
 of the segment; "certified" is therefore a proof about the exact straight
 segments between the floating-point waypoints.
 """

@@ -27,9 +27,9 @@ cannot separate them in float64 (count 2). And since sigma_min(J) <= |J e2| = |A
 any witness end has sigma_min(J) of order |mu|^(3/2) at most (times a
 design constant, 5e-3 .. 6e-2 in the examples), |det J| of order mu^2: when
 mu is small no float64 witness passes the Newton-Kantorovich check of the
-ends (:mod:`planning.certify`), and the oracle answers 'inconclusive'.
+ends (:mod:`planning.endpoints`), and the oracle answers 'inconclusive'.
 
-The lens construction (:func:`_lens_witness`) builds the best-conditioned
+The lens construction (:func:`planning.witness._lens_witness`) builds the best-conditioned
 witness directly in joint space: the two ends at A = x mu for the scaled
 positions of ``_LENS_ENDS`` (the maximiser, in the local model, of what the
 end check needs), their s from the exact relations above (equal z and
@@ -41,7 +41,7 @@ start -> (theta2 kept, theta3 moved away from the line to |delta| beyond the
 farther end) -> (theta2 of the goal) -> goal stays in it. It is certified
 and optimised as in step 3.
 
-Used by :func:`planning.oracle.find_witness` (step 0 there).
+Used by :func:`planning.witness.find_witness` (step 0 there).
 """
 
 from __future__ import annotations
@@ -68,7 +68,7 @@ _LENS_MAX_OFFSET = 0.3
 #: Ends of a lens witness, as x = A / mu (A = d3 + d4 c3, mu its value on S at theta0): first the pair
 #: (x near the line, x near S) maximising, in the local model, the smaller over the two ends of
 #: min(sigma_min(J)^2, |det J| sigma_min(J)), the two quantities the Newton-Kantorovich check of the
-#: ends compares with the rounding of FK (:mod:`planning.certify`; the optimum is the same for every
+#: ends compares with the rounding of FK (:mod:`planning.endpoints`; the optimum is the same for every
 #: design: 0.0765, 1.067); then the pair maximising the smaller sigma_min(J) alone (0.1485, 0.981; both
 #: ends then have the same sigma_min, of order |mu|^1.5), and one more.
 LENS_ENDS = ((0.0765, 1.067), (0.1485, 0.981), (0.04, 1.15))

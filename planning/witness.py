@@ -117,7 +117,8 @@ class Witness:
     det_sign : +1 or -1; min_abs_det : float, smallest |det J| over the waypoints (design unit^3;
         None where float64 cannot hold it, :func:`planning.scale.scale_det`)
     certified : bool (always True for a witness returned by the oracle)
-    certificate : Certificate; source : str, how it was found; optimized : bool
+    certificate : Certificate (of the normalised design in an oracle result, :mod:`planning.scale`);
+    source : str, how it was found; optimized : bool
     """
 
     point: np.ndarray

@@ -7,7 +7,8 @@ from hypothesis import strategies as st
 
 from kinematics import InvalidInputError
 from kinematics.angles import wrap_angle
-from planning.paths import MAX_STEP, as_configuration, as_path, densify, path_length, resample, theta1_along, unwrap_short
+from planning.paths import (MAX_STEP, as_configuration, as_path, densify, path_length, resample, theta1_along,
+                            unwrap_short)
 
 
 def _polyline(seed, k=6):
