@@ -12,11 +12,12 @@ from kinematics.cusps import find_cusps
 from kinematics.surfaces import analytic_domain, c2, c4, condition7
 from kinematics.angles import wrap_angle
 from planning.certify import certify_path
-from planning.exact import residual_exact, snap
+from planning.exact import snap
 from planning.lens import lens_pair, lens_site
 from planning.oracle import OracleBudget, cuspidality_oracle
 
 from tests._designs import HARD, random_design
+from tests.planning.test_exact import fk_dh
 
 
 def _sample():
@@ -97,7 +98,7 @@ def test_time_limit_gives_inconclusive_not_a_wrong_verdict():
 
 
 def test_optimisation_is_skipped_when_its_time_cap_does_not_fit():
-    r = cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), budget=OracleBudget(time_limit=5.0, optimize_time_limit=4.99))
+    r = cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), budget=OracleBudget(time_limit=5.0, optimize_time_limit=5.0))
     assert r.verdict == "cuspidal" and not r.witness.optimized
     assert r.evidence["search"]["optimization"]["status"].startswith("skipped")
     _check_witness(Design(d3=2.0, d4=1.5, r2=1.0), r.witness)
@@ -181,22 +182,27 @@ def test_lens_pair_is_two_solutions_of_one_point_in_one_aspect():
     dets = det_jacobian(design, np.stack([a, b]))
     assert np.sign(dets[0]) == np.sign(dets[1])
     assert np.linalg.norm(wrap_angle(a - b)) > 1e-3
-    # the snapped goal reaches the start's exact point far below float64 rounding
+    # the snapped goal reaches the start's exact point far below float64 rounding (checked with the
+    # independent 80-digit DH-product evaluation, not with planning.exact itself)
     g = snap(design, b, a)
-    assert np.linalg.norm(residual_exact(design, g, a)) < 1e-17 * design.reach
+    fa, _ = fk_dh(design, a)
+    fg, _ = fk_dh(design, g)
+    assert float(max(abs(x - y) for x, y in zip(fa, fg))) < 1e-17 * design.reach
+    fb, _ = fk_dh(design, b)
+    assert max(abs(x - y) for x, y in zip(fa, fg)) < max(abs(x - y) for x, y in zip(fa, fb))
 
 
 def test_lens_witness_at_theta2_zero():
     """Just below C2 the same lens forms at theta2 = 0 (S1 beside a singular line): the construction works there."""
     import time
 
-    from planning.oracle import _lens_witness, _new_stats
+    from planning.witness import SearchStats, _lens_witness
 
     design = Design(d3=0.243, d4=float(c2(1.0, 0.243, 1.792)) * (1 - 1e-2), r2=1.792)
     sites = [(c, lens_site(design, c)) for c in find_cusps(design, samples=512)]
     c, site = next((c, s) for c, s in sites if s is not None and s.theta0 == 0.0)
     w = _lens_witness(design, c, site, budget=OracleBudget(optimize=False), deadline=time.perf_counter() + 10,
-                      stats=_new_stats())
+                      stats=SearchStats())
     assert w is not None
     _check_witness(design, w)
 
