@@ -32,10 +32,8 @@ def cuspidal(*argv: str, stdin: bytes = b"") -> subprocess.CompletedProcess:
     ["oracle", *FIG2A, "--seed", "99999999999999999999999"],
     ["oracle", *FIG2A, "--workers", "0"],
     ["oracle", "--d3", "2", "--d4", "-inf", "--r2", "1"],
-    pytest.param(["oracle", "--d3", "1e308", "--d4", "1.5", "--r2", "1"], marks=pytest.mark.xfail(
-        strict=True, reason="RuntimeWarnings from kinematics and planning until planning refuses the design")),
-    pytest.param(["posture-change", *FIG2A, "--point", "1e308", "1e308", "1e308"], marks=pytest.mark.xfail(
-        strict=True, reason="RuntimeWarnings from kinematics.inverse until planning.posture refuses the point")),
+    ["oracle", "--d3", "1e308", "--d4", "1.5", "--r2", "1"],
+    ["posture-change", *FIG2A, "--point", "1e308", "1e308", "1e308"],
     ["posture-change", *FIG2A, "--point", "nan", "0", "0"],
     ["posture-change", *FIG2A, "--point", "1", "2"],
     ["posture-change", *FIG2A, "--time-limit", "-1"],
