@@ -15,7 +15,8 @@ import numpy as np
 
 from kinematics.surfaces import c1_as_printed_in_eq7, surfaces
 
-from .sweep import FAR_FROM_SURFACE, AtlasResult
+from .result import FAR_FROM_SURFACE, AtlasResult
+from .verdicts import INCONCLUSIVE, VERDICTS, contradicts
 
 __all__ = ["summarize", "transitions", "format_summary", "CLAIMS"]
 
@@ -174,11 +175,11 @@ def oracle_summary(oracle: dict[str, np.ndarray]) -> dict:
     verdict = oracle["verdict"].astype(str)
     cond = oracle["condition7"].astype(bool)
     table: dict[str, dict[str, int]] = {}
-    for v in ("cuspidal", "noncuspidal", "inconclusive"):
+    for v in VERDICTS:
         m = verdict == v
         table[v] = {"condition7_true": int(np.sum(m & cond)), "condition7_false": int(np.sum(m & ~cond))}
-    decided = verdict != "inconclusive"
-    contra = decided & ((verdict == "cuspidal") != cond)
+    decided = verdict != INCONCLUSIVE
+    contra = contradicts(verdict, cond)
     return {"designs": int(verdict.size), "seed": int(oracle["sample_seed"][0]) if oracle["sample_seed"].size else None,
             "table": table, "decided": int(decided.sum()), "contradictions": int(contra.sum()),
             "contradicting_designs": [[float(oracle["d3"][i]), float(oracle["d4"][i]), float(oracle["r2"][i]),

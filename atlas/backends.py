@@ -1,16 +1,37 @@
-"""Where the tasks of an atlas run: in the calling thread, or on a dask.distributed cluster."""
+"""Where the tasks of an atlas run: in the calling thread, or on a dask.distributed cluster.
+
+A :class:`DistributedBackend` watches its cluster while tasks are pending:
+with no worker for ``worker_timeout`` seconds it stops with
+:class:`ClusterLostError` (a worker that joins within that time lets the run go
+on); a scheduler that goes away also ends in :class:`ClusterLostError`. The
+caller has stored every result received before, so a rerun resumes.
+"""
 
 from __future__ import annotations
 
+import logging
 import os
 import signal
 import threading
+import time
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 
 from kinematics import CuspidalError
+from kinematics.validation import as_integer, as_real
 
-__all__ = ["InProcessBackend", "DistributedBackend", "open_backend"]
+__all__ = ["InProcessBackend", "DistributedBackend", "ClusterLostError", "open_backend", "DEFAULT_WORKER_TIMEOUT"]
+
+log = logging.getLogger(__name__)
+
+#: Seconds a distributed run waits for a worker when its cluster has none.
+DEFAULT_WORKER_TIMEOUT = 60.0
+#: Seconds to wait for an external scheduler's handshake (a silent peer would block for ever).
+CONNECT_TIMEOUT = 15.0
+
+
+class ClusterLostError(CuspidalError):
+    """The dask cluster can no longer run the tasks (no worker for too long, or no scheduler)."""
 
 
 class InProcessBackend:
@@ -24,14 +45,40 @@ class InProcessBackend:
 
 
 class DistributedBackend:
-    """Runs the tasks on a ``dask.distributed`` client, yielding results as they complete.
+    """Runs the tasks on a ``dask.distributed`` client, yielding (args, result) as they complete.
 
     Leaving the iteration early (an error, Ctrl-C) cancels the tasks not yet done.
     """
 
-    def __init__(self, client, name: str = "dask.distributed"):
+    def __init__(self, client, name: str = "dask.distributed", worker_timeout: float = DEFAULT_WORKER_TIMEOUT):
         self.client = client
         self.name = name
+        self.worker_timeout = as_real("worker timeout", worker_timeout, positive=True)
+
+    def _watch(self, pending: dict, stop: threading.Event, lost: dict) -> None:
+        """Until ``stop``: count the cluster's workers; with none for worker_timeout s (or no scheduler),
+        record why in ``lost`` and cancel the pending tasks, which ends the iteration."""
+        poll = min(1.0, self.worker_timeout / 5)
+        alone_since = None
+        while not stop.wait(poll):
+            try:
+                n = len(self.client.nthreads())
+            except Exception as exc:  # any failure to reach the scheduler means the cluster is gone
+                lost["why"] = f"the dask scheduler does not answer ({type(exc).__name__})"
+                break
+            if n:
+                alone_since = None
+                continue
+            alone_since = alone_since if alone_since is not None else time.monotonic()
+            if time.monotonic() - alone_since >= self.worker_timeout:
+                lost["why"] = f"the dask cluster has had no worker for {self.worker_timeout:g} s"
+                break
+        else:
+            return
+        try:
+            self.client.cancel(list(pending))
+        except Exception as exc:  # noqa: BLE001  the lost connection cancels the futures anyway
+            log.debug("cancelling the pending tasks failed: %s", exc)
 
     def map_unordered(self, fn: Callable, args: Iterable[tuple]) -> Iterator[tuple[tuple, object]]:
         from distributed import as_completed
@@ -41,17 +88,27 @@ class DistributedBackend:
             pending[self.client.submit(fn, *a, pure=False)] = a
         if not pending:
             return
+        stop = threading.Event()
+        lost: dict = {}
+        watchdog = threading.Thread(target=self._watch, args=(pending, stop, lost), name="atlas-watchdog",
+                                    daemon=True)
+        watchdog.start()
         try:
-            for fut, result in as_completed(list(pending), with_results=True):
+            for fut in as_completed(list(pending)):
+                if fut.status == "cancelled":
+                    raise ClusterLostError(lost.get("why", "the dask scheduler cancelled the tasks "
+                                                          "(it went away or was restarted)"))
+                result = fut.result()
                 a = pending.pop(fut)
                 yield a, result
         finally:
-            if pending:
-                self.client.cancel(list(pending))
-
-
-#: Seconds to wait for an external scheduler's handshake (a silent peer would block for ever).
-CONNECT_TIMEOUT = 15.0
+            stop.set()
+            if pending and "why" not in lost:
+                try:
+                    self.client.cancel(list(pending))
+                except Exception as exc:  # noqa: BLE001  a cluster that is gone holds no tasks to cancel
+                    log.debug("cancelling the pending tasks failed: %s", exc)
+            watchdog.join()
 
 
 def _connect(client_class, scheduler: str):
@@ -99,22 +156,27 @@ def _workers_ignore_sigint(processes: bool):
 
 
 @contextmanager
-def open_backend(scheduler: str | None = None, workers: int | None = None, processes: bool = False):
+def open_backend(scheduler: str | None = None, workers: int | None = None, processes: bool = False,
+                 worker_timeout: float = DEFAULT_WORKER_TIMEOUT):
     """The backend of a sweep (a context manager).
 
     scheduler
         None: a ``dask.distributed.LocalCluster`` of ``workers`` single-threaded
         workers (default: one per CPU), closed on exit: worker processes on
-        127.0.0.1 if ``processes`` (what ``cuspidal atlas`` uses), else threads
-        of this process; ``"in-process"``: :class:`InProcessBackend`; otherwise
-        the address of an existing scheduler (``tcp://host:8786``), left running.
+        127.0.0.1 if ``processes``, else threads of this process;
+        ``"in-process"``: :class:`InProcessBackend`; otherwise the address of an
+        existing scheduler (``tcp://host:8786``), left running.
     processes
         The classification is numpy code that releases the GIL, so threads run
         the sweep as fast as processes, start in ~0.2 s instead of ~1.5 s and
         need no ``if __name__ == "__main__"`` guard in the calling script
         (spawned processes re-import it); processes are the choice when
         GIL-bound work runs too (the planning oracle).
+    worker_timeout
+        Seconds a distributed run waits while its cluster has no worker before
+        it stops with :class:`ClusterLostError`.
     """
+    worker_timeout = as_real("worker timeout", worker_timeout, positive=True)
     if scheduler == "in-process":
         yield InProcessBackend()
         return
@@ -122,9 +184,7 @@ def open_backend(scheduler: str | None = None, workers: int | None = None, proce
     from distributed import Client, LocalCluster
 
     if scheduler is None:
-        n = int(workers or os.cpu_count() or 1)
-        if n < 1:
-            raise CuspidalError(f"--workers must be >= 1, got {n}")
+        n = as_integer("number of workers", workers if workers is not None else (os.cpu_count() or 1), minimum=1)
         where = {"host": "127.0.0.1"} if processes else {}
         # The nanny sets MALLOC_TRIM_THRESHOLD_ in the worker processes it spawns; that freezes glibc's
         # mmap threshold, so every large numpy temporary is mmap'ed and faulted in anew (chunks ran
@@ -135,10 +195,11 @@ def open_backend(scheduler: str | None = None, workers: int | None = None, proce
                                    dashboard_address=None, **where)
         with cluster, Client(cluster) as client:
             kind = "processes" if processes else "threads"
-            yield DistributedBackend(client, name=f"local dask.distributed cluster ({n} {kind})")
+            yield DistributedBackend(client, name=f"local dask.distributed cluster ({n} {kind})",
+                                     worker_timeout=worker_timeout)
         return
     client = _connect(Client, scheduler)
     try:
-        yield DistributedBackend(client, name=f"dask.distributed scheduler {scheduler}")
+        yield DistributedBackend(client, name=f"dask.distributed scheduler {scheduler}", worker_timeout=worker_timeout)
     finally:
         client.close()

@@ -1,30 +1,35 @@
-"""The chunk cache of an atlas sweep: finished chunks on disk, so an interrupted sweep resumes."""
+"""The chunk cache of an atlas sweep: finished chunks on disk, so an interrupted sweep resumes.
+
+Each chunk file says what it covers: the sweep's key (:meth:`SweepSpec.key`,
+a hash of the grid spec and of the classification code) and the chunk's
+index. :meth:`ChunkCache.load` checks both, and the number of rows, so a file
+copied or renamed onto another chunk's name, a file of another sweep, and a
+truncated or corrupt file are all refused (and recomputed by the sweep).
+"""
 
 from __future__ import annotations
 
 import io
 import json
-import logging
 import os
-import tempfile
 import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
 
-from .sweep import FIELDS, SweepSpec, code_fingerprint
+from .outputs import atomic_output
+from .result import FIELDS
+from .spec import SweepSpec, code_fingerprint
 
 __all__ = ["ChunkCache"]
-
-log = logging.getLogger(__name__)
 
 
 class ChunkCache:
     """Finished chunks of one sweep, one ``.npz`` each, under ``root / spec.key()``.
 
     Files are written atomically (temporary file + rename), so an interrupted
-    write never leaves a partial chunk; a chunk that cannot be read back (or
-    belongs to another key) is reported in the log and recomputed.
+    write never leaves a partial chunk at its final name.
     """
 
     def __init__(self, root: str | os.PathLike, spec: SweepSpec, fingerprint: str | None = None):
@@ -35,47 +40,42 @@ class ChunkCache:
         self.dir.mkdir(parents=True, exist_ok=True)
         meta = self.dir / "sweep.json"
         if not meta.exists():
-            self._atomic_write(meta, json.dumps({"spec": spec.as_dict(), "code": self.fingerprint,
-                                                 "key": self.key}, indent=1).encode())
+            with atomic_output(meta) as tmp:
+                tmp.write_text(json.dumps({"spec": spec.as_dict(), "code": self.fingerprint, "key": self.key},
+                                          indent=1))
 
     def path(self, index: int) -> Path:
         return self.dir / f"chunk-{index:06d}.npz"
 
-    def _atomic_write(self, path: Path, data: bytes) -> None:
-        fd, tmp = tempfile.mkstemp(dir=self.dir, prefix=path.name + ".", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as f:
-                f.write(data)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-
     def save(self, index: int, part: dict) -> None:
+        """Store chunk ``index`` (its :data:`FIELDS` arrays), labelled with the sweep key and the index."""
         buf = io.BytesIO()
-        np.savez_compressed(buf, key=np.array(self.key), **{k: part[k] for k in FIELDS})
-        self._atomic_write(self.path(index), buf.getvalue())
+        np.savez_compressed(buf, key=np.array(self.key), index=np.array(int(index), dtype=np.int64),
+                            **{k: part[k] for k in FIELDS})
+        with atomic_output(self.path(index)) as tmp:
+            tmp.write_bytes(buf.getvalue())
 
-    def load(self, index: int) -> dict | None:
-        """The chunk's fields, or None if it is not (validly) on disk."""
+    def load(self, index: int) -> tuple[dict | None, str | None]:
+        """(the chunk's fields, None), or (None, why) if the file is there but does not hold chunk ``index``
+        of this sweep (the file is then removed), or (None, None) if there is no file."""
         p = self.path(index)
         if not p.exists():
-            return None
-        n = self.spec.chunk_slice(index)
-        n = n.stop - n.start
+            return None, None
+        rows = self.spec.chunk_rows(index)
         try:
             with np.load(p, allow_pickle=False) as z:
                 if str(z["key"]) != self.key:
-                    raise ValueError(f"key {z['key']} is not {self.key}")
+                    raise ValueError(f"it belongs to another sweep (key {z['key']})")
+                if int(z["index"]) != index:
+                    raise ValueError(f"it holds chunk {int(z['index'])}")
                 part = {k: z[k] for k in FIELDS}
-            bad = [k for k, v in part.items() if v.shape != (n,)]
+            bad = [k for k, v in part.items() if v.shape != (rows,)]
             if bad:
-                raise ValueError(f"fields {bad} do not have {n} rows")
-        except (OSError, ValueError, KeyError, zipfile.BadZipFile, EOFError) as exc:
-            log.warning("chunk %s is unreadable (%s): recomputing it", p, exc)
+                raise ValueError(f"fields {bad} do not have {rows} rows")
+        except (OSError, ValueError, KeyError, zipfile.BadZipFile, zlib.error, EOFError) as exc:
             p.unlink(missing_ok=True)
-            return None
-        return part
+            return None, f"{p.name}: {exc}"
+        return part, None
 
     def present(self) -> list[int]:
         """Indices of the chunk files on disk (not yet validated)."""

@@ -13,43 +13,37 @@ the cache directory (keyed by the design, its seed, the budget and a
 fingerprint of the planning code), so a rerun of the same atlas does not
 replan. The oracle is seeded, so a cached verdict is the one a new run would
 give, unless the run's time limit is what stopped it (then the verdict is
-'inconclusive' and its evidence says so).
+inconclusive and its evidence says so).
 """
 
 from __future__ import annotations
 
 import hashlib
-import importlib
 import json
 import logging
 import os
-import tempfile
 import threading
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from kinematics import CuspidalError, Design
 from kinematics.surfaces import condition7
+from kinematics.validation import as_integer, as_optional_real
+from planning import oracle
 
-from .sweep import AtlasResult
+from .outputs import atomic_output
+from .result import AtlasResult
+from .sweep import Progress
 
-__all__ = ["sample_designs", "oracle_task", "run_oracle", "oracle_available"]
+__all__ = ["sample_designs", "oracle_task", "run_oracle", "MAX_SEED"]
 
 log = logging.getLogger(__name__)
 
-_ORACLE_MODULE = "planning.oracle"
+#: Seeds go to numpy's Generator and to OMPL's RNG (an unsigned 32-bit seed).
+MAX_SEED = 2**32 - 1
 _ORACLE_LOCK = threading.Lock()
-
-
-def oracle_available() -> bool:
-    try:
-        importlib.import_module(_ORACLE_MODULE)
-    except ImportError:
-        return False
-    return True
 
 
 def _planning_fingerprint() -> str:
@@ -64,15 +58,15 @@ def _planning_fingerprint() -> str:
 
 def sample_designs(result: AtlasResult, n: int, seed: int) -> np.ndarray:
     """Flat grid indices of n designs, stratified by analytic domain (see the module doc)."""
-    if n < 0:
-        raise CuspidalError(f"--oracle must be >= 0, got {n}")
+    n = as_integer("oracle sample size", n, minimum=0)
+    seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
     rng = np.random.default_rng(seed)
     dom = result.fields["analytic_domain"].ravel()
     groups = [rng.permutation(np.flatnonzero(dom == k)) for k in range(1, 6)]
     groups = [g for g in groups if g.size]
     total = sum(g.size for g in groups)
     if n > total:
-        raise CuspidalError(f"--oracle {n}: the grid has only {total} designs off the surfaces")
+        raise CuspidalError(f"an oracle sample of {n} designs: the grid has only {total} designs off the surfaces")
     picked: list[int] = []
     depth = 0
     while len(picked) < n:
@@ -90,7 +84,6 @@ def oracle_task(d2: float, d3: float, d4: float, r2: float, seed: int, time_limi
     Warnings raised during the run are recorded (message and count) in the
     result rather than printed by the worker.
     """
-    oracle = importlib.import_module(_ORACLE_MODULE)
     design = Design(d3=d3, d4=d4, r2=r2, d2=d2)
     budget = None if time_limit is None else oracle.OracleBudget(time_limit=float(time_limit))
     # One run at a time per process: the planner's RNG (OMPL) and the warnings filters are
@@ -136,23 +129,20 @@ class _OracleCache:
         p = self._path(args)
         if p is None:
             return
-        fd, tmp = tempfile.mkstemp(dir=self.dir, suffix=".tmp")
-        with os.fdopen(fd, "w") as f:
-            json.dump({"args": list(args), "result": result}, f, allow_nan=False)
-        os.replace(tmp, p)
+        with atomic_output(p) as tmp:
+            tmp.write_text(json.dumps({"args": list(args), "result": result}, allow_nan=False))
 
 
 def run_oracle(result: AtlasResult, n: int, seed: int, backend, time_limit: float | None = None,
                cache_root: str | os.PathLike | None = None,
-               on_start: Callable[[int, int], None] | None = None,
-               on_done: Callable[[int], None] | None = None) -> tuple[dict[str, np.ndarray], list[dict]]:
+               progress: Progress | None = None) -> tuple[dict[str, np.ndarray], list[dict]]:
     """Run the oracle on n sampled designs; returns (arrays for the npz, JSON records).
 
     The arrays: index (flat grid index), d3, d4, r2, seed (of the run), sample_seed, verdict, condition7,
-    numeric_domain, analytic_domain; one row per design in sample order.
+    numeric_domain, analytic_domain; one row per design in sample order. ``progress("oracle", done, total)``
+    is called at the start (done = runs found in the cache) and after each run.
     """
-    if not oracle_available():
-        raise CuspidalError("--oracle needs planning.oracle (the planning oracle), which is not installed")
+    time_limit = as_optional_real("oracle time limit", time_limit, positive=True)
     spec = result.spec
     idx = sample_designs(result, n, seed)
     d3, d4, r2 = spec.designs(idx)
@@ -168,15 +158,15 @@ def run_oracle(result: AtlasResult, n: int, seed: int, backend, time_limit: floa
             todo.append(i)
         else:
             done[i] = hit
-    if on_start is not None:
-        on_start(n, len(done))
+    if progress is not None:
+        progress("oracle", len(done), n)
     position = {a: i for i, a in enumerate(args)}
     for a, res in backend.map_unordered(oracle_task, [args[i] for i in todo]):
         i = position[a]
         cache.save(a, res)
         done[i] = res
-        if on_done is not None:
-            on_done(i)
+        if progress is not None:
+            progress("oracle", len(done), n)
     verdict = np.array([done[i]["verdict"] for i in range(n)], dtype="U12")
     f = result.fields
     arrays = {

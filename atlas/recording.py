@@ -3,8 +3,12 @@
 Section (d3, d4) at each r2 of the grid: the numeric domains as a
 ``SegmentationImage`` (class ids 0..5 named and coloured by an
 ``AnnotationContext``), the curves C1..C4, the disagreements and the oracle
-verdicts, in pixel coordinates (column i: d3 = d3[i]; row j from the top:
-d4 = d4[n - 1 - j], so d4 grows upwards as in the paper). A volume (several
+verdicts, all in data coordinates (d3, d4) under ``section/plane``, so hovering
+reads real lengths. A 2-D view draws y downwards: ``section/plane`` carries the
+transform ``scale = (1, -1, 1)`` so that d4 grows upwards as in the paper, and
+the raster (image row j is d4 = d4[j], column i is d3 = d3[i]) is placed by
+its own transform (translation to the corner cell's edge, scale = the grid
+steps), so each pixel covers its design's cell. A volume (several
 r2) also gets point clouds at (d3, d4, r2): ``volume/interfaces/domain_k``
 (the designs of domain k with a grid neighbour in another domain: they trace
 the separating surfaces; shown) and ``volume/domains/domain_k`` (all of them;
@@ -24,26 +28,35 @@ import rerun.blueprint as rrb
 
 from kinematics.surfaces import surfaces
 
-from .sweep import AtlasResult
 from .figures import DOMAIN_COLORS, DOMAIN_NAMES, SURFACE_STYLES
+from .outputs import atomic_output
+from .result import AtlasResult
+from .verdicts import CUSPIDAL, INCONCLUSIVE, NONCUSPIDAL, contradicts
 
 __all__ = ["write_recording", "APP_ID"]
 
 APP_ID = "cuspidal_atlas"
 
 _SURFACE_RGB = {k: tuple(int(c[i:i + 2], 16) for i in (1, 3, 5)) for k, (c, _) in SURFACE_STYLES.items()}
-_VERDICT_RGB = {"cuspidal": (255, 255, 255), "noncuspidal": (20, 20, 20), "inconclusive": (241, 196, 15)}
+_VERDICT_RGB = {CUSPIDAL: (255, 255, 255), NONCUSPIDAL: (20, 20, 20), INCONCLUSIVE: (241, 196, 15)}
+#: The 2-D view's y axis points down; this parent transform makes d4 point up.
+Y_UP = rr.Transform3D(scale=[1.0, -1.0, 1.0])
 
 
-def _pixel(result: AtlasResult, d3, d4) -> np.ndarray:
+def _xy(d3, d4) -> np.ndarray:
+    """Points (k, 2) of the section plane in data coordinates (d3, d4)."""
+    return np.stack([np.asarray(d3, dtype=float), np.asarray(d4, dtype=float)], axis=-1).reshape(-1, 2)
+
+
+def raster_transform(result: AtlasResult) -> rr.Transform3D:
+    """Places image pixel (column i, row j) on the cell of design (d3[i], d4[j]) in the section plane."""
     s = result.spec
-    u = (np.asarray(d3) - s.d3.lo) / s.d3.step + 0.5
-    v = (s.d4.hi - np.asarray(d4)) / s.d4.step + 0.5
-    return np.stack([u, v], axis=-1)
+    return rr.Transform3D(translation=[s.d3.lo - s.d3.step / 2, s.d4.lo - s.d4.step / 2, 0.0],
+                          scale=[s.d3.step, s.d4.step, 1.0])
 
 
 def _strips(result: AtlasResult, r2: float) -> dict[str, list[np.ndarray]]:
-    """Each curve C1..C4 as pixel polylines, cut where it leaves the image or does not exist."""
+    """Each curve C1..C4 as polylines in (d3, d4), cut where it leaves the grid or does not exist."""
     s = result.spec
     d3 = np.linspace(s.d3.lo, s.d3.hi, 1200)
     d3 = np.union1d(d3, s.d2 + np.array([-1, 1])[:, None] * np.geomspace(1e-4, 0.05, 40)[None, :]).ravel()
@@ -57,7 +70,7 @@ def _strips(result: AtlasResult, r2: float) -> dict[str, list[np.ndarray]]:
         if idx.size:
             for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
                 if run.size >= 2:
-                    pieces.append(_pixel(result, d3[run], C[run]).astype(np.float32))
+                    pieces.append(_xy(d3[run], C[run]).astype(np.float32))
         out[k] = pieces
     return out
 
@@ -78,7 +91,7 @@ def _interface(dom: np.ndarray) -> np.ndarray:
 
 
 def _blueprint(volume: bool) -> rrb.Blueprint:
-    section = rrb.Spatial2DView(origin="/section", name="section (d3 right, d4 up)")
+    section = rrb.Spatial2DView(origin="/section", name="section (d3 right, d4 up)")  # hover: d3, d4
     notes = rrb.TextDocumentView(origin="/notes", name="summary")
     if volume:
         body = rrb.Horizontal(
@@ -94,40 +107,52 @@ def _blueprint(volume: bool) -> rrb.Blueprint:
 
 def _log_section(rec: rr.RecordingStream, result: AtlasResult, ir: int) -> None:
     f = result.fields
-    r2 = float(result.spec.r2.values[ir])
+    spec = result.spec
+    r2 = float(spec.r2.values[ir])
     dom = f["numeric_domain"][:, :, ir]
-    rec.log("section/domains", rr.SegmentationImage(np.ascontiguousarray(dom[:, ::-1].T).astype(np.uint8)))
-    width = max(dom.shape) / 650.0  # line and marker sizes in pixels of the section image
+    rec.log("section/plane/domains", rr.SegmentationImage(np.ascontiguousarray(dom.T).astype(np.uint8),
+                                                          draw_order=-10.0))
+    width = max(spec.d3.hi - spec.d3.lo, spec.d4.hi - spec.d4.lo) / 650.0  # line width in data units
     for k, pieces in _strips(result, r2).items():
-        rec.log(f"section/curves/{k}", rr.LineStrips2D(pieces, colors=_SURFACE_RGB[k], radii=width,
-                                                          labels=k if pieces else None))
-    D3, D4 = np.meshgrid(result.spec.d3.values, result.spec.d4.values, indexing="ij")
-    dis = dom != f["analytic_domain"][:, :, ir]
-    labels = [f"numeric {a} / analytic {b}" for a, b in zip(dom[dis].tolist(), f["analytic_domain"][:, :, ir][dis].tolist())]
-    rec.log("section/disagreements", rr.Points2D(_pixel(result, D3[dis], D4[dis]).reshape(-1, 2), radii=2.5 * width,
-                                                 colors=(227, 26, 28), labels=labels or None))
+        rec.log(f"section/plane/curves/{k}", rr.LineStrips2D(pieces, colors=_SURFACE_RGB[k], radii=width,
+                                                                labels=k if pieces else None))
+    D3, D4 = np.meshgrid(spec.d3.values, spec.d4.values, indexing="ij")
+    ana = f["analytic_domain"][:, :, ir]
+    dis = dom != ana
+    labels = [f"d3 = {a:.4g}, d4 = {b:.4g}: numeric {n} / analytic {m}"
+              for a, b, n, m in zip(D3[dis].tolist(), D4[dis].tolist(), dom[dis].tolist(), ana[dis].tolist())]
+    rec.log("section/plane/disagreements", rr.Points2D(_xy(D3[dis], D4[dis]), radii=2.5 * width,
+                                                       colors=(227, 26, 28), labels=labels or None))
     o = result.oracle
     if o is not None:
         here = np.isclose(o["r2"], r2)
         verdict = o["verdict"][here].astype(str)
         cond = o["condition7"][here].astype(bool)
-        bad = (verdict != "inconclusive") & ((verdict == "cuspidal") != cond)
+        bad = contradicts(verdict, cond)
         colors = np.array([(227, 26, 28) if b else _VERDICT_RGB[v] for v, b in zip(verdict, bad)], dtype=np.uint8)
-        rec.log("section/oracle", rr.Points2D(_pixel(result, o["d3"][here], o["d4"][here]).reshape(-1, 2),
-                                              radii=5 * width, colors=colors.reshape(-1, 3),
-                                              labels=[f"{v}; condition (7): {'cuspidal' if c else 'noncuspidal'}"
-                                                      for v, c in zip(verdict, cond)] or None))
+        rec.log("section/plane/oracle", rr.Points2D(_xy(o["d3"][here], o["d4"][here]), radii=5 * width,
+                                                    colors=colors.reshape(-1, 3),
+                                                    labels=[f"{v}; condition (7): {CUSPIDAL if c else NONCUSPIDAL}"
+                                                            for v, c in zip(verdict, cond)] or None))
 
 
 def write_recording(result: AtlasResult, path: str | os.PathLike, summary: dict,
                     recording_id: str | None = None) -> Path:
-    """Write the atlas to ``path`` (.rrd) with a default blueprint stored in the file."""
+    """Write the atlas to ``path`` (.rrd) with a default blueprint stored in the file, atomically."""
     path = Path(path)
+    with atomic_output(path) as tmp:
+        _record(result, tmp, summary, recording_id)
+    return path
+
+
+def _record(result: AtlasResult, path: Path, summary: dict, recording_id: str | None) -> None:
     spec = result.spec
     volume = spec.is_volume
     rec = rr.RecordingStream(APP_ID, recording_id=recording_id or f"atlas-{spec.key()}")
     rec.save(str(path), default_blueprint=_blueprint(volume))
     rec.set_log_time_enabled(False)
+    rec.log("section/plane", Y_UP, static=True)
+    rec.log("section/plane/domains", raster_transform(result), static=True)
     classes = [rr.AnnotationInfo(id=k, label=DOMAIN_NAMES[k], color=tuple(int(c) for c in DOMAIN_COLORS[k]))
                for k in range(6)]
     rec.log("/", rr.AnnotationContext(classes), static=True)
@@ -137,8 +162,7 @@ def write_recording(result: AtlasResult, path: str | os.PathLike, summary: dict,
             f"* agree: {a['agree']} / {summary['designs']}; disagree: {a['disagree']}\n"
             f"* farther than {a['far_threshold']:.0%} from every surface: {a['far_agree']} / "
             f"{a['far_from_surfaces']} agree\n\n"
-            f"Section pixels: column i is d3 = {spec.d3.lo:g} + i * {spec.d3.step:.6g}; row j from the top is "
-            f"d4 = {spec.d4.hi:g} - j * {spec.d4.step:.6g}.\n\n```json\n{json.dumps(summary, indent=1)}\n```\n")
+            f"The section view is in data coordinates: hover reads (d3, d4).\n\n```json\n{json.dumps(summary, indent=1)}\n```\n")
     rec.log("notes", rr.TextDocument(text, media_type="text/markdown"), static=True)
     if not volume:
         _log_section(rec, result, 0)
@@ -175,4 +199,3 @@ def write_recording(result: AtlasResult, path: str | os.PathLike, summary: dict,
             _log_section(rec, result, ir)
     rec.flush()
     rec.disconnect()
-    return path

@@ -1,28 +1,38 @@
-"""``cuspidal atlas``: the parameter-space atlas (the paper's Figure 7, and volumes over r2)."""
+"""``cuspidal atlas``: the parameter-space atlas (the paper's Figure 7, and volumes over r2).
+
+Argument parsing only: every argument is checked by argparse (types from
+:mod:`cuspidal.cli.arguments`) before any work, then :func:`atlas.run_atlas`
+does the work; progress bars are tqdm's, on stderr.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import logging
-import math
 import sys
-import time
-from pathlib import Path
 
+from tqdm import tqdm
+
+from atlas import AtlasInterrupted, SweepSpec, parse_axis, run_atlas
+from atlas.analysis import format_summary
+from atlas.backends import DEFAULT_WORKER_TIMEOUT
+from atlas.spec import DEFAULT_CHUNK, MIN_SAMPLES
 from kinematics import CuspidalError
+from kinematics.cusps import DEFAULT_SAMPLES
 
-from ._io import dump_json, fail
-from ._progress import ProgressBar
+from .arguments import fail, integer_at_least, optional_positive_float, positive_float, positive_int, seed
 
 HELP = "sweep a grid of designs: numeric vs analytic domains, Figure 7, oracle verdicts"
 
 EPILOG = """\
-ranges are LO:HI:N (N evenly spaced values, LO < HI, N >= 2); --r2 may be a single value (a section,
+ranges are LO:HI:N (N evenly spaced values, 0 < LO < HI, N >= 2); --r2 may be a single value (a section,
 written as figure7.png) or a range (a volume, written with slices.png and slices/). Outputs in --out:
 atlas.npz (the grid and the parameters that made it), summary.json, the PNG(s), atlas.rrd (rerun
-recording with its blueprint) and, with --oracle, oracle.json. Finished chunks are kept under --cache
-(default OUT/cache): run the same command again after an interruption and it resumes.
+recording with its blueprint) and, with --oracle, oracle.json. Every file is written whole or not at all,
+and one run at a time may use an output directory. Finished chunks are kept under --cache (default
+OUT/cache): run the same command again after an interruption or a lost cluster and it resumes; a cached
+chunk that does not hold what it should (moved, truncated) is recomputed, with a warning.
 
 examples:
   cuspidal atlas --r2 1 --d3 0.05:4:400 --d4 0.05:5:400 --oracle 40 --out atlas-out/fig7
@@ -31,36 +41,54 @@ examples:
 """
 
 
+def _axis(name: str, allow_single: bool):
+    def parse(text: str):
+        try:
+            return parse_axis(name, text, allow_single=allow_single)
+        except CuspidalError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = f"{name} range"
+    return parse
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("atlas", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     g = p.add_argument_group("grid (lengths in units of d2)")
-    g.add_argument("--d2", default="1", help="link length d2 (default 1, the paper's unit)")
-    g.add_argument("--d3", default="0.05:4:400", help="d3 range LO:HI:N (default 0.05:4:400)")
-    g.add_argument("--d4", default="0.05:5:400", help="d4 range LO:HI:N (default 0.05:5:400)")
-    g.add_argument("--r2", default="1", help="r2 value, or range LO:HI:N for a volume (default 1)")
-    g.add_argument("--samples", default="128", help="samples of theta2 per singular curve (default 128)")
+    g.add_argument("--d2", type=positive_float, default=1.0, help="link length d2 (default 1, the paper's unit)")
+    g.add_argument("--d3", type=_axis("d3", False), default="0.05:4:400", help="d3 range LO:HI:N (default 0.05:4:400)")
+    g.add_argument("--d4", type=_axis("d4", False), default="0.05:5:400", help="d4 range LO:HI:N (default 0.05:5:400)")
+    g.add_argument("--r2", type=_axis("r2", True), default="1", help="r2 value, or range LO:HI:N for a volume (default 1)")
+    g.add_argument("--samples", type=integer_at_least(MIN_SAMPLES), default=DEFAULT_SAMPLES,
+                   help=f"samples of theta2 per singular curve (default {DEFAULT_SAMPLES})")
     o = p.add_argument_group("oracle")
-    o.add_argument("--oracle", metavar="N", default="0", help="run the planning oracle on N sampled designs")
-    o.add_argument("--seed", default="0", help="seed of the oracle sample and runs (default 0)")
-    o.add_argument("--oracle-time", metavar="S", default=None,
+    o.add_argument("--oracle", metavar="N", type=integer_at_least(0), default=0,
+                   help="run the planning oracle on N sampled designs")
+    o.add_argument("--seed", type=seed, default=0, help="seed of the oracle sample and runs (default 0)")
+    o.add_argument("--oracle-time", metavar="S", type=optional_positive_float, default=None,
                    help="time limit of one oracle run in s (default: planning.oracle.OracleBudget's)")
     r = p.add_argument_group("execution")
     r.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="address of a dask.distributed scheduler; default: a local cluster on this machine's "
                         "cores; 'in-process': no dask, the calling thread")
-    r.add_argument("--workers", default=None, help="workers of the local cluster (default: number of CPUs)")
+    r.add_argument("--workers", type=positive_int, default=None,
+                   help="workers of the local cluster (default: number of CPUs)")
     r.add_argument("--threads", action="store_true",
                    help="local cluster of threads instead of processes: starts faster; the oracle then runs "
                         "one design at a time (its planner's RNG is per process)")
-    r.add_argument("--chunk", default="1024", help="designs per chunk / task (default 1024)")
+    r.add_argument("--worker-timeout", metavar="S", type=positive_float, default=DEFAULT_WORKER_TIMEOUT,
+                   help=f"stop when the dask cluster has had no worker for S seconds (default {DEFAULT_WORKER_TIMEOUT:g}); "
+                        "a worker that joins within that time lets the run go on")
+    r.add_argument("--chunk", type=positive_int, default=DEFAULT_CHUNK,
+                   help=f"designs per chunk / task (default {DEFAULT_CHUNK})")
     r.add_argument("--cache", metavar="DIR", default=None, help="chunk cache directory (default OUT/cache)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     w = p.add_argument_group("outputs")
     w.add_argument("--out", metavar="DIR", default="atlas-out", help="output directory (default ./atlas-out)")
     w.add_argument("--figure", metavar="PNG", default=None,
                    help="path of the main PNG (default OUT/figure7.png for a section, OUT/slices.png for a volume)")
-    w.add_argument("--slices", metavar="K", default="6",
+    w.add_argument("--slices", metavar="K", type=positive_int, default=6,
                    help="volume: sections drawn in slices.png and slices/ (default 6, spread over r2)")
     w.add_argument("--no-rerun", action="store_true", help="do not write atlas.rrd")
     w.add_argument("--json", action="store_true", help="print the summary as JSON instead of text")
@@ -73,147 +101,68 @@ def _one_line_error(message: str) -> None:
     if message.startswith("argument --") and message.endswith("expected one argument"):
         opt = message.split()[1].rstrip(":")
         message += f" (a value starting with '-' is written {opt}=VALUE)"
-    sys.stderr.write(f"cuspidal: error: atlas: {message}\n")
-    sys.exit(2)
+    sys.exit(fail("cuspidal", f"atlas: {message}"))
 
 
-def _int(name: str, text: str, lo: int) -> int:
-    try:
-        v = int(text)
-    except (TypeError, ValueError):
-        raise CuspidalError(f"--{name} must be an integer, got {text!r}") from None
-    if v < lo:
-        raise CuspidalError(f"--{name} must be >= {lo}, got {v}")
-    return v
+class TqdmProgress:
+    """The library's ``progress(stage, done, total)`` callback drawn as one tqdm bar per stage, on stderr."""
 
+    UNITS = {"sweep": "chunk", "oracle": "design"}
 
-def _float(name: str, text: str, positive: bool = False) -> float:
-    try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise CuspidalError(f"--{name} must be a number, got {text!r}") from None
-    if not math.isfinite(v) or (positive and v <= 0):
-        raise CuspidalError(f"--{name} must be a finite number{' > 0' if positive else ''}, got {text!r}")
-    return v
-
-
-def _spec(args):
-    from atlas.sweep import SweepSpec, parse_axis
-
-    return SweepSpec(d2=_float("d2", args.d2, positive=True),
-                     d3=parse_axis("d3", args.d3, allow_single=False),
-                     d4=parse_axis("d4", args.d4, allow_single=False),
-                     r2=parse_axis("r2", args.r2, allow_single=True),
-                     samples=_int("samples", args.samples, 16), chunk=_int("chunk", args.chunk, 1))
-
-
-class _Bars:
-    """Progress bars of one command (so an interruption can close the open one)."""
-
-    def __init__(self, enabled: bool):
+    def __init__(self, enabled: bool = True):
         self.enabled = enabled
-        self.bar: ProgressBar | None = None
+        self.stage: str | None = None
+        self.bar: tqdm | None = None
 
-    def start(self, label: str, unit: str):
-        def on_start(total: int, done: int) -> None:
-            self.bar = ProgressBar(label, total, done, unit=unit, enabled=self.enabled)
-
-        return on_start
-
-    def advance(self, _index: int) -> None:
-        if self.bar is not None:
-            self.bar.advance()
+    def __call__(self, stage: str, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        if stage != self.stage:
+            self.close()
+            self.stage = stage
+            self.bar = tqdm(total=total, initial=done, desc=f"atlas {stage}", unit=self.UNITS.get(stage, "it"),
+                            file=sys.stderr, dynamic_ncols=True, leave=True)
+        else:
+            self.bar.update(done - self.bar.n)
 
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
-            self.bar = None
+        self.bar = None
+        self.stage = None
 
 
 def run(args: argparse.Namespace) -> int:
-    t0 = time.perf_counter()
-    spec = _spec(args)
-    n_oracle = _int("oracle", args.oracle, 0)
-    if n_oracle > spec.size:
-        raise CuspidalError(f"--oracle {n_oracle}: the grid has only {spec.size} designs")
-    seed = _int("seed", args.seed, 0)
-    time_limit = None if args.oracle_time is None else _float("oracle-time", args.oracle_time, positive=True)
-    workers = None if args.workers is None else _int("workers", args.workers, 1)
-    n_slices = _int("slices", args.slices, 1)
-    if args.scheduler is not None and (workers is not None or args.threads):
-        raise CuspidalError("--workers and --threads configure the local cluster; they do not go with --scheduler")
-
-    from atlas.sweep import run_sweep
-    from atlas.backends import open_backend
-    from atlas.cache import ChunkCache
-    from atlas.analysis import format_summary, summarize
-
+    if args.scheduler is not None and (args.workers is not None or args.threads):
+        return fail("cuspidal", "--workers and --threads configure the local cluster; they do not go with --scheduler")
+    if args.oracle > args.d3.n * args.d4.n * args.r2.n:
+        return fail("cuspidal", f"--oracle {args.oracle}: the grid has only {args.d3.n * args.d4.n * args.r2.n} designs")
+    spec = SweepSpec(d2=args.d2, d3=args.d3, d4=args.d4, r2=args.r2, samples=args.samples, chunk=args.chunk)
     if not getattr(args, "verbose", False):
         _quiet_distributed()
-
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    cache_root = Path(args.cache) if args.cache else out / "cache"
-    cache = ChunkCache(cache_root, spec)
-    bars = _Bars(enabled=not args.no_progress)
     sys.stderr.write(f"atlas: {spec.describe()}\n")
-    oracle_records = None
+    progress = TqdmProgress(enabled=not args.no_progress)
     try:
-        with open_backend(args.scheduler, workers=workers, processes=not args.threads) as backend:
-            sys.stderr.write(f"atlas: running on {backend.name}; chunk cache {cache.dir}\n")
-            result = run_sweep(spec, cache, backend, on_chunk=bars.advance, on_start=bars.start("atlas", "chunks"))
-            bars.close()
-            if n_oracle:
-                from atlas.oracle_sample import run_oracle
-
-                result.oracle, oracle_records = run_oracle(
-                    result, n_oracle, seed, backend, time_limit=time_limit, cache_root=cache.dir,
-                    on_start=bars.start("oracle", "designs"), on_done=bars.advance)
-                bars.close()
-    except KeyboardInterrupt:
-        bars.close()
-        done = len(cache.present())
-        return fail(f"interrupted: {done} of {spec.n_chunks} chunks are kept in {cache.dir}; "
-                    "run the same command again to resume", 130)
-    sweep_seconds = result.stats.seconds
-    summary = summarize(result)
-    computed = sum(spec.chunk_slice(i).stop - spec.chunk_slice(i).start for i in result.stats.computed)
-    summary["sweep"]["designs_computed"] = computed
-    summary["sweep"]["designs_per_second"] = round(computed / sweep_seconds, 1) if computed and sweep_seconds > 0 else None
-    result.meta = {"command": "cuspidal atlas " + " ".join(_argv_of(args)), "cache_key": cache.key,
-                   "summary": summary}
-    written = [result.save(out / "atlas.npz")]
-    from atlas.figures import figure7, slice_indices, slices_figure
-
-    if spec.is_volume:
-        idx = slice_indices(spec.r2.n, n_slices)
-        written.append(slices_figure(result, Path(args.figure) if args.figure else out / "slices.png", idx))
-        for ir in idx:
-            written.append(figure7(result, out / "slices" / f"r2-{ir:04d}.png", ir=ir, dpi=80))
-    else:
-        written.append(figure7(result, Path(args.figure) if args.figure else out / "figure7.png"))
-    if oracle_records is not None:
-        p = out / "oracle.json"
-        p.write_text(json.dumps(oracle_records, indent=1, allow_nan=False) + "\n")
-        written.append(p)
-    if not args.no_rerun:
-        from atlas.recording import write_recording
-
-        written.append(write_recording(result, out / "atlas.rrd", summary))
-    summary["seconds_total"] = round(time.perf_counter() - t0, 3)
-    p = out / "summary.json"
-    p.write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
-    written.append(p)
+        done = run_atlas(spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
+                         processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle,
+                         seed=args.seed, oracle_time=args.oracle_time, figure=args.figure, slices=args.slices,
+                         recording=not args.no_rerun, progress=progress, command=_command(args, spec))
+    except AtlasInterrupted as exc:
+        progress.close()
+        return fail("cuspidal", f"{exc}; run the same command again to resume", 130)
+    finally:
+        progress.close()
+    s = done.summary
     if args.json:
-        dump_json(summary)
-    else:
-        print(format_summary(summary))
-        n_written = sum(1 for w in written if "slices/" not in str(w).replace("\\", "/"))
-        print("wrote     " + "  ".join(str(w) for w in written if "slices/" not in str(w).replace("\\", "/"))
-              + (f"  ({len(written) - n_written} sections in {out / 'slices'})" if len(written) > n_written else ""))
-        rate = summary["sweep"]["designs_per_second"]
-        print(f"time      {summary['seconds_total']:.2f} s total, sweep {sweep_seconds:.2f} s ("
-              + (f"{computed} designs computed, {rate:.0f} designs/s)" if rate else "all chunks from the cache)"))
+        sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
+        return 0
+    print(format_summary(s))
+    print("wrote     " + "  ".join(str(w) for w in done.written)
+          + (f"  ({len(done.sections)} sections in {done.sections[0].parent})" if done.sections else ""))
+    sw = s["sweep"]
+    rate = sw["designs_per_second"]
+    print(f"time      {s['seconds_total']:.2f} s total, sweep {sw['seconds']:.2f} s ("
+          + (f"{sw['designs_computed']} designs computed, {rate:.0f} designs/s)" if rate else "all chunks from the cache)"))
     return 0
 
 
@@ -226,10 +175,11 @@ def _quiet_distributed() -> None:
             logging.getLogger(name).setLevel(logging.WARNING)
 
 
-def _argv_of(args: argparse.Namespace) -> list[str]:
-    out = [f"--d2 {args.d2}", f"--d3 {args.d3}", f"--d4 {args.d4}", f"--r2 {args.r2}", f"--samples {args.samples}"]
-    if args.oracle != "0":
+def _command(args: argparse.Namespace, spec: SweepSpec) -> str:
+    out = [f"cuspidal atlas --d2 {spec.d2:g} --d3 {spec.d3.text()} --d4 {spec.d4.text()} --r2 {spec.r2.text()}",
+           f"--samples {spec.samples}"]
+    if args.oracle:
         out.append(f"--oracle {args.oracle} --seed {args.seed}")
         if args.oracle_time is not None:
-            out.append(f"--oracle-time {args.oracle_time}")
-    return out
+            out.append(f"--oracle-time {args.oracle_time:g}")
+    return " ".join(out)

@@ -1,0 +1,97 @@
+"""The classified grid of an atlas sweep (:class:`AtlasResult`) and its ``.npz`` form."""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from kinematics.surfaces import condition7
+
+from .outputs import atomic_output
+from .spec import SweepSpec
+
+__all__ = ["AtlasResult", "SweepStats", "FIELDS", "FAR_FROM_SURFACE"]
+
+#: Relative distance beyond which a design counts as "farther than 1 % from every surface".
+FAR_FROM_SURFACE = 0.01
+
+#: Per-design fields of a chunk and of the assembled grid, with their dtypes.
+FIELDS: dict[str, str] = {
+    "numeric_domain": "i1",
+    "analytic_domain": "i1",
+    "inner": "i1",
+    "outer": "i1",
+    "max_iks": "i1",
+    "on_surface": "U2",
+    "surface_distance": "f8",
+    "nearest_surface": "i1",
+}
+
+
+@dataclass
+class SweepStats:
+    """Which chunks a sweep computed, which it read back from the cache, and which cached ones it refused."""
+
+    total: int
+    computed: list[int] = field(default_factory=list)
+    reused: list[int] = field(default_factory=list)
+    rejected: dict[int, str] = field(default_factory=dict)
+    seconds: float = 0.0
+    backend: str = ""
+
+    def as_dict(self) -> dict:
+        return {"chunks": self.total, "computed": len(self.computed), "reused": len(self.reused),
+                "rejected": len(self.rejected), "seconds": round(self.seconds, 3), "backend": self.backend}
+
+
+@dataclass
+class AtlasResult:
+    """The classified grid: every :data:`FIELDS` array has shape ``spec.shape``."""
+
+    spec: SweepSpec
+    fields: dict[str, np.ndarray]
+    stats: SweepStats | None = None
+    oracle: dict[str, np.ndarray] | None = None
+    meta: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.fields[name]
+
+    @property
+    def agree(self) -> np.ndarray:
+        return self.fields["numeric_domain"] == self.fields["analytic_domain"]
+
+    @property
+    def far(self) -> np.ndarray:
+        """Designs farther than 1 % (:data:`FAR_FROM_SURFACE`) from every surface."""
+        return self.fields["surface_distance"] > FAR_FROM_SURFACE
+
+    def condition7(self) -> np.ndarray:
+        D3, D4, R2 = self.spec.grid()
+        return condition7(self.spec.d2, D3, D4, R2)
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write the grid, its axes and the parameters that made it to an ``.npz`` (no pickles), atomically."""
+        path = Path(path)
+        arrays = dict(self.fields)
+        arrays.update(d2=np.array(self.spec.d2), d3=self.spec.d3.values, d4=self.spec.d4.values,
+                      r2=self.spec.r2.values, spec_json=np.array(json.dumps(self.spec.as_dict())),
+                      meta_json=np.array(json.dumps(self.meta, allow_nan=False)))
+        if self.oracle is not None:
+            arrays.update({"oracle_" + k: v for k, v in self.oracle.items()})
+        with atomic_output(path) as tmp, open(tmp, "wb") as f:
+            np.savez_compressed(f, **arrays)
+        return path
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "AtlasResult":
+        with np.load(path, allow_pickle=False) as z:
+            spec = SweepSpec.from_dict(json.loads(str(z["spec_json"])))
+            fields = {k: z[k] for k in FIELDS}
+            oracle = {k[len("oracle_"):]: z[k] for k in z.files if k.startswith("oracle_")} or None
+            meta = json.loads(str(z["meta_json"]))
+        return cls(spec=spec, fields=fields, oracle=oracle, meta=meta)
