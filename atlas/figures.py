@@ -63,6 +63,8 @@ VERDICT_STYLES = {CUSPIDAL: ("^", "white"), NONCUSPIDAL: ("o", "black"), INCONCL
 
 #: Fewest cells of a region that gets a domain label.
 MIN_LABEL_CELLS = 20
+#: Depth (fraction of the axes from a region's edge) below which a label is drawn small.
+THIN_REGION = 0.035
 
 
 @dataclass
@@ -110,11 +112,12 @@ def slice_indices(n: int, k: int) -> list[int]:
     return sorted({int(round(x)) for x in np.linspace(0, n - 1, k)})
 
 
-def label_positions(section: Section) -> dict[int, tuple[float, float]]:
-    """(d3, d4) of each domain's label: the cell of its largest connected region farthest from the region's edge.
+def label_positions(section: Section) -> dict[int, tuple[float, float, float]]:
+    """(d3, d4, depth) of each domain's label: the cell of its largest connected region farthest from the
+    region's edge, and that distance (``depth``) in fractions of the axes.
 
-    Distances are measured in fractions of the axes (so a label keeps clear of
-    the edges as drawn); regions of fewer than MIN_LABEL_CELLS cells get none.
+    Measured in fractions of the axes, a label keeps clear of the edges as drawn;
+    regions of fewer than MIN_LABEL_CELLS cells get none.
     """
     out = {}
     for k in range(1, 6):
@@ -127,7 +130,7 @@ def label_positions(section: Section) -> dict[int, tuple[float, float]]:
         mask = np.pad(regions == 1 + int(np.argmax(sizes)), 1)  # the image border counts as an edge
         depth = ndimage.distance_transform_edt(mask, sampling=(1.0 / section.d3.size, 1.0 / section.d4.size))
         i, j = np.unravel_index(np.argmax(depth), depth.shape)
-        out[k] = (float(section.d3[i - 1]), float(section.d4[j - 1]))
+        out[k] = (float(section.d3[i - 1]), float(section.d4[j - 1]), float(depth[i, j]))
     return out
 
 
@@ -152,8 +155,9 @@ def draw_figure7(ax, section: Section, *, legend: bool = True, title: str | None
     for k, C in S.items():
         color, ls = SURFACE_STYLES[k]
         ax.plot(d3c, C, color=color, ls=ls, lw=1.6, label=k)
-    for k, (x, y) in label_positions(section).items():
-        ax.text(x, y, str(k), ha="center", va="center", fontsize=13 * marker_scale, fontweight="bold",
+    for k, (x, y, depth) in label_positions(section).items():
+        size = 13 if depth > THIN_REGION else 9  # a thin region (domain 1 under C1) gets a smaller label
+        ax.text(x, y, str(k), ha="center", va="center", fontsize=size * marker_scale, fontweight="bold",
                 color="#222222")
     if section.analytic is not None:
         D3, D4 = np.meshgrid(section.d3, section.d4, indexing="ij")

@@ -28,9 +28,9 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
 from kinematics import Design
-from kinematics.classification import classify
+from atlas.figures import Section, figure7_figure
+from kinematics.classification import classify, classify_batch
 from kinematics.singularities import singular_curves
-from kinematics.surfaces import surfaces
 
 from .analysis import ik_count_grid, split_wrapped
 from kinematics.angles import wrap_angle
@@ -208,29 +208,20 @@ def posture_change_figure(design: Design, *, title: str, section: dict, joint: d
     return fig
 
 
-def parameter_section_figure(r2: float = 1.0, d3_max: float = 4.0, d4_max: float = 6.0) -> Figure:
-    """The section (d3, d4) of the parameter space at the given r2 (d2 = 1), with C1..C4 (paper, Fig. 7)."""
-    fig = Figure(figsize=(5.6, 5.0), dpi=150, layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    d3 = np.linspace(1e-3, d3_max, 801)
-    S = surfaces(1.0, d3, r2)
-    colors = {"C1": "#2ca02c", "C2": "#9467bd", "C3": "#8c564b", "C4": "#e377c2"}
-    for name, values in S.items():
-        ax.plot(d3, np.where(values <= d4_max * 1.05, values, np.nan), color=colors[name], lw=1.6, label=name)
-    labels = {2: (2.6, 1.4), 3: (2.0, 2.6), 4: (1.3, 4.8), 5: (0.3, 4.8)}
-    box = dict(boxstyle="round,pad=0.2", fc="white", ec="0.7")
-    for dom, (x, y) in labels.items():
-        ax.text(x, y, f"domain {dom}", fontsize=8, ha="center", va="center", bbox=box)
-    ax.annotate("domain 1 (below C1)", xy=(3.2, 0.04), xytext=(3.2, 0.75), fontsize=8, ha="center", bbox=box,
-                arrowprops=dict(arrowstyle="->", color="0.3"))
-    ax.set_xlim(0, d3_max)
-    ax.set_ylim(0, d4_max)
-    ax.set_xlabel("d3")
-    ax.set_ylabel("d4")
-    ax.set_title(f"Separating surfaces C1..C4 at r2 = {r2:g} (d2 = 1)", fontsize=9)
-    ax.legend(loc="upper right", fontsize=8)
-    return fig
+def parameter_section_figure(r2: float = 1.0, d3_max: float = 4.0, d4_max: float = 6.0, n: int = 200) -> Figure:
+    """The section (d3, d4) of the parameter space at the given r2 (d2 = 1), with C1..C4 (paper, Fig. 7).
+
+    The domains are the numeric ones of an n x n grid (``classify_batch``), drawn by the atlas's one
+    Figure 7 function (:func:`atlas.figures.draw_figure7`), which labels each domain inside its region.
+    """
+    d3 = np.linspace(d3_max / n, d3_max, n)
+    d4 = np.linspace(d4_max / n, d4_max, n)
+    D3, D4 = np.meshgrid(d3, d4, indexing="ij")
+    b = classify_batch(1.0, D3.ravel(), D4.ravel(), r2)
+    section = Section(d2=1.0, r2=r2, d3=d3, d4=d4, numeric=b.numeric_domain.reshape(n, n).astype(int),
+                      analytic=b.analytic_domain.reshape(n, n).astype(int))
+    return figure7_figure(section, title=f"Numeric domains and the separating surfaces C1..C4 at r2 = {r2:g} "
+                                         f"(d2 = 1, {n} x {n} designs)", figsize=(8.0, 5.0), dpi=150)
 
 
 def save(fig: Figure, path: Path) -> Path:
