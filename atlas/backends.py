@@ -81,7 +81,7 @@ class DistributedBackend:
             log.debug("cancelling the pending tasks failed: %s", exc)
 
     def map_unordered(self, fn: Callable, args: Iterable[tuple]) -> Iterator[tuple[tuple, object]]:
-        from distributed import as_completed
+        from distributed import CancelledError, as_completed
 
         pending = {}
         for a in args:
@@ -95,10 +95,15 @@ class DistributedBackend:
         watchdog.start()
         try:
             for fut in as_completed(list(pending)):
-                if fut.status == "cancelled":
-                    raise ClusterLostError(lost.get("why", "the dask scheduler cancelled the tasks "
-                                                          "(it went away or was restarted)"))
-                result = fut.result()
+                if fut.status == "error":
+                    fut.result()  # the task's own exception, as raised on the worker
+                try:
+                    if fut.status == "cancelled":
+                        raise CancelledError(fut.key)
+                    result = fut.result()
+                except (CancelledError, OSError) as exc:  # OSError: dask's CommClosedError on a lost scheduler
+                    why = lost.get("why", f"lost the dask scheduler (its tasks were cancelled: {type(exc).__name__})")
+                    raise ClusterLostError(why) from None
                 a = pending.pop(fut)
                 yield a, result
         finally:

@@ -142,6 +142,7 @@ def run(args: argparse.Namespace) -> int:
         _quiet_distributed()
     sys.stderr.write(f"atlas: {spec.describe()}\n")
     progress = TqdmProgress(enabled=not args.no_progress)
+    warnings = _warnings_to_stderr(verbose=getattr(args, "verbose", False))
     try:
         done = run_atlas(spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
                          processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle,
@@ -152,6 +153,7 @@ def run(args: argparse.Namespace) -> int:
         return fail("cuspidal", f"{exc}; run the same command again to resume", 130)
     finally:
         progress.close()
+        warnings.close()
     s = done.summary
     if args.json:
         sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
@@ -164,6 +166,26 @@ def run(args: argparse.Namespace) -> int:
     print(f"time      {s['seconds_total']:.2f} s total, sweep {sw['seconds']:.2f} s ("
           + (f"{sw['designs_computed']} designs computed, {rate:.0f} designs/s)" if rate else "all chunks from the cache)"))
     return 0
+
+
+class _warnings_to_stderr:
+    """The atlas library's warnings (e.g. a cached chunk recomputed) as ``atlas: ...`` lines on
+    stderr while the command runs, whatever the root logger's configuration."""
+
+    def __init__(self, verbose: bool):
+        self.logger = logging.getLogger("atlas")
+        self.handler = logging.StreamHandler(sys.stderr)
+        self.handler.setFormatter(logging.Formatter("atlas: %(message)s"))
+        self.handler.setLevel(logging.INFO if verbose else logging.WARNING)
+        self.saved = (self.logger.propagate, self.logger.level)
+        self.logger.addHandler(self.handler)
+        self.logger.propagate = False
+        self.logger.setLevel(logging.INFO if verbose else logging.WARNING)
+
+    def close(self) -> None:
+        self.logger.removeHandler(self.handler)
+        self.logger.propagate, level = self.saved
+        self.logger.setLevel(level)
 
 
 def _quiet_distributed() -> None:
