@@ -14,10 +14,8 @@ import sys
 
 from tqdm import tqdm
 
-from atlas import AtlasInterrupted, SweepSpec, parse_axis, run_atlas
-from atlas.analysis import format_summary
 from atlas.backends import DEFAULT_WORKER_TIMEOUT
-from atlas.spec import DEFAULT_CHUNK, MIN_SAMPLES
+from atlas.spec import DEFAULT_CHUNK, MIN_SAMPLES, SweepSpec, parse_axis
 from kinematics import CuspidalError
 from kinematics.cusps import DEFAULT_SAMPLES
 
@@ -138,6 +136,9 @@ def run(args: argparse.Namespace) -> int:
     if args.oracle > args.d3.n * args.d4.n * args.r2.n:
         return fail("cuspidal", f"--oracle {args.oracle}: the grid has only {args.d3.n * args.d4.n * args.r2.n} designs")
     spec = SweepSpec(d2=args.d2, d3=args.d3, d4=args.d4, r2=args.r2, samples=args.samples, chunk=args.chunk)
+    from atlas.analysis import format_summary
+    from atlas.run import AtlasInterrupted, run_atlas
+
     if not getattr(args, "verbose", False):
         _quiet_distributed()
     sys.stderr.write(f"atlas: {spec.describe()}\n")
