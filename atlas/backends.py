@@ -143,6 +143,20 @@ def _connect(client_class, scheduler: str):
 
 
 @contextmanager
+def _silenced(*names: str):
+    """Disable the named loggers for the duration of the block."""
+    loggers = [logging.getLogger(n) for n in names]
+    saved = [lg.disabled for lg in loggers]
+    for lg in loggers:
+        lg.disabled = True
+    try:
+        yield
+    finally:
+        for lg, was in zip(loggers, saved):
+            lg.disabled = was
+
+
+@contextmanager
 def _workers_ignore_sigint(processes: bool):
     """Start worker processes with SIGINT ignored (inherited through spawn).
 
@@ -207,4 +221,7 @@ def open_backend(scheduler: str | None = None, workers: int | None = None, proce
     try:
         yield DistributedBackend(client, name=f"dask.distributed scheduler {scheduler}", worker_timeout=worker_timeout)
     finally:
-        client.close()
+        # closing a client whose scheduler went away cancels its reconnection, which dask logs as an
+        # error with a traceback; the run has already said what happened (ClusterLostError)
+        with _silenced("distributed.client", "distributed.comm", "distributed.core"):
+            client.close()
