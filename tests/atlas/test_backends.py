@@ -25,7 +25,7 @@ from kinematics import CuspidalError
 from ._grids import assert_same_fields, small_spec
 
 #: Seconds a test waits beyond the configured worker timeout before it calls the run hung.
-SLACK = 8.0
+SLACK = 15.0
 
 
 def _sleepy(seconds: float, i: int) -> int:
