@@ -113,7 +113,7 @@ class DistributedBackend:
                     self.client.cancel(list(pending))
                 except Exception as exc:  # noqa: BLE001  a cluster that is gone holds no tasks to cancel
                     log.debug("cancelling the pending tasks failed: %s", exc)
-            watchdog.join()
+            watchdog.join(timeout=5.0)  # a daemon: a call stuck on a dead scheduler does not hold the run
 
 
 def _connect(client_class, scheduler: str):
