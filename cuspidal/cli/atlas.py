@@ -143,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
         _quiet_distributed()
     sys.stderr.write(f"atlas: {spec.describe()}\n")
     progress = TqdmProgress(enabled=not args.no_progress)
-    warnings = _warnings_to_stderr(verbose=getattr(args, "verbose", False))
+    warnings = _WarningsToStderr(verbose=getattr(args, "verbose", False))
     try:
         done = run_atlas(spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
                          processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle,
@@ -169,7 +169,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-class _warnings_to_stderr:
+class _WarningsToStderr:
     """The atlas library's warnings (e.g. a cached chunk recomputed) as ``atlas: ...`` lines on
     stderr while the command runs, whatever the root logger's configuration."""
 
