@@ -14,6 +14,7 @@ import os
 import signal
 import threading
 import time
+import warnings
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 
@@ -209,7 +210,10 @@ def open_backend(scheduler: str | None = None, workers: int | None = None, proce
         # mmap threshold, so every large numpy temporary is mmap'ed and faulted in anew (chunks ran
         # 1.6x slower). Unset it for the clusters we start.
         unset = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
-        with dask.config.set(unset), _workers_ignore_sigint(processes):
+        with dask.config.set(unset), _workers_ignore_sigint(processes), warnings.catch_warnings():
+            # with the dashboard off the scheduler still serves its HTTP routes, on 8787 if free, else on
+            # another port with a UserWarning (another cluster on this machine): nothing the user must act on
+            warnings.filterwarnings("ignore", message=r"Port \d+ is already in use", category=UserWarning)
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes,
                                    dashboard_address=None, **where)
         with cluster, Client(cluster) as client:
