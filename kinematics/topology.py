@@ -1,0 +1,313 @@
+"""The nine workspace topologies WT1..WT9 (Baili, Wenger, Chablat, ICRA 2004), numeric and analytic.
+
+The topologies refine the five domains of the seed paper by the nodes of the
+image curves (:mod:`kinematics.nodes`). What the code implements (checked
+numerically, ``docs/validation.md``, section "Workspace topologies"):
+
+===== ====== ============================================= ======= ==========
+WT    domain nodes (WS1 self, WS2 self, WS1 x WS2, line)   aspects tree code
+===== ====== ============================================= ======= ==========
+WT1   1      0 0 0 0                                       2       (1, 1, 0)
+WT2   2      2 0 0 0                                       2       (1, 1, 2)
+WT3   2      0 0 0 0                                       2       (0, 1, 1)
+WT4   2      0 0 0 2                                       6       (0, 1, 3)
+WT5   3      0 0 0 1                                       5       (0, 1, 2)
+WT6   3      0 0 2 1                                       5       (0, 2, 2)
+WT7   4      0 0 2 2                                       6       (0, 2, 3)
+WT8   5      0 0 0 0                                       4       (0, 1, 1)
+WT9   5      0 0 2 0                                       4       (0, 2, 1)
+===== ====== ============================================= ======= ==========
+
+**Numeric label**: the numeric domain from the cusps alone
+(:func:`kinematics.cusps.count_cusps`, :func:`kinematics.classification.domain_from_counts`)
+and the node counts by kind; a combination outside the table gets 0 (unknown).
+It never evaluates a surface.
+
+**Analytic label**: the domain from C1..C4 (:func:`kinematics.surfaces.analytic_domain`)
+and the node transition surfaces, derived here. A node is born or dies where
+two pieces of the image curves become tangent. By the mirror symmetry
+z -> -z, the image curves cross z = 0 perpendicularly at theta2 = 0 and pi,
+at rho = |A - d4| (S1, theta2 = 0), A + d4 (S2, 0), B + d4 (S1, pi) and
+|B - d4| (S2, pi), with A = sqrt((d3 + d2)^2 + r2^2), B = sqrt((d3 - d2)^2 + r2^2)
+(eq. (3)). Two of these points coinciding makes two perpendicular crossings
+tangent, and a mirror pair of nodes is born there:
+
+* WT2|WT3: S1(0) meets S1(pi): A - d4 = B + d4, **d4 = (A - B) / 2** (inside domain 2);
+* WT5|WT6 (domain 3) and WT8|WT9 (domain 5): S1(0) meets S2(pi):
+  A - d4 = d4 - B, **d4 = (A + B) / 2**;
+* WT3|WT4: the line nodes appear with the singular lines, **d4 = d3**
+  (arccos(-d3/d4) is real; at d4 = d3 the line theta3 = pi crosses S1 at
+  theta2 = +-pi/2, and for d4 slightly above d3 both lines cross S1).
+
+The other coincidences (S1(pi) = S2(0), S2(0) = S2(pi), ...) have no
+solution with d2, d3 > 0, and the line nodes otherwise change only where a
+line is tangent to S1 or S2, i.e. on C2, C3, C4. The evidence script checks
+every change of the numeric node count along lines of d4 against these
+surfaces. Each surface is reported only where it separates topologies (inside
+its domain); a design within TOL_ON_SURFACE of one gets no topology.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .arrangement import count_aspects
+from .classification import domain_from_counts
+from .cusps import DEFAULT_SAMPLES, count_cusps
+from .design import Design, require_design
+from .nodes import DEFAULT_NODE_SAMPLES, Node, count_nodes, find_nodes
+from .regions import TreeCode, tree_code
+from .surfaces import TOL_ON_SURFACE, analytic_domain, surfaces
+from .validation import as_integer
+
+__all__ = ["TOPOLOGY_NAMES", "NODE_SURFACES", "SIGNATURES", "topology_surfaces", "analytic_topology",
+           "numeric_topology_from_counts", "numeric_topology", "TopologyBatch", "topology_batch", "Topology",
+           "topology"]
+
+#: Label 1..9 -> name; 0 is "unknown / on a transition surface".
+TOPOLOGY_NAMES = {k: f"WT{k}" for k in range(1, 10)}
+#: The node transition surfaces, in the order of the CLI record.
+NODE_SURFACES = ("WT2|WT3", "WT3|WT4", "WT5|WT6", "WT8|WT9")
+#: (domain, WS1 self-nodes, WS2 self-nodes, WS1 x WS2 nodes, line nodes) -> topology.
+SIGNATURES = {
+    (1, 0, 0, 0, 0): 1, (2, 2, 0, 0, 0): 2, (2, 0, 0, 0, 0): 3, (2, 0, 0, 0, 2): 4,
+    (3, 0, 0, 0, 1): 5, (3, 0, 0, 2, 1): 6, (4, 0, 0, 2, 2): 7, (5, 0, 0, 0, 0): 8, (5, 0, 0, 2, 0): 9,
+}
+
+
+def _arrays(*xs):
+    return np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in xs))
+
+
+def _raw_surfaces(d2, d3, r2):
+    """(A - B) / 2, d3, (A + B) / 2 and C1..C4, in the design's unit (NaN where d2 <= 0)."""
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        x, y = d3 / d2, r2 / d2
+        A, B = np.hypot(1.0 + x, y), np.hypot(x - 1.0, y)
+        ok = np.isfinite(d2) & (d2 > 0)
+        half_diff = np.where(ok, d2 * 2.0 * x / (A + B), np.nan)  # (A - B)/2 = 2 d3 / (A + B), no cancellation
+        half_sum = np.where(ok, d2 * 0.5 * (A + B), np.nan)
+    return half_diff, np.where(ok, d3, np.nan), half_sum, surfaces(d2, d3, r2)
+
+
+def topology_surfaces(d2, d3, r2) -> dict[str, np.ndarray]:
+    """The node transition surfaces as d4 values: {'WT2|WT3', 'WT3|WT4', 'WT5|WT6', 'WT8|WT9'} -> ndarray.
+
+    Parameters
+    ----------
+    d2, d3, r2 : array_like (broadcast), lengths in any unit
+
+    Returns
+    -------
+    dict of ndarray (n,), d4 of each transition at (d2, d3, r2) in the same unit,
+    NaN where the transition does not occur (the surface lies outside the domain
+    it splits: WT2|WT3 and WT3|WT4 inside domain 2, C1 < d4 < C2; WT5|WT6 inside
+    domain 3; WT8|WT9 inside domain 5).
+    """
+    d2, d3, r2 = _arrays(d2, d3, r2)
+    w23, w34, w_mid, C = _raw_surfaces(d2, d3, r2)
+    with np.errstate(invalid="ignore"):
+        in2 = lambda w: (w > C["C1"]) & (w < C["C2"])  # noqa: E731
+        top3 = np.where(d3 > d2, C["C3"], np.where(d3 < d2, C["C4"], np.inf))
+        in3 = (w_mid > C["C2"]) & (w_mid < top3)
+        in5 = (d3 < d2) & (w_mid > C["C4"])
+        return {"WT2|WT3": np.where(in2(w23), w23, np.nan), "WT3|WT4": np.where(in2(w34), w34, np.nan),
+                "WT5|WT6": np.where(in3, w_mid, np.nan), "WT8|WT9": np.where(in5, w_mid, np.nan)}
+
+
+def analytic_topology(d2, d3, d4, r2, tol: float = TOL_ON_SURFACE):
+    """Topology 1..9 from the surfaces C1..C4 and the node transition surfaces.
+
+    Returns
+    -------
+    topology : ndarray (n,) int, 1..9, 0 on a surface or for r2 = 0
+    on_surface : ndarray (n,) str, 'C1'..'C4', 'WT2|WT3', ..., 'r2', or ''
+    """
+    d2, d3, d4, r2 = _arrays(d2, d3, d4, r2)
+    dom, on = analytic_domain(d2, d3, d4, r2, tol)
+    on = on.astype("<U8")
+    w23, _, w_mid, _ = _raw_surfaces(d2, d3, r2)
+    with np.errstate(invalid="ignore"):
+        t2 = np.where(d4 < w23, 2, np.where(d4 > d3, 4, 3))
+        topo = np.select([dom == 1, dom == 2, dom == 3, dom == 4, dom == 5],
+                         [1, t2, np.where(d4 < w_mid, 5, 6), 7, np.where(d4 < w_mid, 8, 9)], 0)
+        for name, s in topology_surfaces(d2, d3, r2).items():
+            hit = np.isfinite(s) & (np.abs(d4 - s) <= tol * s) & (on == "")
+            on = np.where(hit, name, on)
+    return np.where(on == "", topo, 0), on
+
+
+def numeric_topology_from_counts(domain, ws1, ws2, ws1_ws2, line) -> np.ndarray:
+    """Topology 1..9 (0: no row of the table) from the numeric domain and node counts by kind."""
+    cols = np.broadcast_arrays(*(np.asarray(a, dtype=int) for a in (domain, ws1, ws2, ws1_ws2, line)))
+    out = np.zeros(cols[0].shape, dtype=int)
+    for sig, wt in SIGNATURES.items():
+        hit = np.ones(cols[0].shape, dtype=bool)
+        for c, v in zip(cols, sig):
+            hit &= c == v
+        out = np.where(hit, wt, out)
+    return out
+
+
+def numeric_topology(d3, d4, r2, nodes, samples: int = DEFAULT_SAMPLES) -> tuple[np.ndarray, np.ndarray]:
+    """(topology, numeric domain) of normalised designs (d2 = 1) from their cusps and node counts.
+
+    nodes : :class:`kinematics.nodes.NodeCounts` of the same designs.
+    """
+    c = count_cusps(d3, d4, r2, samples=samples)
+    dom = domain_from_counts(c.inner, c.outer, c.max_iks)
+    topo = numeric_topology_from_counts(dom, nodes.ws1, nodes.ws2, nodes.ws1_ws2, nodes.line)
+    return np.where(nodes.consistent, topo, 0), dom
+
+
+@dataclass(frozen=True)
+class TopologyBatch:
+    """Topology of n designs; every field is an ndarray of shape (n,).
+
+    numeric, analytic : int, 1..9 (0: unknown, on a transition surface, r2 = 0 or invalid row)
+    on_surface : str, the surface a design lies on ('C1'..'C4', 'WT2|WT3', ...), 'r2'
+        (non-generic), 'invalid' (a length not finite or d2, d3, d4 <= 0), or ''
+    numeric_domain : int, 1..5 from the cusps (0 unknown)
+    nodes : int, nodes in the half-plane (-1 for r2 = 0 / invalid rows)
+    aspects : int, exact number of aspects (-1 for r2 = 0 / invalid rows)
+    holes, regions2, regions4 : int, the tree code (-1 where not computed or inconsistent)
+    """
+
+    numeric: np.ndarray
+    analytic: np.ndarray
+    on_surface: np.ndarray
+    numeric_domain: np.ndarray
+    nodes: np.ndarray
+    aspects: np.ndarray
+    holes: np.ndarray
+    regions2: np.ndarray
+    regions4: np.ndarray
+
+    @property
+    def agree(self) -> np.ndarray:
+        return (self.numeric == self.analytic) & (self.numeric > 0)
+
+
+def _valid_rows(d2, d3, d4, r2):
+    with np.errstate(invalid="ignore"):
+        valid = (np.isfinite(d2) & np.isfinite(d3) & np.isfinite(d4) & np.isfinite(r2)
+                 & (d2 > 0) & (d3 > 0) & (d4 > 0))
+    return valid, valid & (r2 != 0)
+
+
+def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = DEFAULT_NODE_SAMPLES,
+                   cusp_samples: int = DEFAULT_SAMPLES, workers: int | None = None,
+                   chunk: int = 4096) -> TopologyBatch:
+    """Numeric and analytic topology of many designs (1-D arrays, broadcast; any consistent unit).
+
+    Numeric: cusps (:func:`kinematics.cusps.count_cusps`), nodes
+    (:func:`kinematics.nodes.count_nodes`) and exact aspects
+    (:func:`kinematics.arrangement.count_aspects`), vectorised; with
+    ``tree_codes`` also the tree code of each design (:func:`kinematics.regions.tree_code`,
+    one design at a time, about 100 designs/s per core). Analytic:
+    :func:`analytic_topology`. A bad row (r2 = 0, non-finite or non-positive
+    length) gets 0 / -1 and its verdict in ``on_surface``; the other rows are
+    classified as usual. ``workers`` threads (default: CPUs) share chunks of
+    ``chunk`` designs.
+    """
+    samples = as_integer("samples", samples, minimum=16)
+    cusp_samples = as_integer("cusp_samples", cusp_samples, minimum=16)
+    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in _arrays(d2, d3, d4, r2))
+    n = d2.size
+    valid, generic = _valid_rows(d2, d3, d4, r2)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        analytic, on = analytic_topology(d2, d3, d4, r2)
+    on = np.where(valid, on, "invalid").astype("<U8")
+    analytic = np.where(valid, analytic, 0)
+    numeric, dom = np.zeros(n, int), np.zeros(n, int)
+    nodes, aspects = np.full(n, -1), np.full(n, -1)
+    rows = np.flatnonzero(generic)
+    e3, e4, er2 = d3[rows] / d2[rows], d4[rows] / d2[rows], r2[rows] / d2[rows]
+
+    def run(lo: int) -> None:
+        sl = slice(lo, lo + chunk)
+        nc = count_nodes(1.0, e3[sl], e4[sl], er2[sl], samples=samples)
+        idx = rows[sl]
+        numeric[idx], dom[idx] = numeric_topology(e3[sl], e4[sl], er2[sl], nc, samples=cusp_samples)
+        nodes[idx] = nc.total
+        aspects[idx] = count_aspects(e3[sl], e4[sl], er2[sl])
+
+    starts = range(0, rows.size, chunk)
+    nworkers = workers or os.cpu_count() or 1
+    if nworkers > 1 and rows.size > chunk:
+        with ThreadPoolExecutor(nworkers) as pool:
+            list(pool.map(run, starts))
+    else:
+        for lo in starts:
+            run(lo)
+    holes, reg2, reg4 = np.full(n, -1), np.full(n, -1), np.full(n, -1)
+    if tree_codes:
+        for i in rows:
+            tc = tree_code(Design(d3=d3[i], d4=d4[i], r2=r2[i], d2=d2[i]))
+            if tc.consistent:
+                holes[i], reg2[i], reg4[i] = tc.holes, tc.regions2, tc.regions4
+    return TopologyBatch(numeric=numeric, analytic=analytic, on_surface=on, numeric_domain=dom, nodes=nodes,
+                         aspects=aspects, holes=holes, regions2=reg2, regions4=reg4)
+
+
+def _name(label: int) -> str | None:
+    return TOPOLOGY_NAMES.get(int(label))
+
+
+@dataclass(frozen=True)
+class Topology:
+    """Full topology of one design (the ``classify --topology`` fields)."""
+
+    design: Design
+    numeric: int
+    analytic: int
+    on_surface: str
+    numeric_domain: int
+    nodes: list[Node] = field(default_factory=list)
+    aspects: int | None = None
+    tree: TreeCode | None = None
+    surfaces: dict[str, float | None] = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        """{'numeric': {...}, 'analytic': {...}}: the fields issue 10 adds to the classify record."""
+        code = self.tree.code if self.tree is not None else None
+        return {
+            "numeric": {
+                "topology": _name(self.numeric),
+                "nodes": len(self.nodes),
+                "node_points": [[nd.rho, nd.z] for nd in self.nodes],
+                "aspects": self.aspects,
+                "tree_code": list(code) if code is not None else None,
+            },
+            "analytic": {
+                "topology": _name(self.analytic),
+                "topology_surfaces": dict(self.surfaces),
+                "on_surface": self.on_surface or None,
+            },
+        }
+
+
+def topology(design: Design, samples: int = 1024) -> Topology:
+    """Numeric and analytic topology of one design, with the node points and the tree code."""
+    d2, d3, d4, r2 = require_design(design).lengths
+    samples = as_integer("samples", samples, minimum=16)
+    analytic, on = analytic_topology(d2, d3, d4, r2)
+    S = {k: (float(v[0]) if np.isfinite(v[0]) else None) for k, v in topology_surfaces(d2, d3, r2).items()}
+    if r2 == 0:
+        return Topology(design, 0, 0, "r2", 0, surfaces=S)
+    nodes = find_nodes(design, samples=samples)
+    kinds = [sum(1 for x in nodes if x.kind == "generic" and x.curves == c)
+             for c in (("WS1", "WS1"), ("WS2", "WS2"))]
+    cross = sum(1 for x in nodes if x.kind == "generic" and x.curves[0] != x.curves[1])
+    line = sum(1 for x in nodes if x.kind == "line")
+    nd = design.normalized()
+    c = count_cusps([nd.d3], [nd.d4], [nd.r2], samples=samples)
+    dom = int(domain_from_counts(c.inner, c.outer, c.max_iks)[0])
+    numeric = int(numeric_topology_from_counts(dom, kinds[0], kinds[1], cross, line))
+    aspects = int(count_aspects([nd.d3], [nd.d4], [nd.r2])[0])
+    return Topology(design, numeric, int(analytic[0]), str(on[0]), dom, nodes, aspects,
+                    tree_code(design, samples=min(samples, 512)), S)
