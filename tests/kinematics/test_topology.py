@@ -1,0 +1,84 @@
+"""WT1..WT9: numeric (cusps + nodes) and analytic (surfaces) labels, the batch and the per-design record."""
+
+import numpy as np
+import pytest
+
+from kinematics import Design
+from kinematics.nodes import count_nodes
+from kinematics.topology import analytic_topology, topology, topology_batch, topology_surfaces
+from tests._topology_designs import NEAR, TRANSITIONS, WT_EXAMPLES, surface_value
+
+
+def test_paper_examples_numeric_and_analytic():
+    d3, d4, r2 = map(np.array, zip(*WT_EXAMPLES.values()))
+    b = topology_batch(1.0, d3, d4, r2)
+    assert list(b.numeric) == list(WT_EXAMPLES) and list(b.analytic) == list(WT_EXAMPLES)
+
+
+def test_numeric_equals_analytic_on_random_designs():
+    rng = np.random.default_rng(17)
+    n = 6000
+    d2 = rng.uniform(0.2, 5, n)
+    d3, d4, r2 = d2 * rng.uniform(0.05, 5, n), d2 * rng.uniform(0.05, 6, n), d2 * rng.uniform(-3, 3, n)
+    b = topology_batch(d2, d3, d4, r2)
+    assert np.all(b.agree)
+    assert set(np.unique(b.numeric)) == set(range(1, 10))
+
+
+@pytest.mark.parametrize("surface,d3,r2", TRANSITIONS)
+def test_numeric_equals_analytic_next_to_each_surface(surface, d3, r2):
+    S = surface_value(surface, d3, r2)
+    for rel in (NEAR, 1e-5):
+        b = topology_batch(1.0, d3, S * np.array([1 - rel, 1 + rel]), r2)
+        assert np.all(b.agree) and b.numeric[0] != b.numeric[1]
+
+
+def test_design_on_a_node_surface_has_no_topology_and_says_which():
+    S = surface_value("WT5|WT6", 3.0, 2.5)
+    topo, on = analytic_topology(1.0, 3.0, S, 2.5)
+    assert topo[0] == 0 and on[0] == "WT5|WT6"
+    rec = topology(Design(d3=3.0, d4=S, r2=2.5)).as_dict()
+    assert rec["analytic"]["topology"] is None and rec["analytic"]["on_surface"] == "WT5|WT6"
+
+
+def test_node_surfaces_are_where_the_numeric_node_count_changes():
+    """Bisection on the numeric node count alone lands on the derived surfaces (to 1e-9 relative)."""
+    for name, d3, r2 in [t for t in TRANSITIONS if t[0].startswith("WT")]:
+        S = surface_value(name, d3, r2)
+        lo, hi = np.array([S * 0.98]), np.array([S * 1.02])
+        n_lo = count_nodes(1.0, d3, lo, r2).total
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            same = count_nodes(1.0, d3, mid, r2).total == n_lo
+            lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+        assert abs(0.5 * (lo + hi)[0] - S) <= 1e-9 * S, name
+
+
+def test_surfaces_scale_with_the_design():
+    a = topology_surfaces(1.0, [0.5, 3.0], [0.2, 2.0])
+    b = topology_surfaces(4.0, [2.0, 12.0], [0.8, 8.0])
+    for k in a:
+        assert np.allclose(b[k], 4 * a[k], equal_nan=True, rtol=1e-14)
+
+
+def test_batch_keeps_good_rows_next_to_bad_ones():
+    b = topology_batch([1, 1, 1, 1, -1], [3, 3, np.nan, 3, 3], [4, 4, 4, 4, 4], [2, 0, 2, 2, 2])
+    assert list(b.numeric) == [6, 0, 0, 6, 0]
+    assert list(b.on_surface) == ["", "r2", "invalid", "", "invalid"]
+    assert list(b.aspects) == [5, -1, -1, 5, -1]
+
+
+def test_batch_tree_codes_and_record_agree():
+    d3, d4, r2 = WT_EXAMPLES[7]
+    b = topology_batch(1.0, [d3], [d4], [r2], tree_codes=True)
+    rec = topology(Design(d3=d3, d4=d4, r2=r2)).as_dict()
+    assert rec["numeric"]["topology"] == "WT7" and rec["analytic"]["topology"] == "WT7"
+    assert rec["numeric"]["tree_code"] == [int(b.holes[0]), int(b.regions2[0]), int(b.regions4[0])] == [0, 2, 3]
+    assert rec["numeric"]["nodes"] == len(rec["numeric"]["node_points"]) == int(b.nodes[0]) == 4
+    assert rec["numeric"]["aspects"] == int(b.aspects[0]) == 6
+    assert set(rec["analytic"]["topology_surfaces"]) == {"WT2|WT3", "WT3|WT4", "WT5|WT6", "WT8|WT9"}
+
+
+def test_non_generic_record():
+    rec = topology(Design(d3=2.0, d4=1.0, r2=0.0)).as_dict()
+    assert rec["numeric"]["topology"] is None and rec["analytic"]["on_surface"] == "r2"
