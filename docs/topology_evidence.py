@@ -63,9 +63,10 @@ def _numeric_labels(d3, d4, r2):
 def transition_rows(n_lines, n_grid, first=0):
     """Changes of the numeric topology along lines of d4, located by bisection, matched to a surface."""
     rng = np.random.default_rng(SEED)
-    d3s = rng.uniform(0.1, 4.5, n_lines)
+    u = rng.uniform(size=(n_lines, 2))  # row i does not depend on n_lines
+    d3s = 0.1 + 4.4 * u[:, 0]
     d3s = np.where(np.abs(d3s - 1) < 0.02, d3s + 0.05, d3s)
-    r2s = rng.uniform(0.05, 3.0, n_lines)
+    r2s = 0.05 + 2.95 * u[:, 1]
     d4g = np.geomspace(0.02, 12.0, n_grid)
     rows = []
     for i in range(first, n_lines):
