@@ -8,7 +8,7 @@ found by a sweep in rho over the exact curves, not by rastering the IK:
    curve (zeros of d(rho^2)/d c2 by :func:`kinematics.curve_roots.half_circle_roots`,
    and theta2 = 0, pi, always critical by symmetry; cusps are among them,
    since the image velocity vanishes there) and the configurations of every
-   node (:func:`kinematics.nodes.find_nodes`). A piece is monotonic in rho and
+   node (the zeros of the margin of :mod:`kinematics.nodes` and the line crossings). A piece is monotonic in rho and
    meets no other piece in its interior, so the face just above it (in z) and
    the face just below it are each one face all along it.
 2. Between consecutive breakpoint values of rho (*slabs*, the first one from
@@ -39,11 +39,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .arrangement import LineCrossings
 from .curve_roots import half_circle_roots, theta2_grid
 from .design import Design, require_design
-from .nodes import Node, find_nodes
+from .errors import DegenerateDesignError
+from .nodes import generic_node_roots
 
-__all__ = ["TreeCode", "tree_code"]
+__all__ = ["TreeCode", "tree_code", "tree_codes"]
 
 _BISECTION_STEPS = 60
 _FD_STEP = 1e-4
@@ -79,28 +81,28 @@ def _map(t2, t3, d3, d4, r2):
 
 
 def _fold_above(t, d3, d4, r2, sigma) -> np.ndarray:
-    """True where the fold side of the curve at theta2 = t is +z (the piece is a graph z(rho))."""
+    """True where the fold side of the curve at theta2 = t is +z (arrays broadcast; the piece is a graph z(rho))."""
     c2 = np.cos(t)
-    a, b = 1.0 + c2 * d3, c2 * r2
-    t3 = np.arctan2(sigma * b, sigma * a)
+    t3 = np.arctan2(sigma * c2 * r2, sigma * (1.0 + c2 * d3))
     h = _FD_STEP
-    # Jacobian of (theta2, theta3) -> (rho, z) by central differences, then its null vector
+    # Jacobian of (theta2, theta3) -> (rho, z) by central differences, then its null vector w
     r_p2, z_p2 = _map(t + h, t3, d3, d4, r2)
     r_m2, z_m2 = _map(t - h, t3, d3, d4, r2)
     r_p3, z_p3 = _map(t, t3 + h, d3, d4, r2)
     r_m3, z_m3 = _map(t, t3 - h, d3, d4, r2)
-    M = np.array([[r_p2 - r_m2, r_p3 - r_m3], [z_p2 - z_m2, z_p3 - z_m3]]) / (2 * h)
-    row = M[0] if np.hypot(*M[0]) >= np.hypot(*M[1]) else M[1]
-    w = np.array([-row[1], row[0]]) / np.hypot(*row)
+    m00, m01, m10, m11 = r_p2 - r_m2, r_p3 - r_m3, z_p2 - z_m2, z_p3 - z_m3
+    first = np.hypot(m00, m01) >= np.hypot(m10, m11)
+    w2, w3 = np.where(first, -m01, -m11), np.where(first, m00, m10)
+    norm = np.hypot(w2, w3)
+    w2, w3 = w2 / norm, w3 / norm
     r0, z0 = _map(t, t3, d3, d4, r2)
-    rp, zp = _map(t + h * w[0], t3 + h * w[1], d3, d4, r2)
-    rm, zm = _map(t - h * w[0], t3 - h * w[1], d3, d4, r2)
-    D2 = np.array([rp + rm - 2 * r0, zp + zm - 2 * z0])
+    rp, zp = _map(t + h * w2, t3 + h * w3, d3, d4, r2)
+    rm, zm = _map(t - h * w2, t3 - h * w3, d3, d4, r2)
+    D2r, D2z = rp + rm - 2 * r0, zp + zm - 2 * z0
     # tangent of the image curve: d(rho, z)/d theta2 along the curve
     (ra, za), (rb, zb) = _rho_z(t + h, d3, d4, r2, sigma), _rho_z(t - h, d3, d4, r2, sigma)
-    T = np.array([ra - rb, za - zb])
-    cross = T[0] * D2[1] - T[1] * D2[0]
-    return bool((cross > 0) == (T[0] > 0))
+    Tr, Tz = ra - rb, za - zb
+    return (Tr * D2z - Tz * D2r > 0) == (Tr > 0)
 
 
 @dataclass(frozen=True)
@@ -126,59 +128,95 @@ class TreeCode:
         return (self.holes, self.regions2, self.regions4) if self.consistent else None
 
 
-def _breakpoints(d3, d4, r2, sigma, nodes: list[Node], samples: int) -> np.ndarray:
-    """Sorted breakpoints of branch sigma over [-pi, pi] (both ends)."""
-    d3a, d4a, r2a = np.array([d3]), np.array([d4]), np.array([r2])
+def _breakpoint_lists(d3, d4, r2, samples):
+    """Per design and branch, the sorted breakpoints over [-pi, pi]: {sigma: list of ndarrays}."""
+    n = d3.size
+    grid = theta2_grid(d3, r2, samples)
+    nodes = generic_node_roots(d3, d4, r2, samples)  # both configurations of a node are zeros
+    lines = LineCrossings(d3, d4, r2)
+    out = {}
+    for sigma in (-1, 1):
+        def drho2(rows, t, sigma=float(sigma)):
+            u, v, _, du, dv = _curve(t, d3[rows], d4[rows], r2[rows], sigma)
+            return u * du + v * dv
 
-    def drho2(rows, t):
-        u, v, _, du, dv = _curve(t, d3a[rows], d4a[rows], r2a[rows], sigma)
-        return u * du + v * dv
+        crit_rows, crit = half_circle_roots(drho2, grid)
+        node_rows, node_t, _ = nodes[sigma]
+        lr, lj = np.nonzero(lines.crosses & (lines.sigma == sigma))
+        rows = np.concatenate([crit_rows, node_rows, lr])
+        ts = np.concatenate([crit, node_t, lines.theta2[lr, lj]])
+        order = np.argsort(rows, kind="stable")
+        rows, ts = rows[order], ts[order]
+        cuts = np.searchsorted(rows, np.arange(n + 1))
+        out[sigma] = [np.unique(np.concatenate([[-np.pi, 0.0, np.pi], ts[a:b], -ts[a:b]]))
+                      for a, b in zip(cuts[:-1], cuts[1:])]
+    return out
 
-    _, crit = half_circle_roots(drho2, theta2_grid(d3a, r2a, samples))
-    name = "WS1" if sigma < 0 else "WS2"
-    at_nodes = [float(nd.q_a[1]) for nd in nodes if nd.curves[0] == name]
-    at_nodes += [float(nd.q_b[1]) for nd in nodes if nd.curves[1] == name]
-    pts = np.concatenate([[-np.pi, 0.0, np.pi], crit, -crit, at_nodes])
-    pts = np.unique(pts)
-    return pts
 
+def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
+    """Tree codes of normalised designs (1-D arrays, d2 = 1, r2 != 0), one :class:`TreeCode` each.
 
-def tree_code(design: Design, samples: int = 256) -> TreeCode:
-    """The tree code (holes, 2-IKS regions, 4-IKS regions) of the half cross-section (module docstring)."""
-    require_design(design)
-    nodes = find_nodes(design, samples=max(samples, 64))
-    nd = design.normalized()
-    d3, d4, r2 = nd.d3, nd.d4, nd.r2
-    lo_t, hi_t, sig = [], [], []
-    for sigma in (-1.0, 1.0):
-        bp = _breakpoints(d3, d4, r2, sigma, nodes, samples)
-        keep = np.diff(bp) > 1e-12
-        lo_t.append(bp[:-1][keep])
-        hi_t.append(bp[1:][keep])
-        sig.append(np.full(int(keep.sum()), sigma))
-    lo_t, hi_t, sig = np.concatenate(lo_t), np.concatenate(hi_t), np.concatenate(sig)
-    r_lo, _ = _rho_z(lo_t, d3, d4, r2, sig)
-    r_hi, _ = _rho_z(hi_t, d3, d4, r2, sig)
+    The root finding (nodes, rho-extremal points) and the evaluations of z run
+    vectorised over the whole batch; only the union-find is per design.
+    """
+    d3, d4, r2 = (np.atleast_1d(np.asarray(x, dtype=float)) for x in (d3, d4, r2))
+    n = d3.size
+    bps = _breakpoint_lists(d3, d4, r2, samples)
+    # pieces of every design: [lo_t, hi_t] on branch sig
+    lo_t, hi_t, sig, des = [], [], [], []
+    for i in range(n):
+        for sigma in (-1, 1):
+            bp = bps[sigma][i]
+            keep = np.diff(bp) > 1e-12
+            lo_t.append(bp[:-1][keep])
+            hi_t.append(bp[1:][keep])
+            sig.append(np.full(int(keep.sum()), float(sigma)))
+            des.append(np.full(int(keep.sum()), i))
+    lo_t, hi_t, sig, des = (np.concatenate(x) for x in (lo_t, hi_t, sig, des))
+    D3, D4, R2 = d3[des], d4[des], r2[des]
+    r_lo, z_lo = _rho_z(lo_t, D3, D4, R2, sig)
+    r_hi, z_hi = _rho_z(hi_t, D3, D4, R2, sig)
     rmin, rmax = np.minimum(r_lo, r_hi), np.maximum(r_lo, r_hi)
-    reach = float(max(rmax.max(), 1.0))
-    tol = _TOL_SLAB * reach
-    events = np.unique(np.concatenate([[0.0], rmin, rmax]))
-    events = events[np.concatenate([[True], np.diff(events) > tol])]  # merge coincident values
-    a, b = events[:-1], events[1:]
-    mids = 0.5 * (a + b)
-    # (slab, piece) pairs where the piece spans the slab; z at the slab's middle and ends
-    si, pi = np.nonzero((rmin[None, :] < mids[:, None]) & (rmax[None, :] > mids[:, None]))
-    up = r_hi[pi] > r_lo[pi]  # rho increases with theta2 on the piece
-    z_mid, z_a, z_b = (_z_at(target, lo_t[pi], hi_t[pi], up, d3, d4, r2, sig[pi])
-                       for target in (mids[si], a[si], b[si]))
+    step = np.where(_fold_above(0.5 * (lo_t + hi_t), D3, D4, R2, sig), 2, -2)
+    cuts = np.searchsorted(des, np.arange(n + 1))
+    # slabs of every design and the (slab, piece) pairs
+    plans, pair_piece, pair_mid, pair_a, pair_b = [], [], [], [], []
+    for i in range(n):
+        p0, p1 = cuts[i], cuts[i + 1]
+        tol = _TOL_SLAB * float(max(rmax[p0:p1].max(), 1.0))
+        events = np.unique(np.concatenate([[0.0], rmin[p0:p1], rmax[p0:p1]]))
+        events = events[np.concatenate([[True], np.diff(events) > tol])]
+        a, b = events[:-1], events[1:]
+        mids = 0.5 * (a + b)
+        si, pj = np.nonzero((rmin[None, p0:p1] < mids[:, None]) & (rmax[None, p0:p1] > mids[:, None]))
+        plans.append((si, pj + p0, a, b, tol, mids.size))
+        pair_piece.append(pj + p0)
+        pair_mid.append(mids[si])
+        pair_a.append(a[si])
+        pair_b.append(b[si])
+    pp = np.concatenate(pair_piece)
+    up = r_hi[pp] > r_lo[pp]
+    args = (lo_t[pp], hi_t[pp], up, D3[pp], D4[pp], R2[pp], sig[pp])
+    z_mid, z_a, z_b = (_z_at(np.concatenate(t), *args) for t in (pair_mid, pair_a, pair_b))
+    ta, tb = np.concatenate(pair_a), np.concatenate(pair_b)
     # at a piece's own end use its exact end point (bisection is only sqrt(eps) accurate at a turn)
-    z_lo, z_hi = _rho_z(lo_t[pi], d3, d4, r2, sig[pi])[1], _rho_z(hi_t[pi], d3, d4, r2, sig[pi])[1]
-    for zz, target in ((z_a, a[si]), (z_b, b[si])):
-        zz[:] = np.where(np.abs(r_lo[pi] - target) <= tol, z_lo, np.where(np.abs(r_hi[pi] - target) <= tol, z_hi, zz))
+    tol_all = np.concatenate([np.full(len(x), plan[4]) for x, plan in zip(pair_piece, plans)])
+    for zz, target in ((z_a, ta), (z_b, tb)):
+        zz[:] = np.where(np.abs(r_lo[pp] - target) <= tol_all, z_lo[pp],
+                         np.where(np.abs(r_hi[pp] - target) <= tol_all, z_hi[pp], zz))
+    out, off = [], 0
+    for (si, pj, a, b, tol, n_slabs) in plans:
+        k = si.size
+        out.append(_faces(si, pj, z_mid[off:off + k], z_a[off:off + k], z_b[off:off + k], step, tol, n_slabs))
+        off += k
+    return out
+
+
+def _faces(si, pj, z_mid, z_a, z_b, step, tol, n_slabs) -> TreeCode:
+    """Union-find of the gaps of one design's slabs (module docstring, steps 2 and 3)."""
     order = np.lexsort((z_mid, si))
-    si, pi, z_a, z_b = si[order], pi[order], z_a[order], z_b[order]
-    # gap nodes: slab s has k_s pieces and k_s + 1 gaps (the first and last are the outer face)
-    slabs = [np.flatnonzero(si == s) for s in range(mids.size)]
+    si, pj, z_a, z_b = si[order], pj[order], z_a[order], z_b[order]
+    slabs = [np.flatnonzero(si == s) for s in range(n_slabs)]
     base = np.cumsum([0] + [len(ix) + 1 for ix in slabs])
     parent = list(range(int(base[-1])))
 
@@ -193,7 +231,7 @@ def tree_code(design: Design, samples: int = 256) -> TreeCode:
         parent[find(int(base[s]))] = find(outer)
         parent[find(int(base[s] + len(ix)))] = find(outer)
     # faces continue across a slab boundary where the gap intervals on the line rho = b[s] overlap
-    for s in range(mids.size - 1):
+    for s in range(n_slabs - 1):
         right = np.concatenate([[-np.inf], z_b[slabs[s]], [np.inf]])
         left = np.concatenate([[-np.inf], z_a[slabs[s + 1]], [np.inf]])
         lo = np.maximum(right[:-1, None], left[None, :-1])
@@ -201,9 +239,8 @@ def tree_code(design: Design, samples: int = 256) -> TreeCode:
         for i, j in zip(*np.nonzero(hi - lo > tol)):
             parent[find(int(base[s] + i))] = find(int(base[s + 1] + j))
     # IK counts: count(gap above piece) - count(gap below) = +-2 from the fold side
-    step = {p: (2 if _fold_above(0.5 * (lo_t[p] + hi_t[p]), d3, d4, r2, sig[p]) else -2) for p in np.unique(pi)}
-    pairs = [(find(int(base[s] + i + 1)), find(int(base[s] + i)), step[int(p)])
-             for s, ix in enumerate(slabs) for i, p in enumerate(pi[ix])]
+    pairs = [(find(int(base[s] + i + 1)), find(int(base[s] + i)), int(step[p]))
+             for s, ix in enumerate(slabs) for i, p in enumerate(pj[ix])]
     count = {find(outer): 0}
     consistent, changed = True, True
     while changed:
@@ -227,6 +264,15 @@ def tree_code(design: Design, samples: int = 256) -> TreeCode:
     return TreeCode(holes=holes, regions2=sum(1 for f in inner if count.get(f) == 2),
                     regions4=sum(1 for f in inner if count.get(f) == 4), axis_voids=voids,
                     faces=len(faces), consistent=consistent)
+
+
+def tree_code(design: Design, samples: int = 256) -> TreeCode:
+    """The tree code (holes, 2-IKS regions, 4-IKS regions) of one design's half cross-section (module docstring)."""
+    require_design(design)
+    if design.r2 == 0.0:
+        raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
+    nd = design.normalized()
+    return tree_codes([nd.d3], [nd.d4], [nd.r2], samples=samples)[0]
 
 
 def _z_at(target, tl, th, up, d3, d4, r2, sig):

@@ -61,6 +61,7 @@ from .cusps import DEFAULT_SAMPLES, count_cusps
 from .design import Design, require_design
 from .nodes import DEFAULT_NODE_SAMPLES, Node, count_nodes, find_nodes
 from .regions import TreeCode, tree_code
+from .regions import tree_codes as tree_codes_of
 from .surfaces import TOL_ON_SURFACE, analytic_domain, surfaces
 from .validation import as_integer
 
@@ -207,8 +208,8 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
     Numeric: cusps (:func:`kinematics.cusps.count_cusps`), nodes
     (:func:`kinematics.nodes.count_nodes`) and exact aspects
     (:func:`kinematics.arrangement.count_aspects`), vectorised; with
-    ``tree_codes`` also the tree code of each design (:func:`kinematics.regions.tree_code`,
-    one design at a time, about 100 designs/s per core). Analytic:
+    ``tree_codes`` also the tree code of each design (:func:`kinematics.regions.tree_codes`,
+    vectorised except for a per-design union-find). Analytic:
     :func:`analytic_topology`. A bad row (r2 = 0, non-finite or non-positive
     length) gets 0 / -1 and its verdict in ``on_surface``; the other rows are
     classified as usual. ``workers`` threads (default: CPUs) share chunks of
@@ -225,6 +226,7 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
     analytic = np.where(valid, analytic, 0)
     numeric, dom = np.zeros(n, int), np.zeros(n, int)
     nodes, aspects = np.full(n, -1), np.full(n, -1)
+    holes, reg2, reg4 = np.full(n, -1), np.full(n, -1), np.full(n, -1)
     rows = np.flatnonzero(generic)
     e3, e4, er2 = d3[rows] / d2[rows], d4[rows] / d2[rows], r2[rows] / d2[rows]
 
@@ -235,6 +237,10 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
         numeric[idx], dom[idx] = numeric_topology(e3[sl], e4[sl], er2[sl], nc, samples=cusp_samples)
         nodes[idx] = nc.total
         aspects[idx] = count_aspects(e3[sl], e4[sl], er2[sl])
+        if tree_codes:
+            for i, tc in zip(idx, tree_codes_of(e3[sl], e4[sl], er2[sl])):
+                if tc.consistent:
+                    holes[i], reg2[i], reg4[i] = tc.holes, tc.regions2, tc.regions4
 
     starts = range(0, rows.size, chunk)
     nworkers = workers or os.cpu_count() or 1
@@ -244,12 +250,6 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
     else:
         for lo in starts:
             run(lo)
-    holes, reg2, reg4 = np.full(n, -1), np.full(n, -1), np.full(n, -1)
-    if tree_codes:
-        for i in rows:
-            tc = tree_code(Design(d3=d3[i], d4=d4[i], r2=r2[i], d2=d2[i]))
-            if tc.consistent:
-                holes[i], reg2[i], reg4[i] = tc.holes, tc.regions2, tc.regions4
     return TopologyBatch(numeric=numeric, analytic=analytic, on_surface=on, numeric_domain=dom, nodes=nodes,
                          aspects=aspects, holes=holes, regions2=reg2, regions4=reg4)
 
