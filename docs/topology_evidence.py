@@ -96,30 +96,28 @@ def transition_rows(n_lines, n_grid, first=0):
     return rows
 
 
-def claim_rows(n, n_tree):
+def claim_rows(n):
     rng = np.random.default_rng(SEED + 1)
     d3, d4, r2 = rng.uniform(0.05, 5, n), rng.uniform(0.05, 6, n), rng.uniform(0.02, 3, n)
-    b = topology_batch(1.0, d3, d4, r2)
+    b = topology_batch(1.0, d3, d4, r2, tree_codes=True)
     c = count_cusps(d3, d4, r2)
-    out = {"designs": n}
+    out = {"designs": n, "tree code found": int(np.count_nonzero(b.holes >= 0))}
     above = d3 > d4
     out["d3>d4: aspects"] = sorted({int(x) for x in b.aspects[above]})
     out["d3<d4: max IKS"] = sorted({int(x) for x in c.max_iks[~above]})
+    out["d3<d4: holes"] = {"designs": int(np.count_nonzero(~above & (b.holes >= 0))),
+                           "with a hole": int(np.count_nonzero(~above & (b.holes > 0)))}
     out["by domain"] = {str(dm): sorted({int(x) for x in b.numeric[b.numeric_domain == dm]}) for dm in range(1, 6)}
     per = {}
     for wt in range(1, 10):
         idx = np.flatnonzero(b.numeric == wt)
-        cu = c.inner[idx] + c.outer[idx]
-        codes = sorted({tuple(tree_code(Design(d3=d3[i], d4=d4[i], r2=r2[i])).code or (-1, -1, -1))
-                        for i in idx[:n_tree]})
-        per[str(wt)] = {"designs": int(idx.size), "cusps": sorted({int(x) for x in cu}),
+        ok = idx[b.holes[idx] >= 0]
+        codes = sorted({(int(b.holes[i]), int(b.regions2[i]), int(b.regions4[i])) for i in ok})
+        per[str(wt)] = {"designs": int(idx.size), "cusps": sorted({int(x) for x in c.inner[idx] + c.outer[idx]}),
                         "nodes": sorted({int(x) for x in b.nodes[idx]}),
                         "aspects": sorted({int(x) for x in b.aspects[idx]}), "tree_codes": [list(t) for t in codes],
-                        "tree_designs": int(min(idx.size, n_tree))}
+                        "tree_designs": int(ok.size)}
     out["per topology"] = per
-    below = np.flatnonzero(~above)[:n_tree * 5]
-    holes = [tree_code(Design(d3=d3[i], d4=d4[i], r2=r2[i])).holes for i in below]
-    out["d3<d4: holes"] = {"designs": len(holes), "with a hole": int(np.count_nonzero(np.array(holes) > 0))}
     out["numeric = analytic"] = float(np.mean(b.agree))
     return out
 
@@ -153,7 +151,7 @@ def run(quick: bool) -> dict:
         return {"examples": example_rows([1, 4, 7]), "transitions": transition_rows(3, 1200),
                 "aspects": aspect_rows()[:1]}
     return {"examples": example_rows(range(1, 10)), "transitions": transition_rows(40, 1200),
-            "claims": claim_rows(20000, 15), "surfaces": surface_rows(1_000_000), "aspects": aspect_rows()}
+            "claims": claim_rows(20000), "surfaces": surface_rows(1_000_000), "aspects": aspect_rows()}
 
 
 def _same(a, b) -> bool:

@@ -47,10 +47,11 @@ from .nodes import generic_node_roots
 
 __all__ = ["TreeCode", "tree_code", "tree_codes"]
 
-_BISECTION_STEPS = 60
+_ILLINOIS_STEPS = 10
+_BISECTION_STEPS = 14
 _FD_STEP = 1e-4
-#: Breakpoint values of rho closer than this (relative to the reach) are one event, and gap
-#: intervals on a slab boundary overlap when they share more than this length.
+#: Piece ends with rho below this (relative to the reach) are on the axis, and gap intervals on
+#: a slab boundary overlap when they share more than this length.
 _TOL_SLAB = 1e-10
 
 
@@ -176,6 +177,10 @@ def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     D3, D4, R2 = d3[des], d4[des], r2[des]
     r_lo, z_lo = _rho_z(lo_t, D3, D4, R2, sig)
     r_hi, z_hi = _rho_z(hi_t, D3, D4, R2, sig)
+    # a curve through the axis reaches rho = 0 only to rounding: snap such ends to the axis
+    reach = np.hypot(1.0 + D3, R2) + D4
+    r_lo = np.where(r_lo <= _TOL_SLAB * reach, 0.0, r_lo)
+    r_hi = np.where(r_hi <= _TOL_SLAB * reach, 0.0, r_hi)
     rmin, rmax = np.minimum(r_lo, r_hi), np.maximum(r_lo, r_hi)
     step = np.where(_fold_above(0.5 * (lo_t + hi_t), D3, D4, R2, sig), 2, -2)
     cuts = np.searchsorted(des, np.arange(n + 1))
@@ -185,7 +190,7 @@ def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
         p0, p1 = cuts[i], cuts[i + 1]
         tol = _TOL_SLAB * float(max(rmax[p0:p1].max(), 1.0))
         events = np.unique(np.concatenate([[0.0], rmin[p0:p1], rmax[p0:p1]]))
-        events = events[np.concatenate([[True], np.diff(events) > tol])]
+        events = events[np.concatenate([[True], np.diff(events) > tol])]  # one event for values within tol
         a, b = events[:-1], events[1:]
         mids = 0.5 * (a + b)
         si, pj = np.nonzero((rmin[None, p0:p1] < mids[:, None]) & (rmax[None, p0:p1] > mids[:, None]))
@@ -241,18 +246,19 @@ def _faces(si, pj, z_mid, z_a, z_b, step, tol, n_slabs) -> TreeCode:
     # IK counts: count(gap above piece) - count(gap below) = +-2 from the fold side
     pairs = [(find(int(base[s] + i + 1)), find(int(base[s] + i)), int(step[p]))
              for s, ix in enumerate(slabs) for i, p in enumerate(pj[ix])]
+    adjacent: dict[int, list[tuple[int, int]]] = {}
+    for above, below, dlt in pairs:
+        adjacent.setdefault(below, []).append((above, dlt))
+        adjacent.setdefault(above, []).append((below, -dlt))
     count = {find(outer): 0}
-    consistent, changed = True, True
-    while changed:
-        changed = False
-        for above, below, dlt in pairs:
-            if above in count and below not in count:
-                count[below] = count[above] - dlt
-                changed = True
-            elif below in count and above not in count:
-                count[above] = count[below] + dlt
-                changed = True
-            elif above in count and below in count and count[above] - count[below] != dlt:
+    queue, consistent = [find(outer)], True
+    while queue:
+        f = queue.pop()
+        for g, dlt in adjacent.get(f, ()):
+            if g not in count:
+                count[g] = count[f] + dlt
+                queue.append(g)
+            elif count[g] != count[f] + dlt:
                 consistent = False
     faces = {find(x) for x in range(int(base[-1]))}
     if any(f not in count for f in faces) or any(c not in (0, 2, 4) for c in count.values()):
@@ -276,12 +282,28 @@ def tree_code(design: Design, samples: int = 256) -> TreeCode:
 
 
 def _z_at(target, tl, th, up, d3, d4, r2, sig):
-    """z where each monotonic piece [tl, th] (theta2) has rho = target, by bisection."""
+    """z where each monotonic piece [tl, th] (theta2) has rho = target.
+
+    Illinois (modified regula falsi) steps, which keep the bracket, then bisection
+    steps, which shrink it even where rho is nearly flat (next to a turning end).
+    """
     tl, th = tl.copy(), th.copy()
+    fl = (_rho_z(tl, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)  # <= 0
+    fh = (_rho_z(th, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)  # >= 0
+    side = np.zeros(tl.shape, dtype=int)
+    for _ in range(_ILLINOIS_STEPS):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tm = np.where(fh - fl > 0, th - fh * (th - tl) / (fh - fl), 0.5 * (tl + th))
+        tm = np.clip(tm, np.minimum(tl, th), np.maximum(tl, th))
+        fm = (_rho_z(tm, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)
+        low = fm <= 0
+        fh = np.where(low & (side == -1), 0.5 * fh, fh)  # Illinois: halve the end kept twice
+        fl = np.where(~low & (side == 1), 0.5 * fl, fl)
+        tl, fl = np.where(low, tm, tl), np.where(low, fm, fl)
+        th, fh = np.where(low, th, tm), np.where(low, fh, fm)
+        side = np.where(low, -1, 1)
     for _ in range(_BISECTION_STEPS):
         tm = 0.5 * (tl + th)
-        rm, _ = _rho_z(tm, d3, d4, r2, sig)
-        below = (rm < target) == up
-        tl = np.where(below, tm, tl)
-        th = np.where(below, th, tm)
+        low = ((_rho_z(tm, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)) <= 0
+        tl, th = np.where(low, tm, tl), np.where(low, th, tm)
     return _rho_z(0.5 * (tl + th), d3, d4, r2, sig)[1]
