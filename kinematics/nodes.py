@@ -57,6 +57,8 @@ __all__ = ["Node", "NodeCounts", "count_nodes", "find_nodes", "DEFAULT_NODE_SAMP
 #: Samples of theta2 over [0, pi] per curve in the batch counter (as many again along theta3).
 DEFAULT_NODE_SAMPLES = 96
 _NEWTON_STEPS = 6
+#: Two configurations of one curve closer than this in theta2 (rad) are the same one.
+_TOL_SAME = 1e-7
 _CURVE = {-1: "WS1", 1: "WS2"}
 
 
@@ -236,7 +238,7 @@ def find_nodes(design: Design, samples: int = 1024) -> list[Node]:
     d3, d4, r2 = _normalised(*design.lengths)
     d3s, d4s, r2s = float(d3[0]), float(d4[0]), float(r2[0])
     out: list[Node] = []
-    seen: set[tuple[int, float]] = set()
+    seen: list[tuple[int, float]] = []  # (curve, theta2) of the configurations already used
     roots = generic_node_roots(d3, d4, r2, samples)
     for sigma in (-1, 1):
         _, ts, _ = roots[sigma]
@@ -246,10 +248,10 @@ def find_nodes(design: Design, samples: int = 1024) -> list[Node]:
                 tp, sp = _partner(np.array(t0), d3s, d4s, r2s, float(sigma))
                 t_a, t_b = (float(wrap_angle(x)) for x in _polish(t0, float(tp), d3s, d4s, r2s, sigma, int(sp)))
                 # each node is found from both of its configurations: keep it once
-                key_a, key_b = (sigma, round(t_a, 9)), (int(sp), round(t_b, 9))
-                if key_a in seen or key_b in seen:
+                if any(c == sigma and abs(t_a - u) < _TOL_SAME or c == int(sp) and abs(t_b - u) < _TOL_SAME
+                       for c, u in seen):
                     continue
-                seen.update({key_a, key_b})
+                seen += [(sigma, t_a), (int(sp), t_b)]
                 out.append(_make_node(design, t_a, sigma, t_b, int(sp), "generic"))
     lines = LineCrossings(d3, d4, r2)
     for j in range(2):

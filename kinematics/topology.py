@@ -273,7 +273,12 @@ class Topology:
     surfaces: dict[str, float | None] = field(default_factory=dict)
 
     def as_dict(self) -> dict:
-        """{'numeric': {...}, 'analytic': {...}}: the fields issue 10 adds to the classify record."""
+        """{'numeric': {...}, 'analytic': {...}}: the fields issue 10 adds to the classify record.
+
+        'topology_on_surface' names the surface (C1..C4, a node transition, 'r2') a design
+        without an analytic topology lies on; it is not called 'on_surface' so that merging
+        into the classify record keeps that record's own field.
+        """
         code = self.tree.code if self.tree is not None else None
         return {
             "numeric": {
@@ -286,7 +291,7 @@ class Topology:
             "analytic": {
                 "topology": _name(self.analytic),
                 "topology_surfaces": dict(self.surfaces),
-                "on_surface": self.on_surface or None,
+                "topology_on_surface": self.on_surface or None,
             },
         }
 

@@ -38,7 +38,7 @@ def test_design_on_a_node_surface_has_no_topology_and_says_which():
     topo, on = analytic_topology(1.0, 3.0, S, 2.5)
     assert topo[0] == 0 and on[0] == "WT5|WT6"
     rec = topology(Design(d3=3.0, d4=S, r2=2.5)).as_dict()
-    assert rec["analytic"]["topology"] is None and rec["analytic"]["on_surface"] == "WT5|WT6"
+    assert rec["analytic"]["topology"] is None and rec["analytic"]["topology_on_surface"] == "WT5|WT6"
 
 
 def test_node_surfaces_are_where_the_numeric_node_count_changes():
@@ -81,4 +81,4 @@ def test_batch_tree_codes_and_record_agree():
 
 def test_non_generic_record():
     rec = topology(Design(d3=2.0, d4=1.0, r2=0.0)).as_dict()
-    assert rec["numeric"]["topology"] is None and rec["analytic"]["on_surface"] == "r2"
+    assert rec["numeric"]["topology"] is None and rec["analytic"]["topology_on_surface"] == "r2"
