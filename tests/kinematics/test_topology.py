@@ -2,10 +2,13 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
 
 from kinematics import Design
-from kinematics.nodes import count_nodes
-from kinematics.topology import analytic_topology, topology, topology_batch, topology_surfaces
+from kinematics.nodes import count_nodes, find_nodes
+from kinematics.surfaces import surfaces
+from kinematics.topology import NODE_SURFACES, analytic_topology, topology, topology_batch, topology_surfaces
+from tests._designs import designs
 from tests._topology_designs import NEAR, TRANSITIONS, WT_EXAMPLES, surface_value
 
 
@@ -82,3 +85,17 @@ def test_batch_tree_codes_and_record_agree():
 def test_non_generic_record():
     rec = topology(Design(d3=2.0, d4=1.0, r2=0.0)).as_dict()
     assert rec["numeric"]["topology"] is None and rec["analytic"]["topology_on_surface"] == "r2"
+
+
+@settings(max_examples=60, deadline=None)
+@given(designs())
+def test_property_numeric_equals_analytic_and_batch_equals_record(design):
+    d2, d3, d4, r2 = design.lengths
+    b = topology_batch(d2, d3, d4, r2)
+    near = min(abs(d4 - s) / s for s in [*(float(v[0]) for v in topology_surfaces(d2, d3, r2).values()),
+                                         *(float(np.ravel(v)[0]) for v in surfaces(d2, d3, r2).values())]
+               if np.isfinite(s))
+    if near > 1e-6:
+        assert b.numeric[0] == b.analytic[0] != 0
+    assert len(find_nodes(design)) == b.nodes[0]
+    assert set(topology(design).as_dict()["analytic"]["topology_surfaces"]) == set(NODE_SURFACES)
