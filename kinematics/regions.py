@@ -38,6 +38,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from .arrangement import LineCrossings
 from .curve_roots import half_circle_roots, theta2_grid
@@ -157,8 +159,9 @@ def _breakpoint_lists(d3, d4, r2, samples):
 def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     """Tree codes of normalised designs (1-D arrays, d2 = 1, r2 != 0), one :class:`TreeCode` each.
 
-    The root finding (nodes, rho-extremal points) and the evaluations of z run
-    vectorised over the whole batch; only the union-find is per design.
+    The root finding (nodes, rho-extremal points), the evaluations of z and the face
+    graph (connected components) run vectorised over the whole batch; only the
+    planning of each design's slabs loops over designs.
     """
     d3, d4, r2 = (np.atleast_1d(np.asarray(x, dtype=float)) for x in (d3, d4, r2))
     n = d3.size
@@ -209,67 +212,90 @@ def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     for zz, target in ((z_a, ta), (z_b, tb)):
         zz[:] = np.where(np.abs(r_lo[pp] - target) <= tol_all, z_lo[pp],
                          np.where(np.abs(r_hi[pp] - target) <= tol_all, z_hi[pp], zz))
-    out, off = [], 0
-    for (si, pj, a, b, tol, n_slabs) in plans:
-        k = si.size
-        out.append(_faces(si, pj, z_mid[off:off + k], z_a[off:off + k], z_b[off:off + k], step, tol, n_slabs))
-        off += k
-    return out
+    n_slabs = np.array([plan[5] for plan in plans])
+    slab_first = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
+    pair_design = np.repeat(np.arange(n), [len(x) for x in pair_piece])
+    si_glob = slab_first[pair_design] + np.concatenate([plan[0] for plan in plans])
+    tol_design = np.array([plan[4] for plan in plans])
+    return _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design)
 
 
-def _faces(si, pj, z_mid, z_a, z_b, step, tol, n_slabs) -> TreeCode:
-    """Union-find of the gaps of one design's slabs (module docstring, steps 2 and 3)."""
-    order = np.lexsort((z_mid, si))
-    si, pj, z_a, z_b = si[order], pj[order], z_a[order], z_b[order]
-    slabs = [np.flatnonzero(si == s) for s in range(n_slabs)]
-    base = np.cumsum([0] + [len(ix) + 1 for ix in slabs])
-    parent = list(range(int(base[-1])))
+def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design) -> list[TreeCode]:
+    """Faces of every design from its slabs (module docstring, steps 2 and 3), vectorised.
 
-    def find(x):
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
-    outer = 0
-    for s, ix in enumerate(slabs):
-        parent[find(int(base[s]))] = find(outer)
-        parent[find(int(base[s] + len(ix)))] = find(outer)
-    # faces continue across a slab boundary where the gap intervals on the line rho = b[s] overlap
-    for s in range(n_slabs - 1):
-        right = np.concatenate([[-np.inf], z_b[slabs[s]], [np.inf]])
-        left = np.concatenate([[-np.inf], z_a[slabs[s + 1]], [np.inf]])
-        lo = np.maximum(right[:-1, None], left[None, :-1])
-        hi = np.minimum(right[1:, None], left[None, 1:])
-        for i, j in zip(*np.nonzero(hi - lo > tol)):
-            parent[find(int(base[s] + i))] = find(int(base[s + 1] + j))
+    Graph nodes: the gaps of every slab (a slab with k pieces has k + 1 gaps, the
+    first and last on the outer face) and one outer node per design; edges: outer
+    gaps to the outer node, and gaps of consecutive slabs whose z-intervals on
+    their common boundary overlap by more than tol. Faces are the connected
+    components; the IK counts propagate from the outer face through the pieces.
+    """
+    G = int(n_slabs.sum())
+    slab_design = np.repeat(np.arange(n), n_slabs)
+    order = np.lexsort((z_mid, si_glob))
+    sg, pc, za, zb = si_glob[order], pp[order], z_a[order], z_b[order]
+    cnt = np.bincount(sg, minlength=G)
+    gap_base = np.concatenate([[0], np.cumsum(cnt + 1)[:-1]])
+    total = int((cnt + 1).sum())
+    rank = np.arange(sg.size) - np.searchsorted(sg, sg)
+    outer_node = total + slab_design
+    rows = [gap_base, gap_base + cnt]
+    cols = [outer_node, outer_node]
+    # overlaps across the boundary between slab g and g + 1 of one design
+    inner = np.zeros(G, dtype=bool)
+    inner[:-1] = slab_design[:-1] == slab_design[1:]
+    take_r, take_l = inner[sg], np.concatenate([[False], inner])[sg]
+    B = np.concatenate([sg[take_r], sg[take_l] - 1])
+    V = np.concatenate([zb[take_r], za[take_l]])
+    is_r = np.concatenate([np.ones(np.count_nonzero(take_r), int), np.zeros(np.count_nonzero(take_l), int)])
+    o = np.lexsort((V, B))
+    B, V, is_r = B[o], V[o], is_r[o]
+    if B.size:
+        first = np.searchsorted(B, B)
+        cum_r = np.cumsum(is_r)
+        cum_l = np.cumsum(1 - is_r)
+        cum_r = cum_r - (cum_r[first] - is_r[first])
+        cum_l = cum_l - (cum_l[first] - (1 - is_r[first]))
+        ok = (B[1:] == B[:-1]) & (V[1:] - V[:-1] > tol_design[slab_design[B[:-1]]])
+        e = np.flatnonzero(ok)
+        rows.append(gap_base[B[e]] + cum_r[e])
+        cols.append(gap_base[B[e] + 1] + cum_l[e])
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    N = total + n
+    _, lab = connected_components(coo_matrix((np.ones(r.size), (r, c)), shape=(N, N)), directed=False)
     # IK counts: count(gap above piece) - count(gap below) = +-2 from the fold side
-    pairs = [(find(int(base[s] + i + 1)), find(int(base[s] + i)), int(step[p]))
-             for s, ix in enumerate(slabs) for i, p in enumerate(pj[ix])]
-    adjacent: dict[int, list[tuple[int, int]]] = {}
-    for above, below, dlt in pairs:
-        adjacent.setdefault(below, []).append((above, dlt))
-        adjacent.setdefault(above, []).append((below, -dlt))
-    count = {find(outer): 0}
-    queue, consistent = [find(outer)], True
-    while queue:
-        f = queue.pop()
-        for g, dlt in adjacent.get(f, ()):
-            if g not in count:
-                count[g] = count[f] + dlt
-                queue.append(g)
-            elif count[g] != count[f] + dlt:
-                consistent = False
-    faces = {find(x) for x in range(int(base[-1]))}
-    if any(f not in count for f in faces) or any(c not in (0, 2, 4) for c in count.values()):
-        consistent = False
-    at_axis = {find(int(base[0] + i)) for i in range(len(slabs[0]) + 1)} if slabs else set()
-    inner = [f for f in faces if f != find(outer)]
-    holes = sum(1 for f in inner if count.get(f) == 0 and f not in at_axis)
-    voids = sum(1 for f in inner if count.get(f) == 0 and f in at_axis)
-    return TreeCode(holes=holes, regions2=sum(1 for f in inner if count.get(f) == 2),
-                    regions4=sum(1 for f in inner if count.get(f) == 4), axis_voids=voids,
-                    faces=len(faces), consistent=consistent)
+    A, Bc, delta = lab[gap_base[sg] + rank + 1], lab[gap_base[sg] + rank], step[pc].astype(float)
+    count = np.full(lab.max() + 1, np.nan)
+    count[lab[total:]] = 0.0
+    for _ in range(4 * int(cnt.max(initial=0)) + 4):
+        ka, kb = ~np.isnan(count[A]), ~np.isnan(count[Bc])
+        set_a, set_b = kb & ~ka, ka & ~kb
+        if not (set_a.any() or set_b.any()):
+            break
+        count[A[set_a]] = count[Bc[set_a]] + delta[set_a]
+        count[Bc[set_b]] = count[A[set_b]] - delta[set_b]
+    bad = np.zeros(n, dtype=bool)
+    bad[slab_design[sg[~(count[A] - count[Bc] == delta)]]] = True
+    node_design = np.concatenate([np.repeat(slab_design, cnt + 1), np.arange(n)])
+    comp_design = np.zeros(count.size, dtype=int)
+    comp_design[lab] = node_design
+    is_outer = np.zeros(count.size, dtype=bool)
+    is_outer[lab[total:]] = True
+    at_axis = np.zeros(count.size, dtype=bool)
+    first_slab = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
+    axis_gaps = np.concatenate([gap_base[g] + np.arange(cnt[g] + 1) for g in first_slab[n_slabs > 0]] or [[0]])
+    at_axis[lab[axis_gaps.astype(int)]] = n_slabs.sum() > 0
+    bad[comp_design[np.isnan(count) | ~np.isin(count, (0.0, 2.0, 4.0))]] = True
+    faces = np.bincount(comp_design, minlength=n)
+    inner_face = ~is_outer
+
+    def tally(mask):
+        return np.bincount(comp_design[mask], minlength=n)
+
+    holes = tally(inner_face & (count == 0) & ~at_axis)
+    voids = tally(inner_face & (count == 0) & at_axis)
+    reg2, reg4 = tally(inner_face & (count == 2)), tally(inner_face & (count == 4))
+    return [TreeCode(holes=int(holes[i]), regions2=int(reg2[i]), regions4=int(reg4[i]), axis_voids=int(voids[i]),
+                     faces=int(faces[i]), consistent=not bad[i]) for i in range(n)]
 
 
 def tree_code(design: Design, samples: int = 256) -> TreeCode:
