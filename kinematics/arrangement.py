@@ -38,8 +38,9 @@ import functools
 import numpy as np
 
 from .angles import wrap_angle
+from .errors import DegenerateDesignError, InvalidInputError
 
-__all__ = ["LINE_NAMES", "LineCrossings", "line_crossings", "count_aspects"]
+__all__ = ["LINE_NAMES", "LineCrossings", "line_crossings", "count_aspects", "normalised_lengths"]
 
 #: The singular lines, in the order of :func:`line_crossings`: theta3 = -a, +a.
 LINE_NAMES = ("L-", "L+")
@@ -75,8 +76,22 @@ class LineCrossings:
 
 def line_crossings(d3, d4, r2) -> LineCrossings:
     """:class:`LineCrossings` of normalised designs (1-D arrays, d2 = 1, r2 != 0)."""
-    d3, d4, r2 = (np.atleast_1d(np.asarray(x, dtype=float)) for x in (d3, d4, r2))
+    d3, d4, r2 = normalised_lengths(1.0, d3, d4, r2)
     return LineCrossings(d3, d4, r2)
+
+
+def normalised_lengths(d2, d3, d4, r2):
+    """(d3, d4, r2) / d2 as 1-D arrays; InvalidInputError for a non-finite or non-positive length,
+    DegenerateDesignError for r2 = 0 (the public boundary of the batch functions)."""
+    arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (d2, d3, d4, r2)))
+    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in arrs)
+    if not all(np.all(np.isfinite(a)) for a in (d2, d3, d4, r2)):
+        raise InvalidInputError("d2, d3, d4, r2 must be finite")
+    if np.any(d2 <= 0) or np.any(d3 <= 0) or np.any(d4 <= 0):
+        raise InvalidInputError("d2, d3 and d4 must be > 0")
+    if np.any(r2 == 0):
+        raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
+    return d3 / d2, d4 / d2, r2 / d2
 
 
 def _curve_theta3(d3, d4, r2, lines: LineCrossings, theta2: np.ndarray) -> np.ndarray:
@@ -136,7 +151,7 @@ def count_aspects(d3, d4, r2) -> np.ndarray:
     singular lines on the torus (module docstring). With no crossing the count
     is the number of curves (2, 3 or 4 annuli).
     """
-    d3, d4, r2 = (np.atleast_1d(np.asarray(x, dtype=float)) for x in (d3, d4, r2))
+    d3, d4, r2 = normalised_lengths(1.0, d3, d4, r2)
     n = d3.size
     lines = LineCrossings(d3, d4, r2)
     # events: +-theta2 of every crossing (at most 4), sorted over (-pi, pi)

@@ -44,11 +44,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .angles import wrap_angle
-from .arrangement import LineCrossings
+from .arrangement import LineCrossings, normalised_lengths
 from .curve_roots import half_circle_roots, theta2_grid
 from .cusps import four_solution_margin
 from .design import Design, require_design
-from .errors import DegenerateDesignError, InvalidInputError
 from .forward import forward_kinematics, half_section
 from .validation import as_integer
 
@@ -124,18 +123,6 @@ class NodeCounts:
     consistent: np.ndarray
 
 
-def _normalised(d2, d3, d4, r2):
-    arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (d2, d3, d4, r2)))
-    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in arrs)
-    if not all(np.all(np.isfinite(a)) for a in (d2, d3, d4, r2)):
-        raise InvalidInputError("d2, d3, d4, r2 must be finite")
-    if np.any(d2 <= 0) or np.any(d3 <= 0) or np.any(d4 <= 0):
-        raise InvalidInputError("d2, d3 and d4 must be > 0")
-    if np.any(r2 == 0):
-        raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")
-    return d3 / d2, d4 / d2, r2 / d2
-
-
 def generic_node_roots(d3, d4, r2, samples: int = DEFAULT_NODE_SAMPLES):
     """Zeros of the margin on S1 and S2 of normalised designs: {sigma: (rows, theta2, partner sigma)}."""
     grid = theta2_grid(d3, r2, samples)
@@ -160,7 +147,7 @@ def count_nodes(d2, d3, d4, r2, samples: int = DEFAULT_NODE_SAMPLES) -> NodeCoun
     NodeCounts
     """
     samples = as_integer("samples", samples, minimum=16)
-    d3, d4, r2 = _normalised(d2, d3, d4, r2)
+    d3, d4, r2 = normalised_lengths(d2, d3, d4, r2)
     n = d3.size
     roots = generic_node_roots(d3, d4, r2, samples)
     kinds = {}
@@ -235,7 +222,7 @@ def find_nodes(design: Design, samples: int = 1024) -> list[Node]:
     """
     require_design(design)
     samples = as_integer("samples", samples, minimum=16)
-    d3, d4, r2 = _normalised(*design.lengths)
+    d3, d4, r2 = normalised_lengths(*design.lengths)
     d3s, d4s, r2s = float(d3[0]), float(d4[0]), float(r2[0])
     out: list[Node] = []
     seen: list[tuple[int, float]] = []  # (curve, theta2) of the configurations already used

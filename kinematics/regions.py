@@ -41,7 +41,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from .arrangement import LineCrossings
+from .arrangement import LineCrossings, normalised_lengths
 from .curve_roots import half_circle_roots, theta2_grid
 from .design import Design, require_design
 from .errors import DegenerateDesignError
@@ -163,7 +163,7 @@ def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     graph (connected components) run vectorised over the whole batch; only the
     planning of each design's slabs loops over designs.
     """
-    d3, d4, r2 = (np.atleast_1d(np.asarray(x, dtype=float)) for x in (d3, d4, r2))
+    d3, d4, r2 = normalised_lengths(1.0, d3, d4, r2)
     n = d3.size
     bps = _breakpoint_lists(d3, d4, r2, samples)
     # pieces of every design: [lo_t, hi_t] on branch sig

@@ -63,3 +63,14 @@ def test_d3_above_d4_has_two_aspects():
     d3 = rng.uniform(0.1, 5, 5000)
     d4 = d3 * rng.uniform(0.05, 0.999, 5000)
     assert np.all(count_aspects(d3, d4, rng.uniform(0.02, 3, 5000)) == 2)
+
+
+def test_bad_input():
+    from kinematics.errors import DegenerateDesignError, InvalidInputError
+
+    with pytest.raises(DegenerateDesignError):
+        count_aspects([1.0], [2.0], [0.0])
+    with pytest.raises(InvalidInputError):
+        count_aspects([1.0], [np.inf], [1.0])
+    with pytest.raises(InvalidInputError):
+        line_crossings([-1.0], [2.0], [1.0])

@@ -61,3 +61,13 @@ def test_tree_code_is_invariant_under_scaling_and_mirror_r2():
             tc = tree_code(other)
             assert (tc.holes, tc.regions2, tc.regions4, tc.axis_voids) == (ref.holes, ref.regions2, ref.regions4,
                                                                             ref.axis_voids)
+
+
+def test_bad_input():
+    from kinematics.errors import DegenerateDesignError, InvalidInputError
+    from kinematics.regions import tree_codes
+
+    with pytest.raises(DegenerateDesignError):
+        tree_code(Design(d3=2.0, d4=1.0, r2=0.0))
+    with pytest.raises(InvalidInputError):
+        tree_codes([1.0], [0.0], [1.0])
