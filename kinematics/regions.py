@@ -15,8 +15,8 @@ found by a sweep in rho over the exact curves, not by rastering the IK:
    the axis rho = 0) the pieces spanning the slab are ordered by z at its
    middle (z from bisection on the monotonic piece); the face above one
    piece is the face below the next one, and the faces above the top piece and
-   below the bottom piece are the unbounded outer face. A union-find gives the
-   faces.
+   below the bottom piece are the unbounded outer face. The faces are the
+   connected components of this graph of gaps.
 3. Crossing a piece changes the number of IK solutions by 2: the fold side
    (the side with two more solutions) is the side of D^2 F (w, w), w the null
    vector of the 2 x 2 Jacobian of (theta2, theta3) -> (rho, z) (second-order

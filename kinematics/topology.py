@@ -209,7 +209,7 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
     (:func:`kinematics.nodes.count_nodes`) and exact aspects
     (:func:`kinematics.arrangement.count_aspects`), vectorised; with
     ``tree_codes`` also the tree code of each design (:func:`kinematics.regions.tree_codes`,
-    vectorised except for a per-design union-find). Analytic:
+    vectorised too). Analytic:
     :func:`analytic_topology`. A bad row (r2 = 0, non-finite or non-positive
     length) gets 0 / -1 and its verdict in ``on_surface``; the other rows are
     classified as usual. ``workers`` threads (default: CPUs) share chunks of
