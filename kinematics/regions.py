@@ -12,11 +12,13 @@ found by a sweep in rho over the exact curves, not by rastering the IK:
    meets no other piece in its interior, so the face just above it (in z) and
    the face just below it are each one face all along it.
 2. Between consecutive breakpoint values of rho (*slabs*, the first one from
-   the axis rho = 0) the pieces spanning the slab are ordered by z at its
-   middle (z from bisection on the monotonic piece); the face above one
-   piece is the face below the next one, and the faces above the top piece and
-   below the bottom piece are the unbounded outer face. The faces are the
-   connected components of this graph of gaps.
+   the axis rho = 0) the pieces spanning a slab are ordered by z at its middle
+   (z by root finding on the monotonic piece); consecutive pieces bound a
+   *gap*, and the gaps above the top piece and below the bottom piece are the
+   unbounded outer face. Two gaps of neighbouring slabs are one face where
+   their z-intervals on the common boundary rho = const overlap (a turning
+   point or a node on the boundary closes an interval to a point, so it links
+   nothing). The faces are the connected components of this graph of gaps.
 3. Crossing a piece changes the number of IK solutions by 2: the fold side
    (the side with two more solutions) is the side of D^2 F (w, w), w the null
    vector of the 2 x 2 Jacobian of (theta2, theta3) -> (rho, z) (second-order
