@@ -8,9 +8,10 @@ found by a sweep in rho over the exact curves, not by rastering the IK:
    curve (zeros of d(rho^2)/d c2 by :func:`kinematics.curve_roots.half_circle_roots`,
    and theta2 = 0, pi, always critical by symmetry; cusps are among them,
    since the image velocity vanishes there) and the configurations of every
-   node (the zeros of the margin of :mod:`kinematics.nodes` and the line crossings). A piece is monotonic in rho and
-   meets no other piece in its interior, so the face just above it (in z) and
-   the face just below it are each one face all along it.
+   node (the zeros of the margin of :mod:`kinematics.nodes` and the line
+   crossings). A piece is monotonic in rho and meets no other piece in its
+   interior, so the face just above it (in z) and the face just below it are
+   each one face all along it.
 2. Between consecutive breakpoint values of rho (*slabs*, the first one from
    the axis rho = 0) the pieces spanning a slab are ordered by z at its middle
    (z by root finding on the monotonic piece); consecutive pieces bound a
