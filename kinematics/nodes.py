@@ -51,7 +51,7 @@ from .design import Design, require_design
 from .forward import forward_kinematics, half_section
 from .validation import as_integer
 
-__all__ = ["Node", "NodeCounts", "count_nodes", "find_nodes", "DEFAULT_NODE_SAMPLES"]
+__all__ = ["Node", "NodeCounts", "count_nodes", "find_nodes", "generic_node_roots", "DEFAULT_NODE_SAMPLES"]
 
 #: Samples of theta2 over [0, pi] per curve in the batch counter (as many again along theta3).
 DEFAULT_NODE_SAMPLES = 96
