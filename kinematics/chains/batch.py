@@ -1,0 +1,277 @@
+"""Cusps, nodes and max IKS of many chains at once, vectorised across chains (issue 11, item 9).
+
+The singular set of each chain is sampled on a uniform grid of ``samples`` values of
+theta3 (kinematics.chains.boundary): det(J) = a cos theta2 + b sin theta2 + c gives,
+where N^2 = a^2 + b^2 > c^2, the two branches theta2 = phi +- arccos(-c / N) (phi =
+atan2(b, a)), with (a, b, c) kept sign-continuous from sample to sample as in
+kinematics.chains.singular. Each closed loop of the singular set is the cyclic sequence
+branch + forward, turning point, branch - backward, turning point. Along it:
+
+* a **cusp** is a sign change of kappa = f'' (a triple IK root);
+* a **node** is a transversal crossing of the boundary image with another (or the same)
+  piece of the image: there the margin beta^2 + gamma^2 - alpha^2 of the two other IK
+  roots changes sign (they become a second double root). Each node is met twice (once
+  from each of its two singular configurations), so nodes = sign changes / 2; a tangency
+  (a zero without sign change) and a cusp (the margin stays positive) are not nodes;
+* four IK solutions exist iff there is a cusp or the margin is positive somewhere.
+
+The sign changes are counted between consecutive samples of each branch, and across each
+turning point (located by bisection on N^2 - c^2) through the value at the turning point
+itself, so a pair of zeros on the two sides of a turning point is not lost. What the grid
+can miss is a pair of zeros closer together than one sample step on one branch (just
+beyond a transition surface); the benchmark (benchmarks/bench_chains.py) and the tests
+compare the counts with :func:`kinematics.chains.analysis.analyse_chain` (2048 samples,
+Newton-refined) on seeded random chains.
+
+Singular lines (q3 = const, a = b = c = 0: the image is one point) and crossings of
+singular components (grad det(J) = 0) are non-generic: such chains are flagged
+``generic = False``; a sign change of kappa next to a line is a crossing, not a cusp.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import DegenerateDesignError, InvalidDesignError
+from ..validation import as_integer
+from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_coefficients_of, ik_maps,
+                       margin_numerator, rz, trig_series)
+from .forward import as_mdh
+from .inverse import require_generic_shoulder
+
+__all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "shoulder_parameters", "DEFAULT_BATCH_SAMPLES"]
+
+DEFAULT_BATCH_SAMPLES = 192
+#: Four IK solutions where the margin exceeds this fraction of beta^2 + gamma^2 (as kinematics.chains.analysis).
+TOL_MARGIN = 1e-9
+#: A singular line may pass between two samples where (a, b, c) flips and |(a, b, c)| is below this times its max;
+TOL_LINE = 0.2
+#: |sin alpha2| and |d2| / length scale below which the elimination of theta2 fails (as chain_inverse).
+TOL_SHOULDER = 1e-9
+_BISECTION_STEPS = 40
+#: Chains where a thin loop may hide between samples are counted again with this many samples.
+FINE_SAMPLES = 2048
+#: A local extremum of N^2 - c^2 whose parabola crosses zero or comes within this fraction of the sample
+#: may hide a thin loop or a pinch between samples.
+TOL_HIDDEN = 0.5
+_GOLDEN_STEPS = 50
+#: ... and |(a, b, c)| drops below this times its max between them (a zero, up to rounding).
+TOL_LINE_ZERO = 1e-7
+#: A crossing of singular components where |grad det(J)| < this times length scale^3 (as analyse_chain).
+TOL_GRADIENT = 1e-6
+
+
+@dataclass(frozen=True)
+class ChainCounts:
+    """Counts of n chains, arrays (n,); rows with ``error`` set have zero counts.
+
+    cusps : cusp points (triple IK roots); nodes : crossings of the boundary images;
+    max_iks : 2 or 4; cuspidal : cusps > 0 (numeric verdict); generic : no singular line
+    and no crossing of singular components was seen; error : per row None or a one-line reason
+    """
+
+    cusps: np.ndarray
+    nodes: np.ndarray
+    max_iks: np.ndarray
+    cuspidal: np.ndarray
+    generic: np.ndarray
+    error: tuple
+
+
+def shoulder_parameters(chain: object) -> tuple[ShoulderParameters, np.ndarray]:
+    """The :class:`ShoulderParameters` (n = 1) of one chain and its offsets (theta2 - q2, theta3 - q3)."""
+    c = as_mdh(chain)
+    p = ShoulderParameters(*(np.array([float(v)]) for v in (
+        c.alpha[1], c.d[1], c.r[1], c.alpha[2], c.d[2], c.point[0], c.point[1], c.point[2] + c.r[2])))
+    return p, np.array([c.theta_offset[1], c.theta_offset[2]])
+
+
+def analyse_chains(chains, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
+    """:func:`analyse_mdh_columns` for a sequence of chains (any convention); a bad chain is an error row."""
+    fields, errors = [], []
+    for chain in chains:
+        try:
+            c = as_mdh(chain)
+            require_generic_shoulder(c)
+            fields.append(shoulder_parameters(c)[0])
+            errors.append(None)
+        except (DegenerateDesignError, InvalidDesignError) as exc:
+            fields.append(None)
+            errors.append(str(exc).splitlines()[0])
+    ok = [f for f in fields if f is not None]
+    idx = np.array([i for i, f in enumerate(fields) if f is not None], dtype=int)
+    out = _empty(len(fields), errors)
+    if ok:
+        p = ShoulderParameters(*(np.concatenate([getattr(f, n) for f in ok]) for n in
+                                 ("alpha2", "d2", "r2", "alpha3", "d3", "px", "py", "pz")))
+        _fill(out, idx, _counts(p, as_integer("samples", samples, minimum=32)))
+    return out
+
+
+def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
+    """Counts of the chains of the issue's ``--chains-csv`` columns (1-D arrays, radians, one length unit).
+
+    Modified DH, joint 1 on the base z axis (alpha1 = d1 = r1 = 0), the operation point (d4, 0, r4)
+    in frame 3. A row with a non-finite value, or with axes 1 and 2 parallel (sin alpha2 = 0) or
+    meeting (d2 = 0), gets an ``error`` and zero counts; the other rows are unaffected.
+    """
+    cols = [np.atleast_1d(np.asarray(v, dtype=float)) for v in (alpha2, d2, r2, alpha3, d3, r3, d4, r4)]
+    cols = np.broadcast_arrays(*cols)
+    if cols[0].ndim != 1:
+        raise InvalidDesignError(f"the chain columns must be 1-D arrays, got shape {cols[0].shape}")
+    a2, dd2, rr2, a3, dd3, rr3, dd4, rr4 = cols
+    n = a2.shape[0]
+    finite = np.all(np.isfinite(np.stack(cols)), axis=0)
+    L = np.where(finite, np.abs(dd2) + np.abs(rr2) + np.abs(dd3) + np.abs(rr3) + np.hypot(dd4, rr4), 0.0)
+    errors: list = [None] * n
+    for i in np.flatnonzero(~finite):
+        errors[i] = "chain parameters must be finite"
+    for i in np.flatnonzero(finite & (np.abs(np.sin(a2)) <= TOL_SHOULDER)):
+        errors[i] = "axes 1 and 2 are parallel (sin alpha2 = 0): non-generic chain"
+    for i in np.flatnonzero(finite & (np.abs(np.sin(a2)) > TOL_SHOULDER) & (np.abs(dd2) <= TOL_SHOULDER * L)):
+        errors[i] = "axes 1 and 2 meet (d2 = 0): non-generic chain"
+    good = np.array([e is None for e in errors], dtype=bool)
+    idx = np.flatnonzero(good)
+    out = _empty(n, errors)
+    if idx.size:
+        p = ShoulderParameters(a2[idx], dd2[idx], rr2[idx], a3[idx], dd3[idx], dd4[idx], np.zeros(idx.size),
+                               rr3[idx] + rr4[idx])
+        _fill(out, idx, _counts(p, as_integer("samples", samples, minimum=32)))
+    return out
+
+
+def _empty(n: int, errors: list) -> ChainCounts:
+    z = np.zeros(n, dtype=int)
+    return ChainCounts(cusps=z.copy(), nodes=z.copy(), max_iks=z.copy(), cuspidal=np.zeros(n, dtype=bool),
+                       generic=np.zeros(n, dtype=bool), error=tuple(errors))
+
+
+def _fill(out: ChainCounts, idx: np.ndarray, counts: dict) -> None:
+    for name in ("cusps", "nodes", "max_iks", "generic"):
+        getattr(out, name)[idx] = counts[name]
+    out.cuspidal[idx] = counts["cusps"] > 0
+
+
+def _branch_angles(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """theta2 on branches + and - of unit vectors (a, b, c) (..., 3)."""
+    phi = np.arctan2(nu[..., 1], nu[..., 0])
+    N = np.hypot(nu[..., 0], nu[..., 1])
+    beta = np.arccos(np.clip(-nu[..., 2] / np.where(N == 0, 1.0, N), -1.0, 1.0))
+    return phi + beta, phi - beta
+
+
+def _kappa_margin(p, M, theta2, theta3):
+    """(kappa, margin numerator, margin ratio) at (theta2, theta3), each (n, ...)."""
+    R, Z = rz(p, theta2, theta3)
+    coef = ik_coefficients_of(M, R, Z)
+    k = trig_series(coef, theta3, 2)
+    m = margin_numerator(coef, theta3)
+    a2, b2 = coef[..., 3], coef[..., 4]
+    scale = 4 * (a2 * a2 + b2 * b2)  # beta^2 + gamma^2
+    return k, m, m / np.where(scale == 0, 1.0, scale)
+
+
+def _turning_points(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """theta3 of the sign change of N^2 - c^2 in [lo, hi] for chains ``rows`` (bisection)."""
+    def excess(t):
+        a, b, c = (trig_series(D[rows, i], t) for i in range(3))
+        return a * a + b * b - c * c
+    neg_lo = np.signbit(excess(lo))
+    for _ in range(_BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        same = np.signbit(excess(mid)) == neg_lo
+        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray, vmax: np.ndarray) -> np.ndarray:
+    """Which candidate segments (rows, cols) hold a zero of |(a, b, c)| (golden sections on |(a, b, c)|^2)."""
+    rows, cols = cand
+    if rows.size == 0:
+        return np.zeros(0, dtype=bool)
+    h = t3[0, 1] - t3[0, 0]
+    lo, hi = t3[rows, cols] - h, t3[rows, cols] + 2 * h
+
+    def size(t):
+        return sum(trig_series(D[rows, i], t) ** 2 for i in range(3))
+    g = (np.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(_GOLDEN_STEPS):
+        x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+        left = size(x1) < size(x2)
+        hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
+    return np.sqrt(size(0.5 * (lo + hi))) <= TOL_LINE_ZERO * vmax[rows]
+
+
+def _counts(p: ShoulderParameters, S: int) -> dict:
+    """Counts of the chains ``p`` from S samples in theta3 (module docstring)."""
+    n = p.n
+    t3 = np.broadcast_to(-np.pi + 2 * np.pi * np.arange(S) / S, (n, S))
+    D = det_coefficients(p)
+    M = ik_maps(p)
+    v = np.stack(det_terms(p, t3), axis=-1)
+    norm = np.linalg.norm(v, axis=-1)
+    nu = v / np.where(norm == 0, 1.0, norm)[..., None]
+    # raw_flip[:, j]: (a, b, c) turns by more than 90 deg from sample j - 1 to j (j = 0: across the seam)
+    raw_flip = np.sum(nu * np.roll(nu, 1, axis=1), axis=-1) < 0
+    flip = raw_flip.copy()
+    flip[:, 0] = False
+    nu = nu * np.cumprod(np.where(flip, -1.0, 1.0), axis=1)[..., None]
+    parity = np.sum(nu[:, -1] * nu[:, 0], axis=-1) >= 0
+    # a singular line between samples j and j + 1: (a, b, c) flips there and is small on one side
+    small = norm <= TOL_LINE * norm.max(axis=1, keepdims=True)
+    line_seg = np.roll(raw_flip, -1, axis=1) & (small | np.roll(small, -1, axis=1))
+    line_seg[line_seg] = _confirmed_lines(D, np.nonzero(line_seg), t3, norm.max(axis=1))
+    excess = v[..., 0] ** 2 + v[..., 1] ** 2 - v[..., 2] ** 2
+    pos = excess > 0
+    plus, minus = _branch_angles(nu)
+    k = np.empty((n, S, 2))
+    m, mr = np.empty_like(k), np.empty_like(k)
+    for b, t2 in enumerate((plus, minus)):
+        k[..., b], m[..., b], mr[..., b] = _kappa_margin(p, M, t2, t3)
+    # next sample along each branch (the seam swaps the branches when the parity is odd)
+    swap = ~parity[:, None] & (np.arange(S) == S - 1)[None, :]
+    k_next, m_next = np.roll(k, -1, axis=1), np.roll(m, -1, axis=1)
+    k_next = np.where(swap[..., None], k_next[..., ::-1], k_next)
+    m_next = np.where(swap[..., None], m_next[..., ::-1], m_next)
+    pos_next = np.roll(pos, -1, axis=1)
+    both = pos & pos_next
+    ck = np.sum(both[..., None] & (np.signbit(k) != np.signbit(k_next)) & ~line_seg[..., None], axis=(1, 2))
+    cm = np.sum(both[..., None] & (np.signbit(m) != np.signbit(m_next)), axis=(1, 2))
+    # across each turning point: side samples (both branches) against the value at the turning point
+    rows, cols = np.nonzero(pos != pos_next)
+    if rows.size:
+        step = 2 * np.pi / S
+        t = _turning_points(D, rows, t3[rows, cols], t3[rows, cols] + step)
+        at = np.stack([trig_series(D[rows, i], t) for i in range(3)], axis=-1)
+        t2 = _branch_angles(at / np.linalg.norm(at, axis=-1, keepdims=True))[0]
+        kt, mt, _ = _kappa_margin(p.take(rows), M[rows], t2, t)
+        side_k = np.where(pos[rows, cols][:, None], k[rows, cols], k_next[rows, cols])
+        side_m = np.where(pos[rows, cols][:, None], m[rows, cols], m_next[rows, cols])
+        np.add.at(ck, rows, np.sum(np.signbit(side_k) != np.signbit(kt)[:, None], axis=-1))
+        np.add.at(cm, rows, np.sum(np.signbit(side_m) != np.signbit(mt)[:, None], axis=-1))
+    valid = pos[..., None] & np.ones((1, 1, 2), dtype=bool)
+    four = np.any(valid & (mr > TOL_MARGIN), axis=(1, 2)) | (ck > 0)
+    L3 = (np.abs(p.d2) + np.abs(p.r2) + np.abs(p.d3) + np.sqrt(p.px**2 + p.py**2 + p.pz**2)) ** 3
+    grad = np.stack([np.hypot(det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1)) for t2 in (plus, minus)], -1)
+    crossing = np.any(valid & (grad < TOL_GRADIENT * L3[:, None, None]), axis=(1, 2))
+    generic = ~np.any(line_seg, axis=1) & ~crossing
+    # near a line that is not one, (a, b, c) turns fast and a thin loop may hide between samples
+    suspect = np.any(np.roll(raw_flip, -1, axis=1) & ~line_seg, axis=1)
+    hidden = np.roll(excess, 1, axis=1), np.roll(excess, -1, axis=1)
+    # ... and where the two branches nearly meet (a near-crossing) or a loop thinner than a step may hide
+    peak = ((excess >= hidden[0]) & (excess >= hidden[1]) & ~pos) | ((excess <= hidden[0]) & (excess <= hidden[1]) & pos)
+    curv = hidden[0] - 2 * excess + hidden[1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pred = excess - (hidden[1] - hidden[0]) ** 2 / (8 * curv)  # extremum of the parabola through 3 samples
+    near_line = line_seg | np.roll(line_seg, 1, axis=1)  # a line squares a factor of N^2 - c^2: a zero extremum
+    suspect |= np.any(peak & ~near_line & ((np.signbit(pred) != np.signbit(excess)) | (np.abs(pred) < TOL_HIDDEN * np.abs(excess))),
+                      axis=1)
+    out = {"cusps": ck, "nodes": cm // 2, "max_iks": np.where(four, 4, 2), "generic": generic}
+    rows = np.flatnonzero(suspect)
+    if rows.size and S < FINE_SAMPLES:
+        fine = _counts(p.take(rows), FINE_SAMPLES)
+        for name in out:
+            out[name][rows] = fine[name]
+    return out
