@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .forward import as_mdh, chain_forward
+from .boundary import det_coefficients, det_value, ik_maps, kappa_gradient, shoulder_parameters
 from .inverse import require_generic_shoulder
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
@@ -40,8 +41,7 @@ __all__ = ["ChainCusp", "ChainAnalysis", "analyse_chain", "TOL_MARGIN"]
 TOL_MARGIN = 1e-9
 #: A component whose image spans less than this times the length scale is a point.
 TOL_POINT_IMAGE = 1e-9
-_NEWTON_STEPS = 8
-_FD_STEP = 1e-7
+_NEWTON_STEPS = 12
 #: |grad det(J)| below this times length scale^3: a crossing of singular components (not a cusp).
 _TOL_GRADIENT = 1e-6
 #: A sign change of kappa where |grad det(J)| is below this times its median along the component is a crossing.
@@ -101,19 +101,21 @@ def _margin(coef: np.ndarray, theta0: np.ndarray) -> np.ndarray:
     return 1.0 - alpha**2 / (beta**2 + gamma**2)
 
 
-def _refine_cusps(kappa: _Kappa, det, q2: np.ndarray, q3: np.ndarray):
-    """Newton steps on (det, kappa) = 0 with a finite-difference Jacobian, vectorised over cusps."""
+def _refine_cusps(c, q2: np.ndarray, q3: np.ndarray):
+    """Newton's method on (det(J), kappa) = 0 with the exact Jacobian (kinematics.chains.boundary), over cusps."""
+    p, off = shoulder_parameters(c)
+    p = p.take(np.zeros(q2.size, dtype=int))
+    D, M = det_coefficients(p), ik_maps(p)
+    t2, t3 = q2 + off[0], q3 + off[1]
     for _ in range(_NEWTON_STEPS):
-        F = np.stack([det(q2, q3), kappa(q2, q3)], axis=-1)
-        J = np.empty(q2.shape + (2, 2))
-        J[..., 0, 0], J[..., 0, 1] = det(q2, q3, d2=1), det(q2, q3, d3=1)
-        h = _FD_STEP
-        J[..., 1, 0] = (kappa(q2 + h, q3) - kappa(q2 - h, q3)) / (2 * h)
-        J[..., 1, 1] = (kappa(q2, q3 + h) - kappa(q2, q3 - h)) / (2 * h)
-        step = np.linalg.solve(J, F[..., None])[..., 0]
-        step = np.clip(step, -0.05, 0.05)
-        q2, q3 = q2 - step[..., 0], q3 - step[..., 1]
-    return q2, q3
+        k, k2, k3 = kappa_gradient(p, M, t2, t3)
+        F = np.stack([det_value(D, t2, t3), k], axis=-1)
+        J = np.empty(t2.shape + (2, 2))
+        J[..., 0, 0], J[..., 0, 1] = det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1)
+        J[..., 1, 0], J[..., 1, 1] = k2, k3
+        step = np.clip(np.linalg.solve(J, F[..., None])[..., 0], -0.05, 0.05)
+        t2, t3 = t2 - step[..., 0], t3 - step[..., 1]
+    return t2 - off[0], t3 - off[1]
 
 
 def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysis:
@@ -159,7 +161,7 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
             w = k[idx] / (k[idx] - k[nxt])
             d2 = np.angle(np.exp(1j * (q2[nxt] - q2[idx])))
             d3 = np.angle(np.exp(1j * (q3[nxt] - q3[idx])))
-            c2, c3 = _refine_cusps(kappa, P, q2[idx] + w * d2, q3[idx] + w * d3)
+            c2, c3 = _refine_cusps(c, q2[idx] + w * d2, q3[idx] + w * d3)
             grad_c = np.hypot(P(c2, c3, d2=1), P(c2, c3, d3=1))
             crossing = grad_c <= _TOL_CROSSING * np.median(grad)
             smooth &= not bool(np.any(crossing))

@@ -37,11 +37,11 @@ import numpy as np
 from ..errors import DegenerateDesignError, InvalidDesignError
 from ..validation import as_integer
 from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_coefficients_of, ik_maps,
-                       margin_numerator, rz, trig_series)
+                       margin_numerator, rz, shoulder_parameters, trig_series)
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
 
-__all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "shoulder_parameters", "DEFAULT_BATCH_SAMPLES"]
+__all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
 DEFAULT_BATCH_SAMPLES = 192
 #: Four IK solutions where the margin exceeds this fraction of beta^2 + gamma^2 (as kinematics.chains.analysis).
@@ -78,14 +78,6 @@ class ChainCounts:
     cuspidal: np.ndarray
     generic: np.ndarray
     error: tuple
-
-
-def shoulder_parameters(chain: object) -> tuple[ShoulderParameters, np.ndarray]:
-    """The :class:`ShoulderParameters` (n = 1) of one chain and its offsets (theta2 - q2, theta3 - q3)."""
-    c = as_mdh(chain)
-    p = ShoulderParameters(*(np.array([float(v)]) for v in (
-        c.alpha[1], c.d[1], c.r[1], c.alpha[2], c.d[2], c.point[0], c.point[1], c.point[2] + c.r[2])))
-    return p, np.array([c.theta_offset[1], c.theta_offset[2]])
 
 
 def analyse_chains(chains, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:

@@ -28,7 +28,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ShoulderParameters", "det_coefficients", "det_terms", "det_value", "rz", "ik_maps",
+from .forward import as_mdh
+
+__all__ = ["shoulder_parameters", "ShoulderParameters", "det_coefficients", "det_terms", "det_value", "rz", "ik_maps",
            "ik_coefficients_of", "kappa", "kappa_gradient", "margin_numerator", "trig_series"]
 
 #: Orders of the trigonometric polynomials a, b, c in theta3.
@@ -68,6 +70,14 @@ class ShoulderParameters:
 
 
 _FIELDS = ("alpha2", "d2", "r2", "alpha3", "d3", "px", "py", "pz")
+
+
+def shoulder_parameters(chain: object) -> tuple[ShoulderParameters, np.ndarray]:
+    """The :class:`ShoulderParameters` (n = 1) of one chain and its offsets (theta2 - q2, theta3 - q3)."""
+    c = as_mdh(chain)
+    p = ShoulderParameters(*(np.array([float(v)]) for v in (
+        c.alpha[1], c.d[1], c.r[1], c.alpha[2], c.d[2], c.point[0], c.point[1], c.point[2] + c.r[2])))
+    return p, np.array([c.theta_offset[1], c.theta_offset[2]])
 
 
 def _cols(p: ShoulderParameters, ndim: int) -> ShoulderParameters:

@@ -69,11 +69,20 @@ def require_generic_shoulder(c: MDHChain) -> None:
 
 
 def _newton(coef, t, order):
+    """Newton steps on the order-th derivative of f; each root keeps its iterate of smallest residual.
+
+    (Near a triple root f' is tiny too and a step can jump 1e-4 rad along the flat polynomial
+    while |f| stays at rounding level; keeping the best iterate keeps the eigenvalue estimate.)
+    """
+    best, best_res = t, np.abs(trig2(coef, t, order))
     for _ in range(_NEWTON_STEPS):
         num, den = trig2(coef, t, order), trig2(coef, t, order + 1)
         step = np.where(den != 0, num / np.where(den == 0, 1.0, den), 0.0)
         t = t - np.clip(step, -0.1, 0.1)
-    return t
+        res = np.abs(trig2(coef, t, order))
+        better = res < best_res
+        best, best_res = np.where(better, t, best), np.where(better, res, best_res)
+    return best
 
 
 def _configurations(c: MDHChain, g1: np.ndarray, theta3: np.ndarray) -> np.ndarray:

@@ -4,6 +4,7 @@ import numpy as np
 
 from kinematics.chains import CATALOGUE, analyse_chain, chain_forward, chain_from_design, chain_inverse, \
     chain_jacobian, singular_components
+from kinematics.chains.polynomials import ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
 from kinematics.cusps import count_cusps
 
 from tests._designs import random_design
@@ -35,17 +36,29 @@ def test_orthogonal_family_cusps_and_max_iks_match_the_seed_counts():
             assert a.cuspidal == (domain in (2, 3, 4))
 
 
+#: f, f', f'' at a cusp, relative to |f|_1 (the cusp is located by Newton's method on exact derivatives)
+TOL_TRIPLE = 1e-12
+#: the IK resolves a triple root to ~eps^(1/3) of the angle (the merged representative's distance)
+TOL_TRIPLE_Q = 1e-4
+
+
 def test_cusps_are_triple_ik_roots():
     for name in ("seed-fig2a", "orthogonal-twist-80"):
         chain = CATALOGUE[name].chain
-        for cusp in analyse_chain(chain).cusps:
+        M = ik_polynomial_map(chain)
+        cusps = analyse_chain(chain).cusps
+        assert len(cusps) == 4
+        for cusp in cusps:
             p = chain_forward(chain, cusp.q)
             assert np.isclose(np.hypot(p[0], p[1]), cusp.rho, atol=1e-12) and np.isclose(p[2], cusp.z, atol=1e-12)
+            g1 = joint1_coordinates(chain, p)
+            coef = ik_coefficients(M, np.sum(g1**2), g1[2])
+            t = cusp.q[2] + chain.theta_offset[2]
+            assert max(abs(trig2(coef, t, order)) for order in range(3)) <= TOL_TRIPLE * np.abs(coef).sum()
             sol = chain_inverse(chain, p)
-            # three IK solutions (counted with multiplicity) cluster at the cusp configuration; the cusp is
-            # located by Newton steps with a finite-difference kappa, so the cluster may be split by ~1e-3 rad
-            near = np.abs(np.angle(np.exp(1j * (sol.q - cusp.q)))).max(axis=-1) <= 2e-3
-            assert int(sol.multiplicity[near].sum()) == 3
+            # ONE solution of multiplicity 3 at the cusp configuration (not 2 + 1)
+            near = np.abs(np.angle(np.exp(1j * (sol.q - cusp.q)))).max(axis=-1) <= TOL_TRIPLE_Q
+            assert np.count_nonzero(near) == 1 and int(sol.multiplicity[near][0]) == 3
 
 
 def test_catalogue_statements_hold():
