@@ -6,17 +6,20 @@ The seed's orthogonal :class:`kinematics.Design` is the special case
 """
 
 from .analysis import ChainAnalysis, ChainCusp, analyse_chain
+from .batch import ChainCounts, analyse_chains, analyse_mdh_columns
 from .catalogue import CATALOGUE, CatalogueEntry
 from .conversions import chain_from_design, to_dh, to_mdh, to_poe
 from .description import Chain, DHChain, MDHChain, POEChain
 from .forward import chain_forward, chain_frames, chain_jacobian
 from .inverse import ChainIKSolutions, chain_inverse
+from .nodes import ChainNode, find_nodes
 from .polynomials import DetPolynomial, det_polynomial
 from .singular import SingularComponent, singular_components
 
 __all__ = [
-    "CATALOGUE", "CatalogueEntry", "Chain", "ChainAnalysis", "ChainCusp", "ChainIKSolutions", "DHChain",
-    "DetPolynomial", "MDHChain", "POEChain", "SingularComponent", "analyse_chain", "chain_forward",
+    "CATALOGUE", "CatalogueEntry", "Chain", "ChainAnalysis", "ChainCounts", "ChainCusp", "ChainNode", "ChainIKSolutions", "DHChain",
+    "DetPolynomial", "MDHChain", "POEChain", "SingularComponent", "analyse_chain", "analyse_chains",
+    "analyse_mdh_columns", "find_nodes", "chain_forward",
     "chain_frames", "chain_from_design", "chain_inverse", "chain_jacobian", "det_polynomial",
     "singular_components", "to_dh", "to_mdh", "to_poe",
 ]

@@ -18,9 +18,8 @@ beta cos + gamma sin; the two other IK solutions are real iff 1 - alpha^2 / (bet
 gamma^2) > 0, so a point with four IK solutions exists iff this margin is positive
 somewhere along the boundary (or there is a cusp).
 
-Nodes (crossings of the boundary images) are not counted here yet: a crossing count on
-the sampled polylines was tried and found unreliable (spurious crossings off the mirror
-symmetry of the orthogonal family), see the report of the chains branch.
+Nodes (crossings of the boundary images) are the margin's sign changes polished by
+Newton's method on the node system (kinematics.chains.nodes).
 """
 
 from __future__ import annotations
@@ -32,6 +31,7 @@ import numpy as np
 from .forward import as_mdh, chain_forward
 from .boundary import det_coefficients, det_value, ik_maps, kappa_gradient, shoulder_parameters
 from .inverse import require_generic_shoulder
+from .nodes import ChainNode, find_nodes
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
 
@@ -64,7 +64,7 @@ class ChainAnalysis:
     components : the singular components (kinematics.chains.singular)
     boundary : (rho, z) images of the components, arrays (m, 2), same order
     point_image : per component, True if its image is a single point
-    cusps : every cusp found; max_iks : 2 or 4
+    cusps : every cusp found; nodes : every node found (kinematics.chains.nodes); max_iks : 2 or 4
     cuspidal : a cusp exists (numeric verdict); generic : the singular set is a smooth curve
     """
 
@@ -72,6 +72,7 @@ class ChainAnalysis:
     boundary: list[np.ndarray]
     point_image: list[bool]
     cusps: list[ChainCusp]
+    nodes: list[ChainNode]
     max_iks: int
     cuspidal: bool
     generic: bool
@@ -171,4 +172,5 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
                 cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])),
                                        z=float(gc[2])))
     return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=cusps,
+                         nodes=find_nodes(c, components, point_image),
  max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth)

@@ -13,6 +13,7 @@ branch + forward, turning point, branch - backward, turning point. Along it:
   roots changes sign (they become a second double root). Each node is met twice (once
   from each of its two singular configurations), so nodes = sign changes / 2; a tangency
   (a zero without sign change) and a cusp (the margin stays positive) are not nodes;
+  a singular line crossed by the two branches adds one line node (kinematics.chains.nodes);
 * four IK solutions exist iff there is a cusp or the margin is positive somewhere.
 
 The sign changes are counted between consecutive samples of each branch, and across each
@@ -260,7 +261,9 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     near_line = line_seg | np.roll(line_seg, 1, axis=1)  # a line squares a factor of N^2 - c^2: a zero extremum
     suspect |= np.any(peak & ~near_line & ((np.signbit(pred) != np.signbit(excess)) | (np.abs(pred) < TOL_HIDDEN * np.abs(excess))),
                       axis=1)
-    out = {"cusps": ck, "nodes": cm // 2, "max_iks": np.where(four, 4, 2), "generic": generic}
+    # a line crossed by both branches: its image point is passed twice, one node (kinematics.chains.nodes)
+    line_nodes = np.sum(line_seg & pos & pos_next, axis=1)
+    out = {"cusps": ck, "nodes": cm // 2 + line_nodes, "max_iks": np.where(four, 4, 2), "generic": generic}
     rows = np.flatnonzero(suspect)
     if rows.size and S < FINE_SAMPLES:
         fine = _counts(p.take(rows), FINE_SAMPLES)
