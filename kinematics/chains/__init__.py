@@ -1,11 +1,13 @@
 """Generic 3R positioning chains: descriptions (MDH, DH, POE), exact conversions, FK, Jacobian,
-det(J) as a trigonometric polynomial, every IK solution, the singular set and the cusps.
+det(J) as a trigonometric polynomial, every IK solution, the singular set, cusps, nodes, aspects,
+and batch counts over many chains.
 
 The seed's orthogonal :class:`kinematics.Design` is the special case
 :func:`chain_from_design`.
 """
 
 from .analysis import ChainAnalysis, ChainCusp, analyse_chain
+from .aspects import count_aspects, singular_crossings
 from .batch import ChainCounts, analyse_chains, analyse_mdh_columns
 from .catalogue import CATALOGUE, CatalogueEntry
 from .conversions import chain_from_design, to_dh, to_mdh, to_poe
@@ -17,9 +19,10 @@ from .polynomials import DetPolynomial, det_polynomial
 from .singular import SingularComponent, singular_components
 
 __all__ = [
-    "CATALOGUE", "CatalogueEntry", "Chain", "ChainAnalysis", "ChainCounts", "ChainCusp", "ChainNode", "ChainIKSolutions", "DHChain",
+    "CATALOGUE", "CatalogueEntry", "Chain", "ChainAnalysis", "ChainCounts", "ChainCusp", "ChainIKSolutions", "ChainNode",
+    "DHChain",
     "DetPolynomial", "MDHChain", "POEChain", "SingularComponent", "analyse_chain", "analyse_chains",
-    "analyse_mdh_columns", "find_nodes", "chain_forward",
+    "analyse_mdh_columns", "count_aspects", "find_nodes", "singular_crossings", "chain_forward",
     "chain_frames", "chain_from_design", "chain_inverse", "chain_jacobian", "det_polynomial",
     "singular_components", "to_dh", "to_mdh", "to_poe",
 ]

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .forward import as_mdh, chain_forward
+from .aspects import count_aspects
 from .boundary import det_coefficients, det_value, ik_maps, kappa_gradient, shoulder_parameters
 from .inverse import require_generic_shoulder
 from .nodes import ChainNode, find_nodes
@@ -65,6 +66,7 @@ class ChainAnalysis:
     boundary : (rho, z) images of the components, arrays (m, 2), same order
     point_image : per component, True if its image is a single point
     cusps : every cusp found; nodes : every node found (kinematics.chains.nodes); max_iks : 2 or 4
+    aspects : the exact number of aspects (kinematics.chains.aspects)
     cuspidal : a cusp exists (numeric verdict); generic : the singular set is a smooth curve
     """
 
@@ -73,6 +75,7 @@ class ChainAnalysis:
     point_image: list[bool]
     cusps: list[ChainCusp]
     nodes: list[ChainNode]
+    aspects: int
     max_iks: int
     cuspidal: bool
     generic: bool
@@ -172,5 +175,5 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
                 cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])),
                                        z=float(gc[2])))
     return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=cusps,
-                         nodes=find_nodes(c, components, point_image),
+                         nodes=find_nodes(c, components, point_image), aspects=count_aspects(c, components=components),
  max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth)

@@ -1,0 +1,72 @@
+"""Exact aspect counts of chains against a periodic grid labelling, the planning labeller and the WT table."""
+
+import numpy as np
+from scipy import ndimage
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from kinematics import Design
+from kinematics.chains import chain_from_design, det_polynomial
+from kinematics.chains.aspects import count_aspects, singular_crossings
+from planning.aspects import label_aspects
+
+from tests._designs import random_design
+from tests.kinematics.chains._chains import random_mdh
+
+#: (d2, d3, d4, r2) -> aspects of the WT table (/work/shared/seed/workspace-topologies-WT1-WT9.md)
+WT_ASPECTS = {(1, 0.7, 0.3, 0.2): 2, (1, 1.5, 0.7, 0.5): 2, (1, 2, 1.5, 1): 2, (1, 3, 4, 9): 6, (1, 3, 4, 3): 5,
+              (1, 3, 4, 2): 5, (1, 2, 6, 1): 6, (1, 0.5, 0.8, 0.2): 4, (1, 0.5, 1.3, 0.2): 4}
+
+
+def grid_aspects(chain, n):
+    """Components of sign(det J) on an n x n grid of the torus (4-connected, wrapped at both seams)."""
+    P = det_polynomial(chain)
+    t = -np.pi + 2 * np.pi * (np.arange(n) + 0.37) / n  # offset: no grid point on a symmetry line
+    S = np.sign(P(t[:, None], t[None, :]))
+    labels = np.zeros((n, n), dtype=int)
+    count = 0
+    for s in (1, -1):
+        lab, k = ndimage.label(S == s)
+        labels[lab > 0] = lab[lab > 0] + count
+        count += k
+    a = np.concatenate([labels[0], labels[:, 0]])
+    b = np.concatenate([labels[-1], labels[:, -1]])
+    same = (a > 0) & (b > 0) & (np.concatenate([S[0] == S[-1], S[:, 0] == S[:, -1]]))
+    graph = coo_matrix((np.ones(same.sum()), (a[same] - 1, b[same] - 1)), shape=(count, count))
+    return connected_components(graph, directed=False)[0]
+
+
+def test_exact_count_equals_the_grid_where_the_grid_resolves_every_aspect():
+    rng = np.random.default_rng(51)
+    seen = set()
+    for _ in range(24):
+        chain = random_mdh(rng)
+        coarse, fine = grid_aspects(chain, 192), grid_aspects(chain, 384)
+        if coarse == fine:  # the grid is resolved for this chain
+            assert count_aspects(chain) == fine
+            seen.add(fine)
+    assert len(seen) >= 2  # the seeds cover more than one aspect count (2, 3 and 4 occur)
+
+
+def test_orthogonal_family_matches_the_planning_labeller_and_the_wt_table():
+    rng = np.random.default_rng(52)
+    for domain in range(1, 6):
+        for _ in range(2):
+            design = random_design(rng, domain)
+            assert count_aspects(chain_from_design(design)) == label_aspects(design).count
+    for (d2, d3, d4, r2), claimed in WT_ASPECTS.items():
+        design = Design(d2=d2, d3=d3, d4=d4, r2=r2)
+        assert count_aspects(chain_from_design(design)) == claimed == label_aspects(design).count
+
+
+def test_crossings_are_singular_critical_points():
+    # seed-like design with the singular lines (d3 < d4): every line crosses S1 or S2 twice
+    chain = chain_from_design(Design(d2=1, d3=2, d4=6, r2=1))
+    X = singular_crossings(chain)
+    assert len(X) == 4
+    P = det_polynomial(chain)
+    L3 = chain.length_scale**3
+    assert np.abs(P(X[:, 0], X[:, 1])).max() <= 1e-9 * L3
+    assert np.abs(P(X[:, 0], X[:, 1], d2=1)).max() <= 1e-9 * L3 and np.abs(P(X[:, 0], X[:, 1], d3=1)).max() <= 1e-9 * L3
+    # a generic chain has no crossing
+    assert len(singular_crossings(random_mdh(np.random.default_rng(53)))) == 0
