@@ -52,6 +52,8 @@ TOL_LINE = 0.2
 #: |sin alpha2| and |d2| / length scale below which the elimination of theta2 fails (as chain_inverse).
 TOL_SHOULDER = 1e-9
 _BISECTION_STEPS = 40
+#: Extra samples on each branch between a turning point and its neighbouring sample.
+TURN_SAMPLES = 6
 #: Chains where a thin loop may hide between samples are counted again with this many samples.
 FINE_SAMPLES = 2048
 #: A local extremum of N^2 - c^2 whose parabola crosses zero or comes within this fraction of the sample
@@ -197,6 +199,21 @@ def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray, vmax: np.ndarra
     return np.sqrt(size(0.5 * (lo + hi))) <= TOL_LINE_ZERO * vmax[rows]
 
 
+def _dips(values: np.ndarray, nxt: np.ndarray, inner: np.ndarray, parity: np.ndarray) -> np.ndarray:
+    """Chains (n,) with a local minimum of |values| (n, S, 2) on a branch whose parabola through three
+    samples (all inside a loop, ``inner`` (n, S)) reaches zero or comes within TOL_HIDDEN of the sample.
+    ``nxt``: the next sample along each branch (the seam swaps the branches where ``parity`` is odd)."""
+    prev = np.roll(values, 1, axis=1)
+    prev[:, 0] = np.where(parity[:, None], prev[:, 0], prev[:, 0, ::-1])
+    s = np.where(np.signbit(values), -1.0, 1.0)
+    y0, y1, y2 = s * prev, s * values, s * nxt
+    dip = inner[..., None] & (y1 <= y0) & (y1 <= y2) & (y0 > 0) & (y2 > 0)
+    curv = y0 - 2 * y1 + y2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pred = np.where(curv > 0, y1 - (y2 - y0) ** 2 / (8 * curv), -np.inf)
+    return np.any(dip & (pred < TOL_HIDDEN * y1), axis=(1, 2))
+
+
 def _counts(p: ShoulderParameters, S: int) -> dict:
     """Counts of the chains ``p`` from S samples in theta3 (module docstring)."""
     n = p.n
@@ -232,18 +249,30 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     both = pos & pos_next
     ck = np.sum(both[..., None] & (np.signbit(k) != np.signbit(k_next)) & ~line_seg[..., None], axis=(1, 2))
     cm = np.sum(both[..., None] & (np.signbit(m) != np.signbit(m_next)), axis=(1, 2))
-    # across each turning point: side samples (both branches) against the value at the turning point
+    # across each turning point: from the side sample along both branches, through TURN_SAMPLES extra
+    # samples uniform in sqrt(distance) (theta2 - phi ~ sqrt(theta3 - turning point)), to the turning point
     rows, cols = np.nonzero(pos != pos_next)
     if rows.size:
         step = 2 * np.pi / S
         t = _turning_points(D, rows, t3[rows, cols], t3[rows, cols] + step)
-        at = np.stack([trig_series(D[rows, i], t) for i in range(3)], axis=-1)
-        t2 = _branch_angles(at / np.linalg.norm(at, axis=-1, keepdims=True))[0]
-        kt, mt, _ = _kappa_margin(p.take(rows), M[rows], t2, t)
-        side_k = np.where(pos[rows, cols][:, None], k[rows, cols], k_next[rows, cols])
-        side_m = np.where(pos[rows, cols][:, None], m[rows, cols], m_next[rows, cols])
-        np.add.at(ck, rows, np.sum(np.signbit(side_k) != np.signbit(kt)[:, None], axis=-1))
-        np.add.at(cm, rows, np.sum(np.signbit(side_m) != np.signbit(mt)[:, None], axis=-1))
+        side = np.where(pos[rows, cols], cols, (cols + 1) % S)
+        u = (np.arange(TURN_SAMPLES, 0, -1) / (TURN_SAMPLES + 1)) ** 2  # from the side towards the turning point
+        t_side = t3[rows, cols] + np.where(pos[rows, cols], 0.0, step)
+        tt = np.concatenate([t[:, None] + (t_side - t)[:, None] * u, t[:, None]], axis=1)  # (r, TURN_SAMPLES + 1)
+        at = np.stack([trig_series(D[rows, i][:, None, :], tt) for i in range(3)], axis=-1)
+        at = at / np.linalg.norm(at, axis=-1, keepdims=True)
+        at = at * np.where(np.sum(at * nu[rows, side][:, None, :], axis=-1) < 0, -1.0, 1.0)[..., None]
+        pr = p.take(rows)
+        seq_k, seq_m = [k[rows, side]], [m[rows, side]]
+        for t2 in _branch_angles(at):
+            kt, mt, _ = _kappa_margin(pr, M[rows], t2, tt)
+            seq_k.append(kt)
+            seq_m.append(mt)
+        # per branch b: side value, the extra samples, the turning point (shared by both branches)
+        for seq, acc in ((seq_k, ck), (seq_m, cm)):
+            for b in range(2):
+                path = np.concatenate([seq[0][:, b:b + 1], seq[1 + b]], axis=1)
+                np.add.at(acc, rows, np.sum(np.signbit(path[:, 1:]) != np.signbit(path[:, :-1]), axis=1))
     valid = pos[..., None] & np.ones((1, 1, 2), dtype=bool)
     four = np.any(valid & (mr > TOL_MARGIN), axis=(1, 2)) | (ck > 0)
     L3 = (np.abs(p.d2) + np.abs(p.r2) + np.abs(p.d3) + np.sqrt(p.px**2 + p.py**2 + p.pz**2)) ** 3
@@ -263,6 +292,9 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
                       axis=1)
     # a line crossed by both branches: its image point is passed twice, one node (kinematics.chains.nodes)
     line_nodes = np.sum(line_seg & pos & pos_next, axis=1)
+    # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
+    inner = pos & pos_next & np.roll(pos, 1, axis=1)
+    suspect |= _dips(k, k_next, inner, parity) | _dips(m, m_next, inner, parity)
     out = {"cusps": ck, "nodes": cm // 2 + line_nodes, "max_iks": np.where(four, 4, 2), "generic": generic}
     rows = np.flatnonzero(suspect)
     if rows.size and S < FINE_SAMPLES:
