@@ -1,4 +1,4 @@
-"""Generic-chain classification throughput (issue 11, item 9): cusps, nodes, max IKS in a batch.
+"""Generic-chain classification throughput (issue 11, item 9): cusps, nodes, max IKS, aspects in a batch.
 
     python benchmarks/bench_chains.py [--n 2000] [--seed 0] [--check 100]
 
@@ -7,7 +7,7 @@ Seeded random chains in the issue's ``--chains-csv`` columns (alpha2, alpha3 uni
 Reported: chains/s of :func:`kinematics.chains.batch.analyse_mdh_columns` over the whole
 set (one process; target >= 500), and the single-chain :func:`analyse_chain` rate. The
 first ``--check`` chains are compared with :func:`analyse_chain` (cusp count, max IKS,
-node count): a disagreement is printed and makes the exit status 1.
+node count, aspect count): a disagreement is printed and makes the exit status 1.
 """
 
 from __future__ import annotations
@@ -49,17 +49,18 @@ def main(argv: list[str] | None = None) -> int:
     batch_s = time.perf_counter() - t
     print(f"batch: {args.n} chains in {batch_s:.3f} s = {args.n / batch_s:.0f} chains/s (target >= 500)")
     print(f"  cuspidal {int(counts.cuspidal.sum())}, max IKS 4: {int((counts.max_iks == 4).sum())}, "
-          f"non-generic {int((~counts.generic).sum())}, nodes histogram {np.bincount(counts.nodes).tolist()}")
+          f"non-generic {int((~counts.generic).sum())}, nodes histogram {np.bincount(counts.nodes).tolist()}, "
+          f"aspects histogram {np.bincount(counts.aspects).tolist()}")
     bad = 0
     m = min(args.check, args.n)
     t = time.perf_counter()
     for i in range(m):
         a = analyse_chain(chain_of(cols, i))
-        ref = (len(a.cusps), a.max_iks, len(a.nodes))
-        got = (int(counts.cusps[i]), int(counts.max_iks[i]), int(counts.nodes[i]))
+        ref = (len(a.cusps), a.max_iks, len(a.nodes), a.aspects)
+        got = (int(counts.cusps[i]), int(counts.max_iks[i]), int(counts.nodes[i]), int(counts.aspects[i]))
         if ref != got:
             bad += 1
-            print(f"  chain {i}: single-chain (cusps, max IKS, nodes) = {ref}, batch = {got}")
+            print(f"  chain {i}: single-chain (cusps, max IKS, nodes, aspects) = {ref}, batch = {got}")
     single_s = time.perf_counter() - t
     if m:
         print(f"single-chain analyse_chain: {m / single_s:.1f} chains/s; disagreements {bad} of {m}")

@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..angles import wrap_angle
+from ..errors import DegenerateDesignError
 from .forward import as_mdh
 from .polynomials import det_polynomial
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
@@ -102,8 +103,28 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
     """The number of aspects of ``chain`` (module docstring), from its singular components and crossings.
 
     ``components``: the chain's singular components if already computed (else sampled with ``samples``).
+
+    Check: det(J) changes sign across its simple zeros, so the singular set bounds {det(J) > 0} and
+    its class in H1(T; Z/2) is zero; disjoint essential loops (all of one primitive class) are
+    therefore even in number. An odd count means that a loop thinner than the sampling was missed
+    (next to a near-singular line); the components are sampled again with 4 and 16 times the samples.
+
+    Raises
+    ------
+    DegenerateDesignError
+        The check still fails with 16 times the samples.
     """
     c = as_mdh(chain)
+    for factor in (1, 4, 16):
+        count, resolved = _count(c, components if factor == 1 else None, samples * factor)
+        if resolved:
+            return count
+    raise DegenerateDesignError("the singular set is not resolved (an odd number of essential loops: a loop "
+                                "thinner than the sampling next to a near-singular line)")
+
+
+def _count(c, components, samples: int) -> tuple[int, bool]:
+    """(faces, the parity check holds) from the components (sampled with ``samples`` if None)."""
     X = singular_crossings(c)
     edges: list[tuple[int, int, np.ndarray]] = []
     n_vertices = len(X)
@@ -113,7 +134,7 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
             n_vertices += 1
         edges += arcs
     if not edges:
-        return 1
+        return 1, True
     parent = list(range(n_vertices))
 
     def find(a: int) -> int:
@@ -151,4 +172,5 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
         rank0 += r == 0
         rank1 += r == 1
         rank2 |= r == 2
-    return faces + rank0 + (rank1 if rank1 else (0 if rank2 else 1))
+    resolved = len(X) > 0 or rank1 % 2 == 0  # the check (docstring) for disjoint smooth loops
+    return faces + rank0 + (rank1 if rank1 else (0 if rank2 else 1)), resolved

@@ -37,8 +37,10 @@ import numpy as np
 
 from ..errors import DegenerateDesignError, InvalidDesignError
 from ..validation import as_integer
+from .aspects import count_aspects
 from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_coefficients_of, ik_maps,
                        margin_numerator, rz, shoulder_parameters, trig_series)
+from .description import MDHChain
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
 
@@ -71,13 +73,15 @@ class ChainCounts:
     """Counts of n chains, arrays (n,); rows with ``error`` set have zero counts.
 
     cusps : cusp points (triple IK roots); nodes : crossings of the boundary images;
-    max_iks : 2 or 4; cuspidal : cusps > 0 (numeric verdict); generic : no singular line
+    max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects), 0 where the singular set
+    could not be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0 (numeric verdict); generic : no singular line
     and no crossing of singular components was seen; error : per row None or a one-line reason
     """
 
     cusps: np.ndarray
     nodes: np.ndarray
     max_iks: np.ndarray
+    aspects: np.ndarray
     cuspidal: np.ndarray
     generic: np.ndarray
     error: tuple
@@ -139,12 +143,12 @@ def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = D
 
 def _empty(n: int, errors: list) -> ChainCounts:
     z = np.zeros(n, dtype=int)
-    return ChainCounts(cusps=z.copy(), nodes=z.copy(), max_iks=z.copy(), cuspidal=np.zeros(n, dtype=bool),
+    return ChainCounts(cusps=z.copy(), nodes=z.copy(), max_iks=z.copy(), aspects=z.copy(), cuspidal=np.zeros(n, dtype=bool),
                        generic=np.zeros(n, dtype=bool), error=tuple(errors))
 
 
 def _fill(out: ChainCounts, idx: np.ndarray, counts: dict) -> None:
-    for name in ("cusps", "nodes", "max_iks", "generic"):
+    for name in ("cusps", "nodes", "max_iks", "aspects", "generic"):
         getattr(out, name)[idx] = counts[name]
     out.cuspidal[idx] = counts["cusps"] > 0
 
@@ -214,6 +218,45 @@ def _dips(values: np.ndarray, nxt: np.ndarray, inner: np.ndarray, parity: np.nda
     return np.any(dip & (pred < TOL_HIDDEN * y1), axis=(1, 2))
 
 
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def _aspects_of_loops(pos, plus, minus, turning) -> np.ndarray:
+    """Aspects (n,) of chains whose singular set is disjoint smooth loops (kinematics.chains.aspects:
+    F = 1 + #inessential + max(#essential - 1, 0)). A loop between two turning points has winding
+    (Delta theta2 on branch + minus Delta theta2 on branch -) / 2 pi in theta2 and 0 in theta3; without
+    turning points the two branches are two loops that wind once in theta3 (both essential)."""
+    n, S = pos.shape
+    essential = np.where(np.all(pos, axis=1), 2, 0)
+    inessential = np.zeros(n, dtype=int)
+    if turning is not None:
+        rows, cols, at_end, disp = turning
+        nxt = np.roll(pos, -1, axis=1)
+        C = [np.concatenate([np.zeros((n, 1)), np.cumsum(_wrap(np.roll(b, -1, axis=1) - b) * (pos & nxt), axis=1)],
+                            axis=1) for b in (plus, minus)]
+        order = np.lexsort((cols, rows))
+        rows, cols, at_end = rows[order], cols[order], at_end[order]
+        disp = [d[order] for d in disp]
+        first = np.searchsorted(rows, rows)  # the first turning segment of each row
+        last = np.searchsorted(rows, rows, side="right") - 1
+        partner = np.where(np.arange(rows.size) < last, np.arange(rows.size) + 1, first)
+        starts = np.flatnonzero(~at_end)  # D <= 0 before, > 0 after: a loop begins; its end follows cyclically
+        e = partner[starts]
+        s1, ce = cols[starts] + 1, cols[e]
+        winding = np.zeros(starts.size)
+        for b in range(2):
+            inside = np.where(s1 <= ce, C[b][rows[starts], ce] - C[b][rows[starts], s1],
+                              C[b][rows[starts], S] - C[b][rows[starts], s1] + C[b][rows[starts], ce])
+            delta = -disp[b][starts] + inside + disp[b][e]
+            winding += delta if b == 0 else -delta
+        ess = np.round(winding / (2 * np.pi)) != 0
+        np.add.at(essential, rows[starts], ess.astype(int))
+        np.add.at(inessential, rows[starts], (~ess).astype(int))
+    # an odd number of essential loops means a loop hidden between samples (kinematics.chains.aspects): -1
+    return np.where(essential % 2 == 0, 1 + inessential + np.maximum(essential - 1, 0), -1)
+
+
 def _counts(p: ShoulderParameters, S: int) -> dict:
     """Counts of the chains ``p`` from S samples in theta3 (module docstring)."""
     n = p.n
@@ -225,14 +268,15 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     nu = v / np.where(norm == 0, 1.0, norm)[..., None]
     # raw_flip[:, j]: (a, b, c) turns by more than 90 deg from sample j - 1 to j (j = 0: across the seam)
     raw_flip = np.sum(nu * np.roll(nu, 1, axis=1), axis=-1) < 0
-    flip = raw_flip.copy()
-    flip[:, 0] = False
-    nu = nu * np.cumprod(np.where(flip, -1.0, 1.0), axis=1)[..., None]
-    parity = np.sum(nu[:, -1] * nu[:, 0], axis=-1) >= 0
     # a singular line between samples j and j + 1: (a, b, c) flips there and is small on one side
     small = norm <= TOL_LINE * norm.max(axis=1, keepdims=True)
     line_seg = np.roll(raw_flip, -1, axis=1) & (small | np.roll(small, -1, axis=1))
     line_seg[line_seg] = _confirmed_lines(D, np.nonzero(line_seg), t3, norm.max(axis=1))
+    # (a, b, c) changes sign only through a zero (a line); a fast turn elsewhere is followed, not flipped
+    flip = np.roll(line_seg, 1, axis=1)
+    flip[:, 0] = False
+    nu = nu * np.cumprod(np.where(flip, -1.0, 1.0), axis=1)[..., None]
+    parity = np.sum(line_seg, axis=1) % 2 == 0  # even: each branch closes on itself across the seam
     excess = v[..., 0] ** 2 + v[..., 1] ** 2 - v[..., 2] ** 2
     pos = excess > 0
     plus, minus = _branch_angles(nu)
@@ -264,7 +308,10 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
         at = at * np.where(np.sum(at * nu[rows, side][:, None, :], axis=-1) < 0, -1.0, 1.0)[..., None]
         pr = p.take(rows)
         seq_k, seq_m = [k[rows, side]], [m[rows, side]]
-        for t2 in _branch_angles(at):
+        turn_disp = []  # per branch: theta2 displacement from the side sample to the turning point
+        for b, t2 in enumerate(_branch_angles(at)):
+            path = np.concatenate([(plus, minus)[b][rows, side][:, None], t2], axis=1)
+            turn_disp.append(np.sum(_wrap(np.diff(path, axis=1)), axis=1))
             kt, mt, _ = _kappa_margin(pr, M[rows], t2, tt)
             seq_k.append(kt)
             seq_m.append(mt)
@@ -295,9 +342,22 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
     inner = pos & pos_next & np.roll(pos, 1, axis=1)
     suspect |= _dips(k, k_next, inner, parity) | _dips(m, m_next, inner, parity)
-    out = {"cusps": ck, "nodes": cm // 2 + line_nodes, "max_iks": np.where(four, 4, 2), "generic": generic}
-    rows = np.flatnonzero(suspect)
-    if rows.size and S < FINE_SAMPLES:
+    out = {"cusps": ck, "nodes": cm // 2 + line_nodes, "max_iks": np.where(four, 4, 2), "generic": generic,
+           "aspects": np.zeros(n, dtype=int)}
+    simple = generic & parity
+    turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
+    out["aspects"] = np.where(simple, _aspects_of_loops(pos, plus, minus, turning), -1)
+    refine = suspect & (S < FINE_SAMPLES)  # counted again below with FINE_SAMPLES
+    # singular lines or crossings (the arrangement with its vertices), or a loop hidden between samples
+    for i in np.flatnonzero((out["aspects"] < 0) & ~refine):
+        try:
+            out["aspects"][i] = count_aspects(MDHChain(
+                alpha=[0.0, p.alpha2[i], p.alpha3[i]], d=[0.0, p.d2[i], p.d3[i]], r=[0.0, p.r2[i], 0.0],
+                point=[p.px[i], p.py[i], p.pz[i]]))
+        except DegenerateDesignError:
+            out["aspects"][i] = 0
+    rows = np.flatnonzero(refine)
+    if rows.size:
         fine = _counts(p.take(rows), FINE_SAMPLES)
         for name in out:
             out[name][rows] = fine[name]

@@ -104,14 +104,22 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
     P = det_polynomial(as_mdh(chain))
     q3 = -np.pi + 2 * np.pi * np.arange(M) / M
     nu, norm = _unit(P, q3)
-    flips = np.where(np.sum(nu * np.roll(nu, 1, axis=0), axis=-1) < 0, -1.0, 1.0)
+    lines = _lines(P, q3, norm)
+    # (a, b, c) changes sign only through a zero, a line between samples j - 1 and j; a fast turn of the
+    # vector elsewhere (near a line that is not one) is followed, not flipped
+    step = 2 * np.pi / M
+    at_line = np.zeros(M, dtype=bool)
+    for t in lines:
+        at_line[int(np.floor((t + np.pi) / step + 1.0)) % M] = True
+    line_flip = (np.sum(nu * np.roll(nu, 1, axis=0), axis=-1) < 0) & at_line
+    flips = np.where(line_flip, -1.0, 1.0)
     flips[0] = 1.0
     sign = np.cumprod(flips)
     nu = nu * sign[:, None]
-    parity = 1.0 if np.dot(nu[-1], nu[0]) >= 0 else -1.0
+    parity = -1.0 if np.count_nonzero(line_flip) % 2 else 1.0  # (a, b, c) after one turn: +-(a, b, c)
     D = _D(P, q3)
     out: list[SingularComponent] = []
-    for t in _lines(P, q3, norm):
+    for t in lines:
         q2 = -np.pi + 2 * np.pi * np.arange(M) / M
         out.append(SingularComponent("line", np.stack([q2, np.full(M, t)], axis=-1)))
     pos = D > 0

@@ -6,7 +6,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from kinematics import Design
-from kinematics.chains import chain_from_design, det_polynomial
+from kinematics.chains import MDHChain, analyse_chains, chain_from_design, det_polynomial, singular_components
 from kinematics.chains.aspects import count_aspects, singular_crossings
 from planning.aspects import label_aspects
 
@@ -70,3 +70,14 @@ def test_crossings_are_singular_critical_points():
     assert np.abs(P(X[:, 0], X[:, 1], d2=1)).max() <= 1e-9 * L3 and np.abs(P(X[:, 0], X[:, 1], d3=1)).max() <= 1e-9 * L3
     # a generic chain has no crossing
     assert len(singular_crossings(random_mdh(np.random.default_rng(53)))) == 0
+
+
+def test_a_loop_hidden_between_samples_is_found_by_the_parity_check():
+    # axes 2 and 3 nearly parallel (alpha3 = -179 deg): a singular loop thinner than 2 pi / 2048 in q3 lies
+    # next to a near-singular line; at 2048 samples one essential loop is seen (impossible: det(J) changes
+    # sign across it), the check resamples and finds the second one
+    chain = MDHChain(alpha=[0.0, 0.67001234, -3.12500051], d=[0.0, 1.47833314, 1.62811431],
+                     r=[0.0, 0.25832541, -0.72818919], point=[1.59239115, 0.0, -0.6448268])
+    assert len(singular_components(chain, 2048)) == 1 and len(singular_components(chain, 8192)) == 2
+    assert count_aspects(chain) == grid_aspects(chain, 256) == grid_aspects(chain, 1024) == 2
+    assert int(analyse_chains([chain]).aspects[0]) == 2

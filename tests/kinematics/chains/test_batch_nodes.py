@@ -17,6 +17,8 @@ TOL_DET = 1e-10        # |det(J)| at a node configuration, relative to length sc
 #: (d2, d3, d4, r2) -> nodes, the WT table (/work/shared/seed/workspace-topologies-WT1-WT9.md), measured equal
 WT_NODES = {(1, 0.7, 0.3, 0.2): 0, (1, 1.5, 0.7, 0.5): 2, (1, 2, 1.5, 1): 0, (1, 3, 4, 9): 2, (1, 3, 4, 3): 1,
             (1, 3, 4, 2): 3, (1, 2, 6, 1): 4, (1, 0.5, 0.8, 0.2): 0, (1, 0.5, 1.3, 0.2): 2}
+WT_ASPECTS = {(1, 0.7, 0.3, 0.2): 2, (1, 1.5, 0.7, 0.5): 2, (1, 2, 1.5, 1): 2, (1, 3, 4, 9): 6, (1, 3, 4, 3): 5,
+              (1, 3, 4, 2): 5, (1, 2, 6, 1): 6, (1, 0.5, 0.8, 0.2): 4, (1, 0.5, 1.3, 0.2): 4}
 
 
 def _generic_chains(seed, n):
@@ -51,7 +53,8 @@ def test_batch_counts_equal_the_single_chain_analysis():
     nodes_equal = 0
     for i, c in enumerate(chains):
         a = analyse_chain(c)
-        assert (int(batch.cusps[i]), int(batch.max_iks[i])) == (len(a.cusps), a.max_iks)
+        assert (int(batch.cusps[i]), int(batch.max_iks[i]), int(batch.aspects[i])) == (len(a.cusps), a.max_iks,
+                                                                                          a.aspects)
         nodes_equal += int(batch.nodes[i]) == len(a.nodes)
     # the batch can miss two nodes closer than one sample (benchmark: 2 chains in 200); these seeds: none
     assert nodes_equal == len(chains)
@@ -71,6 +74,8 @@ def test_nodes_of_the_wt_examples_are_mirror_symmetric_pairs_of_singular_configu
         chain = chain_from_design(Design(d2=d2, d3=d3, d4=d4, r2=r2))
         nodes = analyse_chain(chain).nodes
         assert len(nodes) == claimed == int(analyse_chains([chain]).nodes[0])
+        # aspects of the same designs (WT table); four of them have singular lines: the arrangement path
+        assert int(analyse_chains([chain]).aspects[0]) == WT_ASPECTS[(d2, d3, d4, r2)]
         L = chain.length_scale
         for n in nodes:
             pa, pb = chain_forward(chain, n.qa), chain_forward(chain, n.qb)
@@ -94,7 +99,7 @@ def test_bad_rows_get_an_error_and_do_not_change_the_good_rows():
     out = analyse_mdh_columns(*bad)
     assert [i for i, e in enumerate(out.error) if e is not None] == [3, 5, 7]
     good = [i for i in range(n) if i not in (3, 5, 7)]
-    for name in ("cusps", "nodes", "max_iks"):
+    for name in ("cusps", "nodes", "max_iks", "aspects"):
         assert np.array_equal(getattr(out, name)[good], getattr(clean, name)[good])
     # a column chain is the MDH chain with joint 1 on the base z axis and the point (d4, 0, r4)
     i = good[0]
