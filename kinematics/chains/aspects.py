@@ -106,21 +106,22 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
 
     Check: det(J) changes sign across its simple zeros, so the singular set bounds {det(J) > 0} and
     its class in H1(T; Z/2) is zero; disjoint essential loops (all of one primitive class) are
-    therefore even in number. An odd count means that a loop thinner than the sampling was missed
+    therefore even in number, and the set is never empty (the reach's maximum is singular). An odd
+    count or an empty set means that a loop thinner than the sampling was missed
     (next to a near-singular line); the components are sampled again with 4 and 16 times the samples.
 
     Raises
     ------
     DegenerateDesignError
-        The check still fails with 16 times the samples.
+        The check still fails with 16 times the samples (say so rather than a wrong count).
     """
     c = as_mdh(chain)
     for factor in (1, 4, 16):
         count, resolved = _count(c, components if factor == 1 else None, samples * factor)
         if resolved:
             return count
-    raise DegenerateDesignError("the singular set is not resolved (an odd number of essential loops: a loop "
-                                "thinner than the sampling next to a near-singular line)")
+    raise DegenerateDesignError("the singular set is not resolved (no loop, or an odd number of essential loops: "
+                                "a loop thinner than the sampling next to a near-singular line)")
 
 
 def _count(c, components, samples: int) -> tuple[int, bool]:
@@ -133,8 +134,8 @@ def _count(c, components, samples: int) -> tuple[int, bool]:
         if arcs[0][0] == n_vertices:
             n_vertices += 1
         edges += arcs
-    if not edges:
-        return 1, True
+    if not edges:  # the point farthest from axis 1 is singular: an empty singular set was not resolved
+        return 1, False
     parent = list(range(n_vertices))
 
     def find(a: int) -> int:

@@ -253,8 +253,10 @@ def _aspects_of_loops(pos, plus, minus, turning) -> np.ndarray:
         ess = np.round(winding / (2 * np.pi)) != 0
         np.add.at(essential, rows[starts], ess.astype(int))
         np.add.at(inessential, rows[starts], (~ess).astype(int))
-    # an odd number of essential loops means a loop hidden between samples (kinematics.chains.aspects): -1
-    return np.where(essential % 2 == 0, 1 + inessential + np.maximum(essential - 1, 0), -1)
+    # an odd number of essential loops means a loop hidden between samples (kinematics.chains.aspects): -1;
+    # (the singular set is never empty: no loop at all is a loop hidden between samples too)
+    resolved = (essential % 2 == 0) & (essential + inessential > 0)
+    return np.where(resolved, 1 + inessential + np.maximum(essential - 1, 0), -1)
 
 
 def _counts(p: ShoulderParameters, S: int) -> dict:
