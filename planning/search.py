@@ -20,7 +20,7 @@ resolution, which cannot follow the tiny margins needed near a cusp without
 millions of checks. The search installs its own ``ob.MotionValidator``
 (conservative advancement): on a motion ``q(t) = a + t Delta`` (Delta taken the
 short way round on each SO2 joint), ``|d^2 det/dt^2| <= M2(Delta) = sum_j A_j (k_j . Delta)^2``
-(the trigonometric coefficients of :mod:`planning.certify`). From a state with
+(the trigonometric coefficients of :mod:`kinematics.det_form`). From a state with
 ``s det = f >= margin`` and exact derivative ``f'`` along the motion, Taylor's
 bound ``s det(t + h) >= f + f' h - M2 h^2 / 2`` gives the largest jump h that
 keeps every skipped state at ``s det >= margin / 2``. Steps grow with the
@@ -33,8 +33,8 @@ waypoints.
 Reproducibility. ``ompl.util.RNG.setSeed(seed)`` is called before any OMPL
 object of the search is created, so that the planner's and sampler's RNGs
 are seeded from it (re-seeding inside one process resets the seed generator,
-see ``shared/notes/ompl.md``). The planner stops at ``max_iterations`` planner
-iterations (or at the first exact solution, for RRTConnect and RRT), with
+OMPL's documented behaviour of ``RNG::setSeed``). The planner stops at
+``max_iterations`` planner iterations (or at the first exact solution, for RRTConnect and RRT), with
 ``time_limit`` only as a safety net: the same seed gives the same path as
 long as the time limit is not what stopped the search. The OMPL path is
 shortened by a fixed number of ``reduceVertices`` steps (deterministic too).
@@ -57,10 +57,10 @@ from ompl import util as ou
 
 from kinematics import Design, det_jacobian
 from kinematics.design import require_design
-from kinematics.errors import InvalidInputError
 from kinematics.angles import wrap_angle
+from kinematics.det_form import det_terms, scalar_det, scalar_det_and_gradient
+from kinematics.validation import as_choice, as_integer, as_optional_real, as_real
 
-from .certify import det_terms
 from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
 
 __all__ = ["SearchResult", "search_path", "PLANNERS"]
@@ -93,6 +93,8 @@ class SearchResult:
     range : float, planner range (rad) or 0 (OMPL's default)
     motion_checks : int, det evaluations made by the motion validator
     waypoints : ndarray (m, 3) or None, the (simplified) OMPL states, unwrapped, before densifying
+    explored : ndarray (e, 2, 2) or None, rad: on a failed OMPL solve, the edges of the planner's
+        graph (trees) as segments ((theta2, theta3), (theta2, theta3)) in [-pi, pi), to show what it tried
     """
 
     success: bool
@@ -108,17 +110,24 @@ class SearchResult:
     range: float
     motion_checks: int = 0
     waypoints: np.ndarray | None = None
+    explored: np.ndarray | None = None
+
+
+def _explored_edges(planner, si) -> np.ndarray:
+    """The edges of the planner's graph, (e, 2, 2) segments of (theta2, theta3) in [-pi, pi)."""
+    data = ob.PlannerData(si)
+    planner.getPlannerData(data)
+    states = [data.getVertex(i).getState() for i in range(data.numVertices())]
+    xy = np.array([[st[0].value, st[1].value] for st in states]).reshape(-1, 2)
+    edges = [(i, j) for i in range(len(states)) for j in data.getEdges(i)]
+    return xy[np.array(edges, dtype=int).reshape(-1, 2)]
 
 
 def _validity_checker(design: Design, sign: int, margin: float):
-    d2, d3, d4, r2 = design.lengths
-    k = sign * d4
-    cos, sin = math.cos, math.sin
+    det = scalar_det(design)
 
-    def valid(state) -> bool:  # s det(J) >= margin, eq. (1) times d4; returns a Python bool
-        t3 = state[1].value
-        c3, s3 = cos(t3), sin(t3)
-        return k * (d3 + c3 * d4) * (s3 * d2 + cos(state[0].value) * (s3 * d3 - c3 * r2)) >= margin
+    def valid(state) -> bool:  # s det(J) >= margin; returns a Python bool
+        return sign * det(state[0].value, state[1].value) >= margin
 
     return valid
 
@@ -130,15 +139,15 @@ class ConservativeMotionValidator(ob.MotionValidator):
         super().__init__(si)
         amp, freq, _ = det_terms(design)
         self._terms = [(float(A), float(k[0]), float(k[1])) for A, k in zip(amp, freq, strict=True)]
-        d2, d3, d4, r2 = design.lengths
-        self._c = (sign * d4, d2, d3, d4, r2)
+        self._det = scalar_det_and_gradient(design)
+        self._sign = sign
         self._margin = margin
         self._max = max_evaluations
         self.evaluations = 0
 
     def checkMotion(self, s1, s2) -> bool:
-        k, d2, d3, d4, r2 = self._c
-        cos, sin, pi, tau, sqrt = math.cos, math.sin, math.pi, 2 * math.pi, math.sqrt
+        det, sign = self._det, self._sign
+        pi, tau, sqrt = math.pi, 2 * math.pi, math.sqrt
         a2, a3 = s1[0].value, s1[1].value
         D2 = (s2[0].value - a2 + pi) % tau - pi
         D3 = (s2[1].value - a3 + pi) % tau - pi
@@ -146,11 +155,8 @@ class ConservativeMotionValidator(ob.MotionValidator):
         m, half = self._margin, 0.5 * self._margin
         t, n = 0.0, 0
         while True:
-            t2, t3 = a2 + t * D2, a3 + t * D3
-            c2, s2_, c3, s3 = cos(t2), sin(t2), cos(t3), sin(t3)
-            first, w = d3 + c3 * d4, s3 * d3 - c3 * r2
-            second = s3 * d2 + c2 * w
-            f = k * first * second
+            value, g2, g3 = det(a2 + t * D2, a3 + t * D3)
+            f = sign * value
             n += 1
             if f < m or n > self._max:
                 self.evaluations += n
@@ -160,9 +166,7 @@ class ConservativeMotionValidator(ob.MotionValidator):
                 return True
             # exact derivative along the motion, then the largest step with
             # f + f' h - M2 h^2 / 2 >= margin / 2 (Taylor bound, |f''| <= M2)
-            g2 = -first * s2_ * w
-            g3 = -s3 * d4 * second + first * (c3 * d2 + c2 * (c3 * d3 + s3 * r2))
-            fp = k * (g2 * D2 + g3 * D3)
+            fp = sign * (g2 * D2 + g3 * D3)
             slack = f - half
             if M2 > 0.0:
                 h = (fp + sqrt(fp * fp + 2.0 * M2 * slack)) / M2
@@ -211,22 +215,14 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     require_design(design)
     q0 = as_configuration("start", start)
     q1 = as_configuration("goal", goal)
-    for name, val in (("margin", margin), ("time_limit", time_limit), ("max_step", max_step)):
-        if isinstance(val, bool) or not isinstance(val, (int, float, np.floating)) or not (
-                math.isfinite(val) and val > 0):
-            raise InvalidInputError(f"{name} must be a finite number > 0, got {val!r}")
-    if planner not in PLANNERS:
-        raise InvalidInputError(f"planner must be one of {', '.join(PLANNERS)}, got {planner!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)) or max_iterations < 1:
-        raise InvalidInputError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
-    if range is not None and (isinstance(range, bool) or not isinstance(range, (int, float, np.floating))
-                              or not (math.isfinite(range) and range > 0)):
-        raise InvalidInputError(f"range must be a finite number > 0 or None, got {range!r}")
-    if isinstance(simplify_steps, bool) or not isinstance(simplify_steps, (int, np.integer)) or simplify_steps < 0:
-        raise InvalidInputError(f"simplify_steps must be an integer >= 0, got {simplify_steps!r}")
-    margin = float(margin)
+    margin = as_real("margin", margin, positive=True)
+    time_limit = as_real("time_limit", time_limit, positive=True)
+    max_step = as_real("max_step", max_step, positive=True)
+    planner = as_choice("planner", planner, PLANNERS)
+    seed = as_integer("seed", seed, minimum=0)
+    max_iterations = as_integer("max_iterations", max_iterations, minimum=1)
+    range = as_optional_real("range", range, positive=True)
+    simplify_steps = as_integer("simplify_steps", simplify_steps, minimum=0)
     dets = det_jacobian(design, np.stack([q0, q1]))
     s = int(np.sign(dets[0]))
     common = dict(planning_time=0.0, sign=s, margin=margin, planner=planner, seed=int(seed), iterations=0,
@@ -293,7 +289,7 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
         log.debug("search_path failed: %s", reason)
         return SearchResult(False, status_name if status_name != "EXACT_SOLUTION" else "TIMEOUT", reason, None,
                             **{**common, "planning_time": elapsed, "iterations": iterations,
-                               "motion_checks": mv.evaluations})
+                               "motion_checks": mv.evaluations}, explored=_explored_edges(pl, si))
     p23 = unwrap_short(q0[1:], states)
     t1_end = q0[0] + float(wrap_angle(q1[0] - q0[0]))
     way = np.column_stack([theta1_along(p23, q0[0], t1_end), p23])

@@ -28,12 +28,14 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
 from kinematics import Design
-from kinematics.classification import classify
+from atlas.figures import Section, figure7_figure
+from kinematics.classification import classify, classify_batch
 from kinematics.singularities import singular_curves
-from kinematics.surfaces import surfaces
+
+from kinematics.angles import wrap_angle
 
 from .analysis import ik_count_grid, split_wrapped
-from kinematics.angles import wrap_angle
+from .output import atomic_output
 
 __all__ = [
     "PaperFigure",
@@ -70,7 +72,7 @@ class PaperFigure:
 #: The figure set written by :func:`write_paper_figures`. Figures 2a and 2b
 #: use the paper's designs; the paper does not print the lengths of the
 #: designs of Figures 3-6, so one design per case is chosen well inside its
-#: domain (checked by ``tests/test_scenarios.py`` against the analytic and
+#: domain (checked by ``tests/scenarios`` against the analytic and
 #: numeric classification).
 PAPER_FIGURES: tuple[PaperFigure, ...] = (
     PaperFigure("fig2a", Design(d3=2.0, d4=1.5, r2=1.0), "Fig. 2a: d3 > d4 (d3=2, d4=1.5, r2=1), domain 2"),
@@ -163,7 +165,7 @@ def draw_joint_space(ax, design: Design, *, aspects=None, ik: np.ndarray | None 
         q = wrap_angle(np.asarray(path)[:, 1:3])
         for k, seg in enumerate(split_wrapped(q)):
             ax.plot(seg[:, 0], seg[:, 1], label=name if k == 0 else None, zorder=3,
-                    **styles.get(name, dict(color="#ff7f0e", lw=1.5)))
+                    **styles.get(name, dict(color="#54278f", lw=1.5)))
     if ik is not None and len(ik):
         q = wrap_angle(np.asarray(ik)[:, 1:3])
         ax.plot(q[:, 0], q[:, 1], "o", color="#2ca02c", mec="k", ms=7, label="IK solutions", zorder=5)
@@ -208,40 +210,34 @@ def posture_change_figure(design: Design, *, title: str, section: dict, joint: d
     return fig
 
 
-def parameter_section_figure(r2: float = 1.0, d3_max: float = 4.0, d4_max: float = 6.0) -> Figure:
-    """The section (d3, d4) of the parameter space at the given r2 (d2 = 1), with C1..C4 (paper, Fig. 7)."""
-    fig = Figure(figsize=(5.6, 5.0), dpi=150, layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    d3 = np.linspace(1e-3, d3_max, 801)
-    S = surfaces(1.0, d3, r2)
-    colors = {"C1": "#2ca02c", "C2": "#9467bd", "C3": "#8c564b", "C4": "#e377c2"}
-    for name, values in S.items():
-        ax.plot(d3, np.where(values <= d4_max * 1.05, values, np.nan), color=colors[name], lw=1.6, label=name)
-    labels = {2: (2.6, 1.4), 3: (2.0, 2.6), 4: (1.3, 4.8), 5: (0.3, 4.8)}
-    box = dict(boxstyle="round,pad=0.2", fc="white", ec="0.7")
-    for dom, (x, y) in labels.items():
-        ax.text(x, y, f"domain {dom}", fontsize=8, ha="center", va="center", bbox=box)
-    ax.annotate("domain 1 (below C1)", xy=(3.2, 0.04), xytext=(3.2, 0.75), fontsize=8, ha="center", bbox=box,
-                arrowprops=dict(arrowstyle="->", color="0.3"))
-    ax.set_xlim(0, d3_max)
-    ax.set_ylim(0, d4_max)
-    ax.set_xlabel("d3")
-    ax.set_ylabel("d4")
-    ax.set_title(f"Separating surfaces C1..C4 at r2 = {r2:g} (d2 = 1)", fontsize=9)
-    ax.legend(loc="upper right", fontsize=8)
-    return fig
+def parameter_section_figure(r2: float = 1.0, d3_max: float = 4.0, d4_max: float = 6.0, n: int = 200) -> Figure:
+    """The section (d3, d4) of the parameter space at the given r2 (d2 = 1), with C1..C4 (paper, Fig. 7).
+
+    The domains are the numeric ones of an n x n grid (``classify_batch``), drawn by the atlas's one
+    Figure 7 function (:func:`atlas.figures.draw_figure7`), which labels each domain inside its region.
+    """
+    d3 = np.linspace(d3_max / n, d3_max, n)
+    d4 = np.linspace(d4_max / n, d4_max, n)
+    D3, D4 = np.meshgrid(d3, d4, indexing="ij")
+    b = classify_batch(1.0, D3.ravel(), D4.ravel(), r2)
+    section = Section(d2=1.0, r2=r2, d3=d3, d4=d4, numeric=b.numeric_domain.reshape(n, n).astype(int),
+                      analytic=b.analytic_domain.reshape(n, n).astype(int))
+    return figure7_figure(section, title=f"Numeric domains and the separating surfaces C1..C4 at r2 = {r2:g} "
+                                         f"(d2 = 1, {n} x {n} designs)", figsize=(8.0, 5.0), dpi=150)
 
 
-def save(fig: Figure, path: Path) -> Path:
-    """Write a figure as PNG (creating the folder) and return its path."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, format="png")
-    return path
+def save(fig: Figure, path: Path, token: str | None = None) -> Path:
+    """Write a figure as PNG (creating the folder) and return its path.
+
+    Written to a temporary name and renamed when complete (:func:`scenarios.output.atomic_output`,
+    ``token`` tags the temporary name).
+    """
+    with atomic_output(path, token) as tmp:
+        fig.savefig(tmp, format="png")
+    return Path(path)
 
 
-def write_paper_figures(folder: Path, n_rho: int = 240) -> list[Path]:
+def write_paper_figures(folder: Path, n_rho: int = 240, token: str | None = None) -> list[Path]:
     """Write the half-sections of :data:`PAPER_FIGURES` and the parameter section; return the paths."""
     folder = Path(folder)
     out = []
@@ -249,6 +245,7 @@ def write_paper_figures(folder: Path, n_rho: int = 240) -> list[Path]:
         c = classify(item.design)
         title = (f"{item.caption}\n{_design_title(item.design)}; analytic domain {c.analytic_domain}, "
                  f"cusps {c.inner} on WS1 / {c.outer} on WS2")
-        out.append(save(half_section_figure(item.design, title=title, n_rho=n_rho), folder / f"{item.name}.png"))
-    out.append(save(parameter_section_figure(), folder / "fig7_parameter_section.png"))
+        out.append(save(half_section_figure(item.design, title=title, n_rho=n_rho), folder / f"{item.name}.png",
+                        token))
+    out.append(save(parameter_section_figure(), folder / "fig7_parameter_section.png", token))
     return out
