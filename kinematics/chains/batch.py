@@ -62,6 +62,8 @@ FINE_SAMPLES = 2048
 #: may hide a thin loop or a pinch between samples.
 TOL_HIDDEN = 0.5
 _GOLDEN_STEPS = 50
+#: Distance (rad) from a line at which the sign of N^2 - c^2 tells whether the branches cross the line.
+_LINE_OFFSET = 1e-5
 #: ... and |(a, b, c)| drops below this times its max between them (a zero, up to rounding).
 TOL_LINE_ZERO = 1e-7
 #: A crossing of singular components where |grad det(J)| < this times length scale^3 (as analyse_chain).
@@ -185,11 +187,12 @@ def _turning_points(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndar
     return 0.5 * (lo + hi)
 
 
-def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray, vmax: np.ndarray) -> np.ndarray:
-    """Which candidate segments (rows, cols) hold a zero of |(a, b, c)| (golden sections on |(a, b, c)|^2)."""
+def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray, vmax: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Which candidate segments (rows, cols) hold a zero of |(a, b, c)| (golden sections on |(a, b, c)|^2),
+    and whether the other singular branches cross that line (N^2 > c^2 next to it: a line node)."""
     rows, cols = cand
     if rows.size == 0:
-        return np.zeros(0, dtype=bool)
+        return np.zeros(0, dtype=bool), np.zeros(0, dtype=bool)
     h = t3[0, 1] - t3[0, 0]
     lo, hi = t3[rows, cols] - h, t3[rows, cols] + 2 * h
 
@@ -200,7 +203,14 @@ def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray, vmax: np.ndarra
         x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
         left = size(x1) < size(x2)
         hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
-    return np.sqrt(size(0.5 * (lo + hi))) <= TOL_LINE_ZERO * vmax[rows]
+    t = 0.5 * (lo + hi)
+
+    def excess(t):
+        a, b, c = (trig_series(D[rows, i], t) for i in range(3))
+        return a * a + b * b - c * c
+    # (a, b, c) = (t - t_line) (a', b', c'): the sign of the excess beside the line is that of (a', b', c')'s
+    crossed = (excess(t + _LINE_OFFSET) > 0) | (excess(t - _LINE_OFFSET) > 0)
+    return np.sqrt(size(t)) <= TOL_LINE_ZERO * vmax[rows], crossed
 
 
 def _dips(values: np.ndarray, nxt: np.ndarray, inner: np.ndarray, parity: np.ndarray) -> np.ndarray:
@@ -273,7 +283,10 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     # a singular line between samples j and j + 1: (a, b, c) flips there and is small on one side
     small = norm <= TOL_LINE * norm.max(axis=1, keepdims=True)
     line_seg = np.roll(raw_flip, -1, axis=1) & (small | np.roll(small, -1, axis=1))
-    line_seg[line_seg] = _confirmed_lines(D, np.nonzero(line_seg), t3, norm.max(axis=1))
+    is_line, crossed = _confirmed_lines(D, np.nonzero(line_seg), t3, norm.max(axis=1))
+    line_crossed = np.zeros_like(line_seg)
+    line_crossed[line_seg] = is_line & crossed
+    line_seg[line_seg] = is_line
     # (a, b, c) changes sign only through a zero (a line); a fast turn elsewhere is followed, not flipped
     flip = np.roll(line_seg, 1, axis=1)
     flip[:, 0] = False
@@ -340,7 +353,7 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     suspect |= np.any(peak & ~near_line & ((np.signbit(pred) != np.signbit(excess)) | (np.abs(pred) < TOL_HIDDEN * np.abs(excess))),
                       axis=1)
     # a line crossed by both branches: its image point is passed twice, one node (kinematics.chains.nodes)
-    line_nodes = np.sum(line_seg & pos & pos_next, axis=1)
+    line_nodes = np.sum(line_crossed, axis=1)
     # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
     inner = pos & pos_next & np.roll(pos, 1, axis=1)
     suspect |= _dips(k, k_next, inner, parity) | _dips(m, m_next, inner, parity)

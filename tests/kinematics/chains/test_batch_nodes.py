@@ -106,3 +106,18 @@ def test_bad_rows_get_an_error_and_do_not_change_the_good_rows():
     chain = MDHChain(alpha=[0.0, cols[0][i], cols[3][i]], d=[0.0, cols[1][i], cols[4][i]],
                      r=[0.0, cols[2][i], cols[5][i]], point=[cols[6][i], 0.0, cols[7][i]])
     assert len(analyse_chain(chain).cusps) == int(clean.cusps[i])
+
+
+def test_orthogonal_family_nodes_and_aspects_match_the_topology_modules():
+    # kinematics.nodes / kinematics.arrangement (branch topology): closed forms of the orthogonal family
+    from kinematics.arrangement import count_aspects as orthogonal_aspects
+    from kinematics.nodes import count_nodes
+    rng = np.random.default_rng(45)
+    designs = [random_design(rng, domain) for domain in range(1, 6) for _ in range(24)]
+    d2, d3, d4, r2 = (np.array([getattr(d, f) for d in designs]) for f in ("d2", "d3", "d4", "r2"))
+    b = analyse_chains([chain_from_design(d) for d in designs])
+    assert np.array_equal(b.nodes, count_nodes(d2, d3, d4, r2).total)
+    assert np.array_equal(b.aspects, orthogonal_aspects(d3 / d2, d4 / d2, r2 / d2))
+    for d in designs[::12]:
+        a = analyse_chain(chain_from_design(d))
+        assert len(a.nodes) == int(count_nodes([d.d2], [d.d3], [d.d4], [d.r2]).total[0])
