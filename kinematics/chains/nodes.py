@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..angles import wrap_angle
-from .boundary import det_coefficients, det_value, ik_maps, margin_numerator, rz, shoulder_parameters
+from .boundary import det_coefficients, det_value, margin_numerator, rz, shoulder_parameters
 from .description import MDHChain
 from .forward import chain_forward
 from .inverse import _configurations

@@ -4,9 +4,10 @@ det(J) = a(q3) cos q2 + b(q3) sin q2 + c(q3) (kinematics.chains.polynomials: deg
 q2), so for each q3 the singular q2 are ``phi +- arccos(-c / N)``, phi = atan2(b, a),
 N = sqrt(a^2 + b^2), real where D = (N^2 - c^2) / (N^2 + c^2) >= 0. On a grid of q3:
 
-* the vector (a, b, c) is normalised and its sign kept continuous from sample to
-  sample, so a common factor of a, b, c that changes sign (the seed's lines
-  d3 + c3 d4 = 0) does not swap the two branches;
+* the vector (a, b, c) is normalised and its sign flipped where it passes through
+  zero between two samples (a line, below), so a common factor of a, b, c that
+  changes sign (the seed's lines d3 + c3 d4 = 0) does not swap the two branches;
+  a fast turn of the vector next to a near-line is followed, not flipped;
 * q3 where a = b = c = 0 are *lines* q3 = const of the singular set (every q2);
 * the roots of D (bisection between samples) are *turning points* where the two
   branches join: each interval of D > 0 between two of them is one closed loop
@@ -16,7 +17,9 @@ N = sqrt(a^2 + b^2), real where D = (N^2 - c^2) / (N^2 + c^2) >= 0. On a grid of
 
 Limitation: a loop of the singular set narrower than the q3 spacing (D > 0 only
 between two samples) is missed; the default 2048 samples resolve loops wider than
-3e-3 rad in q3.
+3e-3 rad in q3. Such thin loops occur next to near-singular lines (axes 2 and 3 nearly
+parallel); kinematics.chains.aspects detects a missed one by a parity argument and
+resamples.
 """
 
 from __future__ import annotations
