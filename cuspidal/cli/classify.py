@@ -1,21 +1,30 @@
-"""``cuspidal classify``: analytic and numeric classification of a design."""
+"""``cuspidal classify``: analytic and numeric classification of a design, or of a CSV batch."""
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
 
-from kinematics import Design
-from kinematics.classification import Classification, classify
+import numpy as np
 
-from ._io import add_design_arguments, csv_source, design_from_args, dump_json, run_csv_batch
+from kinematics.classification import Classification, classify, classify_records
+
+from .batch import Block, error_record, run_batch
+from .csv_rows import Row, chunked
+from .designs import add_design_arguments, csv_source, design_from_args
+from .output import write_json
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
+
+#: Rows classified (and written) together: large enough for the vectorised path, small
+#: enough that a batch streams in constant memory and the first results come soon.
+CHUNK = 4096
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("classify", help=HELP, description=HELP)
     add_design_arguments(p)
-    p.add_argument("--json", action="store_true", help="one JSON object per design")
+    p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv)")
     p.set_defaults(run=run)
 
 
@@ -25,26 +34,39 @@ def summary(c: Classification) -> str:
     surf = "  ".join(f"{k}={'-' if v is None else format(v, '.6g')}" for k, v in c.surfaces.items())
     a = "on surface " + c.on_surface if c.on_surface else f"domain {c.analytic_domain}"
     lines.append(f"analytic  {a}  cuspidal={c.analytic_cuspidal}  ({surf})")
-    n = f"domain {c.numeric_domain}" if c.numeric_domain else "unclassified"
-    lines.append(f"numeric   {n}  cuspidal={c.numeric_cuspidal}  cusps inner={c.inner} outer={c.outer}  "
-                 f"max IKS={c.max_iks}")
+    if c.numeric_domain:
+        n = f"domain {c.numeric_domain}"
+    else:
+        n = f"on surface {c.numeric_on_surface}" if c.numeric_on_surface else "unclassified"
+    counts = "-" if c.inner is None else f"inner={c.inner} outer={c.outer}"
+    lines.append(f"numeric   {n}  cuspidal={c.numeric_cuspidal}  cusps {counts}  max IKS={c.max_iks}")
     for cp in c.cusps:
         lines.append(f"  cusp on {cp.boundary}: rho={cp.rho:.6g} z={cp.z:.6g}  q={[round(float(x), 6) for x in cp.q]}")
     lines.append("agree     " + ("yes" if c.agree else "NO"))
     return "\n".join(lines)
 
 
-def _record(design: Design) -> dict:
-    return classify(design).as_dict()
+def _classify_chunk(chunk: list[Row]) -> Block:
+    """The records of one chunk of rows, in order (rows that could not be read keep their error)."""
+    good = [row for row in chunk if row.lengths is not None]
+    lengths = np.array([row.lengths for row in good], dtype=float).reshape(-1, 4)
+    records = iter(classify_records(*lengths.T) if good else [])
+    return [(row.number, next(records) if row.lengths is not None else error_record(row)) for row in chunk]
+
+
+def classified(rows: Iterator[Row]) -> Iterator[Block]:
+    """Blocks of classified rows, in input order, one chunk of :data:`CHUNK` rows at a time."""
+    for chunk in chunked(rows, CHUNK):
+        yield _classify_chunk(chunk)
 
 
 def run(args: argparse.Namespace) -> int:
     path = csv_source(args)
     if path is not None:
-        return run_csv_batch(path, _record)
+        return run_batch(path, classified)
     c = classify(design_from_args(args))
     if args.json:
-        dump_json(c.as_dict())
+        write_json(c.as_dict())
     else:
         print(summary(c))
     return 0
