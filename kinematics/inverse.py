@@ -14,8 +14,9 @@ Its real roots are the theta3 of the solutions; each gives one theta2 and one
 theta1 in closed form. The roots are found as the unit-circle eigenvalues of
 the companion matrix of ``w^2 f`` in ``w = exp(i theta3)``, which treats every
 value of theta3 alike (no tan(theta3 / 2) substitution, so theta3 = pi is not
-special), then polished by Newton steps on f. A point with two, three or four
-coinciding roots lies on a singular curve (multiplicity 2), at a cusp (3) or
+special), then polished by Newton steps on f (the root finding, merging and
+Gauss-Newton polishing are :mod:`kinematics.ik_roots`, shared with the chains'
+IK). A point with two, three or four coinciding roots lies on a singular curve (multiplicity 2), at a cusp (3) or
 at a point of four equal solutions (4).
 
 Points on the axis of joint 1 (rho = 0, theta1 free) or on the axis of joint 2
@@ -34,6 +35,8 @@ from .design import Design, require_design
 from .angles import wrap_angle
 from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError, UnreachablePointError
 from .forward import forward_kinematics
+from .ik_roots import TOL_ROOT_MERGE, gauss_newton, merge_roots, unit_circle_roots
+from .ik_roots import trig2 as _f  # f(theta3) of eq. (IK) and its derivatives
 from .jacobian import jacobian
 
 __all__ = [
@@ -51,20 +54,7 @@ __all__ = [
 MAX_IK_RATIO = 1e70
 #: A solution is kept only if |FK(q) - p| <= TOL_FK * reach (1e-9 relative).
 TOL_FK = 1e-9
-#: Roots of f closer than this (rad) are one solution of higher multiplicity.
-TOL_ROOT_MERGE = 1e-9
-#: Eigenvalues with | |w| - 1 | below this are candidate real roots.
-_TOL_CIRCLE = 1e-4
-#: A polished root is accepted when |f| <= this times the size of f's coefficients.
-_TOL_F = 1e-11
-#: Two roots closer than this (in every joint) are also merged where f stays at
-#: rounding level between them (|f| <= _TOL_FLAT * size of f): a triple root
-#: spreads to ~eps^(1/3) ~ 1e-5 rad numerically, two distinct simple roots
-#: 1e-4 apart make |f| ~ 1e-9 of the size of f between them.
-_TOL_CLUSTER = 1e-4
-_TOL_FLAT = 1e-13
 _NEWTON_STEPS = 6
-_GN_STEPS = 8
 #: Solutions with |FK(q) - p| above this times the reach are polished (float64 rounding is ~1e-16).
 _TOL_POLISH = 1e-15
 
@@ -91,19 +81,6 @@ def ik_coefficients(design: Design, R: object, z: object) -> np.ndarray:
     a2 = np.broadcast_to(2 * d4**2 * (d3**2 - r2**2 - d2**2), a0.shape)
     b2 = np.broadcast_to(4 * d4**2 * d3 * r2, a0.shape)
     return np.stack(np.broadcast_arrays(a0, a1, b1, a2, b2), axis=-1)
-
-
-def _f(c: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
-    """f(theta3) and its derivatives, c shape (..., 5) broadcast against t."""
-    a0, a1, b1, a2, b2 = (c[..., k] for k in range(5))
-    ct, st, c2t, s2t = np.cos(t), np.sin(t), np.cos(2 * t), np.sin(2 * t)
-    if order == 0:
-        return a0 + a1 * ct + b1 * st + a2 * c2t + b2 * s2t
-    if order == 1:
-        return -a1 * st + b1 * ct - 2 * a2 * s2t + 2 * b2 * c2t
-    if order == 2:
-        return -a1 * ct - b1 * st - 4 * a2 * c2t - 4 * b2 * s2t
-    raise ValueError(f"order must be 0, 1 or 2, got {order}")
 
 
 def _newton(c: np.ndarray, t: np.ndarray, order: int) -> np.ndarray:
@@ -179,22 +156,8 @@ def _polish(design: Design, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> n
     """
     qq = wrap_angle(np.where(used[..., None], q, 0.0))  # wrapped first: wrapping rounds
     target = np.broadcast_to(p[:, None, :], qq.shape)
-    r, res = _residual(design, qq, target)
-    for _ in range(_GN_STEPS):
-        active = used & (res > _TOL_POLISH * design.reach)
-        if not np.any(active):
-            break
-        qa = qq[active]
-        dq = np.einsum("...ij,...j->...i", np.linalg.pinv(jacobian(design, qa), rcond=1e-12), r[active])
-        trial = qa + np.clip(dq, -1e-3, 1e-3)
-        r_t, res_t = _residual(design, trial, target[active])
-        better = res_t < res[active]
-        if not np.any(better):
-            break
-        idx = tuple(ix[better] for ix in np.nonzero(active))
-        qq[idx] = trial[better]
-        r[idx] = r_t[better]
-        res[idx] = res_t[better]
+    qq, _ = gauss_newton(qq, target, used, lambda q, t: _residual(design, q, t), lambda q: jacobian(design, q),
+                         _TOL_POLISH * design.reach)
     outside = (qq < -np.pi) | (qq >= np.pi)  # a step across +-pi (rare)
     qq = np.where(outside, wrap_angle(qq), qq)
     return np.where(used[..., None], qq, np.nan)
@@ -249,76 +212,22 @@ def inverse_kinematics(design: Design, point: object) -> IKSolutions:
 def _solve(design: Design, p: np.ndarray) -> IKSolutions:
     """IK of points p (n, 3) for the normalised design (:func:`inverse_kinematics`), flat arrays."""
     batch = p.shape[:-1]
-    n = p.shape[0]
     d2, d3, d4, r2 = design.lengths
     x, y, z = p[:, 0], p[:, 1], p[:, 2]
     R = np.sum(p**2, axis=-1)
     c = ik_coefficients(design, R, z)
-    a0, a1, b1, a2, b2 = (c[:, k] for k in range(5))
-    # w^2 f(theta) = sum_k P_k w^k with w = exp(i theta)
-    P = np.stack([(a2 + 1j * b2) / 2, (a1 + 1j * b1) / 2, a0 + 0j, (a1 - 1j * b1) / 2, (a2 - 1j * b2) / 2], axis=-1)
     scale = np.sum(np.abs(c), axis=-1)
-    lead = P[:, 4]
     # the leading coefficient (a2 - i b2) / 2 depends on the design only
     if abs(d3**2 - r2**2 - d2**2) + abs(2 * d3 * r2) <= 1e-14 * (d2**2 + d3**2 + r2**2):
-        # r2 = 0 and d3 = d2: f has degree < 2 and the companion matrix below is undefined.
+        # r2 = 0 and d3 = d2: f has degree < 2 and the companion matrix is undefined.
         raise DegenerateDesignError(
             "inverse kinematics is undefined for r2 = 0 with d3 = d2 (non-generic design); got "
             f"d2={d2}, d3={d3}, r2={r2}"
         )
-    comp = np.zeros((n, 4, 4), dtype=complex)
-    comp[:, 0, :] = -P[:, 3::-1] / lead[:, None]
-    comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
-    w = np.linalg.eigvals(comp) if n else np.zeros((0, 4), dtype=complex)
-    cand = np.abs(np.abs(w) - 1.0) < _TOL_CIRCLE
-    t = _newton(c[:, None, :], np.where(cand, np.angle(w), 0.0), 0)
-    ok = cand & (np.abs(_f(c[:, None, :], t)) <= _TOL_F * scale[:, None])
-    # a double root (a point on WS1 or WS2) splits numerically into a complex pair (or two close
-    # real roots) where f' ~ 0 and the Newton steps on f wander off: take the stationary point
-    # of f next to the eigenvalue instead (Newton on f'), accepted on the same test
-    retry = cand & ~ok
-    if np.any(retry):
-        ts = _newton(c[:, None, :], np.where(retry, np.angle(w), 0.0), 1)
-        ok_s = retry & (np.abs(_f(c[:, None, :], ts)) <= _TOL_F * scale[:, None])
-        t = np.where(ok_s, ts, t)
-        ok = ok | ok_s
-    t = np.where(ok, wrap_angle(t), np.inf)
-    t.sort(axis=-1)
+    t = unit_circle_roots(c, scale, _newton)
     valid = np.isfinite(t)
     q = _configurations(design, p, np.where(valid, t, np.nan))
-    # merge coinciding solutions: consecutive roots on the circle (the last one is
-    # followed by the first) whose whole configurations nearly coincide
-    nroots = valid.sum(axis=-1)
-    last = np.arange(4)[None, :] == (nroots[:, None] - 1)
-    nxt = np.where(last[..., None], q[:, :1, :], np.roll(q, -1, axis=-2))
-    gap = np.max(np.abs(wrap_angle(nxt - q)), axis=-1)
-    gap = np.where(valid & (nroots[:, None] > 1), gap, np.inf)
-    # f numerically zero all the way between two roots: they are not separable
-    # (the spread of a multiple root), as opposed to two distinct nearby roots
-    step = np.where(valid & np.isfinite(gap), wrap_angle(nxt[..., 2] - q[..., 2]), 0.0)
-    base = np.where(valid, t, 0.0)
-    between = np.stack([_f(c[:, None, :], base + frac * step) for frac in (0.25, 0.5, 0.75)])
-    flat = np.max(np.abs(between), axis=0) <= _TOL_FLAT * scale[:, None]
-    merge = (gap < TOL_ROOT_MERGE) | ((gap < _TOL_CLUSTER) & flat)
-    mult = valid.astype(int)
-    for i in np.flatnonzero(np.any(merge, axis=-1)):
-        k = int(nroots[i])
-        # start a group after a non-merging gap (if every gap merges, all roots form one group)
-        breaks = [j for j in range(k) if not merge[i, j]]
-        first = (breaks[0] + 1) % k if breaks else 0
-        groups: list[list[int]] = [[]]
-        for step in range(k):
-            j = (first + step) % k
-            groups[-1].append(j)
-            if not merge[i, j] and step < k - 1:
-                groups.append([])
-        reps = [np.angle(np.mean(np.exp(1j * q[i, g, :]), axis=0)) for g in groups]
-        order = np.argsort([r[2] for r in reps])
-        q[i] = np.nan
-        mult[i] = 0
-        for g_idx, o in enumerate(order):
-            q[i, g_idx] = reps[o]
-            mult[i, g_idx] = len(groups[o])
+    q, mult = merge_roots(c, t, q, valid, scale)
     count = np.count_nonzero(mult, axis=-1)
     q = _polish(design, q, p, mult > 0)
     # a root accepted from a flat cluster of f that does not map back to p is spurious

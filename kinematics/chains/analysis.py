@@ -28,12 +28,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..ik_roots import trig2
 from .forward import as_mdh, chain_forward
 from .aspects import count_aspects
 from .boundary import det_coefficients, det_value, ik_maps, kappa_gradient, shoulder_parameters
 from .inverse import require_generic_shoulder
 from .nodes import ChainNode, find_nodes
-from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
+from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
 
 __all__ = ["ChainCusp", "ChainAnalysis", "analyse_chain", "TOL_MARGIN"]

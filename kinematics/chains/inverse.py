@@ -6,7 +6,9 @@ w = exp(i theta3) (no tan-half-angle substitution, theta3 = pi is not special),
 polished by Newton steps on f (or on f' near a double root); theta2 and theta1 follow
 in closed form; the configurations are polished by Gauss-Newton steps on the full FK
 and kept when |FK(q) - p| <= TOL_FK * length scale. Coinciding roots are merged into
-one solution with its multiplicity (2 on a singular curve, 3 at a cusp).
+one solution with its multiplicity (2 on a singular curve, 3 at a cusp). The root finding,
+merging and Gauss-Newton polishing are :mod:`kinematics.ik_roots`, shared with the seed
+family's IK (:mod:`kinematics.inverse`).
 
 Non-generic cases are said explicitly: axes 1 and 2 parallel or meeting, or an IK
 polynomial of degree < 2, raise DegenerateDesignError; a point on axis 1 (theta1 free)
@@ -24,9 +26,10 @@ import numpy as np
 from .._arrays import as_triples
 from ..angles import wrap_angle
 from ..errors import DegenerateDesignError
+from ..ik_roots import TOL_F, gauss_newton, merge_roots, trig2, unit_circle_roots
 from .description import MDHChain
 from .forward import as_mdh, chain_forward, chain_jacobian
-from .polynomials import frame2_point, ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
+from .polynomials import frame2_point, ik_coefficients, ik_polynomial_map, joint1_coordinates
 
 __all__ = ["ChainIKSolutions", "chain_inverse", "require_generic_shoulder", "TOL_FK"]
 
@@ -34,14 +37,8 @@ __all__ = ["ChainIKSolutions", "chain_inverse", "require_generic_shoulder", "TOL
 TOL_FK = 1e-9
 #: Axes 1 and 2 count as parallel below this |sin(alpha2)|, as meeting below this |d2| / length scale.
 TOL_SHOULDER = 1e-9
-_TOL_CIRCLE = 1e-4
-_TOL_F = 1e-11
-_TOL_MERGE = 1e-9
-_TOL_CLUSTER = 1e-4
-_TOL_FLAT = 1e-13
 _TOL_LEAD = 1e-12
 _NEWTON_STEPS = 8
-_GN_STEPS = 8
 
 
 @dataclass(frozen=True)
@@ -101,56 +98,19 @@ def _configurations(c: MDHChain, g1: np.ndarray, theta3: np.ndarray) -> np.ndarr
     return wrap_angle(np.stack([theta1, theta2, theta3], axis=-1) - c.theta_offset)
 
 
+def _residual(c: MDHChain, q: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """target - FK(q) and its norm (float64)."""
+    r = target - chain_forward(c, q)
+    return r, np.linalg.norm(r, axis=-1)
+
+
 def _polish(c, q, p, used):
+    """Gauss-Newton steps on the full FK (:func:`kinematics.ik_roots.gauss_newton`); q wrapped, and the residuals."""
     qq = np.where(used[..., None], q, 0.0)
     target = np.broadcast_to(p[:, None, :], qq.shape)
-    r = target - chain_forward(c, qq)
-    res = np.linalg.norm(r, axis=-1)
-    for _ in range(_GN_STEPS):
-        active = used & (res > 1e-15 * c.length_scale)
-        if not np.any(active):
-            break
-        qa = qq[active]
-        dq = np.einsum("...ij,...j->...i", np.linalg.pinv(chain_jacobian(c, qa), rcond=1e-12), r[active])
-        trial = qa + np.clip(dq, -1e-3, 1e-3)
-        r_t = target[active] - chain_forward(c, trial)
-        res_t = np.linalg.norm(r_t, axis=-1)
-        better = res_t < res[active]
-        if not np.any(better):
-            break
-        idx = tuple(ix[better] for ix in np.nonzero(active))
-        qq[idx], r[idx], res[idx] = trial[better], r_t[better], res_t[better]
+    qq, res = gauss_newton(qq, target, used, lambda q, t: _residual(c, q, t), lambda q: chain_jacobian(c, q),
+                           1e-15 * c.length_scale)
     return np.where(used[..., None], wrap_angle(qq), np.nan), res
-
-
-def _merge(coef, t, q, valid, scale):
-    """Group consecutive roots (on the circle) that coincide; returns q (n, 4, 3) and multiplicities (n, 4)."""
-    nroots = valid.sum(axis=-1)
-    last = np.arange(4)[None, :] == (nroots[:, None] - 1)
-    nxt = np.where(last[..., None], q[:, :1, :], np.roll(q, -1, axis=-2))
-    gap = np.where(valid & (nroots[:, None] > 1), np.max(np.abs(wrap_angle(nxt - q)), axis=-1), np.inf)
-    step = np.where(valid & np.isfinite(gap), wrap_angle(nxt[..., 2] - q[..., 2]), 0.0)
-    base = np.where(valid, t, 0.0)
-    between = np.stack([trig2(coef[:, None, :], base + frac * step) for frac in (0.25, 0.5, 0.75)])
-    flat = np.max(np.abs(between), axis=0) <= _TOL_FLAT * scale[:, None]
-    merge = (gap < _TOL_MERGE) | ((gap < _TOL_CLUSTER) & flat)
-    mult = valid.astype(int)
-    for i in np.flatnonzero(np.any(merge, axis=-1)):
-        k = int(nroots[i])
-        breaks = [j for j in range(k) if not merge[i, j]]
-        first = (breaks[0] + 1) % k if breaks else 0
-        groups: list[list[int]] = [[]]
-        for s in range(k):
-            j = (first + s) % k
-            groups[-1].append(j)
-            if not merge[i, j] and s < k - 1:
-                groups.append([])
-        reps = [np.angle(np.mean(np.exp(1j * q[i, g, :]), axis=0)) for g in groups]
-        order = np.argsort([rep[2] for rep in reps])
-        q[i], mult[i] = np.nan, 0
-        for g_idx, o in enumerate(order):
-            q[i, g_idx], mult[i, g_idx] = reps[o], len(groups[o])
-    return q, mult
 
 
 def chain_inverse(chain: object, point: object) -> ChainIKSolutions:
@@ -183,29 +143,12 @@ def chain_inverse(chain: object, point: object) -> ChainIKSolutions:
     g1 = joint1_coordinates(c, p)
     R = np.sum(g1**2, axis=-1)
     coef = ik_coefficients(M, R, g1[:, 2])
-    a0, a1, b1, a2, b2 = (coef[:, k] for k in range(5))
     scale = np.sum(np.abs(coef), axis=-1)
-    P = np.stack([(a2 + 1j * b2) / 2, (a1 + 1j * b1) / 2, a0 + 0j, (a1 - 1j * b1) / 2, (a2 - 1j * b2) / 2], axis=-1)
-    n = p.shape[0]
-    comp = np.zeros((n, 4, 4), dtype=complex)
-    comp[:, 0, :] = -P[:, 3::-1] / P[:, 4:5]
-    comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
-    w = np.linalg.eigvals(comp) if n else np.zeros((0, 4), dtype=complex)
-    cand = np.abs(np.abs(w) - 1.0) < _TOL_CIRCLE
-    t0 = np.where(cand, np.angle(w), 0.0)
-    t = _newton(coef[:, None, :], t0, 0)
-    ok = cand & (np.abs(trig2(coef[:, None, :], t)) <= _TOL_F * scale[:, None])
-    retry = cand & ~ok
-    if np.any(retry):
-        ts = _newton(coef[:, None, :], t0, 1)
-        ok_s = retry & (np.abs(trig2(coef[:, None, :], ts)) <= _TOL_F * scale[:, None])
-        t, ok = np.where(ok_s, ts, t), ok | ok_s
-    t = np.where(ok, wrap_angle(t), np.inf)
-    t.sort(axis=-1)
+    t = unit_circle_roots(coef, scale, _newton)
     valid = np.isfinite(t)
     q = _configurations(c, g1, np.where(valid, t, 0.0))
     q = np.where(valid[..., None], q, np.nan)
-    q, mult = _merge(coef, t, q, valid, scale)
+    q, mult = merge_roots(coef, t, q, valid, scale)
     q, res = _polish(c, q, p, mult > 0)
     spurious = (mult > 0) & ~(res <= TOL_FK * L)
     mult = np.where(spurious, 0, mult)
@@ -218,7 +161,7 @@ def chain_inverse(chain: object, point: object) -> ChainIKSolutions:
     on_axis1 = np.hypot(g1[:, 0], g1[:, 1]) < tiny
     wx, wy, _ = frame2_point(c, np.nan_to_num(q[..., 2]) + c.theta_offset[2])
     on_axis2 = np.any((np.hypot(wx, wy) < tiny) & (mult > 0), axis=-1)
-    vanishing = scale <= _TOL_F * np.abs(M).sum() * (1.0 + R**2)
+    vanishing = scale <= TOL_F * np.abs(M).sum() * (1.0 + R**2)
     continuum = ((on_axis1 | on_axis2) & (count > 0)) | vanishing
     mult = np.where(vanishing[:, None], 0, mult)
     q = np.where(vanishing[:, None, None], np.nan, q)

@@ -40,7 +40,7 @@ from .description import MDHChain
 from .forward import as_mdh, chain_jacobian
 from .transforms import mdh_transform
 
-__all__ = ["DetPolynomial", "det_polynomial", "ik_polynomial_map", "ik_coefficients", "trig2",
+__all__ = ["DetPolynomial", "det_polynomial", "ik_polynomial_map", "ik_coefficients",
            "frame2_point", "joint1_coordinates"]
 
 #: Orders of det(J): |k2| <= 1 in q2, |k3| <= 3 in q3.
@@ -62,21 +62,6 @@ def joint1_coordinates(c: MDHChain, points: np.ndarray) -> np.ndarray:
     B0 = c.base @ mdh_transform(c.alpha[0], c.d[0], 0.0, 0.0)
     p1 = (points - B0[:3, 3]) @ B0[:3, :3]
     return p1 - np.array([0.0, 0.0, c.r[0]])
-
-
-def trig2(coef: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
-    """The order-th derivative of a0 + a1 cos t + b1 sin t + a2 cos 2t + b2 sin 2t; coef (..., 5) broadcast with t."""
-    a0, a1, b1, a2, b2 = (coef[..., k] for k in range(5))
-    c1, s1, c2, s2 = np.cos(t), np.sin(t), np.cos(2 * t), np.sin(2 * t)
-    if order == 0:
-        return a0 + a1 * c1 + b1 * s1 + a2 * c2 + b2 * s2
-    if order == 1:
-        return -a1 * s1 + b1 * c1 - 2 * a2 * s2 + 2 * b2 * c2
-    if order == 2:
-        return -a1 * c1 - b1 * s1 - 4 * a2 * c2 - 4 * b2 * s2
-    if order == 3:
-        return a1 * s1 - b1 * c1 + 8 * a2 * s2 - 8 * b2 * c2
-    raise ValueError(f"order must be 0..3, got {order}")
 
 
 def _trig2_fit(values: np.ndarray) -> np.ndarray:

@@ -4,7 +4,8 @@ import numpy as np
 
 from kinematics.chains import CATALOGUE, analyse_chain, chain_forward, chain_from_design, chain_inverse, \
     chain_jacobian, singular_components
-from kinematics.chains.polynomials import ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
+from kinematics.chains.polynomials import ik_coefficients, ik_polynomial_map, joint1_coordinates
+from kinematics.ik_roots import trig2
 from kinematics.cusps import count_cusps
 
 from tests._designs import random_design

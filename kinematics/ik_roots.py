@@ -1,0 +1,177 @@
+"""The real roots of an IK polynomial f(theta3) and the solutions they give (one implementation
+for the seed's orthogonal family, :mod:`kinematics.inverse`, and for any 3R chain,
+:mod:`kinematics.chains.inverse`).
+
+Both eliminate theta1 and theta2 down to a trigonometric polynomial of degree 2 (eq. (IK)),
+
+    f(theta3) = a0 + a1 cos(theta3) + b1 sin(theta3) + a2 cos(2 theta3) + b2 sin(2 theta3),
+
+given by its coefficients ``coef`` (..., 5) = (a0, a1, b1, a2, b2). The real roots are the
+unit-circle eigenvalues of the companion matrix of ``w^2 f`` in ``w = exp(i theta3)`` (no
+tan(theta3 / 2) substitution, so theta3 = pi is not special), polished by Newton steps on f
+(or on f' next to a double root, which splits numerically into a complex pair). Coinciding
+roots are merged into one solution with its multiplicity (2 on a singular curve, 3 at a cusp,
+4 at a point of four equal solutions). The configurations are refined by Gauss-Newton steps
+on the full forward kinematics.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from .angles import wrap_angle
+
+__all__ = ["trig2", "unit_circle_roots", "merge_roots", "gauss_newton",
+           "TOL_CIRCLE", "TOL_F", "TOL_ROOT_MERGE", "TOL_CLUSTER", "TOL_FLAT", "GN_STEPS"]
+
+#: Eigenvalues with | |w| - 1 | below this are candidate real roots.
+TOL_CIRCLE = 1e-4
+#: A polished root is accepted when |f| <= this times the size of f's coefficients (sum of |coef|).
+TOL_F = 1e-11
+#: Roots of f closer than this (rad, in every joint) are one solution of higher multiplicity.
+TOL_ROOT_MERGE = 1e-9
+#: Two roots closer than this (in every joint) are also merged where f stays at
+#: rounding level between them (|f| <= TOL_FLAT * size of f): a triple root
+#: spreads to ~eps^(1/3) ~ 1e-5 rad numerically, two distinct simple roots
+#: 1e-4 apart make |f| ~ 1e-9 of the size of f between them.
+TOL_CLUSTER = 1e-4
+TOL_FLAT = 1e-13
+#: Gauss-Newton steps of :func:`gauss_newton` at the most.
+GN_STEPS = 8
+
+#: Newton steps: (coef (n, 1, 5), t (n, 4), order) -> t, on the order-th derivative of f.
+Newton = Callable[[np.ndarray, np.ndarray, int], np.ndarray]
+
+
+def trig2(coef: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
+    """The order-th derivative of a0 + a1 cos t + b1 sin t + a2 cos 2t + b2 sin 2t; coef (..., 5) broadcast with t."""
+    a0, a1, b1, a2, b2 = (coef[..., k] for k in range(5))
+    c1, s1, c2, s2 = np.cos(t), np.sin(t), np.cos(2 * t), np.sin(2 * t)
+    if order == 0:
+        return a0 + a1 * c1 + b1 * s1 + a2 * c2 + b2 * s2
+    if order == 1:
+        return -a1 * s1 + b1 * c1 - 2 * a2 * s2 + 2 * b2 * c2
+    if order == 2:
+        return -a1 * c1 - b1 * s1 - 4 * a2 * c2 - 4 * b2 * s2
+    if order == 3:
+        return a1 * s1 - b1 * c1 + 8 * a2 * s2 - 8 * b2 * c2
+    raise ValueError(f"order must be 0..3, got {order}")
+
+
+def unit_circle_roots(coef: np.ndarray, scale: np.ndarray, newton: Newton) -> np.ndarray:
+    """The real roots theta3 of f, shape (n, 4) rad: sorted, in [-pi, pi), +inf after the last root.
+
+    Parameters
+    ----------
+    coef : ndarray (n, 5), coefficients of f with a2 - i b2 != 0 (degree 2; the caller checks)
+    scale : ndarray (n,), size of f (sum of |coef|): a root is accepted where |f| <= TOL_F * scale
+    newton : the caller's Newton steps (called with order 0: a root; order 1: a stationary point)
+    """
+    a0, a1, b1, a2, b2 = (coef[:, k] for k in range(5))
+    # w^2 f(theta) = sum_k P_k w^k with w = exp(i theta)
+    P = np.stack([(a2 + 1j * b2) / 2, (a1 + 1j * b1) / 2, a0 + 0j, (a1 - 1j * b1) / 2, (a2 - 1j * b2) / 2], axis=-1)
+    n = coef.shape[0]
+    comp = np.zeros((n, 4, 4), dtype=complex)
+    comp[:, 0, :] = -P[:, 3::-1] / P[:, 4:5]
+    comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
+    w = np.linalg.eigvals(comp) if n else np.zeros((0, 4), dtype=complex)
+    cand = np.abs(np.abs(w) - 1.0) < TOL_CIRCLE
+    t0 = np.where(cand, np.angle(w), 0.0)
+    t = newton(coef[:, None, :], t0, 0)
+    ok = cand & (np.abs(trig2(coef[:, None, :], t)) <= TOL_F * scale[:, None])
+    # a double root (a point on a singular curve) splits numerically into a complex pair (or two
+    # close real roots) where f' ~ 0 and the Newton steps on f wander off: take the stationary
+    # point of f next to the eigenvalue instead (Newton on f'), accepted on the same test
+    retry = cand & ~ok
+    if np.any(retry):
+        ts = newton(coef[:, None, :], t0, 1)
+        ok_s = retry & (np.abs(trig2(coef[:, None, :], ts)) <= TOL_F * scale[:, None])
+        t, ok = np.where(ok_s, ts, t), ok | ok_s
+    t = np.where(ok, wrap_angle(t), np.inf)
+    t.sort(axis=-1)
+    return t
+
+
+def merge_roots(coef: np.ndarray, t: np.ndarray, q: np.ndarray, valid: np.ndarray,
+                scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Merge coinciding solutions; returns q (n, 4, 3) (q is changed in place) and multiplicities (n, 4).
+
+    Consecutive roots on the circle (the last one is followed by the first) whose whole
+    configurations lie within TOL_ROOT_MERGE, or within TOL_CLUSTER with f at rounding level
+    all the way between them, are one solution: the circular mean of the group, sorted by
+    theta3, with the group's size as multiplicity.
+
+    Parameters
+    ----------
+    coef : ndarray (n, 5); t : ndarray (n, 4), roots from :func:`unit_circle_roots`
+    q : ndarray (n, 4, 3) rad, the configuration of each root (NaN where not ``valid``)
+    valid : ndarray (n, 4) bool, the finite entries of t; scale : ndarray (n,), sum of |coef|
+    """
+    nroots = valid.sum(axis=-1)
+    last = np.arange(4)[None, :] == (nroots[:, None] - 1)
+    nxt = np.where(last[..., None], q[:, :1, :], np.roll(q, -1, axis=-2))
+    gap = np.where(valid & (nroots[:, None] > 1), np.max(np.abs(wrap_angle(nxt - q)), axis=-1), np.inf)
+    # f numerically zero all the way between two roots: they are not separable
+    # (the spread of a multiple root), as opposed to two distinct nearby roots
+    step = np.where(valid & np.isfinite(gap), wrap_angle(nxt[..., 2] - q[..., 2]), 0.0)
+    base = np.where(valid, t, 0.0)
+    between = np.stack([trig2(coef[:, None, :], base + frac * step) for frac in (0.25, 0.5, 0.75)])
+    flat = np.max(np.abs(between), axis=0) <= TOL_FLAT * scale[:, None]
+    merge = (gap < TOL_ROOT_MERGE) | ((gap < TOL_CLUSTER) & flat)
+    mult = valid.astype(int)
+    for i in np.flatnonzero(np.any(merge, axis=-1)):
+        k = int(nroots[i])
+        # start a group after a non-merging gap (if every gap merges, all roots form one group)
+        breaks = [j for j in range(k) if not merge[i, j]]
+        first = (breaks[0] + 1) % k if breaks else 0
+        groups: list[list[int]] = [[]]
+        for s in range(k):
+            j = (first + s) % k
+            groups[-1].append(j)
+            if not merge[i, j] and s < k - 1:
+                groups.append([])
+        reps = [np.angle(np.mean(np.exp(1j * q[i, g, :]), axis=0)) for g in groups]
+        order = np.argsort([rep[2] for rep in reps])
+        q[i], mult[i] = np.nan, 0
+        for g_idx, o in enumerate(order):
+            q[i, g_idx], mult[i, g_idx] = reps[o], len(groups[o])
+    return q, mult
+
+
+def gauss_newton(q: np.ndarray, target: np.ndarray, used: np.ndarray,
+                 residual: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]],
+                 jacobian: Callable[[np.ndarray], np.ndarray], tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Newton steps q += pinv(J) (target - FK(q)) on the full FK, kept only where they help.
+
+    Only the ``used`` solutions whose residual exceeds ``tol`` take steps (clipped to 1e-3 rad,
+    pseudo-inverse with rcond 1e-12, so a singular J is fine), at most GN_STEPS of them; a step
+    is kept where it lowers the residual.
+
+    Parameters
+    ----------
+    q : ndarray (n, k, 3) rad, finite (changed in place); target : ndarray (n, k, 3)
+    used : ndarray (n, k) bool
+    residual : (q, target) -> (target - FK(q), its norm); jacobian : q (m, 3) -> J (m, 3, 3)
+    tol : residual (length unit) below which a solution is left as it is
+
+    Returns
+    -------
+    q, and the norm of its residual (n, k).
+    """
+    r, res = residual(q, target)
+    for _ in range(GN_STEPS):
+        active = used & (res > tol)
+        if not np.any(active):
+            break
+        qa = q[active]
+        dq = np.einsum("...ij,...j->...i", np.linalg.pinv(jacobian(qa), rcond=1e-12), r[active])
+        trial = qa + np.clip(dq, -1e-3, 1e-3)
+        r_t, res_t = residual(trial, target[active])
+        better = res_t < res[active]
+        if not np.any(better):
+            break
+        idx = tuple(ix[better] for ix in np.nonzero(active))
+        q[idx], r[idx], res[idx] = trial[better], r_t[better], res_t[better]
+    return q, res
