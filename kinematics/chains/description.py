@@ -79,8 +79,19 @@ class _Frozen:
         return hash((type(self).__name__, self._key()))
 
 
+class _DHForm(_Frozen):
+    """The checks of a DH form (MDH or DH): every field but ``base`` a (3,) vector, ``base`` rigid."""
+
+    def __post_init__(self) -> None:
+        for name in (f for f in self._fields if f != "base"):
+            object.__setattr__(self, name, _vector(name, getattr(self, name), (3,)))
+        object.__setattr__(self, "base", _base(self.base))
+
+
+# deliberately alike: MDHChain and DHChain (the two DH conventions, with different parameters;
+# their checks are _DHForm's)
 @dataclass(frozen=True, kw_only=True, eq=False)
-class MDHChain(_Frozen):
+class MDHChain(_DHForm):
     """Modified DH chain: per joint (alpha, d, r, theta_offset), shape (3,) each, and ``point`` (3,) in frame 3."""
 
     alpha: np.ndarray
@@ -91,19 +102,16 @@ class MDHChain(_Frozen):
     base: np.ndarray | None = None
     _fields = ("alpha", "d", "r", "theta_offset", "point", "base")
 
-    def __post_init__(self) -> None:
-        for name in ("alpha", "d", "r", "theta_offset", "point"):
-            object.__setattr__(self, name, _vector(name, getattr(self, name), (3,)))
-        object.__setattr__(self, "base", _base(self.base))
-
     @property
     def length_scale(self) -> float:
         """Sum of |d_j|, |r_j| and |point|: an upper bound of the distance of P to the origin of frame 0."""
         return float(np.abs(self.d).sum() + np.abs(self.r).sum() + np.linalg.norm(self.point))
 
 
+# deliberately alike: DHChain and MDHChain (the two DH conventions, with different parameters;
+# their checks are _DHForm's)
 @dataclass(frozen=True, kw_only=True, eq=False)
-class DHChain(_Frozen):
+class DHChain(_DHForm):
     """Standard DH chain: per joint (a, alpha, d, theta_offset), shape (3,) each, and ``point`` (3,) in frame 3."""
 
     a: np.ndarray
@@ -113,11 +121,6 @@ class DHChain(_Frozen):
     point: np.ndarray
     base: np.ndarray | None = None
     _fields = ("a", "alpha", "d", "theta_offset", "point", "base")
-
-    def __post_init__(self) -> None:
-        for name in ("a", "alpha", "d", "theta_offset", "point"):
-            object.__setattr__(self, name, _vector(name, getattr(self, name), (3,)))
-        object.__setattr__(self, "base", _base(self.base))
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
