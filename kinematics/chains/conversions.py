@@ -133,6 +133,11 @@ def _angle(u: np.ndarray, v: np.ndarray, about: np.ndarray) -> float:
     return math.pi if a == -math.pi else a
 
 
+def _in_frame(F: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The world point x (3,) in the coordinates of the rigid frame F (4, 4)."""
+    return F[:3, :3].T @ (x - F[:3, 3])
+
+
 def _base_frame(h1: np.ndarray, p1: np.ndarray) -> np.ndarray:
     """Frame with z = axis 1 and origin its foot of the perpendicular from the world origin."""
     return _frame(_orthogonal_unit(h1), h1, p1 - np.dot(p1, h1) * h1)
@@ -157,6 +162,8 @@ def to_mdh(chain: MDHChain | DHChain | POEChain) -> MDHChain:
         frames.append(_frame(x, H[j], foot0))
         previous = foot1
     frames.append(_frame(frames[-1][:3, 0], H[2], previous))
+    # deliberately alike: this loop and to_dh's read the parameters of two conventions (MDH here,
+    # standard DH there) from the frames with different formulas
     alpha, d, r, off = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
     for j in range(3):
         A, B = frames[j], frames[j + 1]
@@ -165,9 +172,7 @@ def to_mdh(chain: MDHChain | DHChain | POEChain) -> MDHChain:
         d[j] = np.dot(ob - oa, xa)
         r[j] = np.dot(ob - oa - d[j] * xa, zb)
         off[j] = _angle(xa, xb, zb)
-    F3 = frames[3]
-    point = F3[:3, :3].T @ (tool - F3[:3, 3])
-    return MDHChain(alpha=alpha, d=d, r=r, theta_offset=off, point=point, base=base)
+    return MDHChain(alpha=alpha, d=d, r=r, theta_offset=off, point=_in_frame(frames[3], tool), base=base)
 
 
 def to_dh(chain: MDHChain | DHChain | POEChain) -> DHChain:
@@ -182,6 +187,8 @@ def to_dh(chain: MDHChain | DHChain | POEChain) -> DHChain:
         _, foot1, x = _common_normal(H[j], pts[j], H[j + 1], pts[j + 1], previous, scale)
         frames.append(_frame(x, H[j + 1], foot1))
         previous = foot1
+    # deliberately alike: this loop and to_mdh's read the parameters of two conventions (standard
+    # DH here, MDH there) from the frames with different formulas
     a, alpha, d, off = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
     for j in range(2):
         A, B = frames[j], frames[j + 1]
@@ -190,9 +197,7 @@ def to_dh(chain: MDHChain | DHChain | POEChain) -> DHChain:
         d[j] = np.dot(ob - oa, za)
         a[j] = np.dot(ob - oa, xb)
         alpha[j] = _angle(za, zb, xb)
-    F2 = frames[2]
-    point = F2[:3, :3].T @ (tool - F2[:3, 3])
-    return DHChain(a=a, alpha=alpha, d=d, theta_offset=off, point=point, base=base)
+    return DHChain(a=a, alpha=alpha, d=d, theta_offset=off, point=_in_frame(frames[2], tool), base=base)
 
 
 def chain_from_design(design: Design) -> MDHChain:
