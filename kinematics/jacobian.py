@@ -22,6 +22,7 @@ from .design import Design, require_design
 __all__ = ["jacobian", "det_jacobian", "det_eq1", "det_gradient"]
 
 
+# deliberately alike: this docstring and det_jacobian's (the numpydoc layout of one argument q)
 def jacobian(design: Design, q: object) -> np.ndarray:
     """Jacobian dP/dq.
 
@@ -66,6 +67,7 @@ def det_eq1(design: Design, theta2: object, theta3: object) -> np.ndarray:
     return (d3 + c3 * d4) * (s3 * d2 + c2 * (s3 * d3 - c3 * r2))
 
 
+# deliberately alike: this docstring and jacobian's (the numpydoc layout of one argument q)
 def det_jacobian(design: Design, q: object) -> np.ndarray:
     """det(J) = d4 * eq. (1), independent of theta1.
 

@@ -23,6 +23,8 @@ class OracleBudget:
         (the certified planner path is the witness) when less than this remains of time_limit
     """
 
+    # deliberately alike: this field list and planning.witness.SearchStats' (limits here, counters
+    # there: two dataclasses of plain defaults, nothing to share)
     time_limit: float = 10.0
     tau_levels: int = 10
     planner_iterations: int = 2000

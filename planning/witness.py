@@ -84,6 +84,8 @@ class SearchStats:
     witness_tau : the scale tau of the witness found inside a cusp, or None
     """
 
+    # deliberately alike: this field list and planning.budget.OracleBudget's (counters here, limits
+    # there: two dataclasses of plain defaults, nothing to share)
     points_tried: int = 0
     different_aspects: int = 0
     searches: int = 0
