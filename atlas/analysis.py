@@ -223,4 +223,8 @@ def format_summary(s: dict) -> str:
         lines.append(f"oracle    {o['designs']} designs (seed {o['seed']}): " + "  ".join(
             f"{v}: cond7 true {t[v]['condition7_true']} / false {t[v]['condition7_false']}" for v in t)
             + f"; contradictions {o['contradictions']}")
+    if "topology" in s:
+        from .topology import format_topology_summary
+
+        lines.append(format_topology_summary(s["topology"]))
     return "\n".join(lines)

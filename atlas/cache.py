@@ -2,9 +2,11 @@
 
 Each chunk file says what it covers: the sweep's key (:meth:`SweepSpec.key`,
 a hash of the grid spec and of the classification code) and the chunk's
-index. :meth:`ChunkCache.load` checks both, and the number of rows, so a file
+index. :meth:`ChunkCache.load` checks both, the fields and the number of rows, so a file
 copied or renamed onto another chunk's name, a file of another sweep, and a
-truncated or corrupt file are all refused (and recomputed by the sweep).
+truncated or corrupt file are all refused (and recomputed by the sweep). The key
+covers whether the sweep computes the topology, and a chunk without the
+topology fields is refused by a sweep that needs them.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from .outputs import atomic_output
-from .result import FIELDS
+from .result import fields_of
 from .spec import SweepSpec, code_fingerprint
 
 __all__ = ["ChunkCache"]
@@ -48,10 +50,10 @@ class ChunkCache:
         return self.dir / f"chunk-{index:06d}.npz"
 
     def save(self, index: int, part: dict) -> None:
-        """Store chunk ``index`` (its :data:`FIELDS` arrays), labelled with the sweep key and the index."""
+        """Store chunk ``index`` (its :func:`~atlas.result.fields_of` arrays), labelled with the sweep key and the index."""
         buf = io.BytesIO()
         np.savez_compressed(buf, key=np.array(self.key), index=np.array(int(index), dtype=np.int64),
-                            **{k: part[k] for k in FIELDS})
+                            **{k: part[k] for k in fields_of(self.spec)})
         with atomic_output(self.path(index)) as tmp:
             tmp.write_bytes(buf.getvalue())
 
@@ -68,7 +70,7 @@ class ChunkCache:
                     raise ValueError(f"it belongs to another sweep (key {z['key']})")
                 if int(z["index"]) != index:
                     raise ValueError(f"it holds chunk {int(z['index'])}")
-                part = {k: z[k] for k in FIELDS}
+                part = {k: z[k] for k in fields_of(self.spec)}
             bad = [k for k, v in part.items() if v.shape != (rows,)]
             if bad:
                 raise ValueError(f"fields {bad} do not have {rows} rows")

@@ -112,15 +112,16 @@ def slice_indices(n: int, k: int) -> list[int]:
     return sorted({int(round(x)) for x in np.linspace(0, n - 1, k)})
 
 
-def label_positions(section: Section) -> dict[int, tuple[float, float, float]]:
-    """(d3, d4, depth) of each domain's label: the cell of its largest connected region farthest from the
-    region's edge, and that distance (``depth``) in fractions of the axes.
+def label_positions(section: Section, classes=range(1, 6)) -> dict[int, tuple[float, float, float]]:
+    """(d3, d4, depth) of each class's label (``section.numeric == k``, k in ``classes``: the domains 1..5,
+    or the topologies 1..9 of :mod:`atlas.topology_figures`): the cell of its largest connected region
+    farthest from the region's edge, and that distance (``depth``) in fractions of the axes.
 
     Measured in fractions of the axes, a label keeps clear of the edges as drawn;
     regions of fewer than MIN_LABEL_CELLS cells get none.
     """
     out = {}
-    for k in range(1, 6):
+    for k in classes:
         regions, n = ndimage.label(section.numeric == k)
         if n == 0:
             continue

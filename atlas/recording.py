@@ -14,6 +14,14 @@ r2) also gets point clouds at (d3, d4, r2): ``volume/interfaces/domain_k``
 the separating surfaces; shown) and ``volume/domains/domain_k`` (all of them;
 hidden by the blueprint, tick them in the viewer), and the sections on the
 timeline ``r2_index``.
+
+A sweep with topology adds, in the same data coordinates, the layer
+``section/plane/topology`` (the numeric topologies WT1..WT9 as a
+``SegmentationImage`` with its own ``AnnotationContext``, drawn over the
+domains), the node transition curves under ``section/plane/topology_curves``
+(named WT2-WT3, WT3-WT4, WT5-WT6, WT8-WT9), the designs where the numeric and
+analytic topologies disagree (``section/plane/topology_disagreements``) and, for
+a volume, those designs at (d3, d4, r2) in ``volume/topology_disagreements``.
 """
 
 from __future__ import annotations
@@ -27,10 +35,12 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from kinematics.surfaces import surfaces
+from kinematics.topology import TOPOLOGY_NAMES, topology_surfaces
 
 from .figures import DOMAIN_COLORS, DOMAIN_NAMES, SURFACE_STYLES
 from .outputs import atomic_output
 from .result import AtlasResult
+from .topology_figures import NODE_SURFACE_STYLES, TOPOLOGY_COLORS
 from .verdicts import CUSPIDAL, INCONCLUSIVE, NONCUSPIDAL, contradicts
 
 __all__ = ["write_recording", "APP_ID"]
@@ -38,6 +48,7 @@ __all__ = ["write_recording", "APP_ID"]
 APP_ID = "cuspidal_atlas"
 
 _SURFACE_RGB = {k: tuple(int(c[i:i + 2], 16) for i in (1, 3, 5)) for k, (c, _) in SURFACE_STYLES.items()}
+_NODE_SURFACE_RGB = {k: tuple(int(c[i:i + 2], 16) for i in (1, 3, 5)) for k, (c, _) in NODE_SURFACE_STYLES.items()}
 _VERDICT_RGB = {CUSPIDAL: (255, 255, 255), NONCUSPIDAL: (20, 20, 20), INCONCLUSIVE: (241, 196, 15)}
 #: The 2-D view's y axis points down; this parent transform makes d4 point up.
 Y_UP = rr.Transform3D(scale=[1.0, -1.0, 1.0])
@@ -55,15 +66,18 @@ def raster_transform(result: AtlasResult) -> rr.Transform3D:
                           scale=[s.d3.step, s.d4.step, 1.0])
 
 
-def _strips(result: AtlasResult, r2: float) -> dict[str, list[np.ndarray]]:
-    """Each curve C1..C4 as polylines in (d3, d4), cut where it leaves the grid or does not exist."""
+def _strips(result: AtlasResult, r2: float, node_surfaces: bool = False) -> dict[str, list[np.ndarray]]:
+    """Each curve C1..C4 (or, with ``node_surfaces``, each node transition surface) as polylines in
+    (d3, d4), cut where it leaves the grid or does not exist."""
     s = result.spec
     d3 = np.linspace(s.d3.lo, s.d3.hi, 1200)
     d3 = np.union1d(d3, s.d2 + np.array([-1, 1])[:, None] * np.geomspace(1e-4, 0.05, 40)[None, :]).ravel()
     d3 = d3[(d3 >= s.d3.lo) & (d3 <= s.d3.hi)]
     lo, hi = s.d4.lo - s.d4.step / 2, s.d4.hi + s.d4.step / 2
     out = {}
-    for k, C in surfaces(s.d2, d3, r2).items():
+    curves = (topology_surfaces(np.full(d3.shape, s.d2), d3, np.full(d3.shape, r2)) if node_surfaces
+              else surfaces(s.d2, d3, r2))
+    for k, C in curves.items():
         ok = np.isfinite(C) & (C >= lo) & (C <= hi)
         pieces = []
         idx = np.flatnonzero(ok)
@@ -123,6 +137,8 @@ def _log_section(rec: rr.RecordingStream, result: AtlasResult, ir: int) -> None:
               for a, b, n, m in zip(D3[dis].tolist(), D4[dis].tolist(), dom[dis].tolist(), ana[dis].tolist())]
     rec.log("section/plane/disagreements", rr.Points2D(_xy(D3[dis], D4[dis]), radii=2.5 * width,
                                                        colors=(227, 26, 28), labels=labels or None))
+    if "numeric_topology" in f:
+        _log_topology_section(rec, result, ir, width)
     o = result.oracle
     if o is not None:
         here = np.isclose(o["r2"], r2)
@@ -134,6 +150,24 @@ def _log_section(rec: rr.RecordingStream, result: AtlasResult, ir: int) -> None:
                                                     colors=colors.reshape(-1, 3),
                                                     labels=[f"{v}; condition (7): {CUSPIDAL if c else NONCUSPIDAL}"
                                                             for v, c in zip(verdict, cond)] or None))
+
+
+def _log_topology_section(rec: rr.RecordingStream, result: AtlasResult, ir: int, width: float) -> None:
+    f = result.fields
+    spec = result.spec
+    num = f["numeric_topology"][:, :, ir].astype(int)
+    ana = f["analytic_topology"][:, :, ir].astype(int)
+    rec.log("section/plane/topology", rr.SegmentationImage(np.ascontiguousarray(num.T).astype(np.uint8),
+                                                           draw_order=-9.0))
+    for k, pieces in _strips(result, float(spec.r2.values[ir]), node_surfaces=True).items():
+        rec.log(f"section/plane/topology_curves/{k.replace('|', '-')}",
+                rr.LineStrips2D(pieces, colors=_NODE_SURFACE_RGB[k], radii=width, labels=k if pieces else None))
+    D3, D4 = np.meshgrid(spec.d3.values, spec.d4.values, indexing="ij")
+    dis = (ana > 0) & (num != ana)
+    labels = [f"d3 = {a:.6g}, d4 = {b:.6g}: numeric {TOPOLOGY_NAMES.get(n, 'unknown')} / analytic {TOPOLOGY_NAMES[m]}"
+              for a, b, n, m in zip(D3[dis].tolist(), D4[dis].tolist(), num[dis].tolist(), ana[dis].tolist())]
+    rec.log("section/plane/topology_disagreements", rr.Points2D(_xy(D3[dis], D4[dis]), radii=2.5 * width,
+                                                                colors=(0, 0, 0), labels=labels or None))
 
 
 def write_recording(result: AtlasResult, path: str | os.PathLike, summary: dict,
@@ -156,13 +190,21 @@ def _record(result: AtlasResult, path: Path, summary: dict, recording_id: str | 
     classes = [rr.AnnotationInfo(id=k, label=DOMAIN_NAMES[k], color=tuple(int(c) for c in DOMAIN_COLORS[k]))
                for k in range(6)]
     rec.log("/", rr.AnnotationContext(classes), static=True)
+    if spec.topology:
+        rec.log("section/plane/topology", raster_transform(result), static=True)
+        rec.log("section/plane/topology", rr.AnnotationContext(
+            [rr.AnnotationInfo(id=k, label=TOPOLOGY_NAMES.get(k, "unknown / on a surface"),
+                               color=tuple(int(c) for c in TOPOLOGY_COLORS[k])) for k in range(10)]), static=True)
     a = summary["agreement"]
     text = (f"# Atlas\n\n`{spec.describe()}`\n\n"
             f"* numeric domains: {summary['numeric_domains']}\n"
             f"* agree: {a['agree']} / {summary['designs']}; disagree: {a['disagree']}\n"
             f"* farther than {a['far_threshold']:.0%} from every surface: {a['far_agree']} / "
-            f"{a['far_from_surfaces']} agree\n\n"
-            f"The section view is in data coordinates: hover reads (d3, d4).\n\n```json\n{json.dumps(summary, indent=1)}\n```\n")
+            f"{a['far_from_surfaces']} agree\n"
+            + (f"* topology (numeric vs analytic, designs on a surface left out): {summary['topology']['agree']} / "
+               f"{summary['topology']['compared']} agree; disagree: {summary['topology']['disagree']}\n"
+               if "topology" in summary else "")
+            + f"\nThe section view is in data coordinates: hover reads (d3, d4).\n\n```json\n{json.dumps(summary, indent=1)}\n```\n")
     rec.log("notes", rr.TextDocument(text, media_type="text/markdown"), static=True)
     if not volume:
         _log_section(rec, result, 0)
@@ -184,6 +226,12 @@ def _record(result: AtlasResult, path: Path, summary: dict, recording_id: str | 
         dis = dom != f["analytic_domain"]
         rec.log("volume/disagreements", rr.Points3D(np.stack([D3[dis], D4[dis], R2[dis]], axis=1).astype(np.float32),
                                                     radii=2 * radius, colors=(227, 26, 28)), static=True)
+        if spec.topology:
+            tn, ta = f["numeric_topology"].astype(int), f["analytic_topology"].astype(int)
+            tdis = (ta > 0) & (tn != ta)
+            rec.log("volume/topology_disagreements",
+                    rr.Points3D(np.stack([D3[tdis], D4[tdis], R2[tdis]], axis=1).astype(np.float32), radii=2 * radius,
+                                colors=(0, 0, 0)), static=True)
         if result.oracle is not None:
             o = result.oracle
             rec.log("volume/oracle", rr.Points3D(np.stack([o["d3"], o["d4"], o["r2"]], axis=1).astype(np.float32),

@@ -14,7 +14,7 @@ from kinematics.surfaces import condition7
 from .outputs import atomic_output
 from .spec import SweepSpec
 
-__all__ = ["AtlasResult", "SweepStats", "FIELDS", "FAR_FROM_SURFACE"]
+__all__ = ["AtlasResult", "SweepStats", "FIELDS", "TOPOLOGY_FIELDS", "fields_of", "FAR_FROM_SURFACE"]
 
 #: Relative distance beyond which a design counts as "farther than 1 % from every surface".
 FAR_FROM_SURFACE = 0.01
@@ -30,6 +30,26 @@ FIELDS: dict[str, str] = {
     "surface_distance": "f8",
     "nearest_surface": "i1",
 }
+
+#: Per-design fields added by a sweep with topology (:attr:`SweepSpec.topology`), with their dtypes:
+#: the topologies 1..9 (0 unknown / on a surface), the surface a design lies on ('C1'..'C4',
+#: 'WT2|WT3', ..., or ''), the relative distance |d4 - S| / S to the nearest of C1..C4 and the
+#: four node transition surfaces (inf if none exists) and which one (an index into
+#: ``atlas.topology.TOPOLOGY_SURFACES`` plus 1; 0 none), and the nodes and exact aspects.
+TOPOLOGY_FIELDS: dict[str, str] = {
+    "numeric_topology": "i1",
+    "analytic_topology": "i1",
+    "topology_on_surface": "U8",
+    "topology_surface_distance": "f8",
+    "nearest_topology_surface": "i1",
+    "nodes": "i1",
+    "aspects": "i1",
+}
+
+
+def fields_of(spec: SweepSpec) -> dict[str, str]:
+    """The per-design fields (name -> dtype) a sweep of ``spec`` computes."""
+    return {**FIELDS, **TOPOLOGY_FIELDS} if spec.topology else dict(FIELDS)
 
 
 @dataclass
@@ -50,7 +70,7 @@ class SweepStats:
 
 @dataclass
 class AtlasResult:
-    """The classified grid: every :data:`FIELDS` array has shape ``spec.shape``."""
+    """The classified grid: every array of :func:`fields_of` (spec) has shape ``spec.shape``."""
 
     spec: SweepSpec
     fields: dict[str, np.ndarray]
@@ -91,7 +111,7 @@ class AtlasResult:
     def load(cls, path: str | os.PathLike) -> "AtlasResult":
         with np.load(path, allow_pickle=False) as z:
             spec = SweepSpec.from_dict(json.loads(str(z["spec_json"])))
-            fields = {k: z[k] for k in FIELDS}
+            fields = {k: z[k] for k in fields_of(spec)}
             oracle = {k[len("oracle_"):]: z[k] for k in z.files if k.startswith("oracle_")} or None
             meta = json.loads(str(z["meta_json"]))
         return cls(spec=spec, fields=fields, oracle=oracle, meta=meta)

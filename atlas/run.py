@@ -10,7 +10,9 @@ chunk cache, so running the same sweep again resumes.
 Outputs in ``out``: ``atlas.npz`` (the grid and the parameters that made it),
 ``summary.json``, the figure (``figure7.png`` for a section, ``slices.png``
 and ``slices/r2-XXXX.png`` for a volume), ``atlas.rrd`` (a rerun recording)
-and, with an oracle sample, ``oracle.json``.
+and, with an oracle sample, ``oracle.json``. A sweep with topology also writes
+``topology.png`` (a section) or ``topology_slices.png`` (a volume), and its
+summary has a ``topology`` part (:func:`atlas.topology.summarize_topology`).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import json
 import logging
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from kinematics import CuspidalError
@@ -62,7 +64,8 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
               scheduler: str | None = None, workers: int | None = None, processes: bool = True,
               worker_timeout: float = DEFAULT_WORKER_TIMEOUT, oracle: int = 0, seed: int = 0,
               oracle_time: float | None = None, figure: str | os.PathLike | None = None, slices: int = 6,
-              recording: bool = True, progress: Progress | None = None, command: str | None = None) -> AtlasRun:
+              recording: bool = True, progress: Progress | None = None, command: str | None = None,
+              topology: bool | None = None) -> AtlasRun:
     """Sweep ``spec``, optionally run the planning oracle on ``oracle`` sampled designs, and write the outputs.
 
     Parameters
@@ -78,6 +81,8 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
     recording : write ``atlas.rrd``
     progress : ``progress(stage, done, total)`` with stage "sweep" (chunks) or "oracle" (designs)
     command : the command line that asked for the run (kept in the npz's metadata)
+    topology : also compute the workspace topologies WT1..WT9 (numeric and analytic) of every design;
+        None: as ``spec.topology`` says
 
     Raises
     ------
@@ -93,6 +98,8 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
     worker_timeout = as_real("worker timeout", worker_timeout, positive=True)
     slices = as_integer("number of slices", slices, minimum=1)
     recording = as_bool("recording", recording)
+    if topology is not None:
+        spec = replace(spec, topology=as_bool("topology", topology))
     processes = as_bool("processes", processes)
     if workers is not None:
         workers = as_integer("number of workers", workers, minimum=1)
@@ -105,6 +112,10 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
         result, records = _compute(spec, cache, scheduler, workers, processes, worker_timeout, oracle, seed,
                                    oracle_time, progress)
         summary = summarize(result)
+        if spec.topology:
+            from .topology import summarize_topology
+
+            summary["topology"] = summarize_topology(result)
         sweep_s = result.stats.seconds
         computed = sum(spec.chunk_rows(i) for i in result.stats.computed)
         summary["sweep"]["designs_computed"] = computed
@@ -152,6 +163,14 @@ def _write_figures(run: AtlasRun, out: Path, figure, slices: int) -> None:
         run.sections = [figure7(result, out / "slices" / f"r2-{ir:04d}.png", ir=ir, dpi=80) for ir in idx]
     else:
         run.written.append(figure7(result, Path(figure) if figure else out / "figure7.png"))
+    if spec.topology:
+        from .topology_figures import topology_figure, topology_slices_figure
+
+        if spec.is_volume:
+            run.written.append(topology_slices_figure(result, out / "topology_slices.png",
+                                                      slice_indices(spec.r2.n, slices)))
+        else:
+            run.written.append(topology_figure(result, out / "topology.png"))
 
 
 def _write_json(path: Path, obj) -> Path:

@@ -1,7 +1,9 @@
 """What an atlas sweeps: the axes d3, d4, r2 (``LO:HI:N`` ranges or single values) and the grid they span.
 
 A :class:`SweepSpec` is d2 and three :class:`Axis` objects plus the cusp
-sampling and the chunk size. Its designs are the points of the grid
+sampling, the chunk size and whether the sweep also computes the workspace
+topology WT1..WT9 of every design (``topology``; part of the cache key, so a
+chunk swept without it is never reused by a sweep with it). Its designs are the points of the grid
 ``d3 x d4 x r2`` in C order (d3 slowest, r2 fastest); chunk ``i`` holds the
 flat indices ``[i * chunk, (i + 1) * chunk)``. Lengths are in the unit of d2
 (any consistent length unit; the paper uses d2 = 1).
@@ -26,7 +28,7 @@ import numpy as np
 
 from kinematics import CuspidalError
 from kinematics.cusps import DEFAULT_SAMPLES
-from kinematics.validation import as_integer, as_real
+from kinematics.validation import as_bool, as_integer, as_real
 
 __all__ = ["Axis", "parse_axis", "SweepSpec", "code_fingerprint", "DEFAULT_CHUNK", "MIN_SAMPLES", "MAX_DESIGNS",
            "CHUNK_FORMAT"]
@@ -42,7 +44,8 @@ BYTES_PER_DESIGN = 40
 CHUNK_FORMAT = 2
 
 _FINGERPRINT_MODULES = ("kinematics.cusps", "kinematics.classification", "kinematics.surfaces",
-                        "kinematics.singularities")
+                        "kinematics.singularities", "kinematics.topology", "kinematics.nodes",
+                        "kinematics.arrangement", "kinematics.curve_roots")
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _COUNT = re.compile(r"[+-]?[0-9]+")
 
@@ -140,8 +143,10 @@ class SweepSpec:
     d2: float = 1.0
     samples: int = DEFAULT_SAMPLES
     chunk: int = DEFAULT_CHUNK
+    topology: bool = False
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "topology", as_bool("topology", self.topology))
         object.__setattr__(self, "d2", as_real("d2", self.d2, positive=True))
         object.__setattr__(self, "samples", as_integer("samples", self.samples, minimum=MIN_SAMPLES))
         object.__setattr__(self, "chunk", as_integer("chunk size", self.chunk, minimum=1))
@@ -190,12 +195,13 @@ class SweepSpec:
 
     def as_dict(self) -> dict:
         return {"d2": self.d2, "d3": self.d3.as_dict(), "d4": self.d4.as_dict(), "r2": self.r2.as_dict(),
-                "samples": int(self.samples), "chunk": int(self.chunk)}
+                "samples": int(self.samples), "chunk": int(self.chunk), "topology": self.topology}
 
     @classmethod
     def from_dict(cls, d: dict) -> "SweepSpec":
         axes = {k: Axis(d[k]["name"], float(d[k]["lo"]), float(d[k]["hi"]), int(d[k]["n"])) for k in ("d3", "d4", "r2")}
-        return cls(d2=float(d["d2"]), samples=int(d["samples"]), chunk=int(d["chunk"]), **axes)
+        return cls(d2=float(d["d2"]), samples=int(d["samples"]), chunk=int(d["chunk"]),
+                   topology=bool(d.get("topology", False)), **axes)
 
     def key(self, fingerprint: str | None = None) -> str:
         """Cache key: sha256 of the spec and of the classification code (hex, 24 digits)."""
@@ -204,4 +210,5 @@ class SweepSpec:
 
     def describe(self) -> str:
         return (f"d2={self.d2:g} d3={self.d3.text()} d4={self.d4.text()} r2={self.r2.text()} "
-                f"({self.size} designs, {self.n_chunks} chunks of {self.chunk}, samples={self.samples})")
+                f"({self.size} designs, {self.n_chunks} chunks of {self.chunk}, samples={self.samples}"
+                + (", with topology)" if self.topology else ")"))

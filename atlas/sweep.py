@@ -2,7 +2,8 @@
 
 Each chunk is classified by :func:`compute_chunk` (numeric domain from the
 cusp counts, analytic domain from the surfaces, and the relative distance to
-the nearest surface), on whatever *backend* runs the tasks
+the nearest surface; with ``spec.topology`` also the workspace topologies,
+:mod:`atlas.topology`), on whatever *backend* runs the tasks
 (:mod:`atlas.backends`: the calling thread, or a ``dask.distributed`` client,
 local or remote). Finished chunks are written by the calling process to an
 :class:`atlas.cache.ChunkCache`, so an interrupted sweep resumes where it
@@ -32,7 +33,7 @@ from kinematics import CuspidalError
 from kinematics.classification import classify_batch
 from kinematics.surfaces import surfaces
 
-from .result import FIELDS, AtlasResult, SweepStats
+from .result import AtlasResult, SweepStats, fields_of
 from .spec import SweepSpec, code_fingerprint
 
 __all__ = ["compute_chunk", "surface_distance", "run_sweep", "Progress"]
@@ -66,9 +67,10 @@ def surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
 def compute_chunk(spec: SweepSpec, index: int) -> dict:
     """Classify the designs of one chunk (the unit of work of a task).
 
-    Returns a dict with the :data:`~atlas.result.FIELDS` arrays (each of shape
-    ``(spec.chunk_rows(index),)``), ``index`` and ``fingerprint`` (of the code
-    that ran, so a client can refuse results of other code).
+    Returns a dict with the :func:`~atlas.result.fields_of` arrays (each of shape
+    ``(spec.chunk_rows(index),)``; with ``spec.topology`` also the topology
+    fields, :func:`atlas.topology.topology_chunk`), ``index`` and ``fingerprint``
+    (of the code that ran, so a client can refuse results of other code).
     """
     d3, d4, r2 = spec.designs(spec.chunk_slice(index))
     b = classify_batch(spec.d2, d3, d4, r2, samples=spec.samples, workers=1, chunk=max(1, d3.size))
@@ -83,7 +85,12 @@ def compute_chunk(spec: SweepSpec, index: int) -> dict:
         "surface_distance": dist,
         "nearest_surface": nearest,
     }
-    out = {k: np.asarray(v).astype(FIELDS[k]) for k, v in out.items()}
+    if spec.topology:
+        from .topology import topology_chunk
+
+        out.update(topology_chunk(spec.d2, d3, d4, r2, spec.samples))
+    fields = fields_of(spec)
+    out = {k: np.asarray(v).astype(fields[k]) for k, v in out.items()}
     out["index"] = int(index)
     out["fingerprint"] = code_fingerprint()
     return out
@@ -114,12 +121,13 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | No
     if cache is not None and cache.spec != spec:
         raise CuspidalError("the chunk cache belongs to another sweep")
     fingerprint = cache.fingerprint if cache is not None else code_fingerprint()
-    flat = {k: np.empty(spec.size, dtype=dt) for k, dt in FIELDS.items()}
+    fields = fields_of(spec)
+    flat = {k: np.empty(spec.size, dtype=dt) for k, dt in fields.items()}
     stats = SweepStats(total=spec.n_chunks, backend=backend.name)
 
     def store(index: int, part: dict) -> None:
         sl = spec.chunk_slice(index)
-        for k in FIELDS:
+        for k in fields:
             flat[k][sl] = part[k]
 
     todo = []
@@ -152,5 +160,4 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | No
         if progress is not None:
             progress("sweep", len(stats.reused) + len(stats.computed), spec.n_chunks)
     stats.seconds = time.perf_counter() - t0
-    fields = {k: v.reshape(spec.shape) for k, v in flat.items()}
-    return AtlasResult(spec=spec, fields=fields, stats=stats)
+    return AtlasResult(spec=spec, fields={k: v.reshape(spec.shape) for k, v in flat.items()}, stats=stats)
