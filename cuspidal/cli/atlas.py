@@ -21,13 +21,16 @@ from kinematics.cusps import DEFAULT_SAMPLES
 
 from .arguments import fail, integer_at_least, optional_positive_float, positive_float, positive_int, seed
 
-HELP = "sweep a grid of designs: numeric vs analytic domains, Figure 7, oracle verdicts"
+HELP = "sweep a grid of designs: numeric vs analytic domains (and topologies), Figure 7, oracle verdicts"
 
 EPILOG = """\
 ranges are LO:HI:N (N evenly spaced values, 0 < LO < HI, N >= 2); --r2 may be a single value (a section,
 written as figure7.png) or a range (a volume, written with slices.png and slices/). Outputs in --out:
 atlas.npz (the grid and the parameters that made it), summary.json, the PNG(s), atlas.rrd (rerun
-recording with its blueprint) and, with --oracle, oracle.json. Every file is written whole or not at all,
+recording with its blueprint) and, with --oracle, oracle.json. With --topology every design also gets its
+workspace topology WT1..WT9, numeric (cusps, nodes, singular lines) and analytic (C1..C4 and the node
+transition surfaces): atlas.npz gains numeric_topology and analytic_topology (1..9, 0 unknown), the
+summary their agreement, and topology.png (section) or topology_slices.png (volume) is written. Every file is written whole or not at all,
 and one run at a time may use an output directory. Finished chunks are kept under --cache (default
 OUT/cache): run the same command again after an interruption or a lost cluster and it resumes; a cached
 chunk that does not hold what it should (moved, truncated) is recomputed, with a warning.
@@ -35,6 +38,7 @@ chunk that does not hold what it should (moved, truncated) is recomputed, with a
 examples:
   cuspidal atlas --r2 1 --d3 0.05:4:400 --d4 0.05:5:400 --oracle 40 --out atlas-out/fig7
   cuspidal atlas --d3 0.05:4:64 --d4 0.05:5:64 --r2 0.1:3:64 --out atlas-out/volume
+  cuspidal atlas --topology --r2 1 --d3 0.05:4:400 --d4 0.05:5:400 --out atlas-out/topology
   cuspidal atlas --scheduler tcp://SCHEDULER-HOST:8786 ...   (an existing dask.distributed cluster)
 """
 
@@ -60,6 +64,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--r2", type=_axis("r2", True), default="1", help="r2 value, or range LO:HI:N for a volume (default 1)")
     g.add_argument("--samples", type=integer_at_least(MIN_SAMPLES), default=DEFAULT_SAMPLES,
                    help=f"samples of theta2 per singular curve (default {DEFAULT_SAMPLES})")
+    g.add_argument("--topology", action="store_true",
+                   help="also compute the workspace topology WT1..WT9 of every design (numeric and analytic)")
     o = p.add_argument_group("oracle")
     o.add_argument("--oracle", metavar="N", type=integer_at_least(0), default=0,
                    help="run the planning oracle on N sampled designs")
@@ -135,7 +141,8 @@ def run(args: argparse.Namespace) -> int:
         return fail("cuspidal", "--workers and --threads configure the local cluster; they do not go with --scheduler")
     if args.oracle > args.d3.n * args.d4.n * args.r2.n:
         return fail("cuspidal", f"--oracle {args.oracle}: the grid has only {args.d3.n * args.d4.n * args.r2.n} designs")
-    spec = SweepSpec(d2=args.d2, d3=args.d3, d4=args.d4, r2=args.r2, samples=args.samples, chunk=args.chunk)
+    spec = SweepSpec(d2=args.d2, d3=args.d3, d4=args.d4, r2=args.r2, samples=args.samples, chunk=args.chunk,
+                     topology=args.topology)
     from atlas.analysis import format_summary
     from atlas.run import AtlasInterrupted, run_atlas
 
