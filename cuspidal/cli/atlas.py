@@ -208,6 +208,8 @@ def _quiet_distributed() -> None:
 def _command(args: argparse.Namespace, spec: SweepSpec) -> str:
     out = [f"cuspidal atlas --d2 {spec.d2:g} --d3 {spec.d3.text()} --d4 {spec.d4.text()} --r2 {spec.r2.text()}",
            f"--samples {spec.samples}"]
+    if spec.topology:
+        out.append("--topology")
     if args.oracle:
         out.append(f"--oracle {args.oracle} --seed {args.seed}")
         if args.oracle_time is not None:

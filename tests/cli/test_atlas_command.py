@@ -191,3 +191,23 @@ def test_sigint_then_resume(tmp_path):
     summary = json.loads(done.stdout)
     assert summary["sweep"]["reused"] == kept and summary["sweep"]["computed"] == 60 - kept
     assert summary["agreement"]["far_disagree"] == 0
+
+
+def test_topology_option_adds_the_topology_arrays_summary_and_figure(tmp_path, capfd):
+    out = tmp_path / "t"
+    rc = _main([*SMALL, "--topology", "--out", str(out), "--no-progress", "--json"])
+    captured = capfd.readouterr()
+    assert rc == 0, captured.err
+    t = json.loads(captured.out)["topology"]
+    res = AtlasResult.load(out / "atlas.npz")
+    assert res.spec.topology and res.meta["command"].endswith("--topology")
+    num, ana = res["numeric_topology"], res["analytic_topology"]
+    assert num.shape == ana.shape == res["numeric_domain"].shape == (12, 10, 1)
+    assert set(np.unique(num)) <= set(range(10)) and len(np.unique(num[num > 0])) >= 5
+    assert t["compared"] == int((ana > 0).sum()) and t["agree"] == int(((num == ana) & (ana > 0)).sum())
+    assert (out / "topology.png").stat().st_size > 10_000
+    plain = tmp_path / "p"
+    assert _main([*SMALL, "--out", str(plain), "--no-progress", "--no-rerun"]) == 0
+    with np.load(plain / "atlas.npz") as z:
+        assert "numeric_topology" not in z.files
+    assert not (plain / "topology.png").exists()
