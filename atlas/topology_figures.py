@@ -2,7 +2,7 @@
 
 :func:`draw_topology_section` colours the nine numeric topologies
 (:data:`TOPOLOGY_COLORS`: the topologies of one domain in shades of one hue,
-WT4, the thin band d3 < d4 < C2 of domain 2, in a strong red so that it shows),
+WT4, the thin band d3 < d4 < C2 of domain 2, in a strong magenta so that it shows),
 draws every separating curve (C1..C4, eqs. 2, 4-6, and the node transitions
 WT2|WT3: d4 = (A - B)/2, WT3|WT4: d4 = d3, WT5|WT6 and WT8|WT9: d4 = (A + B)/2,
 :func:`kinematics.topology.topology_surfaces`), labels each topology at the
@@ -36,7 +36,7 @@ TOPOLOGY_COLORS = np.array([
     (230, 236, 245),  # WT1 (domain 1)
     (254, 224, 182),  # WT2 (domain 2)
     (253, 174, 97),   # WT3 (domain 2)
-    (215, 48, 39),    # WT4 (domain 2, very thin)
+    (221, 52, 151),   # WT4 (domain 2, very thin)
     (199, 233, 192),  # WT5 (domain 3)
     (116, 196, 118),  # WT6 (domain 3)
     (150, 185, 232),  # WT7 (domain 4)
