@@ -50,7 +50,7 @@ class ChunkCache:
         return self.dir / f"chunk-{index:06d}.npz"
 
     def save(self, index: int, part: dict) -> None:
-        """Store chunk ``index`` (its :func:`~atlas.result.fields_of` arrays), labelled with the sweep key and the index."""
+        """Store chunk ``index`` (its :func:`~atlas.result.fields_of` arrays), labelled with the sweep key and index."""
         buf = io.BytesIO()
         np.savez_compressed(buf, key=np.array(self.key), index=np.array(int(index), dtype=np.int64),
                             **{k: part[k] for k in fields_of(self.spec)})
