@@ -4,9 +4,10 @@ det(J) = a(q3) cos q2 + b(q3) sin q2 + c(q3) (kinematics.chains.polynomials: deg
 q2), so for each q3 the singular q2 are ``phi +- arccos(-c / N)``, phi = atan2(b, a),
 N = sqrt(a^2 + b^2), real where D = (N^2 - c^2) / (N^2 + c^2) >= 0. On a grid of q3:
 
-* the vector (a, b, c) is normalised and its sign kept continuous from sample to
-  sample, so a common factor of a, b, c that changes sign (the seed's lines
-  d3 + c3 d4 = 0) does not swap the two branches;
+* the vector (a, b, c) is normalised and its sign flipped where it passes through
+  zero between two samples (a line, below), so a common factor of a, b, c that
+  changes sign (the seed's lines d3 + c3 d4 = 0) does not swap the two branches;
+  a fast turn of the vector next to a near-line is followed, not flipped;
 * q3 where a = b = c = 0 are *lines* q3 = const of the singular set (every q2);
 * the roots of D (bisection between samples) are *turning points* where the two
   branches join: each interval of D > 0 between two of them is one closed loop
@@ -16,7 +17,9 @@ N = sqrt(a^2 + b^2), real where D = (N^2 - c^2) / (N^2 + c^2) >= 0. On a grid of
 
 Limitation: a loop of the singular set narrower than the q3 spacing (D > 0 only
 between two samples) is missed; the default 2048 samples resolve loops wider than
-3e-3 rad in q3.
+3e-3 rad in q3. Such thin loops occur next to near-singular lines (axes 2 and 3 nearly
+parallel); kinematics.chains.aspects detects a missed one by a parity argument and
+resamples.
 """
 
 from __future__ import annotations
@@ -104,14 +107,22 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
     P = det_polynomial(as_mdh(chain))
     q3 = -np.pi + 2 * np.pi * np.arange(M) / M
     nu, norm = _unit(P, q3)
-    flips = np.where(np.sum(nu * np.roll(nu, 1, axis=0), axis=-1) < 0, -1.0, 1.0)
+    lines = _lines(P, q3, norm)
+    # (a, b, c) changes sign only through a zero, a line between samples j - 1 and j; a fast turn of the
+    # vector elsewhere (near a line that is not one) is followed, not flipped
+    step = 2 * np.pi / M
+    at_line = np.zeros(M, dtype=bool)
+    for t in lines:
+        at_line[int(np.floor((t + np.pi) / step + 1.0)) % M] = True
+    line_flip = (np.sum(nu * np.roll(nu, 1, axis=0), axis=-1) < 0) & at_line
+    flips = np.where(line_flip, -1.0, 1.0)
     flips[0] = 1.0
     sign = np.cumprod(flips)
     nu = nu * sign[:, None]
-    parity = 1.0 if np.dot(nu[-1], nu[0]) >= 0 else -1.0
+    parity = -1.0 if np.count_nonzero(line_flip) % 2 else 1.0  # (a, b, c) after one turn: +-(a, b, c)
     D = _D(P, q3)
     out: list[SingularComponent] = []
-    for t in _lines(P, q3, norm):
+    for t in lines:
         q2 = -np.pi + 2 * np.pi * np.arange(M) / M
         out.append(SingularComponent("line", np.stack([q2, np.full(M, t)], axis=-1)))
     pos = D > 0
