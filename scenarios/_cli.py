@@ -120,7 +120,7 @@ def scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
     args = build_parser(name).parse_args(None if argv is None else list(argv))
 
     def run() -> int:
-        from .output import remove_stale_temporaries, remove_temporaries
+        from atlas.outputs import remove_stale_temporaries, remove_temporaries
         from .recording import Sink
         from .runner import new_token, run_scenario
 

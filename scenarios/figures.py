@@ -35,7 +35,7 @@ from kinematics.singularities import singular_curves
 from kinematics.angles import wrap_angle
 
 from .analysis import ik_count_grid, split_wrapped
-from .output import atomic_output
+from atlas.outputs import atomic_output
 
 __all__ = [
     "PaperFigure",
@@ -229,7 +229,7 @@ def parameter_section_figure(r2: float = 1.0, d3_max: float = 4.0, d4_max: float
 def save(fig: Figure, path: Path, token: str | None = None) -> Path:
     """Write a figure as PNG (creating the folder) and return its path.
 
-    Written to a temporary name and renamed when complete (:func:`scenarios.output.atomic_output`,
+    Written to a temporary name and renamed when complete (:func:`atlas.outputs.atomic_output`,
     ``token`` tags the temporary name).
     """
     with atomic_output(path, token) as tmp:

@@ -28,7 +28,7 @@ stay readable on any background.
 Completeness: the last entity written is the static ``/complete``, listing
 every other entity of the recording; :func:`scenarios.readback.read_recording`
 refuses a file without it. A file is written under a temporary name and
-renamed when whole (:mod:`scenarios.output`). Log time is disabled, so the
+renamed when whole (:mod:`atlas.outputs`). Log time is disabled, so the
 same inputs give the same geometry, images and series.
 """
 
@@ -50,7 +50,7 @@ from kinematics.singularities import SingularCurves
 
 from .analysis import RegionGrid, split_wrapped
 from .figures import REGION_COLORS
-from .output import temporary_path
+from atlas.outputs import temporary_path
 
 __all__ = ["APPLICATION_ID", "ATTEMPT_COLORS", "COMMON_ENTITIES", "COMPLETE", "Sink", "ScenarioRecorder", "scenario_blueprint"]
 
@@ -130,7 +130,7 @@ class Sink:
     path : the .rrd file (written under a temporary name, renamed when whole); None when streaming
     script_args : rerun's script options (``rr.script_add_args``); with ``connect``, ``serve`` or
         ``stdout`` set the recording is streamed by ``rr.script_setup`` instead of written to ``path``
-    token : tag of the temporary file name (:func:`scenarios.output.temporary_path`)
+    token : tag of the temporary file name (:func:`atlas.outputs.temporary_path`)
     """
 
     path: Path | None

@@ -5,7 +5,7 @@ classification of the design, :mod:`scenarios.core`), records it and draws
 its figure; :func:`run_suite` runs several, and the paper figures, with
 :func:`planning.parallel.parallel_map`. Every file is written under a
 temporary name tagged with the run's token and renamed when whole
-(:mod:`scenarios.output`); when a run is interrupted (Ctrl-C, SIGTERM, an
+(:mod:`atlas.outputs`); when a run is interrupted (Ctrl-C, SIGTERM, an
 error) the workers are terminated at once and the run's temporaries removed,
 so the output folder holds only whole files.
 """
@@ -31,7 +31,7 @@ from . import figures
 from .analysis import ik_count_grid, sign_changes
 from .catalogue import scenario
 from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
-from .output import remove_stale_temporaries, remove_temporaries
+from atlas.outputs import remove_stale_temporaries, remove_temporaries
 from .recording import ScenarioRecorder, Sink
 
 __all__ = ["new_token", "run_one", "run_scenario", "run_suite"]
@@ -47,7 +47,7 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
     """Run one scenario, write ``out/<name>.rrd`` (and ``out/figures/<name>.png``); return its result.
 
     ``sink`` sends the recording elsewhere (another file, a viewer); ``token`` tags the temporary
-    names of the files being written (:mod:`scenarios.output`). InvalidDesignError for a design on
+    names of the files being written (:mod:`atlas.outputs`). InvalidDesignError for a design on
     a separating surface.
     """
     t0 = time.perf_counter()

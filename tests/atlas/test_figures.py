@@ -7,6 +7,7 @@ import matplotlib.image
 import numpy as np
 import pytest
 
+from atlas.outputs import TEMPORARY_SUFFIX
 from atlas.backends import InProcessBackend
 from atlas.figures import (DOMAIN_COLORS, Section, figure7, figure7_figure, label_positions,
                            section_of, slices_figure)
@@ -56,7 +57,7 @@ def test_figure7_png_shows_the_domain_colours(section_result, tmp_path):
     present = {tuple(c) for c in img.reshape(-1, 3)[:: 7].tolist()}
     for k in range(1, 6):
         assert tuple(int(v) for v in DOMAIN_COLORS[k]) in present, k
-    assert not list(tmp_path.glob("*.tmp"))
+    assert not list(tmp_path.glob(f"*{TEMPORARY_SUFFIX}"))
 
 
 def test_disagreements_and_oracle_verdicts_are_drawn(section_result):

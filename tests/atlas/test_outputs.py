@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import errno
 import subprocess
 import sys
@@ -60,3 +61,22 @@ def test_disk_full_mid_write_leaves_neither_the_file_nor_a_temporary(tmp_path):
     assert info.value.errno == errno.ENOSPC
     assert sorted(p.name for p in tmp_path.iterdir()) == ["atlas.npz"]
     assert target.read_text() == "old, whole"
+
+
+def test_finished_files_get_the_umask_mode_not_a_private_one(tmp_path):
+    # a user's recordings and figures must be readable like any file they write (mkstemp would give 0600)
+    umask = os.umask(0o022)
+    os.umask(umask)
+    target = tmp_path / "figure.png"
+    with atomic_output(target) as tmp:
+        tmp.write_bytes(b"png")
+    assert target.stat().st_mode & 0o777 == 0o666 & ~umask
+
+
+def test_two_writers_of_one_file_in_one_process_get_distinct_temporaries(tmp_path):
+    target = tmp_path / "meta.json"
+    with atomic_output(target) as a, atomic_output(target) as b:
+        assert a != b
+        a.write_text("a")
+        b.write_text("b")
+    assert target.read_text() in ("a", "b") and sorted(p.name for p in tmp_path.iterdir()) == ["meta.json"]

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
+from atlas.outputs import TEMPORARY_SUFFIX
 from atlas.analysis import summarize
 from atlas.backends import InProcessBackend
 from atlas.recording import write_recording
@@ -71,4 +72,4 @@ def test_volume_recording_has_points_and_sections_over_r2(tmp_path):
     assert {"/volume/domains/domain_2", "/volume/interfaces/domain_2", "/volume/slice",
             "/section/plane/domains"} <= entities
     assert any("r2_index" in c.timeline_names for c in chunks if c.entity_path == "/section/plane/domains")
-    assert not list(tmp_path.glob("*.tmp"))
+    assert not list(tmp_path.glob(f"*{TEMPORARY_SUFFIX}"))

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from atlas import run_atlas
-from atlas.outputs import OutputLock, OutputLockedError
+from atlas.outputs import TEMPORARY_SUFFIX, OutputLock, OutputLockedError
 from atlas.result import AtlasResult
 from atlas.spec import SweepSpec, parse_axis
 from atlas.sweep import run_sweep
@@ -75,6 +75,6 @@ def test_disk_full_while_writing_the_npz_leaves_no_temporary(tmp_path, monkeypat
     assert info.value.errno == errno.ENOSPC
     left = sorted(p.name for p in (tmp_path / "o").iterdir())
     assert left == [".atlas.lock", "cache"]
-    assert not list((tmp_path / "o").rglob("*.tmp"))
+    assert not list((tmp_path / "o").rglob(f"*{TEMPORARY_SUFFIX}"))
     monkeypatch.undo()
     run_atlas(tiny(), tmp_path / "o", scheduler="in-process", recording=False)  # the lock was released

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from atlas.outputs import OutputLock
+from atlas.outputs import TEMPORARY_SUFFIX, OutputLock
 from atlas.result import AtlasResult
 from cuspidal import cli
 from cuspidal.cli.atlas import TqdmProgress
@@ -121,7 +121,7 @@ def test_disk_full_is_one_line_and_leaves_no_temporary(tmp_path, capsys, monkeyp
     rc = _main([*SMALL, "--out", str(tmp_path / "o"), "--no-progress"])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and err[-1].startswith("cuspidal: error: ") and "Traceback" not in "".join(err)
-    assert not list((tmp_path / "o").rglob("*.tmp")) and not (tmp_path / "o" / "atlas.npz").exists()
+    assert not list((tmp_path / "o").rglob(f"*{TEMPORARY_SUFFIX}")) and not (tmp_path / "o" / "atlas.npz").exists()
 
 
 def test_swapped_cache_chunks_are_recomputed_with_one_warning_line(tmp_path, capfd):
@@ -185,7 +185,7 @@ def test_sigint_then_resume(tmp_path):
     assert err.strip().splitlines()[-1].startswith("cuspidal: error: ") and "Traceback" not in err
     kept = len(list(out.glob("cache/*/chunk-*.npz")))
     assert 2 <= kept < 60
-    assert not list(out.rglob("*.tmp"))
+    assert not list(out.rglob(f"*{TEMPORARY_SUFFIX}"))
     done = subprocess.run(argv + ["--json"], capture_output=True, text=True, env=env, timeout=120)
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)

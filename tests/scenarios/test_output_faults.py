@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from kinematics import Design
-from scenarios.output import (TEMPORARY_SUFFIX, atomic_output, remove_stale_temporaries, remove_temporaries,
-                              temporary_path)
+from atlas.outputs import (TEMPORARY_SUFFIX, atomic_output, remove_stale_temporaries, remove_temporaries,
+                           temporary_path)
 from scenarios.readback import IncompleteRecordingError, read_recording
 from scenarios.recording import ScenarioRecorder, Sink
 
