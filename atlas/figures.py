@@ -34,7 +34,8 @@ from .result import AtlasResult
 from .verdicts import CUSPIDAL, INCONCLUSIVE, NONCUSPIDAL, contradicts
 
 __all__ = ["DOMAIN_COLORS", "DOMAIN_NAMES", "SURFACE_STYLES", "Section", "section_of", "label_positions",
-           "draw_figure7", "figure7_figure", "figure7", "slices_figure", "slice_indices", "save_png"]
+           "draw_figure7", "figure7_figure", "figure7", "slices_figure", "slice_indices", "save_png",
+           "one_panel_figure", "slices_grid"]
 
 #: RGB (0..255) of numeric domain 0 (unclassified) and 1..5.
 DOMAIN_COLORS = np.array([
@@ -190,18 +191,23 @@ def draw_figure7(ax, section: Section, *, legend: bool = True, title: str | None
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
 
 
-def figure7_figure(section: Section, title: str | None = None, figsize=(8.6, 5.6), dpi: int = 110) -> Figure:
-    """A one-panel :class:`Figure` of :func:`draw_figure7` (default title: the grid and the disagreements)."""
+def one_panel_figure(draw, section: Section, title: str, figsize, dpi: int) -> Figure:
+    """A one-panel :class:`Figure`: ``draw(ax, section, title=title)`` (a section drawing of this package)."""
     fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
+    draw(ax, section, title=title)
+    ax.title.set_fontsize(9.5)
+    return fig
+
+
+def figure7_figure(section: Section, title: str | None = None, figsize=(8.6, 5.6), dpi: int = 110) -> Figure:
+    """A one-panel :class:`Figure` of :func:`draw_figure7` (default title: the grid and the disagreements)."""
     if title is None:
         n_dis = int((section.numeric != section.analytic).sum()) if section.analytic is not None else 0
         title = (f"Numeric domains of {section.d3.size} x {section.d4.size} designs, $r_2$ = {section.r2:g}: "
                  f"curves C1..C4 (eqs. 2, 4-6); {n_dis} disagreements")
-    draw_figure7(ax, section, title=title)
-    ax.title.set_fontsize(9.5)
-    return fig
+    return one_panel_figure(draw_figure7, section, title, figsize, dpi)
 
 
 def save_png(fig: Figure, path: str | os.PathLike, dpi: int | None = None) -> Path:
@@ -217,9 +223,9 @@ def figure7(result: AtlasResult, path: str | os.PathLike, ir: int = 0, dpi: int 
     return save_png(figure7_figure(section_of(result, ir)), path, dpi)
 
 
-def slices_figure(result: AtlasResult, path: str | os.PathLike, indices: list[int], dpi: int = 90) -> Path:
-    """A grid of sections of a volume at the given r2 indices; writes a PNG."""
-    k = len(indices)
+def slices_grid(draw, sections: list[Section], path: str | os.PathLike, dpi: int) -> Path:
+    """A grid of panels ``draw(ax, section, legend=..., marker_scale=0.6)``, three per row; writes a PNG."""
+    k = len(sections)
     cols = min(3, k)
     rows = -(-k // cols)
     fig = Figure(figsize=(4.2 * cols + 2.4, 3.6 * rows), layout="constrained")
@@ -227,7 +233,12 @@ def slices_figure(result: AtlasResult, path: str | os.PathLike, indices: list[in
     axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
     for j, ax in enumerate(axes):
         if j < k:
-            draw_figure7(ax, section_of(result, indices[j]), legend=(j == cols - 1), marker_scale=0.6)
+            draw(ax, sections[j], legend=(j == cols - 1), marker_scale=0.6)
         else:
             ax.axis("off")
     return save_png(fig, path, dpi)
+
+
+def slices_figure(result: AtlasResult, path: str | os.PathLike, indices: list[int], dpi: int = 90) -> Path:
+    """A grid of sections of a volume at the given r2 indices; writes a PNG."""
+    return slices_grid(draw_figure7, [section_of(result, i) for i in indices], path, dpi)

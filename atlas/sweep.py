@@ -36,12 +36,28 @@ from kinematics.surfaces import surfaces
 from .result import AtlasResult, SweepStats, fields_of
 from .spec import SweepSpec, code_fingerprint
 
-__all__ = ["compute_chunk", "surface_distance", "run_sweep", "Progress"]
+__all__ = ["compute_chunk", "surface_distance", "nearest_relative_distance", "run_sweep", "Progress"]
 
 log = logging.getLogger(__name__)
 
 #: ``progress(stage, done, total)``: called when a stage starts (done = items already cached) and after each item.
 Progress = Callable[[str, int, int], None]
+
+
+def nearest_relative_distance(d4: np.ndarray, curves: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Smallest |d4 - C| / C over the surface values ``curves`` (each of d4's shape, NaN where C does not exist).
+
+    Returns (distance, inf where no surface exists; nearest, 1 + index into ``curves``, 0 if none).
+    """
+    rel = []
+    for C in curves:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.abs(d4 - C) / C
+        rel.append(np.where(np.isfinite(r), r, np.inf))
+    rel = np.stack(rel)
+    best = np.argmin(rel, axis=0)
+    dist = np.take_along_axis(rel, best[None], axis=0)[0]
+    return dist, np.where(np.isfinite(dist), best + 1, 0)
 
 
 def surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
@@ -50,18 +66,7 @@ def surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
     d3, d4, r2: arrays of one shape (k,); returns (distance (k,) float, nearest (k,) int).
     """
     S = surfaces(d2, d3, r2)
-    d4 = np.asarray(d4, dtype=float)
-    rel = []
-    for name in ("C1", "C2", "C3", "C4"):
-        C = S[name]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = np.abs(d4 - C) / C
-        rel.append(np.where(np.isfinite(r), r, np.inf))
-    rel = np.stack(rel)
-    best = np.argmin(rel, axis=0)
-    dist = np.take_along_axis(rel, best[None], axis=0)[0]
-    nearest = np.where(np.isfinite(dist), best + 1, 0)
-    return dist, nearest
+    return nearest_relative_distance(np.asarray(d4, dtype=float), [S[name] for name in ("C1", "C2", "C3", "C4")])
 
 
 def compute_chunk(spec: SweepSpec, index: int) -> dict:

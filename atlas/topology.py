@@ -27,6 +27,7 @@ from kinematics.surfaces import surfaces
 from kinematics.topology import NODE_SURFACES, TOPOLOGY_NAMES, topology_batch, topology_surfaces
 
 from .result import FAR_FROM_SURFACE, AtlasResult
+from .sweep import nearest_relative_distance
 
 __all__ = ["TOPOLOGY_SURFACES", "topology_chunk", "topology_surface_distance", "summarize_topology",
            "format_topology_summary", "MAX_LISTED"]
@@ -46,16 +47,8 @@ def topology_surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
     d3, d4, r2 = (np.asarray(a, dtype=float) for a in (d3, d4, r2))
     S = surfaces(d2, d3, r2)
     S.update(topology_surfaces(np.full(d3.shape, d2), d3, r2))
-    rel = []
-    for name in TOPOLOGY_SURFACES:
-        C = np.asarray(S[name], dtype=float).reshape(d4.shape)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = np.abs(d4 - C) / C
-        rel.append(np.where(np.isfinite(r), r, np.inf))
-    rel = np.stack(rel)
-    best = np.argmin(rel, axis=0)
-    dist = np.take_along_axis(rel, best[None], axis=0)[0]
-    return dist, np.where(np.isfinite(dist), best + 1, 0)
+    return nearest_relative_distance(d4, [np.asarray(S[name], dtype=float).reshape(d4.shape)
+                                          for name in TOPOLOGY_SURFACES])
 
 
 def topology_chunk(d2: float, d3: np.ndarray, d4: np.ndarray, r2: np.ndarray, samples: int) -> dict:

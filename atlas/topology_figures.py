@@ -24,7 +24,8 @@ from matplotlib.patches import Patch
 
 from kinematics.topology import TOPOLOGY_NAMES, topology_surfaces
 
-from .figures import SURFACE_STYLES, THIN_REGION, Section, _curves, label_positions, save_png
+from .figures import (SURFACE_STYLES, THIN_REGION, Section, _curves, label_positions, one_panel_figure, save_png,
+                      slices_grid)
 from .result import AtlasResult
 
 __all__ = ["TOPOLOGY_COLORS", "NODE_SURFACE_STYLES", "topology_section_of", "disagreements", "draw_topology_section",
@@ -101,18 +102,13 @@ def draw_topology_section(ax, section: Section, *, legend: bool = True, title: s
 def topology_section_figure(section: Section, title: str | None = None, figsize=(8.8, 5.8),
                             dpi: int = 110) -> Figure:
     """A one-panel :class:`Figure` of :func:`draw_topology_section` (default title: grid and agreement)."""
-    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
     if title is None:
         compared = section.analytic > 0
         title = (f"Numeric topologies WT1..WT9 of {section.d3.size} x {section.d4.size} designs, "
                  f"$r_2$ = {section.r2:g}: C1..C4 and the node transitions;\nnumeric vs analytic "
                  f"{int((compared & ~disagreements(section)).sum())}/{int(compared.sum())} agree "
                  f"({int((~compared).sum())} on a surface, not compared)")
-    draw_topology_section(ax, section, title=title)
-    ax.title.set_fontsize(9.5)
-    return fig
+    return one_panel_figure(draw_topology_section, section, title, figsize, dpi)
 
 
 def topology_figure(result: AtlasResult, path: str | os.PathLike, ir: int = 0, dpi: int = 110) -> Path:
@@ -122,16 +118,4 @@ def topology_figure(result: AtlasResult, path: str | os.PathLike, ir: int = 0, d
 
 def topology_slices_figure(result: AtlasResult, path: str | os.PathLike, indices: list[int], dpi: int = 90) -> Path:
     """A grid of topology sections of a volume at the given r2 indices; writes a PNG."""
-    k = len(indices)
-    cols = min(3, k)
-    rows = -(-k // cols)
-    fig = Figure(figsize=(4.2 * cols + 2.4, 3.6 * rows), layout="constrained")
-    FigureCanvasAgg(fig)
-    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
-    for j, ax in enumerate(axes):
-        if j < k:
-            draw_topology_section(ax, topology_section_of(result, indices[j]), legend=(j == cols - 1),
-                                  marker_scale=0.6)
-        else:
-            ax.axis("off")
-    return save_png(fig, path, dpi)
+    return slices_grid(draw_topology_section, [topology_section_of(result, i) for i in indices], path, dpi)

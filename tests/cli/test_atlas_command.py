@@ -62,6 +62,7 @@ def test_volume_writes_slices(tmp_path, capsys):
     assert AtlasResult.load(out / "atlas.npz")["numeric_domain"].shape == (12, 12, 5)
 
 
+# deliberately alike: the rows of this table (one bad input each, and the option its error must name)
 @pytest.mark.parametrize("argv, option", [
     (["--d3", "4:0.05:400"], "--d3"),
     (["--d4", "1:2:0"], "--d4"),
