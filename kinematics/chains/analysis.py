@@ -19,7 +19,11 @@ gamma^2) > 0, so a point with four IK solutions exists iff this margin is positi
 somewhere along the boundary (or there is a cusp).
 
 Nodes (crossings of the boundary images) are the margin's sign changes polished by
-Newton's method on the node system (kinematics.chains.nodes).
+Newton's method on the node system (kinematics.chains.nodes). Where the margin vanishes
+along a whole arc, two pieces of the boundary image coincide (a chain with parallel axes
+2 and 3: the shoulder singularities of both elbow branches have one image) and the nodes
+are a continuum: ``nodes`` is None (unknown, no finite count is right) and the chain is
+non-generic.
 """
 
 from __future__ import annotations
@@ -33,7 +37,7 @@ from .forward import as_mdh, chain_forward
 from .aspects import count_aspects
 from .boundary import det_coefficients, det_value, ik_maps, kappa_gradient, shoulder_parameters
 from .inverse import require_generic_shoulder
-from .nodes import ChainNode, find_nodes
+from .nodes import ChainNode, find_nodes, nodes_form_a_continuum
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
 
@@ -66,7 +70,8 @@ class ChainAnalysis:
     components : the singular components (kinematics.chains.singular)
     boundary : (rho, z) images of the components, arrays (m, 2), same order
     point_image : per component, True if its image is a single point
-    cusps : every cusp found; nodes : every node found (kinematics.chains.nodes); max_iks : 2 or 4
+    cusps : every cusp found; nodes : every node found (kinematics.chains.nodes), or None where two pieces
+    of the boundary image coincide (a continuum of nodes: no finite count is right); max_iks : 2 or 4
     aspects : the exact number of aspects (kinematics.chains.aspects)
     cuspidal : a cusp exists (numeric verdict); generic : the singular set is a smooth curve
     """
@@ -75,7 +80,7 @@ class ChainAnalysis:
     boundary: list[np.ndarray]
     point_image: list[bool]
     cusps: list[ChainCusp]
-    nodes: list[ChainNode]
+    nodes: list[ChainNode] | None
     aspects: int
     max_iks: int
     cuspidal: bool
@@ -143,7 +148,7 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
     kappa = _Kappa(c)
     L = c.length_scale
     boundary, point_image, cusps = [], [], []
-    four, smooth = False, True
+    four, smooth, continuum = False, True, False
     for comp in components:
         q2, q3 = comp.q[:, 0], comp.q[:, 1]
         q = np.stack([np.zeros_like(q2), q2, q3], axis=-1)
@@ -157,7 +162,9 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
         if is_point:
             continue
         coef = kappa.coefficients(q2, q3)
-        four |= bool(np.any(_margin(coef, q3 + c.theta_offset[2]) > TOL_MARGIN))
+        margin = _margin(coef, q3 + c.theta_offset[2])
+        four |= bool(np.any(margin > TOL_MARGIN))
+        continuum |= bool(nodes_form_a_continuum(margin))
         k = trig2(coef, q3 + c.theta_offset[2], 2)
         neg = np.signbit(k)
         idx = np.flatnonzero(neg != np.roll(neg, -1))
@@ -175,6 +182,7 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
                 gc = joint1_coordinates(c, chain_forward(c, qc))
                 cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])),
                                        z=float(gc[2])))
+    nodes = None if continuum else find_nodes(c, components, point_image)
     return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=cusps,
-                         nodes=find_nodes(c, components, point_image), aspects=count_aspects(c, components=components),
- max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth)
+                         nodes=nodes, aspects=count_aspects(c, components=components),
+                         max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth and not continuum)

@@ -43,6 +43,7 @@ from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_valu
 from .description import MDHChain
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
+from .nodes import nodes_form_a_continuum
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
@@ -66,6 +67,8 @@ _GOLDEN_STEPS = 50
 _LINE_OFFSET = 1e-5
 #: ... and |(a, b, c)| drops below this times its max between them (a zero, up to rounding).
 TOL_LINE_ZERO = 1e-7
+#: A line whose image spans less than this times the length scale is a point (as analyse_chain).
+TOL_POINT_IMAGE = 1e-9
 #: A crossing of singular components where |grad det(J)| < this times length scale^3 (as analyse_chain).
 TOL_GRADIENT = 1e-6
 
@@ -74,7 +77,8 @@ TOL_GRADIENT = 1e-6
 class ChainCounts:
     """Counts of n chains, arrays (n,); rows with ``error`` set have zero counts.
 
-    cusps : cusp points (triple IK roots); nodes : crossings of the boundary images;
+    cusps : cusp points (triple IK roots); nodes : crossings of the boundary images, -1 where two pieces of
+    the image coincide (a continuum of nodes, kinematics.chains.nodes.nodes_form_a_continuum);
     max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects), 0 where the singular set
     could not be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0 (numeric verdict); generic : no singular line
     and no crossing of singular components was seen; error : per row None or a one-line reason
@@ -187,12 +191,13 @@ def _turning_points(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndar
     return 0.5 * (lo + hi)
 
 
-def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray, vmax: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray,
+                     vmax: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Which candidate segments (rows, cols) hold a zero of |(a, b, c)| (golden sections on |(a, b, c)|^2),
-    and whether the other singular branches cross that line (N^2 > c^2 next to it: a line node)."""
+    whether the other singular branches cross that line (N^2 > c^2 next to it: a line node), and its theta3."""
     rows, cols = cand
     if rows.size == 0:
-        return np.zeros(0, dtype=bool), np.zeros(0, dtype=bool)
+        return np.zeros(0, dtype=bool), np.zeros(0, dtype=bool), np.zeros(0)
     h = t3[0, 1] - t3[0, 0]
     lo, hi = t3[rows, cols] - h, t3[rows, cols] + 2 * h
 
@@ -210,7 +215,7 @@ def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray, vmax: np.ndarra
         return a * a + b * b - c * c
     # (a, b, c) = (t - t_line) (a', b', c'): the sign of the excess beside the line is that of (a', b', c')'s
     crossed = (excess(t + _LINE_OFFSET) > 0) | (excess(t - _LINE_OFFSET) > 0)
-    return np.sqrt(size(t)) <= TOL_LINE_ZERO * vmax[rows], crossed
+    return np.sqrt(size(t)) <= TOL_LINE_ZERO * vmax[rows], crossed, t
 
 
 def _dips(values: np.ndarray, nxt: np.ndarray, inner: np.ndarray, parity: np.ndarray) -> np.ndarray:
@@ -272,7 +277,9 @@ def _aspects_of_loops(pos, plus, minus, turning) -> np.ndarray:
 def _counts(p: ShoulderParameters, S: int) -> dict:
     """Counts of the chains ``p`` from S samples in theta3 (module docstring)."""
     n = p.n
-    t3 = np.broadcast_to(-np.pi + 2 * np.pi * np.arange(S) / S, (n, S))
+    # half a step off -pi + 2 pi k / S: the lines theta3 = 0 and pi of chains with parallel axes 2 and 3 (point
+    # (d4, 0, r4)) fall between samples, never on one (where (a, b, c) is rounding noise)
+    t3 = np.broadcast_to(-np.pi + 2 * np.pi * (np.arange(S) + 0.5) / S, (n, S))
     D = det_coefficients(p)
     M = ik_maps(p)
     v = np.stack(det_terms(p, t3), axis=-1)
@@ -283,7 +290,8 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     # a singular line between samples j and j + 1: (a, b, c) flips there and is small on one side
     small = norm <= TOL_LINE * norm.max(axis=1, keepdims=True)
     line_seg = np.roll(raw_flip, -1, axis=1) & (small | np.roll(small, -1, axis=1))
-    is_line, crossed = _confirmed_lines(D, np.nonzero(line_seg), t3, norm.max(axis=1))
+    line_rows = np.nonzero(line_seg)[0]
+    is_line, crossed, line_t3 = _confirmed_lines(D, np.nonzero(line_seg), t3, norm.max(axis=1))
     line_crossed = np.zeros_like(line_seg)
     line_crossed[line_seg] = is_line & crossed
     line_seg[line_seg] = is_line
@@ -338,6 +346,17 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     valid = pos[..., None] & np.ones((1, 1, 2), dtype=bool)
     four = np.any(valid & (mr > TOL_MARGIN), axis=(1, 2)) | (ck > 0)
     L3 = (np.abs(p.d2) + np.abs(p.r2) + np.abs(p.d3) + np.sqrt(p.px**2 + p.py**2 + p.pz**2)) ** 3
+    # a line is singular too: four IK solutions where its margin is positive (its image is a curve when axes 2
+    # and 3 are parallel; a point, margin <= 0, for the orthogonal family)
+    if np.any(is_line):
+        lr, lt = line_rows[is_line], line_t3[is_line]
+        q2 = np.broadcast_to(-np.pi + 2 * np.pi * np.arange(S) / S, (lr.size, S))
+        pl, tl = p.take(lr), np.broadcast_to(lt[:, None], q2.shape)
+        _, _, line_mr = _kappa_margin(pl, M[lr], q2, tl)
+        R, Z = rz(pl, q2, tl)
+        L = L3[lr] ** (1 / 3)
+        curve = (np.ptp(Z, axis=1) > TOL_POINT_IMAGE * L) | (np.ptp(R, axis=1) > TOL_POINT_IMAGE * L**2)
+        np.logical_or.at(four, lr, curve & np.any(line_mr > TOL_MARGIN, axis=1))
     grad = np.stack([np.hypot(det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1)) for t2 in (plus, minus)], -1)
     crossing = np.any(valid & (grad < TOL_GRADIENT * L3[:, None, None]), axis=(1, 2))
     generic = ~np.any(line_seg, axis=1) & ~crossing
@@ -357,7 +376,10 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
     inner = pos & pos_next & np.roll(pos, 1, axis=1)
     suspect |= _dips(k, k_next, inner, parity) | _dips(m, m_next, inner, parity)
-    out = {"cusps": ck, "nodes": cm // 2 + line_nodes, "max_iks": np.where(four, 4, 2), "generic": generic,
+    continuum = np.any(nodes_form_a_continuum(np.moveaxis(mr, 2, 1), np.moveaxis(valid, 2, 1)), axis=1)
+    generic &= ~continuum
+    out = {"cusps": ck, "nodes": np.where(continuum, -1, cm // 2 + line_nodes), "max_iks": np.where(four, 4, 2),
+           "generic": generic,
            "aspects": np.zeros(n, dtype=int)}
     simple = generic & parity
     turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None

@@ -43,13 +43,18 @@ from .inverse import _configurations
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
 from .singular import SingularComponent
 
-__all__ = ["ChainNode", "find_nodes", "TOL_NODE"]
+__all__ = ["ChainNode", "find_nodes", "nodes_form_a_continuum", "TOL_NODE", "TOL_CONTINUUM", "CONTINUUM_RUN"]
 
 #: A polished node pair is kept when |(R, Z)(a) - (R, Z)(b)| and |det(J)| are below this (relative).
 TOL_NODE = 1e-9
 #: Two node pairs are the same node when their configurations agree to this (rad).
 TOL_SAME_NODE = 1e-6
 _NEWTON_STEPS = 20
+#: The margin ratio 1 - alpha^2 / (beta^2 + gamma^2) is zero (to rounding) below this ...
+TOL_CONTINUUM = 1e-9
+#: ... on this many consecutive samples of a component: its image is also the image of other
+#: singular configurations all along an arc (two boundary images coincide), a continuum of nodes.
+CONTINUUM_RUN = 3
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,27 @@ class ChainNode:
     qb: np.ndarray
     rho: float
     z: float
+
+
+def nodes_form_a_continuum(margin: np.ndarray, valid: np.ndarray | None = None) -> np.ndarray:
+    """True where the margin ratio vanishes on CONTINUUM_RUN consecutive samples (a continuum of nodes).
+
+    margin : (..., m) margin ratios along closed sampled curves (last axis cyclic);
+    valid : the samples that are on the singular set (default all). Returns (...,) bool.
+
+    At a node the margin changes sign transversally (module docstring), so it is this small
+    at one sample at the most; a run of zeros means that two pieces of the boundary image
+    coincide (e.g. the shoulder singularities of the two elbow branches of a chain with
+    parallel axes 2 and 3 have one image), where nodes are not isolated points and no
+    finite count is right.
+    """
+    small = np.abs(margin) <= TOL_CONTINUUM
+    if valid is not None:
+        small &= valid
+    run = small.copy()
+    for k in range(1, CONTINUUM_RUN):
+        run &= np.roll(small, -k, axis=-1)
+    return np.any(run, axis=-1)
 
 
 def _seeds(c: MDHChain, components: list[SingularComponent], point_image: list[bool]) -> np.ndarray:

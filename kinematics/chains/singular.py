@@ -39,6 +39,8 @@ DEFAULT_SAMPLES = 2048
 TOL_LINE = 1e-9
 _BISECTION_STEPS = 60
 _GOLDEN_STEPS = 60
+#: A sample of q3 closer than this (rad) to a line is on it ((a, b, c) is rounding noise there).
+TOL_ON_LINE = 1e-8
 #: Extra samples next to each turning point of a loop.
 _TURN_SAMPLES = 24
 
@@ -54,11 +56,25 @@ class SingularComponent:
     q: np.ndarray
 
 
-def _unit(P: DetPolynomial, q3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _unit(P: DetPolynomial, q3: np.ndarray, lines: list[float] = (),
+          after: list[int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors (a, b, c) / |(a, b, c)| (..., 3) at q3 and the norms.
+
+    On a sample within TOL_ON_LINE of a line t, (a, b, c) is rounding noise; there the
+    vector is its limit (a, b, c) = (q3 - t) d(a, b, c)/dq3 (t): -d/dq3 (the side before the
+    line), or +d/dq3 where ``after`` (per line) names that sample as the first one after it.
+    """
     a, b, c = P.theta2_form(q3)
     v = np.stack([a, b, c], axis=-1)
     n = np.linalg.norm(v, axis=-1)
-    return v / np.where(n == 0, 1.0, n)[..., None], n
+    for k, t in enumerate(lines):
+        on = np.flatnonzero(np.abs(np.angle(np.exp(1j * (q3 - t)))) <= TOL_ON_LINE)
+        if on.size:
+            d = np.stack(P.theta2_form(np.full(on.size, t), order=1), axis=-1)
+            side = np.where(on == (after[k] if after is not None else -1), 1.0, -1.0)
+            v[on] = side[:, None] * d / np.linalg.norm(d, axis=-1, keepdims=True)
+    u = np.linalg.norm(v, axis=-1)
+    return v / np.where(u == 0, 1.0, u)[..., None], n
 
 
 def _D(P: DetPolynomial, q3: np.ndarray) -> np.ndarray:
@@ -112,15 +128,18 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
     # vector elsewhere (near a line that is not one) is followed, not flipped
     step = 2 * np.pi / M
     at_line = np.zeros(M, dtype=bool)
-    for t in lines:
-        at_line[int(np.floor((t + np.pi) / step + 1.0)) % M] = True
+    after = [int(np.floor((t + np.pi) / step + 1.0)) % M for t in lines]
+    at_line[after] = True
+    # a sample on a line (e.g. q3 = 0 or pi of a chain with parallel axes 2 and 3) takes the limit direction
+    nu, _ = _unit(P, q3, lines, after)
     line_flip = (np.sum(nu * np.roll(nu, 1, axis=0), axis=-1) < 0) & at_line
     flips = np.where(line_flip, -1.0, 1.0)
     flips[0] = 1.0
     sign = np.cumprod(flips)
     nu = nu * sign[:, None]
     parity = -1.0 if np.count_nonzero(line_flip) % 2 else 1.0  # (a, b, c) after one turn: +-(a, b, c)
-    D = _D(P, q3)
+    N2, c2 = nu[:, 0] ** 2 + nu[:, 1] ** 2, nu[:, 2] ** 2
+    D = (N2 - c2) / np.where(N2 + c2 == 0, 1.0, N2 + c2)  # as _D, with the limit direction on a line
     out: list[SingularComponent] = []
     for t in lines:
         q2 = -np.pi + 2 * np.pi * np.arange(M) / M
@@ -167,7 +186,7 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
         u = np.linspace(0.0, 1.0, _TURN_SAMPLES + 2)[1:-1] ** 2
         q3_all = np.concatenate([[t_start], t_start + (lift[0] - t_start) * u, lift,
                                  t_end + (lift[-1] - t_end) * u[::-1], [t_end]])
-        v, _ = _unit(P, q3_all)
+        v, _ = _unit(P, q3_all, lines)
         ref = np.concatenate([np.repeat(nu[idx[0]][None] * s[0], _TURN_SAMPLES + 1, axis=0),
                               nu[idx] * np.array(s)[:, None],
                               np.repeat(nu[idx[-1]][None] * s[-1], _TURN_SAMPLES + 1, axis=0)])
