@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import DegenerateDesignError, InvalidDesignError
 from ..validation import as_integer
+from .analysis import TOL_POINT_IMAGE
 from .aspects import count_aspects
 from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_coefficients_of, ik_maps,
                        margin_numerator, rz, shoulder_parameters, trig_series)
@@ -67,8 +68,6 @@ _GOLDEN_STEPS = 50
 _LINE_OFFSET = 1e-5
 #: ... and |(a, b, c)| drops below this times its max between them (a zero, up to rounding).
 TOL_LINE_ZERO = 1e-7
-#: A line whose image spans less than this times the length scale is a point (as analyse_chain).
-TOL_POINT_IMAGE = 1e-9
 #: A crossing of singular components where |grad det(J)| < this times length scale^3 (as analyse_chain).
 TOL_GRADIENT = 1e-6
 
