@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from functools import partial
 
 import numpy as np
 
@@ -13,6 +14,7 @@ from .batch import Block, error_record, run_batch
 from .csv_rows import Row, chunked
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import write_json
+from .topology_fields import merge, summary as topology_summary, topology_record, topology_rows
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
 
@@ -25,6 +27,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("classify", help=HELP, description=HELP)
     add_design_arguments(p)
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv)")
+    p.add_argument("--topology", action="store_true",
+                   help="also the workspace topology WT1..WT9 (numeric and analytic), nodes, exact aspects, "
+                        "tree code and the node transition surfaces")
     p.set_defaults(run=run)
 
 
@@ -46,27 +51,41 @@ def summary(c: Classification) -> str:
     return "\n".join(lines)
 
 
-def _classify_chunk(chunk: list[Row]) -> Block:
+def _with_topology(records: list[dict], lengths: np.ndarray) -> list[dict]:
+    """Each classified record with its topology fields (rows that were not classified keep their error)."""
+    rows = [i for i, r in enumerate(records) if "error" not in r]
+    for i, topo in zip(rows, topology_rows([tuple(lengths[i]) for i in rows])):
+        records[i] = topo if "error" in topo else merge(records[i], topo)
+    return records
+
+
+def _classify_chunk(chunk: list[Row], topology: bool = False) -> Block:
     """The records of one chunk of rows, in order (rows that could not be read keep their error)."""
     good = [row for row in chunk if row.lengths is not None]
     lengths = np.array([row.lengths for row in good], dtype=float).reshape(-1, 4)
-    records = iter(classify_records(*lengths.T) if good else [])
-    return [(row.number, next(records) if row.lengths is not None else error_record(row)) for row in chunk]
+    records = classify_records(*lengths.T) if good else []
+    if topology:
+        records = _with_topology(records, lengths)
+    it = iter(records)
+    return [(row.number, next(it) if row.lengths is not None else error_record(row)) for row in chunk]
 
 
-def classified(rows: Iterator[Row]) -> Iterator[Block]:
+def classified(rows: Iterator[Row], topology: bool = False) -> Iterator[Block]:
     """Blocks of classified rows, in input order, one chunk of :data:`CHUNK` rows at a time."""
     for chunk in chunked(rows, CHUNK):
-        yield _classify_chunk(chunk)
+        yield _classify_chunk(chunk, topology)
 
 
 def run(args: argparse.Namespace) -> int:
     path = csv_source(args)
     if path is not None:
-        return run_batch(path, classified)
-    c = classify(design_from_args(args))
+        process: Callable[[Iterator[Row]], Iterator[Block]] = partial(classified, topology=args.topology)
+        return run_batch(path, process)
+    design = design_from_args(args)
+    c = classify(design)
+    record = merge(c.as_dict(), topology_record(design)) if args.topology else c.as_dict()
     if args.json:
-        write_json(c.as_dict())
+        write_json(record)
     else:
-        print(summary(c))
+        print(summary(c) + ("\n" + topology_summary(record) if args.topology else ""))
     return 0
