@@ -12,7 +12,7 @@ from .arguments import positive_float, positive_int, seed
 from .batch import Block, error_record, one_line, run_batch
 from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
-from .output import write_json
+from .output import det_text, write_json
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
     from planning.oracle import OracleResult
@@ -47,7 +47,7 @@ def summary(r: OracleResult) -> str:
             f"witness  point {fmt(w.point)}",
             f"         start {fmt(w.start)}",
             f"         goal  {fmt(w.goal)}",
-            f"         {len(w.path)} waypoints, det sign {w.det_sign:+d}, min |det J| {w.min_abs_det:.3g}, "
+            f"         {len(w.path)} waypoints, det sign {w.det_sign:+d}, min |det J| {det_text(w.min_abs_det)}, "
             f"certified {w.certified} ({ev['certificate']['reason']})",
             f"         found at the {w.source}",
         ]

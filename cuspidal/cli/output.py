@@ -16,7 +16,7 @@ import orjson
 
 from kinematics.errors import InvalidInputError
 
-__all__ = ["encode", "write_json", "write_lines"]
+__all__ = ["encode", "write_json", "write_lines", "det_text"]
 
 #: numpy values as numbers; int keys written as strings, as the json module does
 _OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE | orjson.OPT_NON_STR_KEYS
@@ -79,3 +79,12 @@ def write_lines(lines: Iterable[bytes]) -> None:
 def write_json(obj: object) -> None:
     """Write one object as one JSON line on standard output."""
     write_lines([encode(obj)])
+
+
+#: Text of a det(J) value that float64 cannot hold in the design's unit (det scales as d2^3).
+NOT_REPRESENTABLE = "not representable in this unit"
+
+
+def det_text(value: float | None) -> str:
+    """A det(J) value of a text summary (3 significant digits), or :data:`NOT_REPRESENTABLE` for None."""
+    return NOT_REPRESENTABLE if value is None else format(value, ".3g")

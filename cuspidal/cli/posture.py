@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from .arguments import fail, finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
-from .output import write_json
+from .output import det_text, write_json
 
 if TYPE_CHECKING:
     from planning.posture import PostureChange
@@ -67,7 +67,7 @@ def summary(r: PostureChange) -> str:
     st = d["statistics"]
     if r.path is not None:
         lines.append(f"path   {st['waypoints']} waypoints, length {st['length']:.4g} rad, max step "
-                     f"{st['max_step']:.3g} rad, det sign {d['det_sign']:+d}, min |det J| {d['min_abs_det']:.3g}")
+                     f"{st['max_step']:.3g} rad, det sign {d['det_sign']:+d}, min |det J| {det_text(d['min_abs_det'])}")
     if "optimization" in st:
         o = st["optimization"]
         lines.append(f"ipopt  {o['status']}, {o['iterations']} iterations, {1e3 * o['solve_time']:.1f} ms, "

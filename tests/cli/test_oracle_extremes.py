@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from cuspidal.cli import main
+from cuspidal.cli.output import NOT_REPRESENTABLE, det_text
 
 HUGE_D3 = ["--d3", "1e308", "--d4", "1.5", "--r2", "1"]
 ALL_1E308 = ["--d2", "1e308", "--d3", "1e308", "--d4", "1e308", "--r2", "1e308"]
@@ -72,3 +73,24 @@ def test_oracle_csv_keeps_the_good_row_after_a_huge_one(capsys, tmp_path):
     rows = _strict(out)
     assert code == 1 and len(rows) == 2
     assert "error" in rows[0] and rows[1]["verdict"] == "cuspidal"
+
+
+@pytest.mark.parametrize("command", ["oracle", "posture-change"])
+@pytest.mark.parametrize("scale", ["1e200", "1e-120"])
+def test_text_summary_of_a_det_float64_cannot_hold(capsys, command, scale):
+    """det(J) scales as d2^3: at d2 = 1e200 (overflow) or 1e-120 (underflow) the JSON value is null and
+    the text summary says so instead of failing."""
+    s = float(scale)
+    design = ["--d2", scale, "--d3", repr(2 * s), "--d4", repr(1.5 * s), "--r2", scale]
+    assert main([command, *design, "--json"]) == 0
+    (obj,) = _strict(capsys.readouterr()[0])
+    det = obj["witness"]["min_abs_det"] if command == "oracle" else obj["min_abs_det"]
+    assert det is None
+    code = main([command, *design])
+    out, err = capsys.readouterr()
+    assert code == 0 and err == "" and NOT_REPRESENTABLE in out
+    assert ("verdict  cuspidal" in out) if command == "oracle" else out.startswith("posture change  found")
+
+
+def test_det_text():
+    assert det_text(None) == NOT_REPRESENTABLE and float(det_text(0.0123456)) == pytest.approx(0.0123, rel=1e-9)
