@@ -17,6 +17,13 @@ from .output import det_text, write_json
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
     from planning.oracle import OracleResult
 
+#: Worker processes of ``oracle --csv`` without --workers. One: each spawned worker imports planning (OMPL,
+#: CasADi; a pool of 2 gives its first result after 1.9 s idle, 2.8-3.5 s on the shared machine) while a row
+#: takes 30-250 ms, and on the shared 2-core machine a pool of 2 was slower at every size measured
+#: (wall, 1 vs 2 workers: 20 rows 3.6 vs 5.8 s, 80 rows 9.5-11.5 vs 11.8 s, 300 rows 15.0 vs 25.5 s). --workers N for a long
+#: batch on idle cores.
+DEFAULT_WORKERS = 1
+
 HELP = "decide empirically whether a design is cuspidal (certified posture-change witness or evidence)"
 
 
@@ -26,8 +33,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="seed of the planner and of the evidence sample (default 0)")
     p.add_argument("--time-limit", type=positive_float, default=10.0, metavar="S",
                    help="wall-clock limit per design in seconds (default 10)")
-    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
-                   help="with --csv: worker processes, one design each at a time (default: the CPUs)")
+    p.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS, metavar="N",
+                   help="with --csv: worker processes, one design each at a time (default "
+                        f"{DEFAULT_WORKERS}: starting a pool costs ~2-3 s, a row 30-250 ms)")
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv)")
     p.set_defaults(run=run)
 
