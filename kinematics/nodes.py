@@ -123,9 +123,14 @@ class NodeCounts:
     consistent: np.ndarray
 
 
-def generic_node_roots(d3, d4, r2, samples: int = DEFAULT_NODE_SAMPLES):
-    """Zeros of the margin on S1 and S2 of normalised designs: {sigma: (rows, theta2, partner sigma)}."""
-    grid = theta2_grid(d3, r2, samples)
+def generic_node_roots(d3, d4, r2, samples: int = DEFAULT_NODE_SAMPLES, grid: np.ndarray | None = None):
+    """Zeros of the margin on S1 and S2 of normalised designs: {sigma: (rows, theta2, partner sigma)}.
+
+    grid : optional (n, 2 samples + 1) :func:`kinematics.curve_roots.theta2_grid` of the designs
+        (computed from ``samples`` when not given).
+    """
+    if grid is None:
+        grid = theta2_grid(d3, r2, samples)
     out = {}
     for sigma in (-1, 1):
         rows, t = half_circle_roots(_margin_fun(d3, d4, r2, float(sigma)), grid)

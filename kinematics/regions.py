@@ -80,6 +80,15 @@ def _rho_z(t, d3, d4, r2, sigma):
     return np.hypot(u, v), z
 
 
+def _rho(t, d3, d4, r2, sigma):
+    """rho alone along branch sigma (the arithmetic of :func:`_curve`, without the derivatives)."""
+    c2 = np.cos(t)
+    a, b = 1.0 + c2 * d3, c2 * r2
+    N = np.sqrt(a * a + b * b)
+    A = d3 + sigma * a / N * d4
+    return np.hypot(1.0 + c2 * A, r2 + sigma * b / N * d4)
+
+
 def _map(t2, t3, d3, d4, r2):
     """(rho, z) of joint angles (theta2, theta3), normalised design."""
     A = d3 + np.cos(t3) * d4
@@ -134,52 +143,84 @@ class TreeCode:
         return (self.holes, self.regions2, self.regions4) if self.consistent else None
 
 
-def _breakpoint_lists(d3, d4, r2, samples):
-    """Per design and branch, the sorted breakpoints over [-pi, pi]: {sigma: list of ndarrays}."""
+def _ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """Concatenated ranges starts[k] + arange(lengths[k])."""
+    lengths = np.maximum(lengths, 0)
+    offset = np.repeat(np.cumsum(lengths) - lengths, lengths)
+    return np.repeat(starts, lengths) + np.arange(offset.size) - offset
+
+
+def _grouped_searchsorted(g, v, qg, qv, side: str) -> np.ndarray:
+    """np.searchsorted of each query qv in the values v of its group qg; v sorted by (g, v).
+
+    Returns the global index into v (as if each group were searched on its own, then offset).
+    """
+    first = 1 if side == "left" else 0  # 'left': a query goes before equal values
+    typ = np.concatenate([np.full(v.size, first), np.full(qv.size, 1 - first)])
+    order = np.lexsort((typ, np.concatenate([v, qv]), np.concatenate([g, qg])))
+    is_data = order < v.size
+    before = np.cumsum(is_data) - is_data
+    out = np.empty(qv.size, dtype=int)
+    out[order[~is_data] - v.size] = before[~is_data]
+    return out
+
+
+def _pieces(d3, d4, r2, grid, node_roots, lines):
+    """The pieces of every design: (design, sigma, lo_t, hi_t, canonical piece, z sign), each
+    ndarray (p,), sorted by (design, sigma, lo_t); the canonical piece is an index into them.
+
+    Breakpoints (module docstring, step 1) on theta2 in [0, pi]; the curves are even in theta2
+    with z odd, so the piece [-hi, -lo] is the mirror of [lo, hi] (same rho, z negated): its
+    canonical piece is [lo, hi] and its z sign -1.
+    """
     n = d3.size
-    grid = theta2_grid(d3, r2, samples)
-    nodes = generic_node_roots(d3, d4, r2, samples)  # both configurations of a node are zeros
-    lines = LineCrossings(d3, d4, r2)
-    out = {}
-    for sigma in (-1, 1):
-        def drho2(rows, t, sigma=float(sigma)):
-            u, v, _, du, dv = _curve(t, d3[rows], d4[rows], r2[rows], sigma)
+    rows, ts = [np.repeat(np.arange(2 * n), 2)], [np.tile([0.0, np.pi], 2 * n)]
+    for k, sigma in enumerate((-1, 1)):
+        def drho2(r, t, sigma=float(sigma)):
+            u, v, _, du, dv = _curve(t, d3[r], d4[r], r2[r], sigma)
             return u * du + v * dv
 
         crit_rows, crit = half_circle_roots(drho2, grid)
-        node_rows, node_t, _ = nodes[sigma]
+        node_rows, node_t, _ = node_roots[sigma]
         lr, lj = np.nonzero(lines.crosses & (lines.sigma == sigma))
-        rows = np.concatenate([crit_rows, node_rows, lr])
-        ts = np.concatenate([crit, node_t, lines.theta2[lr, lj]])
-        order = np.argsort(rows, kind="stable")
-        rows, ts = rows[order], ts[order]
-        cuts = np.searchsorted(rows, np.arange(n + 1))
-        out[sigma] = [np.unique(np.concatenate([[-np.pi, 0.0, np.pi], ts[a:b], -ts[a:b]]))
-                      for a, b in zip(cuts[:-1], cuts[1:])]
-    return out
+        rows += [2 * crit_rows + k, 2 * node_rows + k, 2 * lr + k]  # group: 2 design + branch
+        ts += [crit, node_t, lines.theta2[lr, lj]]
+    g, t = np.concatenate(rows), np.concatenate(ts)
+    o = np.lexsort((t, g))
+    g, t = g[o], t[o]
+    new = np.concatenate([[True], (g[1:] != g[:-1]) | (t[1:] != t[:-1])])  # np.unique per group
+    g, t = g[new], t[new]
+    keep = (g[1:] == g[:-1]) & (t[1:] - t[:-1] > 1e-12)
+    pg, lo, hi = g[:-1][keep], t[:-1][keep], t[1:][keep]
+    k = pg.size
+    des = np.concatenate([pg // 2, pg // 2])
+    sig = np.concatenate([np.where(pg % 2 == 1, 1.0, -1.0)] * 2)
+    lo_t, hi_t = np.concatenate([lo, -hi]), np.concatenate([hi, -lo])
+    zsign = np.concatenate([np.ones(k), -np.ones(k)])
+    o = np.lexsort((lo_t, sig, des))
+    position = np.empty(2 * k, dtype=int)
+    position[o] = np.arange(2 * k)
+    canon = position[np.concatenate([np.arange(k), np.arange(k)])[o]]
+    return des[o], sig[o], lo_t[o], hi_t[o], canon, zsign[o]
 
 
 def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     """Tree codes of normalised designs (1-D arrays, d2 = 1, r2 != 0), one :class:`TreeCode` each.
 
-    The root finding (nodes, rho-extremal points), the evaluations of z and the face
-    graph (connected components) run vectorised over the whole batch; only the
-    planning of each design's slabs loops over designs.
+    Everything (root finding of the nodes and of the rho-extremal points, the slabs,
+    the evaluations of z, the face graph) runs vectorised over the whole batch.
     """
     d3, d4, r2 = normalised_lengths(1.0, d3, d4, r2)
+    grid = theta2_grid(d3, r2, samples)
+    return tree_codes_from_roots(d3, d4, r2, grid, generic_node_roots(d3, d4, r2, grid=grid),
+                                 LineCrossings(d3, d4, r2))
+
+
+def tree_codes_from_roots(d3, d4, r2, grid, node_roots, lines) -> list[TreeCode]:
+    """:func:`tree_codes` of normalised, validated designs whose node roots
+    (:func:`kinematics.nodes.generic_node_roots` on ``grid``) and line crossings are known."""
     n = d3.size
-    bps = _breakpoint_lists(d3, d4, r2, samples)
-    # pieces of every design: [lo_t, hi_t] on branch sig
-    lo_t, hi_t, sig, des = [], [], [], []
-    for i in range(n):
-        for sigma in (-1, 1):
-            bp = bps[sigma][i]
-            keep = np.diff(bp) > 1e-12
-            lo_t.append(bp[:-1][keep])
-            hi_t.append(bp[1:][keep])
-            sig.append(np.full(int(keep.sum()), float(sigma)))
-            des.append(np.full(int(keep.sum()), i))
-    lo_t, hi_t, sig, des = (np.concatenate(x) for x in (lo_t, hi_t, sig, des))
+    des, sig, lo_t, hi_t, canon, zsign = _pieces(d3, d4, r2, grid, node_roots, lines)
     D3, D4, R2 = d3[des], d4[des], r2[des]
     r_lo, z_lo = _rho_z(lo_t, D3, D4, R2, sig)
     r_hi, z_hi = _rho_z(hi_t, D3, D4, R2, sig)
@@ -189,38 +230,60 @@ def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     r_hi = np.where(r_hi <= _TOL_SLAB * reach, 0.0, r_hi)
     rmin, rmax = np.minimum(r_lo, r_hi), np.maximum(r_lo, r_hi)
     step = np.where(_fold_above(0.5 * (lo_t + hi_t), D3, D4, R2, sig), 2, -2)
-    cuts = np.searchsorted(des, np.arange(n + 1))
-    # slabs of every design and the (slab, piece) pairs
-    plans, pair_piece, pair_mid, pair_a, pair_b = [], [], [], [], []
-    for i in range(n):
-        p0, p1 = cuts[i], cuts[i + 1]
-        tol = _TOL_SLAB * float(max(rmax[p0:p1].max(), 1.0))
-        events = np.unique(np.concatenate([[0.0], rmin[p0:p1], rmax[p0:p1]]))
-        events = events[np.concatenate([[True], np.diff(events) > tol])]  # one event for values within tol
-        a, b = events[:-1], events[1:]
-        mids = 0.5 * (a + b)
-        si, pj = np.nonzero((rmin[None, p0:p1] < mids[:, None]) & (rmax[None, p0:p1] > mids[:, None]))
-        plans.append((si, pj + p0, a, b, tol, mids.size))
-        pair_piece.append(pj + p0)
-        pair_mid.append(mids[si])
-        pair_a.append(a[si])
-        pair_b.append(b[si])
-    pp = np.concatenate(pair_piece)
-    up = r_hi[pp] > r_lo[pp]
-    args = (lo_t[pp], hi_t[pp], up, D3[pp], D4[pp], R2[pp], sig[pp])
-    z_mid, z_a, z_b = (_z_at(np.concatenate(t), *args) for t in (pair_mid, pair_a, pair_b))
-    ta, tb = np.concatenate(pair_a), np.concatenate(pair_b)
-    # at a piece's own end use its exact end point (bisection is only sqrt(eps) accurate at a turn)
-    tol_all = np.concatenate([np.full(len(x), plan[4]) for x, plan in zip(pair_piece, plans)])
-    for zz, target in ((z_a, ta), (z_b, tb)):
-        zz[:] = np.where(np.abs(r_lo[pp] - target) <= tol_all, z_lo[pp],
-                         np.where(np.abs(r_hi[pp] - target) <= tol_all, z_hi[pp], zz))
-    n_slabs = np.array([plan[5] for plan in plans])
-    slab_first = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
-    pair_design = np.repeat(np.arange(n), [len(x) for x in pair_piece])
-    si_glob = slab_first[pair_design] + np.concatenate([plan[0] for plan in plans])
-    tol_design = np.array([plan[4] for plan in plans])
-    return _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design)
+    # slab boundaries of every design: 0 and the rho of every piece end, values within tol as one
+    pmax = np.full(n, -np.inf)
+    np.maximum.at(pmax, des, rmax)
+    tol_design = _TOL_SLAB * np.maximum(pmax, 1.0)
+    ev_d = np.concatenate([np.arange(n), des, des])
+    ev_v = np.concatenate([np.zeros(n), rmin, rmax])
+    o = np.lexsort((ev_v, ev_d))
+    ev_d, ev_v = ev_d[o], ev_v[o]
+    start = np.concatenate([[True], ev_d[1:] != ev_d[:-1]])
+    uniq = start | np.concatenate([[False], ev_v[1:] != ev_v[:-1]])
+    ev_d, ev_v, start = ev_d[uniq], ev_v[uniq], start[uniq]
+    gap = np.concatenate([[np.inf], np.diff(ev_v)])
+    kept = start | (gap > tol_design[ev_d])
+    ev_d, ev_v = ev_d[kept], ev_v[kept]
+    inner = ev_d[1:] == ev_d[:-1]
+    slab_a, slab_b, slab_d = ev_v[:-1][inner], ev_v[1:][inner], ev_d[:-1][inner]
+    slab_ev = np.flatnonzero(inner)  # event index of each slab's left boundary (right: + 1)
+    mids = 0.5 * (slab_a + slab_b)
+    n_slabs = np.bincount(slab_d, minlength=n)
+    # (slab, piece) pairs: the pieces spanning each slab (rmin < mid < rmax)
+    s0 = _grouped_searchsorted(slab_d, mids, des, rmin, "right")
+    s1 = _grouped_searchsorted(slab_d, mids, des, rmax, "left")
+    pp = np.repeat(np.arange(des.size), np.maximum(s1 - s0, 0))
+    si = _ranges(s0, s1 - s0)
+    o = np.lexsort((pp, si))
+    pp, si = pp[o], si[o]
+    pieces = (lo_t, hi_t, r_hi > r_lo, D3, D4, R2, sig)
+    z_mid = _z_values(canon[pp], si, mids[si], zsign[pp], pieces)
+    tol_pair = tol_design[des[pp]]
+    z_ab = []
+    for e in (slab_ev[si], slab_ev[si] + 1):
+        target = ev_v[e]
+        # at a piece's own end use its exact end point (bisection is only sqrt(eps) accurate at a turn)
+        at_lo, at_hi = np.abs(r_lo[pp] - target) <= tol_pair, np.abs(r_hi[pp] - target) <= tol_pair
+        z = np.where(at_lo, z_lo[pp], z_hi[pp])
+        need = ~(at_lo | at_hi)
+        z[need] = _z_values(canon[pp][need], e[need], target[need], zsign[pp][need], pieces)
+        z_ab.append(z)
+    return _faces(n, n_slabs, si, pp, z_mid, z_ab[0], z_ab[1], step, tol_design)
+
+
+def _z_values(piece, where, target, zsign, pieces):
+    """zsign * z of the canonical pieces ``piece`` at rho = target; ``where`` (int) names the
+    target (a slab or a slab boundary), so each (piece, where) pair is solved once.
+
+    pieces : (lo_t, hi_t, up, d3, d4, r2, sigma) of all pieces (arrays over pieces).
+    """
+    if piece.size == 0:
+        return np.zeros(0)
+    key = piece.astype(np.int64) * (int(where.max()) + 1) + where
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    p = piece[first]
+    z = _z_at(target[first], *(x[p] for x in pieces))
+    return zsign * z[inverse.ravel()]
 
 
 def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design) -> list[TreeCode]:
@@ -285,8 +348,8 @@ def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design) -> list[T
     is_outer[lab[total:]] = True
     at_axis = np.zeros(count.size, dtype=bool)
     first_slab = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
-    axis_gaps = np.concatenate([gap_base[g] + np.arange(cnt[g] + 1) for g in first_slab[n_slabs > 0]] or [[0]])
-    at_axis[lab[axis_gaps.astype(int)]] = n_slabs.sum() > 0
+    g = first_slab[n_slabs > 0]
+    at_axis[lab[_ranges(gap_base[g], cnt[g] + 1)]] = True
     bad[comp_design[np.isnan(count) | ~np.isin(count, (0.0, 2.0, 4.0))]] = True
     faces = np.bincount(comp_design, minlength=n)
     inner_face = ~is_outer
@@ -317,14 +380,15 @@ def _z_at(target, tl, th, up, d3, d4, r2, sig):
     steps, which shrink it even where rho is nearly flat (next to a turning end).
     """
     tl, th = tl.copy(), th.copy()
-    fl = (_rho_z(tl, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)  # <= 0
-    fh = (_rho_z(th, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)  # >= 0
+    orient = np.where(up, 1.0, -1.0)
+    fl = (_rho(tl, d3, d4, r2, sig) - target) * orient  # <= 0
+    fh = (_rho(th, d3, d4, r2, sig) - target) * orient  # >= 0
     side = np.zeros(tl.shape, dtype=int)
     for _ in range(_ILLINOIS_STEPS):
         with np.errstate(invalid="ignore", divide="ignore"):
             tm = np.where(fh - fl > 0, th - fh * (th - tl) / (fh - fl), 0.5 * (tl + th))
         tm = np.clip(tm, np.minimum(tl, th), np.maximum(tl, th))
-        fm = (_rho_z(tm, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)
+        fm = (_rho(tm, d3, d4, r2, sig) - target) * orient
         low = fm <= 0
         fh = np.where(low & (side == -1), 0.5 * fh, fh)  # Illinois: halve the end kept twice
         fl = np.where(~low & (side == 1), 0.5 * fl, fl)
@@ -333,6 +397,6 @@ def _z_at(target, tl, th, up, d3, d4, r2, sig):
         side = np.where(low, -1, 1)
     for _ in range(_BISECTION_STEPS):
         tm = 0.5 * (tl + th)
-        low = ((_rho_z(tm, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)) <= 0
+        low = ((_rho(tm, d3, d4, r2, sig) - target) * orient) <= 0
         tl, th = np.where(low, tm, tl), np.where(low, th, tm)
     return _rho_z(0.5 * (tl + th), d3, d4, r2, sig)[1]
