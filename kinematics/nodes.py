@@ -51,7 +51,8 @@ from .design import Design, require_design
 from .forward import forward_kinematics, half_section
 from .validation import as_integer
 
-__all__ = ["Node", "NodeCounts", "count_nodes", "find_nodes", "generic_node_roots", "DEFAULT_NODE_SAMPLES"]
+__all__ = ["Node", "NodeCounts", "count_nodes", "node_counts_from_roots", "find_nodes", "generic_node_roots",
+           "DEFAULT_NODE_SAMPLES"]
 
 #: Samples of theta2 over [0, pi] per curve in the batch counter (as many again along theta3).
 DEFAULT_NODE_SAMPLES = 96
@@ -153,14 +154,16 @@ def count_nodes(d2, d3, d4, r2, samples: int = DEFAULT_NODE_SAMPLES) -> NodeCoun
     """
     samples = as_integer("samples", samples, minimum=16)
     d3, d4, r2 = normalised_lengths(d2, d3, d4, r2)
-    n = d3.size
-    roots = generic_node_roots(d3, d4, r2, samples)
+    return node_counts_from_roots(generic_node_roots(d3, d4, r2, samples), LineCrossings(d3, d4, r2), d3.size)
+
+
+def node_counts_from_roots(roots, lines: LineCrossings, n: int) -> NodeCounts:
+    """:class:`NodeCounts` of n normalised designs from their :func:`generic_node_roots` and line crossings."""
     kinds = {}
     for sigma in (-1, 1):
         rows, _, sp = roots[sigma]
         kinds[(sigma, 1)] = np.bincount(rows[sp == 1], minlength=n)
         kinds[(sigma, -1)] = np.bincount(rows[sp == -1], minlength=n)
-    lines = LineCrossings(d3, d4, r2)
     line = np.count_nonzero(lines.crosses, axis=1)
     ws1, ws2 = kinds[(-1, -1)], kinds[(1, 1)]
     ws12 = kinds[(-1, 1)] + kinds[(1, -1)]

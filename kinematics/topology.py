@@ -55,13 +55,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .arrangement import count_aspects
+from .arrangement import LineCrossings, count_aspects
 from .classification import domain_from_counts
 from .cusps import DEFAULT_SAMPLES, count_cusps
+from .curve_roots import theta2_grid
 from .design import Design, require_design
-from .nodes import DEFAULT_NODE_SAMPLES, Node, count_nodes, find_nodes
-from .regions import TreeCode, tree_code
-from .regions import tree_codes as tree_codes_of
+from .nodes import DEFAULT_NODE_SAMPLES, Node, find_nodes, generic_node_roots, node_counts_from_roots
+from .regions import TreeCode, tree_code, tree_codes_from_roots
 from .surfaces import TOL_ON_SURFACE, analytic_domain, surfaces
 from .validation import as_integer
 
@@ -206,10 +206,10 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
     """Numeric and analytic topology of many designs (1-D arrays, broadcast; any consistent unit).
 
     Numeric: cusps (:func:`kinematics.cusps.count_cusps`), nodes
-    (:func:`kinematics.nodes.count_nodes`) and exact aspects
+    (:func:`kinematics.nodes.generic_node_roots`, counted by kind) and exact aspects
     (:func:`kinematics.arrangement.count_aspects`), vectorised; with
     ``tree_codes`` also the tree code of each design (:func:`kinematics.regions.tree_codes`,
-    vectorised too). Analytic:
+    vectorised too, on the same node roots). Analytic:
     :func:`analytic_topology`. A bad row (r2 = 0, non-finite or non-positive
     length) gets 0 / -1 and its verdict in ``on_surface``; the other rows are
     classified as usual. ``workers`` threads (default: CPUs) share chunks of
@@ -232,13 +232,16 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
 
     def run(lo: int) -> None:
         sl = slice(lo, lo + chunk)
-        nc = count_nodes(1.0, e3[sl], e4[sl], er2[sl], samples=samples)
+        grid = theta2_grid(e3[sl], er2[sl], samples)
+        roots = generic_node_roots(e3[sl], e4[sl], er2[sl], grid=grid)
+        lines = LineCrossings(e3[sl], e4[sl], er2[sl])
+        nc = node_counts_from_roots(roots, lines, grid.shape[0])
         idx = rows[sl]
         numeric[idx], dom[idx] = numeric_topology(e3[sl], e4[sl], er2[sl], nc, samples=cusp_samples)
         nodes[idx] = nc.total
         aspects[idx] = count_aspects(e3[sl], e4[sl], er2[sl])
         if tree_codes:
-            for i, tc in zip(idx, tree_codes_of(e3[sl], e4[sl], er2[sl])):
+            for i, tc in zip(idx, tree_codes_from_roots(e3[sl], e4[sl], er2[sl], grid, roots, lines)):
                 if tc.consistent:
                     holes[i], reg2[i], reg4[i] = tc.holes, tc.regions2, tc.regions4
 
