@@ -258,17 +258,27 @@ def tree_codes_from_roots(d3, d4, r2, grid, node_roots, lines) -> list[TreeCode]
     pp, si = pp[o], si[o]
     pieces = (lo_t, hi_t, r_hi > r_lo, D3, D4, R2, sig)
     z_mid = _z_values(canon[pp], si, mids[si], zsign[pp], pieces)
-    tol_pair = tol_design[des[pp]]
+    # the boundary event of each piece end (the merged event at or below its rho)
+    w_lo = _grouped_searchsorted(ev_d, ev_v, des, r_lo, "right") - 1
+    w_hi = _grouped_searchsorted(ev_d, ev_v, des, r_hi, "right") - 1
+    lo_ev, hi_ev = w_lo[pp], w_hi[pp]
     z_ab = []
     for e in (slab_ev[si], slab_ev[si] + 1):
         target = ev_v[e]
         # at a piece's own end use its exact end point (bisection is only sqrt(eps) accurate at a turn)
-        at_lo, at_hi = np.abs(r_lo[pp] - target) <= tol_pair, np.abs(r_hi[pp] - target) <= tol_pair
+        at_lo, at_hi = e == lo_ev, e == hi_ev
         z = np.where(at_lo, z_lo[pp], z_hi[pp])
         need = ~(at_lo | at_hi)
         z[need] = _z_values(canon[pp][need], e[need], target[need], zsign[pp][need], pieces)
         z_ab.append(z)
-    return _faces(n, n_slabs, si, pp, z_mid, z_ab[0], z_ab[1], step, tol_design)
+    # walls: pieces whose two ends fall on one boundary event
+    wall = np.flatnonzero(w_lo == w_hi)
+    slab_of_left_event = np.full(ev_v.size + 1, -1)
+    slab_of_left_event[slab_ev] = np.arange(slab_ev.size)
+    wall_b = slab_of_left_event[w_lo[wall] - 1]  # the slab left of the event (-1: none)
+    wall_b = np.where(w_lo[wall] > 0, wall_b, -1)
+    wz = (np.minimum(z_lo[wall], z_hi[wall]), np.maximum(z_lo[wall], z_hi[wall]))
+    return _faces(n, n_slabs, si, pp, z_mid, z_ab[0], z_ab[1], step, tol_design, wall_b, wz)
 
 
 def _z_values(piece, where, target, zsign, pieces):
@@ -286,14 +296,17 @@ def _z_values(piece, where, target, zsign, pieces):
     return zsign * z[inverse.ravel()]
 
 
-def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design) -> list[TreeCode]:
+def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design, wall_b, wall_z) -> list[TreeCode]:
     """Faces of every design from its slabs (module docstring, steps 2 and 3), vectorised.
 
     Graph nodes: the gaps of every slab (a slab with k pieces has k + 1 gaps, the
     first and last on the outer face) and one outer node per design; edges: outer
     gaps to the outer node, and gaps of consecutive slabs whose z-intervals on
-    their common boundary overlap by more than tol. Faces are the connected
-    components; the IK counts propagate from the outer face through the pieces.
+    their common boundary overlap by more than tol outside every wall (a piece whose
+    rho-extent is below the event tolerance spans no slab: it lies on the boundary
+    ``wall_b`` (slab index of the left slab, -1 none) from z = wall_z[0] to wall_z[1]).
+    Faces are the connected components; the IK counts propagate from the outer face
+    through the pieces.
     """
     G = int(n_slabs.sum())
     slab_design = np.repeat(np.arange(n), n_slabs)
@@ -310,18 +323,25 @@ def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design) -> list[T
     inner = np.zeros(G, dtype=bool)
     inner[:-1] = slab_design[:-1] == slab_design[1:]
     take_r, take_l = inner[sg], np.concatenate([[False], inner])[sg]
-    B = np.concatenate([sg[take_r], sg[take_l] - 1])
-    V = np.concatenate([zb[take_r], za[take_l]])
-    is_r = np.concatenate([np.ones(np.count_nonzero(take_r), int), np.zeros(np.count_nonzero(take_l), int)])
-    o = np.lexsort((V, B))
-    B, V, is_r = B[o], V[o], is_r[o]
+    # entries on each boundary: z of the left slab's pieces (kind 0), of the right slab's (kind 1),
+    # and the ends of the walls (pieces too short in rho to span a slab: kinds 2 and 3)
+    wall_ok = inner[np.clip(wall_b, 0, max(G - 1, 0))] & (wall_b >= 0) if G else np.zeros(0, bool)
+    wb, wlo, whi = wall_b[wall_ok], wall_z[0][wall_ok], wall_z[1][wall_ok]
+    B = np.concatenate([sg[take_r], sg[take_l] - 1, wb, wb])
+    V = np.concatenate([zb[take_r], za[take_l], wlo, whi])
+    kind = np.repeat([0, 1, 2, 3], [np.count_nonzero(take_r), np.count_nonzero(take_l), wb.size, wb.size])
+    o = np.lexsort((kind, V, B))
+    B, V, kind = B[o], V[o], kind[o]
     if B.size:
         first = np.searchsorted(B, B)
-        cum_r = np.cumsum(is_r)
-        cum_l = np.cumsum(1 - is_r)
-        cum_r = cum_r - (cum_r[first] - is_r[first])
-        cum_l = cum_l - (cum_l[first] - (1 - is_r[first]))
-        ok = (B[1:] == B[:-1]) & (V[1:] - V[:-1] > tol_design[slab_design[B[:-1]]])
+
+        def running(x):  # cumulative sum within each boundary
+            c = np.cumsum(x)
+            return c - (c[first] - x[first])
+
+        cum_r, cum_l = running((kind == 0).astype(int)), running((kind == 1).astype(int))
+        depth = running(np.where(kind == 2, 1, np.where(kind == 3, -1, 0)))
+        ok = (B[1:] == B[:-1]) & (V[1:] - V[:-1] > tol_design[slab_design[B[:-1]]]) & (depth[:-1] == 0)
         e = np.flatnonzero(ok)
         rows.append(gap_base[B[e]] + cum_r[e])
         cols.append(gap_base[B[e] + 1] + cum_l[e])
