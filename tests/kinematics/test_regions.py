@@ -71,3 +71,18 @@ def test_bad_input():
         tree_code(Design(d3=2.0, d4=1.0, r2=0.0))
     with pytest.raises(InvalidInputError):
         tree_codes([1.0], [0.0], [1.0])
+
+
+@pytest.mark.parametrize("d3,r2", [(1.9619, 2.842), (1.6, 2.8), (2.4, 2.6), (1.14, 1.67)])
+def test_cusp_next_to_the_turning_point_at_c2_minus_one_over_d3(d3, r2):
+    """At c2 = -1/d3 (a = 1 + c2 d3 = 0) rho is extremal on both curves; the cusp function of
+    S1 there, d4 r2^2 (d3^2 - 1) / d3^2 - r2^3 / d3^2, vanishes at d4 = r2 / (d3^2 - 1): next to
+    it a cusp sits within ~1e-11 (or less) in rho of that turning point, and the short piece
+    between them must still separate its faces (it got an inconsistent count before)."""
+    from kinematics.topology import topology_batch
+
+    S = r2 / (d3 * d3 - 1.0)
+    rel = np.array([-1e-2, -1e-3, -1e-5, -1e-8, 1e-8, 1e-5, 1e-3, 1e-2])
+    b = topology_batch(1.0, d3, S * (1 + rel), r2, tree_codes=True)
+    for wt, code in zip(b.numeric, zip(b.holes, b.regions2, b.regions4)):
+        assert code == PAPER_TREE_CODES[int(wt)]
