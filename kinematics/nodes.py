@@ -51,7 +51,7 @@ from .design import Design, require_design
 from .forward import forward_kinematics, half_section
 from .validation import as_integer
 
-__all__ = ["Node", "NodeCounts", "count_nodes", "node_counts_from_roots", "find_nodes", "generic_node_roots",
+__all__ = ["Node", "NodeCounts", "count_nodes", "node_counts_from_roots", "node_points", "find_nodes", "generic_node_roots",
            "DEFAULT_NODE_SAMPLES"]
 
 #: Samples of theta2 over [0, pi] per curve in the batch counter (as many again along theta3).
@@ -274,3 +274,80 @@ def _make_node(design, t_a, sigma_a, t_b, sigma_b, kind, theta3=None) -> Node:
     if kind == "line":
         z = 0.0
     return Node(rho=float(rho), z=float(z), q_a=qa, q_b=qb, curves=(_CURVE[sigma_a], _CURVE[sigma_b]), kind=kind)
+
+
+def _polish_batch(t, tp, d3, d4, r2, sigma, sigma_p):
+    """:func:`_polish`, vectorised over node candidates (arrays (k,))."""
+    active = np.ones(t.shape, dtype=bool)
+    for _ in range(_NEWTON_STEPS):
+        p, dp = _point_and_tangent(t, d3, d4, r2, sigma)
+        q, dq = _point_and_tangent(tp, d3, d4, r2, sigma_p)
+        det = -dp[0] * dq[1] + dq[0] * dp[1]
+        active &= np.abs(det) >= 1e-300
+        safe = np.where(active, det, 1.0)
+        e0, e1 = q[0] - p[0], q[1] - p[1]
+        s0, s1 = (-dq[1] * e0 + dq[0] * e1) / safe, (dp[0] * e1 - dp[1] * e0) / safe
+        t, tp = np.where(active, t + s0, t), np.where(active, tp + s1, tp)
+        active &= np.maximum(np.abs(s0), np.abs(s1)) >= 1e-15
+    return t, tp
+
+
+def node_points(d3, d4, r2, roots, lines: LineCrossings):
+    """The nodes of :func:`find_nodes` for many normalised designs at once.
+
+    Parameters
+    ----------
+    d3, d4, r2 : ndarray (n,), normalised lengths (d2 = 1)
+    roots : :func:`generic_node_roots` of the designs; lines : their :class:`LineCrossings`
+
+    Returns
+    -------
+    rows : ndarray (k,) int, the design of each node
+    rho, z : ndarray (k,), the node points (normalised unit)
+    generic : ndarray (k,) bool, False for a line node (z = 0)
+    sorted per design as :func:`find_nodes` sorts them (generic first, then by z, then by rho).
+    """
+    rows, t0, sig, order_key = [], [], [], []
+    for sigma in (-1, 1):
+        r, ts, _ = roots[sigma]
+        for k, sign in enumerate((1.0, -1.0)):
+            rows.append(r)
+            t0.append(sign * ts)
+            sig.append(np.full(r.size, float(sigma)))
+            order_key.append(np.stack([np.full(r.size, sigma), ts, np.full(r.size, k)], axis=1))
+    rows, t0, sig = np.concatenate(rows), np.concatenate(t0), np.concatenate(sig)
+    key = np.concatenate(order_key)
+    o = np.lexsort((key[:, 2], key[:, 1], key[:, 0], rows))  # the order in which find_nodes meets them
+    rows, t0, sig = rows[o], t0[o], sig[o]
+    D3, D4, R2 = d3[rows], d4[rows], r2[rows]
+    tp, sp = _partner(t0, D3, D4, R2, sig)
+    ta, tb = _polish_batch(t0, tp, D3, D4, R2, sig, sp.astype(float))
+    ta, tb = wrap_angle(ta), wrap_angle(tb)
+    # keep a candidate unless one of its configurations is one of an earlier kept candidate's
+    first = np.searchsorted(rows, rows)
+    slot = np.arange(rows.size) - first
+    K = int(slot.max(initial=-1)) + 1
+    keep = np.zeros(rows.size, dtype=bool)
+    for k in range(K):
+        c = np.flatnonzero(slot == k)
+        dup = np.zeros(c.size, dtype=bool)
+        for j in range(k):
+            e = first[c] + j
+            same = (((sig[c] == sig[e]) & (np.abs(ta[c] - ta[e]) < _TOL_SAME))
+                    | ((sig[c] == sp[e]) & (np.abs(ta[c] - tb[e]) < _TOL_SAME))
+                    | ((sp[c] == sig[e]) & (np.abs(tb[c] - ta[e]) < _TOL_SAME))
+                    | ((sp[c] == sp[e]) & (np.abs(tb[c] - tb[e]) < _TOL_SAME)))
+            dup |= keep[e] & same
+        keep[c] = ~dup
+    g_rows, ta, g_sig = rows[keep], ta[keep], sig[keep]
+    p, _ = _point_and_tangent(ta, d3[g_rows], d4[g_rows], r2[g_rows], g_sig)
+    lr, lj = np.nonzero(lines.crosses)
+    t3 = lines.theta3[lr, lj]
+    c2 = np.cos(lines.theta2[lr, lj])
+    A = d3[lr] + np.cos(t3) * d4[lr]
+    line_rho = np.hypot(1.0 + c2 * A, r2[lr] + np.sin(t3) * d4[lr])
+    out_rows = np.concatenate([g_rows, lr])
+    rho, z = np.concatenate([p[0], line_rho]), np.concatenate([p[1], np.zeros(lr.size)])
+    generic = np.concatenate([np.ones(g_rows.size, bool), np.zeros(lr.size, bool)])
+    o = np.lexsort((rho, z, ~generic, out_rows))
+    return out_rows[o], rho[o], z[o], generic[o]

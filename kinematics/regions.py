@@ -19,12 +19,21 @@ found by a sweep in rho over the exact curves, not by rastering the IK:
    unbounded outer face. Two gaps of neighbouring slabs are one face where
    their z-intervals on the common boundary rho = const overlap (a turning
    point or a node on the boundary closes an interval to a point, so it links
-   nothing). The faces are the connected components of this graph of gaps.
+   nothing). A piece whose rho-extent is below the slab tolerance (a cusp next
+   to a turning point, e.g. near d4 = r2 / (d3^2 - 1), where the cusp of S1
+   meets the turning point c2 = -1/d3) spans no slab: it is a *wall* on its
+   boundary, and no link passes through it. The faces are the connected
+   components of this graph of gaps (:mod:`kinematics.face_graph`). The z of a
+   piece is solved once per slab boundary, and only on theta2 in [0, pi]: the
+   mirror piece has the same rho and the opposite z.
 3. Crossing a piece changes the number of IK solutions by 2: the fold side
    (the side with two more solutions) is the side of D^2 F (w, w), w the null
    vector of the 2 x 2 Jacobian of (theta2, theta3) -> (rho, z) (second-order
-   Taylor term at a fold). From the outer face (0 solutions) this fixes the
-   count of every face; a contradiction is reported (``consistent`` False).
+   Taylor term at a fold, analytic derivatives). From the outer face (0
+   solutions) this fixes the count of every face; a contradiction, or a face
+   whose count differs from the number of IK solutions at a point inside it
+   (real roots of the IK quartic), is reported (``consistent`` False), and so
+   is a design outside :data:`TREE_CODE_RATIOS`.
 
 Counting convention (checked against the paper's tree codes in
 ``docs/validation.md``): the half cross-section is bounded by the axis rho = 0.
@@ -41,20 +50,23 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from .arrangement import LineCrossings, normalised_lengths
 from .curve_roots import half_circle_roots, theta2_grid
 from .design import Design, require_design
+from .face_graph import face_counts, grouped_searchsorted, ranges
 from .errors import DegenerateDesignError
 from .nodes import generic_node_roots
 
-__all__ = ["TreeCode", "tree_code", "tree_codes"]
+__all__ = ["TREE_CODE_RATIOS", "TreeCode", "tree_code", "tree_codes"]
 
+#: The tree code is reported only where d3/d2, d4/d2 and |r2|/d2 all lie in this range (else it is
+#: unknown, ``consistent`` False): seeded samples log-uniform in [0.005, 20]^3 (10,000 designs) give
+#: the WT table's code on every design, wider boxes do not (the float64 sweep merges features
+#: below ~1e-10 of the reach); docs/validation.md, "Workspace topologies".
+TREE_CODE_RATIOS = (5e-3, 20.0)
 _ILLINOIS_STEPS = 10
 _BISECTION_STEPS = 14
-_FD_STEP = 1e-4
 #: Piece ends with rho below this (relative to the reach) are on the axis, and gap intervals on
 #: a slab boundary overlap when they share more than this length.
 _TOL_SLAB = 1e-10
@@ -89,34 +101,35 @@ def _rho(t, d3, d4, r2, sigma):
     return np.hypot(1.0 + c2 * A, r2 + sigma * b / N * d4)
 
 
-def _map(t2, t3, d3, d4, r2):
-    """(rho, z) of joint angles (theta2, theta3), normalised design."""
-    A = d3 + np.cos(t3) * d4
-    return np.hypot(1.0 + np.cos(t2) * A, r2 + np.sin(t3) * d4), -np.sin(t2) * A
-
-
 def _fold_above(t, d3, d4, r2, sigma) -> np.ndarray:
-    """True where the fold side of the curve at theta2 = t is +z (arrays broadcast; the piece is a graph z(rho))."""
-    c2 = np.cos(t)
-    t3 = np.arctan2(sigma * c2 * r2, sigma * (1.0 + c2 * d3))
-    h = _FD_STEP
-    # Jacobian of (theta2, theta3) -> (rho, z) by central differences, then its null vector w
-    r_p2, z_p2 = _map(t + h, t3, d3, d4, r2)
-    r_m2, z_m2 = _map(t - h, t3, d3, d4, r2)
-    r_p3, z_p3 = _map(t, t3 + h, d3, d4, r2)
-    r_m3, z_m3 = _map(t, t3 - h, d3, d4, r2)
-    m00, m01, m10, m11 = r_p2 - r_m2, r_p3 - r_m3, z_p2 - z_m2, z_p3 - z_m3
-    first = np.hypot(m00, m01) >= np.hypot(m10, m11)
-    w2, w3 = np.where(first, -m01, -m11), np.where(first, m00, m10)
-    norm = np.hypot(w2, w3)
-    w2, w3 = w2 / norm, w3 / norm
-    r0, z0 = _map(t, t3, d3, d4, r2)
-    rp, zp = _map(t + h * w2, t3 + h * w3, d3, d4, r2)
-    rm, zm = _map(t - h * w2, t3 - h * w3, d3, d4, r2)
-    D2r, D2z = rp + rm - 2 * r0, zp + zm - 2 * z0
-    # tangent of the image curve: d(rho, z)/d theta2 along the curve
-    (ra, za), (rb, zb) = _rho_z(t + h, d3, d4, r2, sigma), _rho_z(t - h, d3, d4, r2, sigma)
-    Tr, Tz = ra - rb, za - zb
+    """True where the fold side of the curve at theta2 = t is +z (arrays broadcast; the piece is a graph z(rho)).
+
+    Analytic derivatives of F(theta2, theta3) = (rho, z), rho = |(u, v)|,
+    u = d2 + c2 A, v = r2 + s3 d4, z = -s2 A, A = d3 + c3 d4 (normalised, d2 = 1):
+    w is the null vector of the 2 x 2 Jacobian, D2 = D^2 F (w, w) points to the side
+    with two more solutions, T = dF/d theta2 along the curve (d theta3 / d theta2 =
+    d psi / d theta2 = -s2 r2 / (a^2 + b^2)).
+    """
+    c2, s2 = np.cos(t), np.sin(t)
+    a, b = 1.0 + c2 * d3, c2 * r2
+    N2 = a * a + b * b
+    N = np.sqrt(N2)
+    c3, s3 = sigma * a / N, sigma * b / N
+    A = d3 + c3 * d4
+    u, v = 1.0 + c2 * A, r2 + s3 * d4
+    rho = np.hypot(u, v)
+    u2, u3, v3 = -s2 * A, -c2 * s3 * d4, c3 * d4  # first derivatives (v2 = 0)
+    z2, z3 = -c2 * A, s2 * s3 * d4
+    r2_, r3_ = u * u2 / rho, (u * u3 + v * v3) / rho
+    first = np.hypot(r2_, r3_) >= np.hypot(z2, z3)
+    w2, w3 = np.where(first, -r3_, -z3), np.where(first, r2_, z2)
+    du, dv, dz = u2 * w2 + u3 * w3, v3 * w3, z2 * w2 + z3 * w3  # D F (w)
+    ddu = -c2 * A * w2 * w2 + 2.0 * s2 * s3 * d4 * w2 * w3 - c2 * c3 * d4 * w3 * w3  # D^2 u (w, w)
+    ddv = -s3 * d4 * w3 * w3
+    D2z = s2 * A * w2 * w2 + 2.0 * c2 * s3 * d4 * w2 * w3 + s2 * c3 * d4 * w3 * w3
+    D2r = (u * ddu + v * ddv + du * du + dv * dv) / rho - (u * du + v * dv) ** 2 / rho ** 3
+    dpsi = -s2 * r2 / N2
+    Tr, Tz = r2_ + r3_ * dpsi, z2 + z3 * dpsi
     return (Tr * D2z - Tz * D2r > 0) == (Tr > 0)
 
 
@@ -128,7 +141,8 @@ class TreeCode:
     regions2, regions4 : int, faces with 2 and 4 IK solutions
     axis_voids : int, faces with 0 IK solutions that touch the axis (not holes: module docstring)
     faces : int, all faces including the outer one
-    consistent : bool, the IK counts of the faces are consistent (else the counts are unreliable)
+    consistent : bool, the IK counts of the faces are consistent, agree with the inverse kinematics at a
+        point of each face, and the design is inside TREE_CODE_RATIOS (else the counts are unreliable)
     """
 
     holes: int
@@ -141,28 +155,6 @@ class TreeCode:
     @property
     def code(self) -> tuple[int, int, int] | None:
         return (self.holes, self.regions2, self.regions4) if self.consistent else None
-
-
-def _ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """Concatenated ranges starts[k] + arange(lengths[k])."""
-    lengths = np.maximum(lengths, 0)
-    offset = np.repeat(np.cumsum(lengths) - lengths, lengths)
-    return np.repeat(starts, lengths) + np.arange(offset.size) - offset
-
-
-def _grouped_searchsorted(g, v, qg, qv, side: str) -> np.ndarray:
-    """np.searchsorted of each query qv in the values v of its group qg; v sorted by (g, v).
-
-    Returns the global index into v (as if each group were searched on its own, then offset).
-    """
-    first = 1 if side == "left" else 0  # 'left': a query goes before equal values
-    typ = np.concatenate([np.full(v.size, first), np.full(qv.size, 1 - first)])
-    order = np.lexsort((typ, np.concatenate([v, qv]), np.concatenate([g, qg])))
-    is_data = order < v.size
-    before = np.cumsum(is_data) - is_data
-    out = np.empty(qv.size, dtype=int)
-    out[order[~is_data] - v.size] = before[~is_data]
-    return out
 
 
 def _pieces(d3, d4, r2, grid, node_roots, lines):
@@ -250,17 +242,17 @@ def tree_codes_from_roots(d3, d4, r2, grid, node_roots, lines) -> list[TreeCode]
     mids = 0.5 * (slab_a + slab_b)
     n_slabs = np.bincount(slab_d, minlength=n)
     # (slab, piece) pairs: the pieces spanning each slab (rmin < mid < rmax)
-    s0 = _grouped_searchsorted(slab_d, mids, des, rmin, "right")
-    s1 = _grouped_searchsorted(slab_d, mids, des, rmax, "left")
+    s0 = grouped_searchsorted(slab_d, mids, des, rmin, "right")
+    s1 = grouped_searchsorted(slab_d, mids, des, rmax, "left")
     pp = np.repeat(np.arange(des.size), np.maximum(s1 - s0, 0))
-    si = _ranges(s0, s1 - s0)
+    si = ranges(s0, s1 - s0)
     o = np.lexsort((pp, si))
     pp, si = pp[o], si[o]
     pieces = (lo_t, hi_t, r_hi > r_lo, D3, D4, R2, sig)
     z_mid = _z_values(canon[pp], si, mids[si], zsign[pp], pieces)
     # the boundary event of each piece end (the merged event at or below its rho)
-    w_lo = _grouped_searchsorted(ev_d, ev_v, des, r_lo, "right") - 1
-    w_hi = _grouped_searchsorted(ev_d, ev_v, des, r_hi, "right") - 1
+    w_lo = grouped_searchsorted(ev_d, ev_v, des, r_lo, "right") - 1
+    w_hi = grouped_searchsorted(ev_d, ev_v, des, r_hi, "right") - 1
     lo_ev, hi_ev = w_lo[pp], w_hi[pp]
     z_ab = []
     for e in (slab_ev[si], slab_ev[si] + 1):
@@ -278,7 +270,13 @@ def tree_codes_from_roots(d3, d4, r2, grid, node_roots, lines) -> list[TreeCode]
     wall_b = slab_of_left_event[w_lo[wall] - 1]  # the slab left of the event (-1: none)
     wall_b = np.where(w_lo[wall] > 0, wall_b, -1)
     wz = (np.minimum(z_lo[wall], z_hi[wall]), np.maximum(z_lo[wall], z_hi[wall]))
-    return _faces(n, n_slabs, si, pp, z_mid, z_ab[0], z_ab[1], step, tol_design, wall_b, wz)
+    slabs = (slab_a, slab_b, d3[slab_d], d4[slab_d], r2[slab_d])
+    holes, reg2, reg4, voids, faces, bad = face_counts(n, n_slabs, si, pp, z_mid, z_ab[0], z_ab[1], step,
+                                                       tol_design, wall_b, wz, slabs)
+    lo, hi = TREE_CODE_RATIOS
+    bad = bad | ~np.all([(x >= lo) & (x <= hi) for x in (d3, d4, np.abs(r2))], axis=0)
+    return [TreeCode(holes=int(holes[i]), regions2=int(reg2[i]), regions4=int(reg4[i]), axis_voids=int(voids[i]),
+                     faces=int(faces[i]), consistent=not bad[i]) for i in range(n)]
 
 
 def _z_values(piece, where, target, zsign, pieces):
@@ -294,94 +292,6 @@ def _z_values(piece, where, target, zsign, pieces):
     p = piece[first]
     z = _z_at(target[first], *(x[p] for x in pieces))
     return zsign * z[inverse.ravel()]
-
-
-def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design, wall_b, wall_z) -> list[TreeCode]:
-    """Faces of every design from its slabs (module docstring, steps 2 and 3), vectorised.
-
-    Graph nodes: the gaps of every slab (a slab with k pieces has k + 1 gaps, the
-    first and last on the outer face) and one outer node per design; edges: outer
-    gaps to the outer node, and gaps of consecutive slabs whose z-intervals on
-    their common boundary overlap by more than tol outside every wall (a piece whose
-    rho-extent is below the event tolerance spans no slab: it lies on the boundary
-    ``wall_b`` (slab index of the left slab, -1 none) from z = wall_z[0] to wall_z[1]).
-    Faces are the connected components; the IK counts propagate from the outer face
-    through the pieces.
-    """
-    G = int(n_slabs.sum())
-    slab_design = np.repeat(np.arange(n), n_slabs)
-    order = np.lexsort((z_mid, si_glob))
-    sg, pc, za, zb = si_glob[order], pp[order], z_a[order], z_b[order]
-    cnt = np.bincount(sg, minlength=G)
-    gap_base = np.concatenate([[0], np.cumsum(cnt + 1)[:-1]])
-    total = int((cnt + 1).sum())
-    rank = np.arange(sg.size) - np.searchsorted(sg, sg)
-    outer_node = total + slab_design
-    rows = [gap_base, gap_base + cnt]
-    cols = [outer_node, outer_node]
-    # overlaps across the boundary between slab g and g + 1 of one design
-    inner = np.zeros(G, dtype=bool)
-    inner[:-1] = slab_design[:-1] == slab_design[1:]
-    take_r, take_l = inner[sg], np.concatenate([[False], inner])[sg]
-    # entries on each boundary: z of the left slab's pieces (kind 0), of the right slab's (kind 1),
-    # and the ends of the walls (pieces too short in rho to span a slab: kinds 2 and 3)
-    wall_ok = inner[np.clip(wall_b, 0, max(G - 1, 0))] & (wall_b >= 0) if G else np.zeros(0, bool)
-    wb, wlo, whi = wall_b[wall_ok], wall_z[0][wall_ok], wall_z[1][wall_ok]
-    B = np.concatenate([sg[take_r], sg[take_l] - 1, wb, wb])
-    V = np.concatenate([zb[take_r], za[take_l], wlo, whi])
-    kind = np.repeat([0, 1, 2, 3], [np.count_nonzero(take_r), np.count_nonzero(take_l), wb.size, wb.size])
-    o = np.lexsort((kind, V, B))
-    B, V, kind = B[o], V[o], kind[o]
-    if B.size:
-        first = np.searchsorted(B, B)
-
-        def running(x):  # cumulative sum within each boundary
-            c = np.cumsum(x)
-            return c - (c[first] - x[first])
-
-        cum_r, cum_l = running((kind == 0).astype(int)), running((kind == 1).astype(int))
-        depth = running(np.where(kind == 2, 1, np.where(kind == 3, -1, 0)))
-        ok = (B[1:] == B[:-1]) & (V[1:] - V[:-1] > tol_design[slab_design[B[:-1]]]) & (depth[:-1] == 0)
-        e = np.flatnonzero(ok)
-        rows.append(gap_base[B[e]] + cum_r[e])
-        cols.append(gap_base[B[e] + 1] + cum_l[e])
-    r, c = np.concatenate(rows), np.concatenate(cols)
-    N = total + n
-    _, lab = connected_components(coo_matrix((np.ones(r.size), (r, c)), shape=(N, N)), directed=False)
-    # IK counts: count(gap above piece) - count(gap below) = +-2 from the fold side
-    A, Bc, delta = lab[gap_base[sg] + rank + 1], lab[gap_base[sg] + rank], step[pc].astype(float)
-    count = np.full(lab.max() + 1, np.nan)
-    count[lab[total:]] = 0.0
-    for _ in range(4 * int(cnt.max(initial=0)) + 4):
-        ka, kb = ~np.isnan(count[A]), ~np.isnan(count[Bc])
-        set_a, set_b = kb & ~ka, ka & ~kb
-        if not (set_a.any() or set_b.any()):
-            break
-        count[A[set_a]] = count[Bc[set_a]] + delta[set_a]
-        count[Bc[set_b]] = count[A[set_b]] - delta[set_b]
-    bad = np.zeros(n, dtype=bool)
-    bad[slab_design[sg[~(count[A] - count[Bc] == delta)]]] = True
-    node_design = np.concatenate([np.repeat(slab_design, cnt + 1), np.arange(n)])
-    comp_design = np.zeros(count.size, dtype=int)
-    comp_design[lab] = node_design
-    is_outer = np.zeros(count.size, dtype=bool)
-    is_outer[lab[total:]] = True
-    at_axis = np.zeros(count.size, dtype=bool)
-    first_slab = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
-    g = first_slab[n_slabs > 0]
-    at_axis[lab[_ranges(gap_base[g], cnt[g] + 1)]] = True
-    bad[comp_design[np.isnan(count) | ~np.isin(count, (0.0, 2.0, 4.0))]] = True
-    faces = np.bincount(comp_design, minlength=n)
-    inner_face = ~is_outer
-
-    def tally(mask):
-        return np.bincount(comp_design[mask], minlength=n)
-
-    holes = tally(inner_face & (count == 0) & ~at_axis)
-    voids = tally(inner_face & (count == 0) & at_axis)
-    reg2, reg4 = tally(inner_face & (count == 2)), tally(inner_face & (count == 4))
-    return [TreeCode(holes=int(holes[i]), regions2=int(reg2[i]), regions4=int(reg4[i]), axis_voids=int(voids[i]),
-                     faces=int(faces[i]), consistent=not bad[i]) for i in range(n)]
 
 
 def tree_code(design: Design, samples: int = 256) -> TreeCode:

@@ -60,14 +60,15 @@ from .classification import domain_from_counts
 from .cusps import DEFAULT_SAMPLES, count_cusps
 from .curve_roots import theta2_grid
 from .design import Design, require_design
-from .nodes import DEFAULT_NODE_SAMPLES, Node, find_nodes, generic_node_roots, node_counts_from_roots
+from .errors import InvalidDesignError
+from .nodes import DEFAULT_NODE_SAMPLES, Node, find_nodes, generic_node_roots, node_counts_from_roots, node_points
 from .regions import TreeCode, tree_code, tree_codes_from_roots
 from .surfaces import TOL_ON_SURFACE, analytic_domain, surfaces
 from .validation import as_integer
 
 __all__ = ["TOPOLOGY_NAMES", "NODE_SURFACES", "SIGNATURES", "topology_surfaces", "analytic_topology",
            "numeric_topology_from_counts", "numeric_topology", "TopologyBatch", "topology_batch", "Topology",
-           "topology"]
+           "topology", "topology_records"]
 
 #: Label 1..9 -> name; 0 is "unknown / on a transition surface".
 TOPOLOGY_NAMES = {k: f"WT{k}" for k in range(1, 10)}
@@ -215,8 +216,15 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
     classified as usual. ``workers`` threads (default: CPUs) share chunks of
     ``chunk`` designs.
     """
+    return _batch(d2, d3, d4, r2, tree_codes, samples, cusp_samples, workers, chunk, False)[0]
+
+
+def _batch(d2, d3, d4, r2, tree_codes, samples, cusp_samples, workers, chunk, with_points):
+    """:func:`topology_batch`, and with ``with_points`` the node points: (rows, rho, z) in the
+    normalised unit, sorted by row (and within a row as :func:`kinematics.nodes.find_nodes`)."""
     samples = as_integer("samples", samples, minimum=16)
     cusp_samples = as_integer("cusp_samples", cusp_samples, minimum=16)
+    chunk = as_integer("chunk", chunk, minimum=1)
     d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in _arrays(d2, d3, d4, r2))
     n = d2.size
     valid, generic = _valid_rows(d2, d3, d4, r2)
@@ -240,12 +248,16 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
         numeric[idx], dom[idx] = numeric_topology(e3[sl], e4[sl], er2[sl], nc, samples=cusp_samples)
         nodes[idx] = nc.total
         aspects[idx] = count_aspects(e3[sl], e4[sl], er2[sl])
+        if with_points:
+            pr, prho, pz, _ = node_points(e3[sl], e4[sl], er2[sl], roots, lines)
+            points.append((idx[pr], prho, pz))
         if tree_codes:
             for i, tc in zip(idx, tree_codes_from_roots(e3[sl], e4[sl], er2[sl], grid, roots, lines)):
                 if tc.consistent:
                     holes[i], reg2[i], reg4[i] = tc.holes, tc.regions2, tc.regions4
 
     starts = range(0, rows.size, chunk)
+    points: list = []
     nworkers = workers or os.cpu_count() or 1
     if nworkers > 1 and rows.size > chunk:
         with ThreadPoolExecutor(nworkers) as pool:
@@ -253,8 +265,13 @@ def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = D
     else:
         for lo in starts:
             run(lo)
-    return TopologyBatch(numeric=numeric, analytic=analytic, on_surface=on, numeric_domain=dom, nodes=nodes,
-                         aspects=aspects, holes=holes, regions2=reg2, regions4=reg4)
+    batch = TopologyBatch(numeric=numeric, analytic=analytic, on_surface=on, numeric_domain=dom, nodes=nodes,
+                          aspects=aspects, holes=holes, regions2=reg2, regions4=reg4)
+    if not with_points:
+        return batch, None
+    pts = [np.concatenate(x) for x in zip(*points)] if points else [np.zeros(0, int), np.zeros(0), np.zeros(0)]
+    o = np.argsort(pts[0], kind="stable")
+    return batch, tuple(x[o] for x in pts)
 
 
 def _name(label: int) -> str | None:
@@ -319,3 +336,45 @@ def topology(design: Design, samples: int = 1024) -> Topology:
     aspects = int(count_aspects([nd.d3], [nd.d4], [nd.r2])[0])
     return Topology(design, numeric, int(analytic[0]), str(on[0]), dom, nodes, aspects,
                     tree_code(design, samples=min(samples, 512)), S)
+
+
+def topology_records(d2, d3, d4, r2, *, samples: int = DEFAULT_NODE_SAMPLES, cusp_samples: int = DEFAULT_SAMPLES,
+                     workers: int | None = None, chunk: int = 4096) -> list[dict]:
+    """Per row, the record of :meth:`Topology.as_dict` for many designs at once (1-D arrays, broadcast).
+
+    Element i equals ``topology(Design(d2=d2[i], ...)).as_dict()`` (node points to 1e-9;
+    everything vectorised: :func:`topology_batch` with tree codes, plus
+    :func:`kinematics.nodes.node_points`), or ``{"error": "<one line>"}`` for a row that is
+    not a design (a length not finite, or d2, d3, d4 <= 0); the other rows are unaffected.
+    """
+    b, (prow, prho, pz) = _batch(d2, d3, d4, r2, True, samples, cusp_samples, workers, chunk, True)
+    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in _arrays(d2, d3, d4, r2))
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        S = topology_surfaces(d2, d3, r2)
+    surf = {k: [float(x) if np.isfinite(x) else None for x in v] for k, v in S.items()}
+    cut = np.searchsorted(prow, np.arange(d2.size + 1))
+    pts = np.stack([prho * d2[prow], pz * d2[prow]], axis=1).tolist()
+    out = []
+    for i in range(d2.size):
+        if b.on_surface[i] == "invalid":
+            out.append({"error": _design_error(d2[i], d3[i], d4[i], r2[i])})
+            continue
+        code = [int(b.holes[i]), int(b.regions2[i]), int(b.regions4[i])] if b.holes[i] >= 0 else None
+        generic = r2[i] != 0
+        out.append({
+            "numeric": {"topology": _name(b.numeric[i]), "nodes": int(cut[i + 1] - cut[i]),
+                        "node_points": pts[cut[i]:cut[i + 1]], "aspects": int(b.aspects[i]) if generic else None,
+                        "tree_code": code},
+            "analytic": {"topology": _name(b.analytic[i]), "topology_surfaces": {k: v[i] for k, v in surf.items()},
+                         "topology_on_surface": str(b.on_surface[i]) or None},
+        })
+    return out
+
+
+def _design_error(d2, d3, d4, r2) -> str:
+    """The one-line reason why (d2, d3, d4, r2) is not a design."""
+    try:
+        Design(d2=float(d2), d3=float(d3), d4=float(d4), r2=float(r2))
+    except InvalidDesignError as exc:
+        return str(exc).splitlines()[0]
+    return "d2, d3, d4 must be finite and > 0, r2 finite"

@@ -86,3 +86,27 @@ def test_cusp_next_to_the_turning_point_at_c2_minus_one_over_d3(d3, r2):
     b = topology_batch(1.0, d3, S * (1 + rel), r2, tree_codes=True)
     for wt, code in zip(b.numeric, zip(b.holes, b.regions2, b.regions4)):
         assert code == PAPER_TREE_CODES[int(wt)]
+
+
+def test_tree_code_is_unknown_outside_its_supported_ratios():
+    from kinematics.regions import TREE_CODE_RATIOS, tree_codes
+
+    lo, hi = TREE_CODE_RATIOS
+    d3, d4, r2 = WT_EXAMPLES[6]
+    out = tree_codes([d3, d3, d3 * hi * 2, d3], [d4, d4 * hi * 2, d4, d4], [r2, r2, r2, lo / 2])
+    assert out[0].code == PAPER_TREE_CODES[6]
+    assert [t.code for t in out[1:]] == [None, None, None]
+
+
+def test_ik_root_count_equals_the_inverse_kinematics():
+    from kinematics.face_graph import ik_root_count
+
+    rng = np.random.default_rng(5)
+    for wt in (2, 4, 7, 9):
+        d3, d4, r2 = WT_EXAMPLES[wt]
+        design = Design(d3=d3, d4=d4, r2=r2)
+        R = design.reach
+        rho, z = rng.uniform(0, R, 300), rng.uniform(-R, R, 300)
+        ref = inverse_kinematics(design, np.stack([rho, np.zeros_like(rho), z], axis=-1)).count
+        got = ik_root_count(rho, z, np.full(300, d3), np.full(300, d4), np.full(300, r2))
+        assert np.mean(got == ref) >= 0.99  # a point within rounding of a singular curve may differ

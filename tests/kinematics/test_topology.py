@@ -99,3 +99,53 @@ def test_property_numeric_equals_analytic_and_batch_equals_record(design):
         assert b.numeric[0] == b.analytic[0] != 0
     assert len(find_nodes(design)) == b.nodes[0]
     assert set(topology(design).as_dict()["analytic"]["topology_surfaces"]) == set(NODE_SURFACES)
+
+
+def _close(a, b) -> bool:
+    """Same keys and values, floats to 1e-9 (relative above 1)."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_close(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(_close(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, float):
+        return abs(a - b) <= 1e-9 * max(1.0, abs(a))
+    return a == b
+
+
+def test_topology_records_equal_the_per_design_records():
+    """The vectorised records against topology(Design).as_dict(), row by row: the nine examples, both
+    sides of every transition (NEAR), seeded random designs (any d2, both signs of r2), r2 = 0 and
+    bad rows (an error row, the neighbours unaffected)."""
+    from kinematics.topology import topology_records
+
+    rows = [(1.0, *v) for v in WT_EXAMPLES.values()]
+    for name, d3, r2 in TRANSITIONS:
+        S = surface_value(name, d3, r2)
+        rows += [(1.0, d3, S * (1 - NEAR), r2), (1.0, d3, S * (1 + NEAR), r2)]
+    rng = np.random.default_rng(23)
+    for _ in range(40):
+        k = rng.uniform(0.2, 5)
+        rows.append((k, k * rng.uniform(0.05, 5), k * rng.uniform(0.05, 6), k * rng.uniform(-3, 3)))
+    rows += [(1.0, 2.0, 1.0, 0.0), (1.0, np.nan, 1.0, 1.0), (-1.0, 1.0, 1.0, 1.0)]
+    recs = topology_records(*map(np.array, zip(*rows)))
+    assert len(recs) == len(rows)
+    seen = set()
+    for row, rec in zip(rows[:-2], recs[:-2]):
+        ref = topology(Design(d2=row[0], d3=row[1], d4=row[2], r2=row[3])).as_dict()
+        assert _close(ref, rec), row
+        seen.add(rec["numeric"]["topology"])
+    assert seen >= {f"WT{k}" for k in range(1, 10)}
+    assert set(recs[-2]) == {"error"} and set(recs[-1]) == {"error"}
+
+
+def test_node_points_equal_find_nodes():
+    from kinematics.arrangement import LineCrossings
+    from kinematics.nodes import generic_node_roots, node_points
+
+    d3, d4, r2 = map(np.array, zip(*WT_EXAMPLES.values()))
+    rows, rho, z, generic = node_points(d3, d4, r2, generic_node_roots(d3, d4, r2), LineCrossings(d3, d4, r2))
+    for i in range(d3.size):
+        ref = find_nodes(Design(d3=d3[i], d4=d4[i], r2=r2[i]))
+        assert np.allclose([(n.rho, n.z) for n in ref] or np.zeros((0, 2)),
+                           np.stack([rho[rows == i], z[rows == i]], axis=1), rtol=0, atol=1e-12)
+        assert [n.kind == "generic" for n in ref] == list(generic[rows == i])
