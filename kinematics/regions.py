@@ -19,12 +19,21 @@ found by a sweep in rho over the exact curves, not by rastering the IK:
    unbounded outer face. Two gaps of neighbouring slabs are one face where
    their z-intervals on the common boundary rho = const overlap (a turning
    point or a node on the boundary closes an interval to a point, so it links
-   nothing). The faces are the connected components of this graph of gaps.
+   nothing). A piece whose rho-extent is below the slab tolerance (a cusp next
+   to a turning point, e.g. near d4 = r2 / (d3^2 - 1), where the cusp of S1
+   meets the turning point c2 = -1/d3) spans no slab: it is a *wall* on its
+   boundary, and no link passes through it. The faces are the connected
+   components of this graph of gaps (:mod:`kinematics.face_graph`). The z of a
+   piece is solved once per slab boundary, and only on theta2 in [0, pi]: the
+   mirror piece has the same rho and the opposite z.
 3. Crossing a piece changes the number of IK solutions by 2: the fold side
    (the side with two more solutions) is the side of D^2 F (w, w), w the null
    vector of the 2 x 2 Jacobian of (theta2, theta3) -> (rho, z) (second-order
-   Taylor term at a fold). From the outer face (0 solutions) this fixes the
-   count of every face; a contradiction is reported (``consistent`` False).
+   Taylor term at a fold, analytic derivatives). From the outer face (0
+   solutions) this fixes the count of every face; a contradiction, or a face
+   whose count differs from the number of IK solutions at a point inside it
+   (real roots of the IK quartic), is reported (``consistent`` False), and so
+   is a design outside :data:`TREE_CODE_RATIOS`.
 
 Counting convention (checked against the paper's tree codes in
 ``docs/validation.md``): the half cross-section is bounded by the axis rho = 0.
@@ -41,20 +50,23 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from .arrangement import LineCrossings, normalised_lengths
 from .curve_roots import half_circle_roots, theta2_grid
 from .design import Design, require_design
+from .face_graph import face_counts, grouped_searchsorted, ranges
 from .errors import DegenerateDesignError
 from .nodes import generic_node_roots
 
-__all__ = ["TreeCode", "tree_code", "tree_codes"]
+__all__ = ["TREE_CODE_RATIOS", "TreeCode", "tree_code", "tree_codes"]
 
+#: The tree code is reported only where d3/d2, d4/d2 and |r2|/d2 all lie in this range (else it is
+#: unknown, ``consistent`` False): seeded samples log-uniform in [0.005, 20]^3 (10,000 designs) give
+#: the WT table's code on every design, wider boxes do not (the float64 sweep merges features
+#: below ~1e-10 of the reach); docs/validation.md, "Workspace topologies".
+TREE_CODE_RATIOS = (5e-3, 20.0)
 _ILLINOIS_STEPS = 10
 _BISECTION_STEPS = 14
-_FD_STEP = 1e-4
 #: Piece ends with rho below this (relative to the reach) are on the axis, and gap intervals on
 #: a slab boundary overlap when they share more than this length.
 _TOL_SLAB = 1e-10
@@ -80,34 +92,44 @@ def _rho_z(t, d3, d4, r2, sigma):
     return np.hypot(u, v), z
 
 
-def _map(t2, t3, d3, d4, r2):
-    """(rho, z) of joint angles (theta2, theta3), normalised design."""
-    A = d3 + np.cos(t3) * d4
-    return np.hypot(1.0 + np.cos(t2) * A, r2 + np.sin(t3) * d4), -np.sin(t2) * A
+def _rho(t, d3, d4, r2, sigma):
+    """rho alone along branch sigma (the arithmetic of :func:`_curve`, without the derivatives)."""
+    c2 = np.cos(t)
+    a, b = 1.0 + c2 * d3, c2 * r2
+    N = np.sqrt(a * a + b * b)
+    A = d3 + sigma * a / N * d4
+    return np.hypot(1.0 + c2 * A, r2 + sigma * b / N * d4)
 
 
 def _fold_above(t, d3, d4, r2, sigma) -> np.ndarray:
-    """True where the fold side of the curve at theta2 = t is +z (arrays broadcast; the piece is a graph z(rho))."""
-    c2 = np.cos(t)
-    t3 = np.arctan2(sigma * c2 * r2, sigma * (1.0 + c2 * d3))
-    h = _FD_STEP
-    # Jacobian of (theta2, theta3) -> (rho, z) by central differences, then its null vector w
-    r_p2, z_p2 = _map(t + h, t3, d3, d4, r2)
-    r_m2, z_m2 = _map(t - h, t3, d3, d4, r2)
-    r_p3, z_p3 = _map(t, t3 + h, d3, d4, r2)
-    r_m3, z_m3 = _map(t, t3 - h, d3, d4, r2)
-    m00, m01, m10, m11 = r_p2 - r_m2, r_p3 - r_m3, z_p2 - z_m2, z_p3 - z_m3
-    first = np.hypot(m00, m01) >= np.hypot(m10, m11)
-    w2, w3 = np.where(first, -m01, -m11), np.where(first, m00, m10)
-    norm = np.hypot(w2, w3)
-    w2, w3 = w2 / norm, w3 / norm
-    r0, z0 = _map(t, t3, d3, d4, r2)
-    rp, zp = _map(t + h * w2, t3 + h * w3, d3, d4, r2)
-    rm, zm = _map(t - h * w2, t3 - h * w3, d3, d4, r2)
-    D2r, D2z = rp + rm - 2 * r0, zp + zm - 2 * z0
-    # tangent of the image curve: d(rho, z)/d theta2 along the curve
-    (ra, za), (rb, zb) = _rho_z(t + h, d3, d4, r2, sigma), _rho_z(t - h, d3, d4, r2, sigma)
-    Tr, Tz = ra - rb, za - zb
+    """True where the fold side of the curve at theta2 = t is +z (arrays broadcast; the piece is a graph z(rho)).
+
+    Analytic derivatives of F(theta2, theta3) = (rho, z), rho = |(u, v)|,
+    u = d2 + c2 A, v = r2 + s3 d4, z = -s2 A, A = d3 + c3 d4 (normalised, d2 = 1):
+    w is the null vector of the 2 x 2 Jacobian, D2 = D^2 F (w, w) points to the side
+    with two more solutions, T = dF/d theta2 along the curve (d theta3 / d theta2 =
+    d psi / d theta2 = -s2 r2 / (a^2 + b^2)).
+    """
+    c2, s2 = np.cos(t), np.sin(t)
+    a, b = 1.0 + c2 * d3, c2 * r2
+    N2 = a * a + b * b
+    N = np.sqrt(N2)
+    c3, s3 = sigma * a / N, sigma * b / N
+    A = d3 + c3 * d4
+    u, v = 1.0 + c2 * A, r2 + s3 * d4
+    rho = np.hypot(u, v)
+    u2, u3, v3 = -s2 * A, -c2 * s3 * d4, c3 * d4  # first derivatives (v2 = 0)
+    z2, z3 = -c2 * A, s2 * s3 * d4
+    r2_, r3_ = u * u2 / rho, (u * u3 + v * v3) / rho
+    first = np.hypot(r2_, r3_) >= np.hypot(z2, z3)
+    w2, w3 = np.where(first, -r3_, -z3), np.where(first, r2_, z2)
+    du, dv, dz = u2 * w2 + u3 * w3, v3 * w3, z2 * w2 + z3 * w3  # D F (w)
+    ddu = -c2 * A * w2 * w2 + 2.0 * s2 * s3 * d4 * w2 * w3 - c2 * c3 * d4 * w3 * w3  # D^2 u (w, w)
+    ddv = -s3 * d4 * w3 * w3
+    D2z = s2 * A * w2 * w2 + 2.0 * c2 * s3 * d4 * w2 * w3 + s2 * c3 * d4 * w3 * w3
+    D2r = (u * ddu + v * ddv + du * du + dv * dv) / rho - (u * du + v * dv) ** 2 / rho ** 3
+    dpsi = -s2 * r2 / N2
+    Tr, Tz = r2_ + r3_ * dpsi, z2 + z3 * dpsi
     return (Tr * D2z - Tz * D2r > 0) == (Tr > 0)
 
 
@@ -119,7 +141,8 @@ class TreeCode:
     regions2, regions4 : int, faces with 2 and 4 IK solutions
     axis_voids : int, faces with 0 IK solutions that touch the axis (not holes: module docstring)
     faces : int, all faces including the outer one
-    consistent : bool, the IK counts of the faces are consistent (else the counts are unreliable)
+    consistent : bool, the IK counts of the faces are consistent, agree with the inverse kinematics at a
+        point of each face, and the design is inside TREE_CODE_RATIOS (else the counts are unreliable)
     """
 
     holes: int
@@ -134,52 +157,62 @@ class TreeCode:
         return (self.holes, self.regions2, self.regions4) if self.consistent else None
 
 
-def _breakpoint_lists(d3, d4, r2, samples):
-    """Per design and branch, the sorted breakpoints over [-pi, pi]: {sigma: list of ndarrays}."""
+def _pieces(d3, d4, r2, grid, node_roots, lines):
+    """The pieces of every design: (design, sigma, lo_t, hi_t, canonical piece, z sign), each
+    ndarray (p,), sorted by (design, sigma, lo_t); the canonical piece is an index into them.
+
+    Breakpoints (module docstring, step 1) on theta2 in [0, pi]; the curves are even in theta2
+    with z odd, so the piece [-hi, -lo] is the mirror of [lo, hi] (same rho, z negated): its
+    canonical piece is [lo, hi] and its z sign -1.
+    """
     n = d3.size
-    grid = theta2_grid(d3, r2, samples)
-    nodes = generic_node_roots(d3, d4, r2, samples)  # both configurations of a node are zeros
-    lines = LineCrossings(d3, d4, r2)
-    out = {}
-    for sigma in (-1, 1):
-        def drho2(rows, t, sigma=float(sigma)):
-            u, v, _, du, dv = _curve(t, d3[rows], d4[rows], r2[rows], sigma)
+    rows, ts = [np.repeat(np.arange(2 * n), 2)], [np.tile([0.0, np.pi], 2 * n)]
+    for k, sigma in enumerate((-1, 1)):
+        def drho2(r, t, sigma=float(sigma)):
+            u, v, _, du, dv = _curve(t, d3[r], d4[r], r2[r], sigma)
             return u * du + v * dv
 
         crit_rows, crit = half_circle_roots(drho2, grid)
-        node_rows, node_t, _ = nodes[sigma]
+        node_rows, node_t, _ = node_roots[sigma]
         lr, lj = np.nonzero(lines.crosses & (lines.sigma == sigma))
-        rows = np.concatenate([crit_rows, node_rows, lr])
-        ts = np.concatenate([crit, node_t, lines.theta2[lr, lj]])
-        order = np.argsort(rows, kind="stable")
-        rows, ts = rows[order], ts[order]
-        cuts = np.searchsorted(rows, np.arange(n + 1))
-        out[sigma] = [np.unique(np.concatenate([[-np.pi, 0.0, np.pi], ts[a:b], -ts[a:b]]))
-                      for a, b in zip(cuts[:-1], cuts[1:])]
-    return out
+        rows += [2 * crit_rows + k, 2 * node_rows + k, 2 * lr + k]  # group: 2 design + branch
+        ts += [crit, node_t, lines.theta2[lr, lj]]
+    g, t = np.concatenate(rows), np.concatenate(ts)
+    o = np.lexsort((t, g))
+    g, t = g[o], t[o]
+    new = np.concatenate([[True], (g[1:] != g[:-1]) | (t[1:] != t[:-1])])  # np.unique per group
+    g, t = g[new], t[new]
+    keep = (g[1:] == g[:-1]) & (t[1:] - t[:-1] > 1e-12)
+    pg, lo, hi = g[:-1][keep], t[:-1][keep], t[1:][keep]
+    k = pg.size
+    des = np.concatenate([pg // 2, pg // 2])
+    sig = np.concatenate([np.where(pg % 2 == 1, 1.0, -1.0)] * 2)
+    lo_t, hi_t = np.concatenate([lo, -hi]), np.concatenate([hi, -lo])
+    zsign = np.concatenate([np.ones(k), -np.ones(k)])
+    o = np.lexsort((lo_t, sig, des))
+    position = np.empty(2 * k, dtype=int)
+    position[o] = np.arange(2 * k)
+    canon = position[np.concatenate([np.arange(k), np.arange(k)])[o]]
+    return des[o], sig[o], lo_t[o], hi_t[o], canon, zsign[o]
 
 
 def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     """Tree codes of normalised designs (1-D arrays, d2 = 1, r2 != 0), one :class:`TreeCode` each.
 
-    The root finding (nodes, rho-extremal points), the evaluations of z and the face
-    graph (connected components) run vectorised over the whole batch; only the
-    planning of each design's slabs loops over designs.
+    Everything (root finding of the nodes and of the rho-extremal points, the slabs,
+    the evaluations of z, the face graph) runs vectorised over the whole batch.
     """
     d3, d4, r2 = normalised_lengths(1.0, d3, d4, r2)
+    grid = theta2_grid(d3, r2, samples)
+    return tree_codes_from_roots(d3, d4, r2, grid, generic_node_roots(d3, d4, r2, grid=grid),
+                                 LineCrossings(d3, d4, r2))
+
+
+def tree_codes_from_roots(d3, d4, r2, grid, node_roots, lines) -> list[TreeCode]:
+    """:func:`tree_codes` of normalised, validated designs whose node roots
+    (:func:`kinematics.nodes.generic_node_roots` on ``grid``) and line crossings are known."""
     n = d3.size
-    bps = _breakpoint_lists(d3, d4, r2, samples)
-    # pieces of every design: [lo_t, hi_t] on branch sig
-    lo_t, hi_t, sig, des = [], [], [], []
-    for i in range(n):
-        for sigma in (-1, 1):
-            bp = bps[sigma][i]
-            keep = np.diff(bp) > 1e-12
-            lo_t.append(bp[:-1][keep])
-            hi_t.append(bp[1:][keep])
-            sig.append(np.full(int(keep.sum()), float(sigma)))
-            des.append(np.full(int(keep.sum()), i))
-    lo_t, hi_t, sig, des = (np.concatenate(x) for x in (lo_t, hi_t, sig, des))
+    des, sig, lo_t, hi_t, canon, zsign = _pieces(d3, d4, r2, grid, node_roots, lines)
     D3, D4, R2 = d3[des], d4[des], r2[des]
     r_lo, z_lo = _rho_z(lo_t, D3, D4, R2, sig)
     r_hi, z_hi = _rho_z(hi_t, D3, D4, R2, sig)
@@ -189,116 +222,76 @@ def tree_codes(d3, d4, r2, samples: int = 128) -> list[TreeCode]:
     r_hi = np.where(r_hi <= _TOL_SLAB * reach, 0.0, r_hi)
     rmin, rmax = np.minimum(r_lo, r_hi), np.maximum(r_lo, r_hi)
     step = np.where(_fold_above(0.5 * (lo_t + hi_t), D3, D4, R2, sig), 2, -2)
-    cuts = np.searchsorted(des, np.arange(n + 1))
-    # slabs of every design and the (slab, piece) pairs
-    plans, pair_piece, pair_mid, pair_a, pair_b = [], [], [], [], []
-    for i in range(n):
-        p0, p1 = cuts[i], cuts[i + 1]
-        tol = _TOL_SLAB * float(max(rmax[p0:p1].max(), 1.0))
-        events = np.unique(np.concatenate([[0.0], rmin[p0:p1], rmax[p0:p1]]))
-        events = events[np.concatenate([[True], np.diff(events) > tol])]  # one event for values within tol
-        a, b = events[:-1], events[1:]
-        mids = 0.5 * (a + b)
-        si, pj = np.nonzero((rmin[None, p0:p1] < mids[:, None]) & (rmax[None, p0:p1] > mids[:, None]))
-        plans.append((si, pj + p0, a, b, tol, mids.size))
-        pair_piece.append(pj + p0)
-        pair_mid.append(mids[si])
-        pair_a.append(a[si])
-        pair_b.append(b[si])
-    pp = np.concatenate(pair_piece)
-    up = r_hi[pp] > r_lo[pp]
-    args = (lo_t[pp], hi_t[pp], up, D3[pp], D4[pp], R2[pp], sig[pp])
-    z_mid, z_a, z_b = (_z_at(np.concatenate(t), *args) for t in (pair_mid, pair_a, pair_b))
-    ta, tb = np.concatenate(pair_a), np.concatenate(pair_b)
-    # at a piece's own end use its exact end point (bisection is only sqrt(eps) accurate at a turn)
-    tol_all = np.concatenate([np.full(len(x), plan[4]) for x, plan in zip(pair_piece, plans)])
-    for zz, target in ((z_a, ta), (z_b, tb)):
-        zz[:] = np.where(np.abs(r_lo[pp] - target) <= tol_all, z_lo[pp],
-                         np.where(np.abs(r_hi[pp] - target) <= tol_all, z_hi[pp], zz))
-    n_slabs = np.array([plan[5] for plan in plans])
-    slab_first = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
-    pair_design = np.repeat(np.arange(n), [len(x) for x in pair_piece])
-    si_glob = slab_first[pair_design] + np.concatenate([plan[0] for plan in plans])
-    tol_design = np.array([plan[4] for plan in plans])
-    return _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design)
-
-
-def _faces(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design) -> list[TreeCode]:
-    """Faces of every design from its slabs (module docstring, steps 2 and 3), vectorised.
-
-    Graph nodes: the gaps of every slab (a slab with k pieces has k + 1 gaps, the
-    first and last on the outer face) and one outer node per design; edges: outer
-    gaps to the outer node, and gaps of consecutive slabs whose z-intervals on
-    their common boundary overlap by more than tol. Faces are the connected
-    components; the IK counts propagate from the outer face through the pieces.
-    """
-    G = int(n_slabs.sum())
-    slab_design = np.repeat(np.arange(n), n_slabs)
-    order = np.lexsort((z_mid, si_glob))
-    sg, pc, za, zb = si_glob[order], pp[order], z_a[order], z_b[order]
-    cnt = np.bincount(sg, minlength=G)
-    gap_base = np.concatenate([[0], np.cumsum(cnt + 1)[:-1]])
-    total = int((cnt + 1).sum())
-    rank = np.arange(sg.size) - np.searchsorted(sg, sg)
-    outer_node = total + slab_design
-    rows = [gap_base, gap_base + cnt]
-    cols = [outer_node, outer_node]
-    # overlaps across the boundary between slab g and g + 1 of one design
-    inner = np.zeros(G, dtype=bool)
-    inner[:-1] = slab_design[:-1] == slab_design[1:]
-    take_r, take_l = inner[sg], np.concatenate([[False], inner])[sg]
-    B = np.concatenate([sg[take_r], sg[take_l] - 1])
-    V = np.concatenate([zb[take_r], za[take_l]])
-    is_r = np.concatenate([np.ones(np.count_nonzero(take_r), int), np.zeros(np.count_nonzero(take_l), int)])
-    o = np.lexsort((V, B))
-    B, V, is_r = B[o], V[o], is_r[o]
-    if B.size:
-        first = np.searchsorted(B, B)
-        cum_r = np.cumsum(is_r)
-        cum_l = np.cumsum(1 - is_r)
-        cum_r = cum_r - (cum_r[first] - is_r[first])
-        cum_l = cum_l - (cum_l[first] - (1 - is_r[first]))
-        ok = (B[1:] == B[:-1]) & (V[1:] - V[:-1] > tol_design[slab_design[B[:-1]]])
-        e = np.flatnonzero(ok)
-        rows.append(gap_base[B[e]] + cum_r[e])
-        cols.append(gap_base[B[e] + 1] + cum_l[e])
-    r, c = np.concatenate(rows), np.concatenate(cols)
-    N = total + n
-    _, lab = connected_components(coo_matrix((np.ones(r.size), (r, c)), shape=(N, N)), directed=False)
-    # IK counts: count(gap above piece) - count(gap below) = +-2 from the fold side
-    A, Bc, delta = lab[gap_base[sg] + rank + 1], lab[gap_base[sg] + rank], step[pc].astype(float)
-    count = np.full(lab.max() + 1, np.nan)
-    count[lab[total:]] = 0.0
-    for _ in range(4 * int(cnt.max(initial=0)) + 4):
-        ka, kb = ~np.isnan(count[A]), ~np.isnan(count[Bc])
-        set_a, set_b = kb & ~ka, ka & ~kb
-        if not (set_a.any() or set_b.any()):
-            break
-        count[A[set_a]] = count[Bc[set_a]] + delta[set_a]
-        count[Bc[set_b]] = count[A[set_b]] - delta[set_b]
-    bad = np.zeros(n, dtype=bool)
-    bad[slab_design[sg[~(count[A] - count[Bc] == delta)]]] = True
-    node_design = np.concatenate([np.repeat(slab_design, cnt + 1), np.arange(n)])
-    comp_design = np.zeros(count.size, dtype=int)
-    comp_design[lab] = node_design
-    is_outer = np.zeros(count.size, dtype=bool)
-    is_outer[lab[total:]] = True
-    at_axis = np.zeros(count.size, dtype=bool)
-    first_slab = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
-    axis_gaps = np.concatenate([gap_base[g] + np.arange(cnt[g] + 1) for g in first_slab[n_slabs > 0]] or [[0]])
-    at_axis[lab[axis_gaps.astype(int)]] = n_slabs.sum() > 0
-    bad[comp_design[np.isnan(count) | ~np.isin(count, (0.0, 2.0, 4.0))]] = True
-    faces = np.bincount(comp_design, minlength=n)
-    inner_face = ~is_outer
-
-    def tally(mask):
-        return np.bincount(comp_design[mask], minlength=n)
-
-    holes = tally(inner_face & (count == 0) & ~at_axis)
-    voids = tally(inner_face & (count == 0) & at_axis)
-    reg2, reg4 = tally(inner_face & (count == 2)), tally(inner_face & (count == 4))
+    # slab boundaries of every design: 0 and the rho of every piece end, values within tol as one
+    pmax = np.full(n, -np.inf)
+    np.maximum.at(pmax, des, rmax)
+    tol_design = _TOL_SLAB * np.maximum(pmax, 1.0)
+    ev_d = np.concatenate([np.arange(n), des, des])
+    ev_v = np.concatenate([np.zeros(n), rmin, rmax])
+    o = np.lexsort((ev_v, ev_d))
+    ev_d, ev_v = ev_d[o], ev_v[o]
+    start = np.concatenate([[True], ev_d[1:] != ev_d[:-1]])
+    uniq = start | np.concatenate([[False], ev_v[1:] != ev_v[:-1]])
+    ev_d, ev_v, start = ev_d[uniq], ev_v[uniq], start[uniq]
+    gap = np.concatenate([[np.inf], np.diff(ev_v)])
+    kept = start | (gap > tol_design[ev_d])
+    ev_d, ev_v = ev_d[kept], ev_v[kept]
+    inner = ev_d[1:] == ev_d[:-1]
+    slab_a, slab_b, slab_d = ev_v[:-1][inner], ev_v[1:][inner], ev_d[:-1][inner]
+    slab_ev = np.flatnonzero(inner)  # event index of each slab's left boundary (right: + 1)
+    mids = 0.5 * (slab_a + slab_b)
+    n_slabs = np.bincount(slab_d, minlength=n)
+    # (slab, piece) pairs: the pieces spanning each slab (rmin < mid < rmax)
+    s0 = grouped_searchsorted(slab_d, mids, des, rmin, "right")
+    s1 = grouped_searchsorted(slab_d, mids, des, rmax, "left")
+    pp = np.repeat(np.arange(des.size), np.maximum(s1 - s0, 0))
+    si = ranges(s0, s1 - s0)
+    o = np.lexsort((pp, si))
+    pp, si = pp[o], si[o]
+    pieces = (lo_t, hi_t, r_hi > r_lo, D3, D4, R2, sig)
+    z_mid = _z_values(canon[pp], si, mids[si], zsign[pp], pieces)
+    # the boundary event of each piece end (the merged event at or below its rho)
+    w_lo = grouped_searchsorted(ev_d, ev_v, des, r_lo, "right") - 1
+    w_hi = grouped_searchsorted(ev_d, ev_v, des, r_hi, "right") - 1
+    lo_ev, hi_ev = w_lo[pp], w_hi[pp]
+    z_ab = []
+    for e in (slab_ev[si], slab_ev[si] + 1):
+        target = ev_v[e]
+        # at a piece's own end use its exact end point (bisection is only sqrt(eps) accurate at a turn)
+        at_lo, at_hi = e == lo_ev, e == hi_ev
+        z = np.where(at_lo, z_lo[pp], z_hi[pp])
+        need = ~(at_lo | at_hi)
+        z[need] = _z_values(canon[pp][need], e[need], target[need], zsign[pp][need], pieces)
+        z_ab.append(z)
+    # walls: pieces whose two ends fall on one boundary event
+    wall = np.flatnonzero(w_lo == w_hi)
+    slab_of_left_event = np.full(ev_v.size + 1, -1)
+    slab_of_left_event[slab_ev] = np.arange(slab_ev.size)
+    wall_b = slab_of_left_event[w_lo[wall] - 1]  # the slab left of the event (-1: none)
+    wall_b = np.where(w_lo[wall] > 0, wall_b, -1)
+    wz = (np.minimum(z_lo[wall], z_hi[wall]), np.maximum(z_lo[wall], z_hi[wall]))
+    slabs = (slab_a, slab_b, d3[slab_d], d4[slab_d], r2[slab_d])
+    holes, reg2, reg4, voids, faces, bad = face_counts(n, n_slabs, si, pp, z_mid, z_ab[0], z_ab[1], step,
+                                                       tol_design, wall_b, wz, slabs)
+    lo, hi = TREE_CODE_RATIOS
+    bad = bad | ~np.all([(x >= lo) & (x <= hi) for x in (d3, d4, np.abs(r2))], axis=0)
     return [TreeCode(holes=int(holes[i]), regions2=int(reg2[i]), regions4=int(reg4[i]), axis_voids=int(voids[i]),
                      faces=int(faces[i]), consistent=not bad[i]) for i in range(n)]
+
+
+def _z_values(piece, where, target, zsign, pieces):
+    """zsign * z of the canonical pieces ``piece`` at rho = target; ``where`` (int) names the
+    target (a slab or a slab boundary), so each (piece, where) pair is solved once.
+
+    pieces : (lo_t, hi_t, up, d3, d4, r2, sigma) of all pieces (arrays over pieces).
+    """
+    if piece.size == 0:
+        return np.zeros(0)
+    key = piece.astype(np.int64) * (int(where.max()) + 1) + where
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    p = piece[first]
+    z = _z_at(target[first], *(x[p] for x in pieces))
+    return zsign * z[inverse.ravel()]
 
 
 def tree_code(design: Design, samples: int = 256) -> TreeCode:
@@ -317,14 +310,15 @@ def _z_at(target, tl, th, up, d3, d4, r2, sig):
     steps, which shrink it even where rho is nearly flat (next to a turning end).
     """
     tl, th = tl.copy(), th.copy()
-    fl = (_rho_z(tl, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)  # <= 0
-    fh = (_rho_z(th, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)  # >= 0
+    orient = np.where(up, 1.0, -1.0)
+    fl = (_rho(tl, d3, d4, r2, sig) - target) * orient  # <= 0
+    fh = (_rho(th, d3, d4, r2, sig) - target) * orient  # >= 0
     side = np.zeros(tl.shape, dtype=int)
     for _ in range(_ILLINOIS_STEPS):
         with np.errstate(invalid="ignore", divide="ignore"):
             tm = np.where(fh - fl > 0, th - fh * (th - tl) / (fh - fl), 0.5 * (tl + th))
         tm = np.clip(tm, np.minimum(tl, th), np.maximum(tl, th))
-        fm = (_rho_z(tm, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)
+        fm = (_rho(tm, d3, d4, r2, sig) - target) * orient
         low = fm <= 0
         fh = np.where(low & (side == -1), 0.5 * fh, fh)  # Illinois: halve the end kept twice
         fl = np.where(~low & (side == 1), 0.5 * fl, fl)
@@ -333,6 +327,6 @@ def _z_at(target, tl, th, up, d3, d4, r2, sig):
         side = np.where(low, -1, 1)
     for _ in range(_BISECTION_STEPS):
         tm = 0.5 * (tl + th)
-        low = ((_rho_z(tm, d3, d4, r2, sig)[0] - target) * np.where(up, 1.0, -1.0)) <= 0
+        low = ((_rho(tm, d3, d4, r2, sig) - target) * orient) <= 0
         tl, th = np.where(low, tm, tl), np.where(low, th, tm)
     return _rho_z(0.5 * (tl + th), d3, d4, r2, sig)[1]

@@ -18,9 +18,8 @@ beta cos + gamma sin; the two other IK solutions are real iff 1 - alpha^2 / (bet
 gamma^2) > 0, so a point with four IK solutions exists iff this margin is positive
 somewhere along the boundary (or there is a cusp).
 
-Nodes (crossings of the boundary images) are not counted here yet: a crossing count on
-the sampled polylines was tried and found unreliable (spurious crossings off the mirror
-symmetry of the orthogonal family), see the report of the chains branch.
+Nodes (crossings of the boundary images) are the margin's sign changes polished by
+Newton's method on the node system (kinematics.chains.nodes).
 """
 
 from __future__ import annotations
@@ -30,7 +29,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .forward import as_mdh, chain_forward
+from .aspects import count_aspects
+from .boundary import det_coefficients, det_value, ik_maps, kappa_gradient, shoulder_parameters
 from .inverse import require_generic_shoulder
+from .nodes import ChainNode, find_nodes
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates, trig2
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
 
@@ -40,8 +42,7 @@ __all__ = ["ChainCusp", "ChainAnalysis", "analyse_chain", "TOL_MARGIN"]
 TOL_MARGIN = 1e-9
 #: A component whose image spans less than this times the length scale is a point.
 TOL_POINT_IMAGE = 1e-9
-_NEWTON_STEPS = 8
-_FD_STEP = 1e-7
+_NEWTON_STEPS = 12
 #: |grad det(J)| below this times length scale^3: a crossing of singular components (not a cusp).
 _TOL_GRADIENT = 1e-6
 #: A sign change of kappa where |grad det(J)| is below this times its median along the component is a crossing.
@@ -64,7 +65,8 @@ class ChainAnalysis:
     components : the singular components (kinematics.chains.singular)
     boundary : (rho, z) images of the components, arrays (m, 2), same order
     point_image : per component, True if its image is a single point
-    cusps : every cusp found; max_iks : 2 or 4
+    cusps : every cusp found; nodes : every node found (kinematics.chains.nodes); max_iks : 2 or 4
+    aspects : the exact number of aspects (kinematics.chains.aspects)
     cuspidal : a cusp exists (numeric verdict); generic : the singular set is a smooth curve
     """
 
@@ -72,6 +74,8 @@ class ChainAnalysis:
     boundary: list[np.ndarray]
     point_image: list[bool]
     cusps: list[ChainCusp]
+    nodes: list[ChainNode]
+    aspects: int
     max_iks: int
     cuspidal: bool
     generic: bool
@@ -101,19 +105,21 @@ def _margin(coef: np.ndarray, theta0: np.ndarray) -> np.ndarray:
     return 1.0 - alpha**2 / (beta**2 + gamma**2)
 
 
-def _refine_cusps(kappa: _Kappa, det, q2: np.ndarray, q3: np.ndarray):
-    """Newton steps on (det, kappa) = 0 with a finite-difference Jacobian, vectorised over cusps."""
+def _refine_cusps(c, q2: np.ndarray, q3: np.ndarray):
+    """Newton's method on (det(J), kappa) = 0 with the exact Jacobian (kinematics.chains.boundary), over cusps."""
+    p, off = shoulder_parameters(c)
+    p = p.take(np.zeros(q2.size, dtype=int))
+    D, M = det_coefficients(p), ik_maps(p)
+    t2, t3 = q2 + off[0], q3 + off[1]
     for _ in range(_NEWTON_STEPS):
-        F = np.stack([det(q2, q3), kappa(q2, q3)], axis=-1)
-        J = np.empty(q2.shape + (2, 2))
-        J[..., 0, 0], J[..., 0, 1] = det(q2, q3, d2=1), det(q2, q3, d3=1)
-        h = _FD_STEP
-        J[..., 1, 0] = (kappa(q2 + h, q3) - kappa(q2 - h, q3)) / (2 * h)
-        J[..., 1, 1] = (kappa(q2, q3 + h) - kappa(q2, q3 - h)) / (2 * h)
-        step = np.linalg.solve(J, F[..., None])[..., 0]
-        step = np.clip(step, -0.05, 0.05)
-        q2, q3 = q2 - step[..., 0], q3 - step[..., 1]
-    return q2, q3
+        k, k2, k3 = kappa_gradient(p, M, t2, t3)
+        F = np.stack([det_value(D, t2, t3), k], axis=-1)
+        J = np.empty(t2.shape + (2, 2))
+        J[..., 0, 0], J[..., 0, 1] = det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1)
+        J[..., 1, 0], J[..., 1, 1] = k2, k3
+        step = np.clip(np.linalg.solve(J, F[..., None])[..., 0], -0.05, 0.05)
+        t2, t3 = t2 - step[..., 0], t3 - step[..., 1]
+    return t2 - off[0], t3 - off[1]
 
 
 def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysis:
@@ -159,7 +165,7 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
             w = k[idx] / (k[idx] - k[nxt])
             d2 = np.angle(np.exp(1j * (q2[nxt] - q2[idx])))
             d3 = np.angle(np.exp(1j * (q3[nxt] - q3[idx])))
-            c2, c3 = _refine_cusps(kappa, P, q2[idx] + w * d2, q3[idx] + w * d3)
+            c2, c3 = _refine_cusps(c, q2[idx] + w * d2, q3[idx] + w * d3)
             grad_c = np.hypot(P(c2, c3, d2=1), P(c2, c3, d3=1))
             crossing = grad_c <= _TOL_CROSSING * np.median(grad)
             smooth &= not bool(np.any(crossing))
@@ -169,4 +175,5 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
                 cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])),
                                        z=float(gc[2])))
     return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=cusps,
+                         nodes=find_nodes(c, components, point_image), aspects=count_aspects(c, components=components),
  max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth)
