@@ -54,7 +54,7 @@ def summary(c: Classification) -> str:
 def _with_topology(records: list[dict], lengths: np.ndarray) -> list[dict]:
     """Each classified record with its topology fields (rows that were not classified keep their error)."""
     rows = [i for i, r in enumerate(records) if "error" not in r]
-    for i, topo in zip(rows, topology_rows([tuple(lengths[i]) for i in rows])):
+    for i, topo in zip(rows, topology_rows(lengths[rows])):
         records[i] = topo if "error" in topo else merge(records[i], topo)
     return records
 

@@ -2,17 +2,19 @@
 
 :func:`kinematics.topology.topology` gives ``{"numeric": {...}, "analytic": {...}}``
 (nodes, node points, exact aspects, tree code, the numeric and analytic labels and the
-node transition surfaces in the design's unit); :func:`merge` adds those fields to the
+node transition surfaces in the design's unit) for one design, and
+:func:`kinematics.topology.topology_records` the same records for a batch, vectorised
+(so the single design and the batch come from different code paths); :func:`merge` adds those fields to the
 ``numeric`` and ``analytic`` objects of the classification record (issue 10, item 5),
 :func:`summary` is the text line of the readable output.
 """
 
 from __future__ import annotations
 
-from kinematics import CuspidalError, Design
-from kinematics.topology import topology
+import numpy as np
 
-from .batch import one_line
+from kinematics import Design
+from kinematics.topology import topology, topology_records
 
 __all__ = ["merge", "topology_record", "topology_rows", "summary"]
 
@@ -29,15 +31,10 @@ def topology_record(design: Design) -> dict:
     return topology(design).as_dict()
 
 
-def topology_rows(lengths: list[tuple[float, float, float, float]]) -> list[dict]:
-    """The topology record of each (d2, d3, d4, r2), in order, or ``{"error": ...}`` for that row alone."""
-    out = []
-    for d2, d3, d4, r2 in lengths:
-        try:
-            out.append(topology_record(Design(d2=d2, d3=d3, d4=d4, r2=r2)))
-        except (CuspidalError, ValueError, ArithmeticError) as exc:
-            out.append({"error": one_line(exc)})
-    return out
+def topology_rows(lengths: np.ndarray) -> list[dict]:
+    """The topology record of each row (d2, d3, d4, r2) of ``lengths`` (shape (n, 4)), in order, vectorised
+    (:func:`kinematics.topology.topology_records`), or ``{"error": ...}`` for that row alone."""
+    return topology_records(*np.asarray(lengths, dtype=float).reshape(-1, 4).T) if len(lengths) else []
 
 
 def _value(v: object) -> str:
