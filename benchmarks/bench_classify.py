@@ -2,6 +2,7 @@
 
     python benchmarks/bench_classify.py [--n 200000] [--repeat 5] [--seed 0]   # classify_batch
     python benchmarks/bench_classify.py --cli [--n 20000] [--repeat 3]         # cuspidal classify --csv
+    python benchmarks/bench_classify.py --cli --topology [--n 5000]            # ... --csv --json --topology
 
 Designs are drawn over the sweep ranges (d3 in (0.05, 5), d4 in (0.05, 6),
 r2 in [0, 3], random d2, all in units of d2).
@@ -15,6 +16,10 @@ subprocess, ``cuspidal classify --csv FILE --json > /dev/null`` (interpreter sta
 imports, reading, classification, JSON), and reports it beside the library
 function that the command calls for its records, ``classify_records`` (with cusp
 points), and the command's fixed start-up cost (the same command on one design).
+With ``--topology`` the command is ``cuspidal classify --csv FILE --json --topology``
+(issue 10, item 8: at least 500 designs/s) and the library line times
+``classify_records`` plus ``topology_records``; the untimed check also requires a
+numeric topology field in every record.
 """
 
 from __future__ import annotations
@@ -65,30 +70,32 @@ def library(args: argparse.Namespace) -> int:
     return 0 if np.all(b.agree[off]) else 1
 
 
-def _command(csv: Path) -> list[str]:
-    return [sys.executable, "-m", "cuspidal.cli", "classify", "--csv", str(csv), "--json"]
+def _command(csv: Path, topology: bool) -> list[str]:
+    return [sys.executable, "-m", "cuspidal.cli", "classify", "--csv", str(csv), "--json"] + (
+        ["--topology"] if topology else [])
 
 
-def _check_command(csv: Path, expected_lines: int) -> None:
-    """One untimed run: status 0 and one JSON object with a numeric verdict per design."""
-    proc = subprocess.run(_command(csv), capture_output=True, check=False)
+def _check_command(csv: Path, expected_lines: int, topology: bool) -> None:
+    """One untimed run: status 0 and one JSON object with a numeric verdict (and topology) per design."""
+    proc = subprocess.run(_command(csv, topology), capture_output=True, check=False)
     lines = proc.stdout.splitlines()
     if proc.returncode != 0 or len(lines) != expected_lines:
         sys.stderr.write(proc.stderr.decode(errors="replace"))
         raise SystemExit(f"command failed (status {proc.returncode}, {len(lines)} of {expected_lines} lines)")
-    bad = [i for i, line in enumerate(lines) if "numeric" not in json.loads(line)]
+    records = [json.loads(line) for line in lines]
+    bad = [i for i, r in enumerate(records) if "numeric" not in r or (topology and "topology" not in r["numeric"])]
     if bad:
         raise SystemExit(f"{len(bad)} rows without a classification, the first: row {bad[0] + 1}")
 
 
-def _time_command(csv: Path) -> tuple[float, float]:
-    """(wall, CPU) seconds of ``cuspidal classify --csv csv --json > /dev/null``.
+def _time_command(csv: Path, topology: bool) -> tuple[float, float]:
+    """(wall, CPU) seconds of ``cuspidal classify --csv csv --json [--topology] > /dev/null``.
 
     The CPU time (user + system, all threads) says less about other processes' load than the wall time.
     """
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    proc = subprocess.run(_command(csv), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, check=False)
+    proc = subprocess.run(_command(csv, topology), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, check=False)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
@@ -98,6 +105,11 @@ def _time_command(csv: Path) -> tuple[float, float]:
 
 def command(args: argparse.Namespace) -> int:
     from kinematics.classification import classify_records
+    from kinematics.topology import topology_records
+
+    def records(*lengths):
+        out = classify_records(*lengths)
+        return out + topology_records(*lengths) if args.topology else out
 
     n = args.n
     d2, d3, d4, r2 = random_designs(n, args.seed)
@@ -109,24 +121,26 @@ def command(args: argparse.Namespace) -> int:
             f.writelines(f"{a!r},{b!r},{c!r},{d!r}\n" for a, b, c, d in zip(*(x.tolist() for x in (d2, d3, d4, r2))))
         one.write_text("d2,d3,d4,r2\n1,2,1.5,1\n")
         print(f"cpus: {os.cpu_count()}  designs: {n}  load average before: {os.getloadavg()[0]:.2f}")
-        _check_command(csv, n)
-        start = statistics.median(_time_command(one)[0] for _ in range(args.repeat))
-        runs = [_time_command(csv) for _ in range(args.repeat)]
+        _check_command(csv, n, args.topology)
+        start = statistics.median(_time_command(one, args.topology)[0] for _ in range(args.repeat))
+        runs = [_time_command(csv, args.topology) for _ in range(args.repeat)]
     wall = statistics.median(w for w, _ in runs)
     cpu = statistics.median(c for _, c in runs)
-    print(f"command  cuspidal classify --csv FILE --json > /dev/null: median {wall:.3f} s  ->  "
+    flag = " --topology" if args.topology else ""
+    print(f"command  cuspidal classify --csv FILE --json{flag} > /dev/null: median {wall:.3f} s  ->  "
           f"{n / wall:,.0f} designs/s end to end (runs: {', '.join(f'{w:.2f}' for w, _ in runs)} s; "
           f"{cpu:.2f} CPU-s; start-up, one design: {start:.2f} s)")
-    classify_records(d2[:100], d3[:100], d4[:100], r2[:100])  # warm-up
+    records(d2[:100], d3[:100], d4[:100], r2[:100])  # warm-up
     times, cpus = [], []
     for _ in range(args.repeat):
         t0, c0 = time.perf_counter(), time.process_time()
-        records = classify_records(d2, d3, d4, r2)
+        out = records(d2, d3, d4, r2)
         times.append(time.perf_counter() - t0)
         cpus.append(time.process_time() - c0)
     t = statistics.median(times)
-    bad = sum("error" in r for r in records)
-    print(f"library  classify_records (records with cusp points, no JSON): median {t:.3f} s  ->  "
+    bad = sum("error" in r for r in out)
+    what = "classify_records + topology_records" if args.topology else "classify_records"
+    print(f"library  {what} (records with cusp points, no JSON): median {t:.3f} s  ->  "
           f"{n / t:,.0f} designs/s  ({statistics.median(cpus):.2f} CPU-s; {bad} error records)")
     return 0
 
@@ -135,12 +149,16 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cli", action="store_true", help="time the command `cuspidal classify --csv` (and the "
                                                        "library function it calls)")
-    ap.add_argument("--n", type=int, default=None, help="designs per run (default 200,000; 20,000 with --cli)")
+    ap.add_argument("--topology", action="store_true", help="with --cli: the command with --topology")
+    ap.add_argument("--n", type=int, default=None,
+                    help="designs per run (default 200,000; 20,000 with --cli; 5,000 with --cli --topology)")
     ap.add_argument("--repeat", type=int, default=None, help="timed runs, median reported (default 5; 3 with --cli)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--samples", type=int, default=DEFAULT_SAMPLES, help="samples per curve (library mode)")
     args = ap.parse_args(argv)
-    args.n = args.n or (20_000 if args.cli else 200_000)
+    if args.topology and not args.cli:
+        ap.error("--topology goes with --cli")
+    args.n = args.n or ((5_000 if args.topology else 20_000) if args.cli else 200_000)
     args.repeat = args.repeat or (3 if args.cli else 5)
     return command(args) if args.cli else library(args)
 
