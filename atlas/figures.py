@@ -35,7 +35,7 @@ from .verdicts import CUSPIDAL, INCONCLUSIVE, NONCUSPIDAL, contradicts
 
 __all__ = ["DOMAIN_COLORS", "DOMAIN_NAMES", "SURFACE_STYLES", "Section", "section_of", "label_positions",
            "draw_figure7", "figure7_figure", "figure7", "slices_figure", "slice_indices", "save_png",
-           "one_panel_figure", "slices_grid"]
+           "one_panel_figure", "slices_grid", "finish_section_axes"]
 
 #: RGB (0..255) of numeric domain 0 (unclassified) and 1..5.
 DOMAIN_COLORS = np.array([
@@ -179,16 +179,22 @@ def draw_figure7(ax, section: Section, *, legend: bool = True, title: str | None
                                edgecolors="#e31a1c" if wrong else "black", linewidths=2.2 if wrong else 1.1,
                                zorder=6, label=f"oracle: {v}" + (" (contradicts (7))" if wrong else "")
                                + f" ({int(m.sum())})")
+    finish_section_axes(ax, section, extent, title,
+                        [Patch(facecolor=DOMAIN_COLORS[k] / 255.0, edgecolor="#555555", label=DOMAIN_NAMES[k])
+                         for k in sorted(int(k) for k in np.unique(dom))] if legend else None)
+
+
+def finish_section_axes(ax, section: Section, extent, title: str | None, patches: list | None) -> None:
+    """Limits ``extent`` (d3 lo, hi, d4 lo, hi), axis labels and title of a section panel; with ``patches``
+    (colour patches of the classes drawn) the legend of the plotted labels and patches, right of the axes."""
     ax.set_xlim(extent[0], extent[1])
     ax.set_ylim(extent[2], extent[3])
     ax.set_xlabel("$d_3$" + ("" if section.d2 == 1 else f"  ($d_2$ = {section.d2:g})"))
     ax.set_ylabel("$d_4$")
     ax.set_title(title if title is not None else f"$r_2$ = {section.r2:.4g}")
-    if legend:
+    if patches is not None:
         handles, _ = ax.get_legend_handles_labels()
-        handles += [Patch(facecolor=DOMAIN_COLORS[k] / 255.0, edgecolor="#555555", label=DOMAIN_NAMES[k])
-                    for k in sorted(int(k) for k in np.unique(dom))]
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+        ax.legend(handles=handles + patches, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
 
 
 def one_panel_figure(draw, section: Section, title: str, figsize, dpi: int) -> Figure:

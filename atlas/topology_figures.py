@@ -17,15 +17,14 @@ import os
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from kinematics.topology import TOPOLOGY_NAMES, topology_surfaces
 
-from .figures import (SURFACE_STYLES, THIN_REGION, Section, _curves, label_positions, one_panel_figure, save_png,
-                      slices_grid)
+from .figures import (SURFACE_STYLES, THIN_REGION, Section, _curves, finish_section_axes, label_positions,
+                      one_panel_figure, save_png, slices_grid)
 from .result import AtlasResult
 
 __all__ = ["TOPOLOGY_COLORS", "NODE_SURFACE_STYLES", "topology_section_of", "disagreements", "draw_topology_section",
@@ -86,17 +85,10 @@ def draw_topology_section(ax, section: Section, *, legend: bool = True, title: s
         D3, D4 = np.meshgrid(section.d3, section.d4, indexing="ij")
         ax.scatter(D3[dis], D4[dis], marker="x", s=20 * marker_scale, c="black", lw=1.1, zorder=5,
                    label=f"numeric != analytic ({int(dis.sum())})")
-    ax.set_xlim(extent[0], extent[1])
-    ax.set_ylim(extent[2], extent[3])
-    ax.set_xlabel("$d_3$" + ("" if section.d2 == 1 else f"  ($d_2$ = {section.d2:g})"))
-    ax.set_ylabel("$d_4$")
-    ax.set_title(title if title is not None else f"$r_2$ = {section.r2:.4g}")
-    if legend:
-        handles, _ = ax.get_legend_handles_labels()
-        handles += [Patch(facecolor=TOPOLOGY_COLORS[k] / 255.0, edgecolor="#555555",
-                          label=TOPOLOGY_NAMES.get(k, "unknown / on a surface"))
-                    for k in sorted(int(k) for k in np.unique(topo))]
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    finish_section_axes(ax, section, extent, title,
+                        [Patch(facecolor=TOPOLOGY_COLORS[k] / 255.0, edgecolor="#555555",
+                               label=TOPOLOGY_NAMES.get(k, "unknown / on a surface"))
+                         for k in sorted(int(k) for k in np.unique(topo))] if legend else None)
 
 
 def topology_section_figure(section: Section, title: str | None = None, figsize=(8.8, 5.8),
