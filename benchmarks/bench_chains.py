@@ -49,14 +49,15 @@ def main(argv: list[str] | None = None) -> int:
     batch_s = time.perf_counter() - t
     print(f"batch: {args.n} chains in {batch_s:.3f} s = {args.n / batch_s:.0f} chains/s (target >= 500)")
     print(f"  cuspidal {int(counts.cuspidal.sum())}, max IKS 4: {int((counts.max_iks == 4).sum())}, "
-          f"non-generic {int((~counts.generic).sum())}, nodes histogram {np.bincount(counts.nodes).tolist()}, "
-          f"aspects histogram {np.bincount(counts.aspects).tolist()}")
+          f"non-generic {int((~counts.generic).sum())}, nodes histogram {np.bincount(counts.nodes[counts.nodes >= 0]).tolist()} "
+          f"(unknown {int((counts.nodes < 0).sum())}), aspects histogram "
+          f"{np.bincount(counts.aspects[counts.aspects >= 0]).tolist()} (unknown {int((counts.aspects < 0).sum())})")
     bad = 0
     m = min(args.check, args.n)
     t = time.perf_counter()
     for i in range(m):
         a = analyse_chain(chain_of(cols, i))
-        ref = (len(a.cusps), a.max_iks, len(a.nodes), a.aspects)
+        ref = (len(a.cusps), a.max_iks, -1 if a.nodes is None else len(a.nodes), a.aspects)
         got = (int(counts.cusps[i]), int(counts.max_iks[i]), int(counts.nodes[i]), int(counts.aspects[i]))
         if ref != got:
             bad += 1
