@@ -48,10 +48,11 @@ def main(argv: list[str] | None = None) -> int:
     counts = analyse_mdh_columns(**cols)
     batch_s = time.perf_counter() - t
     print(f"batch: {args.n} chains in {batch_s:.3f} s = {args.n / batch_s:.0f} chains/s (target >= 500)")
+    known_nodes, known_aspects = counts.nodes[counts.nodes >= 0], counts.aspects[counts.aspects >= 0]
     print(f"  cuspidal {int(counts.cuspidal.sum())}, max IKS 4: {int((counts.max_iks == 4).sum())}, "
-          f"non-generic {int((~counts.generic).sum())}, "
-          f"nodes histogram {np.bincount(counts.nodes[counts.nodes >= 0]).tolist()} (unknown {int((counts.nodes < 0).sum())}), aspects histogram "
-          f"{np.bincount(counts.aspects[counts.aspects >= 0]).tolist()} (unknown {int((counts.aspects < 0).sum())})")
+          f"non-generic {int((~counts.generic).sum())}, nodes histogram {np.bincount(known_nodes).tolist()} "
+          f"(unknown {counts.nodes.size - known_nodes.size}), aspects histogram {np.bincount(known_aspects).tolist()} "
+          f"(unknown {counts.aspects.size - known_aspects.size})")
     bad = 0
     m = min(args.check, args.n)
     t = time.perf_counter()
