@@ -45,7 +45,8 @@ from planning.search import SearchResult, search_path
 
 from . import figures, report
 from .analysis import det_along, ik_count_grid, path_length, straight_joint_path
-from .recording import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET, ScenarioRecorder
+from .palette import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET
+from .recording import ScenarioRecorder
 
 __all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioResult", "aspect_evidence",
            "pick_point", "zero_crossings"]
@@ -175,8 +176,9 @@ def zero_crossings(design: Design, path: np.ndarray) -> np.ndarray:
 class _Job:
     """State shared by the two kinds of scenario."""
 
-    def __init__(self, name, design, cls, oracle, amap, seed, budget):
+    def __init__(self, name, design, cls, topology, oracle, amap, seed, budget):
         self.name, self.design, self.cls, self.oracle, self.amap = name, design, cls, oracle, amap
+        self.topology = topology
         self.seed, self.budget = seed, budget
         self.problems: list[str] = []
         self.certified: bool | None = None

@@ -46,13 +46,15 @@ import rerun.blueprint as rrb
 from kinematics import Design, det_jacobian, dh_transforms, forward_kinematics, joint_positions
 from kinematics.angles import wrap_angle
 from kinematics.forward import rho_z
+from kinematics.nodes import Node
 from kinematics.singularities import SingularCurves
 
 from .analysis import RegionGrid, split_wrapped
-from .figures import REGION_COLORS
 from .output import temporary_path
+from .palette import BLACK, BLUE, GREEN, GREY, LABEL, ORANGE, RED, YELLOW
+from .section import half_section_entities
 
-__all__ = ["APPLICATION_ID", "ATTEMPT_COLORS", "COMMON_ENTITIES", "COMPLETE", "Sink", "ScenarioRecorder", "scenario_blueprint"]
+__all__ = ["APPLICATION_ID", "COMMON_ENTITIES", "COMPLETE", "Sink", "ScenarioRecorder", "scenario_blueprint"]
 
 APPLICATION_ID = "cuspidal3r"
 TIMELINE = "step"
@@ -71,15 +73,7 @@ COMMON_ENTITIES = (
     "/series/det", "/series/det/zero", "/series/joints",
 )
 
-#: (RGB, name in the legend) of every colour used.
-RED, BLUE = ((214, 39, 40), "red"), ((31, 119, 180), "blue")
-GREEN, ORANGE = ((0, 190, 0), "green"), ((255, 127, 14), "orange")
-BLACK, GREY = ((20, 20, 20), "black"), ((127, 127, 127), "grey")
-MAGENTA, VIOLET = ((200, 0, 200), "magenta"), ((84, 39, 143), "dark violet")
-YELLOW = ((250, 200, 50), "yellow")
-#: Colours of the planner's failed attempts (one per attempt, in turn).
-ATTEMPT_COLORS = (((200, 0, 200, 150), "magenta"), ((0, 100, 0, 150), "dark green"))
-_LINK, _LABEL = (230, 230, 230), (255, 255, 255)
+_LINK = (230, 230, 230)
 _AXES = [(120, 120, 120), (148, 103, 189), (23, 190, 207)]
 _ASPECT_POS = [(158, 202, 225), (107, 174, 214), (198, 219, 239), (66, 146, 198)]
 _ASPECT_NEG = [(253, 187, 132), (252, 141, 89), (253, 212, 158), (241, 105, 19)]
@@ -209,7 +203,7 @@ class ScenarioRecorder:
         self._log(view, entity, what, kind(pos, colors=[color], radii=radius, labels=labels, show_labels=False),
                   static=static)
         if labels is not None:
-            self._log(view, f"{entity}/label", "its label", kind(pos, colors=[_LABEL], radii=0.25 * radius,
+            self._log(view, f"{entity}/label", "its label", kind(pos, colors=[LABEL], radii=0.25 * radius,
                                                                  labels=labels, show_labels=True), static=static)
 
     def _strips(self, view: int, entity: str, what: str, strips, color, radius: float, label: str | None = None):
@@ -238,26 +232,13 @@ class ScenarioRecorder:
 
     # -- static content ---------------------------------------------------------------------
 
-    def log_workspace(self, curves: SingularCurves, cusps: list, regions: RegionGrid, target: np.ndarray) -> None:
-        """Half-section: regions, WS1, WS2, cusps, singular-line points, target; and the curves in 3-D."""
+    def log_workspace(self, curves: SingularCurves, cusps: list, nodes: list[Node], regions: RegionGrid,
+                      target: np.ndarray) -> None:
+        """Half-section (:func:`scenarios.section.half_section_entities`: regions, WS1, WS2, cusps, nodes,
+        singular-line points) and the target; the curves in 3-D."""
         r = 0.004 * self.scale
-        ctx = rr.AnnotationContext([(k, f"{k} IK solutions", (*REGION_COLORS[k], 0 if k == 0 else 255))
-                                    for k in range(5)])
-        rho0, _, _, z1 = regions.extent
-        present = sorted(int(k) for k in np.unique(regions.counts) if k)
-        self._log(1, "section/plane/regions", "regions by number of IK solutions ("
-                  + ", ".join(f"{k}: {'light blue' if k == 2 else 'blue'}" for k in present)
-                  + "; none outside the workspace or in a hole); hover for the count", ctx,
-                  rr.SegmentationImage(regions.counts.astype(np.uint8), draw_order=-10.0),
-                  rr.Transform3D(translation=[rho0, z1, 0.0], scale=[regions.pixel, -regions.pixel, 1.0]))
-        for name, (color, cname) in (("WS1", RED), ("WS2", BLUE)):
-            self._strips(1, f"section/plane/{name}", f"{name} ({cname})", [curves.section[name]], color, r, name)
-        if cusps:
-            self._points(1, "section/plane/cusps", f"the {len(cusps)} cusps ({BLACK[1]})",
-                         [[c.rho, c.z] for c in cusps], BLACK[0], 3 * r)
-        if curves.line_points.size:
-            self._points(1, "section/plane/singular_line_points",
-                         f"images of the singular lines, P on axis 2 ({GREY[1]})", curves.line_points, GREY[0], 3 * r)
+        for item in half_section_entities(curves, cusps, nodes, regions, self.scale):
+            self._log(1, f"section/plane/{item.name}", item.what or "its label", *item.archetypes)
         self._points(1, "section/plane/target", f"the target point ({GREEN[1]})", rho_z(target)[None], GREEN[0],
                      4 * r, ["target"])
         phi = float(np.arctan2(target[1], target[0]))

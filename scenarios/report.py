@@ -8,8 +8,16 @@ import numpy as np
 
 from kinematics.classification import Classification
 from kinematics.surfaces import condition7
+from kinematics.topology import Topology
 
-__all__ = ["classification_markdown", "posture_change_markdown", "no_posture_change_markdown", "summary_table"]
+from .section import node_labels
+
+__all__ = ["TOPOLOGY_COLUMNS", "classification_markdown", "posture_change_markdown", "no_posture_change_markdown",
+           "summary_table", "topology_markdown", "topology_row", "topology_table"]
+
+#: The columns of the topology table of the text panels (one row per design).
+TOPOLOGY_COLUMNS = ("design (d2, d3, d4, r2)", "numeric WT", "analytic WT", "cusps", "nodes", "aspects (exact)",
+                    "tree code (holes, 2-IKS regions, 4-IKS regions)")
 
 
 def _fmt(x, digits: int = 6) -> str:
@@ -39,8 +47,45 @@ def _flat(v, depth: int = 0) -> str:
     return _fmt(v, 4)
 
 
-def classification_markdown(c: Classification) -> str:
-    """Design, analytic classification (domain, C1..C4, condition (7)) and the numeric one."""
+def _wt(label: int) -> str:
+    return f"WT{label}" if label else "none"
+
+
+def topology_row(top: Topology, cusps: int) -> list[str]:
+    """The cells of one row of :data:`TOPOLOGY_COLUMNS` (``cusps``: the numeric cusp count)."""
+    code = top.tree.code if top.tree is not None else None
+    return [", ".join(f"{x:g}" for x in top.design.lengths), _wt(top.numeric),
+            _wt(top.analytic) + (f" (on {top.on_surface})" if top.on_surface else ""), str(cusps),
+            str(len(top.nodes)), "-" if top.aspects is None else str(top.aspects),
+            "-" if code is None else "(" + ", ".join(str(x) for x in code) + ")"]
+
+
+def topology_table(rows: Sequence[list[str]], first: Sequence[str] = ()) -> list[str]:
+    """A markdown table of :data:`TOPOLOGY_COLUMNS`, each row preceded by the cells ``first[i]``."""
+    head = [*(["topology"] if first else []), *TOPOLOGY_COLUMNS]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for i, row in enumerate(rows):
+        lines.append("| " + " | ".join([*([first[i]] if first else []), *row]) + " |")
+    return lines
+
+
+def topology_markdown(top: Topology, cusps: int) -> str:
+    """The workspace topology of one design: the table row, its nodes, the node transition surfaces."""
+    d2, d3, d4, r2 = top.design.lengths
+    lines = ["## Workspace topology (Baili, Wenger, Chablat, ICRA 2004; kinematics.topology)",
+             *topology_table([topology_row(top, cusps)]),
+             "", "numeric: from the cusps, nodes and singular lines; analytic: from C1..C4 and the node transition "
+             "surfaces; aspects counted exactly from the arrangement of S1, S2 and the singular lines"]
+    for label, nd in zip(node_labels(top.nodes), top.nodes):
+        lines.append(f"* node {label}: (rho, z) = ({nd.rho:.5g}, {nd.z:.5g}), {nd.curves[0]} x {nd.curves[1]}"
+                     + (", image point of a singular line" if nd.kind == "line" else ""))
+    lines.append(f"* node transition surfaces at (d2, d3, r2) = ({d2:g}, {d3:g}, {r2:g}): "
+                 + ", ".join(f"{k}: d4 = {_fmt(v, 5)}" for k, v in top.surfaces.items()) + f"; d4 = {d4:g}")
+    return "\n".join(lines)
+
+
+def classification_markdown(c: Classification, top: Topology) -> str:
+    """Design, analytic classification (domain, C1..C4, condition (7)), the numeric one, the topology."""
     d = c.design
     cond = bool(condition7(*d.lengths))
     lines = [
@@ -60,7 +105,7 @@ def classification_markdown(c: Classification) -> str:
     ]
     for cp in c.cusps:
         lines.append(f"  * cusp on {cp.boundary}: (rho, z) = ({cp.rho:.5g}, {cp.z:.5g})")
-    return "\n".join(lines)
+    return "\n".join(lines) + "\n\n" + topology_markdown(top, len(c.cusps))
 
 
 def _oracle_lines(oracle) -> list[str]:
@@ -83,7 +128,7 @@ def _oracle_lines(oracle) -> list[str]:
 
 def posture_change_markdown(job, title: str) -> str:
     """The text panel of a posture-change scenario (a :class:`scenarios.core.PostureChangeJob`)."""
-    lines = [f"# {title}", "", classification_markdown(job.cls), "", *_oracle_lines(job.oracle), ""]
+    lines = [f"# {title}", "", classification_markdown(job.cls, job.topology), "", *_oracle_lines(job.oracle), ""]
     lines.append("## This recording's posture change")
     lines.append(f"* target point {_vec(job.point)}: {getattr(job, 'point_source', '-')}; {len(job.solutions)} IK "
                  "solutions, labelled in the joint view")
@@ -117,7 +162,7 @@ def posture_change_markdown(job, title: str) -> str:
 def no_posture_change_markdown(job, title: str) -> str:
     """The text panel of a no-posture-change scenario (a :class:`scenarios.core.NoPostureChangeJob`)."""
     ev = job.evidence
-    lines = [f"# {title}", "", classification_markdown(job.cls), "", *_oracle_lines(job.oracle), ""]
+    lines = [f"# {title}", "", classification_markdown(job.cls, job.topology), "", *_oracle_lines(job.oracle), ""]
     lines += [
         "## Evidence that no nonsingular posture change exists",
         f"* aspects: {job.amap.count} ({', '.join(f'{k}: det {s:+d}' for k, s in enumerate(job.amap.signs) if k)}); "

@@ -23,6 +23,7 @@ from kinematics import Design
 from kinematics.classification import CUSPIDAL_DOMAINS, classify
 from kinematics.errors import InvalidDesignError
 from kinematics.singularities import singular_curves
+from kinematics.topology import topology
 from planning.aspects import label_aspects
 from planning.oracle import OracleBudget, cuspidality_oracle
 from planning.parallel import parallel_map
@@ -69,11 +70,12 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
     amap = label_aspects(design, budget.aspect_resolution)
     regions = ik_count_grid(design, budget.grid)
     curves = singular_curves(design, 1025)
-    job = (PostureChangeJob if expected else NoPostureChangeJob)(name, design, cls, oracle, amap, seed, budget)
+    topo = topology(design)
+    job = (PostureChangeJob if expected else NoPostureChangeJob)(name, design, cls, topo, oracle, amap, seed, budget)
     job.compute()
     azimuth = float(np.arctan2(job.point[1], job.point[0]))
     with ScenarioRecorder(sink, name, design, seed, title, azimuth, job.motion) as rec:
-        rec.log_workspace(curves, cls.cusps, regions, job.point)
+        rec.log_workspace(curves, cls.cusps, topo.nodes, regions, job.point)
         rec.log_joint_space(curves, amap.labels, amap.signs)
         rec.log_ik_solutions(job.solutions, job.solution_labels())
         job.log_extra(rec)

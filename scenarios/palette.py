@@ -1,0 +1,16 @@
+"""The colours of the recordings: (RGB, name in the legend) pairs, so a legend names what it draws."""
+
+from __future__ import annotations
+
+__all__ = ["ATTEMPT_COLORS", "BLACK", "BLUE", "GREEN", "GREY", "LABEL", "MAGENTA", "ORANGE", "RED", "VIOLET",
+           "YELLOW"]
+
+RED, BLUE = ((214, 39, 40), "red"), ((31, 119, 180), "blue")
+GREEN, ORANGE = ((0, 190, 0), "green"), ((255, 127, 14), "orange")
+BLACK, GREY = ((20, 20, 20), "black"), ((127, 127, 127), "grey")
+MAGENTA, VIOLET = ((200, 0, 200), "magenta"), ((84, 39, 143), "dark violet")
+YELLOW = ((250, 200, 50), "yellow")
+#: Colours of the planner's failed attempts (one per attempt, in turn).
+ATTEMPT_COLORS = (((200, 0, 200, 150), "magenta"), ((0, 100, 0, 150), "dark green"))
+#: Text labels: white, readable on every background.
+LABEL = (255, 255, 255)
