@@ -1,8 +1,9 @@
 """``python -m scenarios``: run every scenario, write the paper figures, print the summary table.
 
-Writes ``<out>/<scenario>.rrd`` for the five scenarios, ``<out>/figures/<scenario>.png``
-and the paper figures ``<out>/figures/fig*.png``, then prints one row per
-scenario (design, analytic domain, numeric cusps, oracle verdict,
+Writes ``<out>/<scenario>.rrd`` for the five scenarios, ``<out>/figures/<scenario>.png``,
+the paper figures ``<out>/figures/fig*.png``, and the nine workspace topologies WT1..WT9
+(``<out>/workspace_topologies.rrd``, ``<out>/figures/workspace_topologies.png``), then
+prints one row per scenario (design, analytic domain, numeric cusps, oracle verdict,
 certification, path length, certified min |det(J)|, recording file).
 
 Exit status: 0 if every scenario agrees with the analytic classification
@@ -33,6 +34,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--only", action="append", choices=[s.name for s in SCENARIOS], metavar="NAME",
                         help="run only this scenario (repeatable); choices: " + ", ".join(s.name for s in SCENARIOS))
     parser.add_argument("--no-paper-figures", action="store_true", help="skip the figures fig2a ... fig7")
+    parser.add_argument("--no-topologies", action="store_true",
+                        help="skip workspace_topologies.rrd and figures/workspace_topologies.png")
     parser.add_argument("--jobs", type=positive_int, default=2,
                         help="worker processes (default 2; 1: run in this process)")
     return parser
@@ -47,16 +50,20 @@ def main(argv: list[str] | None = None) -> int:
 
         t0 = time.perf_counter()
         names = [s.name for s in SCENARIOS if not args.only or s.name in args.only]
-        results, figs = run_suite(names, args.out, args.seed, budget_from_args(args), jobs=args.jobs,
-                                  paper_figures=not args.no_paper_figures, figure_pixels=max(args.grid, 240))
+        results, figs, topo = run_suite(names, args.out, args.seed, budget_from_args(args), jobs=args.jobs,
+                                        paper_figures=not args.no_paper_figures, topologies=not args.no_topologies,
+                                        figure_pixels=max(args.grid, 240))
         print(summary_table(results))
         for r in results:
             for note in r.notes:
                 print(f"note: {r.name}: {note}")
             for p in r.problems:
                 print(f"CONTRADICTION: {r.name}: {p}")
-        n_figs = len(figs) + sum(r.figure is not None for r in results)
-        print(f"{len(results)} recordings and {n_figs} figures in {args.out} ({time.perf_counter() - t0:.1f} s); "
+        n_figs = len(figs) + len(topo[1:]) + sum(r.figure is not None for r in results)
+        if topo:
+            print(f"the nine workspace topologies: {topo[0]} and {topo[1]}")
+        n_recordings = len(results) + len(topo[:1])
+        print(f"{n_recordings} recordings and {n_figs} figures in {args.out} ({time.perf_counter() - t0:.1f} s); "
               f"open one with: rerun {results[0].recording}")
         return 0 if all(r.consistent for r in results) else 1
 

@@ -291,7 +291,8 @@ class PostureChangeJob(_Job):
             paths["path"] = self.motion
         return figures.posture_change_figure(
             self.design, title=title,
-            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section()),
+            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section(),
+                         nodes=self.topology.nodes),
             joint=dict(aspects=self.amap, ik=self.solutions, paths=paths))
 
     def markdown(self, title: str) -> str:
@@ -364,7 +365,8 @@ class NoPostureChangeJob(_Job):
     def figure(self, title: str, budget: Budget):
         return figures.posture_change_figure(
             self.design, title=title,
-            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section()),
+            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section(),
+                         nodes=self.topology.nodes),
             joint=dict(aspects=self.amap, ik=self.solutions, paths={"straight motion (crosses det = 0)": self.motion}))
 
     def markdown(self, title: str) -> str:

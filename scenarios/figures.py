@@ -19,6 +19,7 @@ Agg canvas, so nothing depends on (or changes) a global backend.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +27,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from kinematics import Design
 from kinematics.classification import classify
@@ -40,7 +42,9 @@ from .output import atomic_output
 __all__ = [
     "PaperFigure",
     "PAPER_FIGURES",
+    "NODE_COLOR",
     "REGION_COLORS",
+    "gallery_figure",
     "half_section_figure",
     "joint_space_figure",
     "parameter_section_figure",
@@ -57,6 +61,7 @@ REGION_COLORS = {
     4: (158, 202, 225),
 }
 WS_COLORS = {"WS1": "#d62728", "WS2": "#1f77b4"}
+NODE_COLOR = "#c800c8"
 S_COLORS = {"S1": "#d62728", "S2": "#1f77b4"}
 
 
@@ -95,8 +100,11 @@ def _design_title(design: Design) -> str:
 
 
 def draw_half_section(ax, design: Design, *, n_rho: int = 240, trace: np.ndarray | None = None,
-                      target: np.ndarray | None = None, legend: bool = True) -> None:
-    """Draw the half cross-section of ``design`` on a matplotlib Axes."""
+                      target: np.ndarray | None = None, legend: bool = True, nodes: Sequence | None = None) -> None:
+    """Draw the half cross-section of ``design`` on a matplotlib Axes.
+
+    ``nodes`` (:func:`kinematics.nodes.find_nodes`), if given, are drawn as magenta diamonds.
+    """
     grid = ik_count_grid(design, n_rho)
     ax.imshow(_region_image(grid.counts), extent=grid.extent, origin="upper", interpolation="nearest", zorder=0)
     curves = singular_curves(design, 1025)
@@ -109,6 +117,9 @@ def draw_half_section(ax, design: Design, *, n_rho: int = 240, trace: np.ndarray
     if curves.line_points.size:
         ax.plot(curves.line_points[:, 0], curves.line_points[:, 1], "x", color="k", ms=7, mew=1.6,
                 label="singular lines", zorder=4)
+    if nodes:
+        ax.plot([n.rho for n in nodes], [n.z for n in nodes], "D", color=NODE_COLOR, mfc="none", mew=1.6, ms=8,
+                label=f"nodes ({len(nodes)})", zorder=3)
     if trace is not None:
         ax.plot(trace[:, 0], trace[:, 1], color="#ff7f0e", lw=1.6, label="operation point", zorder=3)
     if target is not None:
@@ -197,6 +208,29 @@ def half_section_figure(design: Design, *, title: str | None = None, **kwargs) -
 def joint_space_figure(design: Design, *, title: str | None = None, **kwargs) -> Figure:
     """A one-panel figure of :func:`draw_joint_space`."""
     return _one_panel(draw_joint_space, (6.6, 5.0), design, title, **kwargs)
+
+
+def gallery_figure(panels: Sequence[tuple[Design, str, Sequence]], *, n_rho: int = 240,
+                   columns: int = 3) -> Figure:
+    """A grid of half cross-sections: ``panels`` of (design, title, nodes), one shared legend below."""
+    rows = -(-len(panels) // columns)
+    fig = Figure(figsize=(4.2 * columns, 3.9 * rows + 0.5), dpi=130, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(rows, columns)).ravel()
+    for ax, (design, title, nodes) in zip(axes, panels):
+        draw_half_section(ax, design, n_rho=n_rho, legend=False, nodes=nodes)
+        ax.set_title(title, fontsize=8.5)
+    for ax in axes[len(panels):]:
+        ax.set_axis_off()
+    handles = [Line2D([], [], color=WS_COLORS["WS1"], lw=1.4, label="WS1 (internal boundary)"),
+               Line2D([], [], color=WS_COLORS["WS2"], lw=1.4, label="WS2 (external boundary)"),
+               Line2D([], [], ls="", marker="o", color="k", ms=5, label="cusps"),
+               Line2D([], [], ls="", marker="D", color=NODE_COLOR, mfc="none", mew=1.6, ms=8, label="nodes"),
+               Line2D([], [], ls="", marker="x", color="k", ms=7, mew=1.6, label="images of the singular lines"),
+               *(Line2D([], [], ls="", marker="s", color=np.array(REGION_COLORS[k]) / 255, ms=9,
+                        label=f"{k} IK solutions") for k in (2, 4))]
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8, frameon=False)
+    return fig
 
 
 def posture_change_figure(design: Design, *, title: str, section: dict, joint: dict) -> Figure:

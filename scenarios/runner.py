@@ -34,8 +34,9 @@ from .catalogue import scenario
 from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
 from .output import remove_stale_temporaries, remove_temporaries
 from .recording import ScenarioRecorder, Sink
+from .topologies import write_workspace_topologies
 
-__all__ = ["new_token", "run_one", "run_scenario", "run_suite"]
+__all__ = ["TOPOLOGIES_TASK", "new_token", "run_one", "run_scenario", "run_suite"]
 
 
 def new_token() -> str:
@@ -102,27 +103,35 @@ def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None =
     return run_scenario(row.name, row.domain, row.design, out, seed, budget, row.title, token=token)
 
 
+#: The suite's task that writes the workspace-topology recording and gallery (:mod:`scenarios.topologies`).
+TOPOLOGIES_TASK = "workspace topologies"
+
+
 def _task(task: tuple) -> ScenarioResult | list[Path]:
     """One unit of the suite (module level, so that worker processes can run it)."""
     what, out, seed, budget, token, pixels = task
     if what is None:
         return figures.write_paper_figures(Path(out) / "figures", n_rho=pixels, token=token)
+    if what == TOPOLOGIES_TASK:
+        return write_workspace_topologies(out, n_rho=budget.grid, token=token)
     return run_one(what, out, seed, budget, token)
 
 
 def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: int = 2,
-              paper_figures: bool = True, figure_pixels: int = 240) -> tuple[list[ScenarioResult], list[Path]]:
-    """Run the scenarios ``names`` and (optionally) write the paper figures.
+              paper_figures: bool = True, topologies: bool = True,
+              figure_pixels: int = 240) -> tuple[list[ScenarioResult], list[Path], list[Path]]:
+    """Run the scenarios ``names`` and (optionally) write the paper figures and the workspace topologies.
 
     ``jobs`` worker processes (1: in this process) of :func:`planning.parallel.parallel_map`.
-    Returns the results in the order of ``names`` and the figure paths. On any exception
-    (KeyboardInterrupt included) the workers are terminated at once, the run's temporary
-    files removed, and the exception propagates.
+    Returns the results in the order of ``names``, the paper figures' paths, and the paths of
+    ``workspace_topologies.rrd`` and its PNG gallery (regions at ``budget.grid`` pixels across;
+    empty without ``topologies``). On any exception (KeyboardInterrupt included) the workers are
+    terminated at once, the run's temporary files removed, and the exception propagates.
     """
     out, token = Path(out), new_token()
     remove_stale_temporaries(out)
-    tasks = ([(None, out, seed, budget, token, figure_pixels)] if paper_figures else []) + [
-        (n, out, seed, budget, token, figure_pixels) for n in names]
+    extra = ([None] if paper_figures else []) + ([TOPOLOGIES_TASK] if topologies else [])
+    tasks = [(what, out, seed, budget, token, figure_pixels) for what in extra + list(names)]
     results = parallel_map(_task, tasks, workers=jobs)
     try:
         done = list(results)
@@ -131,4 +140,5 @@ def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: i
         remove_temporaries(out, token)
         raise
     figs = done.pop(0) if paper_figures else []
-    return done, figs
+    topology_files = done.pop(0) if topologies else []
+    return done, figs, topology_files

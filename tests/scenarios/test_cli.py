@@ -60,7 +60,8 @@ def test_save_writes_the_recording_there_and_headless_writes_the_default(tmp_pat
 
 
 def test_main_runs_selected_scenarios_and_prints_the_table(tmp_path, capsys):
-    code = main_all(["--out", str(tmp_path), "--only", DOMAIN1, "--jobs", "1", *SMALL[:-1], "--no-paper-figures"])
+    code = main_all(["--out", str(tmp_path), "--only", DOMAIN1, "--jobs", "1", *SMALL[:-1], "--no-paper-figures",
+                     "--no-topologies"])
     lines = capsys.readouterr().out.splitlines()
     assert code == 0
     assert len(lines) == 4 and lines[2].split()[0] == DOMAIN1  # header, rule, one row, summary
