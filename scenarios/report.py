@@ -12,12 +12,15 @@ from kinematics.topology import Topology
 
 from .section import node_labels
 
-__all__ = ["TOPOLOGY_COLUMNS", "classification_markdown", "posture_change_markdown", "no_posture_change_markdown",
-           "summary_table", "topology_markdown", "topology_row", "topology_table"]
+__all__ = ["TOPOLOGY_COLUMNS", "TOPOLOGY_KEY", "classification_markdown", "posture_change_markdown",
+           "no_posture_change_markdown", "summary_table", "topology_markdown", "topology_row", "topology_table"]
 
-#: The columns of the topology table of the text panels (one row per design).
-TOPOLOGY_COLUMNS = ("design (d2, d3, d4, r2)", "numeric WT", "analytic WT", "cusps", "nodes", "aspects (exact)",
-                    "tree code (holes, 2-IKS regions, 4-IKS regions)")
+#: The columns of the topology table of the text panels (one row per design; :data:`TOPOLOGY_KEY`).
+TOPOLOGY_COLUMNS = ("numeric", "analytic", "cusps", "nodes", "aspects", "tree code", "design")
+#: What the columns mean (printed under the table).
+TOPOLOGY_KEY = ("numeric: the WT label from the cusps, nodes and singular lines; analytic: from C1..C4 and the node "
+                "transition surfaces; aspects: counted exactly from the arrangement of S1, S2 and the singular lines; "
+                "tree code: (holes, regions with 2 IK solutions, regions with 4); design: (d2, d3, d4, r2)")
 
 
 def _fmt(x, digits: int = 6) -> str:
@@ -54,10 +57,10 @@ def _wt(label: int) -> str:
 def topology_row(top: Topology, cusps: int) -> list[str]:
     """The cells of one row of :data:`TOPOLOGY_COLUMNS` (``cusps``: the numeric cusp count)."""
     code = top.tree.code if top.tree is not None else None
-    return [", ".join(f"{x:g}" for x in top.design.lengths), _wt(top.numeric),
-            _wt(top.analytic) + (f" (on {top.on_surface})" if top.on_surface else ""), str(cusps),
+    return [_wt(top.numeric), _wt(top.analytic) + (f" (on {top.on_surface})" if top.on_surface else ""), str(cusps),
             str(len(top.nodes)), "-" if top.aspects is None else str(top.aspects),
-            "-" if code is None else "(" + ", ".join(str(x) for x in code) + ")"]
+            "-" if code is None else "(" + ", ".join(str(x) for x in code) + ")",
+            "(" + ", ".join(f"{x:g}" for x in top.design.lengths) + ")"]
 
 
 def topology_table(rows: Sequence[list[str]], first: Sequence[str] = ()) -> list[str]:
@@ -74,8 +77,7 @@ def topology_markdown(top: Topology, cusps: int) -> str:
     d2, d3, d4, r2 = top.design.lengths
     lines = ["## Workspace topology (Baili, Wenger, Chablat, ICRA 2004; kinematics.topology)",
              *topology_table([topology_row(top, cusps)]),
-             "", "numeric: from the cusps, nodes and singular lines; analytic: from C1..C4 and the node transition "
-             "surfaces; aspects counted exactly from the arrangement of S1, S2 and the singular lines"]
+             "", TOPOLOGY_KEY, ""]
     for label, nd in zip(node_labels(top.nodes), top.nodes):
         lines.append(f"* node {label}: (rho, z) = ({nd.rho:.5g}, {nd.z:.5g}), {nd.curves[0]} x {nd.curves[1]}"
                      + (", image point of a singular line" if nd.kind == "line" else ""))

@@ -36,7 +36,7 @@ from .analysis import RegionGrid, ik_count_grid
 from .output import atomic_output
 from .palette import BLACK, BLUE, GREY, MAGENTA, RED
 from .recording import APPLICATION_ID, COMPLETE
-from .report import topology_row, topology_table
+from .report import TOPOLOGY_KEY, topology_row, topology_table
 from .section import half_section_entities
 
 __all__ = ["RECORDING", "GALLERY", "TOPOLOGY_DESIGNS", "TopologyPanel", "panel_title", "topology_blueprint",
@@ -91,7 +91,7 @@ def topology_blueprint(panels: list[TopologyPanel]) -> rrb.Blueprint:
                                                                         y_range=[-1.05 * zmax, 1.05 * zmax])))
     return rrb.Blueprint(
         rrb.Horizontal(rrb.Grid(*views, grid_columns=3), rrb.TextDocumentView(origin="/info", name="the nine topologies"),
-                       column_shares=[4, 1]),
+                       column_shares=[5, 2]),
         rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"), rrb.TimePanel(state="collapsed"))
 
 
@@ -102,7 +102,7 @@ def _markdown(panels: list[TopologyPanel]) -> str:
              "classification).", "",
              *topology_table([topology_row(p.topology, len(p.classification.cusps)) for p in panels],
                              [f"WT{p.label}" for p in panels]),
-             "", "## What you see",
+             "", TOPOLOGY_KEY, "", "## What you see",
              "* one view per topology, `/WT<k>`, the half cross-section (rho, z) of its design:",
              "  * `/WT<k>/plane/regions`: regions by number of IK solutions (light blue 2, blue 4, none outside the "
              "workspace or in a hole); hover for the count",
