@@ -37,6 +37,7 @@ from kinematics import Design, forward_kinematics, inverse_kinematics
 from kinematics.angles import wrap_angle
 from kinematics.forward import rho_z
 from kinematics.classification import Classification
+from kinematics.topology import Topology
 from planning.aspects import AspectMap
 from planning.certify import Certificate, certify_path
 from planning.optimize import OptimizationResult
@@ -74,6 +75,7 @@ class ScenarioResult:
     name: str
     design: Design
     classification: Classification
+    topology: Topology
     expected_cuspidal: bool
     verdict: str
     certified: bool | None

@@ -194,7 +194,7 @@ def no_posture_change_markdown(job, title: str) -> str:
 
 def summary_table(results: Sequence) -> str:
     """A fixed-width table of :class:`scenarios.core.ScenarioResult` rows."""
-    head = ["scenario", "design (d2,d3,d4,r2)", "analytic", "numeric cusps", "oracle", "certified",
+    head = ["scenario", "design (d2,d3,d4,r2)", "analytic", "numeric cusps", "topology", "oracle", "certified",
             "length rad", "min|det J|", "ok", "recording"]
     rows = []
     for r in results:
@@ -205,6 +205,7 @@ def summary_table(results: Sequence) -> str:
             f"{d.d2:g},{d.d3:g},{d.d4:g},{d.r2:g}",
             f"{c.analytic_domain} ({'cusp.' if r.expected_cuspidal else 'non-cusp.'})",
             f"{c.inner}+{c.outer} (dom {c.numeric_domain})",
+            f"{_wt(r.topology.numeric)}, {len(r.topology.nodes)} nodes",
             r.verdict,
             _fmt(r.certified),
             "-" if r.path_length is None else f"{r.path_length:.3f}",

@@ -87,11 +87,15 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
     problems = list(job.problems)
     if cls.numeric_domain != cls.analytic_domain:
         problems.append(f"numeric domain {cls.numeric_domain} != analytic domain {cls.analytic_domain}")
+    if topo.on_surface:
+        notes.append(f"the design lies on the topology transition surface {topo.on_surface}")
+    elif topo.numeric != topo.analytic:
+        problems.append(f"numeric topology WT{topo.numeric} != analytic topology WT{topo.analytic}")
     changes = sign_changes(det)
     if expected and changes:
         problems.append(f"det(J) changes sign {changes} times along the logged posture change")
     return ScenarioResult(
-        name=name, design=design, classification=cls, expected_cuspidal=expected, verdict=oracle.verdict,
+        name=name, design=design, classification=cls, topology=topo, expected_cuspidal=expected, verdict=oracle.verdict,
         certified=job.certified, path_length=job.length, min_abs_det=job.min_abs_det, det_sign_changes=changes,
         recording=None if sink.streams else sink.path, figure=fig_path, seconds=time.perf_counter() - t0,
         problems=problems, notes=notes)
