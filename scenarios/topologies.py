@@ -90,8 +90,8 @@ def topology_blueprint(panels: list[TopologyPanel]) -> rrb.Blueprint:
                                        visual_bounds=rrb.VisualBounds2D(x_range=[-0.05 * reach, 1.05 * reach],
                                                                         y_range=[-1.05 * zmax, 1.05 * zmax])))
     return rrb.Blueprint(
-        rrb.Horizontal(rrb.Grid(*views, grid_columns=3), rrb.TextDocumentView(origin="/info", name="the nine topologies"),
-                       column_shares=[5, 2]),
+        rrb.Horizontal(rrb.Grid(*views, grid_columns=3),
+                       rrb.TextDocumentView(origin="/info", name="the nine topologies"), column_shares=[5, 2]),
         rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"), rrb.TimePanel(state="collapsed"))
 
 
