@@ -28,7 +28,7 @@ stay readable on any background.
 Completeness: the last entity written is the static ``/complete``, listing
 every other entity of the recording; :func:`scenarios.readback.read_recording`
 refuses a file without it. A file is written under a temporary name and
-renamed when whole (:mod:`scenarios.output`). Log time is disabled, so the
+renamed when whole (:mod:`atlas.outputs`). Log time is disabled, so the
 same inputs give the same geometry, images and series.
 """
 
@@ -43,6 +43,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from atlas.outputs import temporary_path
 from kinematics import Design, det_jacobian, dh_transforms, forward_kinematics, joint_positions
 from kinematics.angles import wrap_angle
 from kinematics.forward import rho_z
@@ -50,7 +51,6 @@ from kinematics.nodes import Node
 from kinematics.singularities import SingularCurves
 
 from .analysis import RegionGrid, split_wrapped
-from .output import temporary_path
 from .palette import BLACK, BLUE, GREEN, GREY, LABEL, ORANGE, RED, YELLOW
 from .section import half_section_entities
 
@@ -124,7 +124,7 @@ class Sink:
     path : the .rrd file (written under a temporary name, renamed when whole); None when streaming
     script_args : rerun's script options (``rr.script_add_args``); with ``connect``, ``serve`` or
         ``stdout`` set the recording is streamed by ``rr.script_setup`` instead of written to ``path``
-    token : tag of the temporary file name (:func:`scenarios.output.temporary_path`)
+    token : tag of the temporary file name (:func:`atlas.outputs.temporary_path`)
     """
 
     path: Path | None

@@ -26,6 +26,7 @@ from pathlib import Path
 import rerun as rr
 import rerun.blueprint as rrb
 
+from atlas.outputs import atomic_output
 from kinematics import Design
 from kinematics.classification import Classification, classify
 from kinematics.singularities import SingularCurves, singular_curves
@@ -33,7 +34,6 @@ from kinematics.topology import Topology, topology
 
 from . import figures
 from .analysis import RegionGrid, ik_count_grid
-from .output import atomic_output
 from .palette import BLACK, BLUE, GREY, MAGENTA, RED
 from .recording import APPLICATION_ID, COMPLETE
 from .report import TOPOLOGY_KEY, topology_row, topology_table

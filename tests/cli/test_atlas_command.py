@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from atlas.outputs import OutputLock
+from atlas.outputs import TEMPORARY_SUFFIX, OutputLock
 from atlas.result import AtlasResult
 from cuspidal import cli
 from cuspidal.cli.atlas import TqdmProgress
@@ -121,7 +121,7 @@ def test_disk_full_is_one_line_and_leaves_no_temporary(tmp_path, capsys, monkeyp
     rc = _main([*SMALL, "--out", str(tmp_path / "o"), "--no-progress"])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and err[-1].startswith("cuspidal: error: ") and "Traceback" not in "".join(err)
-    assert not list((tmp_path / "o").rglob("*.tmp")) and not (tmp_path / "o" / "atlas.npz").exists()
+    assert not list((tmp_path / "o").rglob(f"*{TEMPORARY_SUFFIX}")) and not (tmp_path / "o" / "atlas.npz").exists()
 
 
 def test_swapped_cache_chunks_are_recomputed_with_one_warning_line(tmp_path, capfd):
@@ -185,9 +185,29 @@ def test_sigint_then_resume(tmp_path):
     assert err.strip().splitlines()[-1].startswith("cuspidal: error: ") and "Traceback" not in err
     kept = len(list(out.glob("cache/*/chunk-*.npz")))
     assert 2 <= kept < 60
-    assert not list(out.rglob("*.tmp"))
+    assert not list(out.rglob(f"*{TEMPORARY_SUFFIX}"))
     done = subprocess.run(argv + ["--json"], capture_output=True, text=True, env=env, timeout=120)
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     assert summary["sweep"]["reused"] == kept and summary["sweep"]["computed"] == 60 - kept
     assert summary["agreement"]["far_disagree"] == 0
+
+
+def test_topology_option_adds_the_topology_arrays_summary_and_figure(tmp_path, capfd):
+    out = tmp_path / "t"
+    rc = _main([*SMALL, "--topology", "--out", str(out), "--no-progress", "--json"])
+    captured = capfd.readouterr()
+    assert rc == 0, captured.err
+    t = json.loads(captured.out)["topology"]
+    res = AtlasResult.load(out / "atlas.npz")
+    assert res.spec.topology and res.meta["command"].endswith("--topology")
+    num, ana = res["numeric_topology"], res["analytic_topology"]
+    assert num.shape == ana.shape == res["numeric_domain"].shape == (12, 10, 1)
+    assert set(np.unique(num)) <= set(range(10)) and len(np.unique(num[num > 0])) >= 5
+    assert t["compared"] == int((ana > 0).sum()) and t["agree"] == int(((num == ana) & (ana > 0)).sum())
+    assert (out / "topology.png").stat().st_size > 10_000
+    plain = tmp_path / "p"
+    assert _main([*SMALL, "--out", str(plain), "--no-progress", "--no-rerun"]) == 0
+    with np.load(plain / "atlas.npz") as z:
+        assert "numeric_topology" not in z.files
+    assert not (plain / "topology.png").exists()

@@ -12,6 +12,7 @@ import ast
 import numpy as np
 import pytest
 
+from atlas.outputs import TEMPORARY_SUFFIX
 from kinematics.arrangement import count_aspects
 from kinematics.classification import classify
 from kinematics.nodes import find_nodes
@@ -88,7 +89,7 @@ def test_the_topology_recording_and_gallery_are_written_whole(written):
     out, files = written
     assert files == [out / RECORDING, out / "figures" / GALLERY]
     assert files[1].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert not list(out.rglob("*.part"))
+    assert not [p for p in out.rglob("*") if p.name.endswith(TEMPORARY_SUFFIX)]
     rec = read_recording(files[0])  # refuses a file without its footer or its /complete entity
     assert rec.recordings == 1 and rec.blueprints == 1
     assert sorted(o for kind, o, _ in rec.views if kind == "2D") == sorted(f"/WT{k}" for k in range(1, 10))
