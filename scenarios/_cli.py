@@ -31,28 +31,29 @@ __all__ = ["DEFAULT_OUT", "add_budget_arguments", "budget_from_args", "build_par
 DEFAULT_OUT = Path("recordings")
 
 
+#: The budget options of every scenario: flag, argparse type, default, help.
+_BUDGET_OPTIONS = (
+    ("--time-limit", positive_float, 1.0, "OMPL time budget per planning attempt, s (default 1)"),
+    ("--planner-iterations", positive_int, 20_000, "OMPL iterations per attempt in domains 1 and 5 (default 20000)"),
+    ("--oracle-budget", positive_float, 5.0, "time budget of the cuspidality oracle, s (default 5)"),
+    ("--waypoints", positive_int, None,
+     "waypoints of the CasADi-optimised path (default: enough for the certified step bound)"),
+    ("--grid", positive_int, 160, "pixels across the half-section image of IK-solution counts (default 160)"),
+    ("--aspect-resolution", positive_int, 256, "grid per angle of the aspect labelling (default 256)"),
+    ("--points", positive_int, 400, "workspace points sampled for the aspect evidence (domains 1, 5; default 400)"),
+)
+
+
 def add_budget_arguments(parser: argparse.ArgumentParser) -> None:
     """--out, --seed and the (small) budgets every scenario takes."""
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT,
                         help="output folder for <name>.rrd and figures/ (default: ./recordings)")
     parser.add_argument("--seed", type=seed, default=0, help="seed of every random choice (default 0)")
     b = parser.add_argument_group("budgets (small values make quick test runs)")
-    b.add_argument("--time-limit", type=positive_float, default=1.0,
-                   help="OMPL time budget per planning attempt, s (default 1)")
-    b.add_argument("--planner-iterations", type=positive_int, default=20_000,
-                   help="OMPL iterations per attempt in domains 1 and 5 (default 20000)")
-    b.add_argument("--oracle-budget", type=positive_float, default=5.0,
-                   help="time budget of the cuspidality oracle, s (default 5)")
-    b.add_argument("--waypoints", type=positive_int, default=None,
-                   help="waypoints of the CasADi-optimised path (default: enough for the certified step bound)")
+    for flag, kind, default, text in _BUDGET_OPTIONS:
+        b.add_argument(flag, type=kind, default=default, help=text)
     b.add_argument("--objective", choices=("clearance", "length"), default="clearance",
                    help="CasADi objective: largest min |det(J)| or shortest path (default clearance)")
-    b.add_argument("--grid", type=positive_int, default=160,
-                   help="pixels across the half-section image of IK-solution counts (default 160)")
-    b.add_argument("--aspect-resolution", type=positive_int, default=256,
-                   help="grid per angle of the aspect labelling (default 256)")
-    b.add_argument("--points", type=positive_int, default=400,
-                   help="workspace points sampled for the aspect evidence (domains 1, 5; default 400)")
     parser.add_argument("--no-figure", action="store_true", help="do not write the PNG figure of the scenario")
 
 

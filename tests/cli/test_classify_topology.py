@@ -20,19 +20,11 @@ import pytest
 from cuspidal.cli import classify as cmd_classify, main
 from tests._designs import random_design
 from tests._topology_designs import NEAR, TRANSITIONS, WT_EXAMPLES, surface_value
-from tests.cli.test_classify_batch import _close
+from tests.cli.test_classify_batch import _close, _run
 
 NODE_SURFACES = ("WT2|WT3", "WT3|WT4", "WT5|WT6", "WT8|WT9")
 #: The numeric fields of a design exactly on a node transition surface that depend on how a tangency is counted.
 ON_SURFACE_ILL_POSED = ("topology", "nodes", "node_points")
-
-
-def _run(argv: list[str]) -> tuple[int, bytes]:
-    out = io.TextIOWrapper(io.BytesIO(), encoding="utf-8")
-    with contextlib.redirect_stdout(out):
-        status = main(argv)
-    out.flush()
-    return status, out.buffer.getvalue()
 
 
 def _strict_json(line: bytes) -> dict:
