@@ -37,6 +37,7 @@ from kinematics import Design, forward_kinematics, inverse_kinematics
 from kinematics.angles import wrap_angle
 from kinematics.forward import rho_z
 from kinematics.classification import Classification
+from kinematics.topology import Topology
 from planning.evidence import sample_evidence
 from planning.certify import Certificate, certify_path
 from planning.optimize import OptimizationResult
@@ -45,7 +46,8 @@ from planning.search import SearchResult, search_path
 
 from . import figures, report
 from .analysis import det_along, ik_count_grid, path_length, straight_joint_path
-from .recording import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET, ScenarioRecorder
+from .palette import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET
+from .recording import ScenarioRecorder
 
 __all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioResult", "pick_point",
            "zero_crossings"]
@@ -73,6 +75,7 @@ class ScenarioResult:
     name: str
     design: Design
     classification: Classification
+    topology: Topology
     expected_cuspidal: bool
     verdict: str
     certified: bool | None
@@ -128,8 +131,9 @@ def zero_crossings(design: Design, path: np.ndarray) -> np.ndarray:
 class _Job:
     """State shared by the two kinds of scenario."""
 
-    def __init__(self, name, design, cls, oracle, amap, seed, budget):
+    def __init__(self, name, design, cls, topology, oracle, amap, seed, budget):
         self.name, self.design, self.cls, self.oracle, self.amap = name, design, cls, oracle, amap
+        self.topology = topology
         self.seed, self.budget = seed, budget
         self.problems: list[str] = []
         self.certified: bool | None = None
@@ -242,7 +246,8 @@ class PostureChangeJob(_Job):
             paths["path"] = self.motion
         return figures.posture_change_figure(
             self.design, title=title,
-            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section()),
+            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section(),
+                         nodes=self.topology.nodes),
             joint=dict(aspects=self.amap, ik=self.solutions, paths=paths))
 
     def markdown(self, title: str) -> str:
@@ -315,7 +320,8 @@ class NoPostureChangeJob(_Job):
     def figure(self, title: str, budget: Budget):
         return figures.posture_change_figure(
             self.design, title=title,
-            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section()),
+            section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section(),
+                         nodes=self.topology.nodes),
             joint=dict(aspects=self.amap, ik=self.solutions, paths={"straight motion (crosses det = 0)": self.motion}))
 
     def markdown(self, title: str) -> str:
