@@ -136,6 +136,22 @@ def surface_rows(n):
             "(A+B)/2 in domain 3 (d3 < 1)": float(np.mean(w_mid[d3 < 1] < top3[d3 < 1]))}
 
 
+def reliability_rows(n):
+    """Tree code against the table's code of the design's numeric topology, on log-uniform boxes of
+    (d3, d4, |r2|) / d2: inside kinematics.regions.TREE_CODE_RATIOS and beyond it."""
+    rows = []
+    for k, (lo, hi) in enumerate([(5e-3, 20.0), (1e-3, 100.0), (1e-4, 1e4)]):
+        rng = np.random.default_rng(SEED + 3 + k)
+        d3, d4, r2 = (10 ** rng.uniform(np.log10(lo), np.log10(hi), n) for _ in range(3))
+        b = topology_batch(1.0, d3, d4, r2, tree_codes=True)
+        known = b.holes >= 0
+        table = np.array([CLAIMS[int(t)][3] if t > 0 else (-2, -2, -2) for t in b.numeric])
+        same = known & np.all(np.stack([b.holes, b.regions2, b.regions4], axis=1) == table, axis=1)
+        rows.append({"box": [lo, hi], "designs": n, "tree code found": int(known.sum()),
+                     "equal to the table": int(same.sum()), "different from the table": int((known & ~same).sum())})
+    return rows
+
+
 def aspect_rows():
     rows = []
     for (d2, d3, d4, r2), expected in ISSUE_ASPECTS:
@@ -151,7 +167,8 @@ def run(quick: bool) -> dict:
         return {"examples": example_rows([1, 4, 7]), "transitions": transition_rows(3, 1200),
                 "aspects": aspect_rows()[:1]}
     return {"examples": example_rows(range(1, 10)), "transitions": transition_rows(40, 1200),
-            "claims": claim_rows(20000), "surfaces": surface_rows(1_000_000), "aspects": aspect_rows()}
+            "claims": claim_rows(20000), "surfaces": surface_rows(1_000_000), "aspects": aspect_rows(),
+            "tree code reliability": reliability_rows(10000)}
 
 
 def _same(a, b) -> bool:
