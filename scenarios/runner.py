@@ -23,6 +23,7 @@ from kinematics import Design
 from kinematics.classification import CUSPIDAL_DOMAINS, classify
 from kinematics.errors import InvalidDesignError
 from kinematics.singularities import singular_curves
+from kinematics.topology import topology
 from planning.aspects import label_aspects
 from planning.oracle import OracleBudget, cuspidality_oracle
 from planning.parallel import parallel_map
@@ -33,8 +34,9 @@ from .catalogue import scenario
 from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
 from atlas.outputs import remove_stale_temporaries, remove_temporaries
 from .recording import ScenarioRecorder, Sink
+from .topologies import write_workspace_topologies
 
-__all__ = ["new_token", "run_one", "run_scenario", "run_suite"]
+__all__ = ["TOPOLOGIES_TASK", "new_token", "run_one", "run_scenario", "run_suite"]
 
 
 def new_token() -> str:
@@ -69,11 +71,12 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
     amap = label_aspects(design, budget.aspect_resolution)
     regions = ik_count_grid(design, budget.grid)
     curves = singular_curves(design, 1025)
-    job = (PostureChangeJob if expected else NoPostureChangeJob)(name, design, cls, oracle, amap, seed, budget)
+    topo = topology(design)
+    job = (PostureChangeJob if expected else NoPostureChangeJob)(name, design, cls, topo, oracle, amap, seed, budget)
     job.compute()
     azimuth = float(np.arctan2(job.point[1], job.point[0]))
     with ScenarioRecorder(sink, name, design, seed, title, azimuth, job.motion) as rec:
-        rec.log_workspace(curves, cls.cusps, regions, job.point)
+        rec.log_workspace(curves, cls.cusps, topo.nodes, regions, job.point)
         rec.log_joint_space(curves, amap.labels, amap.signs)
         rec.log_ik_solutions(job.solutions, job.solution_labels())
         job.log_extra(rec)
@@ -84,11 +87,15 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
     problems = list(job.problems)
     if cls.numeric_domain != cls.analytic_domain:
         problems.append(f"numeric domain {cls.numeric_domain} != analytic domain {cls.analytic_domain}")
+    if topo.on_surface:
+        notes.append(f"the design lies on the topology transition surface {topo.on_surface}")
+    elif topo.numeric != topo.analytic:
+        problems.append(f"numeric topology WT{topo.numeric} != analytic topology WT{topo.analytic}")
     changes = sign_changes(det)
     if expected and changes:
         problems.append(f"det(J) changes sign {changes} times along the logged posture change")
     return ScenarioResult(
-        name=name, design=design, classification=cls, expected_cuspidal=expected, verdict=oracle.verdict,
+        name=name, design=design, classification=cls, topology=topo, expected_cuspidal=expected, verdict=oracle.verdict,
         certified=job.certified, path_length=job.length, min_abs_det=job.min_abs_det, det_sign_changes=changes,
         recording=None if sink.streams else sink.path, figure=fig_path, seconds=time.perf_counter() - t0,
         problems=problems, notes=notes)
@@ -100,27 +107,35 @@ def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None =
     return run_scenario(row.name, row.domain, row.design, out, seed, budget, row.title, token=token)
 
 
+#: The suite's task that writes the workspace-topology recording and gallery (:mod:`scenarios.topologies`).
+TOPOLOGIES_TASK = "workspace topologies"
+
+
 def _task(task: tuple) -> ScenarioResult | list[Path]:
     """One unit of the suite (module level, so that worker processes can run it)."""
     what, out, seed, budget, token, pixels = task
     if what is None:
         return figures.write_paper_figures(Path(out) / "figures", n_rho=pixels, token=token)
+    if what == TOPOLOGIES_TASK:
+        return write_workspace_topologies(out, n_rho=budget.grid, token=token)
     return run_one(what, out, seed, budget, token)
 
 
 def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: int = 2,
-              paper_figures: bool = True, figure_pixels: int = 240) -> tuple[list[ScenarioResult], list[Path]]:
-    """Run the scenarios ``names`` and (optionally) write the paper figures.
+              paper_figures: bool = True, topologies: bool = True,
+              figure_pixels: int = 240) -> tuple[list[ScenarioResult], list[Path], list[Path]]:
+    """Run the scenarios ``names`` and (optionally) write the paper figures and the workspace topologies.
 
     ``jobs`` worker processes (1: in this process) of :func:`planning.parallel.parallel_map`.
-    Returns the results in the order of ``names`` and the figure paths. On any exception
-    (KeyboardInterrupt included) the workers are terminated at once, the run's temporary
-    files removed, and the exception propagates.
+    Returns the results in the order of ``names``, the paper figures' paths, and the paths of
+    ``workspace_topologies.rrd`` and its PNG gallery (regions at ``budget.grid`` pixels across;
+    empty without ``topologies``). On any exception (KeyboardInterrupt included) the workers are
+    terminated at once, the run's temporary files removed, and the exception propagates.
     """
     out, token = Path(out), new_token()
     remove_stale_temporaries(out)
-    tasks = ([(None, out, seed, budget, token, figure_pixels)] if paper_figures else []) + [
-        (n, out, seed, budget, token, figure_pixels) for n in names]
+    extra = ([None] if paper_figures else []) + ([TOPOLOGIES_TASK] if topologies else [])
+    tasks = [(what, out, seed, budget, token, figure_pixels) for what in extra + list(names)]
     results = parallel_map(_task, tasks, workers=jobs)
     try:
         done = list(results)
@@ -129,4 +144,5 @@ def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: i
         remove_temporaries(out, token)
         raise
     figs = done.pop(0) if paper_figures else []
-    return done, figs
+    topology_files = done.pop(0) if topologies else []
+    return done, figs, topology_files
