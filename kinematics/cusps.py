@@ -44,7 +44,7 @@ from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
 from .forward import half_section
 
 __all__ = ["Cusp", "CuspCounts", "count_cusps", "find_cusps", "kappa", "four_solution_margin",
-           "four_solutions_somewhere", "DEFAULT_SAMPLES"]
+           "residual_coefficients", "four_solutions_somewhere", "DEFAULT_SAMPLES"]
 
 #: Samples of theta2 over [0, pi] per singular curve in the batch counter.
 DEFAULT_SAMPLES = 128
@@ -108,6 +108,19 @@ def four_solution_margin(c2, d3, d4, r2, sigma):
     Positive where the two IK solutions other than the double one are real.
     """
     c3, s3 = _branch_trig(c2, d3, r2, sigma)
+    alpha, beta, gamma = residual_coefficients(c2, c3, s3, d3, d4, r2)
+    return 1.0 - alpha * alpha / (beta * beta + gamma * gamma)
+
+
+def residual_coefficients(c2, c3, s3, d3, d4, r2):
+    """(alpha, beta, gamma) of g(theta3') = alpha + beta cos theta3' + gamma sin theta3'.
+
+    (c2, c3, s3) is a configuration on a singular curve of the normalised design;
+    the zeros of g are the IK solutions of its point other than the double one, so
+    they are real where alpha^2 < beta^2 + gamma^2 (:func:`four_solution_margin`) and
+    g has a double root where alpha^2 = beta^2 + gamma^2 (a node, ``kinematics.nodes``).
+    Arrays broadcast together.
+    """
     e = d3 * c3 + r2 * s3
     K = 2.0 * d4 * e + 2.0 * c2 * (d3 + d4 * c3)
     a1 = -4.0 * d4 * d3 * (K + 2.0)
@@ -117,7 +130,7 @@ def four_solution_margin(c2, d3, d4, r2, sigma):
     beta = -2.0 * (c3 * a2 + s3 * b2)
     gamma = -2.0 * (c3 * b2 - s3 * a2)
     alpha = (beta - a1) * c3 + (gamma - b1) * s3
-    return 1.0 - alpha * alpha / (beta * beta + gamma * gamma)
+    return alpha, beta, gamma
 
 
 @dataclass(frozen=True)

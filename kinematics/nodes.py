@@ -46,7 +46,7 @@ import numpy as np
 from .angles import wrap_angle
 from .arrangement import LineCrossings, normalised_lengths
 from .curve_roots import half_circle_roots, theta2_grid
-from .cusps import four_solution_margin
+from .cusps import four_solution_margin, residual_coefficients
 from .design import Design, require_design
 from .forward import forward_kinematics, half_section
 from .validation import as_integer
@@ -78,15 +78,7 @@ def _partner(theta2, d3, d4, r2, sigma):
     """
     c2, s2 = np.cos(theta2), np.sin(theta2)
     c3, s3 = _trig(c2, d3, r2, sigma)
-    e = d3 * c3 + r2 * s3
-    K = 2.0 * d4 * e + 2.0 * c2 * (d3 + d4 * c3)
-    a1 = -4.0 * d4 * d3 * (K + 2.0)
-    b1 = -4.0 * K * d4 * r2
-    a2 = 2.0 * d4 * d4 * (d3 * d3 - r2 * r2 - 1.0)
-    b2 = 4.0 * d4 * d4 * d3 * r2
-    beta = -2.0 * (c3 * a2 + s3 * b2)
-    gamma = -2.0 * (c3 * b2 - s3 * a2)
-    alpha = (beta - a1) * c3 + (gamma - b1) * s3
+    alpha, beta, gamma = residual_coefficients(c2, c3, s3, d3, d4, r2)
     sg = np.where(alpha > 0, -1.0, 1.0)
     t3 = np.arctan2(sg * gamma, sg * beta)
     cp, sp = np.cos(t3), np.sin(t3)
