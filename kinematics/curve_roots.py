@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["theta2_grid", "half_circle_roots"]
+__all__ = ["theta2_grid", "half_circle_roots", "golden_min"]
 
 _INVPHI = (np.sqrt(5.0) - 1.0) / 2.0
 _GOLDEN_STEPS = 48
@@ -54,7 +54,7 @@ def theta2_grid(d3: np.ndarray, r2: np.ndarray, m: int) -> np.ndarray:
     return np.sort(np.concatenate([uniform, along], axis=1), axis=1)
 
 
-def _golden_min(fun: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray):
+def golden_min(fun: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray):
     """Vectorised golden-section minimisation on [lo, hi]; returns (x, fun(x))."""
     a, b = lo.copy(), hi.copy()
     c = b - _INVPHI * (b - a)
@@ -115,7 +115,7 @@ def half_circle_roots(fun: RowFunction, theta2: np.ndarray) -> tuple[np.ndarray,
     dr, dc = np.nonzero(dip)
     if dr.size:
         sign = np.where(neg[dr, dc], -1.0, 1.0)
-        x, fx = _golden_min(lambda t: sign * fun(dr, t), tl[dr, dc], tr[dr, dc])
+        x, fx = golden_min(lambda t: sign * fun(dr, t), tl[dr, dc], tr[dr, dc])
         cross = fx < 0
         dr, dc, x = dr[cross], dc[cross], x[cross]
         # an even function: a dip at an end (|x| past the end) mirrors back into [0, pi]

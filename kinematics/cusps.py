@@ -39,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .curve_roots import golden_min
 from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
 from .forward import half_section
@@ -48,8 +49,6 @@ __all__ = ["Cusp", "CuspCounts", "count_cusps", "find_cusps", "kappa", "four_sol
 
 #: Samples of theta2 over [0, pi] per singular curve in the batch counter.
 DEFAULT_SAMPLES = 128
-_GOLDEN_STEPS = 48
-_INVPHI = (np.sqrt(5.0) - 1.0) / 2.0
 #: A four-solution margin (relative) above this counts as "two more real roots".
 _TOL_MARGIN = 1e-9
 #: Why a design whose cusp locations overflow in its own unit is refused.
@@ -165,24 +164,6 @@ def _require_samples(samples: int) -> None:
         raise InvalidInputError(f"samples must be >= 16, got {samples}")
 
 
-def _golden_min(fun, lo, hi):
-    """Vectorised golden-section minimisation of fun on [lo, hi]; returns (x, fun(x))."""
-    a, b = lo.copy(), hi.copy()
-    c = b - _INVPHI * (b - a)
-    d = a + _INVPHI * (b - a)
-    fc, fd = fun(c), fun(d)
-    for _ in range(_GOLDEN_STEPS):
-        left = fc < fd  # the minimum lies in [a, d]
-        b = np.where(left, d, b)
-        a = np.where(left, a, c)
-        new = np.where(left, b - _INVPHI * (b - a), a + _INVPHI * (b - a))
-        fnew = fun(new)
-        c, d = np.where(left, new, d), np.where(left, c, new)
-        fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
-    take_c = fc < fd
-    return np.where(take_c, c, d), np.where(take_c, fc, fd)
-
-
 def _grid(d3: np.ndarray, r2: np.ndarray, m: int) -> np.ndarray:
     """Samples of theta2 over [0, pi] for each design, shape (n, 2 m + 1), sorted.
 
@@ -250,7 +231,7 @@ def _dips(theta2, values, fun_for):
         return extra, (rows, np.zeros(0))
     fun = fun_for(rows)
     sign = s[rows, cols]
-    xmin, fmin = _golden_min(lambda t: sign * fun(t), x0, x2)
+    xmin, fmin = golden_min(lambda t: sign * fun(t), x0, x2)
     crosses = fmin < 0
     endpoint = (cols == 0) | (cols == m - 1)
     np.add.at(extra, rows[crosses], np.where(endpoint[crosses], 2, 4))
