@@ -39,8 +39,9 @@ def theta2_grid(d3: np.ndarray, r2: np.ndarray, m: int) -> np.ndarray:
     """Sorted samples of theta2 over [0, pi] per normalised design (d2 = 1), shape (n, 2 m + 1).
 
     m + 1 samples uniform in theta2 (both ends included) and m - 1 uniform in
-    theta3 = psi(theta2) between psi(0) and psi(pi) (psi is monotonic in c2,
-    d psi / d c2 = r2 / N^2, so each maps back to one theta2).
+    theta3 = psi(theta2) between psi(0) and psi(pi), since psi turns quickly where
+    the curves S1 and S2 nearly meet (c2 close to -1/d3 with |r2| small); psi is
+    monotonic in c2 (d psi / d c2 = r2 / N^2), so each maps back to one theta2.
     """
     n = d3.shape[0]
     u = np.linspace(0.0, 1.0, m + 1)

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .curve_roots import golden_min
+from .curve_roots import golden_min, theta2_grid
 from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
 from .forward import half_section
@@ -164,25 +164,6 @@ def _require_samples(samples: int) -> None:
         raise InvalidInputError(f"samples must be >= 16, got {samples}")
 
 
-def _grid(d3: np.ndarray, r2: np.ndarray, m: int) -> np.ndarray:
-    """Samples of theta2 over [0, pi] for each design, shape (n, 2 m + 1), sorted.
-
-    Half of them are uniform in theta2, half uniform in theta3 along the curve
-    (theta3 = psi(theta2) turns quickly where the curves S1 and S2 nearly meet,
-    c2 close to -1/d3 with |r2| small); psi is monotonic in c2
-    (d psi / d c2 = r2 / N^2), so the second set maps back uniquely.
-    """
-    n = d3.shape[0]
-    u = np.linspace(0.0, 1.0, m + 1)
-    t_uniform = np.broadcast_to(np.pi * u, (n, m + 1))
-    psi0 = np.arctan2(r2, 1.0 + d3)
-    dpsi = (np.arctan2(-r2, 1.0 - d3) - psi0 + np.pi) % (2 * np.pi) - np.pi
-    psi = psi0[:, None] + dpsi[:, None] * u[None, 1:-1]
-    c2 = np.sin(psi) / (r2[:, None] * np.cos(psi) - d3[:, None] * np.sin(psi))
-    t_psi = np.arccos(np.clip(c2, -1.0, 1.0))
-    return np.sort(np.concatenate([t_uniform, t_psi], axis=1), axis=1)
-
-
 def _circle(values: np.ndarray) -> np.ndarray:
     """Samples on [0, pi] (axis -1, both ends included) extended by symmetry to the circle."""
     return np.concatenate([values, values[..., -2:0:-1]], axis=-1)
@@ -252,7 +233,7 @@ def count_cusps(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> CuspCounts:
     """
     d3, d4, r2 = _validate_normalised(d3, d4, r2)
     _require_samples(samples)
-    theta2 = _grid(d3, r2, int(samples))
+    theta2 = theta2_grid(d3, r2, int(samples))
     c2 = np.cos(theta2)
     D3, D4, R2 = d3[:, None], d4[:, None], r2[:, None]
     counts = {}
@@ -302,7 +283,7 @@ def four_solutions_somewhere(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> np.n
     """
     d3, d4, r2 = _validate_normalised(d3, d4, r2)
     _require_samples(samples)
-    c2 = np.cos(_grid(d3, r2, int(samples)))
+    c2 = np.cos(theta2_grid(d3, r2, int(samples)))
     return _four_solutions_on_grid(c2, d3[:, None], d4[:, None], r2[:, None])
 
 
@@ -344,7 +325,7 @@ def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
     _require_samples(samples)
     nd = design.normalized()
     d2, d3, d4, r2 = design.d2, nd.d3, nd.d4, nd.r2
-    theta2 = _grid(np.array([d3]), np.array([r2]), int(samples))
+    theta2 = theta2_grid(np.array([d3]), np.array([r2]), int(samples))
     out: list[Cusp] = []
     for name, sigma in (("S1", -1.0), ("S2", 1.0)):
         def fun(t, sigma=sigma):

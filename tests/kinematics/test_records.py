@@ -13,7 +13,8 @@ from hypothesis import strategies as st
 from kinematics import Design, InvalidDesignError, InvalidInputError, forward_kinematics
 from kinematics.classification import classify, classify_records
 from kinematics.cusp_polynomial import cusp_roots, cusp_trig_cubic, kappa_polynomial
-from kinematics.cusps import _grid, kappa
+from kinematics.curve_roots import theta2_grid as _grid
+from kinematics.cusps import kappa
 from kinematics.inverse import _f, ik_coefficients
 from kinematics.surfaces import TOL_ON_SURFACE, surfaces
 

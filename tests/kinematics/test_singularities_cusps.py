@@ -7,7 +7,8 @@ from hypothesis import strategies as st
 
 from kinematics import (Design, DegenerateDesignError, InvalidInputError, det_jacobian, forward_kinematics,
                         inverse_kinematics)
-from kinematics.cusps import _grid, _kappa_f2, count_cusps, find_cusps, kappa
+from kinematics.curve_roots import theta2_grid as _grid
+from kinematics.cusps import _kappa_f2, count_cusps, find_cusps, kappa
 from kinematics.inverse import _f, ik_coefficients
 from kinematics.singularities import branch_theta3, singular_curves
 from kinematics.surfaces import c1, c2
