@@ -143,18 +143,27 @@ def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int 
         idx = generic[sl]
         inner[idx], outer[idx], iks[idx] = c.inner, c.outer, c.max_iks
 
-    starts = range(0, generic.size, chunk)
+    run_chunks(run, generic.size, chunk, workers)
+    dom_n = domain_from_counts(inner, outer, iks)
+    dom_n[~valid | (r2 == 0)] = 0
+    return BatchClassification(analytic_domain=dom_a, numeric_domain=dom_n, on_surface=on,
+                               inner=inner, outer=outer, max_iks=iks)
+
+
+def run_chunks(run, size: int, chunk: int, workers: int | None) -> None:
+    """Call run(lo) for lo = 0, chunk, 2 chunk, ... below size.
+
+    On ``workers`` threads (default: CPUs) when there is more than one chunk, else
+    in order on this thread; each run(lo) writes its own slice of the results.
+    """
+    starts = range(0, size, chunk)
     nworkers = workers or os.cpu_count() or 1
-    if nworkers > 1 and generic.size > chunk:
+    if nworkers > 1 and size > chunk:
         with ThreadPoolExecutor(nworkers) as pool:
             list(pool.map(run, starts))
     else:
         for lo in starts:
             run(lo)
-    dom_n = domain_from_counts(inner, outer, iks)
-    dom_n[~valid | (r2 == 0)] = 0
-    return BatchClassification(analytic_domain=dom_a, numeric_domain=dom_n, on_surface=on,
-                               inner=inner, outer=outer, max_iks=iks)
 
 
 def locate_transition(d3: float, r2: float, lo: float, hi: float, *, steps: int = 60,

@@ -49,14 +49,12 @@ its domain); a design within TOL_ON_SURFACE of one gets no topology.
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .arrangement import LineCrossings, count_aspects
-from .classification import domain_from_counts
+from .classification import domain_from_counts, run_chunks
 from .cusps import DEFAULT_SAMPLES, count_cusps
 from .curve_roots import theta2_grid
 from .design import Design, require_design
@@ -256,15 +254,8 @@ def _batch(d2, d3, d4, r2, tree_codes, samples, cusp_samples, workers, chunk, wi
                 if tc.consistent:
                     holes[i], reg2[i], reg4[i] = tc.holes, tc.regions2, tc.regions4
 
-    starts = range(0, rows.size, chunk)
     points: list = []
-    nworkers = workers or os.cpu_count() or 1
-    if nworkers > 1 and rows.size > chunk:
-        with ThreadPoolExecutor(nworkers) as pool:
-            list(pool.map(run, starts))
-    else:
-        for lo in starts:
-            run(lo)
+    run_chunks(run, rows.size, chunk, workers)
     batch = TopologyBatch(numeric=numeric, analytic=analytic, on_surface=on, numeric_domain=dom, nodes=nodes,
                           aspects=aspects, holes=holes, regions2=reg2, regions4=reg4)
     if not with_points:
