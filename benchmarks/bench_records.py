@@ -36,6 +36,9 @@ def _close(a, b) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # deliberately alike: this option list and the seeded design sample with bench_topology.main's
+    # (the same benchmark conventions: --n, --repeat, --seed, --workers, d2-scaled lengths), but
+    # other options, defaults and r2 range; a shared parser would hide what each benchmark measures.
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=40_000, help="designs per run")
     ap.add_argument("--repeat", type=int, default=3, help="timed runs (median reported)")
