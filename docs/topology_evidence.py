@@ -171,6 +171,9 @@ def run(quick: bool) -> dict:
             "tree code reliability": reliability_rows(10000)}
 
 
+# deliberately alike: this comparison and _close in tests/kinematics/test_topology.py walk nested
+# dicts/lists the same way, but compare floats with different tolerances (np.isclose against the
+# golden JSON here, 1e-9 relative above 1 there); a test does not import an evidence script.
 def _same(a, b) -> bool:
     if isinstance(a, dict):
         return isinstance(b, dict) and a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)

@@ -101,6 +101,9 @@ def test_property_numeric_equals_analytic_and_batch_equals_record(design):
     assert set(topology(design).as_dict()["analytic"]["topology_surfaces"]) == set(NODE_SURFACES)
 
 
+# deliberately alike: this comparison and _same in docs/topology_evidence.py walk nested dicts/lists
+# the same way, but compare floats with different tolerances (1e-9 relative above 1 here,
+# np.isclose against the golden JSON there); a test does not import an evidence script.
 def _close(a, b) -> bool:
     """Same keys and values, floats to 1e-9 (relative above 1)."""
     if isinstance(a, dict):
