@@ -5,7 +5,9 @@ so two planners in threads of one process are not reproducible; one process
 per task is. Workers are started with ``spawn`` (the parent holds BLAS and
 rerun threads that ``fork`` would not copy) and ignore SIGINT: Ctrl-C reaches
 the parent only, which then terminates every worker at once instead of
-letting them finish their tasks.
+letting them finish their tasks. A worker that dies (killed, out of memory)
+breaks the map with ``BrokenProcessPool`` at once, never a silent wait for a
+result that will not come (``multiprocessing.Pool`` would wait forever).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import multiprocessing
 import os
 import signal
 from collections import deque
+from concurrent.futures import ProcessPoolExecutor
 from collections.abc import Callable, Iterable, Iterator
 from typing import TypeVar
 
@@ -60,7 +63,7 @@ def parallel_map(fn: Callable[[T], R], items: Iterable[T], *, workers: int | Non
         for item in items:
             yield fn(item)
         return
-    pool = multiprocessing.get_context("spawn").Pool(n, initializer=_ignore_sigint)
+    pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint)
     try:
         pending: deque = deque()
         source = iter(items)
@@ -72,12 +75,28 @@ def parallel_map(fn: Callable[[T], R], items: Iterable[T], *, workers: int | Non
                 except StopIteration:
                     exhausted = True
                     break
-                pending.append(pool.apply_async(fn, (item,)))
+                pending.append(pool.submit(fn, item))
             if not pending:
                 break
-            yield pending.popleft().get()
-        pool.close()
-        pool.join()
+            yield pending.popleft().result()
+        pool.shutdown(wait=True)
     finally:
-        pool.terminate()
-        pool.join()
+        _terminate(pool)
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """Stop every worker of ``pool`` now (their running tasks are abandoned) and reap them.
+
+    ``ProcessPoolExecutor`` has no public way to stop busy workers before Python 3.14
+    (``terminate_workers``); its ``_processes`` map (pid -> Process) is used instead.
+    """
+    handles = list((getattr(pool, "_processes", None) or {}).values())
+    for proc in handles:
+        if proc.is_alive():
+            proc.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in handles:
+        proc.join(timeout=5)
+        if proc.is_alive():  # ignored SIGTERM: a worker blocked in C code
+            proc.kill()
+            proc.join(timeout=5)

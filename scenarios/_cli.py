@@ -16,6 +16,7 @@ import argparse
 import signal
 import sys
 from collections.abc import Callable, Sequence
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import rerun as rr
@@ -85,6 +86,8 @@ def guarded(prog: str, run: Callable[[], int]) -> int:
         return int(run())
     except (CuspidalError, ValueError, OSError) as exc:
         return fail(prog, str(exc))
+    except BrokenProcessPool:
+        return fail(prog, "a worker process died (killed or out of memory); the files it was writing were not kept")
     except KeyboardInterrupt:
         return fail(prog, "interrupted", 130)
     finally:

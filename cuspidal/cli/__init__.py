@@ -6,6 +6,7 @@ import argparse
 import logging
 import os
 import sys
+from concurrent.futures.process import BrokenProcessPool
 
 from kinematics import CuspidalError
 
@@ -44,6 +45,9 @@ def main(argv: list[str] | None = None) -> int:
         return 141
     except (CuspidalError, ValueError, ArithmeticError, OSError) as exc:
         return fail(PROG, one_line(exc))
+    except BrokenProcessPool:
+        return fail(PROG, "a worker process died (killed or out of memory); rows after the last one written were "
+                          "not processed")
     except KeyboardInterrupt:
         return fail(PROG, "interrupted", 130)
 

@@ -57,3 +57,16 @@ def test_lazy_source_and_early_stop():
 def test_bad_worker_counts_are_refused(bad):
     with pytest.raises(InvalidInputError):
         list(parallel_map(_pid, range(2), workers=bad))
+
+
+def _die_on_three(x: int) -> int:
+    if x == 3:
+        os._exit(1)  # a worker killed mid-task (out of memory, kill -9)
+    return x
+
+
+def test_a_dead_worker_breaks_the_map_instead_of_hanging():
+    from concurrent.futures.process import BrokenProcessPool
+
+    with pytest.raises(BrokenProcessPool):
+        list(parallel_map(_die_on_three, range(10), workers=2))
