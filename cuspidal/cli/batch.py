@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterator
 
 from kinematics.errors import InvalidInputError
 
-from .csv_rows import Row, open_source, read_rows
+from .csv_rows import CSV_COLUMNS, Row, open_source, read_rows
 from .output import encode, write_lines
 
 __all__ = ["Block", "one_line", "error_record", "run_batch"]
@@ -38,15 +38,18 @@ def error_record(row: Row) -> dict:
     return {"error": row.error}
 
 
-def run_batch(path: str, process: Callable[[Iterator[Row]], Iterator[Block]]) -> int:
+def run_batch(path: str, process: Callable[[Iterator[Row]], Iterator[Block]],
+              columns: tuple[str, ...] = CSV_COLUMNS) -> int:
     """Read the CSV at ``path`` ('-': standard input), write one JSON line per row; exit status.
+
+    ``columns``: the numeric columns of a row (:func:`~cuspidal.cli.csv_rows.read_rows`).
 
     Returns 1 if any row failed, else 0. A header that cannot be used raises
     InvalidInputError before any output.
     """
     failed = False
     with open_source(path) as stream:
-        for block in process(read_rows(stream)):
+        for block in process(read_rows(stream, columns)):
             lines = []
             for number, record in block:
                 if "error" not in record:

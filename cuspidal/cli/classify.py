@@ -9,9 +9,11 @@ from functools import partial
 import numpy as np
 
 from kinematics.classification import Classification, classify, classify_records
+from kinematics.errors import InvalidDesignError
 
 from .batch import Block, error_record, run_batch
 from .csv_rows import Row, chunked
+from .chains import CHAIN_COLUMNS, chain_record, classified_chains, read_chain_document
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import write_json
 from .topology_fields import merge, summary as topology_summary, topology_record, topology_rows
@@ -30,7 +32,46 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--topology", action="store_true",
                    help="also the workspace topology WT1..WT9 (numeric and analytic), nodes, exact aspects, "
                         "tree code and the node transition surfaces")
+    g = p.add_argument_group("any 3R chain (instead of a design)")
+    g.add_argument("--chain", metavar="FILE", help="a chain as a JSON document (convention mdh, dh or poe)")
+    g.add_argument("--chains-csv", metavar="FILE",
+                   help="batch: CSV with header " + ",".join(CHAIN_COLUMNS) + " (modified DH, radians; '-' for stdin)")
     p.set_defaults(run=run)
+
+
+def chain_summary(record: dict) -> str:
+    """A few readable lines of a chain record."""
+    n, o = record["numeric"], record["orthogonal"]
+    lines = [f"chain     convention {record['chain']['convention']}",
+             f"numeric   cuspidal={n['cuspidal']}  cusps={n['cusps']}  nodes={n['nodes']}  max IKS={n['max_iks']}  "
+             f"aspects={n['aspects']}  generic={n['generic']}"]
+    lines += [f"  cusp: rho={rho:.6g} z={z:.6g}" for rho, z in n["cusp_points"]]
+    if o is None:
+        lines.append("orthogonal  not in the seed's family")
+    elif "error" in o:
+        lines.append("orthogonal  " + o["error"])
+    else:
+        where = "on surface " + o["on_surface"] if o["on_surface"] else f"domain {o['domain']}"
+        lines.append(f"orthogonal  {where}  cuspidal={o['cuspidal']}")
+    return "\n".join(lines)
+
+
+def _run_chain(args: argparse.Namespace) -> int:
+    given = [f for f, v in (("--d2", args.d2), ("--d3", args.d3), ("--d4", args.d4), ("--r2", args.r2),
+                            ("--csv", args.csv), ("--topology", args.topology or None)) if v is not None]
+    if args.chain is not None and args.chains_csv is not None:
+        given.append("--chains-csv")
+    if given:
+        raise InvalidDesignError(("--chain" if args.chain is not None else "--chains-csv")
+                                 + " does not go with " + ", ".join(given))
+    if args.chains_csv is not None:
+        return run_batch(args.chains_csv, classified_chains, CHAIN_COLUMNS)
+    record = chain_record(*read_chain_document(args.chain))
+    if args.json:
+        write_json(record)
+    else:
+        print(chain_summary(record))
+    return 0
 
 
 def summary(c: Classification) -> str:
@@ -77,6 +118,8 @@ def classified(rows: Iterator[Row], topology: bool = False) -> Iterator[Block]:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.chain is not None or args.chains_csv is not None:
+        return _run_chain(args)
     path = csv_source(args)
     if path is not None:
         process: Callable[[Iterator[Row]], Iterator[Block]] = partial(classified, topology=args.topology)

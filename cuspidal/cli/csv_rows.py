@@ -42,10 +42,10 @@ _BOM = b"\xef\xbb\xbf"
 
 @dataclass(frozen=True)
 class Row:
-    """One data row: its number (line - 1) and either its lengths (d2, d3, d4, r2) or an error."""
+    """One data row: its number (line - 1) and either its values (d2, d3, d4, r2 or the columns read) or an error."""
 
     number: int
-    lengths: tuple[float, float, float, float] | None = None
+    lengths: tuple[float, ...] | None = None
     error: str | None = None
 
 
@@ -78,35 +78,39 @@ def _fields(text: str) -> list[str]:
         raise ValueError(f"malformed CSV line: {exc}") from None
 
 
-def _header_index(line: bytes | None) -> tuple[int, dict[str, int]]:
+def _header_index(line: bytes | None, columns: tuple[str, ...]) -> tuple[int, dict[str, int]]:
     """(number of fields, column -> field index) of the header; InvalidInputError if unusable."""
+    expected = ",".join(columns)
     if line is None:
-        raise InvalidInputError("CSV is empty: expected a header d2,d3,d4,r2")
+        raise InvalidInputError(f"CSV is empty: expected a header {expected}")
     if line.startswith(_BOM):
         line = line[len(_BOM):]
     try:
         names = [h.strip().lower() for h in _fields(_text(line))]
     except ValueError as exc:
         raise InvalidInputError(f"CSV header (line 1) is unreadable: {exc}") from None
-    twice = sorted({c for c in CSV_COLUMNS if names.count(c) > 1})
+    twice = sorted({c for c in columns if names.count(c) > 1})
     if twice:
         raise InvalidInputError(f"CSV header names column {', '.join(twice)} more than once: {','.join(names)}")
-    missing = [c for c in CSV_COLUMNS if c not in names]
+    missing = [c for c in columns if c not in names]
     if missing:
-        raise InvalidInputError(f"CSV header must contain d2,d3,d4,r2; missing {','.join(missing)} "
+        raise InvalidInputError(f"CSV header must contain {expected}; missing {','.join(missing)} "
                                 f"in {','.join(names)!r}")
-    return len(names), {c: names.index(c) for c in CSV_COLUMNS}
+    return len(names), {c: names.index(c) for c in columns}
 
 
-def read_rows(stream: Iterable[bytes]) -> Iterator[Row]:
+def read_rows(stream: Iterable[bytes], columns: tuple[str, ...] = CSV_COLUMNS) -> Iterator[Row]:
     """One :class:`Row` per non-blank data line of a CSV byte stream, lazily, in order.
+
+    ``columns`` are the numeric columns the header must name; ``Row.lengths`` holds them in
+    this order (the designs' d2, d3, d4, r2 by default).
 
     The header is read at once: InvalidInputError (before any row) if it is missing or
     unusable. Every problem of a data line is that row's ``error``.
     """
     lines = iter(stream)
-    width, index = _header_index(next(lines, None))
-    return _rows(lines, width, [(c, index[c]) for c in CSV_COLUMNS])
+    width, index = _header_index(next(lines, None), columns)
+    return _rows(lines, width, [(c, index[c]) for c in columns])
 
 
 def _rows(lines: Iterator[bytes], width: int, columns: list[tuple[str, int]]) -> Iterator[Row]:

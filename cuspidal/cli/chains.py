@@ -1,0 +1,191 @@
+"""Any 3R chain on ``cuspidal classify``: ``--chain FILE`` (a JSON document) and ``--chains-csv FILE``.
+
+A chain document is one of (angles in rad, lengths in any one unit)::
+
+    {"convention": "mdh", "joints": [{"alpha": .., "d": .., "r": .., "theta_offset": ..}, x3], "point": [x, y, z]}
+    {"convention": "dh", "joints": [{"a": .., "alpha": .., "d": .., "theta_offset": ..}, x3], "point": [x, y, z]}
+    {"convention": "poe", "H": [[..], [..], [..]], "P": [[..], x4]}
+
+exactly these keys; the chain is built by :mod:`kinematics.chains` (which checks the
+values: finite numbers, unit axes). A ``--chains-csv`` row is the modified-DH chain
+of :data:`CHAIN_COLUMNS` (joint 1 on the base z axis, point (d4, 0, r4) in frame 3),
+counted by the vectorised :func:`kinematics.chains.analyse_mdh_columns`.
+
+The record of a chain: ``{"chain": ..., "numeric": ..., "orthogonal": ...}``, where
+``orthogonal`` is the analytic block of the seed's classification when the chain is
+in the seed's family (alpha2 = -pi/2, alpha3 = pi/2, r3 = 0, point on x3, to
+:data:`TOL_FAMILY`), else null.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator
+
+import numpy as np
+
+from kinematics.chains import DHChain, MDHChain, POEChain, analyse_chain, analyse_mdh_columns, to_mdh
+from kinematics.classification import classify_records
+from kinematics.errors import InvalidDesignError, InvalidInputError
+
+from .batch import Block, error_record
+from .csv_rows import Row, chunked
+
+__all__ = ["CHAIN_COLUMNS", "TOL_FAMILY", "read_chain_document", "chain_record", "classified_chains"]
+
+#: The columns of ``--chains-csv``, in the order of ``Row.lengths``.
+CHAIN_COLUMNS = ("alpha2", "d2", "r2", "alpha3", "d3", "r3", "d4", "r4")
+#: A chain is in the seed's orthogonal family when its angles and offsets are within this (rad, relative length).
+TOL_FAMILY = 1e-12
+#: Rows counted together by the vectorised path (streams in constant memory).
+CHUNK = 1024
+
+_JOINT_KEYS = {"mdh": ("alpha", "d", "r", "theta_offset"), "dh": ("a", "alpha", "d", "theta_offset")}
+
+
+def _number(value: object, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InvalidInputError(f"{where} must be a number, got {json.dumps(value)}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise InvalidInputError(f"{where} must be finite, got {value}")
+    return x
+
+
+def _vector(value: object, length: int, where: str) -> list[float]:
+    if not isinstance(value, list) or len(value) != length:
+        raise InvalidInputError(f"{where} must be a list of {length} numbers, got {json.dumps(value)}")
+    return [_number(v, f"{where}[{i}]") for i, v in enumerate(value)]
+
+
+def _keys(obj: object, expected: tuple[str, ...], where: str) -> dict:
+    if not isinstance(obj, dict):
+        raise InvalidInputError(f"{where} must be a JSON object, got {json.dumps(obj)}")
+    missing = [k for k in expected if k not in obj]
+    extra = sorted(k for k in obj if k not in expected)
+    if missing or extra:
+        parts = ([f"missing {', '.join(missing)}"] if missing else []) + ([f"unknown {', '.join(extra)}"] if extra else [])
+        raise InvalidInputError(f"{where}: {'; '.join(parts)} (expected keys {', '.join(expected)})")
+    return obj
+
+
+def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POEChain]:
+    """(the parameters as given, the chain) of a parsed chain document; InvalidInputError if malformed."""
+    if not isinstance(doc, dict) or doc.get("convention") not in ("mdh", "dh", "poe"):
+        got = doc.get("convention") if isinstance(doc, dict) else doc
+        raise InvalidInputError(f"chain convention must be \"mdh\", \"dh\" or \"poe\", got {json.dumps(got)}")
+    convention = doc["convention"]
+    if convention == "poe":
+        _keys(doc, ("convention", "H", "P"), "chain")
+        if not isinstance(doc["H"], list) or len(doc["H"]) != 3:
+            raise InvalidInputError("chain H must be a list of 3 axes")
+        if not isinstance(doc["P"], list) or len(doc["P"]) != 4:
+            raise InvalidInputError("chain P must be a list of 4 offsets")
+        H = [_vector(h, 3, f"H[{i}]") for i, h in enumerate(doc["H"])]
+        P = [_vector(p, 3, f"P[{i}]") for i, p in enumerate(doc["P"])]
+        try:
+            return {"convention": "poe", "H": H, "P": P}, POEChain(H=H, P=P)
+        except InvalidDesignError as exc:
+            raise InvalidInputError(f"chain: {exc}") from None
+    _keys(doc, ("convention", "joints", "point"), "chain")
+    names = _JOINT_KEYS[convention]
+    if not isinstance(doc["joints"], list) or len(doc["joints"]) != 3:
+        raise InvalidInputError("chain joints must be a list of 3 joints")
+    joints = [{k: _number(_keys(j, names, f"joints[{i}]")[k], f"joints[{i}].{k}") for k in names}
+              for i, j in enumerate(doc["joints"])]
+    point = _vector(doc["point"], 3, "point")
+    columns = {k: [j[k] for j in joints] for k in names}
+    cls = MDHChain if convention == "mdh" else DHChain
+    return {"convention": convention, "joints": joints, "point": point}, cls(**columns, point=point)
+
+
+def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain]:
+    """:func:`parse_chain_document` of the JSON file at ``path``; InvalidInputError if it is not JSON."""
+    with open(path, "rb") as stream:
+        data = stream.read()
+    try:
+        doc = json.loads(data, parse_constant=lambda c: float(c))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InvalidInputError(f"{path} is not a JSON document: {exc}") from None
+    return parse_chain_document(doc)
+
+
+def family_lengths(chain: MDHChain | DHChain | POEChain) -> tuple[float, float, float, float] | None:
+    """(d2, d3, d4, r2) of the seed's design when ``chain`` is in its family, else None.
+
+    The chain's canonical modified-DH form (:func:`kinematics.chains.to_mdh`) has alpha2 = -pi/2,
+    alpha3 = pi/2, r3 = 0 and the point at height 0 in frame 3 (to :data:`TOL_FAMILY`); d4 is
+    the point's distance to axis 3 (a theta offset of joint 3 only renames q3).
+    """
+    c = to_mdh(chain)
+    scale = max(c.length_scale, np.finfo(float).tiny)
+    x, y, z = c.point
+    if (abs(c.alpha[1] + np.pi / 2) <= TOL_FAMILY and abs(c.alpha[2] - np.pi / 2) <= TOL_FAMILY
+            and abs(c.r[2]) <= TOL_FAMILY * scale and abs(z) <= TOL_FAMILY * scale):
+        return float(c.d[1]), float(c.d[2]), float(math.hypot(x, y)), float(c.r[1])
+    return None
+
+
+def _orthogonal_blocks(lengths: list[tuple[float, float, float, float] | None]) -> list[dict | None]:
+    """The analytic block of ``classify`` for each design (None stays None), vectorised."""
+    rows = [i for i, v in enumerate(lengths) if v is not None]
+    out: list[dict | None] = [None] * len(lengths)
+    if rows:
+        records = classify_records(*np.array([lengths[i] for i in rows], dtype=float).T)
+        for i, r in zip(rows, records):
+            out[i] = {"error": r["error"]} if "error" in r else r["analytic"]
+    return out
+
+
+def chain_record(given: dict, chain: MDHChain | DHChain | POEChain) -> dict:
+    """The record of one chain from :func:`kinematics.chains.analyse_chain` (DegenerateDesignError if non-generic)."""
+    a = analyse_chain(chain)
+    numeric = {"cuspidal": a.cuspidal, "cusps": len(a.cusps), "cusp_points": [[c.rho, c.z] for c in a.cusps],
+               "nodes": None if a.nodes is None else len(a.nodes), "max_iks": a.max_iks, "aspects": a.aspects,
+               "generic": a.generic}
+    return {"chain": given, "numeric": numeric, "orthogonal": _orthogonal_blocks([family_lengths(chain)])[0]}
+
+
+def _column_chain(v: tuple[float, ...]) -> MDHChain:
+    alpha2, d2, r2, alpha3, d3, r3, d4, r4 = v
+    return MDHChain(alpha=[0.0, alpha2, alpha3], d=[0.0, d2, d3], r=[0.0, r2, r3], point=[d4, 0.0, r4])
+
+
+def _chunk_records(chunk: list[Row]) -> Block:
+    good = [row for row in chunk if row.lengths is not None]
+    cols = np.array([row.lengths for row in good], dtype=float).reshape(-1, len(CHAIN_COLUMNS))
+    counts = analyse_mdh_columns(*cols.T)
+    records = []
+    family = []
+    for i, row in enumerate(good):
+        v = row.lengths
+        in_family = (abs(v[0] + np.pi / 2) <= TOL_FAMILY and abs(v[3] - np.pi / 2) <= TOL_FAMILY
+                     and v[5] == 0 and v[7] == 0)
+        family.append((v[1], v[4], v[6], v[2]) if in_family else None)
+        if counts.error[i] is not None:
+            records.append({"error": counts.error[i]})
+            continue
+        n = int(counts.cusps[i])
+        points = [[c.rho, c.z] for c in analyse_chain(_column_chain(v)).cusps] if n else []
+        if len(points) != n:
+            records.append({"error": f"the batch count ({n} cusps) and the refined analysis ({len(points)}) "
+                                     "disagree: classify this chain with --chain"})
+            continue
+        numeric = {"cuspidal": bool(counts.cuspidal[i]), "cusps": n, "cusp_points": points,
+                   "nodes": None if counts.nodes[i] < 0 else int(counts.nodes[i]), "max_iks": int(counts.max_iks[i]),
+                   "aspects": None if counts.aspects[i] <= 0 else int(counts.aspects[i]),
+                   "generic": bool(counts.generic[i])}
+        records.append({"chain": dict(zip(CHAIN_COLUMNS, v)), "numeric": numeric})
+    blocks = _orthogonal_blocks([f if "error" not in r else None for f, r in zip(family, records)])
+    for r, b in zip(records, blocks):
+        if "error" not in r:
+            r["orthogonal"] = b
+    it = iter(records)
+    return [(row.number, next(it) if row.lengths is not None else error_record(row)) for row in chunk]
+
+
+def classified_chains(rows: Iterator[Row]) -> Iterator[Block]:
+    """Blocks of chain records, in input order, one chunk of :data:`CHUNK` rows at a time."""
+    for chunk in chunked(rows, CHUNK):
+        yield _chunk_records(chunk)
