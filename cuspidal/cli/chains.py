@@ -36,6 +36,8 @@ __all__ = ["CHAIN_COLUMNS", "TOL_FAMILY", "read_chain_document", "chain_record",
 
 #: The columns of ``--chains-csv``, in the order of ``Row.lengths``.
 CHAIN_COLUMNS = ("alpha2", "d2", "r2", "alpha3", "d3", "r3", "d4", "r4")
+#: Indices of the length columns in CHAIN_COLUMNS.
+_LENGTHS = [1, 2, 4, 5, 6, 7]
 #: A chain is in the seed's orthogonal family when its angles and offsets are within this (rad, relative length).
 TOL_FAMILY = 1e-12
 #: Rows counted together by the vectorised path (streams in constant memory).
@@ -70,8 +72,22 @@ def _keys(obj: object, expected: tuple[str, ...], where: str) -> dict:
     return obj
 
 
-def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POEChain]:
-    """(the parameters as given, the chain) of a parsed chain document; InvalidInputError if malformed."""
+def unit_scale(lengths) -> float:
+    """A power of two near the largest |length| (1 if all are 0): lengths divided by it are O(1), exactly.
+
+    The counts of a chain do not depend on its length unit and its cusp points scale with it,
+    so a chain is analysed in this unit (float64 squares and cubes of lengths near 1e200 or
+    1e-200 would overflow or underflow) and its cusp points scaled back, without rounding.
+    """
+    largest = max((abs(v) for v in lengths), default=0.0)
+    return math.ldexp(1.0, math.frexp(largest)[1]) if largest > 0 else 1.0
+
+
+def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POEChain, float]:
+    """(the parameters as given, the chain in the unit :func:`unit_scale`, that unit) of a parsed chain document.
+
+    InvalidInputError if the document is malformed.
+    """
     if not isinstance(doc, dict) or doc.get("convention") not in ("mdh", "dh", "poe"):
         got = doc.get("convention") if isinstance(doc, dict) else doc
         raise InvalidInputError(f"chain convention must be \"mdh\", \"dh\" or \"poe\", got {json.dumps(got)}")
@@ -84,8 +100,9 @@ def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POECha
             raise InvalidInputError("chain P must be a list of 4 offsets")
         H = [_vector(h, 3, f"H[{i}]") for i, h in enumerate(doc["H"])]
         P = [_vector(p, 3, f"P[{i}]") for i, p in enumerate(doc["P"])]
+        unit = unit_scale(v for p in P for v in p)
         try:
-            return {"convention": "poe", "H": H, "P": P}, POEChain(H=H, P=P)
+            return {"convention": "poe", "H": H, "P": P}, POEChain(H=H, P=[[v / unit for v in p] for p in P]), unit
         except InvalidDesignError as exc:
             raise InvalidInputError(f"chain: {exc}") from None
     _keys(doc, ("convention", "joints", "point"), "chain")
@@ -95,12 +112,15 @@ def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POECha
     joints = [{k: _number(_keys(j, names, f"joints[{i}]")[k], f"joints[{i}].{k}") for k in names}
               for i, j in enumerate(doc["joints"])]
     point = _vector(doc["point"], 3, "point")
-    columns = {k: [j[k] for j in joints] for k in names}
+    lengths = [k for k in names if k in ("a", "d", "r")]
+    unit = unit_scale([j[k] for j in joints for k in lengths] + point)
+    columns = {k: [j[k] / unit if k in lengths else j[k] for j in joints] for k in names}
     cls = MDHChain if convention == "mdh" else DHChain
-    return {"convention": convention, "joints": joints, "point": point}, cls(**columns, point=point)
+    return ({"convention": convention, "joints": joints, "point": point},
+            cls(**columns, point=[v / unit for v in point]), unit)
 
 
-def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain]:
+def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain, float]:
     """:func:`parse_chain_document` of the JSON file at ``path``; InvalidInputError if it is not JSON."""
     with open(path, "rb") as stream:
         data = stream.read()
@@ -138,13 +158,19 @@ def _orthogonal_blocks(lengths: list[tuple[float, float, float, float] | None]) 
     return out
 
 
-def chain_record(given: dict, chain: MDHChain | DHChain | POEChain) -> dict:
-    """The record of one chain from :func:`kinematics.chains.analyse_chain` (DegenerateDesignError if non-generic)."""
+def chain_record(given: dict, chain: MDHChain | DHChain | POEChain, unit: float = 1.0) -> dict:
+    """The record of one chain (lengths in ``unit``) from :func:`kinematics.chains.analyse_chain`.
+
+    Raises DegenerateDesignError if the chain is not generic (axes 1 and 2 parallel or meeting).
+    """
     a = analyse_chain(chain)
-    numeric = {"cuspidal": a.cuspidal, "cusps": len(a.cusps), "cusp_points": [[c.rho, c.z] for c in a.cusps],
+    numeric = {"cuspidal": a.cuspidal, "cusps": len(a.cusps), "cusp_points": [[c.rho * unit, c.z * unit] for c in a.cusps],
                "nodes": None if a.nodes is None else len(a.nodes), "max_iks": a.max_iks, "aspects": a.aspects,
                "generic": a.generic}
-    return {"chain": given, "numeric": numeric, "orthogonal": _orthogonal_blocks([family_lengths(chain)])[0]}
+    family = family_lengths(chain)
+    if family is not None:
+        family = tuple(v * unit for v in family)
+    return {"chain": given, "numeric": numeric, "orthogonal": _orthogonal_blocks([family])[0]}
 
 
 def _column_chain(v: tuple[float, ...]) -> MDHChain:
@@ -155,7 +181,10 @@ def _column_chain(v: tuple[float, ...]) -> MDHChain:
 def _chunk_records(chunk: list[Row]) -> Block:
     good = [row for row in chunk if row.lengths is not None]
     cols = np.array([row.lengths for row in good], dtype=float).reshape(-1, len(CHAIN_COLUMNS))
-    counts = analyse_mdh_columns(*cols.T)
+    units = np.array([unit_scale(v[i] for i in _LENGTHS) for v in cols.tolist()])
+    scaled = cols.copy()
+    scaled[:, _LENGTHS] /= units[:, None]
+    counts = analyse_mdh_columns(*scaled.T)
     records = []
     family = []
     for i, row in enumerate(good):
@@ -167,7 +196,7 @@ def _chunk_records(chunk: list[Row]) -> Block:
             records.append({"error": counts.error[i]})
             continue
         n = int(counts.cusps[i])
-        points = [[c.rho, c.z] for c in analyse_chain(_column_chain(v)).cusps] if n else []
+        points = [[c.rho * float(units[i]), c.z * float(units[i])] for c in analyse_chain(_column_chain(scaled[i])).cusps] if n else []
         if len(points) != n:
             records.append({"error": f"the batch count ({n} cusps) and the refined analysis ({len(points)}) "
                                      "disagree: classify this chain with --chain"})
