@@ -13,8 +13,8 @@ counted by the vectorised :func:`kinematics.chains.analyse_mdh_columns`.
 
 The record of a chain: ``{"chain": ..., "numeric": ..., "orthogonal": ...}``, where
 ``orthogonal`` is the analytic block of the seed's classification when the chain is
-in the seed's family (alpha2 = -pi/2, alpha3 = pi/2, r3 = 0, point on x3, to
-:data:`TOL_FAMILY`), else null.
+in the seed's family (:func:`family_lengths`: alpha2 = -pi/2, alpha3 = pi/2, the
+point at height 0 in frame 3, to :data:`TOL_FAMILY`), else null.
 """
 
 from __future__ import annotations
@@ -131,19 +131,21 @@ def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain,
     return parse_chain_document(doc)
 
 
-def family_lengths(chain: MDHChain | DHChain | POEChain) -> tuple[float, float, float, float] | None:
-    """(d2, d3, d4, r2) of the seed's design when ``chain`` is in its family, else None.
+def family_lengths(chain: MDHChain | DHChain | POEChain, unit: float = 1.0) -> tuple[float, float, float, float] | None:
+    """(d2, d3, d4, r2) in ``unit`` of the seed's design when ``chain`` (lengths in ``unit``) is in its family, else None.
 
-    The chain's canonical modified-DH form (:func:`kinematics.chains.to_mdh`) has alpha2 = -pi/2,
-    alpha3 = pi/2, r3 = 0 and the point at height 0 in frame 3 (to :data:`TOL_FAMILY`); d4 is
-    the point's distance to axis 3 (a theta offset of joint 3 only renames q3).
+    The chain's canonical modified-DH form (:func:`kinematics.chains.to_mdh`: d2, d3 >= 0, r3 = 0,
+    the point absorbing any offset along axis 3) has alpha2 = -pi/2, alpha3 = pi/2 and the point
+    at height 0 in frame 3 (to :data:`TOL_FAMILY`); d4 is the point's distance to axis 3 (a theta
+    offset of joint 3 only renames q3). So an MDH chain with r3 + r4 = 0 is in the family, and
+    its mirror image (alpha2 = pi/2, alpha3 = -pi/2) is not.
     """
     c = to_mdh(chain)
     scale = max(c.length_scale, np.finfo(float).tiny)
     x, y, z = c.point
     if (abs(c.alpha[1] + np.pi / 2) <= TOL_FAMILY and abs(c.alpha[2] - np.pi / 2) <= TOL_FAMILY
             and abs(c.r[2]) <= TOL_FAMILY * scale and abs(z) <= TOL_FAMILY * scale):
-        return float(c.d[1]), float(c.d[2]), float(math.hypot(x, y)), float(c.r[1])
+        return float(c.d[1]) * unit, float(c.d[2]) * unit, float(math.hypot(x, y)) * unit, float(c.r[1]) * unit
     return None
 
 
@@ -167,10 +169,7 @@ def chain_record(given: dict, chain: MDHChain | DHChain | POEChain, unit: float 
     numeric = {"cuspidal": a.cuspidal, "cusps": len(a.cusps), "cusp_points": [[c.rho * unit, c.z * unit] for c in a.cusps],
                "nodes": None if a.nodes is None else len(a.nodes), "max_iks": a.max_iks, "aspects": a.aspects,
                "generic": a.generic}
-    family = family_lengths(chain)
-    if family is not None:
-        family = tuple(v * unit for v in family)
-    return {"chain": given, "numeric": numeric, "orthogonal": _orthogonal_blocks([family])[0]}
+    return {"chain": given, "numeric": numeric, "orthogonal": _orthogonal_blocks([family_lengths(chain, unit)])[0]}
 
 
 def _column_chain(v: tuple[float, ...]) -> MDHChain:
@@ -188,15 +187,13 @@ def _chunk_records(chunk: list[Row]) -> Block:
     records = []
     family = []
     for i, row in enumerate(good):
-        v = row.lengths
-        in_family = (abs(v[0] + np.pi / 2) <= TOL_FAMILY and abs(v[3] - np.pi / 2) <= TOL_FAMILY
-                     and v[5] == 0 and v[7] == 0)
-        family.append((v[1], v[4], v[6], v[2]) if in_family else None)
         if counts.error[i] is not None:
             records.append({"error": counts.error[i]})
+            family.append(None)
             continue
-        n = int(counts.cusps[i])
-        points = [[c.rho * float(units[i]), c.z * float(units[i])] for c in analyse_chain(_column_chain(scaled[i])).cusps] if n else []
+        chain, unit, n = _column_chain(scaled[i]), float(units[i]), int(counts.cusps[i])
+        family.append(family_lengths(chain, unit))
+        points = [[c.rho * unit, c.z * unit] for c in analyse_chain(chain).cusps] if n else []
         if len(points) != n:
             records.append({"error": f"the batch count ({n} cusps) and the refined analysis ({len(points)}) "
                                      "disagree: classify this chain with --chain"})
@@ -205,8 +202,8 @@ def _chunk_records(chunk: list[Row]) -> Block:
                    "nodes": None if counts.nodes[i] < 0 else int(counts.nodes[i]), "max_iks": int(counts.max_iks[i]),
                    "aspects": None if counts.aspects[i] <= 0 else int(counts.aspects[i]),
                    "generic": bool(counts.generic[i])}
-        records.append({"chain": dict(zip(CHAIN_COLUMNS, v)), "numeric": numeric})
-    blocks = _orthogonal_blocks([f if "error" not in r else None for f, r in zip(family, records)])
+        records.append({"chain": dict(zip(CHAIN_COLUMNS, row.lengths)), "numeric": numeric})
+    blocks = _orthogonal_blocks(family)
     for r, b in zip(records, blocks):
         if "error" not in r:
             r["orthogonal"] = b
