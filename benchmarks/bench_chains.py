@@ -1,4 +1,4 @@
-"""Generic-chain classification throughput (issue 11, item 9): cusps, nodes, max IKS, aspects in a batch.
+"""Generic-chain classification throughput: cusps, nodes, max IKS, aspects in a batch.
 
     python benchmarks/bench_chains.py [--n 2000] [--seed 0] [--check 100]
 

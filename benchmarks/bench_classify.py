@@ -17,7 +17,7 @@ imports, reading, classification, JSON), and reports it beside the library
 function that the command calls for its records, ``classify_records`` (with cusp
 points), and the command's fixed start-up cost (the same command on one design).
 With ``--topology`` the command is ``cuspidal classify --csv FILE --json --topology``
-(issue 10, item 8: at least 500 designs/s) and the library line times
+(target: at least 500 designs/s) and the library line times
 ``classify_records`` plus ``topology_records``; the untimed check also requires a
 numeric topology field in every record.
 """

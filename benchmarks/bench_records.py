@@ -7,7 +7,7 @@ Designs are drawn as in bench_classify.py (d3 in (0.05, 5), d4 in (0.05, 6), r2 
 alone (dicts built, no JSON encoding), the median of --repeat runs, with the CPU
 time (the speed on one free core, when other jobs share the machine), and checks
 every record against the single-design path on --check rows (speed may not cost
-correctness). Target (issue 9): >= 40,000 rows/s on the 2-core machine.
+correctness). Target: >= 40,000 rows/s on the 2-core machine.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Topology throughput (issue 10): nodes, exact aspects, both WT labels (and the tree code), designs per second.
+"""Topology throughput: nodes, exact aspects, both WT labels (and the tree code), designs per second.
 
     python benchmarks/bench_topology.py [--n 50000] [--repeat 3] [--seed 0] [--tree 20000] [--atlas 400] [--workers N]
 

@@ -1,4 +1,4 @@
-"""Evidence for the section "Workspace topologies WT1..WT9" of docs/validation.md (issue 10).
+"""Evidence for the section "Workspace topologies WT1..WT9" of docs/validation.md.
 
     python docs/topology_evidence.py           # full run (~1 min), rewrites docs/topology_evidence.json
     python docs/topology_evidence.py --check   # recompute a few rows of every table, compare with the golden data

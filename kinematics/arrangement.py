@@ -28,7 +28,7 @@ of the adjacent curves P and Q the gap between them closes, a new one opens
 and every other gap continues (the gap whose lower curve is not P or Q keeps
 its lower curve, else it keeps its upper curve); the gaps are merged with a
 union-find and the sweep closes around the circle. No grid is involved, so an
-aspect of any size is counted (issue 10: designs where a raster misses one).
+aspect of any size is counted (also on designs where a raster misses a thin one).
 """
 
 from __future__ import annotations

@@ -284,7 +284,7 @@ class Topology:
     surfaces: dict[str, float | None] = field(default_factory=dict)
 
     def as_dict(self) -> dict:
-        """{'numeric': {...}, 'analytic': {...}}: the fields issue 10 adds to the classify record.
+        """{'numeric': {...}, 'analytic': {...}}: the fields ``classify --topology`` adds to the classify record.
 
         'topology_on_surface' names the surface (C1..C4, a node transition, 'r2') a design
         without an analytic topology lies on; it is not called 'on_surface' so that merging

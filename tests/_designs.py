@@ -74,7 +74,7 @@ HARD = [
 ]
 
 
-#: Relative tolerance of FK(IK(p)) = p (issue 2).
+#: Relative tolerance of FK(IK(p)) = p.
 TOL_ROUND_TRIP = 1e-9
 
 

@@ -12,7 +12,7 @@ WT_EXAMPLES = {
     1: (0.7, 0.3, 0.2), 2: (1.5, 0.7, 0.5), 3: (2.0, 1.5, 1.0), 4: (3.0, 4.0, 9.0), 5: (3.0, 4.0, 3.0),
     6: (3.0, 4.0, 2.0), 7: (2.0, 6.0, 1.0), 8: (0.5, 0.8, 0.2), 9: (0.5, 1.3, 0.2),
 }
-#: Relative distance of the "near a transition" designs (issue 10: 0.3 %).
+#: Relative distance of the "near a transition" designs (0.3 %).
 NEAR = 3e-3
 
 

@@ -5,7 +5,7 @@
 node transition surfaces in the design's unit) for one design, and
 :func:`kinematics.topology.topology_records` the same records for a batch, vectorised
 (so the single design and the batch come from different code paths); :func:`merge` adds those fields to the
-``numeric`` and ``analytic`` objects of the classification record (issue 10, item 5),
+``numeric`` and ``analytic`` objects of the classification record,
 :func:`summary` is the text line of the readable output.
 """
 

@@ -1,4 +1,4 @@
-"""Cusps, nodes and max IKS of many chains at once, vectorised across chains (issue 11, item 9).
+"""Cusps, nodes and max IKS of many chains at once, vectorised across chains.
 
 The singular set of each chain is sampled on a uniform grid of ``samples`` values of
 theta3 (kinematics.chains.boundary): det(J) = a cos theta2 + b sin theta2 + c gives,

@@ -17,7 +17,7 @@ PAPER_ASPECTS = {1: 2, 2: 2, 3: 2, 4: 6, 5: 5, 6: 5, 7: 6, 8: 4, 9: 4}
 def test_issue_examples_with_a_tiny_aspect(design, expected):
     d3, d4, r2 = design
     assert count_aspects([d3], [d4], [r2])[0] == expected
-    # the default raster misses the tiny aspect (issue 10), the exact count does not
+    # the default raster misses the tiny aspect, the exact count does not
     assert label_aspects(Design(d3=d3, d4=d4, r2=r2)).count < expected
 
 

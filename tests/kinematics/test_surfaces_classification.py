@@ -1,4 +1,4 @@
-"""The analytic surfaces against the numeric classification (issue 2: the paper is checked)."""
+"""The analytic surfaces against the numeric classification (the paper is checked, not copied)."""
 
 import numpy as np
 import pytest

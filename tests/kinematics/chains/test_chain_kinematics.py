@@ -12,7 +12,7 @@ from tests.kinematics.chains._chains import random_mdh, random_poe, wrapped
 
 TOL_FD = 1e-7       # central differences, relative to the length scale
 TOL_DET = 1e-13     # relative to length scale^3
-TOL_IK = 1e-9       # |FK(IK(p)) - p| relative to the length scale (issue 11)
+TOL_IK = 1e-9       # |FK(IK(p)) - p| relative to the length scale
 TOL_SAME_Q = 1e-7   # rad, a configuration recovered by the IK
 
 
