@@ -16,7 +16,6 @@ from .csv_rows import Row, chunked
 from .chains import CHAIN_COLUMNS, chain_record, classified_chains, read_chain_document
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import write_json
-from .topology_fields import merge, summary as topology_summary, topology_record, topology_rows
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
 
@@ -94,6 +93,8 @@ def summary(c: Classification) -> str:
 
 def _with_topology(records: list[dict], lengths: np.ndarray) -> list[dict]:
     """Each classified record with its topology fields (rows that were not classified keep their error)."""
+    from .topology_fields import merge, topology_rows  # scipy.sparse and the tree code: only for --topology
+
     rows = [i for i, r in enumerate(records) if "error" not in r]
     for i, topo in zip(rows, topology_rows(lengths[rows])):
         records[i] = topo if "error" in topo else merge(records[i], topo)
@@ -126,9 +127,14 @@ def run(args: argparse.Namespace) -> int:
         return run_batch(path, process)
     design = design_from_args(args)
     c = classify(design)
-    record = merge(c.as_dict(), topology_record(design)) if args.topology else c.as_dict()
+    record, text = c.as_dict(), summary(c)
+    if args.topology:
+        from .topology_fields import merge, summary as topology_summary, topology_record  # only for --topology
+
+        record = merge(record, topology_record(design))
+        text += "\n" + topology_summary(record)
     if args.json:
         write_json(record)
     else:
-        print(summary(c) + ("\n" + topology_summary(record) if args.topology else ""))
+        print(text)
     return 0

@@ -115,11 +115,13 @@ def test_console_script_entry_point():
 
 
 def test_classify_batch_starts_without_planning_or_scipy_optimize(tmp_path):
-    """The command a batch user runs imports neither planning (OMPL, CasADi) nor scipy.optimize (0.3 s)."""
+    """The command a batch user runs imports neither planning (OMPL, CasADi) nor scipy.optimize (0.3 s),
+    nor, without --topology, the topology code (scipy.sparse, 0.1 s)."""
     f = tmp_path / "designs.csv"
     f.write_text("d2,d3,d4,r2\n1,2,1.5,1\n1,0.5,2,0.5\n")
     code = (f"import sys; from cuspidal.cli import main; main(['classify', '--csv', {str(f)!r}, '--json']); "
-            "sys.exit(int(any(m.split('.')[0] == 'planning' or m == 'scipy.optimize' for m in sys.modules)))")
+            "sys.exit(int(any(m.split('.')[0] == 'planning' or m in ('scipy.optimize', 'kinematics.topology') "
+            "for m in sys.modules)))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert r.returncode == 0 and r.stdout.count("\n") == 2, r.stderr
 
