@@ -33,15 +33,17 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics import Design
-from kinematics.design import require_design
+from kinematics.design import SUPPORTED_RATIOS, require_design
 from kinematics.errors import InvalidDesignError
 
 __all__ = ["MAX_LENGTH_RATIO", "RATIO_RANGES", "normalize", "scale_det", "scale_point"]
 
 #: Largest supported ratio of two of the lengths d2, d3, d4, |r2| (module docstring).
 MAX_LENGTH_RATIO = 1e6
-#: Supported (low, high) of each ratio to d2 (module docstring; d3 and |r2| as the classification's).
-RATIO_RANGES = {"d3/d2": (1e-6, 1e3), "d4/d2": (1e-6, 1e6), "|r2|/d2": (1e-6, 1e3)}
+#: Supported (low, high) of each ratio to d2 (module docstring): the upper bounds of d3 and |r2| are the
+#: classification's (the oracle's "no cusp" relies on it), the rest planning's own float64 limits.
+RATIO_RANGES = {"d3/d2": (1e-6, SUPPORTED_RATIOS["d3"][1]), "d4/d2": (1e-6, MAX_LENGTH_RATIO),
+                "|r2|/d2": (1e-6, SUPPORTED_RATIOS["|r2|"][1])}
 
 
 def normalize(design: Design) -> tuple[Design, float]:
