@@ -27,13 +27,14 @@ interval of length tau is at most ``M2 tau^2 / 8``, so a segment whose ends have
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from .design import Design
 from .errors import InvalidDesignError, InvalidInputError
 
-__all__ = ["fourier_coefficients", "det_from_trig", "scalar_det", "scalar_det_and_gradient", "det_terms",
+__all__ = ["DetTerms", "fourier_coefficients", "det_from_trig", "scalar_det", "scalar_det_and_gradient", "det_terms",
            "derivative_bound", "second_derivative_constant", "gradient_constant", "certified_step",
            "rounding_allowance"]
 
@@ -122,7 +123,24 @@ def scalar_det_and_gradient(design: Design):
     return det_and_gradient
 
 
-def det_terms(design: Design) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+class DetTerms(NamedTuple):
+    """The polar form ``det = sum_j amplitude_j cos(frequency_j . (theta2, theta3) - phase_j)`` of any det(J).
+
+    amplitude (m,) >= 0 (length unit^3), frequency (m, 2) integer-valued, phase (m,) rad. The bounds
+    below take a Design (its :func:`det_terms`) or such terms (e.g. a generic chain's, built by
+    :mod:`planning.chain_model`): they hold for every finite trigonometric polynomial.
+    """
+
+    amplitude: np.ndarray
+    frequency: np.ndarray
+    phase: np.ndarray
+
+
+def _terms(source: "Design | DetTerms") -> DetTerms:
+    return source if isinstance(source, DetTerms) else det_terms(source)
+
+
+def det_terms(design: Design) -> DetTerms:
     """The polar form of det(J): ``det = sum_j A_j cos(k_j . (theta2, theta3) - phase_j)``.
 
     Returns
@@ -154,10 +172,10 @@ def det_terms(design: Design) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if not (np.isfinite(total) and total >= _SMALLEST_SCALE):
         raise InvalidDesignError(f"det(J) of {design} is out of float64's range (its coefficients sum to {total:.3g}); "
                                  "use the normalised design (d2 = 1)")
-    return amplitude, np.array(freq, dtype=float), np.array(phase)
+    return DetTerms(amplitude, np.array(freq, dtype=float), np.array(phase))
 
 
-def derivative_bound(design: Design, delta: object, order: int = 2) -> np.ndarray:
+def derivative_bound(design: "Design | DetTerms", delta: object, order: int = 2) -> np.ndarray:
     """sup_t |d^n/dt^n det(a + t delta)| <= sum_j A_j |k_j . delta|^n (for any a).
 
     Parameters
@@ -174,34 +192,34 @@ def derivative_bound(design: Design, delta: object, order: int = 2) -> np.ndarra
         d = d[..., 1:]
     if d.shape[-1] != 2:
         raise InvalidInputError(f"delta must have shape (..., 2) or (..., 3), got {d.shape}")
-    amp, freq, _ = det_terms(design)
+    amp, freq, _ = _terms(design)
     w = np.abs(d @ freq.T)  # (..., 8)
     return (w**order) @ amp * (1.0 + _BOUND_MARGIN)
 
 
-def second_derivative_constant(design: Design) -> float:
+def second_derivative_constant(design: "Design | DetTerms") -> float:
     """C2 = sum_j A_j |k_j|^2: |d^2/dt^2 det(a + t h)| <= C2 |h|^2 (design unit^3 per rad^2)."""
-    amp, freq, _ = det_terms(design)
+    amp, freq, _ = _terms(design)
     return float(amp @ np.sum(freq**2, axis=1)) * (1.0 + _BOUND_MARGIN)
 
 
-def gradient_constant(design: Design) -> float:
+def gradient_constant(design: "Design | DetTerms") -> float:
     """M1 = sum_j A_j |k_j|: |grad det| <= M1 everywhere (design unit^3 per rad)."""
-    amp, freq, _ = det_terms(design)
+    amp, freq, _ = _terms(design)
     return float(amp @ np.linalg.norm(freq, axis=1)) * (1.0 + _BOUND_MARGIN)
 
 
-def certified_step(design: Design, eps: float) -> float:
+def certified_step(design: "Design | DetTerms", eps: float) -> float:
     """Largest |Delta| (rad, (theta2, theta3) part) for which a segment whose ends
     have s det >= eps keeps the sign without bisection: sqrt(8 eps / C2)."""
     return float(np.sqrt(8.0 * eps / second_derivative_constant(design)))
 
 
-def rounding_allowance(design: Design, qmax: float) -> float:
+def rounding_allowance(design: "Design | DetTerms", qmax: float) -> float:
     """Bound on the float64 error of det_jacobian at a rounded point with |q| <= qmax (design unit^3).
 
     ``64 u (1 + qmax) (sum_j A_j) (1 + sum_j |k_j|)``, u the unit roundoff: it dominates the
     rounding of the angles (|q| u each, amplified by the gradient) and of the evaluation.
     """
-    amp, freq, _ = det_terms(design)
+    amp, freq, _ = _terms(design)
     return 64 * _UNIT_ROUNDOFF * (1.0 + qmax) * float(amp.sum()) * (1.0 + float(np.abs(freq).sum()))

@@ -1,6 +1,14 @@
 """Nonsingular posture changes: aspects, OMPL search, CasADi optimisation, certification, the oracle.
 
+Everything works for the seed's orthogonal ``Design`` and for any generic 3R chain
+(``kinematics.chains``: MDHChain, DHChain, POEChain) through one abstraction,
+:mod:`planning.model` (:func:`planning.model.as_model`).
+
 Modules (one concept each):
+
+* :mod:`planning.model`    - PlanningModel: FK, Jacobian, IK, det(J) terms, cusps of a Design
+* :mod:`planning.chain_model` - ChainModel: the same for a generic chain
+* :mod:`planning.mp_kinematics` - 60-digit kernels (FK, a chain's Jacobian and exact det(J) terms)
 
 * :mod:`planning.aspects`  - label_aspects: connected components of det(J) != 0 on the torus
 * :mod:`planning.search`   - search_path: OMPL search with s det(J) >= margin
@@ -12,8 +20,8 @@ Modules (one concept each):
 * :mod:`planning.witness`  - find_witness: certified witness near the cusps
 * :mod:`planning.evidence` - sample_evidence: seeded points and the aspects of their IK solutions
 * :mod:`planning.budget`   - OracleBudget: the limits of one oracle run
-* :mod:`planning.oracle`   - cuspidality_oracle: the verdict, with a witness or evidence
-* :mod:`planning.posture`  - posture_change: plan, optimise, certify for one point
+* :mod:`planning.oracle`   - cuspidality_oracle, chain_oracle: the verdict, with a witness or evidence
+* :mod:`planning.posture`  - posture_change, chain_posture_change: plan, optimise, certify for one point
 * :mod:`planning.paths`    - path conventions (continuous angles, steps <= 0.1 rad)
 * :mod:`planning.scale`    - the normalised design and the supported range of length ratios
 * :mod:`planning.parallel` - parallel_map: the one ordered process map
@@ -24,8 +32,8 @@ det(J) and its bounds are :mod:`kinematics.det_form`.
 from .aspects import AspectMap, label_aspects
 from .certify import Certificate, certify_path
 from .optimize import OptimizationResult, optimize_path
-from .oracle import OracleBudget, OracleResult, Witness, cuspidality_oracle
-from .posture import PostureChange, posture_change
+from .oracle import OracleBudget, OracleResult, Witness, chain_oracle, cuspidality_oracle
+from .posture import PostureChange, chain_posture_change, posture_change
 from .search import SearchResult, search_path
 
 __all__ = [
@@ -38,6 +46,8 @@ __all__ = [
     "SearchResult",
     "Witness",
     "certify_path",
+    "chain_oracle",
+    "chain_posture_change",
     "cuspidality_oracle",
     "label_aspects",
     "optimize_path",

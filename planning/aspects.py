@@ -59,15 +59,13 @@ from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from kinematics import Design, det_jacobian
 from kinematics._arrays import as_triples
-from kinematics.design import require_design
-from kinematics.errors import DegenerateDesignError
 from kinematics.angles import wrap_angle
 from kinematics.det_form import derivative_bound, rounding_allowance
 from kinematics.validation import as_integer
 
 from .certify import certify_segments
+from .model import PlanningModel, as_model
 
 __all__ = ["AspectMap", "label_aspects", "DEFAULT_RESOLUTION"]
 
@@ -85,7 +83,7 @@ class AspectMap:
 
     Attributes
     ----------
-    design : Design
+    model : PlanningModel (:mod:`planning.model`); ``design`` is its system (the Design or chain)
     resolution : int, n grid points per axis
     theta : ndarray (n,), grid angles -pi + i 2 pi / n (rad), for theta2 (axis 0) and theta3 (axis 1)
     labels : ndarray (n, n) int, aspect label of grid point (theta2_i, theta3_j);
@@ -98,7 +96,7 @@ class AspectMap:
     neck_merges : int, merges made by certified segments across necks (step 4)
     """
 
-    design: Design
+    model: PlanningModel
     resolution: int
     theta: np.ndarray
     labels: np.ndarray
@@ -107,6 +105,11 @@ class AspectMap:
     sizes: np.ndarray
     unresolved: int
     neck_merges: int
+
+    @property
+    def design(self):
+        """The Design or chain (MDH form) labelled."""
+        return self.model.system
 
     @property
     def step(self) -> float:
@@ -122,7 +125,7 @@ class AspectMap:
         shape = q.shape[:-1]
         q = q.reshape(-1, 3)
         n, h = self.resolution, self.step
-        s = np.sign(det_jacobian(self.design, q)).astype(int)
+        s = np.sign(self.model.det(q)).astype(int)
         out = np.zeros(q.shape[0], dtype=int)
         t = wrap_angle(q[:, 1:])
         base = np.floor((t + np.pi) / h).astype(int)  # lower-left grid point of q's cell
@@ -143,7 +146,7 @@ class AspectMap:
             g = q[sel].copy()
             g[:, 1] = q[sel, 1] + (oi - frac[sel, 0]) * h
             g[:, 2] = q[sel, 2] + (oj - frac[sel, 1]) * h
-            cert = certify_segments(self.design, q[sel], g, s[sel], max_depth=24)
+            cert = certify_segments(self.model, q[sel], g, s[sel], max_depth=24)
             ok = sel[cert.certified]
             out[ok] = lab[cand][cert.certified]
             todo = np.setdiff1d(todo, ok, assume_unique=True)
@@ -168,15 +171,16 @@ def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=64)
-def _label(design: Design, n: int) -> AspectMap:
+def _label(model: PlanningModel, n: int) -> AspectMap:
     h = 2 * np.pi / n
     theta = -np.pi + h * np.arange(n)
     T2, T3 = np.meshgrid(theta, theta, indexing="ij")
     q = np.stack([np.zeros_like(T2), T2, T3], axis=-1)
-    D = det_jacobian(design, q)
+    D = model.det(q)
     S = np.sign(D).astype(int)
-    tol = rounding_allowance(design, np.pi)
-    B = [float(derivative_bound(design, [h, 0.0])) / 8 + tol, float(derivative_bound(design, [0.0, h])) / 8 + tol]
+    tol = rounding_allowance(model.terms, np.pi)
+    B = [float(derivative_bound(model.terms, [h, 0.0])) / 8 + tol,
+         float(derivative_bound(model.terms, [0.0, h])) / 8 + tol]
     safe = (S != 0) & (S * D > max(B))
     lab_pos, n_pos = ndimage.label(safe & (S > 0))
     lab_neg, n_neg = ndimage.label(safe & (S < 0))
@@ -222,8 +226,8 @@ def _label(design: Design, n: int) -> AspectMap:
         order = np.argsort(key, kind="stable")
         rank = np.arange(order.size) - np.searchsorted(key[order], key[order])
         pick = order[rank < 8]
-        sgn = np.sign(det_jacobian(design, a[pick]))
-        cert = certify_segments(design, a[pick], b[pick], sgn, max_depth=16)
+        sgn = np.sign(model.det(a[pick]))
+        cert = certify_segments(model, a[pick], b[pick], sgn, max_depth=16)
         good = pick[cert.certified]
         merges = int(np.unique(key[good]).size)
         r = np.concatenate([r, nr[good]])
@@ -247,19 +251,19 @@ def _label(design: Design, n: int) -> AspectMap:
     sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
     unresolved = int(np.count_nonzero(labels == 0))
     if unresolved:
-        log.debug("label_aspects(%s, %d): %d unresolved grid points", design, n, unresolved)
+        log.debug("label_aspects(%s, %d): %d unresolved grid points", model, n, unresolved)
     for arr in (theta, labels, signs, sizes):
         arr.flags.writeable = False
-    return AspectMap(design=design, resolution=n, theta=theta, labels=labels, signs=signs, count=count,
+    return AspectMap(model=model, resolution=n, theta=theta, labels=labels, signs=signs, count=count,
                      sizes=sizes, unresolved=unresolved, neck_merges=merges)
 
 
-def label_aspects(design: Design, resolution: int = DEFAULT_RESOLUTION) -> AspectMap:
+def label_aspects(design: object, resolution: int = DEFAULT_RESOLUTION) -> AspectMap:
     """Label the aspects of ``design`` on a ``resolution`` x ``resolution`` torus grid.
 
     Parameters
     ----------
-    design : Design (r2 != 0)
+    design : Design (r2 != 0) or chain (MDHChain | DHChain | POEChain; :mod:`planning.model`)
     resolution : int >= 16, grid points per axis (step 2 pi / resolution rad)
 
     Returns
@@ -270,7 +274,6 @@ def label_aspects(design: Design, resolution: int = DEFAULT_RESOLUTION) -> Aspec
     ------
     DegenerateDesignError for r2 = 0; InvalidInputError for a bad resolution.
     """
-    require_design(design)
-    if design.r2 == 0.0:
-        raise DegenerateDesignError("r2 = 0 is a non-generic design: aspects are not defined generically")
-    return _label(design, as_integer("resolution", resolution, minimum=16))
+    model = as_model(design)
+    model.require_generic()
+    return _label(model, as_integer("resolution", resolution, minimum=16))

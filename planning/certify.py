@@ -4,9 +4,9 @@ A path is a list of waypoints ``q_0 .. q_{k-1}`` (continuous joint angles,
 rad); the motion between consecutive waypoints is the straight segment in
 those coordinates. :func:`certify_path` proves (not samples) that det(J)
 keeps one strict sign on every segment, and checks that the two ends are two
-distinct IK solutions of one point. It uses only :mod:`kinematics`
-(``det_jacobian``, ``forward_kinematics``) and the bound below; it never calls
-the planner's validity checker.
+distinct IK solutions of one point. It uses only the model's det(J) and FK
+(:mod:`planning.model`: a Design's closed forms, or a chain's exact det(J) terms and
+its FK) and the bound below; it never calls the planner's validity checker.
 
 The bound
 ---------
@@ -50,13 +50,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kinematics import Design, det_jacobian, forward_kinematics
-from kinematics.design import require_design
 from kinematics.det_form import derivative_bound, rounding_allowance
 from kinematics.errors import InvalidInputError
 from kinematics.validation import as_integer, as_optional_real, as_sign
 
 from .endpoints import distinct_solutions
+from .model import as_model
 from .paths import as_path
 
 __all__ = ["Certificate", "SegmentCertificate", "certify_path", "certify_segments"]
@@ -85,12 +84,13 @@ class SegmentCertificate:
     intervals: np.ndarray
 
 
-def certify_segments(design: Design, a: object, b: object, sign: object, *, max_depth: int = 40,
+def certify_segments(design: object, a: object, b: object, sign: object, *, max_depth: int = 40,
                      max_work: int = 2_000_000) -> SegmentCertificate:
     """Prove that s det(J) > 0 on each straight segment [a_i, b_i] (module docstring, (LB)).
 
     Parameters
     ----------
+    design : Design or chain (or its planning model, :mod:`planning.model`)
     a, b : array_like (m, 3), rad, segment ends
     sign : +1 / -1, scalar or (m,)
     max_depth : bisection levels per segment before giving up (inconclusive)
@@ -100,6 +100,7 @@ def certify_segments(design: Design, a: object, b: object, sign: object, *, max_
     -------
     SegmentCertificate
     """
+    model = as_model(design)
     a = np.atleast_2d(np.asarray(a, dtype=float))
     b = np.atleast_2d(np.asarray(b, dtype=float))
     if a.shape != b.shape or a.ndim != 2 or a.shape[1] != 3:
@@ -113,12 +114,12 @@ def certify_segments(design: Design, a: object, b: object, sign: object, *, max_
     if not np.all(np.isin(s, (-1.0, 1.0))):
         raise InvalidInputError("sign must be +1 or -1")
     delta = b - a
-    M2 = derivative_bound(design, delta, 2)
-    tol = rounding_allowance(design, float(max(np.abs(a).max(initial=0.0), np.abs(b).max(initial=0.0))))
+    M2 = derivative_bound(model.terms, delta, 2)
+    tol = rounding_allowance(model.terms, float(max(np.abs(a).max(initial=0.0), np.abs(b).max(initial=0.0))))
 
     def sdet(idx: np.ndarray, t: np.ndarray) -> np.ndarray:
         q = a[idx] + t[:, None] * delta[idx]
-        return s[idx] * det_jacobian(design, q) - tol
+        return s[idx] * model.det(q) - tol
 
     certified = np.zeros(m, dtype=bool)
     crossing = np.zeros(m, dtype=bool)
@@ -212,13 +213,13 @@ class Certificate:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def certify_path(design: Design, path: object, *, sign: int | None = None, point: object = None,
+def certify_path(design: object, path: object, *, sign: int | None = None, point: object = None,
                  max_step: float | None = None, max_depth: int = 40) -> Certificate:
     """Certify that ``path`` is a nonsingular posture change (module docstring).
 
     Parameters
     ----------
-    design : Design
+    design : Design or chain (MDHChain | DHChain | POEChain; :mod:`planning.model`)
     path : array_like (k, 3), continuous joint angles (rad); straight segments between waypoints
     sign : +1 or -1, the sign of det(J) to certify; default: the sign at path[0]
     point : array_like (3,), optional: the ends must also reach this point
@@ -230,7 +231,7 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
     Certificate (never raises for a path that merely fails; raises
     InvalidInputError for malformed arguments).
     """
-    require_design(design)
+    model = as_model(design)
     p = as_path(path)
     sign = as_sign("sign", sign, allow_none=True)
     max_step = as_optional_real("max_step", max_step, positive=True)
@@ -244,15 +245,15 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
         if pt is None or pt.shape != (3,) or not np.all(np.isfinite(pt)):
             raise InvalidInputError(f"point must be 3 finite numbers, got {point!r}")
     ends = p[[0, -1]]
-    d_end = det_jacobian(design, ends)
+    d_end = model.det(ends)
     s = int(sign) if sign is not None else int(np.sign(d_end[0]))
-    fk = forward_kinematics(design, ends)
+    fk = model.forward(ends)
     gap = float(np.linalg.norm(fk[0] - fk[1]))
-    tol_pt = TOL_SAME_POINT * design.reach
+    tol_pt = TOL_SAME_POINT * model.reach
     same_point = gap <= tol_pt
     point_ok = pt is None or bool(np.linalg.norm(fk[0] - pt) <= tol_pt)
     # the exact point of the start: the start solves it, the goal nearly
-    distinct, radii, separation = distinct_solutions(design, ends[0], ends[1])
+    distinct, radii, separation = distinct_solutions(model, ends[0], ends[1])
     steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
     max_taken = float(steps.max())
     steps_ok = True if max_step is None else bool(max_taken <= max_step * (1 + 1e-12))
@@ -260,11 +261,11 @@ def certify_path(design: Design, path: object, *, sign: int | None = None, point
     if s == 0:
         seg = None
     else:
-        seg = certify_segments(design, p[:-1], p[1:], s, max_depth=max_depth)
+        seg = certify_segments(model, p[:-1], p[1:], s, max_depth=max_depth)
     segs_ok = seg is not None and bool(np.all(seg.certified))
     crossing = [] if seg is None else np.flatnonzero(seg.crossing).tolist()
     unc = [] if seg is None else np.flatnonzero(~seg.certified & ~seg.crossing).tolist()
-    sampled = float(np.min(np.abs(det_jacobian(design, p))))
+    sampled = float(np.min(np.abs(model.det(p))))
     if seg is not None:
         sampled = min(sampled, float(np.min(seg.min_sampled)))
     lower = float(np.min(seg.lower_bound)) if segs_ok else 0.0

@@ -25,11 +25,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinematics import Design, det_jacobian, jacobian
 from kinematics.angles import wrap_angle
 from kinematics.det_form import gradient_constant
 
 from .exact import REL_ERROR, residual_exact
+from .model import as_model
 
 __all__ = ["TOL_DISTINCT", "distinct_solutions", "end_radius", "jacobian_lipschitz"]
 
@@ -38,24 +38,14 @@ TOL_DISTINCT = 1e-6
 _UNIT_ROUNDOFF = np.finfo(float).eps / 2
 
 
-def jacobian_lipschitz(design: Design) -> float:
-    """L with ||J(x) - J(y)|| <= L |x - y| (2-norms, rad), everywhere.
-
-    FK = Rz(theta1) g(theta2, theta3), g = (u, v, z) (:mod:`kinematics.forward`), so for a
-    unit direction h = (h1, h') ``|D2 FK[h, h]| <= |D2 g[h', h']| + 2 |h1| |Dg h'| + h1^2 |(u, v)|``
-    with ``|D2 g[h', h']| <= (d3 + 2 d4) |h'|^2``, ``|Dg h'| <= c |h'|``,
-    ``c = sqrt((d3 + d4)^2 + d4^2)``, ``|(u, v)| <= R = sqrt((d2 + d3 + d4)^2 + (|r2| + d4)^2)``;
-    hence ``|D2 FK[h, h]| <=`` the largest eigenvalue of ``[[R, c], [c, d3 + 2 d4]]``, which
-    bounds ``|D2 FK[h, k]|`` too (polarisation) and so the Lipschitz constant of J.
-    """
-    d2, d3, d4, r2 = design.lengths
-    R = float(np.hypot(d2 + d3 + d4, abs(r2) + d4))
-    c = float(np.hypot(d3 + d4, d4))
-    b = d3 + 2 * d4
-    return float(0.5 * (R + b) + np.hypot(0.5 * (R - b), c)) * (1 + 1e-12)
+def jacobian_lipschitz(design: object) -> float:
+    """L with ||J(x) - J(y)|| <= L |x - y| (2-norms, rad), everywhere, for a Design or a chain
+    (the model's bound: :meth:`planning.model.DesignModel.jacobian_lipschitz`,
+    :meth:`planning.chain_model.ChainModel.jacobian_lipschitz`)."""
+    return as_model(design).jacobian_lipschitz()
 
 
-def end_radius(design: Design, q: object, reference: object) -> np.ndarray:
+def end_radius(design: object, q: object, reference: object) -> np.ndarray:
     """Newton-Kantorovich radius (rad) of a ball around q holding an exact solution of FK = FK(reference).
 
     Parameters
@@ -72,16 +62,16 @@ def end_radius(design: Design, q: object, reference: object) -> np.ndarray:
     ``np.longdouble``; then ``|J^-1 F| <= |x| + beta |F - J x|``, the latter bounded by its
     computed value plus the rounding of the extended Jacobian and of F.
     """
+    model = as_model(design)
     q = np.asarray(q, dtype=float)
     ref = np.broadcast_to(np.asarray(reference, dtype=float), q.shape)
-    J = jacobian(design, q)
-    J_ext = jacobian(design, q.astype(np.longdouble))
+    J, J_ext = model.proof_jacobians(q)
     sv = np.linalg.svd(J, compute_uv=False)  # (..., 3), descending
     J_norm = np.linalg.norm(J, axis=(-2, -1))
     # sigma_min of the true J: lowered by the SVD's rounding and by |J - J64| (a few ulps of J)
     smin = sv[..., -1] - 32 * _UNIT_ROUNDOFF * J_norm
     beta = np.where(smin > 0, 1.0 / np.where(smin > 0, smin, 1.0), np.inf)
-    F = residual_exact(design, q, ref)
+    F = residual_exact(model, q, ref)
     u_ext = float(np.finfo(np.longdouble).eps) / 2
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         J_inv = np.linalg.pinv(J, rcond=0.0)  # finite even where J is singular (beta is inf there)
@@ -92,15 +82,15 @@ def end_radius(design: Design, q: object, reference: object) -> np.ndarray:
         r = F.astype(np.longdouble) - np.einsum("...ij,...j->...i", J_ext, x.astype(np.longdouble))
         r_norm = np.sqrt(np.sum(r * r, axis=-1)).astype(float)
         x_norm = np.linalg.norm(x, axis=-1)
-        lengths = design.d2 + design.d3 + design.d4 + abs(design.r2)
+        lengths = model.length_sum
         bound_r = (r_norm * (1 + 1e-3) + 64 * u_ext * J_norm * x_norm
                    + 4 * _UNIT_ROUNDOFF * np.linalg.norm(F, axis=-1) + REL_ERROR * lengths)
         eta = x_norm + beta * bound_r
-        ok = np.isfinite(eta) & (beta * jacobian_lipschitz(design) * eta <= 0.5)
+        ok = np.isfinite(eta) & (beta * model.jacobian_lipschitz() * eta <= 0.5)
     return np.where(ok, 2.0 * eta, np.inf)
 
 
-def distinct_solutions(design: Design, start: np.ndarray, goal: np.ndarray) -> tuple[bool, np.ndarray, float]:
+def distinct_solutions(design: object, start: np.ndarray, goal: np.ndarray) -> tuple[bool, np.ndarray, float]:
     """Are start and goal (3,) proven to lie next to two different exact solutions of FK = FK(start)?
 
     Returns
@@ -109,10 +99,11 @@ def distinct_solutions(design: Design, start: np.ndarray, goal: np.ndarray) -> t
     finite, the distance modulo 2 pi exceeds ``max(TOL_DISTINCT, r_start + r_goal)`` and
     ``|det(q)| > M1 r`` at each end (module docstring).
     """
+    model = as_model(design)
     ends = np.stack([start, goal])
-    radii = end_radius(design, ends, ends[0])
-    d_end = det_jacobian(design, ends)
+    radii = end_radius(model, ends, ends[0])
+    d_end = model.det(ends)
     separation = float(np.linalg.norm(wrap_angle(ends[1] - ends[0])))
     distinct = bool(np.all(np.isfinite(radii)) and separation > max(TOL_DISTINCT, float(radii.sum()))
-                    and np.all(np.abs(d_end) > gradient_constant(design) * radii))
+                    and np.all(np.abs(d_end) > gradient_constant(model.terms) * radii))
     return distinct, radii, separation

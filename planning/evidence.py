@@ -18,12 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics import Design, det_jacobian, forward_kinematics, inverse_kinematics
-from kinematics.forward import rho_z
 from kinematics.validation import as_integer
 
 from .aspects import AspectMap
 from .budget import OracleBudget
+from .model import as_model
 from .witness import SearchStats, Witness, plan_pair
 
 __all__ = ["AspectEvidence", "gather_evidence", "sample_evidence"]
@@ -33,7 +32,8 @@ __all__ = ["AspectEvidence", "gather_evidence", "sample_evidence"]
 class AspectEvidence:
     """Seeded workspace points and how their IK solutions fall into the aspects (m points).
 
-    points : ndarray (m, 3), design unit; section : ndarray (m, 2), their (rho, z)
+    points : ndarray (m, 3), design unit; section : ndarray (m, 2), their (rho, z) (a chain's: in the
+        joint-1 coordinates, :meth:`planning.chain_model.ChainModel.section`)
     solutions : ndarray (m,) int, IK counts; q : ndarray (m, 4, 3) rad, the solutions (NaN rows unused)
     labels : ndarray (m, 4) int, aspect of each solution (0: unresolved or unused)
     max_per_aspect : ndarray (m,) int, largest number of solutions of one point in one aspect
@@ -57,16 +57,18 @@ class AspectEvidence:
         return int(np.count_nonzero(self.max_per_aspect > 1))
 
 
-def sample_evidence(design: Design, aspects: AspectMap, n_points: int,
+def sample_evidence(design: object, aspects: AspectMap, n_points: int,
                     seed: int | np.random.Generator) -> AspectEvidence:
     """The seeded sample of ``n_points`` points and the aspects of their IK solutions (module docstring).
 
-    ``seed`` is an int >= 0, or a numpy Generator that the sample draws from (and advances).
+    ``design`` is a Design or a chain; ``seed`` an int >= 0, or a numpy Generator that the sample draws
+    from (and advances).
     """
+    model = as_model(design)
     n_points = as_integer("n_points", n_points, minimum=1)
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(as_integer("seed", seed, minimum=0))
-    points = forward_kinematics(design, rng.uniform(-np.pi, np.pi, size=(n_points, 3)))
-    ik = inverse_kinematics(design, points)
+    points = model.forward(rng.uniform(-np.pi, np.pi, size=(n_points, 3)))
+    ik = model.inverse(points)
     counts = ik.count
     valid = ~np.isnan(ik.q[..., 0])
     labels = np.zeros(valid.shape, dtype=int)
@@ -80,14 +82,14 @@ def sample_evidence(design: Design, aspects: AspectMap, n_points: int,
             max_per[i] = int(np.bincount(lab).max())
         if ik.continuum[i]:
             continue
-        sg = np.sign(det_jacobian(design, ik.q[i, : counts[i]]))
+        sg = np.sign(model.det(ik.q[i, : counts[i]]))
         pairs += [(i, a, b) for a in range(counts[i]) for b in range(a + 1, counts[i]) if sg[a] == sg[b] != 0]
-    return AspectEvidence(points=points, section=rho_z(points), solutions=counts, q=ik.q, labels=labels,
+    return AspectEvidence(points=points, section=model.section(points), solutions=counts, q=ik.q, labels=labels,
                           max_per_aspect=max_per, unresolved=int(np.count_nonzero(valid & (labels == 0))),
                           same_sign_pairs=pairs)
 
 
-def gather_evidence(design: Design, aspects: AspectMap, *, seed: int, budget: OracleBudget, deadline: float,
+def gather_evidence(design: object, aspects: AspectMap, *, seed: int, budget: OracleBudget, deadline: float,
                     stats: SearchStats) -> tuple[dict, Witness | None]:
     """The oracle's evidence: :func:`sample_evidence` and planner attempts, as a JSON-ready dict.
 

@@ -27,7 +27,7 @@ start follow the same metric: the initial path is resampled uniformly in
 
 Constraints are scaled (``s det / eps`` and ``|dq|^2 / max_step^2``) so that
 IPOPT's tolerances are relative even when eps is 1e-9 (near a cusp). The
-problem is built once per (N, objective, caps) with the design, sign, eps and
+problem is built once per (model class, N, objective, caps) with the det(J) coefficients, sign, eps and
 bounds as CasADi parameters (``Opti.to_function``) and cached, so repeated
 solves cost only IPOPT's iterations. IPOPT runs silently with an iteration
 cap (deterministic) and a wall-clock cap, with the adaptive barrier update
@@ -50,11 +50,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics import Design, det_jacobian
-from kinematics.design import require_design
-from kinematics.det_form import det_from_trig, second_derivative_constant
+from kinematics.det_form import second_derivative_constant
 from kinematics.validation import as_choice, as_integer, as_optional_real, as_real
 
+from .model import PlanningModel, as_model
 from .paths import MAX_STEP, as_path, densify, path_length, resample
 
 __all__ = ["OptimizationResult", "optimize_path", "OBJECTIVES"]
@@ -106,10 +105,12 @@ RHO = 0.81
 
 
 @functools.lru_cache(maxsize=64)
-def _problem(n: int, objective: str, max_iter: int, time_limit: float):
-    """CasADi function (Y0, t0, Xref, qa, qb, prm) -> (X, t) for N = n.
+def _problem(family: type, n: int, objective: str, max_iter: int, time_limit: float):
+    """CasADi function (Y0, t0, Xref, qa, qb, prm) -> (X, t) for N = n and a model class ``family``.
 
-    prm = (d2, d3, d4, r2, s, eps, max_step, len_scale, t_ref, C2, x_scale); X = Xref + x_scale Y.
+    prm = (det parameters of the model, s, eps, max_step, len_scale, t_ref, C2, x_scale); X = Xref + x_scale Y.
+    For a Design the det parameters are (d2, d3, d4, r2) (:meth:`planning.model.DesignModel.casadi_det`),
+    for a chain the amplitudes and phases of its terms (:meth:`planning.chain_model.ChainModel.casadi_det`).
     """
     import casadi as ca
 
@@ -118,12 +119,13 @@ def _problem(n: int, objective: str, max_iter: int, time_limit: float):
     t = opti.variable()
     Xref = opti.parameter(n, 3)
     qa, qb = opti.parameter(1, 3), opti.parameter(1, 3)
-    prm = opti.parameter(11)
-    d2, d3, d4, r2, s, eps, dmax, lscale, tref, C2, xs = (prm[i] for i in range(11))
+    m = family.n_det_parameters
+    prm = opti.parameter(m + 7)
+    s, eps, dmax, lscale, tref, C2, xs = (prm[m + i] for i in range(7))
     X = Xref + xs * Y
     opti.subject_to((X[0, :] - qa) / xs == 0)
     opti.subject_to((X[n - 1, :] - qb) / xs == 0)
-    f = s * det_from_trig(d2, d3, d4, r2, ca.cos(X[:, 1]), ca.cos(X[:, 2]), ca.sin(X[:, 2])) / eps  # (n, 1)
+    f = s * family.casadi_det(prm, X) / eps  # (n, 1)
     dX = X[1:, :] - X[:-1, :]
     step2 = ca.sum2(dX**2)
     opti.subject_to(step2 / dmax**2 <= 1)
@@ -147,19 +149,19 @@ def _problem(n: int, objective: str, max_iter: int, time_limit: float):
                             ["Y0", "t0", "Xref", "qa", "qb", "prm"], ["X", "t"])
 
 
-def _signed_det(design: Design, s: int, path: np.ndarray) -> np.ndarray:
-    return s * det_jacobian(design, path)
+def _signed_det(model: PlanningModel, s: int, path: np.ndarray) -> np.ndarray:
+    return s * model.det(path)
 
 
-def _allowed_step(design: Design, s: int, path: np.ndarray, cap: float) -> np.ndarray:
+def _allowed_step(model: PlanningModel, s: int, path: np.ndarray, cap: float) -> np.ndarray:
     """h = min(cap, sqrt(8 rho f / C2)) at each point (0 where f <= 0)."""
-    f = np.maximum(_signed_det(design, s, path), 0.0)
-    return np.minimum(cap, np.sqrt(8 * RHO * f / second_derivative_constant(design)))
+    f = np.maximum(_signed_det(model, s, path), 0.0)
+    return np.minimum(cap, np.sqrt(8 * RHO * f / second_derivative_constant(model.terms)))
 
 
-def _metric_resample(design: Design, s: int, dense: np.ndarray, n: int, cap: float) -> np.ndarray:
+def _metric_resample(model: PlanningModel, s: int, dense: np.ndarray, n: int, cap: float) -> np.ndarray:
     """n points of the polyline ``dense`` equally spaced in u = integral ds / h(s)."""
-    h = np.maximum(_allowed_step(design, s, dense, cap), 1e-300)
+    h = np.maximum(_allowed_step(model, s, dense, cap), 1e-300)
     ds = np.linalg.norm(np.diff(dense, axis=0), axis=1)
     du = ds / np.minimum(h[:-1], h[1:])
     u = np.concatenate([[0.0], np.cumsum(du)])
@@ -171,14 +173,14 @@ def _metric_resample(design: Design, s: int, dense: np.ndarray, n: int, cap: flo
     return out
 
 
-def optimize_path(design: Design, path: object, *, n_waypoints: int | None = None, eps: float | None = None,
+def optimize_path(design: object, path: object, *, n_waypoints: int | None = None, eps: float | None = None,
                   objective: str = "length", max_step: float | None = None, max_iter: int = 300,
                   time_limit: float = 10.0) -> OptimizationResult:
     """Optimise a nonsingular path with fixed ends (module docstring).
 
     Parameters
     ----------
-    design : Design
+    design : Design or chain (MDHChain | DHChain | POEChain; :mod:`planning.model`)
     path : array_like (k, 3), rad, the warm start (e.g. ``SearchResult.path``); path[0], path[-1] are kept
     n_waypoints : N >= 3; default: 1.25 times the steps the certifiable-step metric needs along
         the warm start, rounded up to a cached size, at most the largest (1024: beyond it IPOPT's
@@ -196,7 +198,7 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     -------
     OptimizationResult
     """
-    require_design(design)
+    model = as_model(design)
     p0 = as_path(path)
     objective = as_choice("objective", objective, OBJECTIVES)
     eps = as_optional_real("eps", eps, positive=True)
@@ -205,16 +207,16 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     if n_waypoints is not None:
         n_waypoints = as_integer("n_waypoints", n_waypoints, minimum=3)
     max_iter = as_integer("max_iter", max_iter, minimum=1)
-    s = int(np.sign(det_jacobian(design, p0[0])))
+    s = int(np.sign(model.det(p0[0])))
     start, goal = p0[0], p0[-1]
     step = min(float(max_step) if max_step is not None else MAX_STEP, MAX_STEP)
     dense = densify(p0, step / 8)
-    sd_dense = _signed_det(design, s, dense) if s else np.array([-1.0])
+    sd_dense = _signed_det(model, s, dense) if s else np.array([-1.0])
     L0 = path_length(p0)
 
     def fail(status: str, init: np.ndarray, e: float, n: int) -> OptimizationResult:
         log.debug("optimize_path: %s", status)
-        return OptimizationResult(False, status, 0, 0.0, init, init, float(np.min(_signed_det(design, s or 1, init))),
+        return OptimizationResult(False, status, 0, 0.0, init, init, float(np.min(_signed_det(model, s or 1, init))),
                                   s, e, step, n, objective, float("nan"), path_length(init), L0)
 
     if s == 0 or np.min(sd_dense) <= 0:
@@ -223,20 +225,21 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     if n_waypoints is not None:
         n = int(n_waypoints)
     else:
-        h = np.maximum(_allowed_step(design, s, dense, step), 1e-300)
+        h = np.maximum(_allowed_step(model, s, dense, step), 1e-300)
         ds = np.linalg.norm(np.diff(dense, axis=0), axis=1)
         need = int(math.ceil(1.25 * float(np.sum(ds / np.minimum(h[:-1], h[1:]))))) + 1
         n = next((b for b in _BUCKETS if b >= need), _BUCKETS[-1])
-    init = _metric_resample(design, s, dense, n, step)
+    init = _metric_resample(model, s, dense, n, step)
     if np.linalg.norm(goal - start) > (n - 1) * step:
         return fail("STEP_BOUND_INFEASIBLE", init, e, n)
-    fn = _problem(n, objective, int(max_iter), float(time_limit))
+    fn = _problem(type(model), n, objective, int(max_iter), float(time_limit))
     lscale = max(L0, 1e-12)
-    sd0 = _signed_det(design, s, init[1:-1])
+    sd0 = _signed_det(model, s, init[1:-1])
     tref = max(1.0, float(np.min(sd0)) / e)
     xs = max(L0 / (n - 1), 1e-12)
     # the step cap is imposed 1e-5 below max_step so that IPOPT's constraint tolerance cannot exceed it
-    prm = np.array([*design.lengths, s, e, step * (1 - 1e-5), lscale, tref, second_derivative_constant(design), xs])
+    C2 = second_derivative_constant(model.terms)
+    prm = np.array([*model.det_parameters, s, e, step * (1 - 1e-5), lscale, tref, C2, xs])
     t0 = 0.0 if objective == "length" else 1.0
     t_wall = time.perf_counter()
     X, t = fn(np.zeros_like(init), t0, init, start[None, :], goal[None, :], prm)
@@ -246,16 +249,16 @@ def optimize_path(design: Design, path: object, *, n_waypoints: int | None = Non
     status = str(st.get("return_status", "unknown"))
     iters = int(st.get("iter_count", 0))
     X[0], X[-1] = start, goal
-    sd = _signed_det(design, s, X)
+    sd = _signed_det(model, s, X)
     steps2 = np.sum(np.diff(X, axis=0) ** 2, axis=1)
     feasible = bool(np.all(np.isfinite(X)) and float(np.min(sd[1:-1], initial=np.inf)) >= e * (1 - 1e-6)
                     and float(np.max(steps2)) <= step**2
-                    and np.all(second_derivative_constant(design) * steps2 / 8 < np.minimum(sd[:-1], sd[1:])))
+                    and np.all(C2 * steps2 / 8 < np.minimum(sd[:-1], sd[1:])))
     success = bool(st.get("success", False)) and feasible
     if not success:
         log.debug("optimize_path: IPOPT %s, feasible=%s", status, feasible)
         return OptimizationResult(False, status if feasible else f"{status} (constraints violated)", iters,
-                                  solve_time, init, init, float(np.min(_signed_det(design, s, init))), s, e, step, n,
+                                  solve_time, init, init, float(np.min(_signed_det(model, s, init))), s, e, step, n,
                                   objective, float("nan"), path_length(init), L0)
     value = float(np.sum(steps2) / lscale**2) if objective == "length" else -float(t) * tref
     return OptimizationResult(True, status, iters, solve_time, X, init, float(np.min(sd)), s, e, step, n, objective,

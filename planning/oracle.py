@@ -25,44 +25,56 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from kinematics import Design
-from kinematics.cusps import find_cusps
+from kinematics.angles import wrap_angle
 from kinematics.design import require_design
-from kinematics.errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
+from kinematics.errors import InvalidDesignError, InvalidInputError
 from kinematics.validation import as_integer
 
 from .aspects import label_aspects
 from .budget import OracleBudget
 from .evidence import gather_evidence
-from .scale import normalize, scale_det, scale_point
+from .model import PlanningModel, as_model
+from .scale import scale_det, scale_point
 from .witness import SearchStats, Witness, find_witness
 
-__all__ = ["OracleBudget", "OracleResult", "Witness", "cuspidality_oracle", "find_witness", "VERDICTS"]
+__all__ = ["OracleBudget", "OracleResult", "Witness", "chain_oracle", "cuspidality_oracle", "find_witness",
+           "VERDICTS", "require_chain"]
 
 log = logging.getLogger(__name__)
 
 VERDICTS = ("cuspidal", "noncuspidal", "inconclusive")
+#: A cusp of a chain lies beside a singular line when the line is within this distance (rad of q3).
+LINE_NEIGHBOURHOOD = 0.3
 
 
 @dataclass(frozen=True)
 class OracleResult:
-    """Verdict of :func:`cuspidality_oracle` with its witness or evidence.
+    """Verdict of :func:`cuspidality_oracle` or :func:`chain_oracle` with its witness or evidence.
 
-    design : Design; verdict : 'cuspidal' | 'noncuspidal' | 'inconclusive'
+    design : Design, or None for a chain; chain : the chain as given (None for a Design)
+    verdict : 'cuspidal' | 'noncuspidal' | 'inconclusive'
     witness : Witness or None (not None iff verdict == 'cuspidal')
     evidence : dict (JSON-ready; no timings, so equal seeds give equal dicts)
     timings : dict of s (witness search, evidence, total); not part of as_dict
     """
 
-    design: Design
+    design: Design | None
     verdict: str
     witness: Witness | None
     evidence: dict
     timings: dict = field(default_factory=dict)
+    chain: object = None
 
     def as_dict(self) -> dict:
-        """``{"design", "verdict", "witness", "evidence"}``, the JSON object of ``cuspidal oracle --json``."""
+        """``{"design" or "chain", "verdict", "witness", "evidence"}``, the JSON object of ``cuspidal oracle --json``."""
+        if self.chain is not None:
+            from .chain_model import chain_document
+
+            head = {"chain": chain_document(as_model(self.chain).system)}
+        else:
+            head = {"design": self.design.as_dict()}
         return {
-            "design": self.design.as_dict(),
+            **head,
             "verdict": self.verdict,
             "witness": None if self.witness is None else self.witness.as_dict(),
             "evidence": self.evidence,
@@ -75,6 +87,14 @@ def _scaled_or_none(p: list[float], d2: float) -> list[float] | None:
         return scale_point(np.array(p), d2, "cusp point").tolist()
     except InvalidDesignError:
         return None
+
+
+def _check(seed: object, budget: object) -> tuple[int, OracleBudget]:
+    seed = as_integer("seed", seed, minimum=0)
+    budget = OracleBudget() if budget is None else budget
+    if not isinstance(budget, OracleBudget):
+        raise InvalidInputError(f"budget must be an OracleBudget, got {type(budget).__name__}")
+    return seed, budget
 
 
 def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | None = None) -> OracleResult:
@@ -96,19 +116,77 @@ def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | 
     :data:`planning.scale.MAX_LENGTH_RATIO`; InvalidInputError for a bad seed or budget.
     """
     require_design(design)
-    seed = as_integer("seed", seed, minimum=0)
-    budget = OracleBudget() if budget is None else budget
-    if not isinstance(budget, OracleBudget):
-        raise InvalidInputError(f"budget must be an OracleBudget, got {type(budget).__name__}")
-    if design.r2 == 0.0:
-        raise DegenerateDesignError("r2 = 0 is a non-generic design: the oracle needs r2 != 0")
-    given, (design, d2) = design, normalize(design)
+    seed, budget = _check(seed, budget)
+    as_model(design).require_generic()
+    verdict, witness, evidence, timings = _decide(as_model(design), seed, budget)
+    log.info("oracle %s: %s (%.1f ms)", design, verdict, 1e3 * timings["total"])
+    return OracleResult(design=design, verdict=verdict, witness=witness, evidence=evidence, timings=timings)
+
+
+def require_chain(chain: object) -> PlanningModel:
+    """The planning model of an MDHChain | DHChain | POEChain; InvalidInputError for anything else."""
+    from kinematics.chains import DHChain, MDHChain, POEChain
+
+    if not isinstance(chain, (MDHChain, DHChain, POEChain)):
+        raise InvalidInputError(f"chain must be an MDHChain, DHChain or POEChain, got {type(chain).__name__}")
+    return as_model(chain)
+
+
+def chain_oracle(chain: object, *, seed: int = 0, budget: OracleBudget | None = None) -> OracleResult:
+    """Decide empirically whether a 3R chain is cuspidal: the oracle of the module docstring on any chain.
+
+    The cusps are :func:`kinematics.chains.analyse_chain`'s; a witness is searched just inside each
+    (:mod:`planning.witness`, steps 1-3: the lens construction is the orthogonal family's only). The
+    evidence adds ``generic`` (the analysis' verdict that the singular set is smooth) and
+    ``aspects_exact`` (:func:`kinematics.chains.count_aspects`). A cusp within
+    :data:`LINE_NEIGHBOURHOOD` of a singular line that no witness certifies gives 'inconclusive' with
+    that reason. A non-generic chain without cusps is judged on the evidence sample like any other
+    (the reason says it is non-generic: the theorem "cuspidal iff a cusp" is for generic chains).
+
+    Parameters
+    ----------
+    chain : MDHChain | DHChain | POEChain (certificates are about its MDH form, :func:`kinematics.chains.to_mdh`)
+    seed, budget : as :func:`cuspidality_oracle`
+
+    Returns
+    -------
+    OracleResult with ``chain`` set (``design`` None); points and det(J) values in the chain's unit.
+
+    Raises
+    ------
+    DegenerateDesignError for axes 1 and 2 parallel or meeting, or a singular set the analysis cannot
+    resolve; InvalidInputError for a bad chain, seed or budget.
+    """
+    model = require_chain(chain)
+    seed, budget = _check(seed, budget)
+    verdict, witness, evidence, timings = _decide(model, seed, budget)
+    log.info("chain oracle %s: %s (%.1f ms)", model, verdict, 1e3 * timings["total"])
+    return OracleResult(design=None, chain=chain, verdict=verdict, witness=witness, evidence=evidence,
+                        timings=timings)
+
+
+def _beside_a_line(model: PlanningModel, cusps: list) -> list[str]:
+    """Descriptions of the chain's cusps within LINE_NEIGHBOURHOOD of a singular line (none for a Design)."""
+    if model.kind != "chain":
+        return []
+    lines = model.singular_lines()
+    out = []
+    for c in cusps:
+        near = [t for t in lines if abs(float(wrap_angle(t - c.q[2]))) <= LINE_NEIGHBOURHOOD]
+        if near:
+            out.append(f"{model.cusp_label(c)} beside the singular line q3={near[0]:.6g}")
+    return out
+
+
+def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str, Witness | None, dict, dict]:
+    """(verdict, witness, evidence, timings) of the model (normalised first; results in its unit)."""
+    model, d2 = given.normalized()
     t0 = time.perf_counter()
     deadline = t0 + budget.time_limit
-    cusps = find_cusps(design, samples=512)
-    aspects = label_aspects(design)
+    cusps = model.cusps()
+    aspects = label_aspects(model)
     stats = SearchStats()
-    witness = find_witness(design, cusps, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats)
+    witness = find_witness(model, cusps, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats)
     t_witness = time.perf_counter() - t0
     evidence: dict = {
         "seed": int(seed),
@@ -116,9 +194,12 @@ def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | 
         "cusp_points": [_scaled_or_none([c.rho, c.z], d2) for c in cusps],
         "aspects": aspects.as_dict(),
     }
+    if model.kind == "chain":
+        evidence["aspects_exact"] = int(model.analysis.aspects)
+        evidence["generic"] = bool(model.analysis.generic)
     sample = None
     if witness is None:
-        sample, witness = gather_evidence(design, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats)
+        sample, witness = gather_evidence(model, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats)
         evidence["sample"] = sample
     timings = {"witness_search": t_witness, "total": time.perf_counter() - t0}
     if stats.optimization_time is not None:
@@ -140,7 +221,11 @@ def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | 
         evidence["reason"] = f"time limit of {budget.time_limit:g} s reached"
     elif cusps:
         verdict = "inconclusive"
+        beside = _beside_a_line(model, cusps)
         evidence["reason"] = f"{len(cusps)} cusps found but no certified witness within the budget"
+        if beside:
+            evidence["reason"] += ("; " + "; ".join(beside) + " (the lens construction there is the orthogonal "
+                                   "family's only)")
     elif sample["points_with_two_solutions_in_one_aspect"] or sample["planner_successes"]:
         verdict = "inconclusive"
         evidence["reason"] = "an aspect holds two IK solutions of a sampled point, but no witness was certified"
@@ -152,8 +237,10 @@ def cuspidality_oracle(design: Design, *, seed: int = 0, budget: OracleBudget | 
         else:
             tail = f"{sample['planner_attempts']} planner attempts between same-sign solutions failed"
         evidence["reason"] = f"no cusp; no aspect holds two IK solutions of any sampled point; {tail}"
+        if evidence.get("generic") is False:
+            evidence["reason"] += ("; the chain is non-generic (its singular set is not a smooth curve), so this "
+                                   "rests on the sample, not on the theorem 'cuspidal iff a cusp'")
     if witness is not None:
         witness = replace(witness, point=scale_point(witness.point, d2, "witness point"),
                           min_abs_det=scale_det(witness.min_abs_det, d2))
-    log.info("oracle %s: %s (%.1f ms)", given, verdict, 1e3 * timings["total"])
-    return OracleResult(design=given, verdict=verdict, witness=witness, evidence=evidence, timings=timings)
+    return verdict, witness, evidence, timings

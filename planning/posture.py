@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from kinematics import Design, det_jacobian, solve_point
+from kinematics import Design
 from kinematics._arrays import as_triples
 from kinematics.angles import wrap_angle
 from kinematics.design import require_design
@@ -32,14 +32,15 @@ from kinematics.validation import as_choice, as_integer, as_real
 from .aspects import label_aspects
 from .certify import Certificate, certify_path
 from .exact import snap
+from .model import PlanningModel, as_model
 from .optimize import OBJECTIVES, OptimizationResult, optimize_path
-from .oracle import OracleBudget, cuspidality_oracle
+from .oracle import OracleBudget, chain_oracle, cuspidality_oracle, require_chain
 from .paths import MAX_STEP
-from .scale import normalize, scale_det
+from .scale import scale_det
 from .search import PLANNERS, SearchResult, search_path
 from .witness import Witness
 
-__all__ = ["PostureChange", "posture_change"]
+__all__ = ["PostureChange", "chain_posture_change", "posture_change"]
 
 log = logging.getLogger(__name__)
 
@@ -50,7 +51,8 @@ class PostureChange:
 
     success : bool, a certified nonsingular posture change was found
     reason : str
-    design : Design (as given); point : ndarray (3,) or None, design unit; objective : str
+    design : Design (as given), or None for a chain; chain : the chain as given (None for a Design)
+    point : ndarray (3,) or None, design unit; objective : str
     start, goal : ndarray (3,) or None, the two IK solutions joined
     path : ndarray (k, 3) or None, the final (optimised if that succeeded) path, rad
     search, optimization and certificate are those of the normalised design (:mod:`planning.scale`;
@@ -75,16 +77,19 @@ class PostureChange:
     certificate: Certificate | None = None
     candidates: int = 0
     witness: Witness | None = None
+    chain: object = None
 
     def as_dict(self) -> dict:
-        """JSON object of ``cuspidal posture-change --json``."""
+        """JSON object of ``cuspidal posture-change --json`` (``"chain"`` instead of ``"design"`` for a chain)."""
         def vec(a):
             return None if a is None else [float(x) for x in a]
 
-        k = self.design.d2  # search, optimisation and certificate are of the normalised design
-
+        given = as_model(self.chain if self.chain is not None else self.design)
+        # search, optimisation and certificate are of the normalised model (unit k)
+        norm, k = given.normalized()
+        head = {"design": self.design.as_dict()} if self.chain is None else {"chain": given.as_dict()}
         out = {
-            "design": self.design.as_dict(),
+            **head,
             "success": self.success,
             "reason": self.reason,
             "point": vec(self.point),
@@ -98,7 +103,7 @@ class PostureChange:
             "statistics": {"candidates": self.candidates},
         }
         if self.path is not None:
-            d = det_jacobian(self.design.normalized(), self.path)  # scaled back by d2^3 (planning.scale)
+            d = norm.det(self.path)  # scaled back by k^3 (planning.scale)
             out["det_sign"] = int(np.sign(d[0]))
             out["min_abs_det"] = scale_det(float(np.min(np.abs(d))), k)
             steps = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
@@ -125,12 +130,12 @@ class PostureChange:
         return out
 
 
-def _finish(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, objective: str,
+def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, objective: str,
             n_waypoints: int | None, candidates: int, search: SearchResult | None = None,
             witness: Witness | None = None) -> PostureChange | None:
     """Optimise ``path`` (from a to b) and certify it (else the path itself); a PostureChange or None.
 
-    ``design`` is the normalised design; the PostureChange reports the design as given.
+    ``design`` is the normalised model; the PostureChange reports the design or chain as given.
     """
     given = dict(search=search, witness=witness, candidates=candidates)
     o = optimize_path(design, path, objective=objective, n_waypoints=n_waypoints)
@@ -170,6 +175,34 @@ def posture_change(design: Design, point: object = None, *, objective: str = "le
     bad arguments; InvalidDesignError for length ratios outside :data:`planning.scale.MAX_LENGTH_RATIO`.
     """
     require_design(design)
+    res = _posture(as_model(design), point, objective=objective, seed=seed, planner=planner, time_limit=time_limit,
+                   n_waypoints=n_waypoints)
+    return replace(res, design=design)
+
+
+def chain_posture_change(chain: object, point: object = None, *, objective: str = "length", seed: int = 0,
+                         planner: str = "RRTConnect", time_limit: float = 5.0, n_waypoints: int | None = None
+                         ) -> PostureChange:
+    """:func:`posture_change` for any 3R chain (MDHChain | DHChain | POEChain).
+
+    Without a point, the witness of :func:`planning.oracle.chain_oracle` (just inside a cusp: the two
+    outer IK solutions of the three near it) supplies the point and the two solutions. The result has
+    ``chain`` set and ``design`` None; points in the chain's unit, certificates about its MDH form.
+
+    Raises
+    ------
+    UnreachablePointError, InvalidInputError as :func:`posture_change`; DegenerateDesignError for axes
+    1 and 2 parallel or meeting.
+    """
+    model = require_chain(chain)
+    res = _posture(model, point, objective=objective, seed=seed, planner=planner, time_limit=time_limit,
+                   n_waypoints=n_waypoints)
+    return replace(res, design=None, chain=chain)
+
+
+def _posture(given: PlanningModel, point: object, *, objective: str, seed: int, planner: str, time_limit: float,
+             n_waypoints: int | None) -> PostureChange:
+    """The common body of posture_change and chain_posture_change (on the normalised model)."""
     objective = as_choice("objective", objective, OBJECTIVES)
     seed = as_integer("seed", seed, minimum=0)
     planner = as_choice("planner", planner, PLANNERS)
@@ -179,23 +212,28 @@ def posture_change(design: Design, point: object = None, *, objective: str = "le
     p = None if point is None else as_triples("point", point)
     if p is not None and p.shape != (3,):
         raise InvalidInputError(f"point must be 3 numbers (x, y, z), got shape {p.shape}")
-    norm, d2 = normalize(design)
+    norm, d2 = given.normalized()
     if p is None:
-        res = _from_witness(norm, objective=objective, seed=seed, time_limit=time_limit, n_waypoints=n_waypoints)
+        res = _from_witness(given, norm, objective=objective, seed=seed, time_limit=time_limit,
+                            n_waypoints=n_waypoints)
     else:
         with np.errstate(over="ignore"):
             p_norm = p / d2
         if not np.all(np.isfinite(p_norm)):
-            raise UnreachablePointError(f"point {p.tolist()} is not reachable by {design}")
+            raise UnreachablePointError(f"point {p.tolist()} is not reachable by {given}")
         res = _at_point(norm, p_norm, objective=objective, seed=seed, planner=planner, time_limit=time_limit,
                         n_waypoints=n_waypoints)
-    return replace(res, design=design, point=None if res.point is None else (p if p is not None else res.point * d2))
+    return replace(res, point=None if res.point is None else (p if p is not None else res.point * d2))
 
 
-def _from_witness(design: Design, *, objective: str, seed: int, time_limit: float,
+def _from_witness(given: PlanningModel, design: PlanningModel, *, objective: str, seed: int, time_limit: float,
                   n_waypoints: int | None) -> PostureChange:
-    """The oracle's witness (normalised design), re-optimised with the objective."""
-    res = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=time_limit, optimize=False))
+    """The oracle's witness (normalised model ``design`` of ``given``), re-optimised with the objective."""
+    budget = OracleBudget(time_limit=time_limit, optimize=False)
+    if given.kind == "design":
+        res = cuspidality_oracle(design.system, seed=seed, budget=budget)
+    else:
+        res = chain_oracle(design.system, seed=seed, budget=budget)
     w = res.witness
     if w is None:
         return PostureChange(False, f"the oracle found no witness ({res.verdict}): "
@@ -207,11 +245,11 @@ def _from_witness(design: Design, *, objective: str, seed: int, time_limit: floa
     return done
 
 
-def _at_point(design: Design, p: np.ndarray, *, objective: str, seed: int, planner: str, time_limit: float,
+def _at_point(design: PlanningModel, p: np.ndarray, *, objective: str, seed: int, planner: str, time_limit: float,
               n_waypoints: int | None) -> PostureChange:
-    """Every same-sign pair of IK solutions of p (normalised design), nearest first (module docstring)."""
-    Q = solve_point(design, p)
-    dets = det_jacobian(design, Q)
+    """Every same-sign pair of IK solutions of p (normalised model), nearest first (module docstring)."""
+    Q = design.solve_point(p)
+    dets = design.det(Q)
     labels = label_aspects(design).aspect_of(Q)
     pairs = []
     for i in range(len(Q)):

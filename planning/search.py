@@ -55,12 +55,10 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from kinematics import Design, det_jacobian
-from kinematics.design import require_design
 from kinematics.angles import wrap_angle
-from kinematics.det_form import det_terms, scalar_det, scalar_det_and_gradient
 from kinematics.validation import as_choice, as_integer, as_optional_real, as_real
 
+from .model import PlanningModel, as_model
 from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
 
 __all__ = ["SearchResult", "search_path", "PLANNERS"]
@@ -123,8 +121,8 @@ def _explored_edges(planner, si) -> np.ndarray:
     return xy[np.array(edges, dtype=int).reshape(-1, 2)]
 
 
-def _validity_checker(design: Design, sign: int, margin: float):
-    det = scalar_det(design)
+def _validity_checker(model: PlanningModel, sign: int, margin: float):
+    det = model.scalar_det()
 
     def valid(state) -> bool:  # s det(J) >= margin; returns a Python bool
         return sign * det(state[0].value, state[1].value) >= margin
@@ -135,11 +133,11 @@ def _validity_checker(design: Design, sign: int, margin: float):
 class ConservativeMotionValidator(ob.MotionValidator):
     """s det >= margin at every visited state and >= margin / 2 in between (module docstring)."""
 
-    def __init__(self, si, design: Design, sign: int, margin: float, max_evaluations: int = 200_000):
+    def __init__(self, si, model: PlanningModel, sign: int, margin: float, max_evaluations: int = 200_000):
         super().__init__(si)
-        amp, freq, _ = det_terms(design)
+        amp, freq, _ = model.terms
         self._terms = [(float(A), float(k[0]), float(k[1])) for A, k in zip(amp, freq, strict=True)]
-        self._det = scalar_det_and_gradient(design)
+        self._det = model.scalar_det_and_gradient()
         self._sign = sign
         self._margin = margin
         self._max = max_evaluations
@@ -189,7 +187,7 @@ def _seed_ompl(seed: int) -> None:
         ou.setLogLevel(level)
 
 
-def search_path(design: Design, start: object, goal: object, *, margin: float, planner: str = "RRTConnect",
+def search_path(design: object, start: object, goal: object, *, margin: float, planner: str = "RRTConnect",
                 time_limit: float = 1.0, seed: int = 0, max_iterations: int = 20_000,
                 range: float | None = None,
                 simplify_steps: int = 50, max_step: float = MAX_STEP) -> SearchResult:
@@ -197,7 +195,7 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
 
     Parameters
     ----------
-    design : Design
+    design : Design or chain (MDHChain | DHChain | POEChain; :mod:`planning.model`)
     start, goal : array_like (3,), rad, any real angles (continuous values are kept for start)
     margin : float > 0, design unit^3, required s det(J) along the path
     planner : one of PLANNERS
@@ -212,7 +210,7 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     -------
     SearchResult
     """
-    require_design(design)
+    model = as_model(design)
     q0 = as_configuration("start", start)
     q1 = as_configuration("goal", goal)
     margin = as_real("margin", margin, positive=True)
@@ -223,7 +221,7 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     max_iterations = as_integer("max_iterations", max_iterations, minimum=1)
     range = as_optional_real("range", range, positive=True)
     simplify_steps = as_integer("simplify_steps", simplify_steps, minimum=0)
-    dets = det_jacobian(design, np.stack([q0, q1]))
+    dets = model.det(np.stack([q0, q1]))
     s = int(np.sign(dets[0]))
     common = dict(planning_time=0.0, sign=s, margin=margin, planner=planner, seed=int(seed), iterations=0,
                   range=float(range or 0.0))
@@ -242,9 +240,9 @@ def search_path(design: Design, start: object, goal: object, *, margin: float, p
     for _ in (0, 1):
         space.addSubspace(ob.SO2StateSpace(), 1.0)
     ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(_validity_checker(design, s, margin))
+    ss.setStateValidityChecker(_validity_checker(model, s, margin))
     si = ss.getSpaceInformation()
-    mv = ConservativeMotionValidator(si, design, s, margin)
+    mv = ConservativeMotionValidator(si, model, s, margin)
     si.setMotionValidator(mv)
     a, b = si.allocState(), si.allocState()
     w0, w1 = wrap_angle(q0[1:]), wrap_angle(q1[1:])

@@ -51,16 +51,14 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from kinematics import Design, det_jacobian, forward_kinematics, half_section, inverse_kinematics, jacobian
 from kinematics.angles import wrap_angle
-from kinematics.cusps import Cusp
-from kinematics.singularities import branch_theta3
 
 from .aspects import AspectMap
 from .budget import OracleBudget
 from .certify import Certificate, certify_path
 from .exact import snap
-from .lens import LENS_ENDS, LensSite, lens_pair, lens_path, lens_site
+from .lens import LENS_ENDS, LensSite, lens_pair, lens_path
+from .model import PlanningModel, as_model
 from .optimize import optimize_path
 from .paths import MAX_STEP
 from .search import search_path
@@ -147,30 +145,15 @@ class Witness:
         }
 
 
-def _cusp_gap(cusp: Cusp, cusps: list[Cusp]) -> float:
-    """Distance in theta2 (rad, on the circle) to the nearest other cusp on the same curve."""
-    others = [c.q[1] for c in cusps if c.boundary == cusp.boundary and c is not cusp]
-    if not others:
-        return math.pi
-    return float(np.min(np.abs(wrap_angle(np.array(others) - cusp.q[1]))))
-
-
-def _point_inside(design: Design, cusp: Cusp, tau: float) -> np.ndarray:
-    """P = (rho, 0, z): midpoint in the half-section of the images of S at theta2_c +- tau."""
-    branch = "S1" if cusp.boundary == "WS1" else "S2"
-    t2 = cusp.q[1] + np.array([-tau, tau])
-    q = np.stack([np.zeros(2), t2, branch_theta3(design, t2, branch)], axis=-1)
-    rho, z = half_section(design, q).mean(axis=0)
-    return np.array([rho, 0.0, z])
-
-
-def _lens_witness(design: Design, cusp: Cusp, site: LensSite, *, budget: OracleBudget, deadline: float,
+def _lens_witness(design: object, cusp, site: LensSite, *, budget: OracleBudget, deadline: float,
                   stats: SearchStats) -> Witness | None:
-    """Certified witness for a cusp beside a singular line (module docstring), or None."""
+    """Certified witness for a cusp beside a singular line (module docstring; a Design), or None."""
+    model = as_model(design)
+    design = model.system
     d3, d4 = design.d3, design.d4
     away = -math.copysign(1.0, site.delta)
     # a configuration of the aspect that holds both ends: beyond S and the line at theta2 = theta0
-    ref = float(np.sign(det_jacobian(design, np.array([0.0, site.theta0, site.t3s + away * abs(site.delta)]))))
+    ref = float(np.sign(model.det(np.array([0.0, site.theta0, site.t3s + away * abs(site.delta)]))))
     for xa, xb in LENS_ENDS:
         if time.perf_counter() > deadline:
             stats.time_limit_reached = True
@@ -181,103 +164,108 @@ def _lens_witness(design: Design, cusp: Cusp, site: LensSite, *, budget: OracleB
             continue
         ends = np.stack(pair)
         A = d3 + d4 * np.cos(ends[:, 2])
-        if not (np.all(A * site.mu > 0) and np.all(np.sign(det_jacobian(design, ends)) == ref)):
+        if not (np.all(A * site.mu > 0) and np.all(np.sign(model.det(ends)) == ref)):
             continue
         # the start defines the point exactly; the goal (refined onto it) is the better conditioned end
-        smin = np.linalg.svd(jacobian(design, ends), compute_uv=False)[:, -1]
+        smin = np.linalg.svd(model.jacobian(ends), compute_uv=False)[:, -1]
         start, goal = (ends[0], ends[1]) if smin[0] <= smin[1] else (ends[1], ends[0])
-        goal = snap(design, goal, start)
-        point = forward_kinematics(design, start)
+        goal = snap(model, goal, start)
+        point = model.forward(start)
         path = lens_path(site, start, goal)
         source = (f"cusp on {cusp.boundary} at theta2={cusp.q[1]:.6g}, beside the singular line "
                   f"theta3={site.t3s + site.delta:.6g} (lens, ends at A/mu={xa:g}, {xb:g})")
-        w = _certify_and_optimize(design, point, start, goal, path, budget=budget, deadline=deadline,
+        w = _certify_and_optimize(model, point, start, goal, path, budget=budget, deadline=deadline,
                                   source=source, stats=stats)
         if w is not None:
             return w
     return None
 
 
-def _make_witness(design: Design, point: np.ndarray, start: np.ndarray, goal: np.ndarray, path: np.ndarray,
+def _make_witness(model: PlanningModel, point: np.ndarray, start: np.ndarray, goal: np.ndarray, path: np.ndarray,
                   cert: Certificate, source: str, optimized: bool) -> Witness:
-    dets = det_jacobian(design, path)
+    dets = model.det(path)
     return Witness(point=point, start=start, goal=goal, path=path, det_sign=cert.sign,
                    min_abs_det=float(np.min(np.abs(dets))), certified=cert.certified, certificate=cert,
                    source=source, optimized=optimized)
 
 
-def plan_pair(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, *, seed: int, budget: OracleBudget,
+def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *, seed: int, budget: OracleBudget,
                deadline: float, range_: float | None, source: str, stats: SearchStats) -> Witness | None:
     """Search, certify and optimise one candidate pair; a certified Witness or None."""
-    b = snap(design, b, a)  # onto the exact point of a: what the certification's end proof needs
-    dets = det_jacobian(design, np.stack([a, b]))
+    model = as_model(design)
+    b = snap(model, b, a)  # onto the exact point of a: what the certification's end proof needs
+    dets = model.det(np.stack([a, b]))
     margin = 0.3 * float(np.min(np.abs(dets)))
     remaining = deadline - time.perf_counter()
     if remaining <= 0 or margin <= 0:
         return None
     stats.searches += 1
-    r = search_path(design, a, b, margin=margin, seed=seed, time_limit=remaining,
+    r = search_path(model, a, b, margin=margin, seed=seed, time_limit=remaining,
                     max_iterations=budget.planner_iterations, range=range_)
     if not r.success:
         return None
     stats.search_successes += 1
-    return _certify_and_optimize(design, point, a, b, r.path, budget=budget, deadline=deadline, source=source,
+    return _certify_and_optimize(model, point, a, b, r.path, budget=budget, deadline=deadline, source=source,
                                  stats=stats)
 
 
-def _certify_and_optimize(design: Design, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, *,
+def _certify_and_optimize(model: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, *,
                           budget: OracleBudget, deadline: float, source: str, stats: SearchStats) -> Witness | None:
     """Certify ``path`` (from a to b, through the point) and optimise it; a certified Witness or None."""
-    cert = certify_path(design, path, point=point, max_step=MAX_STEP)
+    cert = certify_path(model, path, point=point, max_step=MAX_STEP)
     if not cert.certified:
         stats.certification_failures += 1
         log.info("path not certified (%s): %s", source, cert.reason)
         return None
-    witness = _make_witness(design, point, a, b, path, cert, source, False)
+    witness = _make_witness(model, point, a, b, path, cert, source, False)
     if budget.optimize and deadline - time.perf_counter() < budget.optimize_time_limit:
         stats.optimization = {"status": "skipped: less than optimize_time_limit left", "success": False}
     elif budget.optimize:
-        o = optimize_path(design, path, objective="length", time_limit=budget.optimize_time_limit)
+        o = optimize_path(model, path, objective="length", time_limit=budget.optimize_time_limit)
         stats.optimization = {"status": o.status, "success": o.success, "iterations": o.iterations,
                                  "n_waypoints": o.n_waypoints}
         stats.optimization_time = o.solve_time
         if o.success:
-            c2 = certify_path(design, o.path, point=point, max_step=MAX_STEP)
+            c2 = certify_path(model, o.path, point=point, max_step=MAX_STEP)
             if c2.certified:
-                witness = _make_witness(design, point, a, b, o.path, c2, source, True)
+                witness = _make_witness(model, point, a, b, o.path, c2, source, True)
             else:
                 log.info("optimised path not certified: %s", c2.reason)
     return witness
 
 
-def find_witness(design: Design, cusps: list[Cusp], aspects: AspectMap, *, seed: int = 0,
+def find_witness(design: object, cusps: list, aspects: AspectMap, *, seed: int = 0,
                  budget: OracleBudget | None = None, deadline: float | None = None,
                  stats: SearchStats | None = None) -> Witness | None:
-    """Certified witness near one of ``cusps`` (module docstring, steps 1-3), or None."""
+    """Certified witness near one of ``cusps`` (module docstring, steps 1-3), or None.
+
+    ``design`` is a Design or a chain (its model's cusps: :meth:`planning.model.PlanningModel.cusps`).
+    """
+    model = as_model(design)
     budget = budget or OracleBudget()
     deadline = deadline if deadline is not None else time.perf_counter() + budget.time_limit
     stats = stats if stats is not None else SearchStats()
-    order = sorted(range(len(cusps)), key=lambda i: (-_cusp_gap(cusps[i], cusps), i))
+    order = sorted(range(len(cusps)), key=lambda i: (-model.cusp_gap(cusps[i], cusps), i))
     attempt = 0
     lens_tried: set[tuple] = set()
     for i in order:
         cusp = cusps[i]
-        site = lens_site(design, cusp)
+        site = model.lens_site(cusp)
         if site is not None and site.key not in lens_tried:
             # its mirror image (theta2 -> -theta2) has the same site and the mirrored witness
             lens_tried.add(site.key)
             stats.lens_sites += 1
-            w = _lens_witness(design, cusp, site, budget=budget, deadline=deadline, stats=stats)
+            w = _lens_witness(model, cusp, site, budget=budget, deadline=deadline, stats=stats)
             if w is not None:
                 return w
-        tau = min(0.2, 0.45 * _cusp_gap(cusp, cusps))
+        tau = min(0.2, 0.45 * model.cusp_gap(cusp, cusps))
         for _ in range(budget.tau_levels):
             if time.perf_counter() > deadline:
                 stats.time_limit_reached = True
                 return None
             stats.points_tried += 1
-            point = _point_inside(design, cusp, tau)
-            ik = inverse_kinematics(design, point)
+            point = model.point_inside(cusp, tau)
+            ik = model.inverse(point)
             n = int(ik.count)
             tau_here, tau = tau, tau / 3
             if n < 3 or bool(ik.continuum):
@@ -285,9 +273,9 @@ def find_witness(design: Design, cusps: list[Cusp], aspects: AspectMap, *, seed:
             Q = ik.q[:n]
             dist = np.linalg.norm(wrap_angle(Q[:, 1:] - cusp.q[1:]), axis=1)
             near = np.argsort(dist)[:3]
-            sg = np.sign(det_jacobian(design, Q[near])).astype(int)
+            sg = np.sign(model.det(Q[near])).astype(int)
             major = 1 if np.count_nonzero(sg > 0) >= 2 else -1
-            pair = [int(k) for k in near if np.sign(det_jacobian(design, Q[k])) == major][:2]
+            pair = [int(k) for k in near if np.sign(model.det(Q[k])) == major][:2]
             if len(pair) < 2:
                 continue
             a, b = Q[pair[0]], Q[pair[1]]
@@ -296,8 +284,8 @@ def find_witness(design: Design, cusps: list[Cusp], aspects: AspectMap, *, seed:
                 stats.different_aspects += 1
                 continue
             sep = float(np.linalg.norm(wrap_angle(b - a)[1:]))
-            source = f"cusp on {cusp.boundary} at theta2={cusp.q[1]:.6g}, tau={tau_here:.3g}"
-            w = plan_pair(design, point, a, b, seed=seed + attempt, budget=budget, deadline=deadline,
+            source = f"{model.cusp_label(cusp)}, tau={tau_here:.3g}"
+            w = plan_pair(model, point, a, b, seed=seed + attempt, budget=budget, deadline=deadline,
                            range_=min(1.25, max(3 * sep, 1e-6)), source=source, stats=stats)
             attempt += 1
             if w is not None:

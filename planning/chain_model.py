@@ -1,0 +1,293 @@
+"""The planning model of a generic 3R chain (:class:`ChainModel`, see :mod:`planning.model`).
+
+The chain is used in its modified-DH form (:func:`kinematics.chains.forward.as_mdh`; an MDH
+chain as given, a DH or POE chain through its exact conversion), which *defines* the
+manipulator every certificate is about. Its pieces:
+
+* det(J)(q2, q3) as the eleven terms of :func:`planning.mp_kinematics.chain_det_terms`
+  (exact Fourier coefficients from 60-digit determinants), evaluated in float64 as
+  ``sum_j A_j cos(k_j . (q2, q3) - phi_j)``, whose rounding the allowance of
+  :func:`kinematics.det_form.rounding_allowance` covers (it models exactly this evaluation);
+* FK, Jacobian, IK from :mod:`kinematics.chains`; the extended-precision Jacobian and the
+  60-digit FK from :mod:`planning.mp_kinematics`;
+* a Lipschitz constant of J (:meth:`ChainModel.jacobian_lipschitz`);
+* the cusps from :func:`kinematics.chains.analyse_chain` and a point just inside one
+  (:meth:`ChainModel.point_inside`): the two points of the singular curve at arc length
+  +- tau from the cusp (tangent step, then Newton back onto det = 0), the midpoint of their
+  images in the half section (joint-1 coordinates, as ``ChainCusp.rho, z``), mapped back to
+  the world frame. The branches of a Whitney cusp's image are ``(a t^2, +-b t^3)`` to
+  leading order, so for small tau that midpoint lies inside the cusp;
+* no lens construction (:mod:`planning.lens` is the orthogonal family's): a cusp beside a
+  singular line that no witness certifies leaves the oracle 'inconclusive', with the reason.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from kinematics._arrays import as_triples
+from kinematics.angles import wrap_angle
+from kinematics.chains import MDHChain, analyse_chain, chain_forward, chain_inverse, chain_jacobian
+from kinematics.chains.analysis import ChainAnalysis, ChainCusp
+from kinematics.chains.forward import as_mdh
+from kinematics.chains.polynomials import joint1_coordinates
+from kinematics.chains.transforms import mdh_transform
+from kinematics.det_form import DetTerms
+from kinematics.errors import InvalidDesignError
+
+from .model import PlanningModel
+from .mp_kinematics import CHAIN_FREQUENCIES, chain_det_terms, chain_frames, chain_jacobian as mp_jacobian
+from .mp_kinematics import chain_parameters, exact
+
+__all__ = ["ChainModel", "chain_model_system", "chain_document"]
+
+_NEWTON_STEPS = 30
+
+
+def chain_model_system(chain: object) -> MDHChain:
+    """The MDH form a ChainModel is built on; InvalidDesignError for a chain of zero size."""
+    c = as_mdh(chain)
+    if not c.length_scale > 0.0:
+        raise InvalidDesignError("the chain has no length (every d, r and the point are 0)")
+    return c
+
+
+def chain_document(chain: MDHChain) -> dict:
+    """The chain as the issue's JSON document (``{"convention": "mdh", "joints": [...], "point": [...]}``),
+    with ``"base"`` (4 x 4 rows) only when it is not the identity."""
+    joints = [{"alpha": float(a), "d": float(d), "r": float(r), "theta_offset": float(t)}
+              for a, d, r, t in zip(chain.alpha, chain.d, chain.r, chain.theta_offset)]
+    out = {"convention": "mdh", "joints": joints, "point": [float(x) for x in chain.point]}
+    if not np.array_equal(chain.base, np.eye(4)):
+        out["base"] = [[float(x) for x in row] for row in chain.base]
+    return out
+
+
+def _scaled(c: MDHChain, unit: float) -> MDHChain:
+    base = np.array(c.base)
+    base[:3, 3] /= unit
+    return MDHChain(alpha=c.alpha, d=c.d / unit, r=c.r / unit, theta_offset=c.theta_offset, point=c.point / unit,
+                    base=base)
+
+
+@dataclass(frozen=True)
+class ChainModel(PlanningModel):
+    """A generic 3R chain (module docstring); ``chain`` is its MDH form."""
+
+    chain: MDHChain
+    kind = "chain"
+    n_det_parameters = 2 * len(CHAIN_FREQUENCIES)
+
+    def __str__(self) -> str:
+        c = self.chain
+        return (f"MDHChain(alpha={c.alpha.tolist()}, d={c.d.tolist()}, r={c.r.tolist()}, "
+                f"theta_offset={c.theta_offset.tolist()}, point={c.point.tolist()})")
+
+    @property
+    def system(self) -> MDHChain:
+        return self.chain
+
+    @property
+    def reach(self) -> float:
+        return self.chain.length_scale
+
+    @property
+    def length_sum(self) -> float:
+        return self.chain.length_scale
+
+    @cached_property
+    def terms(self) -> DetTerms:
+        return chain_det_terms(self.chain)
+
+    def det(self, q: object) -> np.ndarray:
+        """det(J) at q (..., 3) rad from the exact terms (module docstring), length unit^3."""
+        q = np.asarray(q, dtype=float)
+        amp, freq, phase = self.terms
+        return np.cos(q[..., 1:] @ freq.T - phase) @ amp
+
+    def det_gradient(self, q23: np.ndarray) -> np.ndarray:
+        """(d det / d q2, d det / d q3) at q23 (..., 2) rad, shape (..., 2)."""
+        amp, freq, phase = self.terms
+        return -(np.sin(q23 @ freq.T - phase) * amp) @ freq
+
+    def forward(self, q: object) -> np.ndarray:
+        return chain_forward(self.chain, q)
+
+    def jacobian(self, q: object) -> np.ndarray:
+        return chain_jacobian(self.chain, np.asarray(q, dtype=float))
+
+    def proof_jacobians(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(J in float64, J in np.longdouble) at the float64 configurations q (..., 3): the 60-digit
+        Jacobian rounded (float64 products of the chain's matrices may lose more than a few ulps of |J|)."""
+        q = np.asarray(q, dtype=float)
+        flat = q.reshape(-1, 3)
+        out = np.empty((flat.shape[0], 3, 3), dtype=np.longdouble)
+        for i, x in enumerate(flat):
+            J = mp_jacobian(self._mp, exact(x))
+            for r, row in enumerate(J):
+                for k, v in enumerate(row):  # two float64 parts: exact in longdouble to ~2^-106
+                    hi = float(v)
+                    out[i, r, k] = np.longdouble(hi) + np.longdouble(float(v - hi))
+        out = out.reshape(q.shape[:-1] + (3, 3))
+        return out.astype(float), out
+
+    def inverse(self, points: object):
+        return chain_inverse(self.chain, points)
+
+    def scalar_det(self):
+        f = self.scalar_det_and_gradient()
+        return lambda q2, q3: f(q2, q3)[0]
+
+    @cached_property
+    def _trig_rows(self) -> tuple:
+        """Coefficients over (1, c3, s3, c6, s6, c9, s9) of a, b, c with det = a cos q2 + b sin q2 + c."""
+        amp, freq, phase = self.terms
+        a, b, c = np.zeros(7), np.zeros(7), np.zeros(7)
+        for A, (k2, k3), phi in zip(amp, freq.astype(int), phase):
+            m = abs(k3)
+            sgn = 1.0 if k3 >= 0 else -1.0
+            # cos(k3 q3 - phi) = cos(phi) C_m + sgn sin(phi) S_m; sin(k3 q3 - phi) = sgn cos(phi) S_m - sin(phi) C_m
+            cos_row, sin_row = np.zeros(7), np.zeros(7)
+            if m == 0:
+                cos_row[0], sin_row[0] = math.cos(phi), -math.sin(phi)
+            else:
+                cos_row[2 * m - 1], cos_row[2 * m] = math.cos(phi), sgn * math.sin(phi)
+                sin_row[2 * m - 1], sin_row[2 * m] = -math.sin(phi), sgn * math.cos(phi)
+            if k2 == 0:
+                c += A * cos_row
+            else:
+                a += A * cos_row
+                b -= A * sin_row
+        return tuple(a.tolist()), tuple(b.tolist()), tuple(c.tolist())
+
+    def scalar_det_and_gradient(self):
+        """(q2, q3) -> (det, d/dq2, d/dq3) on Python floats (for OMPL callbacks)."""
+        (a0, a1, a2, a3, a4, a5, a6), (b0, b1, b2, b3, b4, b5, b6), (c0, c1, c2, c3, c4, c5, c6) = self._trig_rows
+        cos, sin = math.cos, math.sin
+
+        def det_and_gradient(q2: float, q3: float) -> tuple[float, float, float]:
+            x, y = cos(q3), sin(q3)
+            x2, y2 = x * x - y * y, 2.0 * x * y
+            x3, y3 = x2 * x - y2 * y, y2 * x + x2 * y
+            A = a0 + a1 * x + a2 * y + a3 * x2 + a4 * y2 + a5 * x3 + a6 * y3
+            B = b0 + b1 * x + b2 * y + b3 * x2 + b4 * y2 + b5 * x3 + b6 * y3
+            C = c0 + c1 * x + c2 * y + c3 * x2 + c4 * y2 + c5 * x3 + c6 * y3
+            dA = -a1 * y + a2 * x + 2.0 * (a4 * x2 - a3 * y2) + 3.0 * (a6 * x3 - a5 * y3)
+            dB = -b1 * y + b2 * x + 2.0 * (b4 * x2 - b3 * y2) + 3.0 * (b6 * x3 - b5 * y3)
+            dC = -c1 * y + c2 * x + 2.0 * (c4 * x2 - c3 * y2) + 3.0 * (c6 * x3 - c5 * y3)
+            c2_, s2_ = cos(q2), sin(q2)
+            return A * c2_ + B * s2_ + C, -A * s2_ + B * c2_, dA * c2_ + dB * s2_ + dC
+
+        return det_and_gradient
+
+    @property
+    def det_parameters(self) -> tuple[float, ...]:
+        amp, _, phase = self.terms
+        return (*amp.tolist(), *phase.tolist())
+
+    @staticmethod
+    def casadi_det(prm, X):
+        """det(J) of the waypoints X (n, 3) (CasADi) with prm = (A_j..., phi_j...) over CHAIN_FREQUENCIES."""
+        import casadi as ca
+
+        m = len(CHAIN_FREQUENCIES)
+        total = 0.0
+        for j, (k2, k3) in enumerate(CHAIN_FREQUENCIES):
+            total = total + prm[j] * ca.cos(k2 * X[:, 1] + k3 * X[:, 2] - prm[m + j])
+        return total
+
+    @cached_property
+    def _mp(self) -> tuple:
+        return chain_parameters(self.chain)
+
+    def fk_mp(self, x: list) -> list:
+        return chain_frames(self._mp, x)[2]
+
+    def jacobian_lipschitz(self) -> float:
+        """L with ||J(x) - J(y)|| <= L |x - y| (2-norms, rad), everywhere.
+
+        ``d_j P = z_j x (P - o_j)``; turning joint i <= j rotates z_j, P and o_j about axis i,
+        so (Jacobi identity) ``d_i d_j P = z_i x (z_j x (P - o_j))``, of norm <= rho_j, the
+        largest |P - o_j|: rho_3 = |point|, rho_2 = rho_3 + |(d3, r3)|, rho_1 = rho_2 + |(d2, r2)|.
+        Hence ``|D2 P[h, k]| <= |h|^T M |k| <= lambda_max(M) |h| |k|`` with M_ij = rho_max(i, j).
+        """
+        c = self.chain
+        rho3 = float(np.linalg.norm(c.point))
+        rho2 = rho3 + math.hypot(c.d[2], c.r[2])
+        rho1 = rho2 + math.hypot(c.d[1], c.r[1])
+        rho = np.array([rho1, rho2, rho3])
+        M = rho[np.maximum.outer(np.arange(3), np.arange(3))]
+        return float(np.linalg.eigvalsh(M)[-1]) * (1 + 1e-9)
+
+    def section(self, points: object) -> np.ndarray:
+        """(rho, z) of points (..., 3) in the joint-1 coordinates (distance to axis 1, height along it)."""
+        p = as_triples("points", points)
+        g = joint1_coordinates(self.chain, p)
+        return np.stack([np.hypot(g[..., 0], g[..., 1]), g[..., 2]], axis=-1)
+
+    def point_of_section(self, rho: float, z: float) -> np.ndarray:
+        """The world point at (rho, z) of the half section, azimuth 0 in the joint-1 coordinates."""
+        c = self.chain
+        B0 = c.base @ mdh_transform(c.alpha[0], c.d[0], 0.0, 0.0)
+        return B0[:3, :3] @ np.array([rho, 0.0, z + c.r[0]]) + B0[:3, 3]
+
+    @cached_property
+    def analysis(self) -> ChainAnalysis:
+        return analyse_chain(self.chain)
+
+    def cusps(self) -> list[ChainCusp]:
+        return self.analysis.cusps
+
+    def singular_lines(self) -> list[float]:
+        """q3 of the singular lines (q3 = const for every q2)."""
+        return [float(comp.q[0, 1]) for comp in self.analysis.components if comp.kind == "line"]
+
+    @staticmethod
+    def cusp_gap(cusp: ChainCusp, cusps: list[ChainCusp]) -> float:
+        """Distance in (q2, q3) (rad, on the torus) to the nearest other cusp."""
+        others = [c.q[1:] for c in cusps if c is not cusp]
+        if not others:
+            return math.pi
+        return float(np.min(np.linalg.norm(wrap_angle(np.array(others) - cusp.q[1:]), axis=1)))
+
+    @staticmethod
+    def cusp_label(cusp: ChainCusp) -> str:
+        return f"cusp at (q2, q3)=({cusp.q[1]:.6g}, {cusp.q[2]:.6g})"
+
+    def _onto_singular(self, q23: np.ndarray) -> np.ndarray:
+        """Newton steps along the gradient onto det = 0 (rows of q23 (m, 2))."""
+        q = q23.copy()
+        for _ in range(_NEWTON_STEPS):
+            q0 = np.column_stack([np.zeros(len(q)), q])
+            g = self.det_gradient(q)
+            q = q - (self.det(q0) / np.maximum(np.sum(g * g, axis=1), 1e-300))[:, None] * g
+        return q
+
+    def point_inside(self, cusp: ChainCusp, tau: float) -> np.ndarray:
+        """The midpoint of the images of the singular curve at arc length +- tau from the cusp (module docstring)."""
+        g = self.det_gradient(cusp.q[1:])
+        t = np.array([-g[1], g[0]]) / max(float(np.hypot(*g)), 1e-300)
+        q23 = self._onto_singular(cusp.q[1:] + np.outer([-tau, tau], t))
+        p = self.forward(np.column_stack([np.zeros(2), q23]))
+        rho, z = self.section(p).mean(axis=0)
+        return self.point_of_section(float(rho), float(z))
+
+    @staticmethod
+    def lens_site(cusp: ChainCusp) -> None:
+        return None
+
+    def normalized(self) -> tuple["ChainModel", float]:
+        """The chain in a power of two near its length scale (exact scaling), and that unit."""
+        unit = math.ldexp(1.0, math.frexp(self.chain.length_scale)[1])
+        if unit == 1.0:
+            return self, 1.0
+        from .model import as_model
+
+        return as_model(_scaled(self.chain, unit)), unit
+
+    def as_dict(self) -> dict:
+        return chain_document(self.chain)

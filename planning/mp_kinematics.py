@@ -1,0 +1,130 @@
+"""60-digit kinematics kernels (mpmath) of the two planning models (:mod:`planning.model`).
+
+The end-point proof of the certification (:mod:`planning.endpoints`) needs FK residuals far
+more accurate than float64, and the certification of a generic chain needs the Fourier
+coefficients of its det(J) exactly (to their final rounding). Both are evaluated here, at
+:data:`DIGITS` significant digits, exactly on float64 inputs (``mpf(float)`` is exact):
+
+* the seed's design: the closed-form FK of :mod:`kinematics.forward` (:func:`design_fk`);
+* a chain in modified DH form (:class:`kinematics.chains.MDHChain`): the product
+  ``base Prod_j Rot(x, alpha_j) Trans(x, d_j) Rot(z, q_j + theta_offset_j) Trans(z, r_j)`` of
+  :mod:`kinematics.chains.forward`, the point ``T_3 (point, 1)`` and the Jacobian columns
+  ``z_j x (P - o_j)`` (:func:`chain_frames`). The chain is *defined* by its float64 parameters:
+  ``cos(alpha_j)`` etc. are computed in 60 digits from the float64 alpha_j.
+
+:func:`chain_det_terms` gives det(J) of a chain as the terms ``A_j cos(k_j . (q2, q3) - phi_j)``
+of :class:`kinematics.det_form.DetTerms`: det(J) is a trigonometric polynomial of degree 1 in
+q2 and 3 in q3 (:mod:`kinematics.chains.polynomials`), so its 2-D DFT on a 4 x 8 grid is exact
+(no aliasing); with 60-digit determinants the coefficients are exact to 1e-50 before their
+final rounding to float64. Scalar code: a handful of calls per chain or witness.
+"""
+
+from __future__ import annotations
+
+import mpmath
+import numpy as np
+
+from kinematics.det_form import DetTerms
+
+__all__ = ["CTX", "DIGITS", "REL_ERROR", "CHAIN_FREQUENCIES", "exact", "design_fk", "chain_parameters",
+           "chain_frames", "chain_det_terms"]
+
+#: Significant digits of the arithmetic.
+DIGITS = 60
+#: Relative error bound of the FK kernels (a generous margin over 10^-DIGITS times the terms).
+REL_ERROR = 1e-50
+CTX = mpmath.MPContext()
+CTX.dps = DIGITS + 10
+#: The frequencies (k2, k3) of a chain's det(J) terms: k2 = 0 with k3 = 0..3, k2 = 1 with k3 = -3..3
+#: (the conjugate frequencies are folded in: det is real).
+CHAIN_FREQUENCIES = tuple([(0, k) for k in range(4)] + [(1, k) for k in range(-3, 4)])
+_GRID_Q2, _GRID_Q3 = 4, 8
+
+
+def exact(values: object) -> list:
+    """The float64 values (exactly) as mpf numbers, flattened."""
+    return [CTX.mpf(float(x)) for x in np.asarray(values, dtype=float).ravel()]
+
+
+def design_fk(lengths: tuple, q: list) -> list:
+    """FK (kinematics.forward's closed form) of the seed's design; lengths (d2, d3, d4, r2) and q are mpf."""
+    d2, d3, d4, r2 = lengths
+    (c1, s1), (c2, s2), (c3, s3) = (CTX.cos_sin(x) for x in q)
+    A = d3 + c3 * d4
+    u = d2 + c2 * A
+    v = r2 + s3 * d4
+    return [c1 * u - s1 * v, s1 * u + c1 * v, -s2 * A]
+
+
+def chain_parameters(chain) -> tuple:
+    """The 60-digit parameters of an MDHChain: (base R rows, base t, joints (ca, sa, d, r, offset) x 3, point)."""
+    base = exact(chain.base)
+    R = [base[0:3], base[4:7], base[8:11]]
+    t = [base[3], base[7], base[11]]
+    joints = []
+    for a, d, r, off in zip(exact(chain.alpha), exact(chain.d), exact(chain.r), exact(chain.theta_offset)):
+        ca, sa = CTX.cos_sin(a)
+        joints.append((ca, sa, d, r, off))
+    return R, t, joints, exact(chain.point)
+
+
+def _matmul(A: list, B: list) -> list:
+    return [[A[i][0] * B[0][j] + A[i][1] * B[1][j] + A[i][2] * B[2][j] for j in range(3)] for i in range(3)]
+
+
+def _apply(A: list, v: list) -> list:
+    return [A[i][0] * v[0] + A[i][1] * v[1] + A[i][2] * v[2] for i in range(3)]
+
+
+def chain_frames(params: tuple, q: list) -> tuple[list, list, list]:
+    """(axes z_j, origins o_j of frames 1..3, point P), each a list of mpf triples, at the mpf configuration q."""
+    R, t, joints, point = params
+    axes, origins = [], []
+    for (ca, sa, d, r, off), qj in zip(joints, q):
+        ct, st = CTX.cos_sin(qj + off)
+        Rj = [[ct, -st, 0], [ca * st, ca * ct, -sa], [sa * st, sa * ct, ca]]
+        tj = [d, -sa * r, ca * r]
+        t = [a + b for a, b in zip(t, _apply(R, tj))]
+        R = _matmul(R, Rj)
+        axes.append([R[0][2], R[1][2], R[2][2]])
+        origins.append(t)
+    p = [a + b for a, b in zip(_apply(R, point), t)]
+    return axes, origins, p
+
+
+def chain_jacobian(params: tuple, q: list) -> list:
+    """J (3 x 3 nested list of mpf), column j = z_j x (P - o_j)."""
+    axes, origins, p = chain_frames(params, q)
+    cols = []
+    for z, o in zip(axes, origins):
+        w = [a - b for a, b in zip(p, o)]
+        cols.append([z[1] * w[2] - z[2] * w[1], z[2] * w[0] - z[0] * w[2], z[0] * w[1] - z[1] * w[0]])
+    return [[cols[j][i] for j in range(3)] for i in range(3)]
+
+
+def _det3(J: list):
+    return (J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0])
+            + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]))
+
+
+def chain_det_terms(chain) -> DetTerms:
+    """det(J)(q2, q3) of an MDHChain as DetTerms over :data:`CHAIN_FREQUENCIES` (module docstring).
+
+    C_k = mean over the grid of det e^(-i k . q); det = sum over k in CHAIN_FREQUENCIES of
+    w_k |C_k| cos(k . q + arg C_k), w = 1 for k = (0, 0) and 2 otherwise (Hermitian pairs).
+    """
+    params = chain_parameters(chain)
+    zero = CTX.mpf(0)
+    grid = {}
+    for a in range(_GRID_Q2):
+        for b in range(_GRID_Q3):
+            q = [zero, 2 * CTX.pi * a / _GRID_Q2, 2 * CTX.pi * b / _GRID_Q3]
+            grid[a, b] = (q[1], q[2], _det3(chain_jacobian(params, q)))
+    amp, phase = [], []
+    n = _GRID_Q2 * _GRID_Q3
+    for k2, k3 in CHAIN_FREQUENCIES:
+        C = sum(D * CTX.expj(-(k2 * q2 + k3 * q3)) for q2, q3, D in grid.values()) / n
+        w = 1 if (k2, k3) == (0, 0) else 2
+        amp.append(float(w * abs(C)))
+        phase.append(float(-CTX.arg(C)) if C != 0 else 0.0)
+    return DetTerms(np.array(amp), np.array(CHAIN_FREQUENCIES, dtype=float), np.array(phase))
