@@ -11,7 +11,8 @@ manipulator every certificate is about. Its pieces:
 * FK, Jacobian, IK from :mod:`kinematics.chains`; the extended-precision Jacobian and the
   60-digit FK from :mod:`planning.mp_kinematics`;
 * a Lipschitz constant of J (:meth:`ChainModel.jacobian_lipschitz`);
-* the cusps from :func:`kinematics.chains.analyse_chain` and a point just inside one
+* the cusps from :func:`kinematics.chains.analyse_chain` (and those it set aside as crossings
+  where no crossing is, :mod:`planning.chain_cusps`) and a point just inside one
   (:meth:`ChainModel.point_inside`): the two points of the singular curve at arc length
   +- tau from the cusp (tangent step, then Newton back onto det = 0), the midpoint of their
   images in the half section (joint-1 coordinates, as ``ChainCusp.rho, z``), mapped back to
@@ -239,8 +240,16 @@ class ChainModel(PlanningModel):
     def analysis(self) -> ChainAnalysis:
         return analyse_chain(self.chain)
 
+    @cached_property
+    def set_aside_cusps(self) -> list[ChainCusp]:
+        """Cusps analyse_chain counted as crossings where no crossing is (:mod:`planning.chain_cusps`)."""
+        from .chain_cusps import set_aside_cusps
+
+        return set_aside_cusps(self)
+
     def cusps(self) -> list[ChainCusp]:
-        return self.analysis.cusps
+        """analyse_chain's cusps, then :attr:`set_aside_cusps`."""
+        return [*self.analysis.cusps, *self.set_aside_cusps]
 
     def singular_lines(self) -> list[float]:
         """q3 of the singular lines (q3 = const for every q2)."""
@@ -258,7 +267,7 @@ class ChainModel(PlanningModel):
     def cusp_label(cusp: ChainCusp) -> str:
         return f"cusp at (q2, q3)=({cusp.q[1]:.6g}, {cusp.q[2]:.6g})"
 
-    def _onto_singular(self, q23: np.ndarray) -> np.ndarray:
+    def onto_singular(self, q23: np.ndarray) -> np.ndarray:
         """Newton steps along the gradient onto det = 0 (rows of q23 (m, 2))."""
         q = q23.copy()
         for _ in range(_NEWTON_STEPS):
@@ -271,7 +280,7 @@ class ChainModel(PlanningModel):
         """The midpoint of the images of the singular curve at arc length +- tau from the cusp (module docstring)."""
         g = self.det_gradient(cusp.q[1:])
         t = np.array([-g[1], g[0]]) / max(float(np.hypot(*g)), 1e-300)
-        q23 = self._onto_singular(cusp.q[1:] + np.outer([-tau, tau], t))
+        q23 = self.onto_singular(cusp.q[1:] + np.outer([-tau, tau], t))
         p = self.forward(np.column_stack([np.zeros(2), q23]))
         rho, z = self.section(p).mean(axis=0)
         return self.point_of_section(float(rho), float(z))

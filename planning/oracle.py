@@ -197,6 +197,7 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
     if model.kind == "chain":
         evidence["aspects_exact"] = int(model.analysis.aspects)
         evidence["generic"] = bool(model.analysis.generic)
+        evidence["cusps_set_aside_by_the_analysis"] = len(model.set_aside_cusps)
     sample = None
     if witness is None:
         sample, witness = gather_evidence(model, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats)
