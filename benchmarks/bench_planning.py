@@ -1,6 +1,7 @@
 """Planning benchmarks: witness search + certification, CasADi optimisation, oracle throughput.
 
     python benchmarks/bench_planning.py [--n 40] [--seed 0]
+    python benchmarks/bench_planning.py --chains [--n 100] [--seed 0]
 
 A fixed seeded set of designs: n per analytic domain 1..5 (d4 uniform inside
 the domain for random d3, r2), plus the hard designs just above C1 and just
@@ -16,6 +17,15 @@ below C4 (relative offset 1e-3). Reported:
 
 Correctness is checked along the way (every verdict against condition (7),
 every witness certified); a disagreement is reported and makes the exit status 1.
+
+With ``--chains``: n seeded random generic chains in the issue's ``--chains-csv``
+columns (modified DH, alpha2 and alpha3 uniform in (-pi, pi) with |sin alpha2| >= 0.05,
+d2, d3, d4 uniform in [0.2, 2], r2, r3, r4 in [-1, 1]; point (d4, 0, r4) in frame 3).
+Reported: chains per second of ``planning.chain_oracle`` (everything included: the
+chain analysis, exact det(J) terms, aspects, witness or evidence; target >= 2), the
+median and largest time per chain, the verdicts, and the agreement with the numeric
+verdict of ``kinematics.chains.analyse_chain`` (a cusp exists; not timed). An opposite
+verdict makes the exit status 1; an 'inconclusive' is counted and listed.
 """
 
 from __future__ import annotations
@@ -27,13 +37,14 @@ import time
 import numpy as np
 
 from kinematics import Design
+from kinematics.chains import MDHChain, analyse_chain
 from kinematics.cusps import find_cusps
 from kinematics.surfaces import analytic_domain, c1, c2, c3, c4, condition7
 from planning.aspects import label_aspects
 from planning.certify import certify_path
 from planning.optimize import optimize_path
 from planning.budget import OracleBudget
-from planning.oracle import cuspidality_oracle
+from planning.oracle import chain_oracle, cuspidality_oracle
 from planning.witness import find_witness
 
 
@@ -59,11 +70,56 @@ def _designs(n: int, seed: int) -> list[Design]:
     return out
 
 
+def _chains(n: int, seed: int) -> list[MDHChain]:
+    """n seeded random generic chains (module docstring)."""
+    rng = np.random.default_rng(seed)
+    out: list[MDHChain] = []
+    while len(out) < n:
+        alpha2, alpha3 = rng.uniform(-np.pi, np.pi, 2)
+        d2, d3, d4 = rng.uniform(0.2, 2.0, 3)
+        r2, r3, r4 = rng.uniform(-1.0, 1.0, 3)
+        if abs(np.sin(alpha2)) >= 0.05:
+            out.append(MDHChain(alpha=[0.0, alpha2, alpha3], d=[0.0, d2, d3], r=[0.0, r2, r3], point=[d4, 0.0, r4]))
+    return out
+
+
+def bench_chains(n: int, seed: int) -> int:
+    """The --chains benchmark (module docstring); the exit status."""
+    chains = _chains(n, seed)
+    chain_oracle(_chains(1, seed + 1)[0])  # warm-up: imports, cached IPOPT problems
+    times, verdicts, wrong, open_ = [], {}, 0, []
+    results = []
+    t_all = time.perf_counter()
+    for c in chains:
+        t0 = time.perf_counter()
+        results.append(chain_oracle(c, seed=0))
+        times.append(time.perf_counter() - t0)
+    total = time.perf_counter() - t_all
+    for i, (c, r) in enumerate(zip(chains, results)):
+        verdicts[r.verdict] = verdicts.get(r.verdict, 0) + 1
+        expected = "cuspidal" if analyse_chain(c).cuspidal else "noncuspidal"
+        if r.verdict == "inconclusive":
+            open_.append(i)
+            print(f"INCONCLUSIVE chain {i}: {r.evidence.get('reason')}")
+        elif r.verdict != expected:
+            wrong += 1
+            print(f"DISAGREEMENT chain {i}: oracle {r.verdict}, numeric {expected}: {c}")
+    print(f"chains: {n} (seed {seed}), verdicts: {verdicts}")
+    print(f"chain oracle throughput: {n / total:.2f} chains/s ({total:.2f} s; per chain median "
+          f"{1e3 * statistics.median(times):.0f} ms, max {1e3 * max(times):.0f} ms; target >= 2)")
+    print(f"numeric vs oracle: {n - wrong - len(open_)} agree, {len(open_)} inconclusive, {wrong} opposite")
+    return 1 if wrong else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", type=int, default=40, help="designs per domain")
+    ap.add_argument("--n", type=int, default=None, help="designs per domain (default 40), or chains (default 100)")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--chains", action="store_true", help="the chain oracle on random generic chains")
     args = ap.parse_args(argv)
+    if args.chains:
+        return bench_chains(100 if args.n is None else args.n, args.seed)
+    args.n = 40 if args.n is None else args.n
     designs = _designs(args.n, args.seed)
     cusp_designs = [d for d in designs if condition7(1.0, d.d3, d.d4, d.r2)]
     bad = 0

@@ -105,10 +105,19 @@ class ChainModel(PlanningModel):
         return chain_det_terms(self.chain)
 
     def det(self, q: object) -> np.ndarray:
-        """det(J) at q (..., 3) rad from the exact terms (module docstring), length unit^3."""
+        """det(J) at q (..., 3) rad from the exact terms (module docstring), length unit^3.
+
+        Evaluated as ``a(q3) cos q2 + b(q3) sin q2 + c(q3)`` over the harmonics of q3 (the rows of
+        :meth:`_trig_rows`, built by the angle-addition formulas): four trigonometric calls per point
+        instead of eleven; each term's rounding stays within a few ulps of its amplitude, far inside
+        :func:`kinematics.det_form.rounding_allowance`.
+        """
         q = np.asarray(q, dtype=float)
-        amp, freq, phase = self.terms
-        return np.cos(q[..., 1:] @ freq.T - phase) @ amp
+        a, b, c = (np.array(r) for r in self._trig_rows)
+        x, y = np.cos(q[..., 2]), np.sin(q[..., 2])
+        x2, y2 = x * x - y * y, 2.0 * x * y
+        H = np.stack([np.ones_like(x), x, y, x2, y2, x2 * x - y2 * y, y2 * x + x2 * y], axis=-1)
+        return (H @ a) * np.cos(q[..., 1]) + (H @ b) * np.sin(q[..., 1]) + H @ c
 
     def det_gradient(self, q23: np.ndarray) -> np.ndarray:
         """(d det / d q2, d det / d q3) at q23 (..., 2) rad, shape (..., 2)."""

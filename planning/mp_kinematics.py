@@ -107,23 +107,50 @@ def _det3(J: list):
             + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]))
 
 
+def _joint(joint: tuple, qj) -> tuple[list, list]:
+    """(R_j, t_j) of Rot(x, alpha) Trans(x, d) Rot(z, qj + offset) Trans(z, r)."""
+    ca, sa, d, r, off = joint
+    ct, st = CTX.cos_sin(qj + off)
+    return [[ct, -st, 0], [ca * st, ca * ct, -sa], [sa * st, sa * ct, ca]], [d, -sa * r, ca * r]
+
+
+def _then(pose: tuple, joint: tuple, qj) -> tuple[list, list]:
+    R, t = pose
+    Rj, tj = _joint(joint, qj)
+    return _matmul(R, Rj), [a + b for a, b in zip(t, _apply(R, tj))]
+
+
 def chain_det_terms(chain) -> DetTerms:
     """det(J)(q2, q3) of an MDHChain as DetTerms over :data:`CHAIN_FREQUENCIES` (module docstring).
 
     C_k = mean over the grid of det e^(-i k . q); det = sum over k in CHAIN_FREQUENCIES of
     w_k |C_k| cos(k . q + arg C_k), w = 1 for k = (0, 0) and 2 otherwise (Hermitian pairs).
+    det(J) does not depend on q1 nor on the base pose (a rigid motion of the whole chain), so the
+    grid has q1 = 0 and the identity base; frames 1 and 2 are shared along the grid's rows.
     """
-    params = chain_parameters(chain)
-    zero = CTX.mpf(0)
-    grid = {}
-    for a in range(_GRID_Q2):
-        for b in range(_GRID_Q3):
-            q = [zero, 2 * CTX.pi * a / _GRID_Q2, 2 * CTX.pi * b / _GRID_Q3]
-            grid[a, b] = (q[1], q[2], _det3(chain_jacobian(params, q)))
+    R, t, joints, point = chain_parameters(chain)
+    zero, one = CTX.mpf(0), CTX.mpf(1)
+    identity = ([[one, zero, zero], [zero, one, zero], [zero, zero, one]], [zero, zero, zero])
+    frame1 = _then(identity, joints[0], zero)
+    q2s = [2 * CTX.pi * a / _GRID_Q2 for a in range(_GRID_Q2)]
+    q3s = [2 * CTX.pi * b / _GRID_Q3 for b in range(_GRID_Q3)]
+    grid = []
+    for q2 in q2s:
+        frame2 = _then(frame1, joints[1], q2)
+        for q3 in q3s:
+            frame3 = _then(frame2, joints[2], q3)
+            p = [a + b for a, b in zip(_apply(frame3[0], point), frame3[1])]
+            cols = []
+            for Rf, o in (frame1, frame2, frame3):
+                z, w = [Rf[0][2], Rf[1][2], Rf[2][2]], [a - b for a, b in zip(p, o)]
+                cols.append([z[1] * w[2] - z[2] * w[1], z[2] * w[0] - z[0] * w[2], z[0] * w[1] - z[1] * w[0]])
+            grid.append((q2, q3, _det3([[cols[j][i] for j in range(3)] for i in range(3)])))
+    e2 = {(k, a): CTX.expj(-k * q2) for k in (0, 1) for a, q2 in enumerate(q2s)}
+    e3 = {(k, b): CTX.expj(-k * q3) for k in range(-3, 4) for b, q3 in enumerate(q3s)}
     amp, phase = [], []
     n = _GRID_Q2 * _GRID_Q3
     for k2, k3 in CHAIN_FREQUENCIES:
-        C = sum(D * CTX.expj(-(k2 * q2 + k3 * q3)) for q2, q3, D in grid.values()) / n
+        C = sum(D * e2[k2, i // _GRID_Q3] * e3[k3, i % _GRID_Q3] for i, (_, _, D) in enumerate(grid)) / n
         w = 1 if (k2, k3) == (0, 0) else 2
         amp.append(float(w * abs(C)))
         phase.append(float(-CTX.arg(C)) if C != 0 else 0.0)
