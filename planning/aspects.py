@@ -40,7 +40,9 @@ bisection can certify would be split in two. The singular set of these
 manipulators is a union of at most four smooth closed curves (S1, S2 and the
 lines theta3 = +-arccos(-d3/d4)), so such necks exist only within a pixel of
 a tangency (a design on a separating surface C2, C3 or C4); the tests compare
-the counts at several resolutions.
+the counts at several resolutions. For a generic chain (:mod:`planning.chain_model`)
+the same labelling runs on its exact det(J) terms; the exact count of
+:func:`kinematics.chains.count_aspects` is reported beside it by the oracle.
 
 :meth:`AspectMap.aspect_of` classifies arbitrary configurations the same way:
 exact sign of det at q, then the label of a nearby labelled grid point of the

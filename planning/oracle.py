@@ -14,6 +14,15 @@ cusp, no point with two solutions in one aspect and no successful attempt;
 anything else is ``'inconclusive'`` (also when ``budget.time_limit`` runs out).
 Everything is seeded: the same design, seed and budget give the same result
 (unless a time limit is what stopped the search or the optimisation).
+
+:func:`cuspidality_oracle` takes a Design, :func:`chain_oracle` any 3R chain
+(MDHChain | DHChain | POEChain); both run the same decision (:func:`_decide`) on
+the model of :mod:`planning.model`. For a chain the cusps are those of
+:func:`kinematics.chains.analyse_chain` plus those it sets aside as crossings
+where no crossing is (:mod:`planning.chain_cusps`), and the evidence also holds
+``generic``, ``aspects_exact`` (:func:`kinematics.chains.count_aspects`) and
+``cusps_set_aside_by_the_analysis``; the result's ``as_dict`` has ``"chain"``
+(the MDH form as the issue's JSON document) instead of ``"design"``.
 """
 
 from __future__ import annotations

@@ -32,6 +32,15 @@ used), easiest first (largest gap to the next cusp on its curve):
    the point); optimise (:func:`planning.optimize.optimize_path`, length) and
    keep the optimised path if it certifies too.
 
+Generic chains
+--------------
+The same steps run on any chain's model (:mod:`planning.model`): the cusps come
+from :func:`kinematics.chains.analyse_chain` (:mod:`planning.chain_cusps`),
+their gap is the distance on the (q2, q3) torus to the nearest other cusp, and
+the point inside a cusp is the chord midpoint of the singular curve's images at
+arc length +- tau (:meth:`planning.chain_model.ChainModel.point_inside`). Step 0
+(the lens) exists only for the orthogonal family.
+
 Cusps beside a singular line
 ----------------------------
 Just below C4 (and at C2, C3) a cusp sits in a thin lens between its
