@@ -22,6 +22,12 @@ kept is returned as a ``ChainCusp`` (:func:`set_aside_cusps`). The oracle search
 near them like near any cusp, and without one its verdict is 'inconclusive', never
 'noncuspidal'.
 
+A pair of cusps closer together than the sampling (the lens cusps within 1e-8 of C4, where the
+curve turns fast in q2 between two samples) gives no sign change between samples; such a pair
+leaves a sample where |kappa| is tiny, so around every local minimum of |kappa| below
+:data:`TOL_FLAT` the curve is resampled (:data:`_FINE` points, projected onto det = 0) and its
+sign changes are examined too.
+
 Limit: float64 cannot tell a cusp closer than TOL_CROSSING to a crossing from the crossing
 itself. Such a chain is non-generic to that resolution (e.g. an orthogonal design within about
 1e-7 of C4, relatively), and the oracle's 'noncuspidal' for a non-generic chain says that it
@@ -44,6 +50,9 @@ __all__ = ["set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
 TOL_REPORTED = 0.02
 #: A sign change of kappa this close (rad) to a crossing of singular components is that crossing.
 TOL_CROSSING = 1e-6
+#: Local minima of |kappa| below this are resampled (module docstring).
+TOL_FLAT = 1e-4
+_FINE = 64
 _BISECTION_STEPS = 50
 
 
@@ -75,6 +84,29 @@ def _bisect(model, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return wrap_angle(model.onto_singular((a + 0.5 * (lo + hi) * step)[None])[0])
 
 
+def _changes(q: np.ndarray, k: np.ndarray, closed: bool):
+    """(a, b, guess) for each sign change of kappa between consecutive points of the polyline q (m, 2)."""
+    neg = np.signbit(k)
+    idx = np.flatnonzero(neg != np.roll(neg, -1)) if closed else np.flatnonzero(neg[:-1] != neg[1:])
+    for i in idx:
+        j = (i + 1) % len(k)
+        w = k[i] / (k[i] - k[j])
+        yield q[i], q[j], wrap_angle(q[i] + w * wrap_angle(q[j] - q[i]))
+
+
+def _candidates(model, q: np.ndarray):
+    """Sign changes of kappa along a sampled component, and inside the resampled flat spots (docstring)."""
+    k = _kappa(model, q)
+    yield from _changes(q, k, closed=True)
+    ak = np.abs(k)
+    for i in np.flatnonzero((ak <= np.roll(ak, 1)) & (ak <= np.roll(ak, -1)) & (ak < TOL_FLAT)):
+        before, here, after = q[i - 1], q[i], q[(i + 1) % len(q)]
+        t = np.linspace(0.0, 1.0, _FINE // 2 + 1)[:, None]
+        line = np.vstack([before + t * wrap_angle(here - before), here + t[1:] * wrap_angle(after - here)])
+        fine = model.onto_singular(line)
+        yield from _changes(fine, _kappa(model, fine), closed=False)
+
+
 def set_aside_cusps(model) -> list[ChainCusp]:
     """The sign changes of kappa that are neither analyse_chain's cusps nor true crossings (module docstring)."""
     a = model.analysis
@@ -84,19 +116,14 @@ def set_aside_cusps(model) -> list[ChainCusp]:
     for comp, point in zip(a.components, a.point_image):
         if comp.kind == "line" or point:
             continue
-        k = _kappa(model, comp.q)
-        neg = np.signbit(k)
-        for i in np.flatnonzero(neg != np.roll(neg, -1)):
-            j = (i + 1) % len(k)
-            w = k[i] / (k[i] - k[j])
-            guess = wrap_angle(comp.q[i] + w * wrap_angle(comp.q[j] - comp.q[i]))
+        for qa, qb, guess in _candidates(model, comp.q):
             if _near(guess, reported, TOL_REPORTED):
                 continue
             if crossings is None:
                 crossings = singular_crossings(model.chain)
             if _near(guess, crossings, TOL_CROSSING):
                 continue
-            q23 = _bisect(model, comp.q[i], comp.q[j])
+            q23 = _bisect(model, qa, qb)
             if _near(q23, crossings, TOL_CROSSING):
                 continue
             q = np.array([0.0, *q23])

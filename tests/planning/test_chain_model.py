@@ -175,3 +175,16 @@ def test_as_model_accepts_designs_chains_and_models_only():
     assert as_model(to_poe(chain)).chain == as_model(to_dh(chain)).chain
     with pytest.raises(InvalidInputError):
         as_model("fig2a")
+
+
+def test_grid_aspects_of_chains_equal_the_exact_count():
+    """The certified grid labelling on a chain's det(J) terms vs kinematics.chains.count_aspects (no grid)."""
+    from kinematics.chains import count_aspects
+    from planning.aspects import label_aspects
+
+    chains = [e.chain for e in CATALOGUE.values()] + _chains(8, 1)
+    counts = []
+    for chain in chains:
+        counts.append(label_aspects(chain).count)
+        assert counts[-1] == count_aspects(chain)
+    assert len(set(counts)) >= 3  # 2, 4 (Puma-like) and 5 (seed Fig. 2b): the check discriminates

@@ -92,9 +92,11 @@ def test_noncuspidal_chains_get_noncuspidal_with_evidence():
     assert domain1.verdict == "noncuspidal" and domain1.evidence["cusps"] == 0 and domain1.witness is None
 
 
-def test_a_cusp_beside_a_singular_line_without_witness_is_inconclusive():
-    """Closer to C4 only the orthogonal family's lens construction certifies; as a chain: inconclusive."""
-    design = Design(d3=0.7, d4=float(c4(1.0, 0.7, 0.5)) * (1 - 1e-5), r2=0.5)
+@pytest.mark.parametrize("eps", [1e-5, 1e-8])
+def test_a_cusp_beside_a_singular_line_without_witness_is_inconclusive(eps):
+    """Closer to C4 only the orthogonal family's lens construction certifies; as a chain: inconclusive
+    (at 1e-8 the two cusps lie between two samples of the singular curve: found by resampling)."""
+    design = Design(d3=0.7, d4=float(c4(1.0, 0.7, 0.5)) * (1 - eps), r2=0.5)
     r = chain_oracle(chain_from_design(design))
     assert r.verdict == "inconclusive" and r.witness is None and r.evidence["cusps"] >= 1
 
