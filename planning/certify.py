@@ -212,6 +212,23 @@ class Certificate:
     def as_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
+    def reason_in_unit(self, unit: float) -> str:
+        """:attr:`reason` with the certified bound on |det J| in a unit ``unit`` times the one certified
+        (det scales with its cube: the planning entry points certify the normalised model,
+        :mod:`planning.scale`); other reasons unchanged."""
+        if not self.certified:
+            return self.reason
+        with np.errstate(over="ignore", under="ignore"):
+            u = np.float64(unit)
+            lower = float(np.float64(self.min_abs_det_lower_bound) * u * u * u)
+        if not (np.isfinite(lower) and lower > 0):
+            return self.reason + f" (in the unit {unit:g} times smaller)"
+        return _certified_reason(self.sign, self.segments, lower)
+
+
+def _certified_reason(sign: int, segments: int, lower: float) -> str:
+    return f"certified: sign(det J) = {sign:+d} on all {segments} segments, |det J| >= {lower:.3g}"
+
 
 def certify_path(design: object, path: object, *, sign: int | None = None, point: object = None,
                  max_step: float | None = None, max_depth: int = 40) -> Certificate:
@@ -286,8 +303,7 @@ def certify_path(design: object, path: object, *, sign: int | None = None, point
     elif not steps_ok:
         reason = f"a step of {max_taken:.4g} rad exceeds max_step {max_step:g}"
     else:
-        reason = (f"certified: sign(det J) = {s:+d} on all {len(steps)} segments, "
-                  f"|det J| >= {lower:.3g}")
+        reason = _certified_reason(s, len(steps), lower)
     log.debug("certify_path: %s", reason)
     return Certificate(
         certified=certified, reason=reason, sign=s,

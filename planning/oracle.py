@@ -224,7 +224,7 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
             "segments": witness.certificate.segments,
             "intervals": witness.certificate.intervals,
             "point_gap": witness.certificate.point_gap * d2,
-            "reason": witness.certificate.reason,
+            "reason": witness.certificate.reason_in_unit(d2),
         }
     elif stats.time_limit_reached:
         verdict = "inconclusive"

@@ -124,30 +124,31 @@ class PostureChange:
                 "length": o.length, "min_signed_det": scale_det(o.min_signed_det, k)}
         if self.certificate is not None:
             out["statistics"]["certificate"] = {
-                "reason": self.certificate.reason,
+                "reason": self.certificate.reason_in_unit(k),
                 "min_abs_det_lower_bound": scale_det(self.certificate.min_abs_det_lower_bound, k),
                 "segments": self.certificate.segments}
         return out
 
 
 def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, objective: str,
-            n_waypoints: int | None, candidates: int, search: SearchResult | None = None,
+            n_waypoints: int | None, candidates: int, unit: float, search: SearchResult | None = None,
             witness: Witness | None = None) -> PostureChange | None:
     """Optimise ``path`` (from a to b) and certify it (else the path itself); a PostureChange or None.
 
-    ``design`` is the normalised model; the PostureChange reports the design or chain as given.
+    ``design`` is the normalised model (``unit`` its length unit, in which the reason is written); the
+    PostureChange reports the design or chain as given.
     """
     given = dict(search=search, witness=witness, candidates=candidates)
     o = optimize_path(design, path, objective=objective, n_waypoints=n_waypoints)
     if o.success:
         c = certify_path(design, o.path, point=point, max_step=MAX_STEP)
         if c.certified:
-            return PostureChange(True, f"certified ({objective}-optimised): {c.reason}", design, point, objective,
+            return PostureChange(True, f"certified ({objective}-optimised): {c.reason_in_unit(unit)}", design, point, objective,
                                  a, b, o.path, optimization=o, certificate=c, **given)
         log.info("optimised path not certified: %s", c.reason)
     c = certify_path(design, path, point=point, max_step=MAX_STEP)
     if c.certified:
-        return PostureChange(True, f"certified (planner path; optimisation: {o.status}): {c.reason}", design, point,
+        return PostureChange(True, f"certified (planner path; optimisation: {o.status}): {c.reason_in_unit(unit)}", design, point,
                              objective, a, b, path, optimization=o, certificate=c, **given)
     return None
 
@@ -214,19 +215,22 @@ def _posture(given: PlanningModel, point: object, *, objective: str, seed: int, 
         raise InvalidInputError(f"point must be 3 numbers (x, y, z), got shape {p.shape}")
     norm, d2 = given.normalized()
     if p is None:
-        res = _from_witness(given, norm, objective=objective, seed=seed, time_limit=time_limit,
+        res = _from_witness(given, norm, d2, objective=objective, seed=seed, time_limit=time_limit,
                             n_waypoints=n_waypoints)
     else:
         with np.errstate(over="ignore"):
             p_norm = p / d2
         if not np.all(np.isfinite(p_norm)):
             raise UnreachablePointError(f"point {p.tolist()} is not reachable by {given}")
-        res = _at_point(norm, p_norm, objective=objective, seed=seed, planner=planner, time_limit=time_limit,
-                        n_waypoints=n_waypoints)
+        try:
+            res = _at_point(norm, p_norm, d2, objective=objective, seed=seed, planner=planner,
+                            time_limit=time_limit, n_waypoints=n_waypoints)
+        except UnreachablePointError:  # named as given, not in the normalised unit
+            raise UnreachablePointError(f"point {p.tolist()} is not reachable by {given}") from None
     return replace(res, point=None if res.point is None else (p if p is not None else res.point * d2))
 
 
-def _from_witness(given: PlanningModel, design: PlanningModel, *, objective: str, seed: int, time_limit: float,
+def _from_witness(given: PlanningModel, design: PlanningModel, unit: float, *, objective: str, seed: int, time_limit: float,
                   n_waypoints: int | None) -> PostureChange:
     """The oracle's witness (normalised model ``design`` of ``given``), re-optimised with the objective."""
     budget = OracleBudget(time_limit=time_limit, optimize=False)
@@ -238,14 +242,14 @@ def _from_witness(given: PlanningModel, design: PlanningModel, *, objective: str
     if w is None:
         return PostureChange(False, f"the oracle found no witness ({res.verdict}): "
                              f"{res.evidence.get('reason', '')}", design, None, objective)
-    done = _finish(design, w.point, w.start, w.goal, w.path, objective, n_waypoints, 1, witness=w)
+    done = _finish(design, w.point, w.start, w.goal, w.path, objective, n_waypoints, 1, unit, witness=w)
     if done is None:  # the witness itself is certified: keep it
-        return PostureChange(True, f"certified witness: {w.certificate.reason}", design, w.point, objective,
+        return PostureChange(True, f"certified witness: {w.certificate.reason_in_unit(unit)}", design, w.point, objective,
                              w.start, w.goal, w.path, certificate=w.certificate, candidates=1, witness=w)
     return done
 
 
-def _at_point(design: PlanningModel, p: np.ndarray, *, objective: str, seed: int, planner: str, time_limit: float,
+def _at_point(design: PlanningModel, p: np.ndarray, unit: float, *, objective: str, seed: int, planner: str, time_limit: float,
               n_waypoints: int | None) -> PostureChange:
     """Every same-sign pair of IK solutions of p (normalised model), nearest first (module docstring)."""
     Q = design.solve_point(p)
@@ -269,7 +273,7 @@ def _at_point(design: PlanningModel, p: np.ndarray, *, objective: str, seed: int
         r = search_path(design, Q[i], goal, margin=margin, planner=planner, time_limit=time_limit, seed=seed + k)
         last = r
         if r.success:
-            done = _finish(design, p, Q[i], goal, r.path, objective, n_waypoints, len(pairs), search=r)
+            done = _finish(design, p, Q[i], goal, r.path, objective, n_waypoints, len(pairs), unit, search=r)
             if done is not None:
                 return done
     return PostureChange(False, f"no certified path for the {len(pairs)} same-sign pair(s): {last.reason}", design, p,
