@@ -207,7 +207,7 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     _, group = connected_components(g, directed=False)
     group_grid = np.where(S != 0, group[node], -1)
     neck_r, neck_c, merges = [], [], 0
-    cand_a, cand_b = [], []
+    cand_a, cand_b, cand_s = [], [], []
     for di, dj in ((1, 1), (1, -1), (2, 0), (0, 2)):
         other = np.roll(group_grid, (-di, -dj), axis=(0, 1))
         So = np.roll(S, (-di, -dj), axis=(0, 1))
@@ -218,18 +218,18 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
             b = a + np.array([0.0, di * h, dj * h])
             cand_a.append(a)
             cand_b.append(b)
+            cand_s.append(S[ii, jj])  # the grid's sign (a fresh evaluation could round 0 differently)
             neck_r.append(node[ii, jj])
             neck_c.append(node[(ii + di) % n, (jj + dj) % n])
     if cand_a:
-        a, b = np.concatenate(cand_a), np.concatenate(cand_b)
+        a, b, sa = np.concatenate(cand_a), np.concatenate(cand_b), np.concatenate(cand_s)
         nr, nc = np.concatenate(neck_r), np.concatenate(neck_c)
         # one test per pair of groups is enough to merge; test up to 8 per pair
         key = np.minimum(group[nr], group[nc]) * n_nodes + np.maximum(group[nr], group[nc])
         order = np.argsort(key, kind="stable")
         rank = np.arange(order.size) - np.searchsorted(key[order], key[order])
         pick = order[rank < 8]
-        sgn = np.sign(model.det(a[pick]))
-        cert = certify_segments(model, a[pick], b[pick], sgn, max_depth=16)
+        cert = certify_segments(model, a[pick], b[pick], sa[pick], max_depth=16)
         good = pick[cert.certified]
         merges = int(np.unique(key[good]).size)
         r = np.concatenate([r, nr[good]])

@@ -113,11 +113,18 @@ class ChainModel(PlanningModel):
         :func:`kinematics.det_form.rounding_allowance`.
         """
         q = np.asarray(q, dtype=float)
-        a, b, c = (np.array(r) for r in self._trig_rows)
         x, y = np.cos(q[..., 2]), np.sin(q[..., 2])
         x2, y2 = x * x - y * y, 2.0 * x * y
-        H = np.stack([np.ones_like(x), x, y, x2, y2, x2 * x - y2 * y, y2 * x + x2 * y], axis=-1)
-        return (H @ a) * np.cos(q[..., 1]) + (H @ b) * np.sin(q[..., 1]) + H @ c
+        H = (x, y, x2, y2, x2 * x - y2 * y, y2 * x + x2 * y)
+
+        def series(row):  # elementwise, so a point's value never depends on the batch it is in
+            total = row[0]
+            for coefficient, h in zip(row[1:], H):
+                total = total + coefficient * h
+            return total
+
+        a, b, c = self._trig_rows
+        return series(a) * np.cos(q[..., 1]) + series(b) * np.sin(q[..., 1]) + series(c)
 
     def det_gradient(self, q23: np.ndarray) -> np.ndarray:
         """(d det / d q2, d det / d q3) at q23 (..., 2) rad, shape (..., 2)."""

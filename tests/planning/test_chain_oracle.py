@@ -144,3 +144,12 @@ def test_bad_and_non_generic_chains_raise_clear_errors():
             chain_posture_change(chain, [1.0, 0.5, 0.5])
     with pytest.raises(InvalidInputError):
         chain_oracle(CATALOGUE["seed-fig2a"].chain, seed=-1)
+
+
+def test_a_chain_with_det_at_rounding_level_on_grid_points():
+    """Helper A's atlas chain (alpha3 = 83.4 deg, d4 = 0.198): det(J) ~ 1e-19 at grid points of the aspects'
+    labelling; the neck merges take the grid's signs (a fresh evaluation gave 0 and an InvalidInputError)."""
+    chain = MDHChain(alpha=[0, -np.pi / 2, 1.4556045961632706], d=[0, 1, 0.7], r=[0, 1, 0],
+                     point=[0.19824120603015077, 0, 0])
+    r = chain_oracle(chain, seed=2416193258)
+    assert r.verdict == ("cuspidal" if analyse_chain(chain).cuspidal else "noncuspidal")
