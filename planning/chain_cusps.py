@@ -22,16 +22,16 @@ kept is returned as a ``ChainCusp`` (:func:`set_aside_cusps`). The oracle search
 near them like near any cusp, and without one its verdict is 'inconclusive', never
 'noncuspidal'.
 
-A pair of cusps closer together than the sampling (the lens cusps within 1e-8 of C4, where the
-curve turns fast in q2 between two samples) gives no sign change between samples; such a pair
-leaves a sample where |kappa| is tiny, so around every local minimum of |kappa| below
-:data:`TOL_FLAT` the curve is resampled (:data:`_FINE` points, projected onto det = 0) and its
-sign changes are examined too.
-
 Limit: float64 cannot tell a cusp closer than TOL_CROSSING to a crossing from the crossing
-itself. Such a chain is non-generic to that resolution (e.g. an orthogonal design within about
-1e-7 of C4, relatively), and the oracle's 'noncuspidal' for a non-generic chain says that it
-rests on the evidence sample only.
+itself, nor see a pair of cusps closer together than the sampling of the curve (the lens cusps
+within 1e-8 of C4, between two samples near the turning point). Resampling the flat spots of
+kappa does not fix it: next to the Puma-like crossings kappa is rounding noise and its noise has
+sign changes anywhere. What is said instead (:func:`lens_sites`): where a singular line whose
+image is a single point (a lens, as the orthogonal family's A = d3 + d4 c3 = 0) crosses a
+singular curve, cusps may hide next to the crossing, and the oracle never answers
+'noncuspidal' for such a chain ('inconclusive', with that reason). A Puma-like chain has
+singular lines too, but their images are curves (the outer boundary), so its verdict rests on
+the evidence sample, as the oracle's reason says for every non-generic chain.
 """
 
 from __future__ import annotations
@@ -44,15 +44,12 @@ from kinematics.chains.analysis import ChainCusp
 from kinematics.chains.polynomials import ik_coefficients, ik_polynomial_map, joint1_coordinates
 from kinematics.ik_roots import trig2
 
-__all__ = ["set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
+__all__ = ["lens_sites", "set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
 
 #: A sign change of kappa (between two samples) this close (rad, on the torus) to a cusp of analyse_chain is it.
 TOL_REPORTED = 0.02
 #: A sign change of kappa this close (rad) to a crossing of singular components is that crossing.
 TOL_CROSSING = 1e-6
-#: Local minima of |kappa| below this are resampled (module docstring).
-TOL_FLAT = 1e-4
-_FINE = 64
 _BISECTION_STEPS = 50
 
 
@@ -84,29 +81,6 @@ def _bisect(model, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return wrap_angle(model.onto_singular((a + 0.5 * (lo + hi) * step)[None])[0])
 
 
-def _changes(q: np.ndarray, k: np.ndarray, closed: bool):
-    """(a, b, guess) for each sign change of kappa between consecutive points of the polyline q (m, 2)."""
-    neg = np.signbit(k)
-    idx = np.flatnonzero(neg != np.roll(neg, -1)) if closed else np.flatnonzero(neg[:-1] != neg[1:])
-    for i in idx:
-        j = (i + 1) % len(k)
-        w = k[i] / (k[i] - k[j])
-        yield q[i], q[j], wrap_angle(q[i] + w * wrap_angle(q[j] - q[i]))
-
-
-def _candidates(model, q: np.ndarray):
-    """Sign changes of kappa along a sampled component, and inside the resampled flat spots (docstring)."""
-    k = _kappa(model, q)
-    yield from _changes(q, k, closed=True)
-    ak = np.abs(k)
-    for i in np.flatnonzero((ak <= np.roll(ak, 1)) & (ak <= np.roll(ak, -1)) & (ak < TOL_FLAT)):
-        before, here, after = q[i - 1], q[i], q[(i + 1) % len(q)]
-        t = np.linspace(0.0, 1.0, _FINE // 2 + 1)[:, None]
-        line = np.vstack([before + t * wrap_angle(here - before), here + t[1:] * wrap_angle(after - here)])
-        fine = model.onto_singular(line)
-        yield from _changes(fine, _kappa(model, fine), closed=False)
-
-
 def set_aside_cusps(model) -> list[ChainCusp]:
     """The sign changes of kappa that are neither analyse_chain's cusps nor true crossings (module docstring)."""
     a = model.analysis
@@ -116,14 +90,19 @@ def set_aside_cusps(model) -> list[ChainCusp]:
     for comp, point in zip(a.components, a.point_image):
         if comp.kind == "line" or point:
             continue
-        for qa, qb, guess in _candidates(model, comp.q):
+        k = _kappa(model, comp.q)
+        neg = np.signbit(k)
+        for i in np.flatnonzero(neg != np.roll(neg, -1)):
+            j = (i + 1) % len(k)
+            w = k[i] / (k[i] - k[j])
+            guess = wrap_angle(comp.q[i] + w * wrap_angle(comp.q[j] - comp.q[i]))
             if _near(guess, reported, TOL_REPORTED):
                 continue
             if crossings is None:
                 crossings = singular_crossings(model.chain)
             if _near(guess, crossings, TOL_CROSSING):
                 continue
-            q23 = _bisect(model, qa, qb)
+            q23 = _bisect(model, comp.q[i], comp.q[j])
             if _near(q23, crossings, TOL_CROSSING):
                 continue
             q = np.array([0.0, *q23])
@@ -131,3 +110,13 @@ def set_aside_cusps(model) -> list[ChainCusp]:
             out.append(ChainCusp(q=q, rho=float(rho), z=float(z)))
             reported = np.vstack([reported, q23])
     return out
+
+
+def lens_sites(model) -> list[np.ndarray]:
+    """Crossings (q2, q3) of a singular curve with a singular line whose image is one point (docstring)."""
+    a = model.analysis
+    lines = [float(comp.q[0, 1]) for comp, point in zip(a.components, a.point_image) if comp.kind == "line" and point]
+    if not lines:
+        return []
+    return [x for x in singular_crossings(model.chain)
+            if min(abs(float(wrap_angle(x[1] - t))) for t in lines) <= TOL_CROSSING]

@@ -263,6 +263,14 @@ class ChainModel(PlanningModel):
 
         return set_aside_cusps(self)
 
+    @cached_property
+    def lens_sites(self) -> list[np.ndarray]:
+        """Crossings of a singular curve with a singular line of point image: cusps may hide there
+        (:func:`planning.chain_cusps.lens_sites`)."""
+        from .chain_cusps import lens_sites
+
+        return lens_sites(self)
+
     def cusps(self) -> list[ChainCusp]:
         """analyse_chain's cusps, then :attr:`set_aside_cusps`."""
         return [*self.analysis.cusps, *self.set_aside_cusps]

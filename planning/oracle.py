@@ -207,6 +207,7 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
         evidence["aspects_exact"] = int(model.analysis.aspects)
         evidence["generic"] = bool(model.analysis.generic)
         evidence["cusps_set_aside_by_the_analysis"] = len(model.set_aside_cusps)
+        evidence["lens_crossings"] = len(model.lens_sites)
     sample = None
     if witness is None:
         sample, witness = gather_evidence(model, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats)
@@ -239,6 +240,11 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
     elif sample["points_with_two_solutions_in_one_aspect"] or sample["planner_successes"]:
         verdict = "inconclusive"
         evidence["reason"] = "an aspect holds two IK solutions of a sampled point, but no witness was certified"
+    elif evidence.get("lens_crossings"):
+        verdict = "inconclusive"
+        evidence["reason"] = (f"no cusp found, but a singular line whose image is one point crosses a singular curve "
+                              f"({evidence['lens_crossings']} crossings): cusps closer to such a crossing than float64 "
+                              "resolves cannot be excluded (planning.chain_cusps)")
     else:
         verdict = "noncuspidal"
         if sample["same_sign_pairs"] == 0:

@@ -92,13 +92,17 @@ def test_noncuspidal_chains_get_noncuspidal_with_evidence():
     assert domain1.verdict == "noncuspidal" and domain1.evidence["cusps"] == 0 and domain1.witness is None
 
 
-@pytest.mark.parametrize("eps", [1e-5, 1e-8])
-def test_a_cusp_beside_a_singular_line_without_witness_is_inconclusive(eps):
-    """Closer to C4 only the orthogonal family's lens construction certifies; as a chain: inconclusive
-    (at 1e-8 the two cusps lie between two samples of the singular curve: found by resampling)."""
-    design = Design(d3=0.7, d4=float(c4(1.0, 0.7, 0.5)) * (1 - eps), r2=0.5)
+@pytest.mark.parametrize("d3, r2, eps", [(0.7, 0.5, 1e-5), (0.5, 0.4, 1e-8), (0.5, 0.4, 1e-10)])
+def test_a_cusp_beside_a_singular_line_without_witness_is_inconclusive(d3, r2, eps):
+    """Closer to C4 only the orthogonal family's lens construction certifies; as a chain: inconclusive.
+
+    At 1e-8 and below the two cusps lie between two samples of the singular curve and no cusp is found;
+    the crossing of S1 with the point-image line A = 0 still forbids 'noncuspidal' (planning.chain_cusps).
+    """
+    design = Design(d3=d3, d4=float(c4(1.0, d3, r2)) * (1 - eps), r2=r2)
     r = chain_oracle(chain_from_design(design))
-    assert r.verdict == "inconclusive" and r.witness is None and r.evidence["cusps"] >= 1
+    assert r.verdict == "inconclusive" and r.witness is None
+    assert r.evidence["cusps"] + r.evidence["lens_crossings"] >= 1
 
 
 def test_same_seed_same_result_and_exact_scaling():
