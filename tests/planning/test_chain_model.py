@@ -7,6 +7,7 @@ exact scaling; the point just inside a cusp; the cusps analyse_chain sets aside 
 """
 
 import math
+from dataclasses import replace
 
 import mpmath
 import numpy as np
@@ -151,15 +152,19 @@ def test_point_inside_a_cusp_has_three_solutions_near_it():
 
 
 def test_cusps_beside_a_singular_line_are_kept():
-    """Just below C4 analyse_chain counts the lens cusps as crossings; the model keeps them (chain_cusps)."""
+    """Just below C4 the lens cusps sit next to crossings of S1 with the line A = 0: the model's cusps are the
+    Design's; and if the analysis drops them as crossings (as analyse_chain once did), chain_cusps finds them."""
     design = Design(d3=0.7, d4=float(c4(1.0, 0.7, 0.5)) * 0.999, r2=0.5)
-    m = as_model(chain_from_design(design))
-    assert analyse_chain(m.chain).cusps == []
-    found = np.array([c.q[1:] for c in m.cusps()])
     expected = np.array([c.q[1:] for c in find_cusps(design, samples=512)])
-    assert len(found) == len(expected) == 2
-    for x in expected:
-        assert np.min(np.linalg.norm(found - x, axis=1)) <= 1e-6
+    chain = chain_from_design(design)
+    blind = ChainModel(chain)  # not the cached model: its analysis is replaced by one without cusps
+    blind.__dict__["analysis"] = replace(analyse_chain(chain), cusps=[])
+    for m in (as_model(chain), blind):
+        found = np.array([c.q[1:] for c in m.cusps()])
+        assert len(found) == len(expected) == 2
+        for x in expected:
+            assert np.min(np.linalg.norm(found - x, axis=1)) <= 1e-6
+    assert len(blind.set_aside_cusps) == 2
 
 
 def test_crossings_of_the_puma_like_chain_are_not_cusps():
