@@ -1,15 +1,17 @@
 """``python -m scenarios``: run every scenario, write the paper figures, print the summary table.
 
-Writes ``<out>/<scenario>.rrd`` for the five scenarios, ``<out>/figures/<scenario>.png``,
+Writes ``<out>/<scenario>.rrd`` for the five design scenarios and the two chain scenarios (a
+non-orthogonal cuspidal chain, a Puma-like chain), ``<out>/figures/<scenario>.png`` (design scenarios),
 the paper figures ``<out>/figures/fig*.png``, and the nine workspace topologies WT1..WT9
 (``<out>/workspace_topologies.rrd``, ``<out>/figures/workspace_topologies.png``), then
 prints one row per scenario (design, analytic domain, numeric cusps, oracle verdict,
-certification, path length, certified min |det(J)|, recording file).
+certification, path length, certified min |det(J)|, recording file), and one per chain scenario.
 
 Exit status: 0 if every scenario agrees with the analytic classification
 (a certified nonsingular posture change in domains 2-4; no witness, no
 aspect holding two IK solutions of a sampled point and no successful planner
-attempt in domains 1 and 5; numeric domain = analytic domain), 1 if one does
+attempt in domains 1 and 5; numeric domain = analytic domain; for a chain, the
+same against its numeric verdict, a cusp or none), 1 if one does
 not, 2 on bad input, 130 when interrupted (Ctrl-C or SIGTERM: every worker
 stops at once, and only whole files are left in the output folder).
 """
@@ -23,7 +25,7 @@ import time
 from cuspidal.cli.arguments import OneLineParser, positive_int
 
 from ._cli import add_budget_arguments, budget_from_args, guarded
-from .catalogue import SCENARIOS
+from .catalogue import NAMES
 
 PROG = "python -m scenarios"
 
@@ -31,8 +33,8 @@ PROG = "python -m scenarios"
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_budget_arguments(parser)
-    parser.add_argument("--only", action="append", choices=[s.name for s in SCENARIOS], metavar="NAME",
-                        help="run only this scenario (repeatable); choices: " + ", ".join(s.name for s in SCENARIOS))
+    parser.add_argument("--only", action="append", choices=NAMES, metavar="NAME",
+                        help="run only this scenario (repeatable); choices: " + ", ".join(NAMES))
     parser.add_argument("--no-paper-figures", action="store_true", help="skip the figures fig2a ... fig7")
     parser.add_argument("--no-topologies", action="store_true",
                         help="skip workspace_topologies.rrd and figures/workspace_topologies.png")
@@ -45,15 +47,21 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(None if argv is None else list(argv))
 
     def run() -> int:
-        from .report import summary_table
+        from .chain_runner import ChainScenarioResult
+        from .report import chain_summary_table, summary_table
         from .runner import run_suite
 
         t0 = time.perf_counter()
-        names = [s.name for s in SCENARIOS if not args.only or s.name in args.only]
+        names = [name for name in NAMES if not args.only or name in args.only]
         results, figs, topo = run_suite(names, args.out, args.seed, budget_from_args(args), jobs=args.jobs,
                                         paper_figures=not args.no_paper_figures, topologies=not args.no_topologies,
                                         figure_pixels=max(args.grid, 240))
-        print(summary_table(results))
+        chains = [r for r in results if isinstance(r, ChainScenarioResult)]
+        designs = [r for r in results if not isinstance(r, ChainScenarioResult)]
+        if designs:
+            print(summary_table(designs))
+        if chains:
+            print(("\n" if designs else "") + chain_summary_table(chains))
         for r in results:
             for note in r.notes:
                 print(f"note: {r.name}: {note}")

@@ -24,9 +24,10 @@ import rerun as rr
 from cuspidal.cli.arguments import OneLineParser, fail, finite_float, positive_float, positive_int, seed
 from kinematics import CuspidalError, Design
 
-from .catalogue import scenario
+from .catalogue import chain_scenario, scenario
 
-__all__ = ["DEFAULT_OUT", "add_budget_arguments", "budget_from_args", "build_parser", "guarded", "scenario_main"]
+__all__ = ["DEFAULT_OUT", "add_budget_arguments", "budget_from_args", "build_chain_parser", "build_parser",
+           "chain_scenario_main", "guarded", "scenario_main"]
 
 #: Default output folder (relative to the working directory: run from the repository root).
 DEFAULT_OUT = Path("recordings")
@@ -55,7 +56,8 @@ def add_budget_arguments(parser: argparse.ArgumentParser) -> None:
         b.add_argument(flag, type=kind, default=default, help=text)
     b.add_argument("--objective", choices=("clearance", "length"), default="clearance",
                    help="CasADi objective: largest min |det(J)| or shortest path (default clearance)")
-    parser.add_argument("--no-figure", action="store_true", help="do not write the PNG figure of the scenario")
+    parser.add_argument("--no-figure", action="store_true",
+                        help="do not write the PNG figure of the scenario (design scenarios; a chain scenario writes none)")
 
 
 def build_parser(name: str) -> argparse.ArgumentParser:
@@ -124,27 +126,78 @@ def scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
     args = build_parser(name).parse_args(None if argv is None else list(argv))
 
     def run() -> int:
-        from atlas.outputs import remove_stale_temporaries, remove_temporaries
-        from .recording import Sink
-        from .runner import new_token, run_scenario
+        from .runner import run_scenario
 
         design = Design(d3=args.d3, d4=args.d4, r2=args.r2, d2=args.d2)
-        token = new_token()
-        path = Path(args.save) if args.save else args.out / f"{name}.rrd"
-        sink = Sink(path, script_args=args, token=token)
+        return _run_recorded(prog, name, args, lambda sink, token: run_scenario(
+            name, row.domain, design, args.out, args.seed, budget_from_args(args), row.title, sink=sink, token=token))
+
+    return guarded(prog, run)
+
+
+def build_chain_parser(name: str) -> argparse.ArgumentParser:
+    """The parser of the script of the catalogue's chain scenario ``name``."""
+    row = chain_scenario(name)
+    parser = OneLineParser(prog=f"python -m scenarios.{name}", description=f"{row.title}.\n\n{row.description}",
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--chain", metavar="FILE", help="another chain, as a JSON document (convention mdh, dh or "
+                        "poe; see cuspidal classify --chain); default: the scenario's chain")
+    add_budget_arguments(parser)
+    rr.script_add_args(parser)
+    return parser
+
+
+def _run_recorded(prog: str, name: str, args: argparse.Namespace, run_with, line=result_line) -> int:
+    """Write (or stream) one recording through ``run_with(sink, token)``, print ``line(result)``; the exit status."""
+    from atlas.outputs import remove_stale_temporaries, remove_temporaries
+    from .recording import Sink
+    from .runner import new_token
+
+    token = new_token()
+    path = Path(args.save) if args.save else args.out / f"{name}.rrd"
+    sink = Sink(path, script_args=args, token=token)
+    for folder in {path.parent, args.out}:
+        remove_stale_temporaries(folder)
+    try:
+        result = run_with(sink, token)
+    except BaseException:
         for folder in {path.parent, args.out}:
-            remove_stale_temporaries(folder)
-        try:
-            result = run_scenario(name, row.domain, design, args.out, args.seed, budget_from_args(args), row.title,
-                                  sink=sink, token=token)
-        except BaseException:
-            for folder in {path.parent, args.out}:
-                remove_temporaries(folder, token)
-            raise
-        for note in result.notes:
-            sys.stderr.write(f"{prog}: note: {note}\n")
-        print(result_line(result), file=sys.stderr if args.stdout else sys.stdout)  # --stdout: the stream
-        rr.script_teardown(args)
-        return 0 if result.consistent else 1
+            remove_temporaries(folder, token)
+        raise
+    for note in result.notes:
+        sys.stderr.write(f"{prog}: note: {note}\n")
+    print(line(result), file=sys.stderr if args.stdout else sys.stdout)  # --stdout: the stream
+    rr.script_teardown(args)
+    return 0 if result.consistent else 1
+
+
+def chain_result_line(result) -> str:
+    """One line per chain scenario for the scripts' output."""
+    r = result
+    state = "ok" if r.consistent else "CONTRADICTION: " + "; ".join(r.problems)
+    extra = "" if r.path_length is None else f", path {r.path_length:.3f} rad"
+    if r.min_abs_det is not None:
+        extra += f", min |det J| >= {r.min_abs_det:.3g}"
+    where = "streamed" if r.recording is None else str(r.recording)
+    return (f"{r.name}: {len(r.analysis.cusps)} cusps, oracle {r.verdict}{extra}; {state} ({r.seconds:.1f} s) "
+            f"-> {where}")
+
+
+def chain_scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
+    """main() of the script of the catalogue's chain scenario ``name``: 0 if the outcome agrees with the
+    chain's numeric verdict, 1 if not, 2 on bad input (a malformed --chain document), 130 when interrupted."""
+    row = chain_scenario(name)
+    prog = f"python -m scenarios.{name}"
+    args = build_chain_parser(name).parse_args(None if argv is None else list(argv))
+
+    def run() -> int:
+        from cuspidal.cli.oracle import chain_from_args
+        from .chain_runner import run_chain_scenario
+
+        given = chain_from_args(args, also=())
+        chain, source = (row.chain, row.source) if given is None else (given[1], f"the document {args.chain}")
+        return _run_recorded(prog, name, args, lambda sink, token: run_chain_scenario(
+            name, chain, source, args.out, args.seed, budget_from_args(args), row.title, sink=sink, token=token),
+            chain_result_line)
 
     return guarded(prog, run)

@@ -24,6 +24,7 @@ __all__ = [
     "det_along",
     "sign_changes",
     "section_extent",
+    "pick_section_point",
 ]
 
 TWO_PI = 2.0 * np.pi
@@ -125,3 +126,23 @@ def sign_changes(values: object) -> int:
     v = np.asarray(values, dtype=float)
     s = np.sign(v[v != 0.0])
     return int(np.count_nonzero(s[1:] != s[:-1]))
+
+
+def pick_section_point(grid: RegionGrid, seed: int) -> tuple[float, float, float]:
+    """(rho, z, phi): a seeded pixel centre of the largest IK count whose eight neighbours share it, and a
+    seeded azimuth phi in [-pi, pi) (any pixel of that count if none is inner)."""
+    c = grid.counts
+    top = int(c.max())
+    inner = np.zeros_like(c, dtype=bool)
+    inner[1:-1, 1:-1] = True
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            inner &= np.roll(c, (di, dj), axis=(0, 1)) == top
+    rows, cols = np.nonzero(inner)
+    if rows.size == 0:
+        rows, cols = np.nonzero(c == top)
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(rows.size))
+    rho0, _, _, z1 = grid.extent
+    return (rho0 + grid.pixel * (cols[k] + 0.5), z1 - grid.pixel * (rows[k] + 0.5),
+            float(rng.uniform(-np.pi, np.pi)))

@@ -11,15 +11,24 @@ scenario to another domain: the runner then shows the kind of that domain
 The designs of domains 4, 1 and 5 are not printed in the paper (Figs. 3-6
 give no lengths); each is chosen well inside its domain, and the tests check
 the analytic and the numeric classification of every row.
+
+:data:`CHAIN_SCENARIOS` are the rows of chains outside the seed's family
+(:mod:`kinematics.chains`): their kind follows the numeric verdict of
+:func:`kinematics.chains.analyse_chain` (a generic 3R chain is cuspidal iff it
+has a cusp), and a ``--chain FILE`` override moves a script to another chain.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from kinematics import Design
+import numpy as np
 
-__all__ = ["KINDS", "SCENARIOS", "Scenario", "scenario"]
+from kinematics import Design
+from kinematics.chains import CATALOGUE, MDHChain
+
+__all__ = ["CHAIN_SCENARIOS", "ChainScenario", "KINDS", "NAMES", "SCENARIOS", "Scenario", "chain_scenario",
+           "scenario"]
 
 #: The two kinds of scenario.
 KINDS = ("posture change", "no posture change")
@@ -89,9 +98,66 @@ SCENARIOS: tuple[Scenario, ...] = (
 )
 
 
+@dataclass(frozen=True)
+class ChainScenario:
+    """One row of chain scenarios: ``name``, ``chain`` (its default, any 3R chain), ``source`` (where the
+    chain comes from), ``kind`` (one of :data:`KINDS`, for the default chain), ``title``, ``description``."""
+
+    name: str
+    chain: MDHChain
+    source: str
+    kind: str
+    title: str
+    description: str
+
+
+CHAIN_SCENARIOS: tuple[ChainScenario, ...] = (
+    ChainScenario(
+        "chain_skew_posture_change",
+        MDHChain(alpha=[0.0, np.deg2rad(-80.0), np.deg2rad(65.0)], d=[0.0, 1.0, 2.0], r=[0.0, 1.0, 0.4],
+                 point=[1.5, 0.0, 0.3]),
+        "this project: the seed's Fig. 2a lengths (d2 = 1, d3 = 2, r2 = 1) with twists alpha2 = -80 deg, "
+        "alpha3 = 65 deg, an offset r3 = 0.4 and the point (1.5, 0, 0.3) in frame 3",
+        "posture change",
+        "a non-orthogonal cuspidal chain: nonsingular posture change",
+        "A 3R chain outside the seed's family (modified DH: alpha2 = -80 deg, alpha3 = 65 deg, d2 = 1, d3 = 2, "
+        "r2 = 1, r3 = 0.4, point (1.5, 0, 0.3) in frame 3): no closed form applies, and the half cross-section "
+        "is no longer symmetric in z. kinematics.chains finds its singular curves on the (q2, q3) torus, their "
+        "images in the half cross-section with four cusps (triple IK solutions), so the chain is cuspidal "
+        "(Salunkhe et al. 2022). planning.chain_posture_change joins two IK solutions of one point in one aspect "
+        "(OMPL, CasADi) and certifies that det(J) keeps its sign along the path; on the timeline the manipulator "
+        "changes posture without meeting a singularity."),
+    ChainScenario(
+        "chain_puma_no_posture_change", CATALOGUE["puma-like-offset"].chain,
+        f"kinematics.chains.CATALOGUE['puma-like-offset'] ({CATALOGUE['puma-like-offset'].source})",
+        "no posture change",
+        "a Puma-like chain (axes 2 and 3 parallel): no nonsingular posture change",
+        "The catalogue's Puma-like regional structure: a vertical joint followed by two parallel joints "
+        "(alpha3 = 0), a shoulder offset d2 = 0.2, r2 = 0.15, the point (0.8, 0, 0.1) on the forearm. Such a "
+        "chain is noncuspidal (Baili, Wenger, Chablat 2004, Sec. I): it has no cusp, and its singular set is "
+        "non-generic: the elbow singularities (the lines q3 = 0 and q3 = pi) cross the two shoulder loops, whose "
+        "images coincide (the inner cylinder rho = 0.25 of the workspace). The evidence: the oracle's verdict "
+        "(planning.chain_oracle); the aspects; seeded workspace points whose IK solutions all lie in distinct "
+        "aspects; for a point with four IK solutions, the planner's failed attempts to join the solutions "
+        "with the same sign of det(J), drawn as the trees it grew; and, on the timeline, the straight joint "
+        "motion between the first such pair, along which det(J) changes sign."),
+)
+
+#: Every scenario name, design rows first.
+NAMES: tuple[str, ...] = tuple(r.name for r in SCENARIOS) + tuple(r.name for r in CHAIN_SCENARIOS)
+
+
 def scenario(name: str) -> Scenario:
-    """The row called ``name`` (ValueError naming the known ones otherwise)."""
+    """The design row called ``name`` (ValueError naming the known ones otherwise)."""
     for row in SCENARIOS:
         if row.name == name:
             return row
-    raise ValueError(f"unknown scenario {name!r}; known: {', '.join(s.name for s in SCENARIOS)}")
+    raise ValueError(f"unknown scenario {name!r}; known: {', '.join(NAMES)}")
+
+
+def chain_scenario(name: str) -> ChainScenario:
+    """The chain row called ``name`` (ValueError naming the known ones otherwise)."""
+    for row in CHAIN_SCENARIOS:
+        if row.name == name:
+            return row
+    raise ValueError(f"unknown chain scenario {name!r}; known: {', '.join(NAMES)}")

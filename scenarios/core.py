@@ -33,23 +33,24 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import Design, forward_kinematics, inverse_kinematics
+from kinematics import Design
 from kinematics.angles import wrap_angle
-from kinematics.forward import rho_z
 from kinematics.classification import Classification
 from kinematics.topology import Topology
 from planning.evidence import sample_evidence
 from planning.certify import Certificate, certify_path
 from planning.optimize import OptimizationResult
-from planning.posture import PostureChange, posture_change
+from planning.posture import PostureChange
 from planning.search import SearchResult, search_path
 
 from . import figures, report
-from .analysis import det_along, ik_count_grid, path_length, straight_joint_path
+from .analysis import path_length, pick_section_point, straight_joint_path
+from .bodies import Body
 from .palette import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET
 from .recording import ScenarioRecorder
+from .subjects import Subject
 
-__all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioResult", "pick_point",
+__all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioResult",
            "zero_crossings"]
 
 
@@ -94,46 +95,27 @@ class ScenarioResult:
         return not self.problems
 
 
-def pick_point(design: Design, seed: int, n_rho: int = 160) -> np.ndarray:
-    """A workspace point (x, y, z) with the largest IK count, away from the singular curves.
-
-    Chosen (seeded) among the pixel centres of :func:`scenarios.analysis.ik_count_grid`
-    whose eight neighbours have the same count, rotated by a seeded theta1.
-    """
-    grid = ik_count_grid(design, n_rho)
-    c = grid.counts
-    top = int(c.max())
-    inner = np.zeros_like(c, dtype=bool)
-    inner[1:-1, 1:-1] = True
-    for di in (-1, 0, 1):
-        for dj in (-1, 0, 1):
-            inner &= np.roll(c, (di, dj), axis=(0, 1)) == top
-    rows, cols = np.nonzero(inner)
-    if rows.size == 0:
-        rows, cols = np.nonzero(c == top)
-    rng = np.random.default_rng(seed)
-    k = int(rng.integers(rows.size))
-    rho0, _, _, z1 = grid.extent
-    rho = rho0 + grid.pixel * (cols[k] + 0.5)
-    z = z1 - grid.pixel * (rows[k] + 0.5)
-    phi = float(rng.uniform(-np.pi, np.pi))
-    return np.array([rho * np.cos(phi), rho * np.sin(phi), z])
-
-
-def zero_crossings(design: Design, path: np.ndarray) -> np.ndarray:
-    """Configurations (linear interpolation) where det(J) changes sign along a sampled path."""
-    d = det_along(design, path)
+def zero_crossings(body: Body, path: np.ndarray) -> np.ndarray:
+    """Configurations (linear interpolation) where det(J) (``body.det``) changes sign along a sampled path."""
+    d = body.det(np.asarray(path, dtype=float))
     i = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
     t = d[i] / (d[i] - d[i + 1])
     return path[i] + t[:, None] * (path[i + 1] - path[i])
 
 
 class _Job:
-    """State shared by the two kinds of scenario."""
+    """State shared by the two kinds of scenario.
 
-    def __init__(self, name, design, cls, topology, oracle, amap, seed, budget):
-        self.name, self.design, self.cls, self.oracle, self.amap = name, design, cls, oracle, amap
-        self.topology = topology
+    subject : the manipulator (:mod:`scenarios.subjects`); header : the markdown of its classification
+    (the text panel's first sections); context : how the problems name it ('design (domain 2)');
+    topology : the seed family's workspace topology (None for a chain); oracle, amap : the oracle's
+    result and the aspects (planning.aspects.AspectMap) of the subject's system.
+    """
+
+    def __init__(self, name, subject: Subject, header: str, context: str, topology, oracle, amap, seed, budget):
+        self.name, self.subject, self.oracle, self.amap = name, subject, oracle, amap
+        self.design, self.body = subject.system, subject.body
+        self.header, self.context, self.topology = header, context, topology
         self.seed, self.budget = seed, budget
         self.problems: list[str] = []
         self.certified: bool | None = None
@@ -146,12 +128,12 @@ class _Job:
     def solution_rows(self) -> list[str]:
         """One markdown line per IK solution of the target: angles, det(J), aspect."""
         aspects = self.amap.aspect_of(self.solutions)
-        dets = det_along(self.design, self.solutions)
+        dets = self.body.det(self.solutions)
         return [f"  * q{i + 1} = ({q[0]:+.4f}, {q[1]:+.4f}, {q[2]:+.4f}) rad: det(J) = {d:+.4g}, aspect {a}"
                 for i, (q, d, a) in enumerate(zip(self.solutions, dets, aspects))]
 
     def section_trace(self) -> np.ndarray:
-        return rho_z(forward_kinematics(self.design, self.motion))
+        return self.body.section(self.body.forward(self.motion))
 
     def solution_index(self, q: np.ndarray) -> int:
         """Index of the IK solution equal to q modulo 2 pi (-1 if none)."""
@@ -160,7 +142,13 @@ class _Job:
         return k if d[k] < 1e-6 else -1
 
     def target_section(self) -> np.ndarray:
-        return rho_z(self.point)
+        return self.body.section(self.point)
+
+    def pick(self, seed: int) -> np.ndarray:
+        """A seeded workspace point (x, y, z), well inside the subject's region of the largest IK count
+        (:func:`scenarios.analysis.pick_section_point`), at a seeded azimuth."""
+        rho, z, phi = pick_section_point(self.subject.regions, seed)
+        return np.array([rho * np.cos(phi), rho * np.sin(phi), z])
 
 
 class PostureChangeJob(_Job):
@@ -173,7 +161,7 @@ class PostureChangeJob(_Job):
     change: PostureChange | None = None
 
     def compute(self) -> None:
-        """Plan, optimise and certify a posture change (planning.posture.posture_change).
+        """Plan, optimise and certify a posture change (the subject's planner, e.g. planning.posture.posture_change).
 
         The point is first a seeded point well inside the region of the largest
         IK count (a large, visible motion); if no certified posture change is
@@ -182,19 +170,19 @@ class PostureChangeJob(_Job):
         """
         w = self.oracle.witness
         if self.oracle.verdict != "cuspidal" or w is None:
-            self.problems.append(f"cuspidal design (domain {self.cls.analytic_domain}) but the oracle says "
+            self.problems.append(f"cuspidal {self.context} but the oracle says "
                                  f"{self.oracle.verdict!r}: {self.oracle.evidence.get('reason', '')}")
-        candidates = [pick_point(self.design, self.seed + k, self.budget.grid) for k in range(self.POINT_TRIES)]
+        candidates = [self.pick(self.seed + k) for k in range(self.POINT_TRIES)]
         if w is not None:
             candidates.append(np.asarray(w.point, dtype=float))
         self.tried: list[tuple[np.ndarray, str]] = []
         for k, point in enumerate(candidates):
-            pc = posture_change(self.design, point, objective=self.budget.objective, seed=self.seed,
-                                time_limit=self.budget.time_limit, n_waypoints=self.budget.waypoints)
+            pc = self.subject.plan(point, self.budget.objective, self.seed, self.budget.time_limit,
+                                   self.budget.waypoints)
             self.tried.append((point, pc.reason))
             if pc.success:
                 self.change = pc
-                top = int(ik_count_grid(self.design, self.budget.grid).counts.max())
+                top = int(self.subject.regions.counts.max())
                 self.point_source = ("the oracle's witness point (near a cusp)" if k == self.POINT_TRIES
                                      else f"seeded point {k + 1} of the region of {top} IK solutions")
                 break
@@ -202,15 +190,13 @@ class PostureChangeJob(_Job):
             self.problems.append("no certified posture change at "
                                  f"{len(candidates)} points: {self.tried[-1][1]}")
             self.point = candidates[-1]
-            ik = inverse_kinematics(self.design, self.point).q
-            self.solutions = ik[~np.isnan(ik[:, 0])]
+            self.solutions = self.subject.solve(self.point)
             self.motion = straight_joint_path(self.solutions[0], self.solutions[1])
             self.certified = False
             return
         pc = self.change
         self.point = np.asarray(pc.point, dtype=float)
-        ik = inverse_kinematics(self.design, self.point).q
-        self.solutions = ik[~np.isnan(ik[:, 0])]
+        self.solutions = self.subject.solve(self.point)
         self.search, self.optimized = pc.search, pc.optimization
         self.motion = np.asarray(pc.path, dtype=float)
         # independent of posture_change's own check: certify the path that is recorded
@@ -257,18 +243,17 @@ class PostureChangeJob(_Job):
 class NoPostureChangeJob(_Job):
     def compute(self) -> None:
         if self.oracle.verdict == "cuspidal":
-            self.problems.append(f"noncuspidal design (domain {self.cls.analytic_domain}) but the oracle found a "
+            self.problems.append(f"noncuspidal {self.context} but the oracle found a "
                                  "witness of a nonsingular posture change")
         self.evidence = sample_evidence(self.design, self.amap, self.budget.points, self.seed)
         shared = int(np.count_nonzero(self.evidence.max_per_aspect > 1))
         if shared:
             self.problems.append(f"{shared} sampled points have two IK solutions in one aspect")
-        self.point = pick_point(self.design, self.seed, self.budget.grid)
-        ik = inverse_kinematics(self.design, self.point).q
-        self.solutions = ik[~np.isnan(ik[:, 0])]
-        dets = det_along(self.design, self.solutions)
+        self.point = self.pick(self.seed)
+        self.solutions = self.subject.solve(self.point)
+        dets = self.body.det(self.solutions)
         self.attempts: list[tuple[int, int, SearchResult]] = []
-        margin = 1e-6 * self.design.d4 * self.design.reach**2
+        margin = 1e-6 * self.subject.det_scale
         m = len(self.solutions)
         for i in range(m):
             for j in range(i + 1, m):
@@ -285,7 +270,7 @@ class NoPostureChangeJob(_Job):
             i, j = 0, 1
         self.pair = (i, j)
         self.motion = straight_joint_path(self.solutions[i], self.solutions[j])
-        self.crossings = zero_crossings(self.design, self.motion)
+        self.crossings = zero_crossings(self.body, self.motion)
 
     def motion_name(self) -> str:
         i, j = self.pair
@@ -307,7 +292,7 @@ class NoPostureChangeJob(_Job):
             rec.log_joint_points("crossings", "where the straight motion crosses det(J) = 0",
                                  wrap_angle(self.crossings[:, 1:3]), RED, names)
             rec.log_section_points("crossings", f"images of the det(J) = 0 crossings ({RED[1]})",
-                                   rho_z(forward_kinematics(self.design, self.crossings)), RED[0], names)
+                                   self.body.section(self.body.forward(self.crossings)), RED[0], names)
         ev = self.evidence
         ok = ev.max_per_aspect <= 1
         colors = np.where(ok[:, None], np.array([[0, 120, 0]]), np.array([RED[0]])).astype(np.uint8)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 __all__ = ["ATTEMPT_COLORS", "BLACK", "BLUE", "GREEN", "GREY", "LABEL", "MAGENTA", "ORANGE", "RED", "VIOLET",
-           "YELLOW"]
+           "YELLOW", "COMPONENT_COLORS"]
 
 RED, BLUE = ((214, 39, 40), "red"), ((31, 119, 180), "blue")
 GREEN, ORANGE = ((0, 190, 0), "green"), ((255, 127, 14), "orange")
@@ -14,3 +14,6 @@ YELLOW = ((250, 200, 50), "yellow")
 ATTEMPT_COLORS = (((200, 0, 200, 150), "magenta"), ((0, 100, 0, 150), "dark green"))
 #: Text labels: white, readable on every background.
 LABEL = (255, 255, 255)
+#: Colours of the singular components of a chain (one per component, in turn; its image has the same colour).
+COMPONENT_COLORS = (RED, BLUE, ((44, 160, 44), "green"), ((140, 86, 75), "brown"), ((227, 119, 194), "pink"),
+                    ((188, 189, 34), "olive"))

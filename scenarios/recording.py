@@ -44,13 +44,13 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from atlas.outputs import temporary_path
-from kinematics import Design, det_jacobian, dh_transforms, forward_kinematics, joint_positions
+from kinematics import Design
 from kinematics.angles import wrap_angle
-from kinematics.forward import rho_z
 from kinematics.nodes import Node
 from kinematics.singularities import SingularCurves
 
 from .analysis import RegionGrid, split_wrapped
+from .bodies import Body, as_body
 from .palette import BLACK, BLUE, GREEN, GREY, LABEL, ORANGE, RED, YELLOW
 from .section import half_section_entities
 
@@ -87,13 +87,16 @@ def _series_axis(values: np.ndarray) -> rrb.ScalarAxis:
     return rrb.ScalarAxis(range=(lo - 0.05 * span, hi + 0.45 * span), zoom_lock=False)
 
 
-def scenario_blueprint(design: Design, title: str, azimuth: float, det: np.ndarray, path: np.ndarray) -> rrb.Blueprint:
+def scenario_blueprint(body: Design | Body, title: str, azimuth: float, det: np.ndarray,
+                       path: np.ndarray) -> rrb.Blueprint:
     """The layout of a scenario recording (module docstring).
 
     ``azimuth`` (rad) is the angle of the target's vertical plane: the 3-D camera looks at it
-    from its side. ``det`` (k,) and ``path`` (k, 3) set the time series' y ranges.
+    from its side. ``det`` (k,) and ``path`` (k, 3) set the time series' y ranges. ``body``: the
+    manipulator (:mod:`scenarios.bodies`; a Design is its closed-form body).
     """
-    zmax, reach = design.d3 + design.d4, design.reach
+    body = as_body(body)
+    zmax, reach = body.zmax, body.reach
     centre = np.array([0.45 * reach * np.cos(azimuth), 0.45 * reach * np.sin(azimuth), 0.0])
     normal = np.array([-np.sin(azimuth), np.cos(azimuth), 0.0])
     eye = rrb.EyeControls3D(kind="Orbital", position=centre + 2.4 * reach * normal + [0.0, 0.0, 0.8 * reach],
@@ -150,21 +153,23 @@ def _script_options(args: argparse.Namespace | None, save: Path | None) -> argpa
 class ScenarioRecorder:
     """Records one scenario; a context manager: the file is renamed to its final name only on success.
 
-    name : scenario name (recording id ``<name>-seed<seed>``); title : the 3-D view's title;
+    name : scenario name (recording id ``<name>-seed<seed>``); body : the manipulator
+    (:mod:`scenarios.bodies`; a Design is its closed-form body); title : the 3-D view's title;
     azimuth : angle (rad) of the target's vertical plane; motion : (k, 3) the path of the timeline.
     """
 
-    def __init__(self, sink: Sink, name: str, design: Design, seed: int, title: str, azimuth: float,
+    def __init__(self, sink: Sink, name: str, body: Design | Body, seed: int, title: str, azimuth: float,
                  motion: np.ndarray) -> None:
-        self.sink, self.design, self.scale = sink, design, design.reach
+        self.body = as_body(body)
+        self.sink, self.scale = sink, self.body.reach
         self.motion = np.asarray(motion, dtype=float)
-        self.det = np.asarray(det_jacobian(design, self.motion), dtype=float)
+        self.det = np.asarray(self.body.det(self.motion), dtype=float)
         self.legend: list[tuple[int, str, str]] = []  # (view index, entity, what it shows)
         self._tmp = None
         if not sink.streams:
             self._tmp = temporary_path(sink.path, sink.token)
             self._tmp.parent.mkdir(parents=True, exist_ok=True)
-        blueprint = scenario_blueprint(design, title, azimuth, self.det, self.motion)
+        blueprint = scenario_blueprint(self.body, title, azimuth, self.det, self.motion)
         self.rec = rr.script_setup(_script_options(sink.script_args, self._tmp), APPLICATION_ID,
                                    recording_id=f"{name}-seed{seed}", default_blueprint=blueprint)
         self.rec.set_log_time_enabled(False)
@@ -239,19 +244,28 @@ class ScenarioRecorder:
         r = 0.004 * self.scale
         for item in half_section_entities(curves, cusps, nodes, regions, self.scale):
             self._log(1, f"section/plane/{item.name}", item.what or "its label", *item.archetypes)
-        self._points(1, "section/plane/target", f"the target point ({GREEN[1]})", rho_z(target)[None], GREEN[0],
-                     4 * r, ["target"])
         phi = float(np.arctan2(target[1], target[0]))
-        zmax = self.design.d3 + self.design.d4
-        self._strips(0, "world/base_axis", f"the axis of joint 1 ({GREY[1]})", [[[0, 0, -zmax], [0, 0, zmax]]],
-                     GREY[0], 0.003 * self.scale)
+        self.log_base_axis()
         for name, (color, cname) in (("WS1", RED), ("WS2", BLUE)):
             pts = curves.section[name]
             xyz = np.stack([pts[:, 0] * np.cos(phi), pts[:, 0] * np.sin(phi), pts[:, 1]], axis=-1)
             self._strips(0, f"world/section_plane/{name}", f"{name} ({cname}) in the vertical plane of the target",
                          [xyz], color, 0.002 * self.scale, name)
+        self.log_target(target, 4 * r)
+
+    def log_target(self, target: np.ndarray, radius: float) -> None:
+        """The target point in the half-section and in 3-D, labelled 'target'."""
+        self._points(1, "section/plane/target", f"the target point ({GREEN[1]})",
+                     self.body.section(np.asarray(target, dtype=float))[None], GREEN[0], radius, ["target"])
         self._points(0, "world/target", f"the target point ({GREEN[1]})", np.asarray(target)[None], GREEN[0],
                      0.02 * self.scale, ["target"])
+
+    def log_base_axis(self) -> None:
+        """The axis of joint 1 in 3-D, +-zmax about the origin of frame 1."""
+        origins, directions = self.body.axes(np.zeros((1, 3)))
+        o, u = origins[0, 0], directions[0, 0]
+        self._strips(0, "world/base_axis", f"the axis of joint 1 ({GREY[1]})",
+                     [[o - self.body.zmax * u, o + self.body.zmax * u]], GREY[0], 0.003 * self.scale)
 
     def log_joint_space(self, curves: SingularCurves, labels: np.ndarray, signs: np.ndarray) -> None:
         """Joint space: the aspects, S1, S2 and the singular lines.
@@ -259,6 +273,17 @@ class ScenarioRecorder:
         ``labels`` (n, n): aspect labels of the grid points (theta2_i, theta3_j), theta = -pi + i 2 pi / n,
         1..count (0: unresolved); ``signs[k]``: sign of det(J) on aspect k (planning.aspects.AspectMap).
         """
+        self.log_aspects(labels, signs)
+        for name, (color, cname) in (("S1", RED), ("S2", BLUE)):
+            self._strips(2, f"joint/plane/{name}", f"{name}, the preimage of WS{name[1]} ({cname})",
+                         split_wrapped(curves.joint[name]), color, 0.012, name)
+        if curves.line_theta3.size:
+            self._strips(2, "joint/plane/singular_lines", "the singular lines theta3 = +-arccos(-d3/d4) "
+                         f"({BLACK[1]})", [[[-np.pi, t], [np.pi, t]] for t in curves.line_theta3], BLACK[0], 0.012,
+                         "singular line")
+
+    def log_aspects(self, labels: np.ndarray, signs: np.ndarray) -> None:
+        """The aspects of the joint-space square as a segmentation image (arguments of :meth:`log_joint_space`)."""
         n2, n3 = labels.shape
         entries, npos, nneg = [(0, "unresolved (at det(J) = 0)", (0, 0, 0, 0))], 0, 0
         for k in range(1, len(signs)):
@@ -272,13 +297,6 @@ class ScenarioRecorder:
                   "shades: det(J) < 0); hover for the label", rr.AnnotationContext(entries),
                   rr.SegmentationImage(np.ascontiguousarray(labels.T).astype(np.uint16), draw_order=-10.0),
                   rr.Transform3D(translation=[-np.pi - h2 / 2, -np.pi - h3 / 2, 0.0], scale=[h2, h3, 1.0]))
-        for name, (color, cname) in (("S1", RED), ("S2", BLUE)):
-            self._strips(2, f"joint/plane/{name}", f"{name}, the preimage of WS{name[1]} ({cname})",
-                         split_wrapped(curves.joint[name]), color, 0.012, name)
-        if curves.line_theta3.size:
-            self._strips(2, "joint/plane/singular_lines", "the singular lines theta3 = +-arccos(-d3/d4) "
-                         f"({BLACK[1]})", [[[-np.pi, t], [np.pi, t]] for t in curves.line_theta3], BLACK[0], 0.012,
-                         "singular line")
 
     def log_ik_solutions(self, solutions: np.ndarray, labels: list[str]) -> None:
         """The IK solutions (m, 3) of the target, as points of the joint-space square."""
@@ -313,22 +331,20 @@ class ScenarioRecorder:
 
     def log_motion(self, what: str) -> np.ndarray:
         """The manipulator moving along the motion (``what`` it is) on the ``step`` timeline; returns det(J) (k,)."""
-        design, s, path = self.design, self.scale, self.motion
-        chain, frames = joint_positions(design, path), dh_transforms(design, path)
-        P = forward_kinematics(design, path)
-        plane = rho_z(P)
+        body, s, path = self.body, self.scale, self.motion
+        chain, (origins, directions) = body.links(path), body.axes(path)
+        P = body.forward(path)
+        plane = body.section(P)
         axis_len = 0.25 * s
-        origins = [chain[:, 0], chain[:, 2], chain[:, 3]]
         for k in range(path.shape[0]):
             self.rec.set_time(TIMELINE, sequence=k)
             self._log(0, "world/robot/links", "links (white)", rr.LineStrips3D([chain[k]], colors=[_LINK],
                                                                                radii=0.012 * s), static=False)
             self._log(0, "world/robot/joints", f"joints ({YELLOW[1]})", rr.Points3D(
-                chain[k, :4], colors=[YELLOW[0]], radii=0.025 * s), static=False)
-            axes = np.stack([frames[k, j, :3, 2] for j in range(3)])
-            starts = np.stack([o[k] for o in origins]) - 0.5 * axis_len * axes
+                chain[k, :-1], colors=[YELLOW[0]], radii=0.025 * s), static=False)
+            starts = origins[k] - 0.5 * axis_len * directions[k]
             self._log(0, "world/robot/axes", "joint axes 1, 2, 3 (grey, purple, cyan arrows)", rr.Arrows3D(
-                origins=starts, vectors=axis_len * axes, colors=_AXES, radii=0.006 * s,
+                origins=starts, vectors=axis_len * directions[k], colors=_AXES, radii=0.006 * s,
                 labels=["axis 1", "axis 2", "axis 3"], show_labels=False), static=False)
             self._points(0, "world/robot/operation_point", f"the operation point P ({ORANGE[1]})", P[k][None],
                          ORANGE[0], 0.03 * s, ["P"], static=False)

@@ -12,8 +12,9 @@ from kinematics.topology import Topology
 
 from .section import node_labels
 
-__all__ = ["TOPOLOGY_COLUMNS", "TOPOLOGY_KEY", "classification_markdown", "posture_change_markdown",
-           "no_posture_change_markdown", "summary_table", "topology_markdown", "topology_row", "topology_table"]
+__all__ = ["TOPOLOGY_COLUMNS", "TOPOLOGY_KEY", "chain_markdown", "chain_summary_table", "classification_markdown",
+           "posture_change_markdown", "no_posture_change_markdown", "summary_table", "topology_markdown",
+           "topology_row", "topology_table"]
 
 #: The columns of the topology table of the text panels (one row per design; :data:`TOPOLOGY_KEY`).
 TOPOLOGY_COLUMNS = ("numeric", "analytic", "cusps", "nodes", "aspects", "tree code", "design")
@@ -110,6 +111,38 @@ def classification_markdown(c: Classification, top: Topology) -> str:
     return "\n".join(lines) + "\n\n" + topology_markdown(top, len(c.cusps))
 
 
+def _deg(values) -> str:
+    return "(" + ", ".join(f"{np.rad2deg(float(x)):.6g}" for x in values) + ") deg"
+
+
+def chain_markdown(chain, source: str, a, amap) -> str:
+    """The chain (its modified-DH form), where it comes from, and its numeric analysis (a ChainAnalysis)."""
+    from kinematics.chains.forward import as_mdh
+
+    c = as_mdh(chain)
+    nodes = ("unknown: two pieces of the boundary image coincide (a continuum of nodes)" if a.nodes is None
+             else str(len(a.nodes)))
+    lines = [
+        "## Chain (modified DH, kinematics.chains)",
+        f"* alpha = {_deg(c.alpha)}, d = {_vec(c.d)}, r = {_vec(c.r)}, theta offsets = {_deg(c.theta_offset)}",
+        f"* operation point in frame 3: {_vec(c.point)}",
+        f"* source: {source}",
+        "",
+        "## Numeric analysis (kinematics.chains.analyse_chain)",
+        f"* **{'cuspidal' if a.cuspidal else 'noncuspidal'}**: {len(a.cusps)} cusps (triple IK solutions); "
+        f"generic: {_fmt(a.generic)}" + ("" if a.generic else " (the theorem 'cuspidal iff a cusp' is for generic "
+                                         "chains: the evidence below decides)"),
+        f"* singular components: {len(a.components)} ("
+        + ", ".join(f"{comp.kind}" + (", image a point" if pt else "") for comp, pt in zip(a.components, a.point_image))
+        + f"); nodes: {nodes}; max IK solutions: {a.max_iks}",
+        f"* aspects: {a.aspects} exactly (arrangement of the singular set); the grid labelling of the joint view "
+        f"(planning.aspects, {amap.resolution} x {amap.resolution}): {amap.count}",
+    ]
+    for k, cp in enumerate(a.cusps):
+        lines.append(f"  * cusp {k + 1}: (rho, z) = ({cp.rho:.5g}, {cp.z:.5g}), q = {_vec(cp.q)} rad")
+    return "\n".join(lines)
+
+
 def _oracle_lines(oracle) -> list[str]:
     lines = ["## Cuspidality oracle (planning.oracle)", f"* verdict: **{oracle.verdict}**"]
     w = oracle.witness
@@ -130,7 +163,7 @@ def _oracle_lines(oracle) -> list[str]:
 
 def posture_change_markdown(job, title: str) -> str:
     """The text panel of a posture-change scenario (a :class:`scenarios.core.PostureChangeJob`)."""
-    lines = [f"# {title}", "", classification_markdown(job.cls, job.topology), "", *_oracle_lines(job.oracle), ""]
+    lines = [f"# {title}", "", job.header, "", *_oracle_lines(job.oracle), ""]
     lines.append("## This recording's posture change")
     lines.append(f"* target point {_vec(job.point)}: {getattr(job, 'point_source', '-')}; {len(job.solutions)} IK "
                  "solutions, labelled in the joint view")
@@ -164,7 +197,7 @@ def posture_change_markdown(job, title: str) -> str:
 def no_posture_change_markdown(job, title: str) -> str:
     """The text panel of a no-posture-change scenario (a :class:`scenarios.core.NoPostureChangeJob`)."""
     ev = job.evidence
-    lines = [f"# {title}", "", classification_markdown(job.cls, job.topology), "", *_oracle_lines(job.oracle), ""]
+    lines = [f"# {title}", "", job.header, "", *_oracle_lines(job.oracle), ""]
     lines += [
         "## Evidence that no nonsingular posture change exists",
         f"* aspects: {job.amap.count} ({', '.join(f'{k}: det {s:+d}' for k, s in enumerate(job.amap.signs) if k)}); "
@@ -218,3 +251,17 @@ def summary_table(results: Sequence) -> str:
     out = [fmt.format(*head), fmt.format(*("-" * w for w in widths))]
     out += [fmt.format(*row) for row in rows]
     return "\n".join(out)
+
+
+def chain_summary_table(results: Sequence) -> str:
+    """A fixed-width table of :class:`scenarios.chain_runner.ChainScenarioResult` rows."""
+    head = ["chain scenario", "numeric cusps", "generic", "aspects", "oracle", "certified", "length rad",
+            "min|det J|", "ok", "recording"]
+    rows = [[r.name, f"{len(r.analysis.cusps)} ({'cusp.' if r.expected_cuspidal else 'non-cusp.'})",
+             _fmt(r.analysis.generic), str(r.analysis.aspects), r.verdict, _fmt(r.certified),
+             "-" if r.path_length is None else f"{r.path_length:.3f}",
+             "-" if r.min_abs_det is None else f"{r.min_abs_det:.3g}", "yes" if r.consistent else "NO",
+             str(r.recording)] for r in results]
+    widths = [max(len(str(x)) for x in col) for col in zip(head, *rows)]
+    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
+    return "\n".join([fmt.format(*head), fmt.format(*("-" * w for w in widths)), *(fmt.format(*row) for row in rows)])

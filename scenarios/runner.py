@@ -29,11 +29,13 @@ from planning.oracle import OracleBudget, cuspidality_oracle
 from planning.parallel import parallel_map
 
 from . import figures
-from .analysis import ik_count_grid, sign_changes
-from .catalogue import scenario
+from .analysis import sign_changes
+from .catalogue import CHAIN_SCENARIOS, chain_scenario, scenario
 from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
 from atlas.outputs import remove_stale_temporaries, remove_temporaries
 from .recording import ScenarioRecorder, Sink
+from .report import classification_markdown
+from .subjects import design_subject
 from .topologies import write_workspace_topologies
 
 __all__ = ["TOPOLOGIES_TASK", "new_token", "run_one", "run_scenario", "run_suite"]
@@ -69,13 +71,16 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
                  f"(design given to the domain-{nominal_domain} scenario)")
     oracle = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=budget.oracle_budget))
     amap = label_aspects(design, budget.aspect_resolution)
-    regions = ik_count_grid(design, budget.grid)
+    subject = design_subject(design, budget.grid)
+    regions = subject.regions
     curves = singular_curves(design, 1025)
     topo = topology(design)
-    job = (PostureChangeJob if expected else NoPostureChangeJob)(name, design, cls, topo, oracle, amap, seed, budget)
+    job = (PostureChangeJob if expected else NoPostureChangeJob)(
+        name, subject, classification_markdown(cls, topo), f"design (domain {cls.analytic_domain})", topo, oracle,
+        amap, seed, budget)
     job.compute()
     azimuth = float(np.arctan2(job.point[1], job.point[0]))
-    with ScenarioRecorder(sink, name, design, seed, title, azimuth, job.motion) as rec:
+    with ScenarioRecorder(sink, name, subject.body, seed, title, azimuth, job.motion) as rec:
         rec.log_workspace(curves, cls.cusps, topo.nodes, regions, job.point)
         rec.log_joint_space(curves, amap.labels, amap.signs)
         rec.log_ik_solutions(job.solutions, job.solution_labels())
@@ -101,8 +106,14 @@ def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed
         problems=problems, notes=notes)
 
 
-def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None = None) -> ScenarioResult:
-    """Run the catalogue's scenario ``name`` with its default design."""
+def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None = None):
+    """Run the catalogue's scenario ``name`` with its default design or chain (a ScenarioResult or a
+    :class:`scenarios.chain_runner.ChainScenarioResult`)."""
+    if name in (r.name for r in CHAIN_SCENARIOS):
+        from .chain_runner import run_chain_scenario
+
+        row = chain_scenario(name)
+        return run_chain_scenario(row.name, row.chain, row.source, out, seed, budget, row.title, token=token)
     row = scenario(name)
     return run_scenario(row.name, row.domain, row.design, out, seed, budget, row.title, token=token)
 

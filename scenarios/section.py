@@ -24,7 +24,7 @@ from .analysis import RegionGrid
 from .figures import REGION_COLORS
 from .palette import BLACK, BLUE, GREY, LABEL, MAGENTA, RED
 
-__all__ = ["SectionEntity", "half_section_entities", "node_labels", "points_with_labels"]
+__all__ = ["SectionEntity", "half_section_entities", "node_labels", "points_with_labels", "regions_entity"]
 
 
 @dataclass(frozen=True)
@@ -52,6 +52,19 @@ def node_labels(nodes: Sequence[Node]) -> list[str]:
     return [f"N{i + 1}" for i in range(len(nodes))]
 
 
+def regions_entity(regions: RegionGrid) -> SectionEntity:
+    """The IK count raster ``regions`` as a segmentation image placed in (rho, z) data units."""
+    ctx = rr.AnnotationContext([(k, f"{k} IK solutions", (*REGION_COLORS[k], 0 if k == 0 else 255))
+                                for k in range(5)])
+    rho0, _, _, z1 = regions.extent
+    present = sorted(int(k) for k in np.unique(regions.counts) if k)
+    return SectionEntity("regions", "regions by number of IK solutions ("
+                         + ", ".join(f"{k}: {'light blue' if k == 2 else 'blue'}" for k in present)
+                         + "; none outside the workspace or in a hole); hover for the count",
+                         (ctx, rr.SegmentationImage(regions.counts.astype(np.uint8), draw_order=-10.0),
+                          rr.Transform3D(translation=[rho0, z1, 0.0], scale=[regions.pixel, -regions.pixel, 1.0])))
+
+
 def half_section_entities(curves: SingularCurves, cusps: Sequence, nodes: Sequence[Node], regions: RegionGrid,
                           scale: float) -> list[SectionEntity]:
     """The static entities of a half cross-section, in (rho, z) of the design's unit.
@@ -61,15 +74,7 @@ def half_section_entities(curves: SingularCurves, cusps: Sequence, nodes: Sequen
     count raster (:func:`scenarios.analysis.ik_count_grid`); scale : the design's reach (sets radii).
     """
     r = 0.004 * scale
-    ctx = rr.AnnotationContext([(k, f"{k} IK solutions", (*REGION_COLORS[k], 0 if k == 0 else 255))
-                                for k in range(5)])
-    rho0, _, _, z1 = regions.extent
-    present = sorted(int(k) for k in np.unique(regions.counts) if k)
-    out = [SectionEntity("regions", "regions by number of IK solutions ("
-                         + ", ".join(f"{k}: {'light blue' if k == 2 else 'blue'}" for k in present)
-                         + "; none outside the workspace or in a hole); hover for the count",
-                         (ctx, rr.SegmentationImage(regions.counts.astype(np.uint8), draw_order=-10.0),
-                          rr.Transform3D(translation=[rho0, z1, 0.0], scale=[regions.pixel, -regions.pixel, 1.0])))]
+    out = [regions_entity(regions)]
     for name, (color, cname) in (("WS1", RED), ("WS2", BLUE)):
         out.append(SectionEntity(name, f"{name} ({cname})", (rr.LineStrips2D(
             [curves.section[name]], colors=[color], radii=r, labels=[name], show_labels=False),)))

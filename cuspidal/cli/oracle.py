@@ -7,9 +7,12 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 from kinematics import CuspidalError, Design
+from kinematics.chains import DHChain, MDHChain, POEChain
+from kinematics.errors import InvalidDesignError
 
 from .arguments import positive_float, positive_int, seed
 from .batch import Block, error_record, one_line, run_batch
+from .chains import read_chain_document
 from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import det_text, write_json
@@ -37,12 +40,50 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="with --csv: worker processes, one design each at a time (default "
                         f"{DEFAULT_WORKERS}: starting a pool costs ~2-3 s, a row 30-250 ms)")
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv)")
+    add_chain_argument(p)
     p.set_defaults(run=run)
 
 
-def summary(r: OracleResult) -> str:
+def add_chain_argument(parser: argparse.ArgumentParser) -> None:
+    """--chain FILE: any 3R chain as a JSON document (:mod:`cuspidal.cli.chains`) instead of a design."""
+    g = parser.add_argument_group("any 3R chain (instead of a design)")
+    g.add_argument("--chain", metavar="FILE",
+                   help="a chain as a JSON document: convention mdh, dh or poe (see cuspidal classify --chain)")
+
+
+def in_unit(chain: MDHChain | DHChain | POEChain, unit: float) -> MDHChain | DHChain | POEChain:
+    """``chain`` (lengths in ``unit``) with its lengths in the document's unit: times ``unit``, a power of two,
+    so exactly the document's numbers (:func:`cuspidal.cli.chains.unit_scale`)."""
+    if unit == 1.0:
+        return chain
+    if isinstance(chain, POEChain):
+        return POEChain(H=chain.H, P=chain.P * unit)
+    if isinstance(chain, MDHChain):
+        return MDHChain(alpha=chain.alpha, d=chain.d * unit, r=chain.r * unit, theta_offset=chain.theta_offset,
+                        point=chain.point * unit)
+    return DHChain(a=chain.a * unit, alpha=chain.alpha, d=chain.d * unit, theta_offset=chain.theta_offset,
+                   point=chain.point * unit)
+
+
+def chain_from_args(args: argparse.Namespace, *, also: tuple[str, ...] = ("csv",)) -> tuple[dict, object] | None:
+    """(the document as given, the chain in its unit) of ``--chain FILE``, or None without --chain.
+
+    InvalidDesignError if design flags (or ``--<also>``) are given with it; InvalidInputError for a malformed
+    document (one line: exit status 2).
+    """
+    if args.chain is None:
+        return None
+    given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", *also) if getattr(args, k, None) is not None]
+    if given:
+        raise InvalidDesignError("--chain does not go with " + ", ".join(given))
+    document, chain, unit = read_chain_document(args.chain)
+    return document, in_unit(chain, unit)
+
+
+def summary(r: OracleResult, head: str | None = None) -> str:
+    """The text of one result; ``head`` replaces the design line (a chain's)."""
     d = r.design
-    lines = [f"design   d2={d.d2:g} d3={d.d3:g} d4={d.d4:g} r2={d.r2:g}", f"verdict  {r.verdict}"]
+    lines = [head or f"design   d2={d.d2:g} d3={d.d3:g} d4={d.d4:g} r2={d.r2:g}", f"verdict  {r.verdict}"]
     ev = r.evidence
     lines.append(f"cusps    {ev['cusps']}   aspects {ev['aspects']['count']} (signs {ev['aspects']['signs']})")
     w = r.witness
@@ -92,6 +133,9 @@ def run(args: argparse.Namespace) -> int:
     from planning.parallel import parallel_map
 
     budget = OracleBudget(time_limit=args.time_limit)
+    chain = chain_from_args(args)
+    if chain is not None:
+        return _run_chain(args, *chain, budget)
     path = csv_source(args)
     if path is not None:
         def process(rows: Iterator[Row]) -> Iterator[Block]:
@@ -104,4 +148,25 @@ def run(args: argparse.Namespace) -> int:
         write_json(r.as_dict())
     else:
         print(summary(r))
+    return 0
+
+
+def chain_head(document: dict) -> str:
+    """The first line of a chain's text summary: its convention and numbers as given."""
+    if document["convention"] == "poe":
+        numbers = f"H={document['H']} P={document['P']}"
+    else:
+        numbers = ("joints=[" + "; ".join(" ".join(f"{k}={v:g}" for k, v in j.items()) for j in document["joints"])
+                   + f"] point={document['point']}")
+    return f"chain    {document['convention']} {numbers}"
+
+
+def _run_chain(args: argparse.Namespace, document: dict, chain, budget) -> int:
+    from planning import chain_oracle
+
+    r = chain_oracle(chain, seed=args.seed, budget=budget)
+    if args.json:
+        write_json({**r.as_dict(), "chain": document})
+    else:
+        print(summary(r, chain_head(document)))
     return 0

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 from .arguments import fail, finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
+from .oracle import add_chain_argument, chain_from_args, chain_head
 from .output import det_text, write_json
 
 if TYPE_CHECKING:
@@ -53,16 +54,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--time-limit", type=positive_float, default=5.0, metavar="S",
                    help="time limit per search (default 5 s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_chain_argument(p)
     p.set_defaults(run=run)
 
 
-def summary(r: PostureChange) -> str:
+def summary(r: PostureChange, head: str | None = None) -> str:
+    """The text of one result; ``head`` (a chain's first line) is printed first."""
     d = r.as_dict()
 
     def fmt(v):
         return "-" if v is None else "[" + ", ".join(f"{x:.6g}" for x in v) + "]"
 
-    lines = [f"posture change  {'found' if r.success else 'NOT found'}: {r.reason}",
+    lines = ([head] if head else []) + [f"posture change  {'found' if r.success else 'NOT found'}: {r.reason}",
              f"point  {fmt(d['point'])}", f"start  {fmt(d['start'])}", f"goal   {fmt(d['goal'])}"]
     st = d["statistics"]
     if r.path is not None:
@@ -79,14 +82,24 @@ def summary(r: PostureChange) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from planning.posture import posture_change
+    chain = chain_from_args(args, also=())
+    if chain is not None:
+        from planning import chain_posture_change
 
-    r = posture_change(design_from_args(args), args.point, objective=args.objective, seed=args.seed,
-                       planner=args.planner, time_limit=args.time_limit)
-    if args.json:
-        write_json(r.as_dict())
+        document, system = chain
+        r = chain_posture_change(system, args.point, objective=args.objective, seed=args.seed, planner=args.planner,
+                                 time_limit=args.time_limit)
+        record, head = {**r.as_dict(), "chain": document}, chain_head(document)
     else:
-        print(summary(r))
+        from planning.posture import posture_change
+
+        r = posture_change(design_from_args(args), args.point, objective=args.objective, seed=args.seed,
+                           planner=args.planner, time_limit=args.time_limit)
+        record, head = r.as_dict(), None
+    if args.json:
+        write_json(record)
+    else:
+        print(summary(r, head))
     if not r.success:
         return fail("cuspidal", r.reason, 1)
     return 0
