@@ -71,7 +71,8 @@ def chain_subject(chain: object, grid: int) -> Subject:
     body = chain_body(chain)
 
     def plan(point, objective, seed, time_limit, n_waypoints):
-        return chain_posture_change(chain, point, objective=objective, seed=seed, time_limit=time_limit)
+        return chain_posture_change(chain, point, objective=objective, seed=seed, time_limit=time_limit,
+                                    n_waypoints=n_waypoints)
 
     return Subject(system=chain, body=body, regions=chain_ik_count_grid(chain, body, grid),
                    solve=lambda point: chain_solutions(chain, point), plan=plan, det_scale=body.reach**3,

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scenarios._cli import scenario_main
-from scenarios.catalogue import SCENARIOS
+from scenarios._cli import chain_scenario_main, scenario_main
+from scenarios.catalogue import CHAIN_SCENARIOS, SCENARIOS
 from scenarios.readback import open_whole, static_component
 
 #: Small budgets: the scenarios' logic is unchanged, only grids, samples and iteration caps shrink.
@@ -19,6 +19,15 @@ def runs(tmp_path_factory):
     """Run every scenario script once (seed 0) into one temporary folder: (folder, exit codes)."""
     out = tmp_path_factory.mktemp("recordings")
     codes = {row.name: scenario_main(row.name, ["--out", str(out), "--seed", "0", *SMALL]) for row in SCENARIOS}
+    return out, codes
+
+
+@pytest.fixture(scope="session")
+def chain_runs(tmp_path_factory):
+    """Run every chain scenario script once (seed 0, small budgets): (folder, exit codes)."""
+    out = tmp_path_factory.mktemp("chain_recordings")
+    codes = {row.name: chain_scenario_main(row.name, ["--out", str(out), "--seed", "0", *SMALL])
+             for row in CHAIN_SCENARIOS}
     return out, codes
 
 
