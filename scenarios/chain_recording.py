@@ -22,7 +22,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import rerun as rr
 
 from kinematics.chains import ChainCusp, ChainNode
 
@@ -41,7 +40,7 @@ def component_names(curves: Sequence[ChainCurve]) -> list[str]:
 
 
 def _describe(curve: ChainCurve) -> str:
-    what = "a closed loop" if curve.kind == "loop" else "a line q3 = const"
+    what = "a closed loop" if curve.kind == "loop" else f"the line q3 = {curve.torus[0][0, 1]:.4g} rad"
     return what + (", whose image is a single point" if curve.point_image else "")
 
 
