@@ -11,7 +11,8 @@ manipulator every certificate is about. Its pieces:
 * FK, Jacobian, IK from :mod:`kinematics.chains`; the extended-precision Jacobian and the
   60-digit FK from :mod:`planning.mp_kinematics`;
 * a Lipschitz constant of J (:meth:`ChainModel.jacobian_lipschitz`);
-* the cusps from :func:`kinematics.chains.analyse_chain` and a point just inside one
+* the cusps from :func:`kinematics.chains.analyse_chain` (and those it set aside as crossings
+  where no crossing is, :mod:`planning.chain_cusps`) and a point just inside one
   (:meth:`ChainModel.point_inside`): the two points of the singular curve at arc length
   +- tau from the cusp (tangent step, then Newton back onto det = 0), the midpoint of their
   images in the half section (joint-1 coordinates, as ``ChainCusp.rho, z``), mapped back to
@@ -104,10 +105,19 @@ class ChainModel(PlanningModel):
         return chain_det_terms(self.chain)
 
     def det(self, q: object) -> np.ndarray:
-        """det(J) at q (..., 3) rad from the exact terms (module docstring), length unit^3."""
+        """det(J) at q (..., 3) rad from the exact terms (module docstring), length unit^3.
+
+        Evaluated as ``a(q3) cos q2 + b(q3) sin q2 + c(q3)`` over the harmonics of q3 (the rows of
+        :meth:`_trig_rows`, built by the angle-addition formulas): four trigonometric calls per point
+        instead of eleven; each term's rounding stays within a few ulps of its amplitude, far inside
+        :func:`kinematics.det_form.rounding_allowance`.
+        """
         q = np.asarray(q, dtype=float)
-        amp, freq, phase = self.terms
-        return np.cos(q[..., 1:] @ freq.T - phase) @ amp
+        a, b, c = (np.array(r) for r in self._trig_rows)
+        x, y = np.cos(q[..., 2]), np.sin(q[..., 2])
+        x2, y2 = x * x - y * y, 2.0 * x * y
+        H = np.stack([np.ones_like(x), x, y, x2, y2, x2 * x - y2 * y, y2 * x + x2 * y], axis=-1)
+        return (H @ a) * np.cos(q[..., 1]) + (H @ b) * np.sin(q[..., 1]) + H @ c
 
     def det_gradient(self, q23: np.ndarray) -> np.ndarray:
         """(d det / d q2, d det / d q3) at q23 (..., 2) rad, shape (..., 2)."""
@@ -239,8 +249,16 @@ class ChainModel(PlanningModel):
     def analysis(self) -> ChainAnalysis:
         return analyse_chain(self.chain)
 
+    @cached_property
+    def set_aside_cusps(self) -> list[ChainCusp]:
+        """Cusps analyse_chain counted as crossings where no crossing is (:mod:`planning.chain_cusps`)."""
+        from .chain_cusps import set_aside_cusps
+
+        return set_aside_cusps(self)
+
     def cusps(self) -> list[ChainCusp]:
-        return self.analysis.cusps
+        """analyse_chain's cusps, then :attr:`set_aside_cusps`."""
+        return [*self.analysis.cusps, *self.set_aside_cusps]
 
     def singular_lines(self) -> list[float]:
         """q3 of the singular lines (q3 = const for every q2)."""
@@ -258,7 +276,7 @@ class ChainModel(PlanningModel):
     def cusp_label(cusp: ChainCusp) -> str:
         return f"cusp at (q2, q3)=({cusp.q[1]:.6g}, {cusp.q[2]:.6g})"
 
-    def _onto_singular(self, q23: np.ndarray) -> np.ndarray:
+    def onto_singular(self, q23: np.ndarray) -> np.ndarray:
         """Newton steps along the gradient onto det = 0 (rows of q23 (m, 2))."""
         q = q23.copy()
         for _ in range(_NEWTON_STEPS):
@@ -271,7 +289,7 @@ class ChainModel(PlanningModel):
         """The midpoint of the images of the singular curve at arc length +- tau from the cusp (module docstring)."""
         g = self.det_gradient(cusp.q[1:])
         t = np.array([-g[1], g[0]]) / max(float(np.hypot(*g)), 1e-300)
-        q23 = self._onto_singular(cusp.q[1:] + np.outer([-tau, tau], t))
+        q23 = self.onto_singular(cusp.q[1:] + np.outer([-tau, tau], t))
         p = self.forward(np.column_stack([np.zeros(2), q23]))
         rho, z = self.section(p).mean(axis=0)
         return self.point_of_section(float(rho), float(z))
