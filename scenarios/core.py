@@ -1,5 +1,10 @@
 """The two kinds of scenario: what each computes, records, draws and concludes.
 
+Both work on a :class:`scenarios.subjects.Subject`: the seed's design (described
+below) or any 3R chain (:mod:`scenarios.chain_runner`: the kind follows the
+chain's numeric verdict, the oracle is :func:`planning.chain_oracle`, the
+posture change :func:`planning.chain_posture_change`).
+
 The runner (:func:`scenarios.runner.run_scenario`) picks the kind from the
 **analytic** classification of the design (condition (7) of the paper), so a
 design override never makes a script show the wrong thing:
