@@ -44,7 +44,7 @@ from kinematics.chains.analysis import ChainCusp
 from kinematics.chains.polynomials import ik_coefficients, ik_polynomial_map, joint1_coordinates
 from kinematics.ik_roots import trig2
 
-__all__ = ["lens_sites", "set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
+__all__ = ["bisect_kappa", "kappa_on", "lens_sites", "set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
 
 #: A sign change of kappa (between two samples) this close (rad, on the torus) to a cusp of analyse_chain is it.
 TOL_REPORTED = 0.02
@@ -53,7 +53,7 @@ TOL_CROSSING = 1e-6
 _BISECTION_STEPS = 50
 
 
-def _kappa(model, q23: np.ndarray) -> np.ndarray:
+def kappa_on(model, q23: np.ndarray) -> np.ndarray:
     """f''(theta3) / |f|_1 at P(0, q2, q3) for rows of q23 (m, 2) (kinematics.chains.analysis' kappa)."""
     c = model.chain
     q = np.column_stack([np.zeros(len(q23)), q23])
@@ -66,14 +66,14 @@ def _near(x: np.ndarray, sites: np.ndarray, tol: float) -> bool:
     return bool(sites.size) and float(np.min(np.linalg.norm(wrap_angle(sites - x), axis=1))) <= tol
 
 
-def _bisect(model, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def bisect_kappa(model, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(q2, q3) of the sign change of kappa between the curve points a and b (projected onto det = 0)."""
     step = wrap_angle(b - a)
     lo, hi = 0.0, 1.0
-    k_lo = _kappa(model, a[None])[0]
+    k_lo = kappa_on(model, a[None])[0]
     for _ in range(_BISECTION_STEPS):
         mid = 0.5 * (lo + hi)
-        k_mid = _kappa(model, model.onto_singular((a + mid * step)[None]))[0]
+        k_mid = kappa_on(model, model.onto_singular((a + mid * step)[None]))[0]
         if np.signbit(k_mid) == np.signbit(k_lo):
             lo, k_lo = mid, k_mid
         else:
@@ -90,7 +90,7 @@ def set_aside_cusps(model) -> list[ChainCusp]:
     for comp, point in zip(a.components, a.point_image):
         if comp.kind == "line" or point:
             continue
-        k = _kappa(model, comp.q)
+        k = kappa_on(model, comp.q)
         neg = np.signbit(k)
         for i in np.flatnonzero(neg != np.roll(neg, -1)):
             j = (i + 1) % len(k)
@@ -102,7 +102,7 @@ def set_aside_cusps(model) -> list[ChainCusp]:
                 crossings = singular_crossings(model.chain)
             if _near(guess, crossings, TOL_CROSSING):
                 continue
-            q23 = _bisect(model, comp.q[i], comp.q[j])
+            q23 = bisect_kappa(model, comp.q[i], comp.q[j])
             if _near(q23, crossings, TOL_CROSSING):
                 continue
             q = np.array([0.0, *q23])

@@ -12,7 +12,8 @@ manipulator every certificate is about. Its pieces:
   60-digit FK from :mod:`planning.mp_kinematics`;
 * a Lipschitz constant of J (:meth:`ChainModel.jacobian_lipschitz`);
 * the cusps from :func:`kinematics.chains.analyse_chain` (and those it set aside as crossings
-  where no crossing is, :mod:`planning.chain_cusps`) and a point just inside one
+  where no crossing is, :mod:`planning.chain_cusps`; for a generic chain without either, those
+  hidden between the samples of a singular loop, :mod:`planning.kappa_guard`) and a point just inside one
   (:meth:`ChainModel.point_inside`): the two points of the singular curve at arc length
   +- tau from the cusp (tangent step, then Newton back onto det = 0), the midpoint of their
   images in the half section (joint-1 coordinates, as ``ChainCusp.rho, z``), mapped back to
@@ -271,9 +272,23 @@ class ChainModel(PlanningModel):
 
         return lens_sites(self)
 
+    @cached_property
+    def kappa_guard(self):
+        """Cusps hidden between the samples of the singular loops (:func:`planning.kappa_guard.kappa_guard`);
+        None where it is not run: a non-generic chain, or one with cusps found without it."""
+        if self.analysis.cusps or self.set_aside_cusps or not self.analysis.generic:
+            return None
+        from .kappa_guard import kappa_guard
+
+        return kappa_guard(self)
+
     def cusps(self) -> list[ChainCusp]:
-        """analyse_chain's cusps, then :attr:`set_aside_cusps`."""
-        return [*self.analysis.cusps, *self.set_aside_cusps]
+        """analyse_chain's cusps, then :attr:`set_aside_cusps`; without any, for a generic chain, the
+        cusps :attr:`kappa_guard` finds in the dips of kappa between samples."""
+        found = [*self.analysis.cusps, *self.set_aside_cusps]
+        if found or self.kappa_guard is None:
+            return found
+        return list(self.kappa_guard.cusps)
 
     def singular_lines(self) -> list[float]:
         """q3 of the singular lines (q3 = const for every q2)."""

@@ -21,7 +21,9 @@ the model of :mod:`planning.model`. For a chain the cusps are those of
 :func:`kinematics.chains.analyse_chain` plus those it sets aside as crossings
 where no crossing is (:mod:`planning.chain_cusps`), and the evidence also holds
 ``generic``, ``aspects_exact`` (:func:`kinematics.chains.count_aspects`) and
-``cusps_set_aside_by_the_analysis``; the result's ``as_dict`` has ``"chain"``
+``cusps_set_aside_by_the_analysis``, ``lens_crossings`` and, for a generic chain without cusps,
+``kappa_guard`` (:mod:`planning.kappa_guard`: ambiguous dips of kappa make the verdict
+'inconclusive'); the result's ``as_dict`` has ``"chain"``
 (the MDH form as the issue's JSON document) instead of ``"design"``.
 """
 
@@ -208,6 +210,8 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
         evidence["generic"] = bool(model.analysis.generic)
         evidence["cusps_set_aside_by_the_analysis"] = len(model.set_aside_cusps)
         evidence["lens_crossings"] = len(model.lens_sites)
+        if model.kappa_guard is not None:
+            evidence["kappa_guard"] = model.kappa_guard.as_dict()
     sample = None
     if witness is None:
         sample, witness = gather_evidence(model, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats)
@@ -240,6 +244,13 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
     elif sample["points_with_two_solutions_in_one_aspect"] or sample["planner_successes"]:
         verdict = "inconclusive"
         evidence["reason"] = "an aspect holds two IK solutions of a sampled point, but no witness was certified"
+    elif evidence.get("kappa_guard", {}).get("ambiguous_sites"):
+        verdict = "inconclusive"
+        sites = evidence["kappa_guard"]["ambiguous_sites"]
+        evidence["reason"] = (f"no cusp found, but kappa (the triple-root indicator) comes within rounding noise of "
+                              f"zero at {len(sites)} refined minima along a singular loop, first at (q2, q3)="
+                              f"({sites[0][0]:.6g}, {sites[0][1]:.6g}): a pair of cusps there cannot be excluded "
+                              "(planning.kappa_guard)")
     elif evidence.get("lens_crossings"):
         verdict = "inconclusive"
         evidence["reason"] = (f"no cusp found, but a singular line whose image is one point crosses a singular curve "
@@ -253,6 +264,10 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
         else:
             tail = f"{sample['planner_attempts']} planner attempts between same-sign solutions failed"
         evidence["reason"] = f"no cusp; no aspect holds two IK solutions of any sampled point; {tail}"
+        guard = evidence.get("kappa_guard")
+        if guard and guard["minima_refined"]:
+            evidence["reason"] += (f"; kappa keeps its sign at the {guard['minima_refined']} refined minima along the "
+                                   f"singular loops (smallest |kappa| {guard['smallest_margin']:.3g} of its maximum)")
         if evidence.get("generic") is False:
             evidence["reason"] += ("; the chain is non-generic (its singular set is not a smooth curve), so this "
                                    "rests on the sample, not on the theorem 'cuspidal iff a cusp'")
