@@ -23,12 +23,16 @@ near them like near any cusp, and without one its verdict is 'inconclusive', nev
 'noncuspidal'.
 
 Limit: float64 cannot tell a cusp closer than TOL_CROSSING to a crossing from the crossing
-itself, nor see a pair of cusps closer together than the sampling of the curve (the lens cusps
-within 1e-8 of C4, between two samples near the turning point). Resampling the flat spots of
-kappa does not fix it: next to the Puma-like crossings kappa is rounding noise and its noise has
-sign changes anywhere. What is said instead (:func:`lens_sites`): where a singular line whose
-image is a single point (a lens, as the orthogonal family's A = d3 + d4 c3 = 0) crosses a
-singular curve, cusps may hide next to the crossing, and the oracle never answers
+itself, nor does a sign change between samples show a pair of cusps closer together than the
+sampling of the curve. On the loops of a *generic* chain such a pair is looked for by
+:mod:`planning.kappa_guard` (the sampled minima of |kappa| small against their neighbours' variation
+are refined) before any 'noncuspidal'. It is not run on non-generic chains: next to the Puma-like
+crossings kappa is rounding noise and its noise has sign changes anywhere; and the orthogonal
+designs just below C4, whose lens cusps lie within 1e-8 of C4 between two samples near the turning
+point, beside a line, are non-generic for the analysis. What is said there instead
+(:func:`lens_sites`): where a singular line whose image is a single point (a lens, as the
+orthogonal family's A = d3 + d4 c3 = 0) crosses a singular curve, cusps may hide next to the
+crossing, and the oracle never answers
 'noncuspidal' for such a chain ('inconclusive', with that reason). A Puma-like chain has
 singular lines too, but their images are curves (the outer boundary), so its verdict rests on
 the evidence sample, as the oracle's reason says for every non-generic chain.

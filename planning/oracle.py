@@ -151,7 +151,9 @@ def chain_oracle(chain: object, *, seed: int = 0, budget: OracleBudget | None = 
     evidence adds ``generic`` (the analysis' verdict that the singular set is smooth) and
     ``aspects_exact`` (:func:`kinematics.chains.count_aspects`). A cusp within
     :data:`LINE_NEIGHBOURHOOD` of a singular line that no witness certifies gives 'inconclusive' with
-    that reason. A non-generic chain without cusps is judged on the evidence sample like any other
+    that reason. A generic chain without cusps is guarded (:mod:`planning.kappa_guard`): cusps hidden
+    between the samples of a singular loop are searched like the others; where kappa cannot be told
+    from zero the verdict is 'inconclusive', with that reason (evidence ``kappa_guard``). A non-generic chain without cusps is judged on the evidence sample like any other
     (the reason says it is non-generic: the theorem "cuspidal iff a cusp" is for generic chains).
 
     Parameters
