@@ -17,12 +17,16 @@ import os
 import zipfile
 import zlib
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .outputs import atomic_output
 from .result import fields_of
-from .spec import SweepSpec, code_fingerprint
+from .spec import SweepSpec
+
+if TYPE_CHECKING:
+    from .chain_spec import ChainSweepSpec
 
 __all__ = ["ChunkCache"]
 
@@ -30,13 +34,17 @@ __all__ = ["ChunkCache"]
 class ChunkCache:
     """Finished chunks of one sweep, one ``.npz`` each, under ``root / spec.key()``.
 
+    ``spec`` is a :class:`~atlas.spec.SweepSpec` or an :class:`~atlas.chain_spec.ChainSweepSpec`:
+    anything with ``key``, ``fingerprint``, ``as_dict``, ``n_chunks`` and ``chunk_rows``, whose
+    per-design fields :func:`~atlas.result.fields_of` names.
+
     Files are written atomically (temporary file + rename), so an interrupted
     write never leaves a partial chunk at its final name.
     """
 
-    def __init__(self, root: str | os.PathLike, spec: SweepSpec, fingerprint: str | None = None):
+    def __init__(self, root: str | os.PathLike, spec: "SweepSpec | ChainSweepSpec", fingerprint: str | None = None):
         self.spec = spec
-        self.fingerprint = fingerprint or code_fingerprint()
+        self.fingerprint = fingerprint or spec.fingerprint()
         self.key = spec.key(self.fingerprint)
         self.dir = Path(root) / self.key
         self.dir.mkdir(parents=True, exist_ok=True)

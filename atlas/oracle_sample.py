@@ -37,13 +37,13 @@ from .outputs import atomic_output
 from .result import AtlasResult
 from .sweep import Progress
 
-__all__ = ["sample_designs", "oracle_task", "run_oracle", "MAX_SEED"]
+__all__ = ["sample_designs", "oracle_task", "run_oracle", "OracleCache", "ORACLE_LOCK", "MAX_SEED"]
 
 log = logging.getLogger(__name__)
 
 #: Seeds go to numpy's Generator and to OMPL's RNG (an unsigned 32-bit seed).
 MAX_SEED = 2**32 - 1
-_ORACLE_LOCK = threading.Lock()
+ORACLE_LOCK = threading.Lock()
 
 
 def _planning_fingerprint() -> str:
@@ -88,7 +88,7 @@ def oracle_task(d2: float, d3: float, d4: float, r2: float, seed: int, time_limi
     budget = None if time_limit is None else oracle.OracleBudget(time_limit=float(time_limit))
     # One run at a time per process: the planner's RNG (OMPL) and the warnings filters are
     # process-global, so concurrent runs in threads of one worker would not be reproducible.
-    with _ORACLE_LOCK, warnings.catch_warnings(record=True) as caught:
+    with ORACLE_LOCK, warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         res = oracle.cuspidality_oracle(design, seed=int(seed), budget=budget)
     seen: dict[str, int] = {}
@@ -98,7 +98,10 @@ def oracle_task(d2: float, d3: float, d4: float, r2: float, seed: int, time_limi
     return {"verdict": str(res.verdict), "record": res.as_dict(), "warnings": seen}
 
 
-class _OracleCache:
+class OracleCache:
+    """Oracle results on disk under ``root / "oracle"`` (None: none kept), one JSON file per run, keyed by
+    a fingerprint of ``planning/`` and the run's arguments (checked again on load)."""
+
     def __init__(self, root: Path | None):
         self.dir = None if root is None else Path(root) / "oracle"
         if self.dir is not None:
@@ -147,7 +150,7 @@ def run_oracle(result: AtlasResult, n: int, seed: int, backend, time_limit: floa
     idx = sample_designs(result, n, seed)
     d3, d4, r2 = spec.designs(idx)
     seeds = [int(s.generate_state(1)[0]) for s in np.random.SeedSequence(seed).spawn(n)]
-    cache = _OracleCache(None if cache_root is None else Path(cache_root))
+    cache = OracleCache(None if cache_root is None else Path(cache_root))
     args = [(float(spec.d2), float(d3[i]), float(d4[i]), float(r2[i]), seeds[i],
              None if time_limit is None else float(time_limit)) for i in range(n)]
     done: dict[int, dict] = {}

@@ -47,8 +47,15 @@ TOPOLOGY_FIELDS: dict[str, str] = {
 }
 
 
-def fields_of(spec: SweepSpec) -> dict[str, str]:
-    """The per-design fields (name -> dtype) a sweep of ``spec`` computes."""
+def fields_of(spec) -> dict[str, str]:
+    """The per-design fields (name -> dtype) a sweep of ``spec`` computes.
+
+    A spec that names its own fields (``spec.FIELDS``, e.g. :class:`atlas.chain_spec.ChainSweepSpec`)
+    gets those; a :class:`SweepSpec` the five-domain fields (and the topology fields if it asks for them).
+    """
+    own = getattr(spec, "FIELDS", None)
+    if own is not None:
+        return dict(own)
     return {**FIELDS, **TOPOLOGY_FIELDS} if spec.topology else dict(FIELDS)
 
 

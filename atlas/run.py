@@ -21,6 +21,7 @@ import json
 import logging
 import os
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -36,7 +37,7 @@ from .result import AtlasResult
 from .spec import SweepSpec
 from .sweep import Progress, run_sweep
 
-__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted"]
+__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted", "keeping_chunks", "check_backend_arguments", "write_json"]
 
 log = logging.getLogger(__name__)
 
@@ -95,17 +96,11 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
     oracle = as_integer("oracle sample size", oracle, minimum=0, maximum=spec.size)
     seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
     oracle_time = as_optional_real("oracle time limit", oracle_time, positive=True)
-    worker_timeout = as_real("worker timeout", worker_timeout, positive=True)
     slices = as_integer("number of slices", slices, minimum=1)
     recording = as_bool("recording", recording)
     if topology is not None:
         spec = replace(spec, topology=as_bool("topology", topology))
-    processes = as_bool("processes", processes)
-    if workers is not None:
-        workers = as_integer("number of workers", workers, minimum=1)
-        if scheduler is not None:
-            raise CuspidalError("a number of workers configures the local cluster; it does not go with a "
-                                "scheduler address")
+    workers, processes, worker_timeout = check_backend_arguments(scheduler, workers, processes, worker_timeout)
     out = Path(out)
     with OutputLock(out):
         cache = ChunkCache(Path(cache_dir) if cache_dir is not None else out / "cache", spec)
@@ -125,30 +120,50 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
         run.written.append(result.save(out / "atlas.npz"))
         _write_figures(run, out, figure, slices)
         if records is not None:
-            run.written.append(_write_json(out / "oracle.json", records))
+            run.written.append(write_json(out / "oracle.json", records))
         if recording:
             from .recording import write_recording
 
             run.written.append(write_recording(result, out / "atlas.rrd", summary))
         summary["seconds_total"] = round(time.perf_counter() - t0, 3)
-        run.written.append(_write_json(out / "summary.json", summary))
+        run.written.append(write_json(out / "summary.json", summary))
     return run
 
 
-def _compute(spec, cache, scheduler, workers, processes, worker_timeout, oracle, seed, oracle_time, progress):
-    records = None
+@contextmanager
+def keeping_chunks(spec, cache: ChunkCache):
+    """Ctrl-C and a lost cluster during the block become :class:`AtlasInterrupted` and
+    :class:`ClusterLostError` saying how many finished chunks of ``spec`` are kept in ``cache``."""
     try:
-        with open_backend(scheduler, workers=workers, processes=processes, worker_timeout=worker_timeout) as backend:
-            log.info("running on %s; chunk cache %s", backend.name, cache.dir)
-            result = run_sweep(spec, cache, backend, progress=progress)
-            if oracle:
-                result.oracle, records = run_oracle(result, oracle, seed, backend, time_limit=oracle_time,
-                                                    cache_root=cache.dir, progress=progress)
+        yield
     except KeyboardInterrupt:
         raise AtlasInterrupted(len(cache.present()), spec.n_chunks, cache.dir) from None
     except ClusterLostError as exc:
         raise ClusterLostError(f"{exc}; {len(cache.present())} of {spec.n_chunks} chunks are kept in {cache.dir}: "
                                "run the same sweep again to resume") from None
+
+
+def check_backend_arguments(scheduler, workers, processes, worker_timeout) -> tuple:
+    """(workers, processes, worker_timeout) checked (CuspidalError on a bad one)."""
+    worker_timeout = as_real("worker timeout", worker_timeout, positive=True)
+    processes = as_bool("processes", processes)
+    if workers is not None:
+        workers = as_integer("number of workers", workers, minimum=1)
+        if scheduler is not None:
+            raise CuspidalError("a number of workers configures the local cluster; it does not go with a "
+                                "scheduler address")
+    return workers, processes, worker_timeout
+
+
+def _compute(spec, cache, scheduler, workers, processes, worker_timeout, oracle, seed, oracle_time, progress):
+    records = None
+    with keeping_chunks(spec, cache), open_backend(scheduler, workers=workers, processes=processes,
+                                                   worker_timeout=worker_timeout) as backend:
+        log.info("running on %s; chunk cache %s", backend.name, cache.dir)
+        result = run_sweep(spec, cache, backend, progress=progress)
+        if oracle:
+            result.oracle, records = run_oracle(result, oracle, seed, backend, time_limit=oracle_time,
+                                                cache_root=cache.dir, progress=progress)
     return result, records
 
 
@@ -173,7 +188,8 @@ def _write_figures(run: AtlasRun, out: Path, figure, slices: int) -> None:
             run.written.append(topology_figure(result, out / "topology.png"))
 
 
-def _write_json(path: Path, obj) -> Path:
+def write_json(path: Path, obj) -> Path:
+    """``obj`` as indented JSON (no NaN) at ``path``, written atomically."""
     with atomic_output(path) as tmp:
         tmp.write_text(json.dumps(obj, indent=1, allow_nan=False) + "\n")
     return path

@@ -203,6 +203,10 @@ class SweepSpec:
         return cls(d2=float(d["d2"]), samples=int(d["samples"]), chunk=int(d["chunk"]),
                    topology=bool(d.get("topology", False)), **axes)
 
+    def fingerprint(self) -> str:
+        """Fingerprint of the code that classifies this sweep's designs (:func:`code_fingerprint`)."""
+        return code_fingerprint()
+
     def key(self, fingerprint: str | None = None) -> str:
         """Cache key: sha256 of the spec and of the classification code (hex, 24 digits)."""
         payload = {"spec": self.as_dict(), "code": fingerprint or code_fingerprint()}

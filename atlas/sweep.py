@@ -101,14 +101,18 @@ def compute_chunk(spec: SweepSpec, index: int) -> dict:
     return out
 
 
-def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | None = None) -> AtlasResult:
+def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | None = None, *,
+              task: Callable[[object, int], dict] | None = None) -> AtlasResult:
     """Classify every design of the grid, reusing the cached chunks.
 
     Parameters
     ----------
-    spec : the sweep
+    spec : the sweep (a :class:`SweepSpec`, or any spec with its own ``FIELDS`` and ``fingerprint()``,
+        e.g. :class:`atlas.chain_spec.ChainSweepSpec`)
     cache : a :class:`atlas.cache.ChunkCache` keeping the finished chunks (None: none kept)
     backend : :class:`atlas.backends.InProcessBackend` (default) or ``DistributedBackend``
+    task : ``task(spec, index)``, the chunk's fields (a module-level function, sent to the workers);
+        default :func:`compute_chunk` (the five-domain classification)
     progress : ``progress("sweep", done, total)`` in chunks, once at the start (done = chunks
         found in the cache) and after each computed chunk is stored; an exception it raises
         (e.g. KeyboardInterrupt) stops the sweep, and the chunks stored so far stay in the cache
@@ -125,7 +129,8 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | No
         backend = InProcessBackend()
     if cache is not None and cache.spec != spec:
         raise CuspidalError("the chunk cache belongs to another sweep")
-    fingerprint = cache.fingerprint if cache is not None else code_fingerprint()
+    fingerprint = cache.fingerprint if cache is not None else spec.fingerprint()
+    task = compute_chunk if task is None else task
     fields = fields_of(spec)
     flat = {k: np.empty(spec.size, dtype=dt) for k, dt in fields.items()}
     stats = SweepStats(total=spec.n_chunks, backend=backend.name)
@@ -154,7 +159,7 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | No
                     len(stats.rejected), shown, more)
     if progress is not None:
         progress("sweep", len(stats.reused), spec.n_chunks)
-    for (_, i), part in backend.map_unordered(compute_chunk, [(spec, i) for i in todo]):
+    for (_, i), part in backend.map_unordered(task, [(spec, i) for i in todo]):
         if part["fingerprint"] != fingerprint:
             raise CuspidalError(f"a worker runs other classification code (fingerprint {part['fingerprint']}, "
                                 f"expected {fingerprint}): install the same cuspidal3r on every worker")

@@ -15,6 +15,7 @@ import sys
 from tqdm import tqdm
 
 from atlas.backends import DEFAULT_WORKER_TIMEOUT
+from atlas.chain_spec import CHAIN_PARAMETERS, MIN_CHAIN_SAMPLES, ChainSweepSpec, parse_base, parse_chain_axis
 from atlas.spec import DEFAULT_CHUNK, MIN_SAMPLES, SweepSpec, parse_axis
 from kinematics import CuspidalError
 from kinematics.cusps import DEFAULT_SAMPLES
@@ -35,7 +36,19 @@ and one run at a time may use an output directory. Finished chunks are kept unde
 OUT/cache): run the same command again after an interruption or a lost cluster and it resumes; a cached
 chunk that does not hold what it should (moved, truncated) is recomputed, with a warning.
 
+With --chains the atlas sweeps any 3R chain instead (modified DH, the --chains-csv columns alpha2, d2, r2,
+alpha3, d3, r3, d4, r4; joint 1 on the base z axis, the point (d4, 0, r4) in frame 3): two or three
+--axis NAME=LO:HI:N around a base chain (--base NAME=VALUE,...; default the orthogonal seed family at
+d2 = 1, d3 = 2, r2 = 1, d4 = 3: alpha2 = -90, alpha3 = 90, r3 = r4 = 0). ANGLES (alpha2, alpha3) ARE IN
+DEGREES on this command line (radians in the library and in the npz). Per chain: cusps, nodes, max IKS,
+aspects, cuspidal, generic (kinematics.chains.analyse_mdh_columns); outputs chain_atlas.npz,
+summary.json (with the seed-family chains checked against the seed's classification), chain_atlas.png
+and, with --oracle N, oracle.json (planning.chain_oracle on N chains sampled by cusp count, against the
+numeric verdict). Default axes: alpha3=60:120:201 and d4=0.05:5:200.
+
 examples:
+  cuspidal atlas --chains --axis alpha3=60:120:201 --axis d4=0.05:5:200 --oracle 40 --out atlas-out/chains
+  cuspidal atlas --chains --base d3=0.5 --axis r3=-1:1:101 --axis d4=0.05:5:100 --out atlas-out/r3
   cuspidal atlas --r2 1 --d3 0.05:4:400 --d4 0.05:5:400 --oracle 40 --out atlas-out/fig7
   cuspidal atlas --d3 0.05:4:64 --d4 0.05:5:64 --r2 0.1:3:64 --out atlas-out/volume
   cuspidal atlas --topology --r2 1 --d3 0.05:4:400 --d4 0.05:5:400 --out atlas-out/topology
@@ -54,18 +67,46 @@ def _axis(name: str, allow_single: bool):
     return parse
 
 
+def _chain_axis(text: str):
+    name, eq, rng = text.partition("=")
+    try:
+        if not eq:
+            raise CuspidalError(f"expected NAME=LO:HI:N, got {text!r}")
+        return parse_chain_axis(name.strip(), rng, degrees=True)
+    except CuspidalError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _base(text: str):
+    try:
+        return parse_base(text, degrees=True)
+    except CuspidalError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+_chain_axis.__name__ = "chain axis"
+_base.__name__ = "base chain"
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("atlas", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     g = p.add_argument_group("grid (lengths in units of d2)")
-    g.add_argument("--d2", type=positive_float, default=1.0, help="link length d2 (default 1, the paper's unit)")
-    g.add_argument("--d3", type=_axis("d3", False), default="0.05:4:400", help="d3 range LO:HI:N (default 0.05:4:400)")
-    g.add_argument("--d4", type=_axis("d4", False), default="0.05:5:400", help="d4 range LO:HI:N (default 0.05:5:400)")
-    g.add_argument("--r2", type=_axis("r2", True), default="1", help="r2 value, or range LO:HI:N for a volume (default 1)")
-    g.add_argument("--samples", type=integer_at_least(MIN_SAMPLES), default=DEFAULT_SAMPLES,
-                   help=f"samples of theta2 per singular curve (default {DEFAULT_SAMPLES})")
+    g.add_argument("--d2", type=positive_float, default=None, help="link length d2 (default 1, the paper's unit)")
+    g.add_argument("--d3", type=_axis("d3", False), default=None, help="d3 range LO:HI:N (default 0.05:4:400)")
+    g.add_argument("--d4", type=_axis("d4", False), default=None, help="d4 range LO:HI:N (default 0.05:5:400)")
+    g.add_argument("--r2", type=_axis("r2", True), default=None, help="r2 value, or range LO:HI:N for a volume (default 1)")
+    g.add_argument("--samples", type=integer_at_least(MIN_SAMPLES), default=None,
+                   help=f"samples of theta2 per singular curve (default {DEFAULT_SAMPLES}); with --chains samples of "
+                        f"theta3 (at least {MIN_CHAIN_SAMPLES}, default {ChainSweepSpec.__dataclass_fields__['samples'].default})")
     g.add_argument("--topology", action="store_true",
                    help="also compute the workspace topology WT1..WT9 of every design (numeric and analytic)")
+    c = p.add_argument_group("chains (any 3R chain; angles in degrees here)")
+    c.add_argument("--chains", action="store_true", help="sweep chain parameters around a base chain (see below)")
+    c.add_argument("--axis", metavar="NAME=LO:HI:N", type=_chain_axis, action="append", default=None,
+                   help=f"a swept chain parameter, two or three times; NAME in {', '.join(CHAIN_PARAMETERS)}")
+    c.add_argument("--base", metavar="NAME=VALUE,...", type=_base, action="append", default=None,
+                   help="base chain values (default alpha2=-90,d2=1,r2=1,alpha3=90,d3=2,r3=0,d4=3,r4=0)")
     o = p.add_argument_group("oracle")
     o.add_argument("--oracle", metavar="N", type=integer_at_least(0), default=0,
                    help="run the planning oracle on N sampled designs")
@@ -113,8 +154,9 @@ class TqdmProgress:
 
     UNITS = {"sweep": "chunk", "oracle": "design"}
 
-    def __init__(self, enabled: bool = True):
+    def __init__(self, enabled: bool = True, oracle_unit: str = "design"):
         self.enabled = enabled
+        self.UNITS = {**self.UNITS, "oracle": oracle_unit}
         self.stage: str | None = None
         self.bar: tqdm | None = None
 
@@ -139,41 +181,106 @@ class TqdmProgress:
 def run(args: argparse.Namespace) -> int:
     if args.scheduler is not None and (args.workers is not None or args.threads):
         return fail("cuspidal", "--workers and --threads configure the local cluster; they do not go with --scheduler")
+    if args.chains:
+        return _run_chains(args)
+    if args.axis is not None or args.base is not None:
+        return fail("cuspidal", "--axis and --base sweep chains: they go with --chains")
+    args.d2 = 1.0 if args.d2 is None else args.d2
+    args.d3 = args.d3 or parse_axis("d3", "0.05:4:400", allow_single=False)
+    args.d4 = args.d4 or parse_axis("d4", "0.05:5:400", allow_single=False)
+    args.r2 = args.r2 or parse_axis("r2", "1")
+    args.samples = DEFAULT_SAMPLES if args.samples is None else args.samples
     if args.oracle > args.d3.n * args.d4.n * args.r2.n:
         return fail("cuspidal", f"--oracle {args.oracle}: the grid has only {args.d3.n * args.d4.n * args.r2.n} designs")
     spec = SweepSpec(d2=args.d2, d3=args.d3, d4=args.d4, r2=args.r2, samples=args.samples, chunk=args.chunk,
                      topology=args.topology)
     from atlas.analysis import format_summary
-    from atlas.run import AtlasInterrupted, run_atlas
+    from atlas.run import run_atlas
+
+    done = _execute(args, spec, lambda progress: run_atlas(
+        spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
+        processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle, seed=args.seed,
+        oracle_time=args.oracle_time, figure=args.figure, slices=args.slices, recording=not args.no_rerun,
+        progress=progress, command=_command(args, spec)))
+    if isinstance(done, int):
+        return done
+    s = done.summary
+    if args.json:
+        sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
+        return 0
+    print(format_summary(s))
+    _print_tail(done, "designs")
+    return 0
+
+
+def _run_chains(args: argparse.Namespace) -> int:
+    """``cuspidal atlas --chains``: the chain atlas (:func:`atlas.chain_run.run_chain_atlas`)."""
+    given = [f"--{k}" for k in ("d2", "d3", "d4", "r2") if getattr(args, k) is not None]
+    if given or args.topology:
+        return fail("cuspidal", f"{' '.join(given + (['--topology'] if args.topology else []))} "
+                                "(the design atlas' options) do not go with --chains: use --axis and --base")
+    axes = args.axis or [parse_chain_axis("alpha3", "60:120:201", degrees=True),
+                         parse_chain_axis("d4", "0.05:5:200")]
+    base: dict[str, float] = {}
+    for part in args.base or []:
+        twice = sorted(set(base) & set(part))
+        if twice:
+            return fail("cuspidal", f"atlas: argument --base: {', '.join(twice)} given twice")
+        base.update(part)
+    try:
+        spec = ChainSweepSpec(axes=tuple(axes), base=base, chunk=args.chunk,
+                              **({} if args.samples is None else {"samples": args.samples}))
+    except CuspidalError as exc:
+        return fail("cuspidal", f"atlas: {exc}")
+    if args.oracle > spec.size:
+        return fail("cuspidal", f"--oracle {args.oracle}: the grid has only {spec.size} chains")
+    from atlas.chain_analysis import format_chain_summary
+    from atlas.chain_run import run_chain_atlas
+
+    done = _execute(args, spec, lambda progress: run_chain_atlas(
+        spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
+        processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle, seed=args.seed,
+        oracle_time=args.oracle_time, figure=args.figure, slices=args.slices, progress=progress,
+        command=_chain_command(args, spec)), unit="chain")
+    if isinstance(done, int):
+        return done
+    s = done.summary
+    if args.json:
+        sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
+        return 0
+    print(format_chain_summary(s))
+    _print_tail(done, "chains")
+    return 0
+
+
+def _execute(args: argparse.Namespace, spec, call, unit: str = "design"):
+    """``call(progress)`` with the progress bars and the library's warnings on stderr; an int (exit status)
+    when interrupted."""
+    from atlas.run import AtlasInterrupted
 
     if not getattr(args, "verbose", False):
         _quiet_distributed()
     sys.stderr.write(f"atlas: {spec.describe()}\n")
-    progress = TqdmProgress(enabled=not args.no_progress)
+    progress = TqdmProgress(enabled=not args.no_progress, oracle_unit=unit)
     warnings = _WarningsToStderr(verbose=getattr(args, "verbose", False))
     try:
-        done = run_atlas(spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
-                         processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle,
-                         seed=args.seed, oracle_time=args.oracle_time, figure=args.figure, slices=args.slices,
-                         recording=not args.no_rerun, progress=progress, command=_command(args, spec))
+        return call(progress)
     except AtlasInterrupted as exc:
         progress.close()
         return fail("cuspidal", f"{exc}; run the same command again to resume", 130)
     finally:
         progress.close()
         warnings.close()
+
+
+def _print_tail(done, what: str) -> None:
     s = done.summary
-    if args.json:
-        sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
-        return 0
-    print(format_summary(s))
     print("wrote     " + "  ".join(str(w) for w in done.written)
           + (f"  ({len(done.sections)} sections in {done.sections[0].parent})" if done.sections else ""))
     sw = s["sweep"]
-    rate = sw["designs_per_second"]
+    rate = sw[f"{what}_per_second"]
     print(f"time      {s['seconds_total']:.2f} s total, sweep {sw['seconds']:.2f} s ("
-          + (f"{sw['designs_computed']} designs computed, {rate:.0f} designs/s)" if rate else "all chunks from the cache)"))
-    return 0
+          + (f"{sw[what + '_computed']} {what} computed, {rate:.0f} {what}/s)" if rate else "all chunks from the cache)"))
 
 
 class _WarningsToStderr:
@@ -210,6 +317,20 @@ def _command(args: argparse.Namespace, spec: SweepSpec) -> str:
            f"--samples {spec.samples}"]
     if spec.topology:
         out.append("--topology")
+    if args.oracle:
+        out.append(f"--oracle {args.oracle} --seed {args.seed}")
+        if args.oracle_time is not None:
+            out.append(f"--oracle-time {args.oracle_time:g}")
+    return " ".join(out)
+
+
+def _chain_command(args: argparse.Namespace, spec: ChainSweepSpec) -> str:
+    from atlas.chain_spec import axis_text, shown_value
+
+    out = ["cuspidal atlas --chains"] + [f"--axis {a.name}={axis_text(a)}" for a in spec.axes]
+    swept = set(spec.names)
+    base = ",".join(f"{k}={shown_value(k, spec.base_value(k))}" for k in CHAIN_PARAMETERS if k not in swept)
+    out.append(f"--base {base} --samples {spec.samples}")
     if args.oracle:
         out.append(f"--oracle {args.oracle} --seed {args.seed}")
         if args.oracle_time is not None:
