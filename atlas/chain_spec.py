@@ -34,7 +34,7 @@ from kinematics import CuspidalError
 from kinematics.chains.batch import DEFAULT_BATCH_SAMPLES
 from kinematics.validation import as_integer
 
-from .spec import DEFAULT_CHUNK, Axis, _number
+from .spec import _NUMBER, DEFAULT_CHUNK, Axis, _number
 
 __all__ = ["CHAIN_PARAMETERS", "ANGLES", "DEFAULT_BASE", "CHAIN_FIELDS", "ChainSweepSpec", "parse_chain_axis",
            "parse_base", "axis_text", "shown_value", "chain_code_fingerprint", "MIN_CHAIN_SAMPLES", "MAX_CHAIN_DESIGNS", "CHAIN_CHUNK_FORMAT"]
@@ -125,7 +125,9 @@ def parse_base(text: str, *, degrees: bool = False) -> dict[str, float]:
         name = _require_parameter(name)
         if name in out:
             raise CuspidalError(f"base chain: {name} is given twice")
-        out[name] = _to_library(name, _number(f"base chain: {name}", value, "the value", item.strip()), degrees)
+        if not _NUMBER.fullmatch(value) or not math.isfinite(float(value)):
+            raise CuspidalError(f"base chain: {name} must be a finite number, got {value!r}")
+        out[name] = _to_library(name, float(value), degrees)
     return out
 
 
