@@ -138,5 +138,5 @@ def format_chain_summary(s: dict) -> str:
     if "oracle" in s:
         r = s["oracle"]
         lines.append(f"oracle    {r['chains']} chains: {r['agree']} agree with the numeric verdict, {r['disagree']} "
-                     f"disagree, {r['inconclusive']} inconclusive, {r['error']} refused")
+                     f"disagree, {r['inconclusive']} inconclusive, {r['error']} raised an error (oracle.json says which)")
     return "\n".join(lines)

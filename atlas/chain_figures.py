@@ -135,7 +135,8 @@ def _seed_overlay(ax, sec: ChainSection) -> list:
             if math.isfinite(c) and sec.y[0] <= c <= sec.y[-1]:
                 color, _ = SURFACE_STYLES[name]
                 ax.plot([x0 - width, x0 + width], [c, c], color=color, lw=2.6, solid_capstyle="butt", zorder=4)
-                ax.text(x0 + 1.4 * width, c, name, color=color, fontsize=8, va="center", fontweight="bold", zorder=4)
+                ax.text(x0 + 1.4 * width, c, name, color=color, fontsize=8, va="center", fontweight="bold", zorder=7,
+                        bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.8})
         handles.append(Line2D([], [], color=SURFACE_STYLES["C1"][0], lw=2.6,
                               label="seed's C1..C4 on that line (eqs. 2, 4-6)"))
         return handles
