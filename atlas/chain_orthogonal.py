@@ -41,15 +41,11 @@ def orthogonal_mask(cols: dict[str, np.ndarray]) -> np.ndarray:
             & (d2 > 0) & (d3 > 0) & (d4 > 0) & (r2 != 0))
 
 
-def seed_counts(d2, d3, d4, r2, samples: int | None = None) -> dict[str, np.ndarray]:
-    """Counts of the seed's designs (1-D arrays) from the orthogonal family's code (module docstring).
-
-    ``classified``: the rows that code classifies (a numeric domain 1..5); ``samples``: theta2 samples
-    of its cusp count (default: its own).
-    """
-    kw = {} if samples is None else {"samples": samples}
-    b = classify_batch(d2, d3, d4, r2, workers=1, **kw)
-    t = topology_batch(d2, d3, d4, r2, workers=1, **({} if samples is None else {"cusp_samples": samples}))
+def seed_counts(d2, d3, d4, r2) -> dict[str, np.ndarray]:
+    """Counts of the seed's designs (1-D arrays) from the orthogonal family's code (module docstring), at
+    its default samples; ``classified``: the rows that code classifies (a numeric domain 1..5)."""
+    b = classify_batch(d2, d3, d4, r2, workers=1)
+    t = topology_batch(d2, d3, d4, r2, workers=1)
     cusps = np.asarray(b.inner, dtype=int) + np.asarray(b.outer, dtype=int)
     return {"cusps": cusps, "max_iks": np.asarray(b.max_iks, dtype=int), "cuspidal": cusps > 0,
             "nodes": np.asarray(t.nodes, dtype=int), "aspects": np.asarray(t.aspects, dtype=int),
