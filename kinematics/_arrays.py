@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import InvalidInputError
+from .validation import shown
 
 
 def as_triples(name: str, value: object) -> np.ndarray:
@@ -17,7 +18,7 @@ def as_triples(name: str, value: object) -> np.ndarray:
     try:
         a = np.asarray(value, dtype=dtype)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be an array of numbers with shape (..., 3), got {value!r}") from None
+        raise InvalidInputError(f"{name} must be an array of numbers with shape (..., 3), got {shown(value)}") from None
     if a.ndim == 0 or a.shape[-1] != 3:
         raise InvalidInputError(f"{name} must have shape (..., 3), got shape {a.shape}")
     if not np.all(np.isfinite(a)):

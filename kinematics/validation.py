@@ -17,13 +17,27 @@ import numpy as np
 
 from .errors import InvalidInputError
 
-__all__ = ["as_integer", "as_real", "as_optional_real", "as_choice", "as_sign", "as_bool"]
+__all__ = ["as_integer", "as_real", "as_optional_real", "as_choice", "as_sign", "as_bool", "shown"]
+
+
+def shown(value: object) -> str:
+    """``repr(value)`` for a message, with numpy scalars and arrays written as plain Python numbers and lists
+    (``1.5``, not ``np.float64(1.5)``)."""
+    if isinstance(value, np.generic):
+        return repr(value.item())
+    if isinstance(value, np.ndarray):
+        return repr(value.tolist())
+    if isinstance(value, list):
+        return "[" + ", ".join(shown(v) for v in value) + "]"
+    if isinstance(value, tuple):
+        return "(" + ", ".join(shown(v) for v in value) + ("," if len(value) == 1 else "") + ")"
+    return repr(value)
 
 
 def as_integer(name: str, value: object, *, minimum: int | None = None, maximum: int | None = None) -> int:
     """``value`` as an int in [minimum, maximum] (either bound optional); a bool or a float is refused."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InvalidInputError(f"{name} must be an integer{_bounds(minimum, maximum)}, got {value!r}")
+        raise InvalidInputError(f"{name} must be an integer{_bounds(minimum, maximum)}, got {shown(value)}")
     v = int(value)
     if (minimum is not None and v < minimum) or (maximum is not None and v > maximum):
         raise InvalidInputError(f"{name} must be an integer{_bounds(minimum, maximum)}, got {v}")
@@ -34,10 +48,10 @@ def as_real(name: str, value: object, *, positive: bool = False, non_negative: b
     """``value`` as a finite float (``> 0`` with ``positive``, ``>= 0`` with ``non_negative``)."""
     what = "a finite number" + (" > 0" if positive else " >= 0" if non_negative else "")
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InvalidInputError(f"{name} must be {what}, got {value!r}")
+        raise InvalidInputError(f"{name} must be {what}, got {shown(value)}")
     x = float(value)
     if not math.isfinite(x) or (positive and x <= 0.0) or (non_negative and x < 0.0):
-        raise InvalidInputError(f"{name} must be {what}, got {value!r}")
+        raise InvalidInputError(f"{name} must be {what}, got {shown(value)}")
     return x
 
 
@@ -49,13 +63,13 @@ def as_optional_real(name: str, value: object, *, positive: bool = False) -> flo
         return as_real(name, value, positive=positive)
     except InvalidInputError:
         raise InvalidInputError(f"{name} must be a finite number{' > 0' if positive else ''} or None, "
-                                f"got {value!r}") from None
+                                f"got {shown(value)}") from None
 
 
 def as_choice(name: str, value: object, choices: Sequence[str]) -> str:
     """``value`` if it is one of ``choices`` (strings), else an error listing them."""
     if not isinstance(value, str) or value not in choices:
-        raise InvalidInputError(f"{name} must be one of {', '.join(choices)}, got {value!r}")
+        raise InvalidInputError(f"{name} must be one of {', '.join(choices)}, got {shown(value)}")
     return value
 
 
@@ -64,7 +78,7 @@ def as_sign(name: str, value: object, *, allow_none: bool = False) -> int | None
     if value is None and allow_none:
         return None
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or value not in (1, -1):
-        raise InvalidInputError(f"{name} must be +1 or -1{' or None' if allow_none else ''}, got {value!r}")
+        raise InvalidInputError(f"{name} must be +1 or -1{' or None' if allow_none else ''}, got {shown(value)}")
     return int(value)
 
 
@@ -72,7 +86,7 @@ def as_bool(name: str, value: object) -> bool:
     """``value`` if it is a bool (or numpy bool); 0/1 and strings are refused."""
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
-    raise InvalidInputError(f"{name} must be True or False, got {value!r}")
+    raise InvalidInputError(f"{name} must be True or False, got {shown(value)}")
 
 
 def _bounds(minimum: int | None, maximum: int | None) -> str:

@@ -11,7 +11,8 @@ values: finite numbers, unit axes). A ``--chains-csv`` row is the modified-DH ch
 of :data:`CHAIN_COLUMNS` (joint 1 on the base z axis, point (d4, 0, r4) in frame 3),
 counted by the vectorised :func:`kinematics.chains.analyse_mdh_columns`.
 
-The record of a chain: ``{"chain": ..., "numeric": ..., "orthogonal": ...}``, where
+The record of a chain: ``{"chain": ..., "numeric": ..., "orthogonal": ...}`` (cusp points
+[rho, z] by increasing z), where
 ``orthogonal`` is the analytic block of the seed's classification when the chain is
 in the seed's family (:func:`family_lengths`: alpha2 = -pi/2, alpha3 = pi/2, the
 point at height 0 in frame 3, to :data:`TOL_FAMILY`), else null.
@@ -40,8 +41,10 @@ CHAIN_COLUMNS = ("alpha2", "d2", "r2", "alpha3", "d3", "r3", "d4", "r4")
 _LENGTHS = [1, 2, 4, 5, 6, 7]
 #: A chain is in the seed's orthogonal family when its angles and offsets are within this (rad, relative length).
 TOL_FAMILY = 1e-12
+#: |cos alpha2|, |cos alpha3| above this: the row is not in the seed's family (family_lengths is not asked).
+_TOL_ORTHOGONAL_AXES = 1e-6
 #: Rows counted together by the vectorised path (streams in constant memory).
-CHUNK = 1024
+CHUNK = 4096
 
 _JOINT_KEYS = {"mdh": ("alpha", "d", "r", "theta_offset"), "dh": ("a", "alpha", "d", "theta_offset")}
 
@@ -166,7 +169,8 @@ def chain_record(given: dict, chain: MDHChain | DHChain | POEChain, unit: float 
     Raises DegenerateDesignError if the chain is not generic (axes 1 and 2 parallel or meeting).
     """
     a = analyse_chain(chain)
-    numeric = {"cuspidal": a.cuspidal, "cusps": len(a.cusps), "cusp_points": [[c.rho * unit, c.z * unit] for c in a.cusps],
+    points = sorted(([c.rho * unit, c.z * unit] for c in a.cusps), key=lambda rz: rz[1])
+    numeric = {"cuspidal": a.cuspidal, "cusps": len(a.cusps), "cusp_points": points,
                "nodes": None if a.nodes is None else len(a.nodes), "max_iks": a.max_iks, "aspects": a.aspects,
                "generic": a.generic}
     return {"chain": given, "numeric": numeric, "orthogonal": _orthogonal_blocks([family_lengths(chain, unit)])[0]}
@@ -191,14 +195,12 @@ def _chunk_records(chunk: list[Row]) -> Block:
             records.append({"error": counts.error[i]})
             family.append(None)
             continue
-        chain, unit, n = _column_chain(scaled[i]), float(units[i]), int(counts.cusps[i])
-        family.append(family_lengths(chain, unit))
-        points = [[c.rho * unit, c.z * unit] for c in analyse_chain(chain).cusps] if n else []
-        if len(points) != n:
-            records.append({"error": f"the batch count ({n} cusps) and the refined analysis ({len(points)}) "
-                                     "disagree: classify this chain with --chain"})
-            continue
-        numeric = {"cuspidal": bool(counts.cuspidal[i]), "cusps": n, "cusp_points": points,
+        # the family's consecutive axes are orthogonal (|cos alpha| does not change with the canonical form)
+        orthogonal = bool(np.all(np.abs(np.cos(scaled[i, [0, 3]])) <= _TOL_ORTHOGONAL_AXES))
+        family.append(family_lengths(_column_chain(scaled[i]), float(units[i])) if orthogonal else None)
+        unit = float(units[i])
+        numeric = {"cuspidal": bool(counts.cuspidal[i]), "cusps": int(counts.cusps[i]),
+                   "cusp_points": (counts.cusp_points[i] * unit).tolist(),
                    "nodes": None if counts.nodes[i] < 0 else int(counts.nodes[i]), "max_iks": int(counts.max_iks[i]),
                    "aspects": None if counts.aspects[i] <= 0 else int(counts.aspects[i]),
                    "generic": bool(counts.generic[i])}

@@ -35,7 +35,8 @@ import numpy as np
 from ..ik_roots import trig2
 from .forward import as_mdh, chain_forward
 from .aspects import count_aspects
-from .boundary import det_coefficients, det_value, ik_maps, kappa_gradient, shoulder_parameters
+from .boundary import shoulder_parameters
+from .cusps import at_crossing, refine_cusps
 from .inverse import require_generic_shoulder
 from .nodes import ChainNode, find_nodes, nodes_form_a_continuum
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
@@ -47,11 +48,8 @@ __all__ = ["ChainCusp", "ChainAnalysis", "analyse_chain", "TOL_MARGIN"]
 TOL_MARGIN = 1e-9
 #: A component whose image spans less than this times the length scale is a point.
 TOL_POINT_IMAGE = 1e-9
-_NEWTON_STEPS = 12
 #: |grad det(J)| below this times length scale^3: a crossing of singular components (not a cusp).
 _TOL_GRADIENT = 1e-6
-#: A sign change of kappa where |grad det(J)| is below this times its median along the component is a crossing.
-_TOL_CROSSING = 1e-2
 
 
 @dataclass(frozen=True)
@@ -111,21 +109,12 @@ def _margin(coef: np.ndarray, theta0: np.ndarray) -> np.ndarray:
     return 1.0 - alpha**2 / (beta**2 + gamma**2)
 
 
-def _refine_cusps(c, q2: np.ndarray, q3: np.ndarray):
-    """Newton's method on (det(J), kappa) = 0 with the exact Jacobian (kinematics.chains.boundary), over cusps."""
+def _cusps_of_seeds(c, q2: np.ndarray, q3: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Refined cusps (kinematics.chains.cusps) from seeds (q2, q3) (k,) of one chain: q2, q3, converged, crossing."""
     p, off = shoulder_parameters(c)
     p = p.take(np.zeros(q2.size, dtype=int))
-    D, M = det_coefficients(p), ik_maps(p)
-    t2, t3 = q2 + off[0], q3 + off[1]
-    for _ in range(_NEWTON_STEPS):
-        k, k2, k3 = kappa_gradient(p, M, t2, t3)
-        F = np.stack([det_value(D, t2, t3), k], axis=-1)
-        J = np.empty(t2.shape + (2, 2))
-        J[..., 0, 0], J[..., 0, 1] = det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1)
-        J[..., 1, 0], J[..., 1, 1] = k2, k3
-        step = np.clip(np.linalg.solve(J, F[..., None])[..., 0], -0.05, 0.05)
-        t2, t3 = t2 - step[..., 0], t3 - step[..., 1]
-    return t2 - off[0], t3 - off[1]
+    t2, t3, converged = refine_cusps(p, q2 + off[0], q3 + off[1])
+    return t2 - off[0], t3 - off[1], converged, at_crossing(p, t2, t3)
 
 
 def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysis:
@@ -173,9 +162,7 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
             w = k[idx] / (k[idx] - k[nxt])
             d2 = np.angle(np.exp(1j * (q2[nxt] - q2[idx])))
             d3 = np.angle(np.exp(1j * (q3[nxt] - q3[idx])))
-            c2, c3 = _refine_cusps(c, q2[idx] + w * d2, q3[idx] + w * d3)
-            grad_c = np.hypot(P(c2, c3, d2=1), P(c2, c3, d3=1))
-            crossing = grad_c <= _TOL_CROSSING * np.median(grad)
+            c2, c3, _, crossing = _cusps_of_seeds(c, q2[idx] + w * d2, q3[idx] + w * d3)
             smooth &= not bool(np.any(crossing))
             for a, b in zip(c2[~crossing], c3[~crossing]):
                 qc = np.array([0.0, a, b])

@@ -38,6 +38,7 @@ import numpy as np
 from ..errors import DegenerateDesignError, InvalidDesignError
 from ..validation import as_integer
 from .analysis import TOL_POINT_IMAGE
+from .cusps import at_crossing, cusp_images, refine_cusps
 from .aspects import count_aspects
 from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_coefficients_of, ik_maps,
                        margin_numerator, rz, shoulder_parameters, trig_series)
@@ -45,6 +46,8 @@ from .description import MDHChain
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
 from .nodes import nodes_form_a_continuum
+from .sampled import (TOL_HIDDEN, aspects_of_loops, branch_angles, confirmed_lines, dips, near_line_grid,
+                      parabola_extremum, turning_points, wrap)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
@@ -55,21 +58,16 @@ TOL_MARGIN = 1e-9
 TOL_LINE = 0.2
 #: |sin alpha2| and |d2| / length scale below which the elimination of theta2 fails (as chain_inverse).
 TOL_SHOULDER = 1e-9
-_BISECTION_STEPS = 40
 #: Extra samples on each branch between a turning point and its neighbouring sample.
 TURN_SAMPLES = 6
 #: Chains where a thin loop may hide between samples are counted again with this many samples.
 FINE_SAMPLES = 2048
-#: A local extremum of N^2 - c^2 whose parabola crosses zero or comes within this fraction of the sample
-#: may hide a thin loop or a pinch between samples.
-TOL_HIDDEN = 0.5
-_GOLDEN_STEPS = 50
-#: Distance (rad) from a line at which the sign of N^2 - c^2 tells whether the branches cross the line.
-_LINE_OFFSET = 1e-5
-#: ... and |(a, b, c)| drops below this times its max between them (a zero, up to rounding).
-TOL_LINE_ZERO = 1e-7
 #: A crossing of singular components where |grad det(J)| < this times length scale^3 (as analyse_chain).
 TOL_GRADIENT = 1e-6
+#: A refined cusp where |grad det(J)| < this times L^3 is tested for a crossing (kinematics.chains.cusps).
+TOL_NEAR_CROSSING = 1e-2
+#: Two refined cusps of one chain closer than this (rad, each angle) are one cusp found twice.
+TOL_SAME_CUSP = 1e-7
 
 
 @dataclass(frozen=True)
@@ -79,8 +77,12 @@ class ChainCounts:
     cusps : cusp points (triple IK roots); nodes : crossings of the boundary images, -1 where two pieces of
     the image coincide (a continuum of nodes, kinematics.chains.nodes.nodes_form_a_continuum);
     max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects), 0 where the singular set
-    could not be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0 (numeric verdict); generic : no singular line
-    and no crossing of singular components was seen; error : per row None or a one-line reason
+    could not be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0
+    (numeric verdict); generic : no singular line and no crossing of singular components was seen; error : per
+    row None or a one-line reason (also when the sampled singular set could not be resolved: a cusp seed that
+    did not converge, two seeds on one cusp, or an odd number of sign changes of kappa or of the margin on the
+    closed loops of a generic chain, with FINE_SAMPLES); cusp_points : per row an array (cusps, 2) of the cusps'
+    (rho, z) in the chain unit, by increasing z (Newton-refined, kinematics.chains.cusps)
     """
 
     cusps: np.ndarray
@@ -90,6 +92,11 @@ class ChainCounts:
     cuspidal: np.ndarray
     generic: np.ndarray
     error: tuple
+    cusp_points: tuple = ()
+
+
+#: The error of a row whose sampled singular set could not be resolved (ChainCounts docstring).
+UNRESOLVED = "the singular set of this chain could not be resolved by sampling (near-degenerate chain)"
 
 
 def analyse_chains(chains, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
@@ -106,12 +113,12 @@ def analyse_chains(chains, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
             errors.append(str(exc).splitlines()[0])
     ok = [f for f in fields if f is not None]
     idx = np.array([i for i, f in enumerate(fields) if f is not None], dtype=int)
-    out = _empty(len(fields), errors)
-    if ok:
-        p = ShoulderParameters(*(np.concatenate([getattr(f, n) for f in ok]) for n in
-                                 ("alpha2", "d2", "r2", "alpha3", "d3", "px", "py", "pz")))
-        _fill(out, idx, _counts(p, as_integer("samples", samples, minimum=32)))
-    return out
+    S = as_integer("samples", samples, minimum=32)
+    if not ok:
+        return _counts_of(len(fields), errors, idx, None)
+    p = ShoulderParameters(*(np.concatenate([getattr(f, n) for f in ok]) for n in
+                             ("alpha2", "d2", "r2", "alpha3", "d3", "px", "py", "pz")))
+    return _counts_of(len(fields), errors, idx, _counts(p, S))
 
 
 def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
@@ -138,32 +145,30 @@ def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = D
         errors[i] = "axes 1 and 2 meet (d2 = 0): non-generic chain"
     good = np.array([e is None for e in errors], dtype=bool)
     idx = np.flatnonzero(good)
-    out = _empty(n, errors)
-    if idx.size:
-        p = ShoulderParameters(a2[idx], dd2[idx], rr2[idx], a3[idx], dd3[idx], dd4[idx], np.zeros(idx.size),
-                               rr3[idx] + rr4[idx])
-        _fill(out, idx, _counts(p, as_integer("samples", samples, minimum=32)))
-    return out
+    S = as_integer("samples", samples, minimum=32)
+    if not idx.size:
+        return _counts_of(n, errors, idx, None)
+    p = ShoulderParameters(a2[idx], dd2[idx], rr2[idx], a3[idx], dd3[idx], dd4[idx], np.zeros(idx.size),
+                           rr3[idx] + rr4[idx])
+    return _counts_of(n, errors, idx, _counts(p, S))
 
 
-def _empty(n: int, errors: list) -> ChainCounts:
+def _counts_of(n: int, errors: list, idx: np.ndarray, counts: dict | None) -> ChainCounts:
+    """ChainCounts of n rows: ``counts`` (_counts) of the rows ``idx``, zeros and ``errors`` elsewhere."""
     z = np.zeros(n, dtype=int)
-    return ChainCounts(cusps=z.copy(), nodes=z.copy(), max_iks=z.copy(), aspects=z.copy(), cuspidal=np.zeros(n, dtype=bool),
-                       generic=np.zeros(n, dtype=bool), error=tuple(errors))
-
-
-def _fill(out: ChainCounts, idx: np.ndarray, counts: dict) -> None:
-    for name in ("cusps", "nodes", "max_iks", "aspects", "generic"):
-        getattr(out, name)[idx] = counts[name]
-    out.cuspidal[idx] = counts["cusps"] > 0
-
-
-def _branch_angles(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """theta2 on branches + and - of unit vectors (a, b, c) (..., 3)."""
-    phi = np.arctan2(nu[..., 1], nu[..., 0])
-    N = np.hypot(nu[..., 0], nu[..., 1])
-    beta = np.arccos(np.clip(-nu[..., 2] / np.where(N == 0, 1.0, N), -1.0, 1.0))
-    return phi + beta, phi - beta
+    out = {name: z.copy() for name in ("cusps", "nodes", "max_iks", "aspects")}
+    out["generic"] = np.zeros(n, dtype=bool)
+    points = [np.zeros((0, 2)) for _ in range(n)]
+    errors = list(errors)
+    if counts is not None:
+        for i, bad in zip(idx, counts["unresolved"]):
+            errors[i] = UNRESOLVED if bad else errors[i]
+        good = ~counts["unresolved"]
+        for name in out:
+            out[name][idx[good]] = counts[name][good]
+        for i, pts, bad in zip(idx, counts["points"], counts["unresolved"]):
+            points[i] = points[i] if bad else pts
+    return ChainCounts(**out, cuspidal=out["cusps"] > 0, error=tuple(errors), cusp_points=tuple(points))
 
 
 def _kappa_margin(p, M, theta2, theta3):
@@ -177,109 +182,88 @@ def _kappa_margin(p, M, theta2, theta3):
     return k, m, m / np.where(scale == 0, 1.0, scale)
 
 
-def _turning_points(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """theta3 of the sign change of N^2 - c^2 in [lo, hi] for chains ``rows`` (bisection)."""
-    def excess(t):
-        a, b, c = (trig_series(D[rows, i], t) for i in range(3))
-        return a * a + b * b - c * c
-    neg_lo = np.signbit(excess(lo))
-    for _ in range(_BISECTION_STEPS):
-        mid = 0.5 * (lo + hi)
-        same = np.signbit(excess(mid)) == neg_lo
-        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
-    return 0.5 * (lo + hi)
-
-
-def _confirmed_lines(D: np.ndarray, cand: tuple, t3: np.ndarray,
-                     vmax: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Which candidate segments (rows, cols) hold a zero of |(a, b, c)| (golden sections on |(a, b, c)|^2),
-    whether the other singular branches cross that line (N^2 > c^2 next to it: a line node), and its theta3."""
-    rows, cols = cand
-    if rows.size == 0:
-        return np.zeros(0, dtype=bool), np.zeros(0, dtype=bool), np.zeros(0)
-    h = t3[0, 1] - t3[0, 0]
-    lo, hi = t3[rows, cols] - h, t3[rows, cols] + 2 * h
-
-    def size(t):
-        return sum(trig_series(D[rows, i], t) ** 2 for i in range(3))
-    g = (np.sqrt(5.0) - 1.0) / 2.0
-    for _ in range(_GOLDEN_STEPS):
-        x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
-        left = size(x1) < size(x2)
-        hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
-    t = 0.5 * (lo + hi)
-
-    def excess(t):
-        a, b, c = (trig_series(D[rows, i], t) for i in range(3))
-        return a * a + b * b - c * c
-    # (a, b, c) = (t - t_line) (a', b', c'): the sign of the excess beside the line is that of (a', b', c')'s
-    crossed = (excess(t + _LINE_OFFSET) > 0) | (excess(t - _LINE_OFFSET) > 0)
-    return np.sqrt(size(t)) <= TOL_LINE_ZERO * vmax[rows], crossed, t
-
-
-def _dips(values: np.ndarray, nxt: np.ndarray, inner: np.ndarray, parity: np.ndarray) -> np.ndarray:
-    """Chains (n,) with a local minimum of |values| (n, S, 2) on a branch whose parabola through three
-    samples (all inside a loop, ``inner`` (n, S)) reaches zero or comes within TOL_HIDDEN of the sample.
-    ``nxt``: the next sample along each branch (the seam swaps the branches where ``parity`` is odd)."""
-    prev = np.roll(values, 1, axis=1)
-    prev[:, 0] = np.where(parity[:, None], prev[:, 0], prev[:, 0, ::-1])
-    s = np.where(np.signbit(values), -1.0, 1.0)
-    y0, y1, y2 = s * prev, s * values, s * nxt
-    dip = inner[..., None] & (y1 <= y0) & (y1 <= y2) & (y0 > 0) & (y2 > 0)
-    curv = y0 - 2 * y1 + y2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        pred = np.where(curv > 0, y1 - (y2 - y0) ** 2 / (8 * curv), -np.inf)
-    return np.any(dip & (pred < TOL_HIDDEN * y1), axis=(1, 2))
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
-def _aspects_of_loops(pos, plus, minus, turning) -> np.ndarray:
-    """Aspects (n,) of chains whose singular set is disjoint smooth loops (kinematics.chains.aspects:
-    F = 1 + #inessential + max(#essential - 1, 0)). A loop between two turning points has winding
-    (Delta theta2 on branch + minus Delta theta2 on branch -) / 2 pi in theta2 and 0 in theta3; without
-    turning points the two branches are two loops that wind once in theta3 (both essential)."""
-    n, S = pos.shape
-    essential = np.where(np.all(pos, axis=1), 2, 0)
-    inessential = np.zeros(n, dtype=int)
-    if turning is not None:
-        rows, cols, at_end, disp = turning
-        nxt = np.roll(pos, -1, axis=1)
-        C = [np.concatenate([np.zeros((n, 1)), np.cumsum(_wrap(np.roll(b, -1, axis=1) - b) * (pos & nxt), axis=1)],
-                            axis=1) for b in (plus, minus)]
-        order = np.lexsort((cols, rows))
-        rows, cols, at_end = rows[order], cols[order], at_end[order]
-        disp = [d[order] for d in disp]
-        first = np.searchsorted(rows, rows)  # the first turning segment of each row
-        last = np.searchsorted(rows, rows, side="right") - 1
-        partner = np.where(np.arange(rows.size) < last, np.arange(rows.size) + 1, first)
-        starts = np.flatnonzero(~at_end)  # D <= 0 before, > 0 after: a loop begins; its end follows cyclically
-        e = partner[starts]
-        s1, ce = cols[starts] + 1, cols[e]
-        winding = np.zeros(starts.size)
-        for b in range(2):
-            inside = np.where(s1 <= ce, C[b][rows[starts], ce] - C[b][rows[starts], s1],
-                              C[b][rows[starts], S] - C[b][rows[starts], s1] + C[b][rows[starts], ce])
-            delta = -disp[b][starts] + inside + disp[b][e]
-            winding += delta if b == 0 else -delta
-        ess = np.round(winding / (2 * np.pi)) != 0
-        np.add.at(essential, rows[starts], ess.astype(int))
-        np.add.at(inessential, rows[starts], (~ess).astype(int))
-    # an odd number of essential loops means a loop hidden between samples (kinematics.chains.aspects): -1;
-    # (the singular set is never empty: no loop at all is a loop hidden between samples too)
-    resolved = (essential % 2 == 0) & (essential + inessential > 0)
-    return np.where(resolved, 1 + inessential + np.maximum(essential - 1, 0), -1)
-
-
 def _counts(p: ShoulderParameters, S: int) -> dict:
-    """Counts of the chains ``p`` from S samples in theta3 (module docstring)."""
-    n = p.n
+    """Counts of the chains ``p`` from S uniform samples in theta3, with clusters of samples at near-lines
+    (kinematics.chains.sampled.near_line_grid) for the chains that need them (module docstring)."""
+    D = det_coefficients(p)
+    grid, need, crowded = near_line_grid(D, S)
     # half a step off -pi + 2 pi k / S: the lines theta3 = 0 and pi of chains with parallel axes 2 and 3 (point
     # (d4, 0, r4)) fall between samples, never on one (where (a, b, c) is rounding noise)
-    t3 = np.broadcast_to(-np.pi + 2 * np.pi * (np.arange(S) + 0.5) / S, (n, S))
-    D = det_coefficients(p)
+    uniform = -np.pi + 2 * np.pi * (np.arange(S) + 0.5) / S
+    out: dict = {}
+    for rows in (np.flatnonzero(~need), np.flatnonzero(need)):
+        if rows.size:
+            t3 = grid[rows] if need[rows[0]] else np.broadcast_to(uniform, (rows.size, S))
+            _merge(out, rows, _counts_on(p.take(rows), D[rows], t3, crowded[rows], S), p.n)
+    return out
+
+
+def _merge(out: dict, rows: np.ndarray, part: dict, n: int) -> None:
+    """Put the counts ``part`` of the chains ``rows`` into ``out`` (n chains; arrays, and lists of cusp points)."""
+    for k, v in part.items():
+        if k not in out:
+            out[k] = np.zeros(n, dtype=v.dtype) if isinstance(v, np.ndarray) else [np.zeros((0, 2))] * n
+        if isinstance(v, np.ndarray):
+            out[k][rows] = v
+        else:
+            for i, x in zip(rows, v):
+                out[k][i] = x
+
+
+def _seeds_between(rows, t2a, t2b, t3a, t3b, ka, kb):
+    """Seeds (rows, theta2, theta3) of cusps: kappa interpolated linearly between samples a and b."""
+    w = ka / (ka - kb)
+    return rows, t2a + w * wrap(t2b - t2a), t3a + w * (t3b - t3a)
+
+
+def _cusps(p: ShoulderParameters, seeds: list, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, list]:
+    """Refined cusps of the seeds (kinematics.chains.cusps): per chain the count, a crossing seen, unresolved
+    (a seed that did not converge, or two seeds on one cusp), and the cusp points (k, 2) (rho, z) by z."""
+    rows = np.concatenate([s[0] for s in seeds]).astype(int)
+    points: list = [np.zeros((0, 2)) for _ in range(n)]
+    if rows.size == 0:
+        z = np.zeros(n, dtype=int)
+        return z, z.astype(bool), z.astype(bool), points
+    pr = p.take(rows)
+    t2, t3, converged = refine_cusps(pr, np.concatenate([s[1] for s in seeds]), np.concatenate([s[2] for s in seeds]))
+    # a crossing has grad det(J) = 0: only seeds where it is small are tested
+    D = det_coefficients(pr)
+    grad = np.hypot(det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1))
+    L3 = (np.abs(pr.d2) + np.abs(pr.r2) + np.abs(pr.d3) + np.sqrt(pr.px**2 + pr.py**2 + pr.pz**2)) ** 3
+    cross = np.zeros(rows.size, dtype=bool)
+    test = np.flatnonzero(grad < TOL_NEAR_CROSSING * L3)
+    cross[test] = at_crossing(pr.take(test), t2[test], t3[test])
+    rho, z = cusp_images(pr, t2, t3)
+    keep = ~cross
+    count = np.bincount(rows[keep], minlength=n)
+    unresolved = np.bincount(rows[keep & ~converged], minlength=n) > 0
+    order = np.lexsort((z, rows))
+    rows, t2, t3, rho, z, keep = rows[order], t2[order], t3[order], rho[order], z[order], keep[order]
+    for d in range(1, int(np.bincount(rows).max())):  # each pair of seeds of one chain (rows sorted)
+        a, b = np.arange(rows.size - d), np.arange(d, rows.size)
+        same = (rows[a] == rows[b]) & keep[a] & keep[b] & (np.abs(wrap(t2[a] - t2[b])) < TOL_SAME_CUSP) & (
+            np.abs(wrap(t3[a] - t3[b])) < TOL_SAME_CUSP)
+        unresolved[rows[a[same]]] = True
+    pts = np.stack([rho, z], axis=-1)[keep]
+    for r, block in zip(*_split_by(rows[keep], pts)):
+        points[r] = block
+    return count, np.bincount(rows[~keep], minlength=n) > 0, unresolved, points
+
+
+def _split_by(rows: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, list]:
+    """(distinct rows, the blocks of ``values`` of each) for ``rows`` sorted."""
+    if rows.size == 0:
+        return rows, []
+    starts = np.flatnonzero(np.r_[True, rows[1:] != rows[:-1]])
+    return rows[starts], np.split(values, starts[1:])
+
+
+def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np.ndarray, S0: int) -> dict:
+    """Counts of the chains ``p`` (det(J) coefficients D) sampled at t3 (n, S) sorted in [-pi, pi), a grid
+    refined from S0 uniform samples; ``crowded`` rows are counted again with FINE_SAMPLES."""
+    n, S = t3.shape
+    h = np.roll(t3, -1, axis=1) - t3  # the step from each sample to the next (cyclic)
+    h[:, -1] += 2 * np.pi
     M = ik_maps(p)
     v = np.stack(det_terms(p, t3), axis=-1)
     norm = np.linalg.norm(v, axis=-1)
@@ -290,7 +274,10 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     small = norm <= TOL_LINE * norm.max(axis=1, keepdims=True)
     line_seg = np.roll(raw_flip, -1, axis=1) & (small | np.roll(small, -1, axis=1))
     line_rows = np.nonzero(line_seg)[0]
-    is_line, crossed, line_t3 = _confirmed_lines(D, np.nonzero(line_seg), t3, norm.max(axis=1))
+    lr_, lc_ = np.nonzero(line_seg)
+    is_line, crossed, line_t3 = confirmed_lines(D, lr_, t3[lr_, lc_] - np.roll(h, 1, axis=1)[lr_, lc_],
+                                                t3[lr_, lc_] + h[lr_, lc_] + np.roll(h, -1, axis=1)[lr_, lc_],
+                                                norm.max(axis=1))
     line_crossed = np.zeros_like(line_seg)
     line_crossed[line_seg] = is_line & crossed
     line_seg[line_seg] = is_line
@@ -301,7 +288,7 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     parity = np.sum(line_seg, axis=1) % 2 == 0  # even: each branch closes on itself across the seam
     excess = v[..., 0] ** 2 + v[..., 1] ** 2 - v[..., 2] ** 2
     pos = excess > 0
-    plus, minus = _branch_angles(nu)
+    plus, minus = branch_angles(nu)
     k = np.empty((n, S, 2))
     m, mr = np.empty_like(k), np.empty_like(k)
     for b, t2 in enumerate((plus, minus)):
@@ -313,14 +300,18 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     m_next = np.where(swap[..., None], m_next[..., ::-1], m_next)
     pos_next = np.roll(pos, -1, axis=1)
     both = pos & pos_next
-    ck = np.sum(both[..., None] & (np.signbit(k) != np.signbit(k_next)) & ~line_seg[..., None], axis=(1, 2))
+    br = np.stack([plus, minus], axis=-1)
+    sr, sj, sb = np.nonzero(both[..., None] & (np.signbit(k) != np.signbit(k_next)) & ~line_seg[..., None])
+    sj1, sb1 = (sj + 1) % S, np.where(swap[sr, sj], 1 - sb, sb)
+    seeds = [_seeds_between(sr, br[sr, sj, sb], br[sr, sj1, sb1], t3[sr, sj], t3[sr, sj] + h[sr, sj], k[sr, sj, sb],
+                            k_next[sr, sj, sb])]
     cm = np.sum(both[..., None] & (np.signbit(m) != np.signbit(m_next)), axis=(1, 2))
     # across each turning point: from the side sample along both branches, through TURN_SAMPLES extra
     # samples uniform in sqrt(distance) (theta2 - phi ~ sqrt(theta3 - turning point)), to the turning point
     rows, cols = np.nonzero(pos != pos_next)
     if rows.size:
-        step = 2 * np.pi / S
-        t = _turning_points(D, rows, t3[rows, cols], t3[rows, cols] + step)
+        step = h[rows, cols]
+        t = turning_points(D, rows, t3[rows, cols], t3[rows, cols] + step)
         side = np.where(pos[rows, cols], cols, (cols + 1) % S)
         u = (np.arange(TURN_SAMPLES, 0, -1) / (TURN_SAMPLES + 1)) ** 2  # from the side towards the turning point
         t_side = t3[rows, cols] + np.where(pos[rows, cols], 0.0, step)
@@ -331,17 +322,21 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
         pr = p.take(rows)
         seq_k, seq_m = [k[rows, side]], [m[rows, side]]
         turn_disp = []  # per branch: theta2 displacement from the side sample to the turning point
-        for b, t2 in enumerate(_branch_angles(at)):
+        tp = np.concatenate([t_side[:, None], tt], axis=1)
+        for b, t2 in enumerate(branch_angles(at)):
             path = np.concatenate([(plus, minus)[b][rows, side][:, None], t2], axis=1)
-            turn_disp.append(np.sum(_wrap(np.diff(path, axis=1)), axis=1))
+            turn_disp.append(np.sum(wrap(np.diff(path, axis=1)), axis=1))
             kt, mt, _ = _kappa_margin(pr, M[rows], t2, tt)
-            seq_k.append(kt)
             seq_m.append(mt)
-        # per branch b: side value, the extra samples, the turning point (shared by both branches)
-        for seq, acc in ((seq_k, ck), (seq_m, cm)):
-            for b in range(2):
-                path = np.concatenate([seq[0][:, b:b + 1], seq[1 + b]], axis=1)
-                np.add.at(acc, rows, np.sum(np.signbit(path[:, 1:]) != np.signbit(path[:, :-1]), axis=1))
+            # per branch b: side value, the extra samples, the turning point (shared by both branches)
+            kp = np.concatenate([seq_k[0][:, b:b + 1], kt], axis=1)
+            ri, ji = np.nonzero(np.signbit(kp[:, 1:]) != np.signbit(kp[:, :-1]))
+            seeds.append(_seeds_between(rows[ri], path[ri, ji], path[ri, ji + 1], tp[ri, ji], tp[ri, ji + 1], kp[ri, ji],
+                                        kp[ri, ji + 1]))
+        for b in range(2):
+            path = np.concatenate([seq_m[0][:, b:b + 1], seq_m[1 + b]], axis=1)
+            np.add.at(cm, rows, np.sum(np.signbit(path[:, 1:]) != np.signbit(path[:, :-1]), axis=1))
+    ck, crossing, unresolved, points = _cusps(p, seeds, n)
     valid = pos[..., None] & np.ones((1, 1, 2), dtype=bool)
     four = np.any(valid & (mr > TOL_MARGIN), axis=(1, 2)) | (ck > 0)
     L3 = (np.abs(p.d2) + np.abs(p.r2) + np.abs(p.d3) + np.sqrt(p.px**2 + p.py**2 + p.pz**2)) ** 3
@@ -356,34 +351,42 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
         L = L3[lr] ** (1 / 3)
         curve = (np.ptp(Z, axis=1) > TOL_POINT_IMAGE * L) | (np.ptp(R, axis=1) > TOL_POINT_IMAGE * L**2)
         np.logical_or.at(four, lr, curve & np.any(line_mr > TOL_MARGIN, axis=1))
-    grad = np.stack([np.hypot(det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1)) for t2 in (plus, minus)], -1)
-    crossing = np.any(valid & (grad < TOL_GRADIENT * L3[:, None, None]), axis=(1, 2))
+    dv = [trig_series(D[:, i][:, None, :], t3, 1) for i in range(3)]  # (a, b, c)' in theta3
+    grad = np.stack([np.hypot(b * np.cos(t2) - a * np.sin(t2), dv[0] * np.cos(t2) + dv[1] * np.sin(t2) + dv[2])
+                     for t2 in (plus, minus) for a, b in [(v[..., 0], v[..., 1])]], -1)
+    crossing |= np.any(valid & (grad < TOL_GRADIENT * L3[:, None, None]), axis=(1, 2))
     generic = ~np.any(line_seg, axis=1) & ~crossing
     # near a line that is not one, (a, b, c) turns fast and a thin loop may hide between samples
     suspect = np.any(np.roll(raw_flip, -1, axis=1) & ~line_seg, axis=1)
     hidden = np.roll(excess, 1, axis=1), np.roll(excess, -1, axis=1)
     # ... and where the two branches nearly meet (a near-crossing) or a loop thinner than a step may hide
     peak = ((excess >= hidden[0]) & (excess >= hidden[1]) & ~pos) | ((excess <= hidden[0]) & (excess <= hidden[1]) & pos)
-    curv = hidden[0] - 2 * excess + hidden[1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        pred = excess - (hidden[1] - hidden[0]) ** 2 / (8 * curv)  # extremum of the parabola through 3 samples
     near_line = line_seg | np.roll(line_seg, 1, axis=1)  # a line squares a factor of N^2 - c^2: a zero extremum
-    suspect |= np.any(peak & ~near_line & ((np.signbit(pred) != np.signbit(excess)) | (np.abs(pred) < TOL_HIDDEN * np.abs(excess))),
-                      axis=1)
+    pr_, pc_ = np.nonzero(peak & ~near_line)
+    y = excess[pr_, pc_]
+    pred = parabola_extremum(hidden[0][pr_, pc_], y, hidden[1][pr_, pc_], np.roll(h, 1, axis=1)[pr_, pc_],
+                             h[pr_, pc_])  # the extremum of the parabola through 3 samples
+    with np.errstate(invalid="ignore"):
+        hides = (np.signbit(pred) != np.signbit(y)) | (np.abs(pred) < TOL_HIDDEN * np.abs(y))
+    suspect[pr_[hides]] = True
     # a line crossed by both branches: its image point is passed twice, one node (kinematics.chains.nodes)
     line_nodes = np.sum(line_crossed, axis=1)
     # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
     inner = pos & pos_next & np.roll(pos, 1, axis=1)
-    suspect |= _dips(k, k_next, inner, parity) | _dips(m, m_next, inner, parity)
+    suspect |= dips(k, k_next, inner, parity, h) | dips(m, m_next, inner, parity, h)
     continuum = np.any(nodes_form_a_continuum(np.moveaxis(mr, 2, 1), np.moveaxis(valid, 2, 1)), axis=1)
     generic &= ~continuum
+    # on smooth closed loops kappa and the margin change sign an even number of times: an odd count, a cusp seed
+    # that did not converge, or two seeds on one cusp, is a zero missed or doubled between samples
+    unresolved |= generic & ((ck % 2 == 1) | (cm % 2 == 1))
+    suspect |= unresolved | crowded
     out = {"cusps": ck, "nodes": np.where(continuum, -1, cm // 2 + line_nodes), "max_iks": np.where(four, 4, 2),
-           "generic": generic,
-           "aspects": np.zeros(n, dtype=int)}
+           "generic": generic, "aspects": np.zeros(n, dtype=int), "unresolved": unresolved & (S0 >= FINE_SAMPLES),
+           "points": points}
     simple = generic & parity
     turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
-    out["aspects"] = np.where(simple, _aspects_of_loops(pos, plus, minus, turning), -1)
-    refine = suspect & (S < FINE_SAMPLES)  # counted again below with FINE_SAMPLES
+    out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning), -1)
+    refine = suspect & (S0 < FINE_SAMPLES)  # counted again below with FINE_SAMPLES
     # singular lines or crossings (the arrangement with its vertices), or a loop hidden between samples
     for i in np.flatnonzero((out["aspects"] < 0) & ~refine):
         try:
@@ -394,7 +397,5 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
             out["aspects"][i] = 0
     rows = np.flatnonzero(refine)
     if rows.size:
-        fine = _counts(p.take(rows), FINE_SAMPLES)
-        for name in out:
-            out[name][rows] = fine[name]
+        _merge(out, rows, _counts(p.take(rows), FINE_SAMPLES), n)
     return out

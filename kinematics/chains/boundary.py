@@ -133,10 +133,15 @@ def det_coefficients(p: ShoulderParameters) -> np.ndarray:
 def trig_series(coef: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
     """d^order/dt^order of coef[..., 0] + sum_k coef[..., 2k-1] cos kt + coef[..., 2k] sin kt; coef broadcast with t."""
     out = coef[..., 0] * (order == 0)
+    c1, s1 = np.cos(t), np.sin(t)
+    ck, sk = c1, s1
+    # the order-th derivative of cos(kt) is k^order cos(kt + order pi / 2); cos(kt), sin(kt) by the angle sum
+    co, so = ((1, 0), (0, 1), (-1, 0), (0, -1))[order % 4]
     for k in range(1, (coef.shape[-1] - 1) // 2 + 1):
-        # the order-th derivative of cos(kt) is k^order cos(kt + order pi / 2)
-        phase = k * t + order * np.pi / 2
-        out = out + k**order * (coef[..., 2 * k - 1] * np.cos(phase) + coef[..., 2 * k] * np.sin(phase))
+        if k > 1:
+            ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
+        cos_phase, sin_phase = (ck * co - sk * so, sk * co + ck * so) if order else (ck, sk)
+        out = out + k**order * (coef[..., 2 * k - 1] * cos_phase + coef[..., 2 * k] * sin_phase)
     return out
 
 

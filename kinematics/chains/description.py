@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InvalidDesignError
+from ..validation import shown
 
 __all__ = ["MDHChain", "DHChain", "POEChain", "Chain", "TOL_RIGID"]
 
@@ -44,7 +45,7 @@ def _vector(name: str, value: object, shape: tuple[int, ...]) -> np.ndarray:
     try:
         a = np.array(value, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidDesignError(f"{name} must be an array of numbers of shape {shape}, got {value!r}") from None
+        raise InvalidDesignError(f"{name} must be an array of numbers of shape {shape}, got {shown(value)}") from None
     if a.shape != shape:
         raise InvalidDesignError(f"{name} must have shape {shape}, got shape {a.shape}")
     if not np.all(np.isfinite(a)):

@@ -60,9 +60,9 @@ class ChainIKSolutions:
 def require_generic_shoulder(c: MDHChain) -> None:
     """DegenerateDesignError unless axes 1 and 2 are neither parallel nor meeting (the elimination's condition)."""
     if abs(np.sin(c.alpha[1])) <= TOL_SHOULDER:
-        raise DegenerateDesignError(f"axes 1 and 2 are parallel (alpha2 = {c.alpha[1]!r}): non-generic chain")
+        raise DegenerateDesignError(f"axes 1 and 2 are parallel (alpha2 = {float(c.alpha[1])!r}): non-generic chain")
     if abs(c.d[1]) <= TOL_SHOULDER * c.length_scale:
-        raise DegenerateDesignError(f"axes 1 and 2 meet (d2 = {c.d[1]!r}): non-generic chain")
+        raise DegenerateDesignError(f"axes 1 and 2 meet (d2 = {float(c.d[1])!r}): non-generic chain")
 
 
 def _newton(coef, t, order):

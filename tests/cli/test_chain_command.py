@@ -184,6 +184,7 @@ def test_a_malformed_or_non_generic_document_is_one_line_and_exit_2(tmp_path, na
     status, out, err = _run(["classify", "--chain", str(path), "--json"])
     assert status == 2 and out == []
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert "np." not in err  # numbers as plain numbers, not numpy reprs such as np.float64(0.0)
 
 
 def test_the_good_poe_document_is_accepted(tmp_path):

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from kinematics import DegenerateDesignError, inverse_kinematics
+from kinematics.errors import InvalidDesignError
 from kinematics.chains import (MDHChain, chain_forward, chain_from_design, chain_inverse, chain_jacobian,
                                det_polynomial, to_dh, to_poe)
 
@@ -114,5 +115,13 @@ def test_non_generic_shoulders_are_refused():
     parallel = MDHChain(alpha=[0.0, 0.0, 1.0], d=[0.0, 1.0, 1.0], r=[0.0, 0.3, 0.0], point=[1.0, 0.0, 0.0])
     meeting = MDHChain(alpha=[0.0, -np.pi / 2, 0.0], d=[0.0, 0.0, 1.0], r=[0.0, 0.3, 0.0], point=[1.0, 0.0, 0.0])
     for chain in (parallel, meeting):
-        with pytest.raises(DegenerateDesignError):
+        with pytest.raises(DegenerateDesignError) as exc:
             chain_inverse(chain, [[1.0, 0.2, 0.1]])
+        assert "np." not in str(exc.value)  # numbers as plain numbers, not numpy reprs such as np.float64(0.0)
+
+
+def test_a_bad_parameter_is_reported_without_numpy_reprs():
+    with pytest.raises(InvalidDesignError) as exc:
+        MDHChain(alpha=[np.float64(0.5), "x", np.float64(1.0)], d=[0.0, 1.0, 1.0], r=[0.0, 0.0, 0.0],
+                 point=[1.0, 0.0, 0.0])
+    assert "np." not in str(exc.value)

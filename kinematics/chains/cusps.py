@@ -1,0 +1,102 @@
+"""Cusp points of many chains at once: Newton's method on (det(J), kappa) = 0, and the crossing test.
+
+A cusp is a point of the singular set det(J)(theta2, theta3) = 0 where kappa = f''(theta3; R, Z)
+(kinematics.chains.boundary) vanishes: a triple root of the IK polynomial. Seeds (interpolated
+sign changes of kappa along the sampled singular set, one per cusp) are refined together,
+whatever chain each belongs to, by Newton's method on the 2 x 2 system
+
+    det(J)(theta2, theta3) = 0,   kappa(theta2, theta3) = 0
+
+with the exact Jacobian (kinematics.chains.boundary). Shapes: every function takes
+:class:`ShoulderParameters` with one row per seed (``p.take(rows)``) and angles (k,).
+
+A zero of kappa where the singular set is not a smooth curve is not a cusp: at a crossing of
+two singular components (grad det(J) = 0 on det(J) = 0, e.g. a shoulder curve crossing an
+elbow line of a chain with parallel axes 2 and 3) the IK root is quadruple. A crossing is a
+critical point of det(J) with the value 0, so :func:`at_crossing` runs Newton's method on
+grad det(J) = 0 from the refined point and asks whether it reaches, nearby, a critical point
+where |det(J)| <= TOL_CROSSING_DET * L^3. A near-crossing of a generic chain (the singular
+set pinched but smooth, |grad det(J)| small and nonzero) keeps its cusps: they are sign
+changes of kappa on a smooth closed curve, which come in even numbers per loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .boundary import (ShoulderParameters, det_coefficients, det_value, frame2, ik_coefficients_of, ik_maps,
+                       kappa_gradient, rz)
+
+__all__ = ["refine_cusps", "at_crossing", "cusp_images", "TOL_CUSP", "TOL_CROSSING_DET", "CROSSING_RADIUS"]
+
+_NEWTON_STEPS = 12
+#: A refined cusp is kept when |det(J)| / L^3 and |kappa| / |f|_1 are below this.
+TOL_CUSP = 1e-9
+#: A critical point of det(J) with |det(J)| <= this times L^3 is a crossing of singular components.
+TOL_CROSSING_DET = 1e-10
+#: ... when it lies within this distance (rad, each angle) of the refined cusp.
+CROSSING_RADIUS = 0.02
+_CRITICAL_STEPS = 20
+
+
+def _length_cubed(p: ShoulderParameters) -> np.ndarray:
+    return (np.abs(p.d2) + np.abs(p.r2) + np.abs(p.d3) + np.sqrt(p.px**2 + p.py**2 + p.pz**2)) ** 3
+
+
+def refine_cusps(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Newton's method on (det(J), kappa) = 0 from seeds (t2, t3) (k,) internal angles (rad), seed i of chain p[i].
+
+    Returns the refined (t2, t3) wrapped to [-pi, pi) and ``converged`` (k,) bool (both residuals at most
+    TOL_CUSP, relative to L^3 and to the 1-norm of f's coefficients).
+    """
+    D, M = det_coefficients(p), ik_maps(p)
+    for _ in range(_NEWTON_STEPS):
+        k, k2, k3 = kappa_gradient(p, M, t2, t3)
+        a, b = det_value(D, t2, t3, d2=1), det_value(D, t2, t3, d3=1)
+        f = det_value(D, t2, t3)
+        jac = a * k3 - b * k2
+        ok = jac != 0
+        jac = np.where(ok, jac, 1.0)
+        s2, s3 = (k3 * f - b * k) / jac, (a * k - k2 * f) / jac  # J^-1 (f, k), J = [[a, b], [k2, k3]]
+        t2 = t2 - np.where(ok, np.clip(s2, -0.05, 0.05), 0.0)
+        t3 = t3 - np.where(ok, np.clip(s3, -0.05, 0.05), 0.0)
+    R, Z = rz(p, t2, t3)
+    coef = ik_coefficients_of(M, R, Z)
+    k = kappa_gradient(p, M, t2, t3)[0]
+    scale = np.sum(np.abs(coef), axis=-1)
+    converged = (np.abs(det_value(D, t2, t3)) <= TOL_CUSP * _length_cubed(p)) & (
+        np.abs(k) <= TOL_CUSP * np.where(scale == 0, 1.0, scale))
+    return _wrap(t2), _wrap(t3), converged
+
+
+def at_crossing(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> np.ndarray:
+    """(k,) bool: a crossing of singular components (module docstring) within CROSSING_RADIUS of (t2, t3)."""
+    D = det_coefficients(p)
+    x2, x3 = t2.copy(), t3.copy()
+    for _ in range(_CRITICAL_STEPS):
+        g2, g3 = det_value(D, x2, x3, d2=1), det_value(D, x2, x3, d3=1)
+        h22, h23, h33 = det_value(D, x2, x3, d2=2), det_value(D, x2, x3, d2=1, d3=1), det_value(D, x2, x3, d3=2)
+        det_h = h22 * h33 - h23 * h23
+        ok = det_h != 0
+        det_h = np.where(ok, det_h, 1.0)
+        x2 = x2 - np.where(ok, np.clip((h33 * g2 - h23 * g3) / det_h, -0.01, 0.01), 0.0)
+        x3 = x3 - np.where(ok, np.clip((h22 * g3 - h23 * g2) / det_h, -0.01, 0.01), 0.0)
+    L3 = _length_cubed(p)
+    grad = np.hypot(det_value(D, x2, x3, d2=1), det_value(D, x2, x3, d3=1))
+    near = (np.abs(_wrap(x2 - t2)) <= CROSSING_RADIUS) & (np.abs(_wrap(x3 - t3)) <= CROSSING_RADIUS)
+    return near & (grad <= TOL_CROSSING_DET * L3) & (np.abs(det_value(D, x2, x3)) <= TOL_CROSSING_DET * L3)
+
+
+def cusp_images(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rho, z) (k,) of the singular configurations (t2, t3) in the half cross-section (chain unit)."""
+    q = p.expand(t3.ndim)
+    _, _, wx, wy, wz = frame2(p, t3)
+    c2, s2 = np.cos(t2), np.sin(t2)
+    ca2, sa2 = np.cos(q.alpha2), np.sin(q.alpha2)
+    gx = q.d2 + c2 * wx - s2 * wy
+    gy = ca2 * (s2 * wx + c2 * wy) - sa2 * wz
+    return np.hypot(gx, gy), ca2 * wz + sa2 * (s2 * wx + c2 * wy)
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi

@@ -1,0 +1,200 @@
+"""Pieces of the batch analysis (kinematics.chains.batch) on the sampled singular set of many chains.
+
+Arrays have a leading axis of n chains; theta3 is sampled on S values per chain, the branches
++ and - of det(J) = a cos theta2 + b sin theta2 + c are theta2 = phi +- arccos(-c / N)
+(kinematics.chains.batch, module docstring): the branch angles, the turning points (roots of
+N^2 - c^2), the check that a candidate singular line is one, the dip test for two zeros closer
+than one sample, and the aspect count of disjoint smooth loops.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .boundary import trig_series
+
+__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "TOL_HIDDEN",
+           "TOL_LINE_ZERO"]
+
+_BISECTION_STEPS = 40
+#: A local extremum of N^2 - c^2 whose parabola crosses zero or comes within this fraction of the sample
+#: may hide a thin loop or a pinch between samples.
+TOL_HIDDEN = 0.5
+_GOLDEN_STEPS = 32
+#: Distance (rad) from a line at which the sign of N^2 - c^2 tells whether the branches cross the line.
+_LINE_OFFSET = 1e-5
+#: ... and |(a, b, c)| drops below this times its max between them (a zero, up to rounding).
+TOL_LINE_ZERO = 1e-7
+#: A near-line narrower than this many uniform steps gets a cluster of samples (:func:`near_line_grid`) ...
+NEAR_LINE_STEPS = 3.0
+#: ... of this many samples, at most at this many near-lines per chain.
+NEAR_LINE_SAMPLES = 48
+NEAR_LINE_CLUSTERS = 2
+
+
+def branch_angles(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """theta2 on branches + and - of unit vectors (a, b, c) (..., 3)."""
+    phi = np.arctan2(nu[..., 1], nu[..., 0])
+    N = np.hypot(nu[..., 0], nu[..., 1])
+    beta = np.arccos(np.clip(-nu[..., 2] / np.where(N == 0, 1.0, N), -1.0, 1.0))
+    return phi + beta, phi - beta
+
+
+def turning_points(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """theta3 of the sign change of N^2 - c^2 in [lo, hi] for chains ``rows`` (bisection)."""
+    def excess(t):
+        a, b, c = (trig_series(D[rows, i], t) for i in range(3))
+        return a * a + b * b - c * c
+    neg_lo = np.signbit(excess(lo))
+    for _ in range(_BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        same = np.signbit(excess(mid)) == neg_lo
+        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def smallest_norm(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """theta3 in [lo, hi] where |(a, b, c)| of chains ``rows`` is smallest (golden sections on |(a, b, c)|^2)."""
+    def size(t):
+        return sum(trig_series(D[rows, i], t) ** 2 for i in range(3))
+    g = (np.sqrt(5.0) - 1.0) / 2.0
+    for _ in range(_GOLDEN_STEPS):
+        x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+        left = size(x1) < size(x2)
+        hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
+    return 0.5 * (lo + hi)
+
+
+def confirmed_lines(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                    vmax: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Which candidate intervals [lo, hi] of chains ``rows`` hold a zero of |(a, b, c)|, whether the other
+    singular branches cross that line (N^2 > c^2 next to it: a line node), and its theta3."""
+    if rows.size == 0:
+        return np.zeros(0, dtype=bool), np.zeros(0, dtype=bool), np.zeros(0)
+    t = smallest_norm(D, rows, lo, hi)
+
+    def size(t):
+        return sum(trig_series(D[rows, i], t) ** 2 for i in range(3))
+
+    def excess(t):
+        a, b, c = (trig_series(D[rows, i], t) for i in range(3))
+        return a * a + b * b - c * c
+    # (a, b, c) = (t - t_line) (a', b', c'): the sign of the excess beside the line is that of (a', b', c')'s
+    crossed = (excess(t + _LINE_OFFSET) > 0) | (excess(t - _LINE_OFFSET) > 0)
+    return np.sqrt(size(t)) <= TOL_LINE_ZERO * vmax[rows], crossed, t
+
+
+def parabola_extremum(y0: np.ndarray, y1: np.ndarray, y2: np.ndarray, h0: np.ndarray, h1: np.ndarray) -> np.ndarray:
+    """The extreme value of the parabola through (-h0, y0), (0, y1), (h1, y2) (NaN where it is a line)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s0, s1 = (y1 - y0) / h0, (y2 - y1) / h1
+        c2 = (s1 - s0) / (h0 + h1)
+        c1 = (s1 * h0 + s0 * h1) / (h0 + h1)
+        return y1 - c1 * c1 / (4 * c2)
+
+
+def dips(values: np.ndarray, nxt: np.ndarray, inner: np.ndarray, parity: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """Chains (n,) with a local minimum of |values| (n, S, 2) on a branch whose parabola through three
+    samples (all inside a loop, ``inner`` (n, S)) reaches zero or comes within TOL_HIDDEN of the sample.
+    ``nxt``: the next sample along each branch (the seam swaps the branches where ``parity`` is odd);
+    ``h`` (n, S): the theta3 step from each sample to the next."""
+    prev = np.roll(values, 1, axis=1)
+    prev[:, 0] = np.where(parity[:, None], prev[:, 0], prev[:, 0, ::-1])
+    s = np.where(np.signbit(values), -1.0, 1.0)
+    y0, y1, y2 = s * prev, s * values, s * nxt
+    r, j, b = np.nonzero(inner[..., None] & (y1 <= y0) & (y1 <= y2) & (y0 > 0) & (y2 > 0))
+    pred = parabola_extremum(y0[r, j, b], y1[r, j, b], y2[r, j, b], np.roll(h, 1, axis=1)[r, j], h[r, j])
+    out = np.zeros(values.shape[0], dtype=bool)
+    with np.errstate(invalid="ignore"):
+        out[r[pred < TOL_HIDDEN * y1[r, j, b]]] = True
+    return out
+
+
+def wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def aspects_of_loops(pos, plus, minus, turning) -> np.ndarray:
+    """Aspects (n,) of chains whose singular set is disjoint smooth loops (kinematics.chains.aspects:
+    F = 1 + #inessential + max(#essential - 1, 0)). A loop between two turning points has winding
+    (Delta theta2 on branch + minus Delta theta2 on branch -) / 2 pi in theta2 and 0 in theta3; without
+    turning points the two branches are two loops that wind once in theta3 (both essential)."""
+    n, S = pos.shape
+    essential = np.where(np.all(pos, axis=1), 2, 0)
+    inessential = np.zeros(n, dtype=int)
+    if turning is not None:
+        rows, cols, at_end, disp = turning
+        nxt = np.roll(pos, -1, axis=1)
+        C = [np.concatenate([np.zeros((n, 1)), np.cumsum(wrap(np.roll(b, -1, axis=1) - b) * (pos & nxt), axis=1)],
+                            axis=1) for b in (plus, minus)]
+        order = np.lexsort((cols, rows))
+        rows, cols, at_end = rows[order], cols[order], at_end[order]
+        disp = [d[order] for d in disp]
+        first = np.searchsorted(rows, rows)  # the first turning segment of each row
+        last = np.searchsorted(rows, rows, side="right") - 1
+        partner = np.where(np.arange(rows.size) < last, np.arange(rows.size) + 1, first)
+        starts = np.flatnonzero(~at_end)  # D <= 0 before, > 0 after: a loop begins; its end follows cyclically
+        e = partner[starts]
+        s1, ce = cols[starts] + 1, cols[e]
+        winding = np.zeros(starts.size)
+        for b in range(2):
+            inside = np.where(s1 <= ce, C[b][rows[starts], ce] - C[b][rows[starts], s1],
+                              C[b][rows[starts], S] - C[b][rows[starts], s1] + C[b][rows[starts], ce])
+            delta = -disp[b][starts] + inside + disp[b][e]
+            winding += delta if b == 0 else -delta
+        ess = np.round(winding / (2 * np.pi)) != 0
+        np.add.at(essential, rows[starts], ess.astype(int))
+        np.add.at(inessential, rows[starts], (~ess).astype(int))
+    # an odd number of essential loops means a loop hidden between samples (kinematics.chains.aspects): -1;
+    # (the singular set is never empty: no loop at all is a loop hidden between samples too)
+    resolved = (essential % 2 == 0) & (essential + inessential > 0)
+    return np.where(resolved, 1 + inessential + np.maximum(essential - 1, 0), -1)
+
+
+def near_line_grid(D: np.ndarray, S: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """theta3 samples (n, S + NEAR_LINE_CLUSTERS * NEAR_LINE_SAMPLES), sorted in [-pi, pi), for the chains whose
+    singular set turns faster than the uniform grid of S samples can follow; which chains ``need`` (n,) them;
+    and which are ``crowded`` (n,): more near-lines than clusters.
+
+    Where |(a, b, c)| has a small minimum at t* (a near-line: a, b, c almost vanish together, e.g. axes 2 and
+    3 almost parallel), (a, b, c)(t) ~ e + (t - t*) d turns by almost pi over a width w = |e| / |d| around t*,
+    and the branches theta2 = phi +- arccos(-c / N) sweep with it. With w < NEAR_LINE_STEPS steps, a cluster
+    of NEAR_LINE_SAMPLES samples t* + w tan(phi), phi uniform in (-atan(3 h / w), atan(3 h / w)), follows
+    that turn in steps of a few degrees. An exact line (|e| <= TOL_LINE_ZERO max |(a, b, c)|) gets no cluster
+    (kinematics.chains.batch treats it as a line). Rows that need no cluster are to be sampled on the
+    uniform grid -pi + h (j + 1/2), h = 2 pi / S.
+    """
+    n = D.shape[0]
+    h = 2 * np.pi / S
+    t3 = np.broadcast_to(-np.pi + h * (np.arange(S) + 0.5), (n, S))
+    v = np.stack([trig_series(D[:, i][:, None, :], t3) for i in range(3)], axis=-1)
+    norm = np.linalg.norm(v, axis=-1)
+    vmax = norm.max(axis=1)
+    minima = (norm <= np.roll(norm, 1, axis=1)) & (norm <= np.roll(norm, -1, axis=1))
+    key = np.where(minima, norm, np.inf)
+    order = np.argsort(key, axis=1)
+    C = NEAR_LINE_CLUSTERS
+    cols = order[:, :C + 1]
+    rows = np.repeat(np.arange(n), C + 1)
+    t0 = t3[rows, cols.ravel()]
+    ts = smallest_norm(D, rows, t0 - h, t0 + h)
+    e = np.stack([trig_series(D[rows, i], ts) for i in range(3)], axis=-1)
+    d = np.stack([trig_series(D[rows, i], ts, 1) for i in range(3)], axis=-1)
+    en, dn = np.linalg.norm(e, axis=-1), np.linalg.norm(d, axis=-1)
+    w = (en / np.where(dn == 0, 1.0, dn)).reshape(n, C + 1)
+    ts = ts.reshape(n, C + 1)
+    fast = (np.isfinite(np.take_along_axis(key, cols, axis=1)) & (en.reshape(n, C + 1) > TOL_LINE_ZERO * vmax[:, None])
+            & (w < NEAR_LINE_STEPS * h))
+    need = np.any(fast[:, :C], axis=1)
+    crowded = np.all(fast, axis=1)
+    # a slot without a near-line of its own doubles the samples of the row's first near-line (interleaved angles)
+    first = np.argmax(fast[:, :C], axis=1)
+    use = np.where(fast[:, :C], np.arange(C)[None, :], first[:, None])
+    tc, wc = np.take_along_axis(ts, use, axis=1), np.take_along_axis(w, use, axis=1)
+    wc = np.maximum(wc, 1e-12)
+    E = NEAR_LINE_SAMPLES
+    frac = (np.arange(E)[None, None, :] + (np.arange(C)[None, :, None] + 1) / (C + 1)) / E
+    phi = np.arctan(3 * h / wc)[..., None] * (2 * frac - 1)
+    extra = wrap(tc[..., None] + wc[..., None] * np.tan(phi)).reshape(n, C * E)
+    grid = np.sort(np.concatenate([t3, extra], axis=1), axis=1)
+    return grid, need, crowded
