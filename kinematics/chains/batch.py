@@ -1,32 +1,28 @@
-"""Cusps, nodes and max IKS of many chains at once, vectorised across chains.
+"""Cusps, cusp points, nodes, max IKS and aspects of many chains at once, vectorised across chains.
 
-The singular set of each chain is sampled on a uniform grid of ``samples`` values of
-theta3 (kinematics.chains.boundary): det(J) = a cos theta2 + b sin theta2 + c gives,
-where N^2 = a^2 + b^2 > c^2, the two branches theta2 = phi +- arccos(-c / N) (phi =
-atan2(b, a)), with (a, b, c) kept sign-continuous from sample to sample as in
-kinematics.chains.singular. Each closed loop of the singular set is the cyclic sequence
-branch + forward, turning point, branch - backward, turning point. Along it:
+The singular set of each chain is sampled over theta3 (kinematics.chains.boundary): det(J) =
+a cos theta2 + b sin theta2 + c gives, where N^2 = a^2 + b^2 > c^2, the branches theta2 = phi +-
+arccos(-c / N) (phi = atan2(b, a)), (a, b, c) kept sign-continuous as in kinematics.chains.singular.
+Each closed loop is branch + forward, turning point, branch - backward, turning point. Along it:
 
-* a **cusp** is a sign change of kappa = f'' (a triple IK root);
-* a **node** is a transversal crossing of the boundary image with another (or the same)
-  piece of the image: there the margin beta^2 + gamma^2 - alpha^2 of the two other IK
-  roots changes sign (they become a second double root). Each node is met twice (once
-  from each of its two singular configurations), so nodes = sign changes / 2; a tangency
-  (a zero without sign change) and a cusp (the margin stays positive) are not nodes;
-  a singular line crossed by the two branches adds one line node (kinematics.chains.nodes);
+* a **cusp** is a sign change of kappa = f'' (a triple IK root), refined with every other cusp of
+  every chain by Newton's method on (det(J), kappa) (kinematics.chains.cusps), which gives the cusp
+  points (rho, z); a zero of kappa at a crossing of singular components is not a cusp;
+* a **node** is a transversal crossing of the boundary image with another piece of it: the margin
+  beta^2 + gamma^2 - alpha^2 of the two other IK roots changes sign. Each node is met twice, so
+  nodes = sign changes / 2; a singular line crossed by both branches adds one line node;
 * four IK solutions exist iff there is a cusp or the margin is positive somewhere.
 
-The sign changes are counted between consecutive samples of each branch, and across each
-turning point (located by bisection on N^2 - c^2) through the value at the turning point
-itself, so a pair of zeros on the two sides of a turning point is not lost. What the grid
-can miss is a pair of zeros closer together than one sample step on one branch (just
-beyond a transition surface); the benchmark (benchmarks/bench_chains.py) and the tests
-compare the counts with :func:`kinematics.chains.analysis.analyse_chain` (2048 samples,
-Newton-refined) on seeded random chains.
+The grid (kinematics.chains.sampled) is ``samples`` uniform values of theta3, plus clusters of
+samples at near-lines (a, b, c almost vanishing together, where the branches sweep fast), plus
+sub-samples of every segment where a branch moves by more than JUMP_MAX, plus samples uniform in
+sqrt(distance) next to each turning point. On the smooth closed loops of a generic chain kappa and
+the margin change sign an even number of times: an odd count, a cusp seed that does not converge,
+two seeds on one cusp, or signs of a loop hidden between samples, make the chain counted again with
+FINE_SAMPLES, and if that does not resolve it the row is an error row (never a silent number).
 
-Singular lines (q3 = const, a = b = c = 0: the image is one point) and crossings of
-singular components (grad det(J) = 0) are non-generic: such chains are flagged
-``generic = False``; a sign change of kappa next to a line is a crossing, not a cusp.
+Singular lines (q3 = const, a = b = c = 0) and crossings of singular components (grad det(J) = 0)
+are non-generic: such chains are flagged ``generic = False``.
 """
 
 from __future__ import annotations
@@ -40,14 +36,14 @@ from ..validation import as_integer
 from .analysis import TOL_POINT_IMAGE
 from .cusps import at_crossing, cusp_images, refine_cusps
 from .aspects import count_aspects
-from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_coefficients_of, ik_maps,
-                       margin_numerator, rz, shoulder_parameters, trig_series)
+from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_maps, rz, shoulder_parameters,
+                       trig_series)
 from .description import MDHChain
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
 from .nodes import nodes_form_a_continuum
-from .sampled import (TOL_HIDDEN, aspects_of_loops, branch_angles, confirmed_lines, dips, near_line_grid,
-                      parabola_extremum, turning_points, wrap)
+from .sampled import (TOL_HIDDEN, aspects_of_loops, branch_angles, confirmed_lines, dips, fast_segments, kappa_margin,
+                      near_line_grid, parabola_extremum, turning_points, wrap)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
@@ -66,6 +62,8 @@ FINE_SAMPLES = 2048
 TOL_GRADIENT = 1e-6
 #: A refined cusp where |grad det(J)| < this times L^3 is tested for a crossing (kinematics.chains.cusps).
 TOL_NEAR_CROSSING = 1e-2
+#: A segment where a branch moves by more than this (rad) in theta2 is sub-sampled (sampled.fast_segments).
+JUMP_MAX = 0.1
 #: Two refined cusps of one chain closer than this (rad, each angle) are one cusp found twice.
 TOL_SAME_CUSP = 1e-7
 
@@ -169,17 +167,6 @@ def _counts_of(n: int, errors: list, idx: np.ndarray, counts: dict | None) -> Ch
         for i, pts, bad in zip(idx, counts["points"], counts["unresolved"]):
             points[i] = points[i] if bad else pts
     return ChainCounts(**out, cuspidal=out["cusps"] > 0, error=tuple(errors), cusp_points=tuple(points))
-
-
-def _kappa_margin(p, M, theta2, theta3):
-    """(kappa, margin numerator, margin ratio) at (theta2, theta3), each (n, ...)."""
-    R, Z = rz(p, theta2, theta3)
-    coef = ik_coefficients_of(M, R, Z)
-    k = trig_series(coef, theta3, 2)
-    m = margin_numerator(coef, theta3)
-    a2, b2 = coef[..., 3], coef[..., 4]
-    scale = 4 * (a2 * a2 + b2 * b2)  # beta^2 + gamma^2
-    return k, m, m / np.where(scale == 0, 1.0, scale)
 
 
 def _counts(p: ShoulderParameters, S: int) -> dict:
@@ -292,7 +279,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     k = np.empty((n, S, 2))
     m, mr = np.empty_like(k), np.empty_like(k)
     for b, t2 in enumerate((plus, minus)):
-        k[..., b], m[..., b], mr[..., b] = _kappa_margin(p, M, t2, t3)
+        k[..., b], m[..., b], mr[..., b] = kappa_margin(p, M, t2, t3)
     # next sample along each branch (the seam swaps the branches when the parity is odd)
     swap = ~parity[:, None] & (np.arange(S) == S - 1)[None, :]
     k_next, m_next = np.roll(k, -1, axis=1), np.roll(m, -1, axis=1)
@@ -301,11 +288,16 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     pos_next = np.roll(pos, -1, axis=1)
     both = pos & pos_next
     br = np.stack([plus, minus], axis=-1)
-    sr, sj, sb = np.nonzero(both[..., None] & (np.signbit(k) != np.signbit(k_next)) & ~line_seg[..., None])
-    sj1, sb1 = (sj + 1) % S, np.where(swap[sr, sj], 1 - sb, sb)
-    seeds = [_seeds_between(sr, br[sr, sj, sb], br[sr, sj1, sb1], t3[sr, sj], t3[sr, sj] + h[sr, sj], k[sr, sj, sb],
-                            k_next[sr, sj, sb])]
-    cm = np.sum(both[..., None] & (np.signbit(m) != np.signbit(m_next)), axis=(1, 2))
+    br_next = np.roll(br, -1, axis=1)
+    br_next = np.where(swap[..., None], br_next[..., ::-1], br_next)
+    # a segment where a branch moves by more than JUMP_MAX in theta2 is followed through sub-samples
+    fast = both & ~line_seg & (np.abs(wrap(br_next - br)).max(axis=-1) > JUMP_MAX)
+    sub = fast_segments(p, D, M, np.nonzero(fast), t3, h, nu, br, br_next, k, k_next, m, m_next)
+    sr, sj, sb = np.nonzero((both & ~fast)[..., None] & (np.signbit(k) != np.signbit(k_next)))
+    seeds = [_seeds_between(sr, br[sr, sj, sb], br_next[sr, sj, sb], t3[sr, sj], t3[sr, sj] + h[sr, sj],
+                            k[sr, sj, sb], k_next[sr, sj, sb]), sub[0]]
+    cm = np.sum((both & ~fast)[..., None] & (np.signbit(m) != np.signbit(m_next)), axis=(1, 2))
+    np.add.at(cm, sub[1], 1)
     # across each turning point: from the side sample along both branches, through TURN_SAMPLES extra
     # samples uniform in sqrt(distance) (theta2 - phi ~ sqrt(theta3 - turning point)), to the turning point
     rows, cols = np.nonzero(pos != pos_next)
@@ -326,7 +318,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
         for b, t2 in enumerate(branch_angles(at)):
             path = np.concatenate([(plus, minus)[b][rows, side][:, None], t2], axis=1)
             turn_disp.append(np.sum(wrap(np.diff(path, axis=1)), axis=1))
-            kt, mt, _ = _kappa_margin(pr, M[rows], t2, tt)
+            kt, mt, _ = kappa_margin(pr, M[rows], t2, tt)
             seq_m.append(mt)
             # per branch b: side value, the extra samples, the turning point (shared by both branches)
             kp = np.concatenate([seq_k[0][:, b:b + 1], kt], axis=1)
@@ -346,7 +338,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
         lr, lt = line_rows[is_line], line_t3[is_line]
         q2 = np.broadcast_to(-np.pi + 2 * np.pi * np.arange(S) / S, (lr.size, S))
         pl, tl = p.take(lr), np.broadcast_to(lt[:, None], q2.shape)
-        _, _, line_mr = _kappa_margin(pl, M[lr], q2, tl)
+        _, _, line_mr = kappa_margin(pl, M[lr], q2, tl)
         R, Z = rz(pl, q2, tl)
         L = L3[lr] ** (1 / 3)
         curve = (np.ptp(Z, axis=1) > TOL_POINT_IMAGE * L) | (np.ptp(R, axis=1) > TOL_POINT_IMAGE * L**2)
@@ -385,7 +377,11 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
            "points": points}
     simple = generic & parity
     turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
-    out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning), -1)
+    # k >= 1 lines no loop reaches cut the torus into k bands, each loop in a band adds one aspect
+    nlines = np.sum(line_seg, axis=1)
+    banded = (nlines > 0) & ~np.any(line_crossed, axis=1) & ~crossing & ~continuum
+    out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning),
+                              np.where(banded, nlines + np.sum(~pos & pos_next, axis=1), -1))
     refine = suspect & (S0 < FINE_SAMPLES)  # counted again below with FINE_SAMPLES
     # singular lines or crossings (the arrangement with its vertices), or a loop hidden between samples
     for i in np.flatnonzero((out["aspects"] < 0) & ~refine):

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .boundary import trig_series
+from .boundary import ik_coefficients_of, margin_numerator, rz, trig_series
 
-__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "TOL_HIDDEN",
+__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "kappa_margin", "fast_segments", "TOL_HIDDEN",
            "TOL_LINE_ZERO"]
 
 _BISECTION_STEPS = 40
@@ -30,6 +30,8 @@ NEAR_LINE_STEPS = 3.0
 #: ... of this many samples, at most at this many near-lines per chain.
 NEAR_LINE_SAMPLES = 48
 NEAR_LINE_CLUSTERS = 2
+#: Sub-samples of a segment where a branch moves fast (:func:`fast_segments`).
+SUB_SAMPLES = 12
 
 
 def branch_angles(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -198,3 +200,50 @@ def near_line_grid(D: np.ndarray, S: int) -> tuple[np.ndarray, np.ndarray, np.nd
     extra = wrap(tc[..., None] + wc[..., None] * np.tan(phi)).reshape(n, C * E)
     grid = np.sort(np.concatenate([t3, extra], axis=1), axis=1)
     return grid, need, crowded
+
+
+def kappa_margin(p, M, theta2, theta3):
+    """(kappa, margin numerator, margin ratio) at (theta2, theta3), each (n, ...)."""
+    R, Z = rz(p, theta2, theta3)
+    coef = ik_coefficients_of(M, R, Z)
+    k = trig_series(coef, theta3, 2)
+    m = margin_numerator(coef, theta3)
+    a2, b2 = coef[..., 3], coef[..., 4]
+    scale = 4 * (a2 * a2 + b2 * b2)  # beta^2 + gamma^2
+    return k, m, m / np.where(scale == 0, 1.0, scale)
+
+
+def fast_segments(p, D, M, segments, t3, h, nu, br, br_next, k, k_next, m, m_next) -> tuple[tuple, np.ndarray]:
+    """Sign changes of kappa and of the margin along segments (rows, cols) where a branch moves fast.
+
+    Between samples j and j + 1 of a segment, SUB_SAMPLES more theta3 values (uniform), the unit
+    vectors (a, b, c) kept sign-continuous from sample j, both branches; ``br``, ``br_next`` (n, S, 2):
+    the branch angles at each sample and at the next one along the branch; k, m and their ``_next``
+    likewise. Returns the cusp seeds (rows, theta2, theta3), kappa interpolated linearly between
+    sub-samples, and the row of each sign change of the margin.
+    """
+    rows, cols = segments
+    if rows.size == 0:
+        return (rows, np.zeros(0), np.zeros(0)), rows
+    u = np.arange(1, SUB_SAMPLES + 1) / (SUB_SAMPLES + 1)
+    ts = t3[rows, cols][:, None] + h[rows, cols][:, None] * u
+    v = np.stack([trig_series(D[rows, i][:, None, :], ts) for i in range(3)], axis=-1)
+    v /= np.linalg.norm(v, axis=-1, keepdims=True)
+    prev = nu[rows, cols]
+    for j in range(SUB_SAMPLES):
+        v[:, j] *= np.where(np.sum(v[:, j] * prev, axis=-1) < 0, -1.0, 1.0)[:, None]
+        prev = v[:, j]
+    tp = np.concatenate([t3[rows, cols][:, None], ts, (t3[rows, cols] + h[rows, cols])[:, None]], axis=1)
+    pr = p.take(rows)
+    seeds, margin_rows = [], []
+    for b, t2 in enumerate(branch_angles(v)):
+        kb, mb, _ = kappa_margin(pr, M[rows], t2, ts)
+        q2 = np.concatenate([br[rows, cols, b][:, None], t2, br_next[rows, cols, b][:, None]], axis=1)
+        kp = np.concatenate([k[rows, cols, b][:, None], kb, k_next[rows, cols, b][:, None]], axis=1)
+        mp = np.concatenate([m[rows, cols, b][:, None], mb, m_next[rows, cols, b][:, None]], axis=1)
+        ri, ji = np.nonzero(np.signbit(kp[:, 1:]) != np.signbit(kp[:, :-1]))
+        w = kp[ri, ji] / (kp[ri, ji] - kp[ri, ji + 1])
+        seeds.append((rows[ri], q2[ri, ji] + w * wrap(q2[ri, ji + 1] - q2[ri, ji]),
+                      tp[ri, ji] + w * (tp[ri, ji + 1] - tp[ri, ji])))
+        margin_rows.append(rows[np.nonzero(np.signbit(mp[:, 1:]) != np.signbit(mp[:, :-1]))[0]])
+    return tuple(np.concatenate(x) for x in zip(*seeds)), np.concatenate(margin_rows)

@@ -15,11 +15,11 @@ N = sqrt(a^2 + b^2), real where D = (N^2 - c^2) / (N^2 + c^2) >= 0. On a grid of
   two loops over the whole circle (or one, twice around, if the sign of (a, b, c)
   is reversed after one turn).
 
-Limitation: a loop of the singular set narrower than the q3 spacing (D > 0 only
-between two samples) is missed; the default 2048 samples resolve loops wider than
-3e-3 rad in q3. Such thin loops occur next to near-singular lines (axes 2 and 3 nearly
-parallel); kinematics.chains.aspects detects a missed one by a parity argument and
-resamples.
+Where |(a, b, c)| has a small minimum (a near-line: axes 2 and 3 nearly parallel) the vector turns
+by almost pi within a width w that can be far below the q3 spacing; there the grid gets a cluster
+of samples (kinematics.chains.sampled.near_line_grid, the batch's grid), so loops narrower than
+the spacing next to a near-line are seen. Limitation: a loop narrower than the spacing elsewhere
+is missed; kinematics.chains.aspects detects a missed one by a parity argument and resamples.
 """
 
 from __future__ import annotations
@@ -30,7 +30,9 @@ import numpy as np
 
 from ..validation import as_integer
 from .forward import as_mdh
+from .boundary import det_coefficients, shoulder_parameters
 from .polynomials import DetPolynomial, det_polynomial
+from .sampled import near_line_grid
 
 __all__ = ["SingularComponent", "singular_components", "DEFAULT_SAMPLES"]
 
@@ -94,12 +96,11 @@ def _branches(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _lines(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> list[float]:
     """q3 of the lines: local minima of |(a, b, c)| refined by golden sections, kept if <= TOL_LINE * max."""
     M = q3.size
-    h = q3[1] - q3[0]
     left, right = np.roll(norm, 1), np.roll(norm, -1)
     cols = np.flatnonzero((norm <= left) & (norm <= right))
     if cols.size == 0:
         return []
-    lo, hi = q3[cols] - h, q3[cols] + h
+    lo, hi = q3[cols] - _step(q3)[cols - 1], q3[cols] + _step(q3)[cols]
     g = (np.sqrt(5.0) - 1.0) / 2.0
     fun = lambda t: _unit(P, t)[1]  # noqa: E731
     for _ in range(_GOLDEN_STEPS):
@@ -120,15 +121,16 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
     samples : int >= 64, grid points over q3 (and samples of q2 along a line)
     """
     M = as_integer("samples", samples, minimum=64)
-    P = det_polynomial(as_mdh(chain))
-    q3 = -np.pi + 2 * np.pi * np.arange(M) / M
+    c = as_mdh(chain)
+    P = det_polynomial(c)
+    q3 = _grid(c, M)
+    M = q3.size
     nu, norm = _unit(P, q3)
     lines = _lines(P, q3, norm)
     # (a, b, c) changes sign only through a zero, a line between samples j - 1 and j; a fast turn of the
     # vector elsewhere (near a line that is not one) is followed, not flipped
-    step = 2 * np.pi / M
     at_line = np.zeros(M, dtype=bool)
-    after = [int(np.floor((t + np.pi) / step + 1.0)) % M for t in lines]
+    after = [int(np.searchsorted(q3, np.angle(np.exp(1j * t)), side="right")) % M for t in lines]
     at_line[after] = True
     # a sample on a line (e.g. q3 = 0 or pi of a chain with parallel axes 2 and 3) takes the limit direction
     nu, _ = _unit(P, q3, lines, after)
@@ -158,7 +160,7 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
         return out
     # turning points between samples j and j+1 (cyclic) where the sign of D changes
     j = np.flatnonzero(pos != np.roll(pos, -1))
-    lo, hi = q3[j], q3[j] + 2 * np.pi / M
+    lo, hi = q3[j], q3[j] + _step(q3)[j]
     f_lo = D[j]
     for _ in range(_BISECTION_STEPS):
         mid = 0.5 * (lo + hi)
@@ -197,6 +199,21 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
         q3_path = np.concatenate([q3_all, q3_all[-2:0:-1]])
         out.append(SingularComponent("loop", _wrap(np.stack([q2_path, q3_path], axis=-1))))
     return out
+
+
+def _step(q3: np.ndarray) -> np.ndarray:
+    """The step (rad) from each sample of the sorted cyclic grid q3 to the next."""
+    return np.diff(q3, append=q3[0] + 2 * np.pi)
+
+
+def _grid(c, M: int) -> np.ndarray:
+    """q3 samples, sorted in [-pi, pi): M uniform ones, or, where the singular set turns faster than they
+    can follow (a near-line), the batch grid with clusters of samples there (kinematics.chains.sampled)."""
+    p, off = shoulder_parameters(c)
+    grid, need, _ = near_line_grid(det_coefficients(p), M)
+    if not need[0]:
+        return -np.pi + 2 * np.pi * np.arange(M) / M
+    return np.sort(_wrap(grid[0] - off[1]))
 
 
 def _wrap(q: np.ndarray) -> np.ndarray:

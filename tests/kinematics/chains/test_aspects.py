@@ -72,12 +72,13 @@ def test_crossings_are_singular_critical_points():
     assert len(singular_crossings(random_mdh(np.random.default_rng(53)))) == 0
 
 
-def test_a_loop_hidden_between_samples_is_found_by_the_parity_check():
+def test_a_loop_thinner_than_the_uniform_step_next_to_a_near_line_is_found():
     # axes 2 and 3 nearly parallel (alpha3 = -179 deg): a singular loop thinner than 2 pi / 2048 in q3 lies
-    # next to a near-singular line; at 2048 samples one essential loop is seen (impossible: det(J) changes
-    # sign across it), the check resamples and finds the second one
+    # next to a near-singular line; 2048 uniform samples saw one essential loop (impossible: det(J) changes
+    # sign across it, which the parity check of count_aspects catches); the samples clustered at the
+    # near-line (kinematics.chains.sampled.near_line_grid) see both loops at any sample count
     chain = MDHChain(alpha=[0.0, 0.67001234, -3.12500051], d=[0.0, 1.47833314, 1.62811431],
                      r=[0.0, 0.25832541, -0.72818919], point=[1.59239115, 0.0, -0.6448268])
-    assert len(singular_components(chain, 2048)) == 1 and len(singular_components(chain, 8192)) == 2
+    assert [len(singular_components(chain, m)) for m in (256, 2048, 8192)] == [2, 2, 2]
     assert count_aspects(chain) == grid_aspects(chain, 256) == grid_aspects(chain, 1024) == 2
     assert int(analyse_chains([chain]).aspects[0]) == 2
