@@ -195,8 +195,8 @@ def ik_coefficients_of(M: np.ndarray, R: np.ndarray, Z: np.ndarray, dR: int = 0,
         mono = (zero, zero, 2 * Z, one, zero)
     else:
         mono = (R * R, R, Z * Z, Z, one)
-    Mx = M.reshape((M.shape[0],) + (1,) * (R.ndim - 1) + (5, 5))
-    return np.einsum("...i,...ij->...j", np.stack(mono, axis=-1), Mx)
+    mono = np.stack(np.broadcast_arrays(*mono), axis=-1)
+    return np.matmul(mono.reshape(M.shape[0], -1, 5), M).reshape(mono.shape)
 
 
 def kappa(p: ShoulderParameters, M: np.ndarray, theta2: np.ndarray, theta3: np.ndarray) -> np.ndarray:
