@@ -196,7 +196,8 @@ def ik_coefficients_of(M: np.ndarray, R: np.ndarray, Z: np.ndarray, dR: int = 0,
     else:
         mono = (R * R, R, Z * Z, Z, one)
     mono = np.stack(np.broadcast_arrays(*mono), axis=-1)
-    return np.matmul(mono.reshape(M.shape[0], -1, 5), M).reshape(mono.shape)
+    inner = int(np.prod(mono.shape[1:-1], dtype=int))
+    return np.matmul(mono.reshape(M.shape[0], inner, 5), M).reshape(mono.shape)
 
 
 def kappa(p: ShoulderParameters, M: np.ndarray, theta2: np.ndarray, theta3: np.ndarray) -> np.ndarray:

@@ -15,7 +15,9 @@ two singular components (grad det(J) = 0 on det(J) = 0, e.g. a shoulder curve cr
 elbow line of a chain with parallel axes 2 and 3) the IK root is quadruple. A crossing is a
 critical point of det(J) with the value 0, so :func:`at_crossing` runs Newton's method on
 grad det(J) = 0 from the refined point and asks whether it reaches, nearby, a critical point
-where |det(J)| <= TOL_CROSSING_DET * L^3. A near-crossing of a generic chain (the singular
+where |det(J)| <= TOL_CROSSING_DET * L^3, and whether the IK root at the refined point is quadruple
+(f''' = 0 as well: a cusp right beside a crossing, e.g. next to a singular line of the orthogonal
+family, keeps f''' != 0 and stays a cusp). A near-crossing of a generic chain (the singular
 set pinched but smooth, |grad det(J)| small and nonzero) keeps its cusps: they are sign
 changes of kappa on a smooth closed curve, which come in even numbers per loop.
 """
@@ -25,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from .boundary import (ShoulderParameters, det_coefficients, det_value, frame2, ik_coefficients_of, ik_maps,
-                       kappa_gradient, rz)
+                       kappa_gradient, rz, trig_series)
 
 __all__ = ["refine_cusps", "at_crossing", "cusp_images", "TOL_CUSP", "TOL_CROSSING_DET", "CROSSING_RADIUS"]
 
@@ -37,6 +39,8 @@ TOL_CROSSING_DET = 1e-10
 #: ... when it lies within this distance (rad, each angle) of the refined cusp.
 CROSSING_RADIUS = 0.02
 _CRITICAL_STEPS = 20
+#: |f'''| / |f|_1 at most this: the IK root is quadruple (a crossing); a cusp's triple root has f''' != 0.
+TOL_QUADRUPLE = 1e-3
 
 
 def _length_cubed(p: ShoulderParameters) -> np.ndarray:
@@ -84,7 +88,11 @@ def at_crossing(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> np.nda
     L3 = _length_cubed(p)
     grad = np.hypot(det_value(D, x2, x3, d2=1), det_value(D, x2, x3, d3=1))
     near = (np.abs(_wrap(x2 - t2)) <= CROSSING_RADIUS) & (np.abs(_wrap(x3 - t3)) <= CROSSING_RADIUS)
-    return near & (grad <= TOL_CROSSING_DET * L3) & (np.abs(det_value(D, x2, x3)) <= TOL_CROSSING_DET * L3)
+    # ... and the IK root there is quadruple (f''' = 0 too), not the triple root of a cusp beside the crossing
+    R, Z = rz(p, t2, t3)
+    coef = ik_coefficients_of(ik_maps(p), R, Z)
+    quadruple = np.abs(trig_series(coef, t3, 3)) <= TOL_QUADRUPLE * np.sum(np.abs(coef), axis=-1)
+    return near & quadruple & (grad <= TOL_CROSSING_DET * L3) & (np.abs(det_value(D, x2, x3)) <= TOL_CROSSING_DET * L3)
 
 
 def cusp_images(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
