@@ -52,6 +52,9 @@ TOL_TRIPLE, TOL_THIRD = 1e-12, 1e-3
 #: (a triple root is ill-conditioned: rounding splits it by ~1e-5 rad).
 TOL_TRIPLE_SPREAD = 1e-3
 TOL_POINT = 1e-9  # cusp points of the batch and of analyse_chain, relative to the length scale
+#: Cusp points of the chain batch and of the seed's classifier (independent samplers and refinements; a cusp
+#: 1e-5 rad from a crossing is ill-conditioned: measured 7e-7 apart in z there).
+TOL_SEED_POINT = 1e-5
 
 
 def _chain(v) -> MDHChain:
@@ -114,3 +117,25 @@ def test_a_cusp_beside_a_near_crossing_is_not_a_crossing():
     p, _ = shoulder_parameters(puma)
     assert at_crossing(p, loop.q[k:k + 1, 0], loop.q[k:k + 1, 1])[0]
     assert a.cusps == [] and not a.generic
+
+
+def test_orthogonal_family_cusps_beside_a_singular_line_are_counted():
+    # helper A's orthogonal grid (d2 = r2 = 1): at d3 = 0.369, d4 = 0.65 a sign change of kappa in a sample
+    # interval holding a singular line was dropped (0 cusps instead of 2); at d3 = 0.68838, d4 = 0.8 (8e-5
+    # below C2) two cusps lie 1e-5 rad from a line crossing and were taken for it (2 instead of 4); the
+    # seed's own classification (kinematics.classification, WS1 cusps) is the reference
+    from kinematics import Design
+    from kinematics.classification import classify
+
+    d3 = np.array([0.369, 0.6883838383838384])
+    d4 = np.array([0.65, 0.8])
+    one = np.ones(2)
+    b = analyse_mdh_columns(-np.pi / 2 * one, one, one, np.pi / 2 * one, d3, 0 * one, d4, 0 * one)
+    for i in range(2):
+        seed = classify(Design(d2=1.0, d3=float(d3[i]), d4=float(d4[i]), r2=1.0))
+        a = analyse_chain(MDHChain(alpha=[0.0, -np.pi / 2, np.pi / 2], d=[0.0, 1.0, d3[i]], r=[0.0, 1.0, 0.0],
+                                   point=[d4[i], 0.0, 0.0]))
+        assert int(b.cusps[i]) == len(a.cusps) == seed.inner + seed.outer
+        want = np.array([(cp.rho, cp.z) for cp in seed.cusps])
+        gap = np.abs(b.cusp_points[i][:, None] - want[None]).max(axis=-1)  # each point's nearest seed cusp
+        assert gap.min(axis=1).max() <= TOL_SEED_POINT and gap.min(axis=0).max() <= TOL_SEED_POINT
