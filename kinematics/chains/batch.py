@@ -42,8 +42,8 @@ from .description import MDHChain
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
 from .nodes import nodes_form_a_continuum
-from .sampled import (TOL_HIDDEN, aspects_of_loops, branch_angles, confirmed_lines, dips, fast_segments, kappa_margin,
-                      near_line_grid, parabola_extremum, turning_points, wrap)
+from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, fast_segments,
+                      kappa_margin, near_line_grid, parabola_extremum, turning_points, wrap)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
@@ -377,11 +377,11 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
            "points": points}
     simple = generic & parity
     turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
-    # k >= 1 lines no loop reaches cut the torus into k bands, each loop in a band adds one aspect
-    nlines = np.sum(line_seg, axis=1)
-    banded = (nlines > 0) & ~np.any(line_crossed, axis=1) & ~crossing & ~continuum
-    out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning),
-                              np.where(banded, nlines + np.sum(~pos & pos_next, axis=1), -1))
+    # k >= 1 lines cut the torus into k bands, which the loops and arcs of the singular set cut further
+    band_rows = np.flatnonzero(~simple & np.any(line_seg, axis=1) & ~crossing & ~continuum)
+    banded = np.full(n, -1)
+    banded[band_rows] = band_aspects(pos, line_seg, band_rows)
+    out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning), banded)
     refine = suspect & (S0 < FINE_SAMPLES)  # counted again below with FINE_SAMPLES
     # singular lines or crossings (the arrangement with its vertices), or a loop hidden between samples
     for i in np.flatnonzero((out["aspects"] < 0) & ~refine):

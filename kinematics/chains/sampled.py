@@ -13,7 +13,7 @@ import numpy as np
 
 from .boundary import ik_coefficients_of, margin_numerator, rz, trig_series
 
-__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "kappa_margin", "fast_segments", "TOL_HIDDEN",
+__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "kappa_margin", "fast_segments", "band_aspects", "TOL_HIDDEN",
            "TOL_LINE_ZERO"]
 
 _BISECTION_STEPS = 40
@@ -247,3 +247,44 @@ def fast_segments(p, D, M, segments, t3, h, nu, br, br_next, k, k_next, m, m_nex
                       tp[ri, ji] + w * (tp[ri, ji + 1] - tp[ri, ji])))
         margin_rows.append(rows[np.nonzero(np.signbit(mp[:, 1:]) != np.signbit(mp[:, :-1]))[0]])
     return tuple(np.concatenate(x) for x in zip(*seeds)), np.concatenate(margin_rows)
+
+
+def band_aspects(pos: np.ndarray, line_seg: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Aspects (len(rows),) of chains whose singular set is k >= 1 lines theta3 = const (line_seg (n, S): a line
+    between samples j and j + 1) and smooth loops and arcs that meet the lines only at their ends; -1 where a
+    line and a turning point share a segment.
+
+    The lines cut the torus into k bands (annuli). Each interval of N^2 > c^2 (``pos``) between two events
+    (turning points or lines) is, in its band, a closed loop (turning point to turning point), an arc with
+    both ends on one line (a line to a turning point) or two arcs across the band (line to line). With
+    ``a`` arcs across, ``b`` arcs back to one line and ``l`` loops a band has max(a, 1) + b + l aspects.
+    """
+    out = np.full(rows.size, -1)
+    S = pos.shape[1]
+    for i, r in enumerate(rows):
+        p, lines = pos[r], line_seg[r]
+        first = int(np.flatnonzero(lines)[0])
+        if np.any(lines & (p != np.roll(p, -1))):
+            continue
+        band, opened = 0, "line" if p[(first + 1) % S] else None
+        across, back, loops = [0], [0], [0]
+        for c in (first + 1 + np.arange(S)) % S:
+            nxt = (c + 1) % S
+            if lines[c] or p[c] != p[nxt]:
+                end = "line" if lines[c] else "turn"
+                if p[c]:  # an interval of the singular set ends at this event
+                    kind = (opened, end)
+                    if kind == ("turn", "turn"):
+                        loops[band] += 1
+                    elif kind == ("line", "line"):
+                        across[band] += 2
+                    else:
+                        back[band] += 1
+                if lines[c]:
+                    band += 1
+                    for tally in (across, back, loops):
+                        tally.append(0)
+                opened = end if p[nxt] else None
+        # the walk ends on the first line again, after the k bands
+        out[i] = sum(max(across[b], 1) + back[b] + loops[b] for b in range(band))
+    return out
