@@ -44,7 +44,8 @@ DEGREES on this command line (radians in the library and in the npz). Per chain:
 aspects, cuspidal, generic (kinematics.chains.analyse_mdh_columns); outputs chain_atlas.npz,
 summary.json (with the seed-family chains checked against the seed's classification), chain_atlas.png
 and, with --oracle N, oracle.json (planning.chain_oracle on N chains sampled by cusp count, against the
-numeric verdict). Default axes: alpha3=60:120:201 and d4=0.05:5:200.
+numeric verdict). Default axes: alpha3=60:120:201 and d4=0.05:5:200. No rerun recording is written for
+chains (--no-rerun has no effect there).
 
 examples:
   cuspidal atlas --chains --axis alpha3=60:120:201 --axis d4=0.05:5:200 --oracle 40 --out atlas-out/chains
