@@ -139,3 +139,20 @@ def test_orthogonal_family_cusps_beside_a_singular_line_are_counted():
         want = np.array([(cp.rho, cp.z) for cp in seed.cusps])
         gap = np.abs(b.cusp_points[i][:, None] - want[None]).max(axis=-1)  # each point's nearest seed cusp
         assert gap.min(axis=1).max() <= TOL_SEED_POINT and gap.min(axis=0).max() <= TOL_SEED_POINT
+
+
+def test_aspects_of_chains_with_crossed_singular_lines_equal_the_seed_arrangement():
+    # orthogonal designs whose singular lines are crossed by the loops: the bands count (batch) against the
+    # seed's exact arrangement; the last two have two turning points 3 samples apart, where count_aspects at
+    # 2048 samples said 7 (it says 6 at 8192)
+    from kinematics.arrangement import count_aspects as seed_aspects
+
+    rng = np.random.default_rng(5)
+    d3 = np.r_[rng.uniform(0.05, 4, 30), 2.8425121278397127, 1.9447514978734861]
+    d4 = np.r_[rng.uniform(0.05, 5, 30), 4.186512667560371, 4.024320837501213]
+    r2 = np.r_[rng.uniform(0.02, 3, 30), 0.042050276076112, 0.05041630877288261]
+    one = np.ones(d3.size)
+    b = analyse_mdh_columns(-np.pi / 2 * one, one, r2, np.pi / 2 * one, d3, 0 * one, d4, 0 * one)
+    lines = d4 > d3  # d3 + cos(theta3) d4 = 0 has solutions: the singular lines of the family
+    assert np.count_nonzero(lines) >= 10
+    np.testing.assert_array_equal(b.aspects, seed_aspects(d3, d4, r2))
