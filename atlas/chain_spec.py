@@ -1,6 +1,6 @@
 """What a chain atlas sweeps: two or three modified-DH chain parameters around a base chain.
 
-The chains are those of ``cuspidal classify --chains-csv`` (issue 11, item 5): modified DH,
+The chains are those of ``cuspidal classify --chains-csv`` (the batch chain format): modified DH,
 joint 1 on the base z axis (alpha1 = d1 = r1 = 0), the operation point (d4, 0, r4) in frame 3,
 described by the eight columns :data:`CHAIN_PARAMETERS` = alpha2, d2, r2, alpha3, d3, r3, d4, r4
 (angles in rad, lengths in any one unit). A :class:`ChainSweepSpec` is a base chain (all eight
