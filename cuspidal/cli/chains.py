@@ -33,7 +33,7 @@ from kinematics.errors import InvalidDesignError, InvalidInputError
 from .batch import Block, error_record
 from .csv_rows import Row, chunked
 
-__all__ = ["CHAIN_COLUMNS", "TOL_FAMILY", "read_chain_document", "chain_record", "classified_chains"]
+__all__ = ["CHAIN_COLUMNS", "TOL_FAMILY", "read_chain_document", "chain_record", "classified_chains", "column_chain"]
 
 #: The columns of ``--chains-csv``, in the order of ``Row.lengths``.
 CHAIN_COLUMNS = ("alpha2", "d2", "r2", "alpha3", "d3", "r3", "d4", "r4")
@@ -176,7 +176,8 @@ def chain_record(given: dict, chain: MDHChain | DHChain | POEChain, unit: float 
     return {"chain": given, "numeric": numeric, "orthogonal": _orthogonal_blocks([family_lengths(chain, unit)])[0]}
 
 
-def _column_chain(v: tuple[float, ...]) -> MDHChain:
+def column_chain(v: tuple[float, ...]) -> MDHChain:
+    """The modified-DH chain of one ``--chains-csv`` row (values in the order of :data:`CHAIN_COLUMNS`)."""
     alpha2, d2, r2, alpha3, d3, r3, d4, r4 = v
     return MDHChain(alpha=[0.0, alpha2, alpha3], d=[0.0, d2, d3], r=[0.0, r2, r3], point=[d4, 0.0, r4])
 
@@ -197,7 +198,7 @@ def _chunk_records(chunk: list[Row]) -> Block:
             continue
         # the family's consecutive axes are orthogonal (|cos alpha| does not change with the canonical form)
         orthogonal = bool(np.all(np.abs(np.cos(scaled[i, [0, 3]])) <= _TOL_ORTHOGONAL_AXES))
-        family.append(family_lengths(_column_chain(scaled[i]), float(units[i])) if orthogonal else None)
+        family.append(family_lengths(column_chain(scaled[i]), float(units[i])) if orthogonal else None)
         unit = float(units[i])
         numeric = {"cuspidal": bool(counts.cuspidal[i]), "cusps": int(counts.cusps[i]),
                    "cusp_points": (counts.cusp_points[i] * unit).tolist(),

@@ -12,7 +12,7 @@ from kinematics.errors import InvalidDesignError
 
 from .arguments import positive_float, positive_int, seed
 from .batch import Block, error_record, one_line, run_batch
-from .chains import read_chain_document
+from .chains import CHAIN_COLUMNS, column_chain, read_chain_document
 from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import det_text, write_json
@@ -40,15 +40,18 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="with --csv: worker processes, one design each at a time (default "
                         f"{DEFAULT_WORKERS}: starting a pool costs ~2-3 s, a row 30-250 ms)")
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv)")
-    add_chain_argument(p)
+    add_chain_argument(p).add_argument(
+        "--chains-csv", metavar="FILE", help="batch: CSV with header " + ",".join(CHAIN_COLUMNS)
+        + " (modified DH, radians; '-' for stdin), one JSON line per chain")
     p.set_defaults(run=run)
 
 
-def add_chain_argument(parser: argparse.ArgumentParser) -> None:
+def add_chain_argument(parser: argparse.ArgumentParser) -> argparse._ArgumentGroup:
     """--chain FILE: any 3R chain as a JSON document (:mod:`cuspidal.cli.chains`) instead of a design."""
     g = parser.add_argument_group("any 3R chain (instead of a design)")
     g.add_argument("--chain", metavar="FILE",
                    help="a chain as a JSON document: convention mdh, dh or poe (see cuspidal classify --chain)")
+    return g
 
 
 def in_unit(chain: MDHChain | DHChain | POEChain, unit: float) -> MDHChain | DHChain | POEChain:
@@ -128,11 +131,42 @@ def oracle_row(task: tuple[Row, int, float]) -> Block:
         return [(row.number, {"error": one_line(exc)})]
 
 
+def chain_oracle_row(task: tuple[Row, int, float]) -> Block:
+    """The oracle's record of one ``--chains-csv`` row (run in a worker process), or the row's error record."""
+    from planning import chain_oracle
+    from planning.oracle import OracleBudget
+
+    row, seed_, time_limit = task
+    if row.lengths is None:
+        return [(row.number, error_record(row))]
+    try:
+        result = chain_oracle(column_chain(row.lengths), seed=seed_, budget=OracleBudget(time_limit=time_limit))
+        return [(row.number, {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, row.lengths))})]
+    except (CuspidalError, ValueError, ArithmeticError) as exc:
+        return [(row.number, {"error": one_line(exc)})]
+
+
+def _run_chains_csv(args: argparse.Namespace, budget) -> int:
+    from planning.parallel import parallel_map
+
+    given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain") if getattr(args, k, None) is not None]
+    if given:
+        raise InvalidDesignError("--chains-csv does not go with " + ", ".join(given))
+
+    def process(rows: Iterator[Row]) -> Iterator[Block]:
+        tasks = ((row, args.seed, budget.time_limit) for row in rows)
+        return parallel_map(chain_oracle_row, tasks, workers=args.workers)
+
+    return run_batch(args.chains_csv, process, CHAIN_COLUMNS)
+
+
 def run(args: argparse.Namespace) -> int:
     from planning.oracle import OracleBudget, cuspidality_oracle
     from planning.parallel import parallel_map
 
     budget = OracleBudget(time_limit=args.time_limit)
+    if getattr(args, "chains_csv", None) is not None:
+        return _run_chains_csv(args, budget)
     chain = chain_from_args(args)
     if chain is not None:
         return _run_chain(args, *chain, budget)

@@ -152,3 +152,59 @@ def test_chain_does_not_go_with_design_flags_or_csv(capsys, tmp_path):
         assert code == 2 and out == "" and len(err.splitlines()) == 1
     code = main(["oracle", "--chain", str(tmp_path / "missing.json")])
     assert code == 2 and len(capsys.readouterr()[1].splitlines()) == 1
+
+
+# ---- oracle --chains-csv: the batch form, one JSON line per modified-DH row ----
+
+CHAINS_HEADER = "alpha2,d2,r2,alpha3,d3,r3,d4,r4"
+
+
+def csv_line(doc: dict) -> str:
+    """The --chains-csv row of an MDH document with joint 1 on the base axis and the point (d4, 0, r4)."""
+    j, p = doc["joints"], doc["point"]
+    assert p[1] == 0.0 and all(x == 0.0 for x in (j[0]["alpha"], j[0]["d"], j[0]["r"]))
+    return ",".join(repr(float(v)) for v in (j[1]["alpha"], j[1]["d"], j[1]["r"], j[2]["alpha"], j[2]["d"],
+                                             j[2]["r"], p[0], p[2]))
+
+
+def run_csv(capsys, tmp_path, lines, *extra):
+    path = tmp_path / "chains.csv"
+    path.write_text("\n".join([CHAINS_HEADER, *lines]) + "\n")
+    code = main(["oracle", "--chains-csv", str(path), *extra])
+    out, err = capsys.readouterr()
+    return code, [json.loads(line) for line in out.splitlines()], err
+
+
+def test_chains_csv_keeps_the_good_rows_in_order_around_bad_ones(capsys, tmp_path):
+    lines = [csv_line(SKEW), "0,1,1,1,1,1,1,1", "x,1,1,1,1,1,1,1", csv_line(PUMA)]
+    code, records, _ = run_csv(capsys, tmp_path, lines)
+    assert code == 1  # some row failed
+    assert len(records) == 4
+    skew, parallel, unreadable, puma = records
+    assert skew["verdict"] == "cuspidal"
+    check_witness(skew["witness"], chain_of(SKEW))
+    assert skew["chain"]["alpha3"] == SKEW["joints"][2]["alpha"]
+    assert parallel["row"] == 2 and "error" in parallel  # axes 1 and 2 parallel: non-generic
+    assert unreadable["row"] == 3 and "error" in unreadable
+    assert puma["verdict"] == "noncuspidal" and puma["witness"] is None
+
+
+def test_chains_csv_row_gives_the_verdict_of_the_chain_document(capsys, tmp_path):
+    code, records, _ = run_csv(capsys, tmp_path, [csv_line(FIG2A)], "--seed", "3")
+    assert code == 0
+    code_doc, out, _ = run(capsys, tmp_path, FIG2A, "--json", "--seed", "3")
+    single = json.loads(out)
+    assert code_doc == 0
+    assert records[0]["verdict"] == single["verdict"] == "cuspidal"
+    assert records[0]["evidence"]["cusps"] == single["evidence"]["cusps"] == 4
+
+
+def test_chains_csv_does_not_go_with_a_chain_or_design_flags(capsys, tmp_path):
+    path = tmp_path / "chains.csv"
+    path.write_text(CHAINS_HEADER + "\n" + csv_line(SKEW) + "\n")
+    doc = tmp_path / "chain.json"
+    doc.write_text(json.dumps(SKEW))
+    for extra in (["--chain", str(doc)], ["--d3", "2"]):
+        assert main(["oracle", "--chains-csv", str(path), *extra]) == 2
+        out, err = capsys.readouterr()
+        assert out == "" and len(err.strip().splitlines()) == 1
