@@ -2,6 +2,7 @@
 
     python benchmarks/bench_planning.py [--n 40] [--seed 0]
     python benchmarks/bench_planning.py --chains [--n 100] [--seed 0]
+    python benchmarks/bench_planning.py --chains --cli [--n 100]     # the command oracle --chains-csv, end to end
 
 A fixed seeded set of designs: n per analytic domain 1..5 (d4 uniform inside
 the domain for random d3, r2), plus the hard designs just above C1 and just
@@ -31,8 +32,13 @@ verdict makes the exit status 1; an 'inconclusive' is counted and listed.
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -111,12 +117,43 @@ def bench_chains(n: int, seed: int) -> int:
     return 1 if wrong else 0
 
 
+def bench_chains_cli(n: int, seed: int) -> int:
+    """``cuspidal oracle --chains-csv F --json`` on the same n chains, end to end (start-up included)."""
+    chains = _chains(n, seed)
+    with tempfile.TemporaryDirectory() as tmp:
+        csv = Path(tmp) / "chains.csv"
+        rows = [(c.alpha[1], c.d[1], c.r[1], c.alpha[2], c.d[2], c.r[2], c.point[0], c.point[2]) for c in chains]
+        csv.write_text("alpha2,d2,r2,alpha3,d3,r3,d4,r4\n" + "".join(",".join(repr(float(v)) for v in r) + "\n"
+                                                                       for r in rows))
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "cuspidal.cli", "oracle", "--chains-csv", str(csv), "--json"],
+                              capture_output=True, check=False)
+        wall = time.perf_counter() - t0
+    records = [json.loads(line) for line in proc.stdout.splitlines()]
+    if proc.returncode != 0 or len(records) != n:
+        print(f"command failed (status {proc.returncode}, {len(records)} of {n} lines): "
+              f"{proc.stderr.decode(errors='replace')[-500:]}")
+        return 1
+    wrong = sum(r["verdict"] != ("cuspidal" if analyse_chain(c).cuspidal else "noncuspidal")
+                for c, r in zip(chains, records) if r["verdict"] != "inconclusive")
+    open_ = sum(r["verdict"] == "inconclusive" for r in records)
+    print(f"cuspidal oracle --chains-csv, {n} chains (seed {seed}), end to end: {n / wall:.2f} chains/s "
+          f"({wall:.2f} s wall; target >= 2)")
+    print(f"numeric vs oracle: {n - wrong - open_} agree, {open_} inconclusive, {wrong} opposite")
+    return 1 if wrong else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=None, help="designs per domain (default 40), or chains (default 100)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--chains", action="store_true", help="the chain oracle on random generic chains")
+    ap.add_argument("--cli", action="store_true", help="with --chains: time the command `cuspidal oracle --chains-csv`")
     args = ap.parse_args(argv)
+    if args.cli and not args.chains:
+        ap.error("--cli goes with --chains")
+    if args.chains and args.cli:
+        return bench_chains_cli(100 if args.n is None else args.n, args.seed)
     if args.chains:
         return bench_chains(100 if args.n is None else args.n, args.seed)
     args.n = 40 if args.n is None else args.n
