@@ -11,12 +11,29 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..design import PAPER_EXAMPLES
-from .conversions import chain_from_design
-from .description import MDHChain
+from .conversions import chain_from_design, to_mdh
+from .description import DHChain, MDHChain, POEChain
 
 __all__ = ["CatalogueEntry", "CATALOGUE"]
 
 _SEED = "Baili, Wenger, Chablat 2004, Sec. II and Fig. 2"
+_ACHLLLE = "github Achllle/cuspidal, src/cuspidal/arm_ik.py, commit 394c360b614e1ed26e6caf5172cd51b790772ec2"
+_ELIAS_WEN = ("github rpiRobotics/cuspidal-path-planning (Elias and Wen), +cuspidal_3R/get_kin.m, commit "
+              "0488a42cfc2e2d468b3d4131e15c359274920fe6 (the same kin in cupsidal_3R/define_cuspidal_3R.m, "
+              "commit a318696cf5587ae52232943cb18f70d852a844ca)")
+
+
+def _achllle(a1: float, d2: float, a2: float, a3: float) -> MDHChain:
+    """The standard-DH chain of arm_ik.py's ``OrthoManip3RKinematics`` subclasses: alpha = (-90, 90, 0) deg,
+    d1 = d3 = 0, the operation point at the origin of frame 3 (its ``end_effector_pose``)."""
+    return to_mdh(DHChain(a=[a1, a2, a3], alpha=[-np.pi / 2, np.pi / 2, 0.0], d=[0.0, d2, 0.0], point=[0.0, 0.0, 0.0]))
+
+
+def _elias_wen() -> MDHChain:
+    """IK-Geo's kin of get_kin.m: H = [ez ey ez], P = [0, d2 ex, r2 ey + d3 ex, r3 ez + d4 ex] with
+    d2 = 1, d3 = 2, d4 = 1.5, r2 = 1, r3 = 0 (IK-Geo's columns are the rows here)."""
+    ex, ey, ez = np.eye(3)
+    return to_mdh(POEChain(H=[ez, ey, ez], P=[np.zeros(3), 1.0 * ex, 1.0 * ey + 2.0 * ex, 0.0 * ez + 1.5 * ex]))
 
 
 @dataclass(frozen=True)
@@ -50,4 +67,16 @@ CATALOGUE: dict[str, CatalogueEntry] = {
         "orthogonal-twist-80",
         MDHChain(alpha=[0.0, -np.pi / 2, np.deg2rad(80.0)], d=[0.0, 1.0, 2.0], r=[0.0, 1.0, 0.0], point=[1.5, 0.0, 0.0]),
         "this project (seed-fig2a with alpha3 = 80 deg)", None, None),
+    "achllle-noncuspidal1": CatalogueEntry(
+        "achllle-noncuspidal1", _achllle(a1=1.0, d2=0.7, a2=1.5, a3=0.1), _ACHLLLE,
+        "class NonCuspidal1: a1 = 1, d2 = 0.7, a2 = 1.5, a3 = 0.1 (standard DH, alpha = -90, 90, 0 deg) is named "
+        "noncuspidal", False),
+    "achllle-noncuspidal2": CatalogueEntry(
+        "achllle-noncuspidal2", _achllle(a1=1.2, d2=0.01, a2=1.0, a3=0.6), _ACHLLLE,
+        "class NonCuspidal2: a1 = 1.2, d2 = 0.01, a2 = 1, a3 = 0.6 (standard DH, alpha = -90, 90, 0 deg) is named "
+        "noncuspidal", False),
+    "elias-wen-cuspidal-3r": CatalogueEntry(
+        "elias-wen-cuspidal-3r", _elias_wen(), _ELIAS_WEN,
+        "package +cuspidal_3R / function define_cuspidal_3R: the POE chain H = [ez ey ez], d2 = 1, d3 = 2, "
+        "d4 = 1.5, r2 = 1, r3 = 0 is their cuspidal 3R example (seed Fig. 2a's parameters)", True),
 }
