@@ -29,73 +29,153 @@ from ..angles import wrap_angle
 from ..errors import DegenerateDesignError
 from .forward import as_mdh
 from .polynomials import det_polynomial
-from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
+from .singular import DEFAULT_SAMPLES, SingularComponent, line_order, singular_components
 
-__all__ = ["count_aspects", "singular_crossings", "TOL_CROSSING"]
+__all__ = ["count_aspects", "singular_crossings", "TOL_CROSSING", "TOL_TANGENT"]
 
 #: A critical point of det(J) is a crossing when |det(J)| <= this times length scale^3.
 TOL_CROSSING = 1e-9
+#: A component touches a line where the double root of its cofactor has ||c| - N| <= this times N.
+TOL_TANGENT = 1e-9
+#: A crossing's Hessian has det H < -this times length scale^6 (transversal); |det H| below it is degenerate.
+TOL_TRANSVERSAL = 1e-12
+#: A critical point of det(J) within this (rad) of a line in q3 is on it (_line_crossings treats it).
+TOL_ON_LINE = 1e-6
 _SEEDS_Q2, _SEEDS_Q3 = 8, 24
 _NEWTON_STEPS = 40
 _TOL_SAME = 1e-6
 
 
-def singular_crossings(chain: object) -> np.ndarray:
-    """(k, 2) points (q2, q3) rad where det(J) = 0 and grad det(J) = 0 (crossings of singular components)."""
+def singular_crossings(chain: object, lines: list[float] | None = None) -> np.ndarray:
+    """(k, 2) points (q2, q3) rad where singular components cross (det(J) = 0, grad det(J) = 0).
+
+    ``lines``: q3 (rad) of the chain's singular lines if known (else from kinematics.chains.singular).
+    Crossings on a line are in closed form (:func:`_line_crossings`), the others are transversal
+    crossings of loops (:func:`_loop_crossings`); a point where a loop touches a line is included once.
+    """
     c = as_mdh(chain)
+    if lines is None:
+        lines = [float(comp.q[0, 1]) for comp in singular_components(c) if comp.kind == "line"]
+    return _crossings(c, lines)[0]
+
+
+def _crossings(c, lines: list[float]) -> tuple[np.ndarray, bool]:
+    """(crossings (k, 2) as singular_crossings, a degenerate one seen: a tangency or a non-transversal crossing)."""
     P = det_polynomial(c)
-    L3 = c.length_scale**3
+    on_lines, tangent = [], False
+    for t in lines:
+        x, touch = _line_crossings(P, t)
+        on_lines.append(x)
+        tangent |= touch
+    X, degenerate = _loop_crossings(P, c.length_scale, lines)
+    return np.concatenate(on_lines + [X]).reshape(-1, 2), tangent or degenerate
+
+
+def _line_crossings(P, t: float) -> tuple[np.ndarray, bool]:
+    """(points (k, 2) where other components meet the line q3 = t, one of them touches it).
+
+    Near the line det(J) = (q3 - t)^m g(q2) / m! + O((q3 - t)^(m+1)), m the first order whose
+    derivative g = d^m det / dq3^m (t) = a cos q2 + b sin q2 + c (kinematics.chains.singular.line_order) does not vanish
+    (m = 2 on the seed's node surface d3 = d4, where the two lines merge); the other components meet the
+    line where g = 0: q2 = phi +- arccos(-c / N), N = hypot(a, b), phi = atan2(b, a). |c| = N is a double
+    root: a component touches the line (the tangency surfaces of docs/validation.md), reported as one point.
+    """
+    a, b, cc = line_order(P, t)[1]
+    N = np.hypot(a, b)
+    if N - abs(cc) < -TOL_TANGENT * N:
+        return np.zeros((0, 2)), False
+    phi = np.arctan2(b, a)
+    if abs(N - abs(cc)) <= TOL_TANGENT * N:
+        return np.array([[float(wrap_angle(phi + (np.pi if cc > 0 else 0.0))), t]]), True
+    beta = np.arccos(-cc / N)
+    return np.array([[float(wrap_angle(phi + beta)), t], [float(wrap_angle(phi - beta)), t]]), False
+
+
+def _loop_crossings(P, L: float, lines: list[float]) -> tuple[np.ndarray, bool]:
+    """(transversal crossings (k, 2) off the lines, a non-transversal singular critical point seen).
+
+    Newton's method on grad det(J) = 0 from a grid of seeds; a critical point with det(J) = 0 is a
+    crossing of two branches f g = 0 where the Hessian is indefinite (det H = -(grad f x grad g)^2 < 0);
+    a definite one is an extremum of det(J) inside a thin face (e.g. the lens between a line and a loop
+    that nearly touches it), not a crossing; det H = 0 is a tangency or a triple point (degenerate).
+    Points on a line are left to _line_crossings.
+    """
+    L3 = L**3
     g2, g3 = np.meshgrid(-np.pi + 2 * np.pi * np.arange(_SEEDS_Q2) / _SEEDS_Q2,
                          -np.pi + 2 * np.pi * (np.arange(_SEEDS_Q3) + 0.5) / _SEEDS_Q3, indexing="ij")
     q2, q3 = g2.ravel(), g3.ravel()
     for _ in range(_NEWTON_STEPS):
         g = np.stack([P(q2, q3, d2=1), P(q2, q3, d3=1)], axis=-1)
-        H = np.empty(q2.shape + (2, 2))
-        H[:, 0, 0], H[:, 1, 1] = P(q2, q3, d2=2), P(q2, q3, d3=2)
-        H[:, 0, 1] = H[:, 1, 0] = P(q2, q3, d2=1, d3=1)
+        H = _hessian(P, q2, q3)
         singular = np.abs(np.linalg.det(H)) <= 1e-300
         H[singular] = np.eye(2)
         step = np.clip(np.linalg.solve(H, g[..., None])[..., 0], -0.2, 0.2)
         q2, q3 = q2 - step[:, 0], q3 - step[:, 1]
     q2, q3 = wrap_angle(q2), wrap_angle(q3)
     ok = (np.hypot(P(q2, q3, d2=1), P(q2, q3, d3=1)) <= TOL_CROSSING * L3) & (np.abs(P(q2, q3)) <= TOL_CROSSING * L3)
+    for t in lines:
+        ok &= np.abs(wrap_angle(q3 - t)) > TOL_ON_LINE
+    detH = np.linalg.det(_hessian(P, q2, q3))
+    degenerate = bool(np.any(ok & (np.abs(detH) <= TOL_TRANSVERSAL * L3**2)))
+    ok &= detH < -TOL_TRANSVERSAL * L3**2
     out: list[np.ndarray] = []
     for x in np.stack([q2[ok], q3[ok]], axis=-1):
         if not any(np.abs(wrap_angle(x - y)).max() <= _TOL_SAME for y in out):
             out.append(x)
-    return np.array(out).reshape(-1, 2)
+    return np.array(out).reshape(-1, 2), degenerate
 
 
-def _incidences(q: np.ndarray, X: np.ndarray) -> list[tuple[int, int]]:
-    """(sample index, crossing index) where the closed polyline q (m, 2) passes through a crossing."""
-    steps = np.abs(wrap_angle(np.roll(q, -1, axis=0) - q)).max(axis=-1)
+def _hessian(P, q2: np.ndarray, q3: np.ndarray) -> np.ndarray:
+    """(k, 2, 2) Hessian of det(J) in (q2, q3)."""
+    H = np.empty(q2.shape + (2, 2))
+    H[:, 0, 0], H[:, 1, 1] = P(q2, q3, d2=2), P(q2, q3, d3=2)
+    H[:, 0, 1] = H[:, 1, 0] = P(q2, q3, d2=1, d3=1)
+    return H
+
+
+def _incidences(q: np.ndarray, X: np.ndarray) -> list[tuple[float, int]]:
+    """(position along the closed polyline q (m, 2), crossing index) where q passes through a crossing.
+
+    The position is the index of the nearest sample plus the crossing's projection on the neighbouring
+    segment (in (-1/2, 1/2)), so two crossings closer than a sample step keep their order along q.
+    """
+    nxt = wrap_angle(np.roll(q, -1, axis=0) - q)
+    steps = np.abs(nxt).max(axis=-1)
     reach = 3.0 * np.maximum(steps, np.roll(steps, 1)) + _TOL_SAME
+    tangent = nxt + np.roll(nxt, 1, axis=0)
     out = []
     for v, x in enumerate(X):
-        d = np.abs(wrap_angle(q - x)).max(axis=-1)
+        rel = wrap_angle(x - q)
+        d = np.abs(rel).max(axis=-1)
         minima = (d <= np.roll(d, 1)) & (d < np.roll(d, -1)) & (d <= reach)
-        out += [(int(i), v) for i in np.flatnonzero(minima)]
+        for i in np.flatnonzero(minima):
+            s = np.dot(rel[i], tangent[i]) / max(np.dot(tangent[i], tangent[i]), 1e-300)
+            out.append((float(i + np.clip(s, -0.49, 0.49)), v))
     return sorted(out)
 
 
-def _arcs(comp: SingularComponent, X: np.ndarray, n_vertices: int) -> list[tuple[int, int, np.ndarray]]:
-    """Edges (u, v, lifted displacement (2,)) of one component; a component without crossing gets its own vertex."""
+def _arcs(comp: SingularComponent, X: np.ndarray, n_vertices: int) -> tuple[list[tuple[int, int, np.ndarray]], list]:
+    """(edges (u, v, lifted displacement (2,)) of one component, its incidences with the crossings).
+
+    A component without crossing gets its own vertex (index n_vertices) and one loop edge.
+    """
     q = comp.q
     steps = wrap_angle(np.roll(q, -1, axis=0) - q)
     inc = _incidences(q, X)
     if not inc:
-        return [(n_vertices, n_vertices, steps.sum(axis=0))]
+        return [(n_vertices, n_vertices, steps.sum(axis=0))], inc
     m = len(q)
     cum = np.concatenate([np.zeros((1, 2)), np.cumsum(steps, axis=0)])  # cum[i]: displacement from sample 0 to i
     total = cum[-1]
     edges = []
-    for k, (i, u) in enumerate(inc):
-        j, v = inc[(k + 1) % len(inc)]
+    for k, (s, u) in enumerate(inc):
+        t, v = inc[(k + 1) % len(inc)]
+        i, j = int(round(s)), int(round(t))
         forward = k + 1 < len(inc)  # the next incidence comes later along the polyline, else after wrapping
         along = cum[j] - cum[i] if forward else total - (cum[i] - cum[j])
-        disp = wrap_angle(q[i] - X[u]) + along + wrap_angle(X[v] - q[j % m])
+        disp = wrap_angle(q[i % m] - X[u]) + along + wrap_angle(X[v] - q[j % m])
         edges.append((u, v, disp))
-    return edges
+    return edges, inc
 
 
 def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
@@ -104,38 +184,51 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
 
     ``components``: the chain's singular components if already computed (else sampled with ``samples``).
 
-    Check: det(J) changes sign across its simple zeros, so the singular set bounds {det(J) > 0} and
+    Checks. (1) Every crossing joins two branches, so the components pass through it exactly twice in
+    all; a crossing passed once or three times (a sample step too coarse next to it) is not resolved.
+    (2) det(J) changes sign across its simple zeros, so the singular set bounds {det(J) > 0} and
     its class in H1(T; Z/2) is zero; disjoint essential loops (all of one primitive class) are
     therefore even in number, and the set is never empty (the reach's maximum is singular). An odd
     count or an empty set means that a loop thinner than the sampling was missed
-    (next to a near-singular line); the components are sampled again with 4 and 16 times the samples.
+    (next to a near-singular line). Where a check fails the components are sampled again with 4 and
+    16 times the samples.
 
     Raises
     ------
     DegenerateDesignError
-        The check still fails with 16 times the samples (say so rather than a wrong count).
+        A component touches a singular line or two loops meet without crossing (a degenerate surface:
+        no sampling resolves it), or the checks still fail with 16 times the samples (say so rather
+        than a wrong count).
     """
     c = as_mdh(chain)
     for factor in (1, 4, 16):
         count, resolved = _count(c, components if factor == 1 else None, samples * factor)
         if resolved:
             return count
-    raise DegenerateDesignError("the singular set is not resolved (no loop, or an odd number of essential loops: "
-                                "a loop thinner than the sampling next to a near-singular line)")
+    raise DegenerateDesignError("the singular set is not resolved (a crossing not passed twice, no loop, or an odd "
+                                "number of essential loops: a loop thinner than the sampling next to a near-line)")
 
 
 def _count(c, components, samples: int) -> tuple[int, bool]:
-    """(faces, the parity check holds) from the components (sampled with ``samples`` if None)."""
-    X = singular_crossings(c)
+    """(faces, the checks hold) from the components (sampled with ``samples`` if None)."""
+    components = singular_components(c, samples) if components is None else components
+    X, degenerate = _crossings(c, [float(comp.q[0, 1]) for comp in components if comp.kind == "line"])
+    if degenerate:
+        raise DegenerateDesignError("a singular component touches a singular line or another component without "
+                                    "crossing it (a degenerate design): the aspect count is not defined by crossings")
     edges: list[tuple[int, int, np.ndarray]] = []
     n_vertices = len(X)
-    for comp in singular_components(c, samples) if components is None else components:
-        arcs = _arcs(comp, X, n_vertices)
+    passes = np.zeros(len(X), dtype=int)
+    for comp in components:
+        arcs, inc = _arcs(comp, X, n_vertices)
         if arcs[0][0] == n_vertices:
             n_vertices += 1
         edges += arcs
+        np.add.at(passes, [v for _, v in inc], 1)
     if not edges:  # the point farthest from axis 1 is singular: an empty singular set was not resolved
         return 1, False
+    if np.any(passes != 2):
+        return 0, False
     parent = list(range(n_vertices))
 
     def find(a: int) -> int:

@@ -21,8 +21,9 @@ the margin change sign an even number of times: an odd count, a cusp seed that d
 two seeds on one cusp, or signs of a loop hidden between samples, make the chain counted again with
 FINE_SAMPLES, and if that does not resolve it the row is an error row (never a silent number).
 
-Singular lines (q3 = const, a = b = c = 0) and crossings of singular components (grad det(J) = 0)
-are non-generic: such chains are flagged ``generic = False``.
+Singular lines (q3 = const, a = b = c = 0; also an even-order one, where (a, b, c) vanishes without a
+flip, e.g. two lines merged on the seed's node surface d3 = d4) and crossings of singular components
+(grad det(J) = 0) are non-generic: such chains are flagged ``generic = False``.
 """
 
 from __future__ import annotations
@@ -42,8 +43,8 @@ from .description import MDHChain
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
 from .nodes import nodes_form_a_continuum
-from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, fast_segments,
-                      kappa_margin, near_line_grid, parabola_extremum, turning_points, wrap)
+from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, even_lines,
+                      fast_segments, kappa_margin, near_line_grid, parabola_extremum, turning_points, wrap)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
@@ -267,6 +268,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
                                                 norm.max(axis=1))
     line_crossed = np.zeros_like(line_seg)
     line_crossed[line_seg] = is_line & crossed
+    even_rows, even_nodes = even_lines(D, t3, h, norm, small, raw_flip)  # singular (non-generic), a line node
     line_seg[line_seg] = is_line
     # (a, b, c) changes sign only through a zero (a line); a fast turn elsewhere is followed, not flipped
     flip = np.roll(line_seg, 1, axis=1)
@@ -347,7 +349,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     grad = np.stack([np.hypot(b * np.cos(t2) - a * np.sin(t2), dv[0] * np.cos(t2) + dv[1] * np.sin(t2) + dv[2])
                      for t2 in (plus, minus) for a, b in [(v[..., 0], v[..., 1])]], -1)
     crossing |= np.any(valid & (grad < TOL_GRADIENT * L3[:, None, None]), axis=(1, 2))
-    generic = ~np.any(line_seg, axis=1) & ~crossing
+    generic = ~np.any(line_seg, axis=1) & ~crossing & ~even_rows
     # near a line that is not one, (a, b, c) turns fast and a thin loop may hide between samples
     suspect = np.any(np.roll(raw_flip, -1, axis=1) & ~line_seg, axis=1)
     hidden = np.roll(excess, 1, axis=1), np.roll(excess, -1, axis=1)
@@ -362,7 +364,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
         hides = (np.signbit(pred) != np.signbit(y)) | (np.abs(pred) < TOL_HIDDEN * np.abs(y))
     suspect[pr_[hides]] = True
     # a line crossed by both branches: its image point is passed twice, one node (kinematics.chains.nodes)
-    line_nodes = np.sum(line_crossed, axis=1)
+    line_nodes = np.sum(line_crossed, axis=1) + even_nodes
     # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
     inner = pos & pos_next & np.roll(pos, 1, axis=1)
     suspect |= dips(k, k_next, inner, parity, h) | dips(m, m_next, inner, parity, h)
@@ -378,7 +380,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     simple = generic & parity
     turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
     # k >= 1 lines cut the torus into k bands, which the loops and arcs of the singular set cut further
-    band_rows = np.flatnonzero(~simple & np.any(line_seg, axis=1) & ~crossing & ~continuum)
+    band_rows = np.flatnonzero(~simple & np.any(line_seg, axis=1) & ~crossing & ~continuum & ~even_rows)
     banded = np.full(n, -1)
     banded[band_rows] = band_aspects(pos, line_seg, band_rows)
     out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning), banded)

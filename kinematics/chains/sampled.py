@@ -13,7 +13,7 @@ import numpy as np
 
 from .boundary import ik_coefficients_of, margin_numerator, rz, trig_series
 
-__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "kappa_margin", "fast_segments", "band_aspects", "TOL_HIDDEN",
+__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "kappa_margin", "fast_segments", "band_aspects", "even_lines", "TOL_HIDDEN",
            "TOL_LINE_ZERO"]
 
 _BISECTION_STEPS = 40
@@ -84,6 +84,24 @@ def confirmed_lines(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndar
     # (a, b, c) = (t - t_line) (a', b', c'): the sign of the excess beside the line is that of (a', b', c')'s
     crossed = (excess(t + _LINE_OFFSET) > 0) | (excess(t - _LINE_OFFSET) > 0)
     return np.sqrt(size(t)) <= TOL_LINE_ZERO * vmax[rows], crossed, t
+
+
+def even_lines(D: np.ndarray, t3: np.ndarray, h: np.ndarray, norm: np.ndarray, small: np.ndarray,
+               raw_flip: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Even-order singular lines of n chains sampled at t3 (n, S) with steps h: where two lines merge (the seed's
+    node surface d3 = d4) (a, b, c) ~ (theta3 - t)^2 vanishes without a flip, at a minimum of its norm (n, S)
+    that is ``small``; ``raw_flip`` (n, S): (a, b, c) turns by more than 90 deg from sample j - 1 to j.
+
+    Returns (n,) bool, the chain has one; (n,) int, those crossed by the other components (one line node each:
+    the line's image point is passed twice, kinematics.chains.nodes).
+    """
+    n = t3.shape[0]
+    cand = (norm <= np.roll(norm, 1, axis=1)) & (norm < np.roll(norm, -1, axis=1)) & small & ~raw_flip & ~np.roll(
+        raw_flip, -1, axis=1)
+    r, j = np.nonzero(cand)
+    line, crossed, _ = confirmed_lines(D, r, t3[r, j] - np.roll(h, 1, axis=1)[r, j], t3[r, j] + h[r, j],
+                                       norm.max(axis=1))
+    return np.bincount(r[line], minlength=n) > 0, np.bincount(r[line & crossed], minlength=n)
 
 
 def parabola_extremum(y0: np.ndarray, y1: np.ndarray, y2: np.ndarray, h0: np.ndarray, h1: np.ndarray) -> np.ndarray:

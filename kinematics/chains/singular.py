@@ -34,11 +34,14 @@ from .boundary import det_coefficients, shoulder_parameters
 from .polynomials import DetPolynomial, det_polynomial
 from .sampled import near_line_grid
 
-__all__ = ["SingularComponent", "singular_components", "DEFAULT_SAMPLES"]
+__all__ = ["SingularComponent", "singular_components", "line_order", "DEFAULT_SAMPLES"]
 
 DEFAULT_SAMPLES = 2048
 #: q3 is a line of the singular set where |(a, b, c)| <= this times its maximum over q3.
 TOL_LINE = 1e-9
+#: A derivative of (a, b, c) in q3 below this times det(J)'s largest Fourier coefficient vanishes on a line (its
+#: order, line_order); a line located by golden sections to ~1e-8 rad is still recognised as double.
+TOL_LINE_ORDER = 1e-6
 _BISECTION_STEPS = 60
 _GOLDEN_STEPS = 60
 #: A sample of q3 closer than this (rad) to a line is on it ((a, b, c) is rounding noise there).
@@ -63,8 +66,9 @@ def _unit(P: DetPolynomial, q3: np.ndarray, lines: list[float] = (),
     """Unit vectors (a, b, c) / |(a, b, c)| (..., 3) at q3 and the norms.
 
     On a sample within TOL_ON_LINE of a line t, (a, b, c) is rounding noise; there the
-    vector is its limit (a, b, c) = (q3 - t) d(a, b, c)/dq3 (t): -d/dq3 (the side before the
-    line), or +d/dq3 where ``after`` (per line) names that sample as the first one after it.
+    vector is its limit (a, b, c) = (q3 - t)^m / m! d^m(a, b, c)/dq3^m (t), m the first order that
+    does not vanish (m = 2 where two lines merge, the seed's d3 = d4): (-1)^m d^m/dq3^m (the side
+    before the line), or +d^m/dq3^m where ``after`` (per line) names that sample as the first one after it.
     """
     a, b, c = P.theta2_form(q3)
     v = np.stack([a, b, c], axis=-1)
@@ -72,11 +76,22 @@ def _unit(P: DetPolynomial, q3: np.ndarray, lines: list[float] = (),
     for k, t in enumerate(lines):
         on = np.flatnonzero(np.abs(np.angle(np.exp(1j * (q3 - t)))) <= TOL_ON_LINE)
         if on.size:
-            d = np.stack(P.theta2_form(np.full(on.size, t), order=1), axis=-1)
-            side = np.where(on == (after[k] if after is not None else -1), 1.0, -1.0)
-            v[on] = side[:, None] * d / np.linalg.norm(d, axis=-1, keepdims=True)
+            m, d = line_order(P, t)
+            side = np.where(on == (after[k] if after is not None else -1), 1.0, -1.0) ** m
+            v[on] = side[:, None] * d[None, :] / np.linalg.norm(d)
     u = np.linalg.norm(v, axis=-1)
     return v / np.where(u == 0, 1.0, u)[..., None], n
+
+
+def line_order(P: DetPolynomial, t: float) -> tuple[int, np.ndarray]:
+    """(m, (a, b, c) (3,) of d^m det(J) / dq3^m at q3 = t): the first order m >= 1 that does not vanish
+    (above TOL_LINE_ORDER times the largest Fourier coefficient of det(J)) on the line q3 = t."""
+    scale = np.abs(P.C).max()
+    for m in range(1, 7):
+        d = np.array([float(x) for x in P.theta2_form(t, order=m)])
+        if np.abs(d).max() > TOL_LINE_ORDER * scale:
+            break
+    return m, d
 
 
 def _D(P: DetPolynomial, q3: np.ndarray) -> np.ndarray:
@@ -109,7 +124,17 @@ def _lines(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> list[float]:
         hi, lo = np.where(left_better, x2, hi), np.where(left_better, lo, x1)
     t = 0.5 * (lo + hi)
     keep = fun(t) <= TOL_LINE * norm.max()
-    return sorted({float(np.angle(np.exp(1j * x))) for x in t[keep]})[: M]
+    return sorted({float(np.angle(np.exp(1j * _polish_line(P, x)))) for x in t[keep]})[: M]
+
+
+def _polish_line(P: DetPolynomial, t: float) -> float:
+    """The line q3 = t refined by Newton's method on d^(m-1)(a, b, c)/dq3^(m-1) = 0 (m: line_order), in least
+    squares; golden sections on |(a, b, c)| ~ |q3 - t|^m only place an m-fold line to eps^(1/(2m))."""
+    for _ in range(3):
+        m, d = line_order(P, t)
+        v = np.array([float(x) for x in P.theta2_form(t, order=m - 1)])
+        t -= float(np.dot(v, d) / np.dot(d, d))
+    return t
 
 
 def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[SingularComponent]:
