@@ -31,16 +31,19 @@ from .forward import as_mdh
 from .polynomials import det_polynomial
 from .singular import DEFAULT_SAMPLES, SingularComponent, line_order, singular_components
 
-__all__ = ["count_aspects", "singular_crossings", "TOL_CROSSING", "TOL_TANGENT"]
+__all__ = ["count_aspects", "singular_crossings", "line_crossings", "TOL_CROSSING", "TOL_TANGENT"]
 
 #: A critical point of det(J) is a crossing when |det(J)| <= this times length scale^3.
 TOL_CROSSING = 1e-9
 #: A component touches a line where the double root of its cofactor has ||c| - N| <= this times N.
 TOL_TANGENT = 1e-9
-#: A crossing's Hessian has det H < -this times length scale^6 (transversal); |det H| below it is degenerate.
+#: A crossing's Hessian has det H < -this times length scale^6 (transversal); |det H| below it: degenerate
+#: (a tangency, a triple point); det H above it: an extremum of det(J), not a crossing.
 TOL_TRANSVERSAL = 1e-12
-#: A critical point of det(J) within this (rad) of a line in q3 is on it (_line_crossings treats it).
+#: A critical point of det(J) within this (rad) of a line in q3 is on it (line_crossings treats it).
 TOL_ON_LINE = 1e-6
+#: A component passes through a crossing within this times its local sample step (_incidences).
+TOL_PASS = 0.25
 _SEEDS_Q2, _SEEDS_Q3 = 8, 24
 _NEWTON_STEPS = 40
 _TOL_SAME = 1e-6
@@ -50,7 +53,7 @@ def singular_crossings(chain: object, lines: list[float] | None = None) -> np.nd
     """(k, 2) points (q2, q3) rad where singular components cross (det(J) = 0, grad det(J) = 0).
 
     ``lines``: q3 (rad) of the chain's singular lines if known (else from kinematics.chains.singular).
-    Crossings on a line are in closed form (:func:`_line_crossings`), the others are transversal
+    Crossings on a line are in closed form (:func:`line_crossings`), the others are transversal
     crossings of loops (:func:`_loop_crossings`); a point where a loop touches a line is included once.
     """
     c = as_mdh(chain)
@@ -59,19 +62,20 @@ def singular_crossings(chain: object, lines: list[float] | None = None) -> np.nd
     return _crossings(c, lines)[0]
 
 
-def _crossings(c, lines: list[float]) -> tuple[np.ndarray, bool]:
-    """(crossings (k, 2) as singular_crossings, a degenerate one seen: a tangency or a non-transversal crossing)."""
+def _crossings(c, lines: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    """(crossings (k, 2) as singular_crossings, (k,) bool: a transversal crossing of two branches, else a
+    degenerate point (a tangency, a triple point), which the components may pass more than twice)."""
     P = det_polynomial(c)
-    on_lines, tangent = [], False
+    points, simple = [], []
     for t in lines:
-        x, touch = _line_crossings(P, t)
-        on_lines.append(x)
-        tangent |= touch
-    X, degenerate = _loop_crossings(P, c.length_scale, lines)
-    return np.concatenate(on_lines + [X]).reshape(-1, 2), tangent or degenerate
+        x, touch = line_crossings(P, t)
+        points.append(x)
+        simple.append(np.full(len(x), not touch))
+    X, transversal = _loop_crossings(P, c.length_scale, lines)
+    return np.concatenate(points + [X]).reshape(-1, 2), np.concatenate(simple + [transversal]).astype(bool)
 
 
-def _line_crossings(P, t: float) -> tuple[np.ndarray, bool]:
+def line_crossings(P, t: float) -> tuple[np.ndarray, bool]:
     """(points (k, 2) where other components meet the line q3 = t, one of them touches it).
 
     Near the line det(J) = (q3 - t)^m g(q2) / m! + O((q3 - t)^(m+1)), m the first order whose
@@ -91,14 +95,14 @@ def _line_crossings(P, t: float) -> tuple[np.ndarray, bool]:
     return np.array([[float(wrap_angle(phi + beta)), t], [float(wrap_angle(phi - beta)), t]]), False
 
 
-def _loop_crossings(P, L: float, lines: list[float]) -> tuple[np.ndarray, bool]:
-    """(transversal crossings (k, 2) off the lines, a non-transversal singular critical point seen).
+def _loop_crossings(P, L: float, lines: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    """(crossings (k, 2) of loops off the lines, (k,) bool: transversal, else degenerate).
 
     Newton's method on grad det(J) = 0 from a grid of seeds; a critical point with det(J) = 0 is a
     crossing of two branches f g = 0 where the Hessian is indefinite (det H = -(grad f x grad g)^2 < 0);
     a definite one is an extremum of det(J) inside a thin face (e.g. the lens between a line and a loop
-    that nearly touches it), not a crossing; det H = 0 is a tangency or a triple point (degenerate).
-    Points on a line are left to _line_crossings.
+    that nearly touches it), not a crossing; det H = 0 is a tangency or a triple point (degenerate), kept.
+    Points on a line are left to line_crossings.
     """
     L3 = L**3
     g2, g3 = np.meshgrid(-np.pi + 2 * np.pi * np.arange(_SEEDS_Q2) / _SEEDS_Q2,
@@ -116,13 +120,14 @@ def _loop_crossings(P, L: float, lines: list[float]) -> tuple[np.ndarray, bool]:
     for t in lines:
         ok &= np.abs(wrap_angle(q3 - t)) > TOL_ON_LINE
     detH = np.linalg.det(_hessian(P, q2, q3))
-    degenerate = bool(np.any(ok & (np.abs(detH) <= TOL_TRANSVERSAL * L3**2)))
-    ok &= detH < -TOL_TRANSVERSAL * L3**2
+    ok &= detH <= TOL_TRANSVERSAL * L3**2
     out: list[np.ndarray] = []
-    for x in np.stack([q2[ok], q3[ok]], axis=-1):
+    transversal: list[bool] = []
+    for x, h in zip(np.stack([q2[ok], q3[ok]], axis=-1), detH[ok]):
         if not any(np.abs(wrap_angle(x - y)).max() <= _TOL_SAME for y in out):
             out.append(x)
-    return np.array(out).reshape(-1, 2), degenerate
+            transversal.append(bool(h < -TOL_TRANSVERSAL * L3**2))
+    return np.array(out).reshape(-1, 2), np.array(transversal, dtype=bool)
 
 
 def _hessian(P, q2: np.ndarray, q3: np.ndarray) -> np.ndarray:
@@ -136,22 +141,34 @@ def _hessian(P, q2: np.ndarray, q3: np.ndarray) -> np.ndarray:
 def _incidences(q: np.ndarray, X: np.ndarray) -> list[tuple[float, int]]:
     """(position along the closed polyline q (m, 2), crossing index) where q passes through a crossing.
 
-    The position is the index of the nearest sample plus the crossing's projection on the neighbouring
-    segment (in (-1/2, 1/2)), so two crossings closer than a sample step keep their order along q.
+    q passes through x at a local minimum of the distance from x to its samples (index i) where x is within
+    TOL_PASS times the local step of the segments (i - 1, i) or (i, i + 1) (a component passing near a
+    crossing, not through it, is farther). The position is i plus the crossing's projection on the
+    neighbouring segments (in (-1/2, 1/2)), so two crossings closer than a sample step keep their order along q.
     """
     nxt = wrap_angle(np.roll(q, -1, axis=0) - q)
+    prev = np.roll(nxt, 1, axis=0)
     steps = np.abs(nxt).max(axis=-1)
-    reach = 3.0 * np.maximum(steps, np.roll(steps, 1)) + _TOL_SAME
-    tangent = nxt + np.roll(nxt, 1, axis=0)
+    local = np.maximum(steps, np.roll(steps, 1))
+    tangent = nxt + prev
     out = []
     for v, x in enumerate(X):
         rel = wrap_angle(x - q)
         d = np.abs(rel).max(axis=-1)
-        minima = (d <= np.roll(d, 1)) & (d < np.roll(d, -1)) & (d <= reach)
+        minima = (d <= np.roll(d, 1)) & (d < np.roll(d, -1)) & (d <= 3.0 * local + _TOL_SAME)
         for i in np.flatnonzero(minima):
+            gap = min(_segment_distance(rel[i], nxt[i]), _segment_distance(rel[i], -prev[i]))
+            if gap > TOL_PASS * local[i] + _TOL_SAME:
+                continue
             s = np.dot(rel[i], tangent[i]) / max(np.dot(tangent[i], tangent[i]), 1e-300)
             out.append((float(i + np.clip(s, -0.49, 0.49)), v))
     return sorted(out)
+
+
+def _segment_distance(rel: np.ndarray, seg: np.ndarray) -> float:
+    """Max-norm distance (rad) from the point ``rel`` (2,) to the segment from 0 to ``seg`` (2,)."""
+    s = np.clip(np.dot(rel, seg) / max(np.dot(seg, seg), 1e-300), 0.0, 1.0)
+    return float(np.abs(rel - s * seg).max())
 
 
 def _arcs(comp: SingularComponent, X: np.ndarray, n_vertices: int) -> tuple[list[tuple[int, int, np.ndarray]], list]:
@@ -184,8 +201,9 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
 
     ``components``: the chain's singular components if already computed (else sampled with ``samples``).
 
-    Checks. (1) Every crossing joins two branches, so the components pass through it exactly twice in
-    all; a crossing passed once or three times (a sample step too coarse next to it) is not resolved.
+    Checks. (1) A transversal crossing joins two branches, so the components pass through it exactly twice
+    in all (a degenerate one, a tangency or a triple point, at least twice); otherwise a sample step
+    too coarse next to it left it unresolved.
     (2) det(J) changes sign across its simple zeros, so the singular set bounds {det(J) > 0} and
     its class in H1(T; Z/2) is zero; disjoint essential loops (all of one primitive class) are
     therefore even in number, and the set is never empty (the reach's maximum is singular). An odd
@@ -196,9 +214,7 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
     Raises
     ------
     DegenerateDesignError
-        A component touches a singular line or two loops meet without crossing (a degenerate surface:
-        no sampling resolves it), or the checks still fail with 16 times the samples (say so rather
-        than a wrong count).
+        The checks still fail with 16 times the samples (say so rather than a wrong count).
     """
     c = as_mdh(chain)
     for factor in (1, 4, 16):
@@ -212,10 +228,7 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
 def _count(c, components, samples: int) -> tuple[int, bool]:
     """(faces, the checks hold) from the components (sampled with ``samples`` if None)."""
     components = singular_components(c, samples) if components is None else components
-    X, degenerate = _crossings(c, [float(comp.q[0, 1]) for comp in components if comp.kind == "line"])
-    if degenerate:
-        raise DegenerateDesignError("a singular component touches a singular line or another component without "
-                                    "crossing it (a degenerate design): the aspect count is not defined by crossings")
+    X, simple = _crossings(c, [float(comp.q[0, 1]) for comp in components if comp.kind == "line"])
     edges: list[tuple[int, int, np.ndarray]] = []
     n_vertices = len(X)
     passes = np.zeros(len(X), dtype=int)
@@ -227,7 +240,7 @@ def _count(c, components, samples: int) -> tuple[int, bool]:
         np.add.at(passes, [v for _, v in inc], 1)
     if not edges:  # the point farthest from axis 1 is singular: an empty singular set was not resolved
         return 1, False
-    if np.any(passes != 2):
+    if np.any(passes < 2) or np.any(simple & (passes != 2)):
         return 0, False
     parent = list(range(n_vertices))
 

@@ -25,8 +25,8 @@ Line nodes: the image of a singular line (q3 = const, P on axis 2, a continuum o
 solutions) is one point; every crossing of another component with the line is a
 configuration of the boundary on that point, so k crossings make the image curves pass k
 times through it: k (k - 1) / 2 nodes (the "line nodes" of the orthogonal family, on z = 0,
-one per line crossing S1 or S2 at +-theta2). They are found by Newton's method on det(J)(q2,
-q3_line) = 0 from the crossings of the sampled components with the line.
+one per line crossing S1 or S2 at +-theta2). The crossings are in closed form
+(kinematics.chains.aspects.line_crossings); a component touching the line adds none.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ from .description import MDHChain
 from .forward import chain_forward
 from .inverse import _configurations
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
+from .aspects import line_crossings
 from .singular import SingularComponent
 
 __all__ = ["ChainNode", "find_nodes", "nodes_form_a_continuum", "TOL_NODE", "TOL_CONTINUUM", "CONTINUUM_RUN"]
@@ -161,25 +162,13 @@ def _line_nodes(c: MDHChain, components: list[SingularComponent], point_image: l
     for line, is_point in zip(components, point_image):
         if not (is_point and line.kind == "line"):
             continue
-        t = line.q[0, 1]
-        crossings = []
-        for comp, other_point in zip(components, point_image):
-            if other_point:
-                continue
-            dq3 = wrap_angle(comp.q[:, 1] - t)
-            nxt = np.roll(dq3, -1)
-            idx = np.flatnonzero((np.signbit(dq3) != np.signbit(nxt)) & (np.abs(nxt - dq3) < 1.0))
-            w = dq3[idx] / (dq3[idx] - nxt[idx])
-            crossings += list(comp.q[idx, 0] + w * wrap_angle(comp.q[(idx + 1) % len(dq3), 0] - comp.q[idx, 0]))
-        if len(crossings) < 2:
-            continue
+        t = float(line.q[0, 1])
         if P is None:
             P = det_polynomial(c)
-        q2 = np.array(crossings)
-        for _ in range(_NEWTON_STEPS):
-            d = P(q2, t, d2=1)
-            q2 = q2 - np.clip(P(q2, t) / np.where(d == 0, 1.0, d), -0.1, 0.1)
-        q = [np.array([0.0, a, t]) for a in wrap_angle(q2)]
+        q2, _ = line_crossings(P, t)  # closed form (det(J) vanishes identically on the line)
+        if len(q2) < 2:
+            continue
+        q = [np.array([0.0, a, t]) for a in q2[:, 0]]
         g = joint1_coordinates(c, chain_forward(c, q[0]))
         for i in range(len(q)):
             for j in range(i + 1, len(q)):
