@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import DegenerateDesignError
 from ..ik_roots import trig2
 from .forward import as_mdh, chain_forward
 from .aspects import count_aspects
@@ -70,7 +71,8 @@ class ChainAnalysis:
     point_image : per component, True if its image is a single point
     cusps : every cusp found; nodes : every node found (kinematics.chains.nodes), or None where two pieces
     of the boundary image coincide (a continuum of nodes: no finite count is right); max_iks : 2 or 4
-    aspects : the exact number of aspects (kinematics.chains.aspects)
+    aspects : the exact number of aspects (kinematics.chains.aspects), None where it is not defined to rounding
+    (a component touching a singular line) or not resolved by sampling (then generic is False)
     cuspidal : a cusp exists (numeric verdict); generic : the singular set is a smooth curve
     """
 
@@ -79,7 +81,7 @@ class ChainAnalysis:
     point_image: list[bool]
     cusps: list[ChainCusp]
     nodes: list[ChainNode] | None
-    aspects: int
+    aspects: int | None
     max_iks: int
     cuspidal: bool
     generic: bool
@@ -170,6 +172,10 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
                 cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])),
                                        z=float(gc[2])))
     nodes = None if continuum else find_nodes(c, components, point_image)
+    try:
+        aspects: int | None = count_aspects(c, components=components)
+    except DegenerateDesignError:  # on a tangency surface, or not resolved: no count rather than a wrong one
+        aspects, smooth = None, False
     return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=cusps,
-                         nodes=nodes, aspects=count_aspects(c, components=components),
-                         max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps), generic=smooth and not continuum)
+                         nodes=nodes, aspects=aspects, max_iks=4 if (four or cusps) else 2, cuspidal=bool(cusps),
+                         generic=smooth and not continuum)

@@ -29,14 +29,15 @@ from ..angles import wrap_angle
 from ..errors import DegenerateDesignError
 from .forward import as_mdh
 from .polynomials import det_polynomial
-from .singular import DEFAULT_SAMPLES, SingularComponent, line_order, singular_components
+from .singular import DEFAULT_SAMPLES, TOL_LINE_ORDER, SingularComponent, line_order, singular_components
 
 __all__ = ["count_aspects", "singular_crossings", "line_crossings", "TOL_CROSSING", "TOL_TANGENT"]
 
 #: A critical point of det(J) is a crossing when |det(J)| <= this times length scale^3.
 TOL_CROSSING = 1e-9
-#: A component touches a line where the double root of its cofactor has ||c| - N| <= this times N.
-TOL_TANGENT = 1e-9
+#: A component touches a line where the double root of its cofactor has ||c| - N| <= this times N (then
+#: the two crossings would be closer than ~2e-4 rad: no count is trusted so close to a tangency surface).
+TOL_TANGENT = 1e-8
 #: A crossing's Hessian has det H < -this times length scale^6 (transversal); |det H| below it: degenerate
 #: (a tangency, a triple point); det H above it: an extremum of det(J), not a crossing.
 TOL_TRANSVERSAL = 1e-12
@@ -59,40 +60,51 @@ def singular_crossings(chain: object, lines: list[float] | None = None) -> np.nd
     c = as_mdh(chain)
     if lines is None:
         lines = [float(comp.q[0, 1]) for comp in singular_components(c) if comp.kind == "line"]
-    return _crossings(c, lines)[0]
+    return _crossings(c, lines, include_tangent=True)[0]
 
 
-def _crossings(c, lines: list[float]) -> tuple[np.ndarray, np.ndarray]:
+def _crossings(c, lines: list[float], include_tangent: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """(crossings (k, 2) as singular_crossings, (k,) bool: a transversal crossing of two branches, else a
-    degenerate point (a tangency, a triple point), which the components may pass more than twice)."""
+    degenerate point (a triple point, a tangency), which the components may pass more than twice).
+
+    Raises DegenerateDesignError where a component touches a line, unless ``include_tangent``."""
     P = det_polynomial(c)
     points, simple = [], []
     for t in lines:
-        x, touch = line_crossings(P, t)
+        x, kind = line_crossings(P, t)
+        if kind == "tangent" and not include_tangent:
+            raise DegenerateDesignError("a singular component touches a singular line (a tangency surface, where the "
+                                        "aspect count changes): the count is not defined to rounding")
         points.append(x)
-        simple.append(np.full(len(x), not touch))
+        simple.append(np.full(len(x), kind == "transversal"))
     X, transversal = _loop_crossings(P, c.length_scale, lines)
     return np.concatenate(points + [X]).reshape(-1, 2), np.concatenate(simple + [transversal]).astype(bool)
 
 
-def line_crossings(P, t: float) -> tuple[np.ndarray, bool]:
-    """(points (k, 2) where other components meet the line q3 = t, one of them touches it).
+def line_crossings(P, t: float) -> tuple[np.ndarray, str]:
+    """(points (k, 2) where other components meet the line q3 = t, kind of the meeting).
 
-    Near the line det(J) = (q3 - t)^m g(q2) / m! + O((q3 - t)^(m+1)), m the first order whose
-    derivative g = d^m det / dq3^m (t) = a cos q2 + b sin q2 + c (kinematics.chains.singular.line_order) does not vanish
-    (m = 2 on the seed's node surface d3 = d4, where the two lines merge); the other components meet the
-    line where g = 0: q2 = phi +- arccos(-c / N), N = hypot(a, b), phi = atan2(b, a). |c| = N is a double
-    root: a component touches the line (the tangency surfaces of docs/validation.md), reported as one point.
+    Near the line det(J) = (q3 - t)^m h(q2, q3), h(q2, t) = g(q2) / m!, m the first order whose
+    derivative g = d^m det / dq3^m (t) = a cos q2 + b sin q2 + c (kinematics.chains.singular.line_order)
+    does not vanish (m = 2 on the seed's node surface d3 = d4, where the two lines merge); the other
+    components meet the line where g = 0: q2 = phi +- arccos(-c / N), N = hypot(a, b), phi = atan2(b, a).
+    kind: 'transversal' (two simple roots, or none); where ||c| - N| <= TOL_TANGENT N the root is double
+    (one point): 'triple' if dh/dq3 vanishes there too (two branches of h = 0 cross on the line, e.g. the
+    Puma-like chain), else 'tangent' (a component touches the line: the tangency surfaces of
+    docs/validation.md, across which the aspect count changes by one).
     """
-    a, b, cc = line_order(P, t)[1]
+    m, (a, b, cc) = line_order(P, t)
     N = np.hypot(a, b)
     if N - abs(cc) < -TOL_TANGENT * N:
-        return np.zeros((0, 2)), False
+        return np.zeros((0, 2)), "transversal"
     phi = np.arctan2(b, a)
     if abs(N - abs(cc)) <= TOL_TANGENT * N:
-        return np.array([[float(wrap_angle(phi + (np.pi if cc > 0 else 0.0))), t]]), True
+        q2 = float(wrap_angle(phi + (np.pi if cc > 0 else 0.0)))
+        # d^(m+1) det / dq3^(m+1) = (m + 1)! dh/dq3 on the line
+        e = np.dot([float(x) for x in P.theta2_form(t, order=m + 1)], [np.cos(q2), np.sin(q2), 1.0])
+        return np.array([[q2, t]]), "tangent" if abs(e) > TOL_LINE_ORDER * np.abs(P.C).max() else "triple"
     beta = np.arccos(-cc / N)
-    return np.array([[float(wrap_angle(phi + beta)), t], [float(wrap_angle(phi - beta)), t]]), False
+    return np.array([[float(wrap_angle(phi + beta)), t], [float(wrap_angle(phi - beta)), t]]), "transversal"
 
 
 def _loop_crossings(P, L: float, lines: list[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -214,7 +226,8 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
     Raises
     ------
     DegenerateDesignError
-        The checks still fail with 16 times the samples (say so rather than a wrong count).
+        A component touches a singular line (within TOL_TANGENT: a tangency surface, where the count
+        changes), or the checks still fail with 16 times the samples (say so rather than a wrong count).
     """
     c = as_mdh(chain)
     for factor in (1, 4, 16):
