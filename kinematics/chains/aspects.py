@@ -29,7 +29,8 @@ from ..angles import wrap_angle
 from ..errors import DegenerateDesignError
 from .forward import as_mdh
 from .polynomials import det_polynomial
-from .singular import DEFAULT_SAMPLES, TOL_LINE_ORDER, SingularComponent, line_order, singular_components
+from .singular import (DEFAULT_SAMPLES, TOL_LINE_ORDER, SingularComponent, line_order, merging_lines,
+                       singular_components)
 
 __all__ = ["count_aspects", "singular_crossings", "line_crossings", "TOL_CROSSING", "TOL_TANGENT"]
 
@@ -226,10 +227,14 @@ def count_aspects(chain: object, samples: int = DEFAULT_SAMPLES,
     Raises
     ------
     DegenerateDesignError
-        A component touches a singular line (within TOL_TANGENT: a tangency surface, where the count
-        changes), or the checks still fail with 16 times the samples (say so rather than a wrong count).
+        Two singular lines merge or nearly do (kinematics.chains.singular.merging_lines: the node surface
+        d3 = d4 of the seed's family), a component touches a singular line (within TOL_TANGENT: a tangency
+        surface), where the count changes, or the checks still fail with 16 times the samples (say so rather than a wrong count).
     """
     c = as_mdh(chain)
+    if merging_lines(c):
+        raise DegenerateDesignError("two singular lines merge or nearly do (within ~1e-4 rad, e.g. d3 = d4 for the "
+                                    "seed's family): the aspect count changes there and is not defined to rounding")
     for factor in (1, 4, 16):
         count, resolved = _count(c, components if factor == 1 else None, samples * factor)
         if resolved:

@@ -21,9 +21,9 @@ the margin change sign an even number of times: an odd count, a cusp seed that d
 two seeds on one cusp, or signs of a loop hidden between samples, make the chain counted again with
 FINE_SAMPLES, and if that does not resolve it the row is an error row (never a silent number).
 
-Singular lines (q3 = const, a = b = c = 0; also an even-order one, where (a, b, c) vanishes without a
-flip, e.g. two lines merged on the seed's node surface d3 = d4) and crossings of singular components
-(grad det(J) = 0) are non-generic: such chains are flagged ``generic = False``.
+Singular lines (q3 = const, a = b = c = 0) and crossings of singular components (grad det(J) = 0) are
+non-generic (``generic = False``). Where (a, b, c) vanishes without a flip two lines merge or nearly do
+(the seed's d3 = d4): the counts change there (0, 1, 2 line nodes), so ``nodes`` is -1 and ``aspects`` 0.
 """
 
 from __future__ import annotations
@@ -74,9 +74,10 @@ class ChainCounts:
     """Counts of n chains, arrays (n,); rows with ``error`` set have zero counts.
 
     cusps : cusp points (triple IK roots); nodes : crossings of the boundary images, -1 where two pieces of
-    the image coincide (a continuum of nodes, kinematics.chains.nodes.nodes_form_a_continuum);
-    max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects), 0 where the singular set
-    could not be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0
+    the image coincide (a continuum of nodes, kinematics.chains.nodes.nodes_form_a_continuum) or two singular
+    lines merge (module docstring); max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects),
+    0 where it is not defined to rounding (lines merging, a loop touching a line) or the singular set could not
+    be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0
     (numeric verdict); generic : no singular line and no crossing of singular components was seen; error : per
     row None or a one-line reason (also when the sampled singular set could not be resolved: a cusp seed that
     did not converge, two seeds on one cusp, or an odd number of sign changes of kappa or of the margin on the
@@ -268,7 +269,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
                                                 norm.max(axis=1))
     line_crossed = np.zeros_like(line_seg)
     line_crossed[line_seg] = is_line & crossed
-    even_rows, even_nodes = even_lines(D, t3, h, norm, small, raw_flip)  # singular (non-generic), a line node
+    even_rows = even_lines(D, t3, h, norm, small, raw_flip)  # lines merging: non-generic, no node count
     line_seg[line_seg] = is_line
     # (a, b, c) changes sign only through a zero (a line); a fast turn elsewhere is followed, not flipped
     flip = np.roll(line_seg, 1, axis=1)
@@ -364,7 +365,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
         hides = (np.signbit(pred) != np.signbit(y)) | (np.abs(pred) < TOL_HIDDEN * np.abs(y))
     suspect[pr_[hides]] = True
     # a line crossed by both branches: its image point is passed twice, one node (kinematics.chains.nodes)
-    line_nodes = np.sum(line_crossed, axis=1) + even_nodes
+    line_nodes = np.sum(line_crossed, axis=1)
     # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
     inner = pos & pos_next & np.roll(pos, 1, axis=1)
     suspect |= dips(k, k_next, inner, parity, h) | dips(m, m_next, inner, parity, h)
@@ -374,7 +375,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     # that did not converge, or two seeds on one cusp, is a zero missed or doubled between samples
     unresolved |= generic & ((ck % 2 == 1) | (cm % 2 == 1))
     suspect |= unresolved | crowded
-    out = {"cusps": ck, "nodes": np.where(continuum, -1, cm // 2 + line_nodes), "max_iks": np.where(four, 4, 2),
+    out = {"cusps": ck, "nodes": np.where(continuum | even_rows, -1, cm // 2 + line_nodes), "max_iks": np.where(four, 4, 2),
            "generic": generic, "aspects": np.zeros(n, dtype=int), "unresolved": unresolved & (S0 >= FINE_SAMPLES),
            "points": points}
     simple = generic & parity

@@ -87,21 +87,18 @@ def confirmed_lines(D: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndar
 
 
 def even_lines(D: np.ndarray, t3: np.ndarray, h: np.ndarray, norm: np.ndarray, small: np.ndarray,
-               raw_flip: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Even-order singular lines of n chains sampled at t3 (n, S) with steps h: where two lines merge (the seed's
-    node surface d3 = d4) (a, b, c) ~ (theta3 - t)^2 vanishes without a flip, at a minimum of its norm (n, S)
-    that is ``small``; ``raw_flip`` (n, S): (a, b, c) turns by more than 90 deg from sample j - 1 to j.
-
-    Returns (n,) bool, the chain has one; (n,) int, those crossed by the other components (one line node each:
-    the line's image point is passed twice, kinematics.chains.nodes).
+               raw_flip: np.ndarray) -> np.ndarray:
+    """(n,) bool: two singular lines merge or nearly do in the chains sampled at t3 (n, S) with steps h (the
+    seed's node surface d3 = d4, (a, b, c) ~ ((theta3 - t)^2 - e) v): (a, b, c) vanishes (sampled.TOL_LINE_ZERO)
+    without a flip (two lines between the same samples, one double line, or a near-miss), at a minimum of its
+    norm (n, S) that is ``small``; ``raw_flip`` (n, S): (a, b, c) turns by more than 90 deg from sample j - 1 to j.
     """
     n = t3.shape[0]
     cand = (norm <= np.roll(norm, 1, axis=1)) & (norm < np.roll(norm, -1, axis=1)) & small & ~raw_flip & ~np.roll(
         raw_flip, -1, axis=1)
     r, j = np.nonzero(cand)
-    line, crossed, _ = confirmed_lines(D, r, t3[r, j] - np.roll(h, 1, axis=1)[r, j], t3[r, j] + h[r, j],
-                                       norm.max(axis=1))
-    return np.bincount(r[line], minlength=n) > 0, np.bincount(r[line & crossed], minlength=n)
+    line, _, _ = confirmed_lines(D, r, t3[r, j] - np.roll(h, 1, axis=1)[r, j], t3[r, j] + h[r, j], norm.max(axis=1))
+    return np.bincount(r[line], minlength=n) > 0
 
 
 def parabola_extremum(y0: np.ndarray, y1: np.ndarray, y2: np.ndarray, h0: np.ndarray, h1: np.ndarray) -> np.ndarray:

@@ -34,7 +34,7 @@ from .boundary import det_coefficients, shoulder_parameters
 from .polynomials import DetPolynomial, det_polynomial
 from .sampled import near_line_grid
 
-__all__ = ["SingularComponent", "singular_components", "line_order", "DEFAULT_SAMPLES"]
+__all__ = ["SingularComponent", "singular_components", "line_order", "merging_lines", "DEFAULT_SAMPLES"]
 
 DEFAULT_SAMPLES = 2048
 #: q3 is a line of the singular set where |(a, b, c)| <= this times its maximum over q3.
@@ -42,6 +42,10 @@ TOL_LINE = 1e-9
 #: A derivative of (a, b, c) in q3 below this times det(J)'s largest Fourier coefficient vanishes on a line (its
 #: order, line_order); a line located by golden sections to ~1e-8 rad is still recognised as double.
 TOL_LINE_ORDER = 1e-6
+#: Two lines merging (merging_lines): a minimum of |(a, b, c)| below TOL_NEAR_LINE times its max, where its
+#: derivative is below TOL_MERGING times det(J)'s largest Fourier coefficient.
+TOL_NEAR_LINE = 1e-6
+TOL_MERGING = 1e-4
 _BISECTION_STEPS = 60
 _GOLDEN_STEPS = 60
 #: A sample of q3 closer than this (rad) to a line is on it ((a, b, c) is rounding noise there).
@@ -108,13 +112,10 @@ def _branches(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return phi + beta, phi - beta
 
 
-def _lines(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> list[float]:
-    """q3 of the lines: local minima of |(a, b, c)| refined by golden sections, kept if <= TOL_LINE * max."""
-    M = q3.size
+def _norm_minima(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(q3, |(a, b, c)|) at the local minima of |(a, b, c)| sampled at q3, refined by golden sections."""
     left, right = np.roll(norm, 1), np.roll(norm, -1)
     cols = np.flatnonzero((norm <= left) & (norm <= right))
-    if cols.size == 0:
-        return []
     lo, hi = q3[cols] - _step(q3)[cols - 1], q3[cols] + _step(q3)[cols]
     g = (np.sqrt(5.0) - 1.0) / 2.0
     fun = lambda t: _unit(P, t)[1]  # noqa: E731
@@ -123,8 +124,30 @@ def _lines(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> list[float]:
         left_better = fun(x1) < fun(x2)
         hi, lo = np.where(left_better, x2, hi), np.where(left_better, lo, x1)
     t = 0.5 * (lo + hi)
-    keep = fun(t) <= TOL_LINE * norm.max()
-    return sorted({float(np.angle(np.exp(1j * _polish_line(P, x)))) for x in t[keep]})[: M]
+    return t, fun(t)
+
+
+def _lines(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> list[float]:
+    """q3 of the lines: local minima of |(a, b, c)| (_norm_minima), kept if <= TOL_LINE * max."""
+    t, value = _norm_minima(P, q3, norm)
+    keep = value <= TOL_LINE * norm.max()
+    return sorted({float(np.angle(np.exp(1j * _polish_line(P, x)))) for x in t[keep]})[: q3.size]
+
+
+def merging_lines(chain: object, samples: int = DEFAULT_SAMPLES) -> bool:
+    """Whether two singular lines of ``chain`` merge or nearly do (the seed's node surface d3 = d4).
+
+    There (a, b, c) ~ ((q3 - t)^2 - e) v: a local minimum of |(a, b, c)| at most TOL_NEAR_LINE times its
+    maximum where d(a, b, c)/dq3 is below TOL_MERGING times det(J)'s largest coefficient: two lines less
+    than ~TOL_MERGING rad apart (e > 0), one double line (e = 0) or none (e < 0) cannot be told apart to
+    rounding, and the aspect count differs between them.
+    """
+    P = det_polynomial(as_mdh(chain))
+    q3 = -np.pi + 2 * np.pi * np.arange(samples) / samples
+    _, norm = _unit(P, q3)
+    t, value = _norm_minima(P, q3, norm)
+    slope = np.linalg.norm(np.stack(P.theta2_form(t, order=1), axis=-1), axis=-1)
+    return bool(np.any((value <= TOL_NEAR_LINE * norm.max()) & (slope <= TOL_MERGING * np.abs(P.C).max())))
 
 
 def _polish_line(P: DetPolynomial, t: float) -> float:
