@@ -204,7 +204,7 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget) -> tuple[str,
         "aspects": aspects.as_dict(),
     }
     if model.kind == "chain":
-        evidence["aspects_exact"] = int(model.analysis.aspects)
+        evidence["aspects_exact"] = None if model.analysis.aspects is None else int(model.analysis.aspects)
         evidence["generic"] = bool(model.analysis.generic)
         evidence["cusps_set_aside_by_the_analysis"] = len(model.set_aside_cusps)
         evidence["lens_crossings"] = len(model.lens_sites)

@@ -44,7 +44,7 @@ TOL_LINE = 1e-9
 TOL_LINE_ORDER = 1e-6
 #: Two lines merging (merging_lines): a minimum of |(a, b, c)| below TOL_NEAR_LINE times its max, where its
 #: derivative is below TOL_MERGING times det(J)'s largest Fourier coefficient.
-TOL_NEAR_LINE = 1e-6
+TOL_NEAR_LINE = 1e-7
 TOL_MERGING = 1e-4
 _BISECTION_STEPS = 60
 _GOLDEN_STEPS = 60
