@@ -23,12 +23,16 @@ near them like near any cusp, and without one its verdict is 'inconclusive', nev
 'noncuspidal'.
 
 Limit: float64 cannot tell a cusp closer than TOL_CROSSING to a crossing from the crossing
-itself, nor see a pair of cusps closer together than the sampling of the curve (the lens cusps
-within 1e-8 of C4, between two samples near the turning point). Resampling the flat spots of
-kappa does not fix it: next to the Puma-like crossings kappa is rounding noise and its noise has
-sign changes anywhere. What is said instead (:func:`lens_sites`): where a singular line whose
-image is a single point (a lens, as the orthogonal family's A = d3 + d4 c3 = 0) crosses a
-singular curve, cusps may hide next to the crossing, and the oracle never answers
+itself, nor does a sign change between samples show a pair of cusps closer together than the
+sampling of the curve. On the loops of a *generic* chain such a pair is looked for by
+:mod:`planning.kappa_guard` (the sampled minima of |kappa| small against their neighbours' variation
+are refined) before any 'noncuspidal'. It is not run on non-generic chains: next to the Puma-like
+crossings kappa is rounding noise and its noise has sign changes anywhere; and the orthogonal
+designs just below C4, whose lens cusps lie within 1e-8 of C4 between two samples near the turning
+point, beside a line, are non-generic for the analysis. What is said there instead
+(:func:`lens_sites`): where a singular line whose image is a single point (a lens, as the
+orthogonal family's A = d3 + d4 c3 = 0) crosses a singular curve, cusps may hide next to the
+crossing, and the oracle never answers
 'noncuspidal' for such a chain ('inconclusive', with that reason). A Puma-like chain has
 singular lines too, but their images are curves (the outer boundary), so its verdict rests on
 the evidence sample, as the oracle's reason says for every non-generic chain.
@@ -44,7 +48,7 @@ from kinematics.chains.analysis import ChainCusp
 from kinematics.chains.polynomials import ik_coefficients, ik_polynomial_map, joint1_coordinates
 from kinematics.ik_roots import trig2
 
-__all__ = ["lens_sites", "set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
+__all__ = ["bisect_kappa", "kappa_on", "lens_sites", "set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
 
 #: A sign change of kappa (between two samples) this close (rad, on the torus) to a cusp of analyse_chain is it.
 TOL_REPORTED = 0.02
@@ -53,7 +57,7 @@ TOL_CROSSING = 1e-6
 _BISECTION_STEPS = 50
 
 
-def _kappa(model, q23: np.ndarray) -> np.ndarray:
+def kappa_on(model, q23: np.ndarray) -> np.ndarray:
     """f''(theta3) / |f|_1 at P(0, q2, q3) for rows of q23 (m, 2) (kinematics.chains.analysis' kappa)."""
     c = model.chain
     q = np.column_stack([np.zeros(len(q23)), q23])
@@ -66,14 +70,14 @@ def _near(x: np.ndarray, sites: np.ndarray, tol: float) -> bool:
     return bool(sites.size) and float(np.min(np.linalg.norm(wrap_angle(sites - x), axis=1))) <= tol
 
 
-def _bisect(model, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def bisect_kappa(model, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(q2, q3) of the sign change of kappa between the curve points a and b (projected onto det = 0)."""
     step = wrap_angle(b - a)
     lo, hi = 0.0, 1.0
-    k_lo = _kappa(model, a[None])[0]
+    k_lo = kappa_on(model, a[None])[0]
     for _ in range(_BISECTION_STEPS):
         mid = 0.5 * (lo + hi)
-        k_mid = _kappa(model, model.onto_singular((a + mid * step)[None]))[0]
+        k_mid = kappa_on(model, model.onto_singular((a + mid * step)[None]))[0]
         if np.signbit(k_mid) == np.signbit(k_lo):
             lo, k_lo = mid, k_mid
         else:
@@ -90,7 +94,7 @@ def set_aside_cusps(model) -> list[ChainCusp]:
     for comp, point in zip(a.components, a.point_image):
         if comp.kind == "line" or point:
             continue
-        k = _kappa(model, comp.q)
+        k = kappa_on(model, comp.q)
         neg = np.signbit(k)
         for i in np.flatnonzero(neg != np.roll(neg, -1)):
             j = (i + 1) % len(k)
@@ -102,7 +106,7 @@ def set_aside_cusps(model) -> list[ChainCusp]:
                 crossings = singular_crossings(model.chain)
             if _near(guess, crossings, TOL_CROSSING):
                 continue
-            q23 = _bisect(model, comp.q[i], comp.q[j])
+            q23 = bisect_kappa(model, comp.q[i], comp.q[j])
             if _near(q23, crossings, TOL_CROSSING):
                 continue
             q = np.array([0.0, *q23])
