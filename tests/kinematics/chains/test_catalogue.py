@@ -53,7 +53,8 @@ def _rot(h: np.ndarray, q: np.ndarray) -> np.ndarray:
 def test_achllle_entries_are_the_printed_dh_chains(name):
     a1, d2, a2, a3 = ACHLLLE[name]
     chain, q = CATALOGUE[name].chain, _configurations()
-    T = _dh_matrix(a1, -np.pi / 2, 0.0, q[:, 0]) @ _dh_matrix(a2, np.pi / 2, d2, q[:, 1]) @ _dh_matrix(a3, 0.0, 0.0, q[:, 2])
+    T = (_dh_matrix(a1, -np.pi / 2, 0.0, q[:, 0]) @ _dh_matrix(a2, np.pi / 2, d2, q[:, 1])
+         @ _dh_matrix(a3, 0.0, 0.0, q[:, 2]))
     L = chain.length_scale
     assert np.abs(chain_forward(chain, q) - T[:, :3, 3]).max() <= TOL_FK * L
     # arm_ik.py's determinant_jacobian: a3 (a2 + a3 cos t3) (a1 sin t3 - d2 cos t2 cos t3 + a2 cos t2 sin t3)
