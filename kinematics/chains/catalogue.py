@@ -19,8 +19,8 @@ __all__ = ["CatalogueEntry", "CATALOGUE"]
 _SEED = "Baili, Wenger, Chablat 2004, Sec. II and Fig. 2"
 _ACHLLLE = "github Achllle/cuspidal, src/cuspidal/arm_ik.py, commit 394c360b614e1ed26e6caf5172cd51b790772ec2"
 _ELIAS_WEN = ("github rpiRobotics/cuspidal-path-planning (Wen's group, with Elias's diagrams package), "
-              "+cuspidal_3R/get_kin.m, commit 0488a42cfc2e2d468b3d4131e15c359274920fe6 (the same kin in cupsidal_3R/define_cuspidal_3R.m, "
-              "commit a318696cf5587ae52232943cb18f70d852a844ca)")
+              "+cuspidal_3R/get_kin.m, commit 0488a42cfc2e2d468b3d4131e15c359274920fe6 (the same kin in "
+              "cupsidal_3R/define_cuspidal_3R.m, commit a318696cf5587ae52232943cb18f70d852a844ca)")
 
 
 def _achllle(a1: float, d2: float, a2: float, a3: float) -> MDHChain:
