@@ -22,8 +22,9 @@ two seeds on one cusp, or signs of a loop hidden between samples, make the chain
 FINE_SAMPLES, and if that does not resolve it the row is an error row (never a silent number).
 
 Singular lines (q3 = const, a = b = c = 0) and crossings of singular components (grad det(J) = 0) are
-non-generic (``generic = False``). Where (a, b, c) vanishes without a flip two lines merge or nearly do
-(the seed's d3 = d4): the counts change there (0, 1, 2 line nodes), so ``nodes`` is -1 and ``aspects`` 0.
+non-generic (``generic = False``), as is a point of f = 0 identically on the singular set (cusps.at_continuum: no
+cusp, ``nodes`` -1). Where (a, b, c) vanishes without a flip two lines merge or nearly do (the seed's d3 = d4):
+the counts change there (0, 1, 2 line nodes), so ``nodes`` is -1 and ``aspects`` 0.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ import numpy as np
 from ..errors import DegenerateDesignError, InvalidDesignError
 from ..validation import as_integer
 from .analysis import TOL_POINT_IMAGE
-from .cusps import at_crossing, cusp_images, refine_cusps
+from .cusps import at_continuum, at_crossing, cusp_images, refine_cusps
 from .aspects import count_aspects
 from .boundary import (ShoulderParameters, det_coefficients, det_terms, det_value, ik_maps, rz, shoulder_parameters,
                        trig_series)
@@ -44,7 +45,7 @@ from .forward import as_mdh
 from .inverse import require_generic_shoulder
 from .nodes import nodes_form_a_continuum
 from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, even_lines,
-                      fast_segments, kappa_margin, near_line_grid, parabola_extremum, turning_points, wrap)
+                      fast_segments, kappa_margin, near_line_grid, parabola_extremum, split_by, turning_points, wrap)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
@@ -78,7 +79,8 @@ class ChainCounts:
     lines merge (module docstring); max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects),
     0 where it is not defined to rounding (lines merging, a loop touching a line) or the singular set could not
     be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0
-    (numeric verdict); generic : no singular line and no crossing of singular components was seen; error : per
+    (numeric verdict); generic : no singular line, crossing of singular components or point with infinitely many IK
+    solutions on the singular set (kinematics.chains.cusps.at_continuum; then nodes is -1) was seen; error : per
     row None or a one-line reason (also when the sampled singular set could not be resolved: a cusp seed that
     did not converge, two seeds on one cusp, or an odd number of sign changes of kappa or of the margin on the
     closed loops of a generic chain, with FINE_SAMPLES); cusp_points : per row an array (cusps, 2) of the cusps'
@@ -205,14 +207,15 @@ def _seeds_between(rows, t2a, t2b, t3a, t3b, ka, kb):
     return rows, t2a + w * wrap(t2b - t2a), t3a + w * (t3b - t3a)
 
 
-def _cusps(p: ShoulderParameters, seeds: list, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, list]:
+def _cusps(p: ShoulderParameters, seeds: list, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, list, np.ndarray]:
     """Refined cusps of the seeds (kinematics.chains.cusps): per chain the count, a crossing seen, unresolved
-    (a seed that did not converge, or two seeds on one cusp), and the cusp points (k, 2) (rho, z) by z."""
+    (a seed that did not converge, or two seeds on one cusp), the cusp points (k, 2) (rho, z) by z, and a seed
+    refined to a point where f vanishes identically (at_continuum: not a cusp)."""
     rows = np.concatenate([s[0] for s in seeds]).astype(int)
     points: list = [np.zeros((0, 2)) for _ in range(n)]
     if rows.size == 0:
         z = np.zeros(n, dtype=int)
-        return z, z.astype(bool), z.astype(bool), points
+        return z, z.astype(bool), z.astype(bool), points, z.astype(bool)
     pr = p.take(rows)
     t2, t3, converged = refine_cusps(pr, np.concatenate([s[1] for s in seeds]), np.concatenate([s[2] for s in seeds]))
     # a crossing has grad det(J) = 0: only seeds where it is small are tested
@@ -223,7 +226,8 @@ def _cusps(p: ShoulderParameters, seeds: list, n: int) -> tuple[np.ndarray, np.n
     test = np.flatnonzero(grad < TOL_NEAR_CROSSING * L3)
     cross[test] = at_crossing(pr.take(test), t2[test], t3[test])
     rho, z = cusp_images(pr, t2, t3)
-    keep = ~cross
+    cont = at_continuum(pr, t2, t3)
+    keep = ~cross & ~cont
     count = np.bincount(rows[keep], minlength=n)
     unresolved = np.bincount(rows[keep & ~converged], minlength=n) > 0
     order = np.lexsort((z, rows))
@@ -234,17 +238,9 @@ def _cusps(p: ShoulderParameters, seeds: list, n: int) -> tuple[np.ndarray, np.n
             np.abs(wrap(t3[a] - t3[b])) < TOL_SAME_CUSP)
         unresolved[rows[a[same]]] = True
     pts = np.stack([rho, z], axis=-1)[keep]
-    for r, block in zip(*_split_by(rows[keep], pts)):
+    for r, block in zip(*split_by(rows[keep], pts)):
         points[r] = block
-    return count, np.bincount(rows[~keep], minlength=n) > 0, unresolved, points
-
-
-def _split_by(rows: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, list]:
-    """(distinct rows, the blocks of ``values`` of each) for ``rows`` sorted."""
-    if rows.size == 0:
-        return rows, []
-    starts = np.flatnonzero(np.r_[True, rows[1:] != rows[:-1]])
-    return rows[starts], np.split(values, starts[1:])
+    return count, np.bincount(rows[cross], minlength=n) > 0, unresolved, points, np.isin(np.arange(n), rows[cont])
 
 
 def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np.ndarray, S0: int) -> dict:
@@ -331,9 +327,13 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
         for b in range(2):
             path = np.concatenate([seq_m[0][:, b:b + 1], seq_m[1 + b]], axis=1)
             np.add.at(cm, rows, np.sum(np.signbit(path[:, 1:]) != np.signbit(path[:, :-1]), axis=1))
-    ck, crossing, unresolved, points = _cusps(p, seeds, n)
+    ck, crossing, unresolved, points, ik_continuum = _cusps(p, seeds, n)
     valid = pos[..., None] & np.ones((1, 1, 2), dtype=bool)
-    four = np.any(valid & (mr > TOL_MARGIN), axis=(1, 2)) | (ck > 0)
+    # samples off the lines where f vanishes identically (a loop traced in a continuum point): no margin there
+    in_continuum = np.stack([at_continuum(p, t2, t3) for t2 in (plus, minus)], -1) & valid & ~(
+        line_seg | np.roll(line_seg, 1, axis=1))[..., None]
+    ik_continuum |= np.any(in_continuum, axis=(1, 2))
+    four = np.any(valid & ~in_continuum & (mr > TOL_MARGIN), axis=(1, 2)) | (ck > 0)
     L3 = (np.abs(p.d2) + np.abs(p.r2) + np.abs(p.d3) + np.sqrt(p.px**2 + p.py**2 + p.pz**2)) ** 3
     # a line is singular too: four IK solutions where its margin is positive (its image is a curve when axes 2
     # and 3 are parallel; a point, margin <= 0, for the orthogonal family)
@@ -370,14 +370,14 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     inner = pos & pos_next & np.roll(pos, 1, axis=1)
     suspect |= dips(k, k_next, inner, parity, h) | dips(m, m_next, inner, parity, h)
     continuum = np.any(nodes_form_a_continuum(np.moveaxis(mr, 2, 1), np.moveaxis(valid, 2, 1)), axis=1)
-    generic &= ~continuum
+    generic &= ~continuum & ~ik_continuum
     # on smooth closed loops kappa and the margin change sign an even number of times: an odd count, a cusp seed
     # that did not converge, or two seeds on one cusp, is a zero missed or doubled between samples
     unresolved |= generic & ((ck % 2 == 1) | (cm % 2 == 1))
     suspect |= unresolved | crowded
-    out = {"cusps": ck, "nodes": np.where(continuum | even_rows, -1, cm // 2 + line_nodes), "max_iks": np.where(four, 4, 2),
-           "generic": generic, "aspects": np.zeros(n, dtype=int), "unresolved": unresolved & (S0 >= FINE_SAMPLES),
-           "points": points}
+    out = {"cusps": ck, "nodes": np.where(continuum | even_rows | ik_continuum, -1, cm // 2 + line_nodes),
+           "max_iks": np.where(four, 4, 2), "generic": generic, "aspects": np.zeros(n, dtype=int),
+           "unresolved": unresolved & (S0 >= FINE_SAMPLES), "points": points}
     simple = generic & parity
     turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
     # k >= 1 lines cut the torus into k bands, which the loops and arcs of the singular set cut further

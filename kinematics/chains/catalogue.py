@@ -22,6 +22,9 @@ _ELIAS_WEN = ("github rpiRobotics/cuspidal-path-planning (Wen's group, with Elia
               "+cuspidal_3R/get_kin.m, commit 0488a42cfc2e2d468b3d4131e15c359274920fe6 (the same kin in "
               "cupsidal_3R/define_cuspidal_3R.m, commit a318696cf5587ae52232943cb18f70d852a844ca)")
 
+_ACCURACY_MAKER = ("github accuracy-maker/redundent_cuspidal_robots, 3R/non_cuspidal/dh_params.py, "
+                   "commit cd7069b5d7bd594918894d799f3673e4259d9b03")
+
 
 def _achllle(a1: float, d2: float, a2: float, a3: float) -> MDHChain:
     """The standard-DH chain of arm_ik.py's ``OrthoManip3RKinematics`` subclasses: alpha = (-90, 90, 0) deg,
@@ -79,4 +82,11 @@ CATALOGUE: dict[str, CatalogueEntry] = {
         "elias-wen-cuspidal-3r", _elias_wen(), _ELIAS_WEN,
         "package +cuspidal_3R / function define_cuspidal_3R: the POE chain H = [ez ey ez], d2 = 1, d3 = 2, "
         "d4 = 1.5, r2 = 1, r3 = 0 is their cuspidal 3R example (seed Fig. 2a's parameters)", True),
+    "accuracy-maker-noncuspidal-3r": CatalogueEntry(
+        "accuracy-maker-noncuspidal-3r",
+        # roboticstoolbox RevoluteDH links a = 1, alpha = 90, 90, 0 deg, d = 0; the point is the origin of frame 3.
+        # Non-generic: the IK polynomial has degree 1 in theta3 and vanishes identically at (rho, z) = (1, 0)
+        to_mdh(DHChain(a=[1.0, 1.0, 1.0], alpha=[np.pi / 2, np.pi / 2, 0.0], d=[0.0, 0.0, 0.0], point=[0.0, 0.0, 0.0])),
+        _ACCURACY_MAKER,
+        "the folder name 3R/non_cuspidal (the robot is named '3R Orthogonal-Axis Robot'): noncuspidal", False),
 }

@@ -20,6 +20,14 @@ where |det(J)| <= TOL_CROSSING_DET * L^3, and whether the IK root at the refined
 family, keeps f''' != 0 and stays a cusp). A near-crossing of a generic chain (the singular
 set pinched but smooth, |grad det(J)| small and nonzero) keeps its cusps: they are sign
 changes of kappa on a smooth closed curve, which come in even numbers per loop.
+
+Nor is a zero of kappa at a point where the IK polynomial vanishes identically (:func:`at_continuum`:
+its coefficients are ~0 relative to L^4, a point with infinitely many IK solutions, e.g. the one-point
+image of a singular line of the non-generic chain catalogue["accuracy-maker-noncuspidal-3r"]): there f
+has no triple root, and kappa = f'' / |f|_1 is rounding noise, whose sign changes accumulate next to the
+point (Newton stops within sqrt(TOL_CUSP) of it, where det(J) is below TOL_CUSP L^3 only because f is
+near zero: f' / |f|_1 is 1e-4 to 1, not a double root). Such a point is not counted and the chain is
+non-generic. A cusp is not near one: at the cusps of the catalogue |f|_1 >= 0.1 L^4.
 """
 
 from __future__ import annotations
@@ -29,7 +37,8 @@ import numpy as np
 from .boundary import (ShoulderParameters, det_coefficients, det_value, frame2, ik_coefficients_of, ik_maps,
                        kappa_gradient, rz, trig_series)
 
-__all__ = ["refine_cusps", "at_crossing", "cusp_images", "TOL_CUSP", "TOL_CROSSING_DET", "CROSSING_RADIUS"]
+__all__ = ["refine_cusps", "at_crossing", "at_continuum", "cusp_images", "TOL_CUSP", "TOL_CROSSING_DET",
+           "CROSSING_RADIUS", "TOL_CONTINUUM"]
 
 _NEWTON_STEPS = 12
 #: A refined cusp is kept when |det(J)| / L^3 and |kappa| / |f|_1 are below this.
@@ -41,6 +50,8 @@ CROSSING_RADIUS = 0.02
 _CRITICAL_STEPS = 20
 #: |f'''| / |f|_1 at most this: the IK root is quadruple (a crossing); a cusp's triple root has f''' != 0.
 TOL_QUADRUPLE = 1e-3
+#: |f|_1 at most this times L^4: the IK polynomial vanishes identically (a continuum of IK solutions, no cusp).
+TOL_CONTINUUM = 1e-6
 
 
 def _length_cubed(p: ShoulderParameters) -> np.ndarray:
@@ -93,6 +104,15 @@ def at_crossing(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> np.nda
     coef = ik_coefficients_of(ik_maps(p), R, Z)
     quadruple = np.abs(trig_series(coef, t3, 3)) <= TOL_QUADRUPLE * np.sum(np.abs(coef), axis=-1)
     return near & quadruple & (grad <= TOL_CROSSING_DET * L3) & (np.abs(det_value(D, x2, x3)) <= TOL_CROSSING_DET * L3)
+
+
+def at_continuum(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> np.ndarray:
+    """(n, ...) bool: at (t2, t3) (n, ...) the IK polynomial vanishes identically, |f|_1 <= TOL_CONTINUUM L^4
+    (module docstring); row i of the angles belongs to chain p[i]."""
+    R, Z = rz(p, t2, t3)
+    coef = ik_coefficients_of(ik_maps(p), R, Z)
+    L4 = _length_cubed(p) ** (4 / 3)
+    return np.sum(np.abs(coef), axis=-1) <= TOL_CONTINUUM * L4.reshape(L4.shape + (1,) * (np.ndim(t3) - 1))
 
 
 def cusp_images(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -303,3 +303,11 @@ def band_aspects(pos: np.ndarray, line_seg: np.ndarray, rows: np.ndarray) -> np.
         # the walk ends on the first line again, after the k bands
         out[i] = sum(max(across[b], 1) + back[b] + loops[b] for b in range(band))
     return out
+
+
+def split_by(rows: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, list]:
+    """(distinct rows, the blocks of ``values`` of each) for ``rows`` sorted."""
+    if rows.size == 0:
+        return rows, []
+    starts = np.flatnonzero(np.r_[True, rows[1:] != rows[:-1]])
+    return rows[starts], np.split(values, starts[1:])

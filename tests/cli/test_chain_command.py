@@ -223,3 +223,19 @@ def test_unusable_arguments_exit_2(tmp_path, argv):
              "GOOD": _write(tmp_path, "g.json", GOOD_POE)}
     status, out, err = _run([files.get(a, a) for a in argv])
     assert status == 2 and out == [] and len(err.strip().splitlines()) == 1
+
+
+def test_the_non_generic_accuracy_maker_chain_has_no_cusp_on_both_paths(tmp_path):
+    """Standard DH a = 1, 1, 1, alpha = 90, 90, 0 deg (kinematics.chains.CATALOGUE["accuracy-maker-noncuspidal-3r"]):
+    the IK polynomial vanishes identically at (rho, z) = (1, 0); 844 "cusps" there before, an error row in the batch."""
+    doc = {"convention": "dh", "point": [0.0, 0.0, 0.0],
+           "joints": [{"a": 1.0, "alpha": al, "d": 0.0, "theta_offset": 0.0} for al in (HALF_PI, HALF_PI, 0.0)]}
+    status, (single,), _ = _run(["classify", "--chain", _write(tmp_path, "am.json", doc), "--json"])
+    assert status == 0
+    row = [HALF_PI, 1.0, 0.0, HALF_PI, 1.0, 0.0, 1.0, 0.0]  # the same chain in modified DH (kinematics.chains.to_mdh)
+    text = "alpha2,d2,r2,alpha3,d3,r3,d4,r4\n" + ",".join(repr(x) for x in row) + "\n"
+    status_b, (batch,), _ = _run(["classify", "--chains-csv", _write(tmp_path, "am.csv", text), "--json"])
+    assert status_b == 0 and "error" not in batch
+    expected = {"cuspidal": False, "cusps": 0, "cusp_points": [], "nodes": None, "max_iks": 2, "aspects": None,
+                "generic": False}
+    assert single["numeric"] == expected and batch["numeric"] == expected
