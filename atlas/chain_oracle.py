@@ -30,7 +30,7 @@ from kinematics.validation import as_integer, as_optional_real
 
 from .chain_spec import CHAIN_PARAMETERS, chain_code_fingerprint
 from .chain_sweep import ChainAtlasResult
-from .oracle_sample import MAX_SEED, ORACLE_LOCK, OracleCache
+from .oracle_sample import MAX_SEED, ORACLE_LOCK, OracleCache, stratified_sample
 from .sweep import Progress
 
 __all__ = ["sample_chains", "chain_from_columns", "chain_oracle_task", "run_chain_oracle", "chain_oracle_summary",
@@ -46,21 +46,10 @@ def sample_chains(result: ChainAtlasResult, n: int, seed: int) -> np.ndarray:
     """Flat grid indices of n analysed chains, stratified by cusp count (module docstring)."""
     n = as_integer("oracle sample size", n, minimum=0)
     seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
-    rng = np.random.default_rng(seed)
     cusps = result.fields["cusps"].ravel()
     ok = result.fields["error"].ravel() == 0
-    groups = [rng.permutation(np.flatnonzero(ok & (cusps == k))) for k in np.unique(cusps[ok])]
-    total = sum(g.size for g in groups)
-    if n > total:
-        raise CuspidalError(f"an oracle sample of {n} chains: the grid has only {total} analysed chains")
-    picked: list[int] = []
-    depth = 0
-    while len(picked) < n:
-        for g in groups:
-            if depth < g.size and len(picked) < n:
-                picked.append(int(g[depth]))
-        depth += 1
-    return np.array(picked, dtype=np.int64)
+    return stratified_sample(cusps, np.unique(cusps[ok]), n, np.random.default_rng(seed), what="chains",
+                             population="analysed chains", eligible=ok)
 
 
 def chain_from_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4) -> MDHChain:

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,7 +33,7 @@ from kinematics import CuspidalError
 from kinematics.chains.batch import DEFAULT_BATCH_SAMPLES
 from kinematics.validation import as_integer
 
-from .spec import _NUMBER, DEFAULT_CHUNK, Axis, _number
+from .spec import _NUMBER, DEFAULT_CHUNK, Axis, ChunkedGrid, _number
 
 __all__ = ["CHAIN_PARAMETERS", "ANGLES", "DEFAULT_BASE", "CHAIN_FIELDS", "ChainSweepSpec", "parse_chain_axis",
            "parse_base", "axis_text", "shown_value", "chain_code_fingerprint", "MIN_CHAIN_SAMPLES", "MAX_CHAIN_DESIGNS", "CHAIN_CHUNK_FORMAT"]
@@ -132,7 +131,7 @@ def parse_base(text: str, *, degrees: bool = False) -> dict[str, float]:
 
 
 @dataclass(frozen=True)
-class ChainSweepSpec:
+class ChainSweepSpec(ChunkedGrid):
     """A grid of chains: the base chain ``base`` (the eight :data:`CHAIN_PARAMETERS`, rad and one length
     unit) with two or three parameters swept along ``axes``."""
 
@@ -185,22 +184,8 @@ class ChainSweepSpec:
     def size(self) -> int:
         return int(np.prod(self.shape))
 
-    @property
-    def n_chunks(self) -> int:
-        return -(-self.size // self.chunk)
-
     def base_value(self, name: str) -> float:
         return self.base[CHAIN_PARAMETERS.index(_require_parameter(name))]
-
-    def chunk_slice(self, index: int) -> slice:
-        """Flat grid indices of chunk ``index``."""
-        if not 0 <= index < self.n_chunks:
-            raise IndexError(f"chunk {index} out of range 0..{self.n_chunks - 1}")
-        return slice(index * self.chunk, min((index + 1) * self.chunk, self.size))
-
-    def chunk_rows(self, index: int) -> int:
-        sl = self.chunk_slice(index)
-        return sl.stop - sl.start
 
     def columns(self, flat: np.ndarray | slice) -> dict[str, np.ndarray]:
         """The eight chain columns (each (k,), rad and length unit) of the chains at the flat grid indices."""
@@ -225,11 +210,6 @@ class ChainSweepSpec:
         axes = tuple(Axis(a["name"], float(a["lo"]), float(a["hi"]), int(a["n"])) for a in d["axes"])
         return cls(axes=axes, base=tuple(float(d["base"][k]) for k in CHAIN_PARAMETERS), samples=int(d["samples"]),
                    chunk=int(d["chunk"]))
-
-    def key(self, fingerprint: str | None = None) -> str:
-        """Cache key: sha256 of the spec and of the chain code (hex, 24 digits)."""
-        payload = {"spec": self.as_dict(), "code": fingerprint or chain_code_fingerprint()}
-        return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:24]
 
     def describe(self) -> str:
         swept = set(self.names)

@@ -15,7 +15,6 @@ zero counts and its reason as a code in ``error`` (1 + an index into :data:`ERRO
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,8 +24,7 @@ import numpy as np
 from kinematics.chains import analyse_mdh_columns
 
 from .chain_spec import CHAIN_FIELDS, CHAIN_PARAMETERS, ChainSweepSpec, chain_code_fingerprint
-from .outputs import atomic_output
-from .result import SweepStats
+from .result import SweepStats, load_result_npz, save_result_npz
 from .sweep import Progress, run_sweep
 
 __all__ = ["ERROR_REASONS", "OTHER_REASON", "compute_chain_chunk", "run_chain_sweep", "ChainAtlasResult",
@@ -92,25 +90,11 @@ class ChainAtlasResult:
     def save(self, path: str | os.PathLike) -> Path:
         """Write the grid, its axes (``axis_<name>``, rad / length unit) and the parameters that made it to an
         ``.npz`` (no pickles), atomically."""
-        path = Path(path)
-        arrays = dict(self.fields)
-        arrays.update({f"axis_{a.name}": a.values for a in self.spec.axes})
-        arrays.update(spec_json=np.array(json.dumps(self.spec.as_dict())),
-                      meta_json=np.array(json.dumps(self.meta, allow_nan=False)))
-        if self.oracle is not None:
-            arrays.update({"oracle_" + k: v for k, v in self.oracle.items()})
-        with atomic_output(path) as tmp, open(tmp, "wb") as f:
-            np.savez_compressed(f, **arrays)
-        return path
+        return save_result_npz(path, self, {f"axis_{a.name}": a.values for a in self.spec.axes})
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "ChainAtlasResult":
-        with np.load(path, allow_pickle=False) as z:
-            spec = ChainSweepSpec.from_dict(json.loads(str(z["spec_json"])))
-            fields = {k: z[k] for k in CHAIN_FIELDS}
-            oracle = {k[len("oracle_"):]: z[k] for k in z.files if k.startswith("oracle_")} or None
-            meta = json.loads(str(z["meta_json"]))
-        return cls(spec=spec, fields=fields, oracle=oracle, meta=meta)
+        return cls(**load_result_npz(path, ChainSweepSpec.from_dict))
 
 
 def run_chain_sweep(spec: ChainSweepSpec, cache=None, backend=None,

@@ -37,7 +37,7 @@ from .outputs import atomic_output
 from .result import AtlasResult
 from .sweep import Progress
 
-__all__ = ["sample_designs", "oracle_task", "run_oracle", "OracleCache", "ORACLE_LOCK", "MAX_SEED"]
+__all__ = ["sample_designs", "stratified_sample", "oracle_task", "run_oracle", "OracleCache", "ORACLE_LOCK", "MAX_SEED"]
 
 log = logging.getLogger(__name__)
 
@@ -60,13 +60,26 @@ def sample_designs(result: AtlasResult, n: int, seed: int) -> np.ndarray:
     """Flat grid indices of n designs, stratified by analytic domain (see the module doc)."""
     n = as_integer("oracle sample size", n, minimum=0)
     seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
-    rng = np.random.default_rng(seed)
     dom = result.fields["analytic_domain"].ravel()
-    groups = [rng.permutation(np.flatnonzero(dom == k)) for k in range(1, 6)]
+    return stratified_sample(dom, range(1, 6), n, np.random.default_rng(seed), what="designs",
+                             population="designs off the surfaces")
+
+
+def stratified_sample(labels: np.ndarray, keys, n: int, rng: np.random.Generator, *, what: str,
+                      population: str, eligible: np.ndarray | bool = True) -> np.ndarray:
+    """Flat indices of n entries of ``labels`` (shape (m,)), taken in turn from its groups.
+
+    Group j holds the indices where ``labels == keys[j]`` (and ``eligible``, a (m,) mask), shuffled by ``rng`` (one permutation per key,
+    in the order of ``keys``; empty groups are dropped); the sample takes the first entry of every
+    group, then the second, ... until n are drawn, so a small group is not swamped by a large one.
+    CuspidalError when the groups hold fewer than n entries (``what``, ``population``: how the message
+    names the sample's items and the grouped ones).
+    """
+    groups = [rng.permutation(np.flatnonzero(eligible & (labels == k))) for k in keys]
     groups = [g for g in groups if g.size]
     total = sum(g.size for g in groups)
     if n > total:
-        raise CuspidalError(f"an oracle sample of {n} designs: the grid has only {total} designs off the surfaces")
+        raise CuspidalError(f"an oracle sample of {n} {what}: the grid has only {total} {population}")
     picked: list[int] = []
     depth = 0
     while len(picked) < n:

@@ -14,7 +14,8 @@ from kinematics.surfaces import condition7
 from .outputs import atomic_output
 from .spec import SweepSpec
 
-__all__ = ["AtlasResult", "SweepStats", "FIELDS", "TOPOLOGY_FIELDS", "fields_of", "FAR_FROM_SURFACE"]
+__all__ = ["AtlasResult", "SweepStats", "FIELDS", "TOPOLOGY_FIELDS", "fields_of", "FAR_FROM_SURFACE",
+           "save_result_npz", "load_result_npz"]
 
 #: Relative distance beyond which a design counts as "farther than 1 % from every surface".
 FAR_FROM_SURFACE = 0.01
@@ -103,22 +104,35 @@ class AtlasResult:
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the grid, its axes and the parameters that made it to an ``.npz`` (no pickles), atomically."""
-        path = Path(path)
-        arrays = dict(self.fields)
-        arrays.update(d2=np.array(self.spec.d2), d3=self.spec.d3.values, d4=self.spec.d4.values,
-                      r2=self.spec.r2.values, spec_json=np.array(json.dumps(self.spec.as_dict())),
-                      meta_json=np.array(json.dumps(self.meta, allow_nan=False)))
-        if self.oracle is not None:
-            arrays.update({"oracle_" + k: v for k, v in self.oracle.items()})
-        with atomic_output(path) as tmp, open(tmp, "wb") as f:
-            np.savez_compressed(f, **arrays)
-        return path
+        axes = dict(d2=np.array(self.spec.d2), d3=self.spec.d3.values, d4=self.spec.d4.values, r2=self.spec.r2.values)
+        return save_result_npz(path, self, axes)
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "AtlasResult":
-        with np.load(path, allow_pickle=False) as z:
-            spec = SweepSpec.from_dict(json.loads(str(z["spec_json"])))
-            fields = {k: z[k] for k in fields_of(spec)}
-            oracle = {k[len("oracle_"):]: z[k] for k in z.files if k.startswith("oracle_")} or None
-            meta = json.loads(str(z["meta_json"]))
-        return cls(spec=spec, fields=fields, oracle=oracle, meta=meta)
+        return cls(**load_result_npz(path, SweepSpec.from_dict))
+
+
+def save_result_npz(path: str | os.PathLike, result, axes: dict[str, np.ndarray]) -> Path:
+    """Write ``result``'s fields, then ``axes``, its spec (``spec_json``), meta (``meta_json``) and oracle
+    arrays (``oracle_<name>``) to an ``.npz`` at ``path`` (no pickles), atomically; the path."""
+    path = Path(path)
+    arrays = dict(result.fields)
+    arrays.update(axes)
+    arrays.update(spec_json=np.array(json.dumps(result.spec.as_dict())),
+                  meta_json=np.array(json.dumps(result.meta, allow_nan=False)))
+    if result.oracle is not None:
+        arrays.update({"oracle_" + k: v for k, v in result.oracle.items()})
+    with atomic_output(path) as tmp, open(tmp, "wb") as f:
+        np.savez_compressed(f, **arrays)
+    return path
+
+
+def load_result_npz(path: str | os.PathLike, spec_from_dict) -> dict:
+    """The ``spec`` (``spec_from_dict`` of its JSON), ``fields`` (:func:`fields_of` the spec), ``oracle`` and
+    ``meta`` of an ``.npz`` written by :func:`save_result_npz`: keyword arguments of the result class."""
+    with np.load(path, allow_pickle=False) as z:
+        spec = spec_from_dict(json.loads(str(z["spec_json"])))
+        fields = {k: z[k] for k in fields_of(spec)}
+        oracle = {k[len("oracle_"):]: z[k] for k in z.files if k.startswith("oracle_")} or None
+        meta = json.loads(str(z["meta_json"]))
+    return dict(spec=spec, fields=fields, oracle=oracle, meta=meta)

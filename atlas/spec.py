@@ -30,7 +30,7 @@ from kinematics import CuspidalError
 from kinematics.cusps import DEFAULT_SAMPLES
 from kinematics.validation import as_bool, as_integer, as_real
 
-__all__ = ["Axis", "parse_axis", "SweepSpec", "code_fingerprint", "DEFAULT_CHUNK", "MIN_SAMPLES", "MAX_DESIGNS",
+__all__ = ["Axis", "parse_axis", "SweepSpec", "ChunkedGrid", "code_fingerprint", "DEFAULT_CHUNK", "MIN_SAMPLES", "MAX_DESIGNS",
            "CHUNK_FORMAT"]
 
 #: Designs per chunk (one task and one cache file each).
@@ -133,8 +133,34 @@ def _checked(ax: Axis) -> Axis:
     return ax
 
 
+class ChunkedGrid:
+    """The chunks and the cache key of a sweep's grid (mixed into :class:`SweepSpec` and
+    :class:`atlas.chain_spec.ChainSweepSpec`): the grid's ``size`` designs, flat-indexed, are cut into
+    chunks of ``chunk``; the spec gives ``size``, ``chunk``, ``as_dict()`` and ``fingerprint()``."""
+
+    @property
+    def n_chunks(self) -> int:
+        return -(-self.size // self.chunk)
+
+    def chunk_slice(self, index: int) -> slice:
+        """Flat grid indices of chunk ``index``."""
+        if not 0 <= index < self.n_chunks:
+            raise IndexError(f"chunk {index} out of range 0..{self.n_chunks - 1}")
+        return slice(index * self.chunk, min((index + 1) * self.chunk, self.size))
+
+    def chunk_rows(self, index: int) -> int:
+        sl = self.chunk_slice(index)
+        return sl.stop - sl.start
+
+    def key(self, fingerprint: str | None = None) -> str:
+        """Cache key: sha256 of the spec and of the code that computes its chunks (``fingerprint``, default
+        :meth:`fingerprint`; hex, 24 digits)."""
+        payload = {"spec": self.as_dict(), "code": fingerprint or self.fingerprint()}
+        return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:24]
+
+
 @dataclass(frozen=True)
-class SweepSpec:
+class SweepSpec(ChunkedGrid):
     """A grid of designs d2 = const, d3 x d4 x r2 (each axis a range or a single value)."""
 
     d3: Axis
@@ -165,22 +191,8 @@ class SweepSpec:
         return self.d3.n * self.d4.n * self.r2.n
 
     @property
-    def n_chunks(self) -> int:
-        return -(-self.size // self.chunk)
-
-    @property
     def is_volume(self) -> bool:
         return self.r2.n > 1
-
-    def chunk_slice(self, index: int) -> slice:
-        """Flat grid indices of chunk ``index``."""
-        if not 0 <= index < self.n_chunks:
-            raise IndexError(f"chunk {index} out of range 0..{self.n_chunks - 1}")
-        return slice(index * self.chunk, min((index + 1) * self.chunk, self.size))
-
-    def chunk_rows(self, index: int) -> int:
-        sl = self.chunk_slice(index)
-        return sl.stop - sl.start
 
     def designs(self, flat: np.ndarray | slice) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(d3, d4, r2) of the designs at the given flat grid indices, each of shape (k,)."""
@@ -206,11 +218,6 @@ class SweepSpec:
     def fingerprint(self) -> str:
         """Fingerprint of the code that classifies this sweep's designs (:func:`code_fingerprint`)."""
         return code_fingerprint()
-
-    def key(self, fingerprint: str | None = None) -> str:
-        """Cache key: sha256 of the spec and of the classification code (hex, 24 digits)."""
-        payload = {"spec": self.as_dict(), "code": fingerprint or code_fingerprint()}
-        return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:24]
 
     def describe(self) -> str:
         return (f"d2={self.d2:g} d3={self.d3.text()} d4={self.d4.text()} r2={self.r2.text()} "
