@@ -35,7 +35,7 @@ from kinematics.surfaces import surfaces
 from .chain_orthogonal import orthogonal_mask
 from .chain_spec import ANGLES, CHAIN_PARAMETERS
 from .chain_sweep import ChainAtlasResult
-from .figures import DOMAIN_COLORS, SURFACE_STYLES, save_png, slice_indices, slices_grid
+from .figures import DOMAIN_COLORS, SURFACE_STYLES, cell_extent, save_png, slice_indices, slices_grid
 
 __all__ = ["CLASS_NAMES", "CLASS_COLORS", "ChainSection", "chain_section_of", "chain_classes", "draw_chain_section",
            "chain_atlas_figure", "VERDICT_MARKERS"]
@@ -81,9 +81,7 @@ class ChainSection:
 
     @property
     def extent(self) -> tuple[float, float, float, float]:
-        hx = (self.x[-1] - self.x[0]) / (self.x.size - 1)
-        hy = (self.y[-1] - self.y[0]) / (self.y.size - 1)
-        return (self.x[0] - hx / 2, self.x[-1] + hx / 2, self.y[0] - hy / 2, self.y[-1] + hy / 2)
+        return cell_extent(self.x, self.y)
 
 
 def chain_section_of(result: ChainAtlasResult, k: int | None = None) -> ChainSection:

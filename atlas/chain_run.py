@@ -15,26 +15,20 @@ Outputs in ``out``: ``chain_atlas.npz`` (:class:`atlas.chain_sweep.ChainAtlasRes
 
 from __future__ import annotations
 
-import logging
 import os
 import time
 from pathlib import Path
 
-from kinematics import CuspidalError
-from kinematics.validation import as_integer, as_optional_real
-
-from .backends import DEFAULT_WORKER_TIMEOUT, open_backend
+from .backends import DEFAULT_WORKER_TIMEOUT
 from .cache import ChunkCache
+from .chain_oracle import run_chain_oracle
 from .chain_spec import ChainSweepSpec
 from .chain_sweep import run_chain_sweep
-from .oracle_sample import MAX_SEED
 from .outputs import OutputLock
-from .run import AtlasRun, check_backend_arguments, keeping_chunks, write_json
+from .run import AtlasRun, add_sweep_rate, check_backend_arguments, check_run_arguments, compute, write_json
 from .sweep import Progress
 
 __all__ = ["run_chain_atlas"]
-
-log = logging.getLogger(__name__)
 
 
 def run_chain_atlas(spec: ChainSweepSpec, out: str | os.PathLike, *, cache_dir: str | os.PathLike | None = None,
@@ -67,33 +61,17 @@ def run_chain_atlas(spec: ChainSweepSpec, out: str | os.PathLike, *, cache_dir: 
     AtlasInterrupted on Ctrl-C. Finished chunks stay in the cache in every case.
     """
     t0 = time.perf_counter()
-    if not isinstance(spec, ChainSweepSpec):
-        raise CuspidalError(f"spec must be a ChainSweepSpec, got {type(spec).__name__}")
-    oracle = as_integer("oracle sample size", oracle, minimum=0, maximum=spec.size)
-    seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
-    oracle_time = as_optional_real("oracle time limit", oracle_time, positive=True)
-    slices = as_integer("number of slices", slices, minimum=1)
+    oracle, seed, oracle_time, slices = check_run_arguments(spec, ChainSweepSpec, oracle, seed, oracle_time, slices)
     workers, processes, worker_timeout = check_backend_arguments(scheduler, workers, processes, worker_timeout)
     out = Path(out)
     with OutputLock(out):
         cache = ChunkCache(Path(cache_dir) if cache_dir is not None else out / "cache", spec)
-        records = None
-        with keeping_chunks(spec, cache), open_backend(scheduler, workers=workers, processes=processes,
-                                                       worker_timeout=worker_timeout) as backend:
-            log.info("running on %s; chunk cache %s", backend.name, cache.dir)
-            result = run_chain_sweep(spec, cache, backend, progress=progress)
-            if oracle:
-                from .chain_oracle import run_chain_oracle
-
-                result.oracle, records = run_chain_oracle(result, oracle, seed, backend, time_limit=oracle_time,
-                                                          cache_root=cache.dir, progress=progress)
+        result, records = compute(spec, cache, run_chain_sweep, run_chain_oracle, scheduler, workers, processes,
+                                  worker_timeout, oracle, seed, oracle_time, progress)
         from .chain_analysis import summarize_chains
 
         summary = summarize_chains(result)
-        sweep_s = result.stats.seconds
-        computed = sum(spec.chunk_rows(i) for i in result.stats.computed)
-        summary["sweep"]["chains_computed"] = computed
-        summary["sweep"]["chains_per_second"] = round(computed / sweep_s, 1) if computed and sweep_s > 0 else None
+        add_sweep_rate(summary, result, "chains")
         if oracle:
             summary["oracle"]["seed"] = seed
         result.meta = {"command": command, "cache_key": cache.key, "summary": summary}

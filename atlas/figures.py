@@ -33,7 +33,7 @@ from .outputs import atomic_output
 from .result import AtlasResult
 from .verdicts import CUSPIDAL, INCONCLUSIVE, NONCUSPIDAL, contradicts
 
-__all__ = ["DOMAIN_COLORS", "DOMAIN_NAMES", "SURFACE_STYLES", "Section", "section_of", "label_positions",
+__all__ = ["DOMAIN_COLORS", "cell_extent", "DOMAIN_NAMES", "SURFACE_STYLES", "Section", "section_of", "label_positions",
            "draw_figure7", "figure7_figure", "figure7", "slices_figure", "slice_indices", "save_png",
            "one_panel_figure", "slices_grid", "finish_section_axes"]
 
@@ -88,9 +88,15 @@ class Section:
     @property
     def extent(self) -> tuple[float, float, float, float]:
         """(d3 left, d3 right, d4 bottom, d4 top) of the cell edges."""
-        h3 = (self.d3[-1] - self.d3[0]) / (self.d3.size - 1)
-        h4 = (self.d4[-1] - self.d4[0]) / (self.d4.size - 1)
-        return (self.d3[0] - h3 / 2, self.d3[-1] + h3 / 2, self.d4[0] - h4 / 2, self.d4[-1] + h4 / 2)
+        return cell_extent(self.d3, self.d4)
+
+
+def cell_extent(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float, float]:
+    """(left, right, bottom, top) of the cell edges of an image over the evenly spaced centres x (n,), y (m,),
+    n, m >= 2: each end half a step beyond the first and last centre."""
+    hx = (x[-1] - x[0]) / (x.size - 1)
+    hy = (y[-1] - y[0]) / (y.size - 1)
+    return (x[0] - hx / 2, x[-1] + hx / 2, y[0] - hy / 2, y[-1] + hy / 2)
 
 
 def section_of(result: AtlasResult, ir: int = 0) -> Section:

@@ -37,7 +37,8 @@ from .result import AtlasResult
 from .spec import SweepSpec
 from .sweep import Progress, run_sweep
 
-__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted", "keeping_chunks", "check_backend_arguments", "write_json"]
+__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted", "keeping_chunks", "check_backend_arguments", "check_run_arguments",
+           "compute", "add_sweep_rate", "write_json"]
 
 log = logging.getLogger(__name__)
 
@@ -91,12 +92,7 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
     AtlasInterrupted on Ctrl-C. Finished chunks stay in the cache in every case.
     """
     t0 = time.perf_counter()
-    if not isinstance(spec, SweepSpec):
-        raise CuspidalError(f"spec must be a SweepSpec, got {type(spec).__name__}")
-    oracle = as_integer("oracle sample size", oracle, minimum=0, maximum=spec.size)
-    seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
-    oracle_time = as_optional_real("oracle time limit", oracle_time, positive=True)
-    slices = as_integer("number of slices", slices, minimum=1)
+    oracle, seed, oracle_time, slices = check_run_arguments(spec, SweepSpec, oracle, seed, oracle_time, slices)
     recording = as_bool("recording", recording)
     if topology is not None:
         spec = replace(spec, topology=as_bool("topology", topology))
@@ -104,17 +100,14 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
     out = Path(out)
     with OutputLock(out):
         cache = ChunkCache(Path(cache_dir) if cache_dir is not None else out / "cache", spec)
-        result, records = _compute(spec, cache, scheduler, workers, processes, worker_timeout, oracle, seed,
-                                   oracle_time, progress)
+        result, records = compute(spec, cache, run_sweep, run_oracle, scheduler, workers, processes, worker_timeout,
+                                  oracle, seed, oracle_time, progress)
         summary = summarize(result)
         if spec.topology:
             from .topology import summarize_topology
 
             summary["topology"] = summarize_topology(result)
-        sweep_s = result.stats.seconds
-        computed = sum(spec.chunk_rows(i) for i in result.stats.computed)
-        summary["sweep"]["designs_computed"] = computed
-        summary["sweep"]["designs_per_second"] = round(computed / sweep_s, 1) if computed and sweep_s > 0 else None
+        add_sweep_rate(summary, result, "designs")
         result.meta = {"command": command, "cache_key": cache.key, "summary": summary}
         run = AtlasRun(result=result, summary=summary, cache_dir=cache.dir)
         run.written.append(result.save(out / "atlas.npz"))
@@ -155,16 +148,42 @@ def check_backend_arguments(scheduler, workers, processes, worker_timeout) -> tu
     return workers, processes, worker_timeout
 
 
-def _compute(spec, cache, scheduler, workers, processes, worker_timeout, oracle, seed, oracle_time, progress):
+def check_run_arguments(spec, spec_type: type, oracle, seed, oracle_time, slices) -> tuple:
+    """(oracle, seed, oracle_time, slices) of a run of ``spec`` (an instance of ``spec_type``) checked
+    (CuspidalError on a bad one): the sample size at most the grid's size, the seed 0 .. 2**32 - 1,
+    the time limit (s) positive or None, at least one slice."""
+    if not isinstance(spec, spec_type):
+        raise CuspidalError(f"spec must be a {spec_type.__name__}, got {type(spec).__name__}")
+    oracle = as_integer("oracle sample size", oracle, minimum=0, maximum=spec.size)
+    seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
+    oracle_time = as_optional_real("oracle time limit", oracle_time, positive=True)
+    slices = as_integer("number of slices", slices, minimum=1)
+    return oracle, seed, oracle_time, slices
+
+
+def compute(spec, cache: ChunkCache, sweep, sample_oracle, scheduler, workers, processes, worker_timeout, oracle,
+            seed, oracle_time, progress) -> tuple:
+    """(result, oracle records or None): ``sweep(spec, cache, backend, progress=...)`` on the backend, then,
+    with ``oracle`` > 0, ``sample_oracle(result, oracle, seed, backend, ...)`` (:func:`atlas.run_oracle`'s
+    signature) on the same backend; Ctrl-C and a lost cluster as :func:`keeping_chunks` says."""
     records = None
     with keeping_chunks(spec, cache), open_backend(scheduler, workers=workers, processes=processes,
                                                    worker_timeout=worker_timeout) as backend:
         log.info("running on %s; chunk cache %s", backend.name, cache.dir)
-        result = run_sweep(spec, cache, backend, progress=progress)
+        result = sweep(spec, cache, backend, progress=progress)
         if oracle:
-            result.oracle, records = run_oracle(result, oracle, seed, backend, time_limit=oracle_time,
-                                                cache_root=cache.dir, progress=progress)
+            result.oracle, records = sample_oracle(result, oracle, seed, backend, time_limit=oracle_time,
+                                                   cache_root=cache.dir, progress=progress)
     return result, records
+
+
+def add_sweep_rate(summary: dict, result, what: str) -> None:
+    """``summary["sweep"]`` gains ``<what>_computed`` (the rows of the chunks the sweep computed, not read from
+    the cache) and ``<what>_per_second`` (None when it computed none)."""
+    sweep_s = result.stats.seconds
+    computed = sum(result.spec.chunk_rows(i) for i in result.stats.computed)
+    summary["sweep"][f"{what}_computed"] = computed
+    summary["sweep"][f"{what}_per_second"] = round(computed / sweep_s, 1) if computed and sweep_s > 0 else None
 
 
 def _write_figures(run: AtlasRun, out: Path, figure, slices: int) -> None:

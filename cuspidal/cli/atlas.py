@@ -199,19 +199,9 @@ def run(args: argparse.Namespace) -> int:
     from atlas.run import run_atlas
 
     done = _execute(args, spec, lambda progress: run_atlas(
-        spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
-        processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle, seed=args.seed,
-        oracle_time=args.oracle_time, figure=args.figure, slices=args.slices, recording=not args.no_rerun,
-        progress=progress, command=_command(args, spec)))
-    if isinstance(done, int):
-        return done
-    s = done.summary
-    if args.json:
-        sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
-        return 0
-    print(format_summary(s))
-    _print_tail(done, "designs")
-    return 0
+        spec, args.out, recording=not args.no_rerun, progress=progress, command=_command(args, spec),
+        **_run_options(args)))
+    return _report(args, done, format_summary, "designs")
 
 
 def _run_chains(args: argparse.Namespace) -> int:
@@ -239,19 +229,8 @@ def _run_chains(args: argparse.Namespace) -> int:
     from atlas.chain_run import run_chain_atlas
 
     done = _execute(args, spec, lambda progress: run_chain_atlas(
-        spec, args.out, cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers,
-        processes=not args.threads, worker_timeout=args.worker_timeout, oracle=args.oracle, seed=args.seed,
-        oracle_time=args.oracle_time, figure=args.figure, slices=args.slices, progress=progress,
-        command=_chain_command(args, spec)), unit="chain")
-    if isinstance(done, int):
-        return done
-    s = done.summary
-    if args.json:
-        sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
-        return 0
-    print(format_chain_summary(s))
-    _print_tail(done, "chains")
-    return 0
+        spec, args.out, progress=progress, command=_chain_command(args, spec), **_run_options(args)), unit="chain")
+    return _report(args, done, format_chain_summary, "chains")
 
 
 def _execute(args: argparse.Namespace, spec, call, unit: str = "design"):
@@ -272,6 +251,28 @@ def _execute(args: argparse.Namespace, spec, call, unit: str = "design"):
     finally:
         progress.close()
         warnings.close()
+
+
+def _run_options(args: argparse.Namespace) -> dict:
+    """The keyword arguments of :func:`atlas.run_atlas` and :func:`atlas.chain_run.run_chain_atlas` that the
+    options give alike (cache, backend, oracle, figure)."""
+    return dict(cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers, processes=not args.threads,
+                worker_timeout=args.worker_timeout, oracle=args.oracle, seed=args.seed, oracle_time=args.oracle_time,
+                figure=args.figure, slices=args.slices)
+
+
+def _report(args: argparse.Namespace, done, format_summary, what: str) -> int:
+    """The exit status of a finished run (``done``: an AtlasRun, or the exit status of an interrupted one);
+    its summary printed as JSON (--json) or as ``format_summary``'s text and the files and times."""
+    if isinstance(done, int):
+        return done
+    s = done.summary
+    if args.json:
+        sys.stdout.write(json.dumps(s, allow_nan=False) + "\n")
+        return 0
+    print(format_summary(s))
+    _print_tail(done, what)
+    return 0
 
 
 def _print_tail(done, what: str) -> None:
@@ -318,11 +319,7 @@ def _command(args: argparse.Namespace, spec: SweepSpec) -> str:
            f"--samples {spec.samples}"]
     if spec.topology:
         out.append("--topology")
-    if args.oracle:
-        out.append(f"--oracle {args.oracle} --seed {args.seed}")
-        if args.oracle_time is not None:
-            out.append(f"--oracle-time {args.oracle_time:g}")
-    return " ".join(out)
+    return " ".join(out + _oracle_options(args))
 
 
 def _chain_command(args: argparse.Namespace, spec: ChainSweepSpec) -> str:
@@ -332,8 +329,12 @@ def _chain_command(args: argparse.Namespace, spec: ChainSweepSpec) -> str:
     swept = set(spec.names)
     base = ",".join(f"{k}={shown_value(k, spec.base_value(k))}" for k in CHAIN_PARAMETERS if k not in swept)
     out.append(f"--base {base} --samples {spec.samples}")
-    if args.oracle:
-        out.append(f"--oracle {args.oracle} --seed {args.seed}")
-        if args.oracle_time is not None:
-            out.append(f"--oracle-time {args.oracle_time:g}")
-    return " ".join(out)
+    return " ".join(out + _oracle_options(args))
+
+
+def _oracle_options(args: argparse.Namespace) -> list[str]:
+    """The oracle's part of a run's command line (none without --oracle)."""
+    if not args.oracle:
+        return []
+    return [f"--oracle {args.oracle} --seed {args.seed}"] + ([] if args.oracle_time is None
+                                                             else [f"--oracle-time {args.oracle_time:g}"])
