@@ -108,14 +108,18 @@ def budget_from_args(args: argparse.Namespace):
 
 def result_line(result) -> str:
     """One line per scenario for the scripts' output."""
-    r = result
+    return _outcome_line(result, f"analytic domain {result.classification.analytic_domain}")
+
+
+def _outcome_line(r, subject: str) -> str:
+    """``name: subject, oracle verdict[, path ...][, min |det J| ...]; ok|CONTRADICTION: ... (s) -> where``
+    of a scenario result ``r`` (design or chain)."""
     state = "ok" if r.consistent else "CONTRADICTION: " + "; ".join(r.problems)
     extra = "" if r.path_length is None else f", path {r.path_length:.3f} rad"
     if r.min_abs_det is not None:
         extra += f", min |det J| >= {r.min_abs_det:.3g}"
     where = "streamed" if r.recording is None else str(r.recording)
-    return (f"{r.name}: analytic domain {r.classification.analytic_domain}, oracle {r.verdict}{extra}; "
-            f"{state} ({r.seconds:.1f} s) -> {where}")
+    return f"{r.name}: {subject}, oracle {r.verdict}{extra}; {state} ({r.seconds:.1f} s) -> {where}"
 
 
 def scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
@@ -173,14 +177,7 @@ def _run_recorded(prog: str, name: str, args: argparse.Namespace, run_with, line
 
 def chain_result_line(result) -> str:
     """One line per chain scenario for the scripts' output."""
-    r = result
-    state = "ok" if r.consistent else "CONTRADICTION: " + "; ".join(r.problems)
-    extra = "" if r.path_length is None else f", path {r.path_length:.3f} rad"
-    if r.min_abs_det is not None:
-        extra += f", min |det J| >= {r.min_abs_det:.3g}"
-    where = "streamed" if r.recording is None else str(r.recording)
-    return (f"{r.name}: {len(r.analysis.cusps)} cusps, oracle {r.verdict}{extra}; {state} ({r.seconds:.1f} s) "
-            f"-> {where}")
+    return _outcome_line(result, f"{len(result.analysis.cusps)} cusps")
 
 
 def chain_scenario_main(name: str, argv: Sequence[str] | None = None) -> int:

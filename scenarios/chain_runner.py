@@ -20,7 +20,7 @@ posture change.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +30,7 @@ from kinematics.chains import ChainAnalysis, analyse_chain
 from .analysis import sign_changes
 from .chain_analysis import chain_curves
 from .chain_recording import ChainRecorder
-from .core import Budget, NoPostureChangeJob, PostureChangeJob
+from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioOutcome
 from .recording import Sink
 from .report import chain_markdown
 from .subjects import chain_subject
@@ -38,29 +38,13 @@ from .subjects import chain_subject
 __all__ = ["ChainScenarioResult", "run_chain_scenario"]
 
 
-@dataclass
-class ChainScenarioResult:
+@dataclass(kw_only=True)
+class ChainScenarioResult(ScenarioOutcome):
     """What one chain scenario established (one row of the chain summary table)."""
 
-    name: str
     chain: object
     analysis: ChainAnalysis
-    expected_cuspidal: bool
-    verdict: str
-    certified: bool | None
-    path_length: float | None
-    min_abs_det: float | None
-    det_sign_changes: int
-    recording: Path | None  # None: streamed to a viewer
-    seconds: float
     figure: Path | None = None
-    problems: list[str] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
-
-    @property
-    def consistent(self) -> bool:
-        """True iff nothing contradicts the numeric verdict."""
-        return not self.problems
 
 
 def _context(a: ChainAnalysis) -> str:

@@ -55,7 +55,7 @@ from .palette import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET
 from .recording import ScenarioRecorder
 from .subjects import Subject
 
-__all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioResult",
+__all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioOutcome", "ScenarioResult",
            "zero_crossings"]
 
 
@@ -74,14 +74,12 @@ class Budget:
     figure: bool = True
 
 
-@dataclass
-class ScenarioResult:
-    """What one scenario established (one row of the summary table)."""
+@dataclass(kw_only=True)
+class ScenarioOutcome:
+    """What one scenario established, for a design or a chain (one row of a summary table); the kinds
+    (:class:`ScenarioResult`, :class:`scenarios.chain_runner.ChainScenarioResult`) add their subject."""
 
     name: str
-    design: Design
-    classification: Classification
-    topology: Topology
     expected_cuspidal: bool
     verdict: str
     certified: bool | None
@@ -89,15 +87,25 @@ class ScenarioResult:
     min_abs_det: float | None
     det_sign_changes: int
     recording: Path | None  # None: streamed to a viewer (rerun's --connect, --serve, --stdout)
-    figure: Path | None
     seconds: float
     problems: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
     @property
     def consistent(self) -> bool:
-        """True iff nothing contradicts the analytic classification."""
+        """True iff nothing contradicts the expected verdict (a design's analytic classification, a
+        chain's numeric verdict)."""
         return not self.problems
+
+
+@dataclass(kw_only=True)
+class ScenarioResult(ScenarioOutcome):
+    """What one scenario of the seed's design established (one row of the summary table)."""
+
+    design: Design
+    classification: Classification
+    topology: Topology
+    figure: Path | None
 
 
 def zero_crossings(body: Body, path: np.ndarray) -> np.ndarray:
