@@ -30,7 +30,7 @@ from kinematics.validation import as_integer, as_optional_real
 
 from .chain_spec import CHAIN_PARAMETERS, chain_code_fingerprint
 from .chain_sweep import ChainAtlasResult
-from .oracle_sample import MAX_SEED, ORACLE_LOCK, OracleCache, stratified_sample
+from .oracle_sample import MAX_SEED, ORACLE_LOCK, OracleCache, run_cached, stratified_sample
 from .sweep import Progress
 
 __all__ = ["sample_chains", "chain_from_columns", "chain_oracle_task", "run_chain_oracle", "chain_oracle_summary",
@@ -102,23 +102,7 @@ def run_chain_oracle(result: ChainAtlasResult, n: int, seed: int, backend, time_
     code = chain_code_fingerprint()
     args = [(tuple(float(cols[k][i]) for k in CHAIN_PARAMETERS), seeds[i],
              None if time_limit is None else float(time_limit), code) for i in range(n)]
-    done: dict[int, dict] = {}
-    todo = []
-    for i, a in enumerate(args):
-        hit = cache.load(_key(a))
-        if hit is None:
-            todo.append(i)
-        else:
-            done[i] = hit
-    if progress is not None:
-        progress("oracle", len(done), n)
-    position = {a: i for i, a in enumerate(args)}
-    for a, res in backend.map_unordered(chain_oracle_task, [args[i] for i in todo]):
-        i = position[a]
-        cache.save(_key(a), res)
-        done[i] = res
-        if progress is not None:
-            progress("oracle", len(done), n)
+    done = run_cached(chain_oracle_task, args, cache, backend, progress, key=_key)
     f = result.fields
     arrays = {"index": idx, **{k: cols[k].astype(float) for k in CHAIN_PARAMETERS},
               "seed": np.array(seeds, dtype=np.uint64), "sample_seed": np.full(n, seed, dtype=np.int64),

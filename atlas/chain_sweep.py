@@ -16,7 +16,7 @@ zero counts and its reason as a code in ``error`` (1 + an index into :data:`ERRO
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +24,7 @@ import numpy as np
 from kinematics.chains import analyse_mdh_columns
 
 from .chain_spec import CHAIN_FIELDS, CHAIN_PARAMETERS, ChainSweepSpec, chain_code_fingerprint
-from .result import SweepStats, load_result_npz, save_result_npz
+from .result import GridResult, load_result_npz, save_result_npz
 from .sweep import Progress, run_sweep
 
 __all__ = ["ERROR_REASONS", "OTHER_REASON", "compute_chain_chunk", "run_chain_sweep", "ChainAtlasResult",
@@ -68,20 +68,13 @@ def compute_chain_chunk(spec: ChainSweepSpec, index: int) -> dict:
 
 
 @dataclass
-class ChainAtlasResult:
+class ChainAtlasResult(GridResult):
     """The counted grid: every array of :data:`~atlas.chain_spec.CHAIN_FIELDS` has shape ``spec.shape``.
 
     ``oracle``: with an oracle sample, its arrays (:func:`atlas.chain_oracle.run_chain_oracle`).
     """
 
     spec: ChainSweepSpec
-    fields: dict[str, np.ndarray]
-    stats: SweepStats | None = None
-    oracle: dict[str, np.ndarray] | None = None
-    meta: dict = field(default_factory=dict)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self.fields[name]
 
     def columns(self) -> dict[str, np.ndarray]:
         """The eight chain columns of every design, each of shape ``spec.shape``."""

@@ -37,7 +37,8 @@ from .outputs import atomic_output
 from .result import AtlasResult
 from .sweep import Progress
 
-__all__ = ["sample_designs", "stratified_sample", "oracle_task", "run_oracle", "OracleCache", "ORACLE_LOCK", "MAX_SEED"]
+__all__ = ["sample_designs", "stratified_sample", "run_cached", "oracle_task", "run_oracle", "OracleCache", "ORACLE_LOCK",
+           "MAX_SEED"]
 
 log = logging.getLogger(__name__)
 
@@ -89,6 +90,32 @@ def stratified_sample(labels: np.ndarray, keys, n: int, rng: np.random.Generator
         depth += 1
     return np.array(picked, dtype=np.int64)
 
+
+
+def run_cached(task, args: list[tuple], cache: OracleCache, backend, progress: Progress | None = None,
+               key=lambda a: a) -> dict[int, dict]:
+    """{i: result of ``task(*args[i])``}: read from ``cache`` (under ``key(args[i])``) where it is there, else
+    run on ``backend`` (in any order) and saved. ``progress("oracle", done, total)`` is called after the
+    cache look-ups (done = runs found there) and after each run."""
+    n = len(args)
+    done: dict[int, dict] = {}
+    todo = []
+    for i, a in enumerate(args):
+        hit = cache.load(key(a))
+        if hit is None:
+            todo.append(i)
+        else:
+            done[i] = hit
+    if progress is not None:
+        progress("oracle", len(done), n)
+    position = {a: i for i, a in enumerate(args)}
+    for a, res in backend.map_unordered(task, [args[i] for i in todo]):
+        i = position[a]
+        cache.save(key(a), res)
+        done[i] = res
+        if progress is not None:
+            progress("oracle", len(done), n)
+    return done
 
 def oracle_task(d2: float, d3: float, d4: float, r2: float, seed: int, time_limit: float | None) -> dict:
     """One oracle run (a dask task): the verdict and the oracle's JSON record.
@@ -166,23 +193,7 @@ def run_oracle(result: AtlasResult, n: int, seed: int, backend, time_limit: floa
     cache = OracleCache(None if cache_root is None else Path(cache_root))
     args = [(float(spec.d2), float(d3[i]), float(d4[i]), float(r2[i]), seeds[i],
              None if time_limit is None else float(time_limit)) for i in range(n)]
-    done: dict[int, dict] = {}
-    todo = []
-    for i, a in enumerate(args):
-        hit = cache.load(a)
-        if hit is None:
-            todo.append(i)
-        else:
-            done[i] = hit
-    if progress is not None:
-        progress("oracle", len(done), n)
-    position = {a: i for i, a in enumerate(args)}
-    for a, res in backend.map_unordered(oracle_task, [args[i] for i in todo]):
-        i = position[a]
-        cache.save(a, res)
-        done[i] = res
-        if progress is not None:
-            progress("oracle", len(done), n)
+    done = run_cached(oracle_task, args, cache, backend, progress)
     verdict = np.array([done[i]["verdict"] for i in range(n)], dtype="U12")
     f = result.fields
     arrays = {

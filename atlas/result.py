@@ -14,7 +14,7 @@ from kinematics.surfaces import condition7
 from .outputs import atomic_output
 from .spec import SweepSpec
 
-__all__ = ["AtlasResult", "SweepStats", "FIELDS", "TOPOLOGY_FIELDS", "fields_of", "FAR_FROM_SURFACE",
+__all__ = ["GridResult", "AtlasResult", "SweepStats", "FIELDS", "TOPOLOGY_FIELDS", "fields_of", "FAR_FROM_SURFACE",
            "save_result_npz", "load_result_npz"]
 
 #: Relative distance beyond which a design counts as "farther than 1 % from every surface".
@@ -77,10 +77,11 @@ class SweepStats:
 
 
 @dataclass
-class AtlasResult:
-    """The classified grid: every array of :func:`fields_of` (spec) has shape ``spec.shape``."""
+class GridResult:
+    """A swept grid (the atlas's or the chain atlas's): its spec, every array of :func:`fields_of` (spec) of
+    shape ``spec.shape``, the sweep's stats, the oracle sample's arrays (or None) and the run's metadata."""
 
-    spec: SweepSpec
+    spec: object
     fields: dict[str, np.ndarray]
     stats: SweepStats | None = None
     oracle: dict[str, np.ndarray] | None = None
@@ -88,6 +89,13 @@ class AtlasResult:
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.fields[name]
+
+
+@dataclass
+class AtlasResult(GridResult):
+    """The classified grid: every array of :func:`fields_of` (spec) has shape ``spec.shape``."""
+
+    spec: SweepSpec
 
     @property
     def agree(self) -> np.ndarray:
