@@ -21,8 +21,9 @@ the margin change sign an even number of times: an odd count, a cusp seed that d
 two seeds on one cusp, or signs of a loop hidden between samples, make the chain counted again with
 FINE_SAMPLES, and if that does not resolve it the row is an error row (never a silent number).
 
-Singular lines (q3 = const, a = b = c = 0) and crossings of singular components (grad det(J) = 0)
-are non-generic: such chains are flagged ``generic = False``.
+Singular lines (q3 = const, a = b = c = 0) and crossings of singular components (grad det(J) = 0) are
+non-generic (``generic = False``). Where (a, b, c) vanishes without a flip two lines merge or nearly do
+(the seed's d3 = d4): the counts change there (0, 1, 2 line nodes), so ``nodes`` is -1 and ``aspects`` 0.
 """
 
 from __future__ import annotations
@@ -42,8 +43,8 @@ from .description import MDHChain
 from .forward import as_mdh
 from .inverse import require_generic_shoulder
 from .nodes import nodes_form_a_continuum
-from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, fast_segments,
-                      kappa_margin, near_line_grid, parabola_extremum, turning_points, wrap)
+from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, even_lines,
+                      fast_segments, kappa_margin, near_line_grid, parabola_extremum, turning_points, wrap)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES"]
 
@@ -73,9 +74,10 @@ class ChainCounts:
     """Counts of n chains, arrays (n,); rows with ``error`` set have zero counts.
 
     cusps : cusp points (triple IK roots); nodes : crossings of the boundary images, -1 where two pieces of
-    the image coincide (a continuum of nodes, kinematics.chains.nodes.nodes_form_a_continuum);
-    max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects), 0 where the singular set
-    could not be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0
+    the image coincide (a continuum of nodes, kinematics.chains.nodes.nodes_form_a_continuum) or two singular
+    lines merge (module docstring); max_iks : 2 or 4; aspects : exact aspect count (kinematics.chains.aspects),
+    0 where it is not defined to rounding (lines merging, a loop touching a line) or the singular set could not
+    be resolved (a loop thinner than 16 x 2048 samples next to a near-singular line); cuspidal : cusps > 0
     (numeric verdict); generic : no singular line and no crossing of singular components was seen; error : per
     row None or a one-line reason (also when the sampled singular set could not be resolved: a cusp seed that
     did not converge, two seeds on one cusp, or an odd number of sign changes of kappa or of the margin on the
@@ -267,6 +269,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
                                                 norm.max(axis=1))
     line_crossed = np.zeros_like(line_seg)
     line_crossed[line_seg] = is_line & crossed
+    even_rows = even_lines(D, t3, h, norm, small, raw_flip)  # lines merging: non-generic, no node count
     line_seg[line_seg] = is_line
     # (a, b, c) changes sign only through a zero (a line); a fast turn elsewhere is followed, not flipped
     flip = np.roll(line_seg, 1, axis=1)
@@ -347,7 +350,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     grad = np.stack([np.hypot(b * np.cos(t2) - a * np.sin(t2), dv[0] * np.cos(t2) + dv[1] * np.sin(t2) + dv[2])
                      for t2 in (plus, minus) for a, b in [(v[..., 0], v[..., 1])]], -1)
     crossing |= np.any(valid & (grad < TOL_GRADIENT * L3[:, None, None]), axis=(1, 2))
-    generic = ~np.any(line_seg, axis=1) & ~crossing
+    generic = ~np.any(line_seg, axis=1) & ~crossing & ~even_rows
     # near a line that is not one, (a, b, c) turns fast and a thin loop may hide between samples
     suspect = np.any(np.roll(raw_flip, -1, axis=1) & ~line_seg, axis=1)
     hidden = np.roll(excess, 1, axis=1), np.roll(excess, -1, axis=1)
@@ -372,13 +375,13 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     # that did not converge, or two seeds on one cusp, is a zero missed or doubled between samples
     unresolved |= generic & ((ck % 2 == 1) | (cm % 2 == 1))
     suspect |= unresolved | crowded
-    out = {"cusps": ck, "nodes": np.where(continuum, -1, cm // 2 + line_nodes), "max_iks": np.where(four, 4, 2),
+    out = {"cusps": ck, "nodes": np.where(continuum | even_rows, -1, cm // 2 + line_nodes), "max_iks": np.where(four, 4, 2),
            "generic": generic, "aspects": np.zeros(n, dtype=int), "unresolved": unresolved & (S0 >= FINE_SAMPLES),
            "points": points}
     simple = generic & parity
     turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
     # k >= 1 lines cut the torus into k bands, which the loops and arcs of the singular set cut further
-    band_rows = np.flatnonzero(~simple & np.any(line_seg, axis=1) & ~crossing & ~continuum)
+    band_rows = np.flatnonzero(~simple & np.any(line_seg, axis=1) & ~crossing & ~continuum & ~even_rows)
     banded = np.full(n, -1)
     banded[band_rows] = band_aspects(pos, line_seg, band_rows)
     out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning), banded)
