@@ -37,7 +37,8 @@ from .outputs import atomic_output
 from .result import AtlasResult
 from .sweep import Progress
 
-__all__ = ["sample_designs", "oracle_task", "run_oracle", "OracleCache", "ORACLE_LOCK", "MAX_SEED"]
+__all__ = ["sample_designs", "stratified_sample", "run_cached", "oracle_task", "run_oracle", "OracleCache", "ORACLE_LOCK",
+           "MAX_SEED"]
 
 log = logging.getLogger(__name__)
 
@@ -60,13 +61,26 @@ def sample_designs(result: AtlasResult, n: int, seed: int) -> np.ndarray:
     """Flat grid indices of n designs, stratified by analytic domain (see the module doc)."""
     n = as_integer("oracle sample size", n, minimum=0)
     seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
-    rng = np.random.default_rng(seed)
     dom = result.fields["analytic_domain"].ravel()
-    groups = [rng.permutation(np.flatnonzero(dom == k)) for k in range(1, 6)]
+    return stratified_sample(dom, range(1, 6), n, np.random.default_rng(seed), what="designs",
+                             population="designs off the surfaces")
+
+
+def stratified_sample(labels: np.ndarray, keys, n: int, rng: np.random.Generator, *, what: str,
+                      population: str, eligible: np.ndarray | bool = True) -> np.ndarray:
+    """Flat indices of n entries of ``labels`` (shape (m,)), taken in turn from its groups.
+
+    Group j holds the indices where ``labels == keys[j]`` (and ``eligible``, a (m,) mask), shuffled by ``rng`` (one permutation per key,
+    in the order of ``keys``; empty groups are dropped); the sample takes the first entry of every
+    group, then the second, ... until n are drawn, so a small group is not swamped by a large one.
+    CuspidalError when the groups hold fewer than n entries (``what``, ``population``: how the message
+    names the sample's items and the grouped ones).
+    """
+    groups = [rng.permutation(np.flatnonzero(eligible & (labels == k))) for k in keys]
     groups = [g for g in groups if g.size]
     total = sum(g.size for g in groups)
     if n > total:
-        raise CuspidalError(f"an oracle sample of {n} designs: the grid has only {total} designs off the surfaces")
+        raise CuspidalError(f"an oracle sample of {n} {what}: the grid has only {total} {population}")
     picked: list[int] = []
     depth = 0
     while len(picked) < n:
@@ -76,6 +90,32 @@ def sample_designs(result: AtlasResult, n: int, seed: int) -> np.ndarray:
         depth += 1
     return np.array(picked, dtype=np.int64)
 
+
+
+def run_cached(task, args: list[tuple], cache: OracleCache, backend, progress: Progress | None = None,
+               key=lambda a: a) -> dict[int, dict]:
+    """{i: result of ``task(*args[i])``}: read from ``cache`` (under ``key(args[i])``) where it is there, else
+    run on ``backend`` (in any order) and saved. ``progress("oracle", done, total)`` is called after the
+    cache look-ups (done = runs found there) and after each run."""
+    n = len(args)
+    done: dict[int, dict] = {}
+    todo = []
+    for i, a in enumerate(args):
+        hit = cache.load(key(a))
+        if hit is None:
+            todo.append(i)
+        else:
+            done[i] = hit
+    if progress is not None:
+        progress("oracle", len(done), n)
+    position = {a: i for i, a in enumerate(args)}
+    for a, res in backend.map_unordered(task, [args[i] for i in todo]):
+        i = position[a]
+        cache.save(key(a), res)
+        done[i] = res
+        if progress is not None:
+            progress("oracle", len(done), n)
+    return done
 
 def oracle_task(d2: float, d3: float, d4: float, r2: float, seed: int, time_limit: float | None) -> dict:
     """One oracle run (a dask task): the verdict and the oracle's JSON record.
@@ -153,23 +193,7 @@ def run_oracle(result: AtlasResult, n: int, seed: int, backend, time_limit: floa
     cache = OracleCache(None if cache_root is None else Path(cache_root))
     args = [(float(spec.d2), float(d3[i]), float(d4[i]), float(r2[i]), seeds[i],
              None if time_limit is None else float(time_limit)) for i in range(n)]
-    done: dict[int, dict] = {}
-    todo = []
-    for i, a in enumerate(args):
-        hit = cache.load(a)
-        if hit is None:
-            todo.append(i)
-        else:
-            done[i] = hit
-    if progress is not None:
-        progress("oracle", len(done), n)
-    position = {a: i for i, a in enumerate(args)}
-    for a, res in backend.map_unordered(oracle_task, [args[i] for i in todo]):
-        i = position[a]
-        cache.save(a, res)
-        done[i] = res
-        if progress is not None:
-            progress("oracle", len(done), n)
+    done = run_cached(oracle_task, args, cache, backend, progress)
     verdict = np.array([done[i]["verdict"] for i in range(n)], dtype="U12")
     f = result.fields
     arrays = {
