@@ -88,7 +88,9 @@ def run_chain_scenario(name: str, chain: object, source: str, out: Path, seed: i
     problems = list(job.problems)
     if oracle.verdict != "inconclusive" and (oracle.verdict == "cuspidal") != expected:
         problems.append(f"the oracle says {oracle.verdict} but the chain has {len(analysis.cusps)} cusps")
-    if amap.count < analysis.aspects:  # the certified labelling never merges two aspects
+    if analysis.aspects is None:  # a degenerate arrangement (kinematics.chains.aspects): no exact count to compare
+        notes.append(f"the exact aspect count is not defined for this chain; the grid labelling counts {amap.count}")
+    elif amap.count < analysis.aspects:  # the certified labelling never merges two aspects
         problems.append(f"the grid labelling counts {amap.count} aspects, fewer than the exact {analysis.aspects}")
     elif amap.count > analysis.aspects:  # it may split one where a neck is narrower than it certifies
         notes.append(f"the grid labelling counts {amap.count} aspects, the exact count is {analysis.aspects}")

@@ -135,7 +135,9 @@ def chain_markdown(chain, source: str, a, amap) -> str:
         f"* singular components: {len(a.components)} ("
         + ", ".join(f"{comp.kind}" + (", image a point" if pt else "") for comp, pt in zip(a.components, a.point_image))
         + f"); nodes: {nodes}; max IK solutions: {a.max_iks}",
-        f"* aspects: {a.aspects} exactly (arrangement of the singular set); the grid labelling of the joint view "
+        ("* aspects: not defined exactly (a degenerate arrangement of the singular set)" if a.aspects is None
+         else f"* aspects: {a.aspects} exactly (arrangement of the singular set)")
+        + "; the grid labelling of the joint view "
         f"(planning.aspects, {amap.resolution} x {amap.resolution}): {amap.count}",
     ]
     for k, cp in enumerate(a.cusps):
@@ -258,7 +260,7 @@ def chain_summary_table(results: Sequence) -> str:
     head = ["chain scenario", "numeric cusps", "generic", "aspects", "oracle", "certified", "length rad",
             "min|det J|", "ok", "recording"]
     rows = [[r.name, f"{len(r.analysis.cusps)} ({'cusp.' if r.expected_cuspidal else 'non-cusp.'})",
-             _fmt(r.analysis.generic), str(r.analysis.aspects), r.verdict, _fmt(r.certified),
+             _fmt(r.analysis.generic), "-" if r.analysis.aspects is None else str(r.analysis.aspects), r.verdict, _fmt(r.certified),
              "-" if r.path_length is None else f"{r.path_length:.3f}",
              "-" if r.min_abs_det is None else f"{r.min_abs_det:.3g}", "yes" if r.consistent else "NO",
              str(r.recording)] for r in results]

@@ -17,7 +17,7 @@ from scenarios.chain_analysis import section_to_world
 from scenarios.readback import read_recording, scalar_series
 from scenarios.recording import APPLICATION_ID, COMMON_ENTITIES, COMPLETE
 
-from .conftest import image, static_values, temporal_values
+from .conftest import SMALL, image, static_values, temporal_values
 
 #: Tolerance of float32 storage, relative to the chain's length scale.
 F32 = 1e-5
@@ -137,3 +137,26 @@ def test_puma_evidence_points_and_planner_attempts(chain_runs):
         pts = np.concatenate([np.asarray(strip) for strip in static_values(path, entity, "LineStrips2D:strips")])
         inside = np.all(np.abs(pts) <= np.pi, axis=1)
         assert inside.sum() > 10 and np.all(np.sign(_det(c, pts[inside])) == sign[i])
+
+
+def test_a_chain_without_an_exact_aspect_count_still_records(tmp_path):
+    """d3 = d4 in the seed's family: two singular lines merge, the exact aspect count is not defined
+    (kinematics.chains.aspects); the scenario says so instead of failing, and writes its recording."""
+    import json
+    import math
+
+    from scenarios._cli import chain_scenario_main
+    from kinematics.chains import MDHChain
+
+    doc = {"convention": "mdh", "point": [2.0, 0.0, 0.0], "joints": [
+        {"alpha": 0.0, "d": 0.0, "r": 0.0, "theta_offset": 0.0},
+        {"alpha": -math.pi / 2, "d": 1.0, "r": 1.0, "theta_offset": 0.0},
+        {"alpha": math.pi / 2, "d": 2.0, "r": 0.0, "theta_offset": 0.0}]}
+    chain = MDHChain(alpha=[0.0, -math.pi / 2, math.pi / 2], d=[0.0, 1.0, 2.0], r=[0.0, 1.0, 0.0], point=[2.0, 0.0, 0.0])
+    assert analyse_chain(chain).aspects is None  # the premise: a degenerate arrangement
+    path = tmp_path / "chain.json"
+    path.write_text(json.dumps(doc))
+    code = chain_scenario_main("chain_skew_posture_change", ["--chain", str(path), "--out", str(tmp_path),
+                                                             "--seed", "0", *SMALL])
+    assert code == 0
+    assert read_recording(tmp_path / "chain_skew_posture_change.rrd") is not None
