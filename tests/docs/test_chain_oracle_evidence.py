@@ -1,17 +1,12 @@
 """docs/chain_oracle_evidence.py: the oracle-agreement table of docs/validation.md is reproduced from the code."""
 
-import importlib.util
 import json
-from pathlib import Path
 
-DOCS = Path(__file__).resolve().parents[2] / "docs"
+from ._scripts import DOCS, load_docs_script
 
 
 def _load():
-    spec = importlib.util.spec_from_file_location("chain_oracle_evidence", DOCS / "chain_oracle_evidence.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_docs_script("chain_oracle_evidence")
 
 
 def test_a_rerun_of_a_few_rows_matches_the_golden_data(capsys):

@@ -1,17 +1,12 @@
 """The topology tables of docs/validation.md are reproduced from the code (golden data next to the script)."""
 
-import importlib.util
 import json
-from pathlib import Path
 
-DOCS = Path(__file__).resolve().parents[2] / "docs"
+from ._scripts import DOCS, load_docs_script
 
 
 def _load():
-    spec = importlib.util.spec_from_file_location("topology_evidence", DOCS / "topology_evidence.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_docs_script("topology_evidence")
 
 
 def test_topology_evidence_matches_golden_data(capsys):

@@ -1,16 +1,7 @@
 """The numbers of docs/validation.md are reproduced from the code (golden data next to the script)."""
 
-import importlib.util
-from pathlib import Path
 
-DOCS = Path(__file__).resolve().parents[2] / "docs"
-
-
-def _load(name: str):
-    spec = importlib.util.spec_from_file_location(name, DOCS / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from ._scripts import DOCS, load_docs_script as _load
 
 
 def test_validation_evidence_matches_golden_data(capsys):
