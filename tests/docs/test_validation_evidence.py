@@ -1,7 +1,7 @@
 """The numbers of docs/validation.md are reproduced from the code (golden data next to the script)."""
 
 
-from ._scripts import DOCS, load_docs_script as _load
+from ._scripts import load_docs_script as _load
 
 
 def test_validation_evidence_matches_golden_data(capsys):
