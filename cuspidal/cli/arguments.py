@@ -24,10 +24,21 @@ MAX_SEED = 2**32 - 1
 
 _INT = re.compile(r"[+-]?[0-9]+")
 _FLOAT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+#: What argparse takes for a negative number rather than an option: -FLOAT (see OneLineParser).
+_NEGATIVE_NUMBER = re.compile(r"^-(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?$")
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are one line on stderr (exit status 2)."""
+    r"""An ArgumentParser whose usage errors are one line on stderr (exit status 2).
+
+    Negative numbers in scientific notation (``--point 2.5 0 -2.5e-05``) are values, as plain negative
+    numbers are for argparse: its matcher (``^-\d+$|^-\d*\.\d+$`` in Python 3.11) does not know an exponent.
+    No option of these commands looks like a number, so the wider matcher takes nothing from them.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str):  # type: ignore[override]
         if message.startswith("argument --") and message.endswith("expected one argument"):

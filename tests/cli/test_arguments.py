@@ -82,3 +82,22 @@ def test_number_line_agrees_with_parse_number_field_by_field(cells, count):
     except ValueError:
         expected = None
     assert values == expected
+
+
+@pytest.mark.parametrize("text", ["-2.5e-05", "-1E3", "-.5e+2", "-3", "-0.25"])
+def test_negative_numbers_in_any_notation_are_values_not_options(text):
+    from cuspidal.cli.arguments import OneLineParser
+
+    p = OneLineParser(prog="t")
+    p.add_argument("--point", nargs=3, type=finite_float)
+    p.add_argument("--seed", type=int)
+    assert p.parse_args(["--point", "1", text, text]).point == [1.0, float(text), float(text)]
+
+
+@given(st.floats(allow_nan=False, allow_infinity=False, max_value=-1e-300))
+def test_any_negative_float_as_written_by_repr_is_a_value(x):
+    from cuspidal.cli.arguments import OneLineParser
+
+    p = OneLineParser(prog="t")
+    p.add_argument("--point", nargs=3, type=finite_float)
+    assert p.parse_args(["--point", repr(x), "0", "0"]).point[0] == x
