@@ -1,13 +1,14 @@
 """The cusps the planner uses for a chain: analyse_chain's, and the ones it sets aside as crossings.
 
 :func:`kinematics.chains.analyse_chain` finds a cusp where kappa (f'' of the IK polynomial at the
-double root, :mod:`kinematics.chains.analysis`) changes sign along a singular component, and
-counts a sign change as a *crossing* of two components (a quadruple root, not a cusp) where
-|grad det(J)| is small there (below 1e-2 of its median along the component), reporting the
-chain non-generic. That test also catches real cusps next to a singular line, where det(J)
-= A (...) with A small makes the gradient small: e.g. the orthogonal design just below C4
-(d4 = 0.999 C4), whose two cusps sit in a thin lens between S1 and a line. Were they dropped,
-the oracle would see no cusp and could answer 'noncuspidal' for a cuspidal chain.
+double root, :class:`kinematics.chains.analysis.ChainKappa`) changes sign along a singular component,
+and counts a sign change as a *crossing* of two components (a quadruple root, not a cusp) where a
+critical point of det(J) with value 0 lies within 0.02 rad and the IK root there is quadruple
+(:func:`kinematics.chains.cusps.at_crossing`), reporting the chain non-generic. A cusp next to a
+crossing is the hard case: e.g. the orthogonal design just below C4 (d4 = 0.999 C4), whose two cusps
+sit in a thin lens between S1 and a singular line. An earlier crossing rule (|grad det(J)| below 1e-2
+of its median along the component) dropped them, and an oracle trusting it would have answered
+'noncuspidal' for a cuspidal chain; this module is the planner's second look, independent of that rule.
 
 There the line is a factor of det(J) and crosses S1 twice, at true crossings (det(J) and its
 gradient vanish, :func:`kinematics.chains.singular_crossings`), 0.012 rad from the cusps in that
@@ -45,8 +46,6 @@ import numpy as np
 from kinematics.angles import wrap_angle
 from kinematics.chains import singular_crossings
 from kinematics.chains.analysis import ChainCusp
-from kinematics.chains.polynomials import ik_coefficients, ik_polynomial_map, joint1_coordinates
-from kinematics.ik_roots import trig2
 
 __all__ = ["bisect_kappa", "kappa_on", "lens_sites", "set_aside_cusps", "TOL_REPORTED", "TOL_CROSSING"]
 
@@ -58,12 +57,8 @@ _BISECTION_STEPS = 50
 
 
 def kappa_on(model, q23: np.ndarray) -> np.ndarray:
-    """f''(theta3) / |f|_1 at P(0, q2, q3) for rows of q23 (m, 2) (kinematics.chains.analysis' kappa)."""
-    c = model.chain
-    q = np.column_stack([np.zeros(len(q23)), q23])
-    g1 = joint1_coordinates(c, model.forward(q))
-    coef = ik_coefficients(ik_polynomial_map(c), np.sum(g1**2, axis=-1), g1[..., 2])
-    return trig2(coef, q23[:, 1] + c.theta_offset[2], 2) / np.sum(np.abs(coef), axis=-1)
+    """kappa at P(0, q2, q3) for rows of q23 (m, 2), rad (:class:`kinematics.chains.analysis.ChainKappa`)."""
+    return model.kappa(q23[:, 0], q23[:, 1])
 
 
 def _near(x: np.ndarray, sites: np.ndarray, tol: float) -> bool:

@@ -34,7 +34,7 @@ import numpy as np
 from kinematics._arrays import as_triples
 from kinematics.angles import wrap_angle
 from kinematics.chains import MDHChain, analyse_chain, chain_forward, chain_inverse, chain_jacobian
-from kinematics.chains.analysis import ChainAnalysis, ChainCusp
+from kinematics.chains.analysis import ChainAnalysis, ChainCusp, ChainKappa
 from kinematics.chains.forward import as_mdh
 from kinematics.chains.polynomials import joint1_coordinates
 from kinematics.chains.transforms import mdh_transform
@@ -256,6 +256,11 @@ class ChainModel(PlanningModel):
     @cached_property
     def analysis(self) -> ChainAnalysis:
         return analyse_chain(self.chain)
+
+    @cached_property
+    def kappa(self) -> ChainKappa:
+        """kappa(q2, q3) of the chain, the one of :func:`kinematics.chains.analyse_chain`."""
+        return ChainKappa(self.chain)
 
     @cached_property
     def set_aside_cusps(self) -> list[ChainCusp]:

@@ -45,7 +45,7 @@ from .nodes import ChainNode, find_nodes, nodes_form_a_continuum
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
 
-__all__ = ["ChainCusp", "ChainAnalysis", "analyse_chain", "TOL_MARGIN"]
+__all__ = ["ChainCusp", "ChainAnalysis", "ChainKappa", "analyse_chain", "TOL_MARGIN"]
 
 #: Four IK solutions exist where the margin exceeds this.
 TOL_MARGIN = 1e-9
@@ -95,8 +95,12 @@ class ChainAnalysis:
     ik_continuum: bool = False
 
 
-class _Kappa:
-    """kappa(q2, q3) and the IK polynomial coefficients at the points P(0, q2, q3) of one chain."""
+class ChainKappa:
+    """kappa(q2, q3) = f''(theta3) / |f|_1 and the IK polynomial coefficients at the points P(0, q2, q3) of one chain.
+
+    Calls take q2, q3 of one shape (rad) and return that shape; the chain's planning (planning.chain_cusps,
+    planning.kappa_guard) evaluates the same kappa.
+    """
 
     def __init__(self, c):
         self.c, self.M = c, ik_polynomial_map(c)
@@ -145,7 +149,7 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
     require_generic_shoulder(c)
     components = singular_components(c, samples)
     P = det_polynomial(c)
-    kappa = _Kappa(c)
+    kappa = ChainKappa(c)
     L = c.length_scale
     boundary, point_image, cusps = [], [], []
     four, smooth, continuum, ik_continuum = False, True, False, False
