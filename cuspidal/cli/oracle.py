@@ -113,70 +113,60 @@ def summary(r: OracleResult, head: str | None = None) -> str:
     return "\n".join(lines)
 
 
-def oracle_row(task: tuple[Row, int, float]) -> Block:
+def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget) -> dict:
+    """The oracle's JSON object of one CSV row: a design (``kind`` 'design', CSV_COLUMNS) or a chain ('chain',
+    CHAIN_COLUMNS, with the row's columns as its ``chain``)."""
+    from planning import chain_oracle, cuspidality_oracle
+
+    if kind == "design":
+        return cuspidality_oracle(Design(**dict(zip(CSV_COLUMNS, values))), seed=seed_, budget=budget).as_dict()
+    result = chain_oracle(column_chain(values), seed=seed_, budget=budget)
+    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values))}
+
+
+def oracle_row(task: tuple[str, Row, int, float]) -> Block:
     """The oracle's record of one CSV row (run in a worker process), or the row's error record.
 
-    Every error of the row's design is caught here, so that a bad row costs only its own result.
+    ``task`` = (kind, row, seed, time limit), kind 'design' (``--csv``) or 'chain' (``--chains-csv``).
+    Every error of the row's design or chain is caught here, so that a bad row costs only its own result.
     """
-    from planning.oracle import OracleBudget, cuspidality_oracle
-
-    row, seed_, time_limit = task
-    if row.lengths is None:
-        return [(row.number, error_record(row))]
-    try:
-        design = Design(**dict(zip(CSV_COLUMNS, row.lengths)))
-        result = cuspidality_oracle(design, seed=seed_, budget=OracleBudget(time_limit=time_limit))
-        return [(row.number, result.as_dict())]
-    except (CuspidalError, ValueError, ArithmeticError) as exc:
-        return [(row.number, {"error": one_line(exc)})]
-
-
-def chain_oracle_row(task: tuple[Row, int, float]) -> Block:
-    """The oracle's record of one ``--chains-csv`` row (run in a worker process), or the row's error record."""
-    from planning import chain_oracle
     from planning.oracle import OracleBudget
 
-    row, seed_, time_limit = task
+    kind, row, seed_, time_limit = task
     if row.lengths is None:
         return [(row.number, error_record(row))]
     try:
-        result = chain_oracle(column_chain(row.lengths), seed=seed_, budget=OracleBudget(time_limit=time_limit))
-        return [(row.number, {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, row.lengths))})]
+        return [(row.number, _row_result(kind, row.lengths, seed_, OracleBudget(time_limit=time_limit)))]
     except (CuspidalError, ValueError, ArithmeticError) as exc:
         return [(row.number, {"error": one_line(exc)})]
 
 
-def _run_chains_csv(args: argparse.Namespace, budget) -> int:
+def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
+    """``--csv`` (kind 'design') or ``--chains-csv`` (kind 'chain'): rows in input order over the workers."""
     from planning.parallel import parallel_map
 
-    given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain") if getattr(args, k, None) is not None]
-    if given:
-        raise InvalidDesignError("--chains-csv does not go with " + ", ".join(given))
-
     def process(rows: Iterator[Row]) -> Iterator[Block]:
-        tasks = ((row, args.seed, budget.time_limit) for row in rows)
-        return parallel_map(chain_oracle_row, tasks, workers=args.workers)
+        tasks = ((kind, row, args.seed, budget.time_limit) for row in rows)
+        return parallel_map(oracle_row, tasks, workers=args.workers)
 
-    return run_batch(args.chains_csv, process, CHAIN_COLUMNS)
+    return run_batch(path, process, CSV_COLUMNS if kind == "design" else CHAIN_COLUMNS)
 
 
 def run(args: argparse.Namespace) -> int:
     from planning.oracle import OracleBudget, cuspidality_oracle
-    from planning.parallel import parallel_map
 
     budget = OracleBudget(time_limit=args.time_limit)
     if getattr(args, "chains_csv", None) is not None:
-        return _run_chains_csv(args, budget)
+        given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain") if getattr(args, k, None) is not None]
+        if given:
+            raise InvalidDesignError("--chains-csv does not go with " + ", ".join(given))
+        return _run_csv(args, "chain", args.chains_csv, budget)
     chain = chain_from_args(args)
     if chain is not None:
         return _run_chain(args, *chain, budget)
     path = csv_source(args)
     if path is not None:
-        def process(rows: Iterator[Row]) -> Iterator[Block]:
-            tasks = ((row, args.seed, budget.time_limit) for row in rows)
-            return parallel_map(oracle_row, tasks, workers=args.workers)
-
-        return run_batch(path, process)
+        return _run_csv(args, "design", path, budget)
     r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget)
     if args.json:
         write_json(r.as_dict())
