@@ -1,0 +1,1 @@
+"""The golden comparison of issue 16: every output of the toolkit before and after a refactor (compare.py)."""
