@@ -5,7 +5,7 @@ non-orthogonal cuspidal chain, a Puma-like chain), ``<out>/figures/<scenario>.pn
 the paper figures ``<out>/figures/fig*.png``, and the nine workspace topologies WT1..WT9
 (``<out>/workspace_topologies.rrd``, ``<out>/figures/workspace_topologies.png``), then
 prints one row per scenario (design, analytic domain, numeric cusps, oracle verdict,
-certification, path length, certified min |det(J)|, recording file), and one per chain scenario.
+certification, path length, certified min |det(J)|, recording file), and one table of the chain scenarios.
 
 Exit status: 0 if every scenario agrees with the analytic classification
 (a certified nonsingular posture change in domains 2-4; no witness, no
@@ -47,21 +47,16 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(None if argv is None else list(argv))
 
     def run() -> int:
-        from .chain_runner import ChainScenarioResult
-        from .report import chain_summary_table, summary_table
-        from .runner import run_suite
+        from .report import summary_table  # deferred: --help stays fast (the report imports matplotlib)
+        from .runner import run_suite  # deferred: --help stays fast (the runner imports OMPL, CasADi, matplotlib)
 
         t0 = time.perf_counter()
         names = [name for name in NAMES if not args.only or name in args.only]
         results, figs, topo = run_suite(names, args.out, args.seed, budget_from_args(args), jobs=args.jobs,
                                         paper_figures=not args.no_paper_figures, topologies=not args.no_topologies,
                                         figure_pixels=max(args.grid, 240))
-        chains = [r for r in results if isinstance(r, ChainScenarioResult)]
-        designs = [r for r in results if not isinstance(r, ChainScenarioResult)]
-        if designs:
-            print(summary_table(designs))
-        if chains:
-            print(("\n" if designs else "") + chain_summary_table(chains))
+        if results:
+            print(summary_table(results))
         for r in results:
             for note in r.notes:
                 print(f"note: {r.name}: {note}")

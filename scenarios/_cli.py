@@ -9,9 +9,11 @@ these (or with ``--headless``) the recording is written to
 ``<out>/<name>.rrd``, as rerun's examples do with ``--save``: no viewer is
 spawned. Files are renamed to their final name only when whole.
 
-A run with overrides (a design length or ``--seed`` other than the default, or ``--chain`` for a chain
-scenario) is not the catalogue's scenario: its recording and figure are named after them (:func:`run_name`, e.g.
-``domain2_posture_change-d4_1.8.rrd``), so the default recording is never replaced silently.
+One script per row of the catalogue, for any manipulator (:func:`scenario_main`): a design row takes the
+lengths ``--d2 --d3 --d4 --r2`` as overrides, a chain row ``--chain FILE`` (a chain document, read by
+:func:`read_chain`). A run with overrides (a design length or ``--seed`` other than the default, or
+``--chain``) is not the catalogue's scenario: its recording and figure are named after them (:func:`run_name`,
+e.g. ``domain2_posture_change-d4_1.8.rrd``), so the default recording is never replaced silently.
 """
 
 from __future__ import annotations
@@ -28,11 +30,20 @@ import rerun as rr
 
 from cuspidal.cli.arguments import OneLineParser, fail, finite_float, positive_float, positive_int, seed
 from kinematics import CuspidalError, Design
+from kinematics.chains import DHChain, MDHChain, POEChain
+from kinematics.chains.documents import DOCUMENT_KEYS
 
-from .catalogue import DEFAULT_SEED, chain_scenario, run_name, scenario
+from atlas.outputs import remove_stale_temporaries, remove_temporaries
 
-__all__ = ["DEFAULT_OUT", "add_budget_arguments", "budget_from_args", "build_chain_parser", "build_parser",
-           "chain_scenario_main", "guarded", "run_name", "scenario_main"]
+try:  # seam (issue 16): the document reader moves from the command line into kinematics.chains.documents
+    from kinematics.chains.documents import read_chain_document
+except ImportError:  # before that move (h16-kinematics) it is still the command line's
+    from cuspidal.cli.chains import read_chain_document
+
+from .catalogue import DEFAULT_SEED, Scenario, run_name, scenario
+
+__all__ = ["DEFAULT_OUT", "add_budget_arguments", "budget_from_args", "build_parser", "guarded", "read_chain",
+           "run_name", "scenario_main"]
 
 #: Default output folder (relative to the working directory: run from the repository root).
 DEFAULT_OUT = Path("recordings")
@@ -65,15 +76,23 @@ def add_budget_arguments(parser: argparse.ArgumentParser) -> None:
                         help="do not write the PNG figure of the scenario (design scenarios; a chain scenario writes none)")
 
 
+#: The lengths a design row's script takes as overrides.
+LENGTHS = ("d2", "d3", "d4", "r2")
+
+
 def build_parser(name: str) -> argparse.ArgumentParser:
-    """The parser of the script of the catalogue's scenario ``name``."""
+    """The parser of the script of the catalogue's scenario ``name`` (its overrides follow its manipulator)."""
     row = scenario(name)
     parser = OneLineParser(prog=f"python -m scenarios.{name}", description=f"{row.title}.\n\n{row.description}",
                            formatter_class=argparse.RawDescriptionHelpFormatter)
-    g = parser.add_argument_group("design overrides (modified DH, any consistent length unit)")
-    for length in ("d2", "d3", "d4", "r2"):
-        g.add_argument(f"--{length}", type=finite_float, default=None,
-                       help=f"default {getattr(row.design, length):g}")
+    if row.is_design:
+        g = parser.add_argument_group("design overrides (modified DH, any consistent length unit)")
+        for length in LENGTHS:
+            g.add_argument(f"--{length}", type=finite_float, default=None,
+                           help=f"default {getattr(row.manipulator, length):g}")
+    else:
+        parser.add_argument("--chain", metavar="FILE", help="another chain, as a JSON document (convention mdh, dh "
+                            "or poe; see cuspidal classify --chain); default: the scenario's chain")
     add_budget_arguments(parser)
     parser.set_defaults(seed=None)  # None: not given (the run keeps the scenario's name); 0 is used
     rr.script_add_args(parser)
@@ -129,8 +148,8 @@ def guarded(prog: str, run: Callable[[], int]) -> int:
 
 
 def budget_from_args(args: argparse.Namespace):
-    """The :class:`scenarios.core.Budget` of the parsed options (core is imported here, so --help stays fast)."""
-    from .core import Budget
+    """The :class:`scenarios.core.Budget` of the parsed options."""
+    from .core import Budget  # deferred: --help stays fast (core imports OMPL, CasADi, matplotlib)
 
     return Budget(time_limit=args.time_limit, planner_iterations=args.planner_iterations,
                   oracle_budget=args.oracle_budget, waypoints=args.waypoints, grid=args.grid,
@@ -138,61 +157,61 @@ def budget_from_args(args: argparse.Namespace):
                   figure=not args.no_figure)
 
 
-def result_line(result) -> str:
-    """One line per scenario for the scripts' output."""
-    return _outcome_line(result, f"analytic domain {result.classification.analytic_domain}")
-
-
-def _outcome_line(r, subject: str) -> str:
-    """``name: subject, oracle verdict[, path ...][, min |det J| ...]; ok|CONTRADICTION: ... (s) -> where``
-    of a scenario result ``r`` (design or chain)."""
+def result_line(r) -> str:
+    """``name: analysis, oracle verdict[, path ...][, min |det J| ...]; ok|CONTRADICTION: ... (s) -> where``: the
+    line of a :class:`scenarios.core.ScenarioResult` in the scripts' output."""
     state = "ok" if r.consistent else "CONTRADICTION: " + "; ".join(r.problems)
     extra = "" if r.path_length is None else f", path {r.path_length:.3f} rad"
     if r.min_abs_det is not None:
         extra += f", min |det J| >= {r.min_abs_det:.3g}"
     where = "streamed" if r.recording is None else str(r.recording)
-    return f"{r.name}: {subject}, oracle {r.verdict}{extra}; {state} ({r.seconds:.1f} s) -> {where}"
+    return f"{r.name}: {r.described}, oracle {r.verdict}{extra}; {state} ({r.seconds:.1f} s) -> {where}"
+
+
+def read_chain(path: str) -> object:
+    """The chain of the chain document at ``path``, in the document's own length unit (InvalidInputError, one
+    line, for a bad document): the scenarios' one seam to the library's document reader."""
+    document, _, _ = read_chain_document(path)
+    if document["convention"] == "poe":
+        return POEChain(H=document["H"], P=document["P"])
+    columns = {k: [joint[k] for joint in document["joints"]] for k in DOCUMENT_KEYS[document["convention"]]}
+    return (MDHChain if document["convention"] == "mdh" else DHChain)(**columns, point=document["point"])
+
+
+def _manipulator(row: Scenario, args: argparse.Namespace) -> tuple[object, str]:
+    """(the manipulator, its source) of a run of ``row``'s script: the row's, or the overrides'."""
+    if row.is_design:
+        return Design(**{k: getattr(args, k) for k in LENGTHS}), row.source
+    if args.chain is None:
+        return row.manipulator, row.source
+    return read_chain(args.chain), f"the document {args.chain}"
 
 
 def scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
-    """main() of the script of the catalogue's scenario ``name``: 0 if the outcome agrees with the
-    analytic classification, 1 if not, 2 on bad input, 130 when interrupted."""
+    """main() of the script of the catalogue's scenario ``name``: 0 if the outcome agrees with the expected
+    verdict (a design's analytic classification, a chain's numeric one), 1 if not, 2 on bad input (a bad length,
+    a malformed --chain document), 130 when interrupted."""
     row = scenario(name)
     prog = f"python -m scenarios.{name}"
     args = build_parser(name).parse_args(None if argv is None else list(argv))
-
-    defaults = {k: getattr(row.design, k) for k in ("d2", "d3", "d4", "r2")} | {"seed": DEFAULT_SEED}
-    run_as = run_name(name, _overrides(args, defaults))
+    given = {k: getattr(row.manipulator, k) for k in LENGTHS} if row.is_design else {"chain": None}
+    run_as = run_name(name, _overrides(args, given | {"seed": DEFAULT_SEED}))
 
     def run() -> int:
-        from .runner import run_scenario
+        from .runner import run_scenario  # deferred: --help stays fast (the runner imports rerun, OMPL, matplotlib)
 
-        design = Design(d3=args.d3, d4=args.d4, r2=args.r2, d2=args.d2)
+        manipulator, source = _manipulator(row, args)
         return _run_recorded(prog, run_as, args, lambda sink, token: run_scenario(
-            run_as, row.domain, design, args.out, args.seed, budget_from_args(args), row.title, sink=sink,
-            token=token))
+            run_as, manipulator, args.out, args.seed, budget_from_args(args), row.title, domain=row.domain,
+            source=source, sink=sink, token=token))
 
     return guarded(prog, run)
 
 
-def build_chain_parser(name: str) -> argparse.ArgumentParser:
-    """The parser of the script of the catalogue's chain scenario ``name``."""
-    row = chain_scenario(name)
-    parser = OneLineParser(prog=f"python -m scenarios.{name}", description=f"{row.title}.\n\n{row.description}",
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--chain", metavar="FILE", help="another chain, as a JSON document (convention mdh, dh or "
-                        "poe; see cuspidal classify --chain); default: the scenario's chain")
-    add_budget_arguments(parser)
-    parser.set_defaults(seed=None)  # None: not given (the run keeps the scenario's name); 0 is used
-    rr.script_add_args(parser)
-    return parser
-
-
-def _run_recorded(prog: str, name: str, args: argparse.Namespace, run_with, line=result_line) -> int:
-    """Write (or stream) one recording through ``run_with(sink, token)``, print ``line(result)``; the exit status."""
-    from atlas.outputs import remove_stale_temporaries, remove_temporaries
-    from .recording import Sink
-    from .runner import new_token
+def _run_recorded(prog: str, name: str, args: argparse.Namespace, run_with) -> int:
+    """Write (or stream) one recording through ``run_with(sink, token)``, print its result line; the exit status."""
+    from .recording import Sink  # deferred: --help stays fast (the recorder imports matplotlib)
+    from .runner import new_token  # deferred: --help stays fast (the runner imports OMPL, CasADi, matplotlib)
 
     token = new_token()
     path = Path(args.save) if args.save else args.out / f"{name}.rrd"
@@ -207,32 +226,6 @@ def _run_recorded(prog: str, name: str, args: argparse.Namespace, run_with, line
         raise
     for note in result.notes:
         sys.stderr.write(f"{prog}: note: {note}\n")
-    print(line(result), file=sys.stderr if args.stdout else sys.stdout)  # --stdout: the stream
+    print(result_line(result), file=sys.stderr if args.stdout else sys.stdout)  # --stdout: the stream
     rr.script_teardown(args)
     return 0 if result.consistent else 1
-
-
-def chain_result_line(result) -> str:
-    """One line per chain scenario for the scripts' output."""
-    return _outcome_line(result, f"{len(result.analysis.cusps)} cusps")
-
-
-def chain_scenario_main(name: str, argv: Sequence[str] | None = None) -> int:
-    """main() of the script of the catalogue's chain scenario ``name``: 0 if the outcome agrees with the
-    chain's numeric verdict, 1 if not, 2 on bad input (a malformed --chain document), 130 when interrupted."""
-    row = chain_scenario(name)
-    prog = f"python -m scenarios.{name}"
-    args = build_chain_parser(name).parse_args(None if argv is None else list(argv))
-    run_as = run_name(name, _overrides(args, {"chain": None, "seed": DEFAULT_SEED}))
-
-    def run() -> int:
-        from cuspidal.cli.oracle import chain_from_args
-        from .chain_runner import run_chain_scenario
-
-        given = chain_from_args(args, also=())
-        chain, source = (row.chain, row.source) if given is None else (given[1], f"the document {args.chain}")
-        return _run_recorded(prog, run_as, args, lambda sink, token: run_chain_scenario(
-            run_as, chain, source, args.out, args.seed, budget_from_args(args), row.title, sink=sink, token=token),
-            chain_result_line)
-
-    return guarded(prog, run)

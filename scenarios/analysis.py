@@ -1,7 +1,14 @@
 """Numeric helpers shared by the recordings and the figures (numpy only, no rerun, no matplotlib).
 
-Everything here is a pure function of a design and explicit arguments (no
+Everything here is a pure function of a manipulator (the seed's ``Design`` or
+any 3R chain of :mod:`kinematics.chains`) and explicit arguments (no
 randomness), so a recording or a figure is reproducible from its inputs.
+
+The half cross-section is drawn in joint-1 coordinates (:mod:`scenarios.bodies`):
+a point (rho, z) of it stands for the circle of world points at distance rho from
+axis 1 and height z along it; :func:`section_to_world` gives the one at azimuth
+phi. For a Design these are the world coordinates, and its closed forms are the
+fast path (:func:`ik_count_grid`, :func:`ik_solutions`).
 """
 
 from __future__ import annotations
@@ -13,11 +20,20 @@ import numpy as np
 
 from kinematics import Design, det_jacobian, inverse_kinematics
 from kinematics.angles import wrap_angle
+from kinematics.chains import ChainAnalysis, chain_forward, chain_inverse
+from kinematics.chains.forward import as_mdh
+from kinematics.chains.transforms import mdh_transform
 from kinematics.errors import InvalidInputError
+
+from .bodies import body_of, section_coordinates
 
 __all__ = [
     "RegionGrid",
+    "SingularComponent",
     "ik_count_grid",
+    "ik_solutions",
+    "section_to_world",
+    "singular_components_drawn",
     "split_wrapped",
     "path_length",
     "straight_joint_path",
@@ -56,31 +72,94 @@ class RegionGrid:
     pixel: float
 
 
-def _ik_count_grid(design: Design, n_rho: int) -> RegionGrid:
-    rho0, rho1, z0, z1 = section_extent(design)
-    pixel = (rho1 - rho0) / n_rho
-    n_z = max(2, int(np.ceil((z1 - z0) / pixel)))
-    zc = z1 - pixel * (np.arange(n_z) + 0.5)  # row 0 = top
-    rc = rho0 + pixel * (np.arange(n_rho) + 0.5)
+def section_to_world(chain: object, rho: object, z: object, phi: object = 0.0) -> np.ndarray:
+    """World points (..., 3) at distance ``rho`` from axis 1, height ``z`` along it, azimuth ``phi`` (rad).
+
+    The inverse of :func:`scenarios.bodies.section_coordinates` for the point at azimuth phi
+    (the joint-1 frame at q1 = -theta_offset1, shifted by r1 along axis 1).
+    """
+    c = as_mdh(chain)
+    rho, z, phi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (rho, z, phi)))
+    g = np.stack([rho * np.cos(phi), rho * np.sin(phi), z + c.r[0]], axis=-1)
+    B0 = c.base @ mdh_transform(c.alpha[0], c.d[0], 0.0, 0.0)
+    return g @ B0[:3, :3].T + B0[:3, 3]
+
+
+def _ik_counts(manipulator: object, rho: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """IK solution counts (int) of the section points (rho, z) at azimuth 0; a point with a continuum of solutions
+    (on axis 1 of a chain) counts 0. A Design: its closed-form IK at (rho, 0, z), the fast path."""
+    if isinstance(manipulator, Design):
+        return inverse_kinematics(manipulator, np.stack([rho, np.zeros_like(rho), z], axis=-1)).count.astype(int)
+    ik = chain_inverse(manipulator, section_to_world(manipulator, rho, z))
+    return np.where(ik.continuum, 0, ik.count).astype(int)
+
+
+def _ik_count_grid(manipulator: object, n_rho: int) -> RegionGrid:
+    body = body_of(manipulator)
+    zmax = body.zmax
+    pixel = body.reach / n_rho
+    n_z = max(2, int(np.ceil(2 * zmax / pixel)))
+    zc = zmax - pixel * (np.arange(n_z) + 0.5)  # row 0 = top
+    rc = pixel * (np.arange(n_rho) + 0.5)
     R, Z = np.meshgrid(rc, zc)
-    pts = np.stack([R, np.zeros_like(R), Z], axis=-1)
-    counts = inverse_kinematics(design, pts).count.astype(int)
-    return RegionGrid(counts=counts, extent=(rho0, rho0 + n_rho * pixel, z1 - n_z * pixel, z1), pixel=pixel)
+    return RegionGrid(counts=_ik_counts(manipulator, R, Z), extent=(0.0, n_rho * pixel, zmax - n_z * pixel, zmax),
+                      pixel=pixel)
 
 
 _cached_grid = lru_cache(maxsize=32)(_ik_count_grid)
 
 
-def ik_count_grid(design: Design, n_rho: int = 160) -> RegionGrid:
-    """IK solution counts over the half cross-section, ``n_rho`` square pixels across (cached).
+def ik_count_grid(manipulator: object, n_rho: int = 160) -> RegionGrid:
+    """IK solution counts over the half cross-section, ``n_rho`` square pixels across (cached for a Design).
 
-    The counts are those of :func:`kinematics.inverse_kinematics` at the pixel
-    centres: 0 (outside the workspace or in a hole), 2 or 4 (1 or 3 only on
-    the singular curves, which pixel centres essentially never hit).
+    The pixels cover [0, reach] x [-zmax, zmax] of :func:`scenarios.bodies.body_of` (row 0 the
+    highest z). The counts are those of the manipulator's IK (:func:`kinematics.inverse_kinematics`,
+    :func:`kinematics.chains.chain_inverse`) at the pixel centres: 0 (outside the workspace or in a
+    hole), 2 or 4 (1 or 3 only on the singular set, which pixel centres essentially never hit).
     """
     if int(n_rho) < 8:
         raise InvalidInputError(f"n_rho must be >= 8, got {n_rho}")
-    return _cached_grid(design, int(n_rho))
+    grid = _cached_grid if isinstance(manipulator, Design) else _ik_count_grid
+    return grid(manipulator, int(n_rho))
+
+
+def ik_solutions(manipulator: object, point: object) -> np.ndarray:
+    """The distinct IK solutions (m, 3) rad of one point (3,), in the order of the manipulator's IK."""
+    if isinstance(manipulator, Design):
+        q = inverse_kinematics(manipulator, point).q
+    else:
+        q = chain_inverse(manipulator, np.asarray(point, dtype=float)).q
+    return q[~np.isnan(q[:, 0])]
+
+
+@dataclass(frozen=True)
+class SingularComponent:
+    """One singular component of a chain: ``torus`` the strips (pieces (k, 2) of (q2, q3) in [-pi, pi)^2, split
+    at the seams), ``image`` (m, 2) its (rho, z) in the half-section, ``kind`` 'loop' or 'line', ``point_image``
+    True if the image is a single point."""
+
+    kind: str
+    torus: list[np.ndarray]
+    image: np.ndarray
+    point_image: bool
+
+
+def singular_components_drawn(chain: object, analysis: ChainAnalysis) -> list[SingularComponent]:
+    """The singular components of ``analysis`` (:func:`kinematics.chains.analyse_chain`) ready to draw.
+
+    The images are recomputed from the forward kinematics of the samples, q1 = 0, in the section
+    coordinates of :mod:`scenarios.bodies` (for an MDH chain with the identity base they equal
+    the analysis' ``boundary``).
+    """
+    out = []
+    for comp, point in zip(analysis.components, analysis.point_image):
+        q = np.asarray(comp.q, dtype=float)
+        closed = np.concatenate([q, q[:1]])
+        image = section_coordinates(chain, chain_forward(chain, np.stack(
+            [np.zeros(len(closed)), closed[:, 0], closed[:, 1]], axis=-1)))
+        out.append(SingularComponent(kind=comp.kind, torus=split_wrapped(wrap_angle(closed)), image=image,
+                                     point_image=bool(point)))
+    return out
 
 
 def split_wrapped(points: object, jump: float = np.pi) -> list[np.ndarray]:

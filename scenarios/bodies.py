@@ -3,9 +3,10 @@
 A :class:`Body` is the geometry the recorder needs, independent of how the
 manipulator is described: its size (``reach``, ``zmax``, for the views and the
 radii), det(J), the operation point, the polyline of its links and its three
-joint axes along a joint path. :func:`design_body` builds it from the closed
-forms of :mod:`kinematics` (exactly what the five design scenarios always drew),
-:func:`chain_body` from :mod:`kinematics.chains` (any MDH, DH or POE chain).
+joint axes along a joint path. :func:`body_of` builds it for any manipulator:
+from :mod:`kinematics.chains` for an MDH, DH or POE chain; for the seed's
+``Design`` (exactly a chain, :func:`kinematics.chains.chain_from_design`) from
+its closed forms, the fast path (exactly what the design scenarios always drew).
 
 The half cross-section of a chain is drawn in its joint-1 coordinates
 (:func:`kinematics.chains.polynomials.joint1_coordinates`: rho the distance
@@ -25,7 +26,7 @@ from kinematics.chains import chain_frames, chain_jacobian
 from kinematics.chains.forward import as_mdh
 from kinematics.chains.polynomials import joint1_coordinates
 
-__all__ = ["Body", "EXTENT_GRID", "EXTENT_MARGIN", "as_body", "chain_body", "design_body", "section_coordinates"]
+__all__ = ["Body", "EXTENT_GRID", "EXTENT_MARGIN", "body_of", "section_coordinates"]
 
 #: Grid per angle of the (q2, q3) sample that bounds a chain's half cross-section.
 EXTENT_GRID = 128
@@ -58,8 +59,8 @@ def _rho_z(g: np.ndarray) -> np.ndarray:
     return np.stack([np.hypot(g[..., 0], g[..., 1]), g[..., 2]], axis=-1)
 
 
-def design_body(design: Design) -> Body:
-    """The body of the seed's orthogonal manipulator (closed forms of :mod:`kinematics`)."""
+def _design_body(design: Design) -> Body:
+    """The body of the seed's orthogonal manipulator (closed forms of :mod:`kinematics`: the fast path)."""
 
     def axes(q):
         T = dh_transforms(design, q)
@@ -78,7 +79,7 @@ def section_coordinates(chain: object, points: object) -> np.ndarray:
     return _rho_z(joint1_coordinates(as_mdh(chain), np.asarray(points, dtype=float)))
 
 
-def chain_body(chain: object) -> Body:
+def _chain_body(chain: object) -> Body:
     """The body of any 3R chain (MDH, DH or POE), from :func:`kinematics.chains.chain_frames`.
 
     The links are base origin -> o1 -> foot of the common normal on axis 2 (o2 - r2 z2) -> o2 ->
@@ -112,6 +113,6 @@ def chain_body(chain: object) -> Body:
                 section=lambda p: section_coordinates(c, p))
 
 
-def as_body(what: Design | Body) -> Body:
-    """``what`` itself if a Body, else the body of the design."""
-    return what if isinstance(what, Body) else design_body(what)
+def body_of(manipulator: object) -> Body:
+    """The drawable geometry of ``manipulator``: a Design (its closed forms) or an MDHChain | DHChain | POEChain."""
+    return _design_body(manipulator) if isinstance(manipulator, Design) else _chain_body(manipulator)

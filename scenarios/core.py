@@ -1,13 +1,14 @@
 """The two kinds of scenario: what each computes, records, draws and concludes.
 
 Both work on a :class:`scenarios.subjects.Subject`: the seed's design (described
-below) or any 3R chain (:mod:`scenarios.chain_runner`: the kind follows the
-chain's numeric verdict, the oracle is :func:`planning.chain_oracle`, the
-posture change :func:`planning.chain_posture_change`).
+below) or any 3R chain (the kind follows the chain's numeric verdict, the oracle
+is :func:`planning.chain_oracle`, the posture change
+:func:`planning.chain_posture_change`).
 
 The runner (:func:`scenarios.runner.run_scenario`) picks the kind from the
-**analytic** classification of the design (condition (7) of the paper), so a
-design override never makes a script show the wrong thing:
+subject's expected verdict: for a design its **analytic** classification
+(condition (7) of the paper), so a design override never makes a script show
+the wrong thing:
 
 * cuspidal design (domains 2, 3, 4), :class:`PostureChangeJob`:
   :func:`planning.oracle.cuspidality_oracle` gives its verdict and a
@@ -27,8 +28,7 @@ design override never makes a script show the wrong thing:
   of that point, along which det(J) changes sign.
 
 The result (:class:`ScenarioResult`) says whether the outcome agrees with the
-analytic classification; ``python -m scenarios`` exits non-zero when one
-does not.
+expected verdict; ``python -m scenarios`` exits non-zero when one does not.
 """
 
 from __future__ import annotations
@@ -38,10 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import Design
 from kinematics.angles import wrap_angle
-from kinematics.classification import Classification
-from kinematics.topology import Topology
 from kinematics.errors import UnreachablePointError
 from planning.evidence import sample_evidence
 from planning.certify import Certificate, certify_path
@@ -56,8 +53,7 @@ from .palette import ATTEMPT_COLORS, BLACK, MAGENTA, RED, VIOLET
 from .recording import ScenarioRecorder
 from .subjects import Subject
 
-__all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioOutcome", "ScenarioResult",
-           "zero_crossings"]
+__all__ = ["Budget", "NoPostureChangeJob", "PostureChangeJob", "ScenarioResult", "zero_crossings"]
 
 
 @dataclass(frozen=True)
@@ -76,37 +72,37 @@ class Budget:
 
 
 @dataclass(kw_only=True)
-class ScenarioOutcome:
-    """What one scenario established, for a design or a chain (one row of a summary table); the kinds
-    (:class:`ScenarioResult`, :class:`scenarios.chain_runner.ChainScenarioResult`) add their subject."""
+class ScenarioResult:
+    """What one scenario established (one row of a summary table), for any manipulator.
+
+    manipulator : the Design or chain of the run; columns, cells : its summary-table heading and row cells after
+    the name (:meth:`scenarios.subjects.Subject.cells`); described : how a script's result line names its analysis
+    ('analytic domain 2', '4 cusps'); expected_cuspidal : the verdict it is judged against (a design's analytic
+    classification, a chain's numeric verdict); recording : None when streamed to a viewer (rerun's --connect,
+    --serve, --stdout); figure : the PNG figure, None if none was written.
+    """
 
     name: str
+    manipulator: object
+    columns: tuple[str, ...]
+    cells: tuple[str, ...]
+    described: str
     expected_cuspidal: bool
     verdict: str
     certified: bool | None
     path_length: float | None
     min_abs_det: float | None
     det_sign_changes: int
-    recording: Path | None  # None: streamed to a viewer (rerun's --connect, --serve, --stdout)
+    recording: Path | None
     seconds: float
+    figure: Path | None = None
     problems: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
     @property
     def consistent(self) -> bool:
-        """True iff nothing contradicts the expected verdict (a design's analytic classification, a
-        chain's numeric verdict)."""
+        """True iff nothing contradicts the expected verdict."""
         return not self.problems
-
-
-@dataclass(kw_only=True)
-class ScenarioResult(ScenarioOutcome):
-    """What one scenario of the seed's design established (one row of the summary table)."""
-
-    design: Design
-    classification: Classification
-    topology: Topology
-    figure: Path | None
 
 
 def zero_crossings(body: Body, path: np.ndarray) -> np.ndarray:
@@ -120,16 +116,15 @@ def zero_crossings(body: Body, path: np.ndarray) -> np.ndarray:
 class _Job:
     """State shared by the two kinds of scenario.
 
-    subject : the manipulator (:mod:`scenarios.subjects`); header : the markdown of its classification
-    (the text panel's first sections); context : how the problems name it ('design (domain 2)');
-    topology : the seed family's workspace topology (None for a chain); oracle, amap : the oracle's
-    result and the aspects (planning.aspects.AspectMap) of the subject's system.
+    subject : the manipulator (:mod:`scenarios.subjects`: its header markdown, its context naming it in the
+    problems, its workspace topology for a design); oracle, amap : the oracle's result and the aspects
+    (planning.aspects.AspectMap) of the subject's system.
     """
 
-    def __init__(self, name, subject: Subject, header: str, context: str, topology, oracle, amap, seed, budget):
+    def __init__(self, name, subject: Subject, oracle, amap, seed, budget):
         self.name, self.subject, self.oracle, self.amap = name, subject, oracle, amap
-        self.design, self.body = subject.system, subject.body
-        self.header, self.context, self.topology = header, context, topology
+        self.system, self.body = subject.system, subject.body
+        self.header, self.context, self.topology = subject.header(amap), subject.context, subject.topology
         self.seed, self.budget = seed, budget
         self.problems: list[str] = []
         self.certified: bool | None = None
@@ -214,7 +209,7 @@ class PostureChangeJob(_Job):
         self.search, self.optimized = pc.search, pc.optimization
         self.motion = np.asarray(pc.path, dtype=float)
         # independent of posture_change's own check: certify the path that is recorded
-        self.certificate = certify_path(self.design, self.motion, point=self.point)
+        self.certificate = certify_path(self.system, self.motion, point=self.point)
         self.certified = self.certificate.certified
         self.length = path_length(self.motion)
         self.min_abs_det = self.certificate.min_abs_det_lower_bound
@@ -245,7 +240,7 @@ class PostureChangeJob(_Job):
         if not paths:
             paths["path"] = self.motion
         return figures.posture_change_figure(
-            self.design, title=title,
+            self.system, title=title,
             section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section(),
                          nodes=self.topology.nodes),
             joint=dict(aspects=self.amap, ik=self.solutions, paths=paths))
@@ -263,7 +258,7 @@ class NoPostureChangeJob(_Job):
         if self.oracle.verdict == "cuspidal":
             self.problems.append(f"noncuspidal {self.context} but the oracle found a "
                                  "witness of a nonsingular posture change")
-        self.evidence = sample_evidence(self.design, self.amap, self.budget.points, self.seed)
+        self.evidence = sample_evidence(self.system, self.amap, self.budget.points, self.seed)
         shared = int(np.count_nonzero(self.evidence.max_per_aspect > 1))
         if shared:
             self.problems.append(f"{shared} sampled points have two IK solutions in one aspect")
@@ -281,7 +276,7 @@ class NoPostureChangeJob(_Job):
         for i in range(m):
             for j in range(i + 1, m):
                 if np.sign(dets[i]) == np.sign(dets[j]):
-                    res = search_path(self.design, self.solutions[i], self.solutions[j], margin=margin,
+                    res = search_path(self.system, self.solutions[i], self.solutions[j], margin=margin,
                                       time_limit=self.budget.time_limit, seed=self.seed,
                                       max_iterations=self.budget.planner_iterations)
                     self.attempts.append((i, j, res))
@@ -345,7 +340,7 @@ class NoPostureChangeJob(_Job):
 
     def figure(self, title: str, budget: Budget):
         return figures.posture_change_figure(
-            self.design, title=title,
+            self.system, title=title,
             section=dict(n_rho=max(budget.grid, 200), trace=self.section_trace(), target=self.target_section(),
                          nodes=self.topology.nodes),
             joint=dict(aspects=self.amap, ik=self.solutions, paths={"straight motion (crosses det = 0)": self.motion}))

@@ -47,17 +47,13 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from atlas.outputs import temporary_path
-from kinematics import Design
-from kinematics.angles import wrap_angle
-from kinematics.nodes import Node
-from kinematics.singularities import SingularCurves
 
-from .analysis import RegionGrid, split_wrapped
-from .bodies import Body, as_body
-from .palette import ASPECT_NEG, ASPECT_POS, BLACK, BLUE, GREEN, GREY, LABEL, ORANGE, RED, YELLOW
-from .section import grid_entities, half_section_entities
-from .view_geometry import (crossing_steps, joint_window, label_offset, timeline_indices, torus_pieces,
-                            view_notes, wrap_to)
+from .analysis import split_wrapped
+from .bodies import Body
+from .drawing import Item, points, strips
+from .palette import ASPECT_NEG, ASPECT_POS, BLACK, GREEN, GREY, ORANGE, RED, YELLOW
+from .section import grid_entities
+from .view_geometry import crossing_steps, joint_window, timeline_indices, torus_pieces, view_notes, wrap_to
 
 __all__ = ["APPLICATION_ID", "COMMON_ENTITIES", "COMPLETE", "Sink", "ScenarioRecorder", "scenario_blueprint"]
 
@@ -90,16 +86,15 @@ def _series_axis(values: np.ndarray) -> rrb.ScalarAxis:
     return rrb.ScalarAxis(range=(lo - 0.05 * span, hi + 0.45 * span), zoom_lock=False)
 
 
-def scenario_blueprint(body: Design | Body, title: str, azimuth: float, det: np.ndarray,
+def scenario_blueprint(body: Body, title: str, azimuth: float, det: np.ndarray,
                        path: np.ndarray, joint_centre=(0.0, 0.0)) -> rrb.Blueprint:
     """The layout of a scenario recording (module docstring).
 
     ``azimuth`` (rad) is the angle of the target's vertical plane: the 3-D camera looks at it
     from its side. ``det`` (k,) and ``path`` (k, 3) set the time series' y ranges. ``body``: the
-    manipulator (:mod:`scenarios.bodies`; a Design is its closed-form body). ``joint_centre`` (2,) rad: the
-    centre of the joint view's square (:func:`joint_window`).
+    manipulator (:func:`scenarios.bodies.body_of`). ``joint_centre`` (2,) rad: the centre of the joint view's
+    square (:func:`joint_window`).
     """
-    body = as_body(body)
     c2, c3 = (float(v) for v in joint_centre)
     zmax, reach = body.zmax, body.reach
     centre = np.array([0.45 * reach * np.cos(azimuth), 0.45 * reach * np.sin(azimuth), 0.0])
@@ -169,14 +164,14 @@ class ScenarioRecorder:
     """Records one scenario; a context manager: the file is renamed to its final name only on success.
 
     name : scenario name (recording id ``<name>-seed<seed>``); body : the manipulator
-    (:mod:`scenarios.bodies`; a Design is its closed-form body); title : the 3-D view's title;
+    (:func:`scenarios.bodies.body_of`); title : the 3-D view's title;
     azimuth : angle (rad) of the target's vertical plane; motion : (k, 3) the path of the timeline, of which
     ``waypoints`` (:func:`timeline_indices`) are shown; ``centre``: the joint view's (:func:`joint_window`).
     """
 
-    def __init__(self, sink: Sink, name: str, body: Design | Body, seed: int, title: str, azimuth: float,
+    def __init__(self, sink: Sink, name: str, body: Body, seed: int, title: str, azimuth: float,
                  motion: np.ndarray) -> None:
-        self.body = as_body(body)
+        self.body = body
         self.sink, self.scale = sink, self.body.reach
         self.path_det = np.asarray(self.body.det(np.asarray(motion, dtype=float)), dtype=float)
         self.waypoints = timeline_indices(len(motion))
@@ -234,20 +229,19 @@ class ScenarioRecorder:
         if what is not None and all(e != entity for _, e, _ in self.legend):
             self.legend.append((view, entity, what))
 
+    def log_items(self, items: list[Item]) -> None:
+        """Static entities (:mod:`scenarios.drawing`, e.g. a :class:`scenarios.drawing.Picture`), in order."""
+        for item in items:
+            self._log(item.view, item.entity, item.what, *item.archetypes)
+
     def _points(self, view: int, entity: str, what: str, pos, color, radius: float, labels=None,
                 static: bool = True) -> None:
         """Points (k, 2) or (k, 3); their labels, if any, in white on the child entity ``label``."""
-        kind = rr.Points3D if np.shape(pos)[-1] == 3 else rr.Points2D
-        self._log(view, entity, what, kind(pos, colors=[color], radii=radius, labels=labels, show_labels=False),
-                  static=static)
-        if labels is not None:
-            self._log(view, f"{entity}/label", "its label", kind(pos, colors=[LABEL], radii=0.25 * radius,
-                                                                 labels=labels, show_labels=True), static=static)
+        for item in points(view, entity, what, pos, color, radius, labels):
+            self._log(view, item.entity, item.what, *item.archetypes, static=static)
 
-    def _strips(self, view: int, entity: str, what: str, strips, color, radius: float, label: str | None = None):
-        kind = rr.LineStrips3D if np.shape(strips[0])[-1] == 3 else rr.LineStrips2D
-        self._log(view, entity, what, kind(strips, colors=[color], radii=radius,
-                                           labels=None if label is None else [label] * len(strips), show_labels=False))
+    def _strips(self, view: int, entity: str, what: str, pieces, color, radius: float, label: str | None = None):
+        self.log_items([strips(view, entity, what, pieces, color, radius, label)])
 
     # -- the text panel ---------------------------------------------------------------------
 
@@ -269,63 +263,14 @@ class ScenarioRecorder:
         self.rec.log("info", rr.TextDocument(markdown + "\n\n" + self.what_you_see(), media_type="text/markdown"),
                      static=True)
 
-    # -- static content ---------------------------------------------------------------------
+    # -- static content (the singular set and the target: scenarios.drawing, logged by log_items) ----------
 
-    def log_workspace(self, curves: SingularCurves, cusps: list, nodes: list[Node], regions: RegionGrid,
-                      target: np.ndarray) -> None:
-        """Half-section (:func:`scenarios.section.half_section_entities`: regions, WS1, WS2, cusps, nodes,
-        singular-line points) and the target; the curves in 3-D."""
-        r = 0.004 * self.scale
-        for item in half_section_entities(curves, cusps, nodes, regions, self.scale):
-            self._log(1, f"section/plane/{item.name}", item.what or "its label", *item.archetypes)
-        phi = float(np.arctan2(target[1], target[0]))
-        self.log_base_axis()
-        for name, (color, cname) in (("WS1", RED), ("WS2", BLUE)):
-            pts = curves.section[name]
-            xyz = np.stack([pts[:, 0] * np.cos(phi), pts[:, 0] * np.sin(phi), pts[:, 1]], axis=-1)
-            self._strips(0, f"world/section_plane/{name}", f"{name} ({cname}) in the vertical plane of the target",
-                         [xyz], color, 0.002 * self.scale, name)
-        avoid = [[n.rho, n.z] for n in nodes] + [[c.rho, c.z] for c in cusps]
-        self.log_target(target, 4 * r, avoid)
-
-    def log_target(self, target: np.ndarray, radius: float, avoid=None) -> None:
-        """The target point in the half-section and in 3-D, labelled 'target'; in the half-section the label sits
-        beside the point, away from the points ``avoid`` (k, 2) (rho, z) (nodes, cusps: :func:`label_offset`)."""
-        here = self.body.section(np.asarray(target, dtype=float))
-        what = f"the target point ({GREEN[1]})"
-        self._log(1, "section/plane/target", what, rr.Points2D([here], colors=[GREEN[0]], radii=radius,
-                                                                labels=["target"], show_labels=False))
-        self._log(1, "section/plane/target/label", "its label", rr.Points2D(
-            [here + label_offset(here, avoid, 0.09 * self.scale)], colors=[LABEL], radii=0.25 * radius,
-            labels=["target"], show_labels=True))
-        self._points(0, "world/target", what, np.asarray(target)[None], GREEN[0], 0.02 * self.scale, ["target"])
-
-    def log_base_axis(self) -> None:
-        """The axis of joint 1 in 3-D, +-zmax about the origin of frame 1."""
-        origins, directions = self.body.axes(np.zeros((1, 3)))
-        o, u = origins[0, 0], directions[0, 0]
-        self._strips(0, "world/base_axis", f"the axis of joint 1 ({GREY[1]})",
-                     [[o - self.body.zmax * u, o + self.body.zmax * u]], GREY[0], 0.003 * self.scale)
-
-    def log_joint_space(self, curves: SingularCurves, labels: np.ndarray, signs: np.ndarray) -> None:
-        """Joint space: the aspects, S1, S2 and the singular lines.
+    def log_aspects(self, labels: np.ndarray, signs: np.ndarray) -> None:
+        """The aspects of the joint-space square as a segmentation image.
 
         ``labels`` (n, n): aspect labels of the grid points (theta2_i, theta3_j), theta = -pi + i 2 pi / n,
         1..count (0: unresolved); ``signs[k]``: sign of det(J) on aspect k (planning.aspects.AspectMap).
         """
-        self.log_aspects(labels, signs)
-        for name, (color, cname) in (("S1", RED), ("S2", BLUE)):
-            self._strips(2, f"joint/plane/{name}", f"{name}, the preimage of WS{name[1]} ({cname})",
-                         split_wrapped(wrap_to(curves.joint[name], self.centre)), color, 0.012, name)
-        if curves.line_theta3.size:
-            c2, c3 = self.centre
-            self._strips(2, "joint/plane/singular_lines", "the singular lines theta3 = +-arccos(-d3/d4) "
-                         f"({BLACK[1]})", [[[c2 - np.pi, t], [c2 + np.pi, t]]
-                                      for t in c3 + wrap_angle(curves.line_theta3 - c3)], BLACK[0], 0.012,
-                         "singular line")
-
-    def log_aspects(self, labels: np.ndarray, signs: np.ndarray) -> None:
-        """The aspects of the joint-space square as a segmentation image (arguments of :meth:`log_joint_space`)."""
         n2, n3 = labels.shape
         entries, npos, nneg = [(0, "unresolved (at det(J) = 0)", (0, 0, 0, 0))], 0, 0
         for k in range(1, len(signs)):

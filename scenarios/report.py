@@ -6,14 +6,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from kinematics.chains.forward import as_mdh
 from kinematics.classification import Classification
 from kinematics.surfaces import condition7
 from kinematics.topology import Topology
 
 from .section import node_labels
 
-__all__ = ["TOPOLOGY_COLUMNS", "TOPOLOGY_KEY", "VERDICT_HEADING", "chain_markdown", "chain_summary_table",
-           "classification_markdown",
+__all__ = ["OUTCOME_COLUMNS", "TOPOLOGY_COLUMNS", "TOPOLOGY_KEY", "VERDICT_HEADING", "chain_markdown",
+           "classification_markdown", "fmt", "wt",
            "posture_change_markdown", "no_posture_change_markdown", "summary_table", "topology_markdown",
            "topology_row", "topology_table"]
 
@@ -25,7 +26,8 @@ TOPOLOGY_KEY = ("numeric: the WT label from the cusps, nodes and singular lines;
                 "tree code: (holes, regions with 2 IK solutions, regions with 4); design: (d2, d3, d4, r2)")
 
 
-def _fmt(x, digits: int = 6) -> str:
+def fmt(x, digits: int = 6) -> str:
+    """A value of a table or a text panel: '-' for None, yes/no, an integer, ``digits`` significant digits."""
     if x is None:
         return "-"
     if isinstance(x, (bool, np.bool_)):
@@ -49,17 +51,18 @@ def _flat(v, depth: int = 0) -> str:
     if isinstance(v, (list, tuple)):
         text = "[" + ", ".join(_flat(x, depth + 1) for x in v[:8]) + (", ..." if len(v) > 8 else "") + "]"
         return text
-    return _fmt(v, 4)
+    return fmt(v, 4)
 
 
-def _wt(label: int) -> str:
+def wt(label: int) -> str:
+    """'WT3' for a workspace topology label, 'none' for 0."""
     return f"WT{label}" if label else "none"
 
 
 def topology_row(top: Topology, cusps: int) -> list[str]:
     """The cells of one row of :data:`TOPOLOGY_COLUMNS` (``cusps``: the numeric cusp count)."""
     code = top.tree.code if top.tree is not None else None
-    return [_wt(top.numeric), _wt(top.analytic) + (f" (on {top.on_surface})" if top.on_surface else ""), str(cusps),
+    return [wt(top.numeric), wt(top.analytic) + (f" (on {top.on_surface})" if top.on_surface else ""), str(cusps),
             str(len(top.nodes)), "-" if top.aspects is None else str(top.aspects),
             "-" if code is None else "(" + ", ".join(str(x) for x in code) + ")",
             "(" + ", ".join(f"{x:g}" for x in top.design.lengths) + ")"]
@@ -84,7 +87,7 @@ def topology_markdown(top: Topology, cusps: int) -> str:
         lines.append(f"* node {label}: (rho, z) = ({nd.rho:.5g}, {nd.z:.5g}), {nd.curves[0]} x {nd.curves[1]}"
                      + (", image point of a singular line" if nd.kind == "line" else ""))
     lines.append(f"* node transition surfaces at (d2, d3, r2) = ({d2:g}, {d3:g}, {r2:g}): "
-                 + ", ".join(f"{k}: d4 = {_fmt(v, 5)}" for k, v in top.surfaces.items()) + f"; d4 = {d4:g}")
+                 + ", ".join(f"{k}: d4 = {fmt(v, 5)}" for k, v in top.surfaces.items()) + f"; d4 = {d4:g}")
     return "\n".join(lines)
 
 
@@ -99,13 +102,13 @@ def classification_markdown(c: Classification, top: Topology) -> str:
         "## Analytic classification (Baili, Wenger, Chablat 2004)",
         f"* **domain {c.analytic_domain}**" + (f" (on surface {c.on_surface})" if c.on_surface else ""),
         "* separating surfaces at this (d3, r2): "
-        + ", ".join(f"{k} = {_fmt(v, 5)}" for k, v in c.surfaces.items()) + f"; d4 = {d.d4:g}",
+        + ", ".join(f"{k} = {fmt(v, 5)}" for k, v in c.surfaces.items()) + f"; d4 = {d.d4:g}",
         f"* condition (7) `d4 > C1 and (d3 >= d2 or d4 < C4)`: **{cond}** -> "
         + ("cuspidal" if cond else "noncuspidal"),
         "",
         "## Numeric classification (cusps on the singular curves)",
         f"* **domain {c.numeric_domain or 'unclassified'}**; cusps on WS1: {c.inner}, on WS2: {c.outer}; "
-        f"max IK solutions: {c.max_iks}; agrees with the analytic one: {_fmt(c.agree)}",
+        f"max IK solutions: {c.max_iks}; agrees with the analytic one: {fmt(c.agree)}",
     ]
     for cp in c.cusps:
         lines.append(f"  * cusp on {cp.boundary}: (rho, z) = ({cp.rho:.5g}, {cp.z:.5g})")
@@ -118,8 +121,6 @@ def _deg(values) -> str:
 
 def chain_markdown(chain, source: str, a, amap) -> str:
     """The chain (its modified-DH form), where it comes from, and its numeric analysis (a ChainAnalysis)."""
-    from kinematics.chains.forward import as_mdh
-
     c = as_mdh(chain)
     nodes = ("unknown: two pieces of the boundary image coincide (a continuum of nodes)" if a.nodes is None
              else str(len(a.nodes)))
@@ -131,7 +132,7 @@ def chain_markdown(chain, source: str, a, amap) -> str:
         "",
         "## Numeric analysis (kinematics.chains.analyse_chain)",
         f"* **{'cuspidal' if a.cuspidal else 'noncuspidal'}**: {len(a.cusps)} cusps (triple IK solutions); "
-        f"generic: {_fmt(a.generic)}" + ("" if a.generic else f" ({'; '.join(a.non_generic)})"),
+        f"generic: {fmt(a.generic)}" + ("" if a.generic else f" ({'; '.join(a.non_generic)})"),
         f"* singular components: {len(a.components)} ("
         + ", ".join(f"{comp.kind}" + (", image a point" if pt else "") for comp, pt in zip(a.components, a.point_image))
         + f"); nodes: {nodes}; max IK solutions: {a.max_iks}",
@@ -152,8 +153,8 @@ def _oracle_lines(oracle) -> list[str]:
         lines += [
             f"* witness point {_vec(w.point)}",
             f"* start {_vec(w.start)}, goal {_vec(w.goal)} (rad)",
-            f"* det(J) sign {int(w.det_sign):+d}, min |det(J)| {_fmt(w.min_abs_det, 4)}, "
-            f"{len(w.path)} waypoints, certified: {_fmt(bool(w.certified))}",
+            f"* det(J) sign {int(w.det_sign):+d}, min |det(J)| {fmt(w.min_abs_det, 4)}, "
+            f"{len(w.path)} waypoints, certified: {fmt(bool(w.certified))}",
         ]
     ev = oracle.evidence or {}
     for k, v in ev.items():
@@ -178,7 +179,7 @@ def posture_change_markdown(job, title: str) -> str:
     """The text panel of a posture-change scenario (a :class:`scenarios.core.PostureChangeJob`)."""
     c = job.certificate
     result = ("* certificate of the recorded posture change: none (no posture change found)" if c is None else
-              f"* certificate of the recorded posture change (planning.certify): **{_fmt(c.certified)}**, "
+              f"* certificate of the recorded posture change (planning.certify): **{fmt(c.certified)}**, "
               f"|det(J)| >= {c.min_abs_det_lower_bound:.4g} on every segment")
     lines = [f"# {title}", "", *_verdict_lines(job, result), job.header, "", *_oracle_lines(job.oracle), ""]
     lines.append("## This recording's posture change")
@@ -198,12 +199,12 @@ def posture_change_markdown(job, title: str) -> str:
     o = job.optimized
     if o is not None:
         lines.append(f"* CasADi/IPOPT, objective '{o.objective}', {o.n_waypoints} waypoints: {o.status}, "
-                     f"{o.iterations} iterations, {o.solve_time * 1e3:.1f} ms, success: {_fmt(o.success)}; "
+                     f"{o.iterations} iterations, {o.solve_time * 1e3:.1f} ms, success: {fmt(o.success)}; "
                      f"min s det(J) {o.min_signed_det:.4g} (eps {o.eps:.3g}); length {o.length:.4g} rad "
                      f"(OMPL path {o.initial_length:.4g} rad)")
     c = job.certificate
     if c is not None:
-        lines.append(f"* **independent certification** (planning.certify): **{_fmt(c.certified)}** - {c.reason}")
+        lines.append(f"* **independent certification** (planning.certify): **{fmt(c.certified)}** - {c.reason}")
         lines.append(f"  * rigorous lower bound of |det(J)| on every segment: {c.min_abs_det_lower_bound:.4g}; "
                      f"smallest sampled |det(J)|: {c.min_abs_det_sampled:.4g}")
     if job.problems:
@@ -247,43 +248,26 @@ def no_posture_change_markdown(job, title: str) -> str:
     return "\n".join(lines)
 
 
+#: The columns of every summary table after a subject's own (:attr:`scenarios.subjects.Subject.columns`).
+OUTCOME_COLUMNS = ("oracle", "certified", "length rad", "min|det J|", "ok", "recording")
+
+
+def _table(head: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    widths = [max(len(str(x)) for x in col) for col in zip(head, *rows)]
+    line = "  ".join(f"{{:<{w}}}" for w in widths)
+    return "\n".join([line.format(*head), line.format(*("-" * w for w in widths)), *(line.format(*row) for row in rows)])
+
+
 def summary_table(results: Sequence) -> str:
-    """A fixed-width table of :class:`scenarios.core.ScenarioResult` rows."""
-    head = ["scenario", "design (d2,d3,d4,r2)", "analytic", "numeric cusps", "topology", "oracle", "certified",
-            "length rad", "min|det J|", "ok", "recording"]
-    rows = []
+    """Fixed-width tables of :class:`scenarios.core.ScenarioResult` rows: one per kind of subject (its columns),
+    in the order of their first row, separated by a blank line."""
+    kinds: dict[tuple[str, ...], list] = {}
     for r in results:
-        c = r.classification
-        d = r.design
-        rows.append([
-            r.name,
-            f"{d.d2:g},{d.d3:g},{d.d4:g},{d.r2:g}",
-            f"{c.analytic_domain} ({'cusp.' if r.expected_cuspidal else 'non-cusp.'})",
-            f"{c.inner}+{c.outer} (dom {c.numeric_domain})",
-            f"{_wt(r.topology.numeric)}, {len(r.topology.nodes)} nodes",
-            r.verdict,
-            _fmt(r.certified),
-            "-" if r.path_length is None else f"{r.path_length:.3f}",
-            "-" if r.min_abs_det is None else f"{r.min_abs_det:.3g}",
-            "yes" if r.consistent else "NO",
-            str(r.recording),
-        ])
-    widths = [max(len(str(x)) for x in col) for col in zip(head, *rows)]
-    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
-    out = [fmt.format(*head), fmt.format(*("-" * w for w in widths))]
-    out += [fmt.format(*row) for row in rows]
-    return "\n".join(out)
-
-
-def chain_summary_table(results: Sequence) -> str:
-    """A fixed-width table of :class:`scenarios.chain_runner.ChainScenarioResult` rows."""
-    head = ["chain scenario", "numeric cusps", "generic", "aspects", "oracle", "certified", "length rad",
-            "min|det J|", "ok", "recording"]
-    rows = [[r.name, f"{len(r.analysis.cusps)} ({'cusp.' if r.expected_cuspidal else 'non-cusp.'})",
-             _fmt(r.analysis.generic), "-" if r.analysis.aspects is None else str(r.analysis.aspects), r.verdict, _fmt(r.certified),
-             "-" if r.path_length is None else f"{r.path_length:.3f}",
+        kinds.setdefault(tuple(r.columns), []).append(r)
+    tables = []
+    for columns, rows in kinds.items():
+        tables.append(_table([*columns, *OUTCOME_COLUMNS], [
+            [r.name, *r.cells, r.verdict, fmt(r.certified), "-" if r.path_length is None else f"{r.path_length:.3f}",
              "-" if r.min_abs_det is None else f"{r.min_abs_det:.3g}", "yes" if r.consistent else "NO",
-             str(r.recording)] for r in results]
-    widths = [max(len(str(x)) for x in col) for col in zip(head, *rows)]
-    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
-    return "\n".join([fmt.format(*head), fmt.format(*("-" * w for w in widths)), *(fmt.format(*row) for row in rows)])
+             str(r.recording)] for r in rows]))
+    return "\n\n".join(tables)

@@ -1,13 +1,13 @@
-"""The one runner: a scenario of the catalogue, or the whole suite in worker processes.
+"""The one runner: a scenario of the catalogue (any manipulator), or the whole suite in worker processes.
 
-:func:`run_scenario` computes one scenario (its kind chosen by the analytic
-classification of the design, :mod:`scenarios.core`), records it and draws
-its figure; :func:`run_suite` runs several, and the paper figures, with
-:func:`planning.parallel.parallel_map`. Every file is written under a
-temporary name tagged with the run's token and renamed when whole
-(:mod:`atlas.outputs`); when a run is interrupted (Ctrl-C, SIGTERM, an
-error) the workers are terminated at once and the run's temporaries removed,
-so the output folder holds only whole files.
+:func:`run_scenario` computes one scenario of a design or a chain (its kind chosen
+by the subject's expected verdict, :mod:`scenarios.subjects`, :mod:`scenarios.core`),
+records it and draws its figure (designs); :func:`run_suite` runs several, and the
+paper figures, with :func:`planning.parallel.parallel_map`. Every file is written
+under a temporary name tagged with the run's token and renamed when whole
+(:mod:`atlas.outputs`); when a run is interrupted (Ctrl-C, SIGTERM, an error) the
+workers are terminated at once and the run's temporaries removed, so the output
+folder holds only whole files.
 """
 
 from __future__ import annotations
@@ -19,23 +19,17 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import Design
-from kinematics.classification import CUSPIDAL_DOMAINS, classify
-from kinematics.errors import InvalidDesignError
-from kinematics.singularities import singular_curves
-from kinematics.topology import topology
+from atlas.outputs import remove_stale_temporaries, remove_temporaries
 from planning.aspects import label_aspects
-from planning.oracle import OracleBudget, cuspidality_oracle
+from planning.oracle import OracleBudget
 from planning.parallel import parallel_map
 
 from . import figures
 from .analysis import sign_changes
-from .catalogue import CHAIN_SCENARIOS, DEFAULT_SEED, chain_scenario, run_name, scenario
+from .catalogue import DEFAULT_SEED, run_name, scenario
 from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
-from atlas.outputs import remove_stale_temporaries, remove_temporaries
 from .recording import ScenarioRecorder, Sink
-from .report import classification_markdown
-from .subjects import design_subject
+from .subjects import subject_of
 from .topologies import write_workspace_topologies
 
 __all__ = ["TOPOLOGIES_TASK", "new_token", "run_one", "run_scenario", "run_suite"]
@@ -46,78 +40,59 @@ def new_token() -> str:
     return f"{os.getpid()}x{secrets.token_hex(3)}"
 
 
-def run_scenario(name: str, nominal_domain: int, design: Design, out: Path, seed: int, budget: Budget,
-                 title: str, *, sink: Sink | None = None, token: str | None = None) -> ScenarioResult:
-    """Run one scenario, write ``out/<name>.rrd`` (and ``out/figures/<name>.png``); return its result.
+def run_scenario(name: str, manipulator: object, out: Path, seed: int, budget: Budget, title: str, *,
+                 domain: int | None = None, source: str = "", sink: Sink | None = None,
+                 token: str | None = None) -> ScenarioResult:
+    """Run one scenario of ``manipulator`` (a Design or a chain), write ``out/<name>.rrd`` (and, for a design,
+    ``out/figures/<name>.png``); return its result.
 
-    ``sink`` sends the recording elsewhere (another file, a viewer); ``token`` tags the temporary
-    names of the files being written (:mod:`atlas.outputs`). InvalidDesignError for a design on
-    a separating surface.
+    ``domain``: a design scenario's nominal domain; ``source``: where a chain comes from
+    (:func:`scenarios.subjects.subject_of`). ``sink`` sends the recording elsewhere (another file, a viewer);
+    ``token`` tags the temporary names of the files being written (:mod:`atlas.outputs`). InvalidDesignError
+    for a design on a separating surface, DegenerateDesignError for a chain whose axes 1 and 2 are parallel
+    or meet.
     """
     t0 = time.perf_counter()
-    cls = classify(design)
-    if cls.analytic_domain == 0:
-        where = "r2 = 0 (non-generic)" if cls.on_surface == "r2" else f"the separating surface {cls.on_surface}"
-        raise InvalidDesignError(f"the design lies on {where}: choose one inside a domain")
-    expected = cls.analytic_domain in CUSPIDAL_DOMAINS
-    out = Path(out)
+    subject = subject_of(manipulator, budget.grid, title, domain=domain, source=source)
+    title, out = subject.title, Path(out)
     sink = sink or Sink(out / f"{name}.rrd", token=token)
-    fig_path = out / "figures" / f"{name}.png" if budget.figure else None
-    notes: list[str] = []
-    if cls.analytic_domain != nominal_domain:
-        notes.append(f"the design is in domain {cls.analytic_domain}, not the scenario's domain {nominal_domain}")
-        # the title follows what is shown, not the scenario's name
-        title = (f"domain {cls.analytic_domain}: {'a' if expected else 'no'} nonsingular posture change "
-                 f"(design given to the domain-{nominal_domain} scenario)")
-    oracle = cuspidality_oracle(design, seed=seed, budget=OracleBudget(time_limit=budget.oracle_budget))
-    amap = label_aspects(design, budget.aspect_resolution)
-    subject = design_subject(design, budget.grid)
-    regions = subject.regions
-    curves = singular_curves(design, 1025)
-    topo = topology(design)
-    job = (PostureChangeJob if expected else NoPostureChangeJob)(
-        name, subject, classification_markdown(cls, topo), f"design (domain {cls.analytic_domain})", topo, oracle,
-        amap, seed, budget)
+    fig_path = out / "figures" / f"{name}.png" if budget.figure and subject.draws_figure else None
+    oracle = subject.oracle(seed, OracleBudget(time_limit=budget.oracle_budget))
+    amap = label_aspects(manipulator, budget.aspect_resolution)
+    job = (PostureChangeJob if subject.expected_cuspidal else NoPostureChangeJob)(
+        name, subject, oracle, amap, seed, budget)
     job.compute()
     azimuth = float(np.arctan2(job.point[1], job.point[0]))
     with ScenarioRecorder(sink, name, subject.body, seed, title, azimuth, job.motion) as rec:
-        rec.log_workspace(curves, cls.cusps, topo.nodes, regions, job.point)
-        rec.log_joint_space(curves, amap.labels, amap.signs)
+        picture = subject.picture(job.point, rec.centre)
+        rec.log_items(picture.workspace)
+        rec.log_aspects(amap.labels, amap.signs)
+        rec.log_items(picture.joint)
         rec.log_ik_solutions(job.solutions, job.solution_labels())
         job.log_extra(rec)
         det = rec.log_motion(job.motion_name())
         rec.log_info(job.markdown(title))
     if fig_path is not None:
         figures.save(job.figure(title, budget), fig_path, token)
-    problems = list(job.problems)
-    if cls.numeric_domain != cls.analytic_domain:
-        problems.append(f"numeric domain {cls.numeric_domain} != analytic domain {cls.analytic_domain}")
-    if topo.on_surface:
-        notes.append(f"the design lies on the topology transition surface {topo.on_surface}")
-    elif topo.numeric != topo.analytic:
-        problems.append(f"numeric topology WT{topo.numeric} != analytic topology WT{topo.analytic}")
+    problems, notes = subject.assess(oracle, amap)
     changes = sign_changes(det)
-    if expected and changes:
+    if subject.expected_cuspidal and changes:
         problems.append(f"det(J) changes sign {changes} times along the logged posture change")
     return ScenarioResult(
-        name=name, design=design, classification=cls, topology=topo, expected_cuspidal=expected, verdict=oracle.verdict,
+        name=name, manipulator=manipulator, columns=subject.columns, cells=subject.cells(),
+        described=subject.described(), expected_cuspidal=subject.expected_cuspidal, verdict=oracle.verdict,
         certified=job.certified, path_length=job.length, min_abs_det=job.min_abs_det, det_sign_changes=changes,
         recording=None if sink.streams else sink.path, figure=fig_path, seconds=time.perf_counter() - t0,
-        problems=problems, notes=notes)
+        problems=job.problems + problems, notes=subject.notes + notes)
 
 
-def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None = None):
-    """Run the catalogue's scenario ``name`` with its default design or chain (a ScenarioResult or a
-    :class:`scenarios.chain_runner.ChainScenarioResult`)."""
+def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None = None) -> ScenarioResult:
+    """Run the catalogue's scenario ``name`` with its default manipulator."""
     # another seed than the default is a run of its own: its files say so (catalogue.run_name), the default ones stay
     run_as = run_name(name, [] if seed == DEFAULT_SEED else [("seed", seed)])
-    if name in (r.name for r in CHAIN_SCENARIOS):
-        from .chain_runner import run_chain_scenario  # deferred: chain_runner imports this module
-
-        row = chain_scenario(name)
-        return run_chain_scenario(run_as, row.chain, row.source, out, seed, budget, row.title, token=token)
     row = scenario(name)
-    return run_scenario(run_as, row.domain, row.design, out, seed, budget, row.title, token=token)
+    return run_scenario(run_as, row.manipulator, out, seed, budget, row.title, domain=row.domain, source=row.source,
+                        token=token)
 
 
 #: The suite's task that writes the workspace-topology recording and gallery (:mod:`scenarios.topologies`).
