@@ -1,1 +1,2 @@
-"""The ``cuspidal`` command-line tool (the package holds only the command line: see ``cuspidal.cli``)."""
+"""The ``cuspidal`` command-line tool: the command line (``cuspidal.cli``) and the number parsers it shares with the
+scenario scripts (``cuspidal.arguments``)."""

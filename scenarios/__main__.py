@@ -22,7 +22,7 @@ import argparse
 import sys
 import time
 
-from cuspidal.cli.arguments import OneLineParser, positive_int
+from cuspidal.arguments import OneLineParser, positive_int
 
 from ._cli import add_budget_arguments, budget_from_args, guarded
 from .catalogue import NAMES

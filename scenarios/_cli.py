@@ -1,6 +1,6 @@
 """Command-line plumbing of the scenario scripts (argparse, errors, exit codes).
 
-Every number is parsed by :mod:`cuspidal.cli.arguments`, the one number-parsing
+Every number is parsed by :mod:`cuspidal.arguments`, the one number-parsing
 module of every command. Each script also takes rerun's standard options
 (``rr.script_add_args``): ``--connect [--url URL]`` streams to a running
 viewer, ``--serve`` hosts a web viewer, ``--stdout`` writes the stream to
@@ -28,7 +28,7 @@ from pathlib import Path
 
 import rerun as rr
 
-from cuspidal.cli.arguments import OneLineParser, fail, finite_float, positive_float, positive_int, seed
+from cuspidal.arguments import OneLineParser, fail, finite_float, positive_float, positive_int, seed
 from kinematics import CuspidalError, Design
 from kinematics.chains import DHChain, MDHChain, POEChain
 from kinematics.chains.documents import DOCUMENT_KEYS

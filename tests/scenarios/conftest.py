@@ -5,9 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scenarios._cli import chain_scenario_main, scenario_main
-from scenarios.catalogue import CHAIN_SCENARIOS, SCENARIOS
+from scenarios._cli import scenario_main
+from scenarios.catalogue import SCENARIOS
 from scenarios.readback import open_whole, static_component
+
+#: The rows of the seed's designs and the rows of chains (one catalogue, one script main for both).
+DESIGN_ROWS = tuple(r for r in SCENARIOS if r.is_design)
+CHAIN_ROWS = tuple(r for r in SCENARIOS if not r.is_design)
 
 #: Small budgets: the scenarios' logic is unchanged, only grids, samples and iteration caps shrink.
 SMALL = ["--grid", "64", "--aspect-resolution", "128", "--points", "60", "--oracle-budget", "5",
@@ -18,7 +22,7 @@ SMALL = ["--grid", "64", "--aspect-resolution", "128", "--points", "60", "--orac
 def runs(tmp_path_factory):
     """Run every scenario script once (seed 0) into one temporary folder: (folder, exit codes)."""
     out = tmp_path_factory.mktemp("recordings")
-    codes = {row.name: scenario_main(row.name, ["--out", str(out), "--seed", "0", *SMALL]) for row in SCENARIOS}
+    codes = {row.name: scenario_main(row.name, ["--out", str(out), "--seed", "0", *SMALL]) for row in DESIGN_ROWS}
     return out, codes
 
 
@@ -26,8 +30,8 @@ def runs(tmp_path_factory):
 def chain_runs(tmp_path_factory):
     """Run every chain scenario script once (seed 0, small budgets): (folder, exit codes)."""
     out = tmp_path_factory.mktemp("chain_recordings")
-    codes = {row.name: chain_scenario_main(row.name, ["--out", str(out), "--seed", "0", *SMALL])
-             for row in CHAIN_SCENARIOS}
+    codes = {row.name: scenario_main(row.name, ["--out", str(out), "--seed", "0", *SMALL])
+             for row in CHAIN_ROWS}
     return out, codes
 
 

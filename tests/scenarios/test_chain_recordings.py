@@ -11,13 +11,12 @@ import pytest
 
 from kinematics.angles import wrap_angle
 from kinematics.chains import analyse_chain, chain_forward, chain_inverse, chain_jacobian
-from scenarios.bodies import section_coordinates
-from scenarios.catalogue import CHAIN_SCENARIOS
-from scenarios.chain_analysis import section_to_world
+from scenarios.analysis import section_to_world
+from scenarios.bodies import body_of, section_coordinates
 from scenarios.readback import read_recording, scalar_series
 from scenarios.recording import APPLICATION_ID, COMMON_ENTITIES, COMPLETE
 
-from .conftest import SMALL, image, static_values, temporal_values
+from .conftest import CHAIN_ROWS, SMALL, image, static_values, temporal_values
 
 #: Tolerance of float32 storage, relative to the chain's length scale.
 F32 = 1e-5
@@ -25,8 +24,8 @@ F32 = 1e-5
 FAMILY_ONLY = {"/section/plane/WS1", "/section/plane/WS2", "/joint/plane/S1", "/joint/plane/S2"}
 EXPECTED_VIEWS = {("3D", "/world"), ("2D", "/section"), ("2D", "/joint"), ("TimeSeries", "/series/det"),
                   ("TimeSeries", "/series/joints"), ("TextDocument", "/info")}
-rows = pytest.mark.parametrize("row", CHAIN_SCENARIOS, ids=lambda r: r.name)
-SKEW, PUMA = CHAIN_SCENARIOS
+rows = pytest.mark.parametrize("row", CHAIN_ROWS, ids=lambda r: r.name)
+SKEW, PUMA = CHAIN_ROWS
 
 
 def _rrd(chain_runs, row):
@@ -68,7 +67,7 @@ def test_recording_has_blueprint_entities_and_a_legend_of_exactly_them(chain_run
 @rows
 def test_motion_det_and_target_are_consistent(chain_runs, row):
     """det(J) of the logged angles; the motion ends at the target's IK solutions; strict sign or a change."""
-    path, c = _rrd(chain_runs, row), row.chain
+    path, c = _rrd(chain_runs, row), row.manipulator
     L = c.length_scale
     _, det = scalar_series(path, "/series/det")
     _, q = scalar_series(path, "/series/joints")
@@ -96,7 +95,7 @@ def test_motion_det_and_target_are_consistent(chain_runs, row):
 
 
 def test_logged_cusps_are_triple_ik_solutions(chain_runs):
-    path, c = _rrd(chain_runs, SKEW), SKEW.chain
+    path, c = _rrd(chain_runs, SKEW), SKEW.manipulator
     cusps = np.asarray(static_values(path, "/section/plane/cusps", "Points2D:positions"), dtype=float)
     exact = np.array([[cp.rho, cp.z] for cp in analyse_chain(c).cusps])
     np.testing.assert_allclose(cusps, exact, atol=F32 * c.length_scale)  # the logged points (float32) are these
@@ -106,7 +105,7 @@ def test_logged_cusps_are_triple_ik_solutions(chain_runs):
 
 @rows
 def test_rasters_are_placed_in_data_coordinates(chain_runs, row):
-    path, c = _rrd(chain_runs, row), row.chain
+    path, c = _rrd(chain_runs, row), row.manipulator
     rng = np.random.default_rng(8)
     counts, t, s = image(path, "/section/plane/regions")
     r, k = rng.integers(counts.shape[0], size=300), rng.integers(counts.shape[1], size=300)
@@ -124,7 +123,7 @@ def test_rasters_are_placed_in_data_coordinates(chain_runs, row):
 def test_puma_evidence_points_and_planner_attempts(chain_runs):
     """Every sampled point is drawn dark green (its IK solutions in distinct aspects); each failed attempt
     joins two same-sign solutions and its trees keep that sign of det(J)."""
-    path, c = _rrd(chain_runs, PUMA), PUMA.chain
+    path, c = _rrd(chain_runs, PUMA), PUMA.manipulator
     colors = static_values(path, "/section/plane/aspect_evidence", "Points2D:colors")
     assert len(colors) >= 50 and set(colors) == {0x007800FF}
     ik = np.asarray(static_values(path, "/joint/plane/ik_solutions", "Points2D:positions"))
@@ -145,7 +144,7 @@ def test_a_chain_without_an_exact_aspect_count_still_records(tmp_path):
     import json
     import math
 
-    from scenarios._cli import chain_scenario_main
+    from scenarios._cli import scenario_main
     from kinematics.chains import MDHChain
 
     doc = {"convention": "mdh", "point": [2.0, 0.0, 0.0], "joints": [
@@ -156,11 +155,11 @@ def test_a_chain_without_an_exact_aspect_count_still_records(tmp_path):
     assert analyse_chain(chain).aspects is None  # the premise: a degenerate arrangement
     path = tmp_path / "chain.json"
     path.write_text(json.dumps(doc))
-    code = chain_scenario_main("chain_skew_posture_change", ["--chain", str(path), "--out", str(tmp_path),
+    code = scenario_main("skew_chain_posture_change", ["--chain", str(path), "--out", str(tmp_path),
                                                              "--seed", "0", *SMALL])
     assert code == 0
     # a --chain run is an override: its recording is named after the document (scenarios._cli.run_name)
-    assert read_recording(tmp_path / "chain_skew_posture_change-chain_chain.rrd") is not None
+    assert read_recording(tmp_path / "skew_chain_posture_change-chain_chain.rrd") is not None
 
 
 def test_skew_colours_its_boundaries_like_the_design_recordings(chain_runs, tmp_path):
@@ -197,9 +196,8 @@ def test_skew_joint_path_is_drawn_in_one_piece(chain_runs):
 def test_puma_det_plainly_changes_sign_along_the_timeline(chain_runs):
     """Along the straight motion of the timeline det(J) goes beyond +-SIGN_MARGIN * reach^3 on both sides (not a
     graze of zero), and every sign change is marked on det(J) = 0."""
-    from scenarios.bodies import chain_body
 
-    margin = 0.02 * chain_body(PUMA.chain).reach ** 3
+    margin = 0.02 * body_of(PUMA.manipulator).reach ** 3
     path = _rrd(chain_runs, PUMA)
     steps, det = scalar_series(path, "/series/det")
     det = np.asarray(det)[:, 0]

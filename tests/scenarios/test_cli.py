@@ -89,15 +89,15 @@ NONCUSPIDAL = {"convention": "mdh", "point": [3, 0, 0.1],
                "joints": [{"alpha": 0, "d": 0, "r": 0, "theta_offset": 0},
                           {"alpha": -1.2, "d": 1, "r": 0.3, "theta_offset": 0},
                           {"alpha": 1.3, "d": 0.4, "r": 0.2, "theta_offset": 0}]}
-CHAIN_SCRIPT = "chain_skew_posture_change"
+CHAIN_SCRIPT = "skew_chain_posture_change"
 
 
 def test_a_document_nested_3000_deep_is_one_line(tmp_path, capsys):
-    from scenarios._cli import chain_scenario_main
+    from scenarios._cli import scenario_main
 
     doc = tmp_path / "deep.json"
     doc.write_text("[" * 3000 + "]" * 3000)
-    assert chain_scenario_main(CHAIN_SCRIPT, ["--out", str(tmp_path / "out"), "--chain", str(doc), *SMALL]) == 2
+    assert scenario_main(CHAIN_SCRIPT, ["--out", str(tmp_path / "out"), "--chain", str(doc), *SMALL]) == 2
     assert _one_error_line(capsys.readouterr().err)
     assert not (tmp_path / "out").exists() or not list((tmp_path / "out").iterdir())
 
@@ -108,13 +108,13 @@ def test_a_chosen_point_without_ik_solutions_is_one_line(tmp_path, capsys, monke
     import json
 
     from scenarios import core
-    from scenarios._cli import chain_scenario_main
+    from scenarios._cli import scenario_main
 
     doc = tmp_path / "noncuspidal.json"
     doc.write_text(json.dumps(NONCUSPIDAL))
     monkeypatch.setattr(core.NoPostureChangeJob, "pick", lambda self, seed: np.array([100.0, 0.0, 0.0]))
     out = tmp_path / "out"
-    assert chain_scenario_main(CHAIN_SCRIPT, ["--out", str(out), "--chain", str(doc), *SMALL]) == 2
+    assert scenario_main(CHAIN_SCRIPT, ["--out", str(out), "--chain", str(doc), *SMALL]) == 2
     assert _one_error_line(capsys.readouterr().err)
     assert not [p for p in out.rglob("*") if p.is_file()]  # no recording, no temporary
 
@@ -165,8 +165,8 @@ def test_run_name_lists_the_overrides_in_order():
     assert run_name(DOMAIN2, []) == DOMAIN2
     assert run_name(DOMAIN2, [("d4", 1.8)]) == f"{DOMAIN2}-d4_1.8"
     assert run_name(DOMAIN2, [("d3", 2.0), ("seed", 3)]) == f"{DOMAIN2}-d3_2-seed_3"
-    assert run_name("chain_skew_posture_change", [("chain", "examples/my chain.json")]) == \
-        "chain_skew_posture_change-chain_my_chain"
+    assert run_name("skew_chain_posture_change", [("chain", "examples/my chain.json")]) == \
+        "skew_chain_posture_change-chain_my_chain"
 
 
 def test_the_suite_with_another_seed_names_its_files_after_it(tmp_path, capsys):

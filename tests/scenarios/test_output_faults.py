@@ -15,6 +15,7 @@ import pytest
 from kinematics import Design
 from atlas.outputs import (TEMPORARY_SUFFIX, atomic_output, remove_stale_temporaries, remove_temporaries,
                            temporary_path)
+from scenarios.bodies import body_of
 from scenarios.readback import IncompleteRecordingError, read_recording
 from scenarios.recording import ScenarioRecorder, Sink
 
@@ -62,7 +63,7 @@ def _record(tmp_path: Path, fail: bool) -> Path:
     design = Design(d3=2.0, d4=1.5, r2=1.0)
     final = tmp_path / "r.rrd"
     motion = np.linspace([0.0, 0.1, 0.2], [0.5, 0.6, 0.7], 5)
-    with ScenarioRecorder(Sink(final, token="t"), "r", design, 0, "title", 0.0, motion) as rec:
+    with ScenarioRecorder(Sink(final, token="t"), "r", body_of(design), 0, "title", 0.0, motion) as rec:
         rec.log_ik_solutions(motion[[0, -1]], ["q1", "q2"])
         rec.log_motion("a test motion")
         if fail:
@@ -167,7 +168,7 @@ def _script(*argv: str, name: str = "domain2_posture_change") -> list[str]:
     return [sys.executable, "-m", f"scenarios.{name}", *argv, *SMALL]
 
 
-@pytest.mark.parametrize("name", ["domain2_posture_change", "chain_skew_posture_change"])
+@pytest.mark.parametrize("name", ["domain2_posture_change", "skew_chain_posture_change"])
 def test_stdout_into_a_reader_that_goes_away_ends_quietly(tmp_path, name):
     """``--stdout | head -c 100``: the run ends (it hung, deaf to SIGTERM, in rerun's stdout sink; the chain
     script printed rerun's RuntimeError) with the status of a broken pipe (141, as the cuspidal commands)

@@ -18,18 +18,17 @@ from kinematics.angles import wrap_angle
 from kinematics.cusps import find_cusps
 from kinematics.forward import rho_z
 from scenarios import analysis
-from scenarios.catalogue import SCENARIOS
 from scenarios.readback import read_recording, scalar_series
 from scenarios.recording import APPLICATION_ID, COMMON_ENTITIES, COMPLETE
 
-from .conftest import image, static_values, temporal_values
+from .conftest import DESIGN_ROWS, image, static_values, temporal_values
 
-CUSPIDAL = {r.name for r in SCENARIOS if r.kind == "posture change"}
+CUSPIDAL = {r.name for r in DESIGN_ROWS if r.kind == "posture change"}
 EXPECTED_VIEWS = {("3D", "/world"), ("2D", "/section"), ("2D", "/joint"), ("TimeSeries", "/series/det"),
                   ("TimeSeries", "/series/joints"), ("TextDocument", "/info")}
 #: Tolerance of float32 storage, relative to the design's reach.
 F32 = 1e-5
-rows = pytest.mark.parametrize("row", SCENARIOS, ids=lambda r: r.name)
+rows = pytest.mark.parametrize("row", DESIGN_ROWS, ids=lambda r: r.name)
 
 
 def _rrd(runs, row):
@@ -48,7 +47,7 @@ def test_recording_has_blueprint_and_entities(runs, row):
     assert (rec.application_id, rec.recording_id) == (APPLICATION_ID, f"{row.name}-seed0")
     assert {(kind, origin) for kind, origin, _ in rec.views} == EXPECTED_VIEWS
     assert set(COMMON_ENTITIES) <= rec.entities
-    d = row.design
+    d = row.manipulator
     assert ("/joint/plane/singular_lines" in rec.entities) == (d.d3 <= d.d4)
     if row.name in CUSPIDAL:
         assert {"/joint/plane/ompl_path", "/joint/plane/optimised_path", "/joint/plane/oracle_witness_path",
@@ -75,7 +74,7 @@ def test_what_you_see_lists_exactly_the_entities_of_the_file(runs, row):
 @rows
 def test_logged_series_and_motion_are_consistent(runs, row):
     """det(J) of the logged angles; ends at the target; one sign along a posture change, a change otherwise."""
-    path, d = _rrd(runs, row), row.design
+    path, d = _rrd(runs, row), row.manipulator
     steps, det = scalar_series(path, "/series/det")
     steps_q, q = scalar_series(path, "/series/joints")
     assert np.array_equal(steps, np.arange(len(steps))) and np.array_equal(steps_q, steps)
@@ -94,7 +93,7 @@ def test_logged_series_and_motion_are_consistent(runs, row):
 @rows
 def test_2d_geometry_is_in_data_coordinates(runs, row):
     """Trace, state, target, IK solutions and cusps are logged in (rho, z) and (theta2, theta3)."""
-    path, d = _rrd(runs, row), row.design
+    path, d = _rrd(runs, row), row.manipulator
     _, q = scalar_series(path, "/series/joints")
     steps, trace = temporal_values(path, "/section/plane/trace", "LineStrips2D:strips")
     np.testing.assert_allclose(np.asarray(trace[-1][0]), rho_z(forward_kinematics(d, q)), atol=F32 * d.reach)
@@ -120,7 +119,7 @@ def test_2d_geometry_is_in_data_coordinates(runs, row):
 @rows
 def test_rasters_are_placed_in_data_coordinates(runs, row):
     """The pixel centres of the rasters, mapped by their transforms, carry the right values there."""
-    path, d = _rrd(runs, row), row.design
+    path, d = _rrd(runs, row), row.manipulator
     rng = np.random.default_rng(8)
     counts, t, s = image(path, "/section/plane/regions")
     r, c = rng.integers(counts.shape[0], size=300), rng.integers(counts.shape[1], size=300)
@@ -137,10 +136,10 @@ def test_rasters_are_placed_in_data_coordinates(runs, row):
             assert np.all(signs == signs[0]), f"aspect {k} holds both signs of det(J)"
 
 
-@pytest.mark.parametrize("row", [r for r in SCENARIOS if r.domain == 5], ids=lambda r: r.name)
+@pytest.mark.parametrize("row", [r for r in DESIGN_ROWS if r.domain == 5], ids=lambda r: r.name)
 def test_planner_attempts_stay_in_one_sign_of_det(runs, row):
     """The drawn trees of each failed attempt keep the sign of det(J) of its two IK solutions."""
-    path, d = _rrd(runs, row), row.design
+    path, d = _rrd(runs, row), row.manipulator
     ik = np.asarray(static_values(path, "/joint/plane/ik_solutions", "Points2D:positions"))
     sign = np.sign(det_jacobian(d, np.column_stack([np.zeros(len(ik)), ik])))
     for entity in sorted(e for e in read_recording(path).entities if "/planner_attempts/" in e):
@@ -221,7 +220,7 @@ def test_the_target_label_hides_no_node(runs, row):
     entities = read_recording(path).entities
     label = np.asarray(static_values(path, "/section/plane/target/label", "Points2D:positions")[0])
     target = np.asarray(static_values(path, "/section/plane/target", "Points2D:positions")[0])
-    reach = row.design.reach
+    reach = row.manipulator.reach
     assert np.linalg.norm(label - target) > 0.08 * reach
     for entity in ("/section/plane/nodes", "/section/plane/cusps"):
         if entity in entities:
@@ -250,7 +249,7 @@ def test_joint_view_geometry_stays_in_its_square_and_the_timeline_is_short(runs,
     assert len(steps) <= MAX_STEPS + 1
 
 
-@pytest.mark.parametrize("row", [r for r in SCENARIOS if r.kind != "posture change"], ids=lambda r: r.name)
+@pytest.mark.parametrize("row", [r for r in DESIGN_ROWS if r.kind != "posture change"], ids=lambda r: r.name)
 def test_det_sign_changes_are_marked_in_the_det_plot(runs, row):
     """The det(J) plot marks each step where the logged det(J) changes sign, at det(J) = 0."""
     path = _rrd(runs, row)

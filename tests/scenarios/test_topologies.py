@@ -18,14 +18,13 @@ from kinematics.classification import classify
 from kinematics.nodes import find_nodes
 from kinematics.regions import tree_code
 from kinematics.topology import analytic_topology, topology
-from scenarios.catalogue import SCENARIOS
 from scenarios.core import Budget
 from scenarios.readback import read_recording
 from scenarios.report import TOPOLOGY_COLUMNS
 from scenarios.runner import run_suite
 from scenarios.topologies import GALLERY, RECORDING, TOPOLOGY_DESIGNS
 
-from .conftest import static_values
+from .conftest import DESIGN_ROWS, static_values
 
 #: Logged positions are float32: agreement to this fraction of the reach.
 POSITION_TOL = 1e-6
@@ -114,12 +113,12 @@ def test_topology_panel_counts_are_the_library_counts(written):
 
 def test_scenario_recordings_give_the_topology_and_mark_the_nodes(runs):
     out, codes = runs
-    for s in SCENARIOS:
+    for s in DESIGN_ROWS:
         path = out / f"{s.name}.rrd"
-        _check_nodes(path, "/section/plane/nodes", s.design)
+        _check_nodes(path, "/section/plane/nodes", s.manipulator)
         rows = _table(static_values(path, "/info", "TextDocument:text")[0])
         assert len(rows) == 1
-        _check_row(rows[0], s.design)
+        _check_row(rows[0], s.manipulator)
 
 
 def test_every_topology_view_has_a_labelled_grid_and_visible_singular_line_points(written):
