@@ -94,6 +94,7 @@ def test_ik_count_grid_of_the_seed_design_equals_the_closed_form_counts():
 def test_picked_point_has_the_largest_count_and_its_solutions_reach_it(row):
     body = body_of(row.manipulator)
     grid = ik_count_grid(row.manipulator, 48)
+    assert grid.extent[3] == body.zmax and np.isclose(grid.extent[1], body.reach, rtol=1e-12)  # the body's box
     rho, z, phi = pick_section_point(grid, 0)
     point = section_to_world(row.manipulator, rho, z, phi)
     q = ik_solutions(row.manipulator, point)
