@@ -4,5 +4,7 @@ They live outside ``cuspidal.cli`` so that the scenario scripts (``python -m sce
 importing the command line (issue 16: nothing outside ``cuspidal/`` imports ``cuspidal.cli``).
 """
 
-from ..arguments import *  # noqa: F401,F403
+from ..arguments import (MAX_COUNT, MAX_NUMBER_CHARS, MAX_SEED, OneLineParser, clip, fail,  # noqa: F401
+                         finite_float, integer_at_least, number_line, optional_positive_float, parse_integer,
+                         parse_number, positive_float, positive_int, seed)
 from ..arguments import __all__  # noqa: F401
