@@ -1,4 +1,4 @@
-"""The static geometry of the chain scenarios (scenarios.bodies, scenarios.chain_analysis), checked
+"""The static geometry of the chain scenarios (scenarios.bodies, scenarios.analysis), checked
 against independent computations: the seed's closed forms through ``chain_from_design``, det(J) on the
 singular components, FK of the section points, and a chain placed by a base transform."""
 
@@ -26,7 +26,7 @@ def _configurations(n: int, seed: int) -> np.ndarray:
     return np.random.default_rng(seed).uniform(-np.pi, np.pi, (n, 3))
 
 
-def test_chain_body_of_the_seed_design_is_its_closed_form_body():
+def test_body_of_the_seed_designs_chain_is_its_closed_form_body():
     q = _configurations(50, 1)
     chain, design = body_of(chain_from_design(DESIGN)), body_of(DESIGN)
     assert np.allclose(chain.forward(q), forward_kinematics(DESIGN, q), atol=TOL_POINT * DESIGN.reach)
