@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from kinematics.chains import MDHChain, chain_document, to_dh, to_poe
 from scenarios.__main__ import main as main_all
 from scenarios._cli import run_name, scenario_main
 from scenarios.readback import read_recording, scalar_series
@@ -178,3 +179,20 @@ def test_the_suite_with_another_seed_names_its_files_after_it(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.rglob("*")) == sorted([f"{stem}.rrd", "figures", f"{stem}.png"])
     assert read_recording(tmp_path / f"{stem}.rrd").entities
     assert stem in capsys.readouterr().out
+
+
+#: The skew chain's lengths times 1000: the reader analyses it in the unit 1024, a --chain run keeps the document's.
+_BIG = MDHChain(alpha=[0.0, -1.4, 1.1], d=[0.0, 1000.0, 2000.0], r=[0.0, 1000.0, 400.0], point=[1500.0, 0.0, 300.0])
+
+
+@pytest.mark.parametrize("chain", [_BIG, to_dh(_BIG), to_poe(_BIG)], ids=["mdh", "dh", "poe"])
+def test_read_chain_gives_the_documents_chain_in_its_own_unit(tmp_path, chain):
+    """The chain a --chain run gets is the document's, parameter for parameter (the writer's document read back)."""
+    import json
+
+    from scenarios._cli import read_chain
+
+    path = tmp_path / "chain.json"
+    path.write_text(json.dumps(chain_document(chain)))
+    back = read_chain(str(path))
+    assert type(back) is type(chain) and chain_document(back) == chain_document(chain)
