@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from kinematics.chains import MDHChain, chain_document, to_dh, to_poe
 from scenarios.__main__ import main as main_all
 from scenarios._cli import run_name, scenario_main
 from scenarios.readback import read_recording, scalar_series
@@ -89,15 +90,15 @@ NONCUSPIDAL = {"convention": "mdh", "point": [3, 0, 0.1],
                "joints": [{"alpha": 0, "d": 0, "r": 0, "theta_offset": 0},
                           {"alpha": -1.2, "d": 1, "r": 0.3, "theta_offset": 0},
                           {"alpha": 1.3, "d": 0.4, "r": 0.2, "theta_offset": 0}]}
-CHAIN_SCRIPT = "chain_skew_posture_change"
+CHAIN_SCRIPT = "skew_chain_posture_change"
 
 
 def test_a_document_nested_3000_deep_is_one_line(tmp_path, capsys):
-    from scenarios._cli import chain_scenario_main
+    from scenarios._cli import scenario_main
 
     doc = tmp_path / "deep.json"
     doc.write_text("[" * 3000 + "]" * 3000)
-    assert chain_scenario_main(CHAIN_SCRIPT, ["--out", str(tmp_path / "out"), "--chain", str(doc), *SMALL]) == 2
+    assert scenario_main(CHAIN_SCRIPT, ["--out", str(tmp_path / "out"), "--chain", str(doc), *SMALL]) == 2
     assert _one_error_line(capsys.readouterr().err)
     assert not (tmp_path / "out").exists() or not list((tmp_path / "out").iterdir())
 
@@ -108,13 +109,13 @@ def test_a_chosen_point_without_ik_solutions_is_one_line(tmp_path, capsys, monke
     import json
 
     from scenarios import core
-    from scenarios._cli import chain_scenario_main
+    from scenarios._cli import scenario_main
 
     doc = tmp_path / "noncuspidal.json"
     doc.write_text(json.dumps(NONCUSPIDAL))
     monkeypatch.setattr(core.NoPostureChangeJob, "pick", lambda self, seed: np.array([100.0, 0.0, 0.0]))
     out = tmp_path / "out"
-    assert chain_scenario_main(CHAIN_SCRIPT, ["--out", str(out), "--chain", str(doc), *SMALL]) == 2
+    assert scenario_main(CHAIN_SCRIPT, ["--out", str(out), "--chain", str(doc), *SMALL]) == 2
     assert _one_error_line(capsys.readouterr().err)
     assert not [p for p in out.rglob("*") if p.is_file()]  # no recording, no temporary
 
@@ -165,8 +166,8 @@ def test_run_name_lists_the_overrides_in_order():
     assert run_name(DOMAIN2, []) == DOMAIN2
     assert run_name(DOMAIN2, [("d4", 1.8)]) == f"{DOMAIN2}-d4_1.8"
     assert run_name(DOMAIN2, [("d3", 2.0), ("seed", 3)]) == f"{DOMAIN2}-d3_2-seed_3"
-    assert run_name("chain_skew_posture_change", [("chain", "examples/my chain.json")]) == \
-        "chain_skew_posture_change-chain_my_chain"
+    assert run_name("skew_chain_posture_change", [("chain", "examples/my chain.json")]) == \
+        "skew_chain_posture_change-chain_my_chain"
 
 
 def test_the_suite_with_another_seed_names_its_files_after_it(tmp_path, capsys):
@@ -178,3 +179,20 @@ def test_the_suite_with_another_seed_names_its_files_after_it(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.rglob("*")) == sorted([f"{stem}.rrd", "figures", f"{stem}.png"])
     assert read_recording(tmp_path / f"{stem}.rrd").entities
     assert stem in capsys.readouterr().out
+
+
+#: The skew chain's lengths times 1000: the reader analyses it in the unit 1024, a --chain run keeps the document's.
+_BIG = MDHChain(alpha=[0.0, -1.4, 1.1], d=[0.0, 1000.0, 2000.0], r=[0.0, 1000.0, 400.0], point=[1500.0, 0.0, 300.0])
+
+
+@pytest.mark.parametrize("chain", [_BIG, to_dh(_BIG), to_poe(_BIG)], ids=["mdh", "dh", "poe"])
+def test_read_chain_gives_the_documents_chain_in_its_own_unit(tmp_path, chain):
+    """The chain a --chain run gets is the document's, parameter for parameter (the writer's document read back)."""
+    import json
+
+    from scenarios._cli import read_chain
+
+    path = tmp_path / "chain.json"
+    path.write_text(json.dumps(chain_document(chain)))
+    back = read_chain(str(path))
+    assert type(back) is type(chain) and chain_document(back) == chain_document(chain)
