@@ -15,7 +15,7 @@ node count, aspect count): a disagreement is printed and makes the exit status 1
 reading, the batch counts with the cusp points, JSON; target >= 500 chains/s), beside its
 start-up cost (the same command on one chain). One untimed run checks the output: status 0,
 one record per row, and for the first ``--check`` rows the numeric block equal to the
-single-chain record (``cuspidal classify --chain``'s :func:`cuspidal.cli.chains.chain_record`:
+single-chain record (``cuspidal classify --chain``'s :func:`kinematics.chains.records.chain_record`:
 counts equal, cusp points within 1e-9 of the length scale); a disagreement is printed and makes
 the exit status 1.
 """
@@ -37,6 +37,7 @@ import numpy as np
 
 from kinematics.chains import MDHChain, analyse_chain
 from kinematics.chains.batch import analyse_mdh_columns
+from kinematics.chains.records import chain_record
 
 
 def random_columns(n: int, seed: int) -> dict[str, np.ndarray]:
@@ -77,8 +78,6 @@ def _time_command(csv: Path) -> tuple[float, float]:
 
 def _disagreement(record: dict, cols: dict[str, np.ndarray], i: int) -> str | None:
     """Why the command's record of row i differs from the single-chain record, or None."""
-    from cuspidal.cli.chains import chain_record
-
     chain = chain_of(cols, i)
     if "error" in record:
         return f"error row: {record['error']}"

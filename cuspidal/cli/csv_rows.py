@@ -40,6 +40,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from typing import BinaryIO
 
+from kinematics.chains.units import MAX_CHAIN_LENGTH, length_out_of_range
 from kinematics.errors import InvalidInputError
 
 from .arguments import clip, number_line, parse_number
@@ -54,15 +55,6 @@ ANGLE_COLUMNS = ("alpha2", "alpha3")
 DEGREES_SUFFIX = "_deg"
 #: The longest line read (bytes, line ending included): a row of numbers is a few hundred.
 MAX_LINE_BYTES = 65536
-#: |length| of a chain column must be below this (2**1023, see the module docstring).
-MAX_CHAIN_LENGTH = 2.0**1023
-
-
-def length_out_of_range(where: str, value: float) -> str:
-    """The one wording of a chain length at or beyond :data:`MAX_CHAIN_LENGTH` (CSV rows, documents, the batch)."""
-    return (f"{where} = {value:g} is out of range: a chain length must be below 2**1023 ({MAX_CHAIN_LENGTH:.3g}) "
-            "in magnitude")
-
 
 _BOM = b"\xef\xbb\xbf"
 

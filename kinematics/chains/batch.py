@@ -51,6 +51,7 @@ from .description import MDHChain
 from .forward import as_mdh
 from .nodes import nodes_form_a_continuum
 from .structure import ChainStructure, require_analysable
+from .units import power_of_two_units
 from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, even_lines,
                       fast_segments, kappa_margin, merge_rows, near_line_grid, parabola_extremum, turning_points, wrap)
 
@@ -157,10 +158,7 @@ def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = D
     finite = np.all(np.isfinite(np.stack(cols)), axis=0)
     # each row in a power-of-two unit near its largest length (exact; counts do not depend on the unit, cusp points
     # are scaled back): lengths near 1e300 or 1e-300 would overflow or underflow in det(J) ~ L^3, f ~ L^4
-    big = np.max(np.abs(np.stack([dd2, rr2, dd3, rr3, dd4, rr4])), axis=0)
-    # (cuspidal.cli.chains.unit_scale's unit, so rows the command has scaled already keep unit 1)
-    e = np.frexp(np.where(finite & (big > 0), big, 0.5))[1]
-    unit = np.ldexp(1.0, np.minimum(e, 1023))
+    unit = power_of_two_units(np.max(np.abs(np.stack([dd2, rr2, dd3, rr3, dd4, rr4])), axis=0))
     dd2, rr2, dd3, rr3, dd4, rr4 = (v / unit for v in (dd2, rr2, dd3, rr3, dd4, rr4))
     with np.errstate(over="ignore", invalid="ignore"):
         L1 = np.abs(dd2) + np.abs(rr2) + np.abs(dd3) + np.abs(rr3) + np.abs(dd4) + np.abs(rr4)

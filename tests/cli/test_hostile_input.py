@@ -16,6 +16,7 @@ import time
 import pytest
 
 import cuspidal.cli.chains as cli_chains
+import kinematics.chains.records as chain_records
 from cuspidal.cli import main
 from tests.cli._in_process import run_cli
 
@@ -84,14 +85,14 @@ def test_a_failing_chunk_costs_only_its_failing_row(tmp_path, monkeypatch):
     path = write(tmp_path, "rows.csv", "\n".join([CHAIN_HEADER, *rows]) + "\n")
     monkeypatch.setattr(cli_chains, "CHUNK", 8)
     _, reference, _ = run(["classify", "--chains-csv", path, "--json"])
-    analyse = cli_chains.analyse_mdh_columns
+    analyse = chain_records.analyse_mdh_columns
 
     def failing(alpha2, *args, **kwargs):
         if marker in list(alpha2):
             raise RuntimeError("a failure the command did not foresee")
         return analyse(alpha2, *args, **kwargs)
 
-    monkeypatch.setattr(cli_chains, "analyse_mdh_columns", failing)
+    monkeypatch.setattr(chain_records, "analyse_mdh_columns", failing)
     status, records, err = run(["classify", "--chains-csv", path, "--json"])
     assert status == 1 and len(records) == 20 and not err
     assert records[16]["row"] == 17 and "error" in records[16]
