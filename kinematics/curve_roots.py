@@ -25,6 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .angles import wrap_angle
 __all__ = ["theta2_grid", "half_circle_roots", "golden_min"]
 
 _INVPHI = (np.sqrt(5.0) - 1.0) / 2.0
@@ -47,7 +48,7 @@ def theta2_grid(d3: np.ndarray, r2: np.ndarray, m: int) -> np.ndarray:
     u = np.linspace(0.0, 1.0, m + 1)
     uniform = np.broadcast_to(np.pi * u, (n, m + 1))
     psi0 = np.arctan2(r2, 1.0 + d3)
-    dpsi = (np.arctan2(-r2, 1.0 - d3) - psi0 + np.pi) % (2 * np.pi) - np.pi
+    dpsi = wrap_angle(np.arctan2(-r2, 1.0 - d3) - psi0)
     psi = psi0[:, None] + dpsi[:, None] * u[None, 1:-1]
     with np.errstate(divide="ignore", invalid="ignore"):
         c2 = np.sin(psi) / (r2[:, None] * np.cos(psi) - d3[:, None] * np.sin(psi))

@@ -43,14 +43,13 @@ from .curve_roots import golden_min, theta2_grid
 from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
 from .forward import half_section
+from .ik_roots import TOL_MARGIN, deflated
 
 __all__ = ["Cusp", "CuspCounts", "count_cusps", "find_cusps", "kappa", "four_solution_margin",
            "residual_coefficients", "four_solutions_somewhere", "DEFAULT_SAMPLES"]
 
 #: Samples of theta2 over [0, pi] per singular curve in the batch counter.
 DEFAULT_SAMPLES = 128
-#: A four-solution margin (relative) above this counts as "two more real roots".
-_TOL_MARGIN = 1e-9
 #: Why a design whose cusp locations overflow in its own unit is refused.
 CUSP_OVERFLOW = "a cusp location is beyond the float range in the design's unit: express the lengths in a larger unit"
 
@@ -126,10 +125,7 @@ def residual_coefficients(c2, c3, s3, d3, d4, r2):
     b1 = -4.0 * K * d4 * r2
     a2 = 2.0 * d4 * d4 * (d3 * d3 - r2 * r2 - 1.0)
     b2 = 4.0 * d4 * d4 * d3 * r2
-    beta = -2.0 * (c3 * a2 + s3 * b2)
-    gamma = -2.0 * (c3 * b2 - s3 * a2)
-    alpha = (beta - a1) * c3 + (gamma - b1) * s3
-    return alpha, beta, gamma
+    return deflated(a1, b1, a2, b2, c3, s3)
 
 
 @dataclass(frozen=True)
@@ -256,15 +252,15 @@ def count_cusps(d3, d4, r2, samples: int = DEFAULT_SAMPLES) -> CuspCounts:
 
 
 def _four_solutions_on_grid(c2, d3, d4, r2):
-    """True where the four-solution margin exceeds _TOL_MARGIN at a sample of either curve.
+    """True where the four-solution margin exceeds TOL_MARGIN at a sample of either curve.
 
     c2 : (n, m) cos(theta2) samples; d3, d4, r2 : (n, 1) normalised lengths. S2 is only
     evaluated for the designs that S1 does not settle.
     """
-    four = np.any(four_solution_margin(c2, d3, d4, r2, -1.0) > _TOL_MARGIN, axis=-1)
+    four = np.any(four_solution_margin(c2, d3, d4, r2, -1.0) > TOL_MARGIN, axis=-1)
     rest = np.flatnonzero(~four)
     if rest.size:
-        four[rest] = np.any(four_solution_margin(c2[rest], d3[rest], d4[rest], r2[rest], 1.0) > _TOL_MARGIN, axis=-1)
+        four[rest] = np.any(four_solution_margin(c2[rest], d3[rest], d4[rest], r2[rest], 1.0) > TOL_MARGIN, axis=-1)
     return four
 
 

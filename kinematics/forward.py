@@ -21,6 +21,7 @@ import numpy as np
 
 from ._arrays import as_triples
 from .design import Design, require_design
+from .transforms import mdh_transform
 
 __all__ = ["forward_kinematics", "half_section", "rho_z", "dh_transforms", "joint_positions"]
 
@@ -86,18 +87,6 @@ def rho_z(points: object) -> np.ndarray:
     return np.stack([np.hypot(p[..., 0], p[..., 1]), p[..., 2]], axis=-1)
 
 
-def _mdh(alpha: float, d: float, theta: np.ndarray, r: float) -> np.ndarray:
-    """Modified DH transform Rot(x, alpha) Trans(x, d) Rot(z, theta) Trans(z, r), shape (..., 4, 4)."""
-    ct, st = np.cos(theta), np.sin(theta)
-    ca, sa = np.cos(alpha), np.sin(alpha)
-    T = np.zeros(np.shape(theta) + (4, 4))
-    T[..., 0, 0], T[..., 0, 1], T[..., 0, 3] = ct, -st, d
-    T[..., 1, 0], T[..., 1, 1], T[..., 1, 2], T[..., 1, 3] = ca * st, ca * ct, -sa, -r * sa
-    T[..., 2, 0], T[..., 2, 1], T[..., 2, 2], T[..., 2, 3] = sa * st, sa * ct, ca, r * ca
-    T[..., 3, 3] = 1.0
-    return T
-
-
 def dh_transforms(design: Design, q: object) -> np.ndarray:
     """Frames 1, 2, 3 and the operation-point frame in the base frame.
 
@@ -110,10 +99,10 @@ def dh_transforms(design: Design, q: object) -> np.ndarray:
     require_design(design)
     q = as_triples("q", q)
     d2, d3, d4, r2 = design.lengths
-    T1 = _mdh(0.0, 0.0, q[..., 0], 0.0)
-    T2 = T1 @ _mdh(-np.pi / 2, d2, q[..., 1], r2)
-    T3 = T2 @ _mdh(np.pi / 2, d3, q[..., 2], 0.0)
-    TP = T3 @ _mdh(0.0, d4, np.zeros_like(q[..., 0]), 0.0)
+    T1 = mdh_transform(0.0, 0.0, q[..., 0], 0.0)
+    T2 = T1 @ mdh_transform(-np.pi / 2, d2, q[..., 1], r2)
+    T3 = T2 @ mdh_transform(np.pi / 2, d3, q[..., 2], 0.0)
+    TP = T3 @ mdh_transform(0.0, d4, np.zeros_like(q[..., 0]), 0.0)
     return np.stack([T1, T2, T3, TP], axis=-3)
 
 

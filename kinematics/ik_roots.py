@@ -23,7 +23,7 @@ import numpy as np
 
 from .angles import wrap_angle
 
-__all__ = ["trig2", "unit_circle_roots", "merge_roots", "gauss_newton",
+__all__ = ["trig2", "unit_circle_roots", "merge_roots", "gauss_newton", "deflated", "TOL_MARGIN",
            "TOL_CIRCLE", "TOL_F", "TOL_ROOT_MERGE", "TOL_CLUSTER", "TOL_FLAT", "GN_STEPS"]
 
 #: Eigenvalues with | |w| - 1 | below this are candidate real roots.
@@ -40,6 +40,9 @@ TOL_CLUSTER = 1e-4
 TOL_FLAT = 1e-13
 #: Gauss-Newton steps of :func:`gauss_newton` at the most.
 GN_STEPS = 8
+#: Four IK solutions exist where the four-solution margin 1 - alpha^2 / (beta^2 + gamma^2) of :func:`deflated`
+#: exceeds this (the seed's family, kinematics.cusps, and every chain, kinematics.chains.analysis and .batch).
+TOL_MARGIN = 1e-9
 
 #: Newton steps: (coef (n, 1, 5), t (n, 4), order) -> t, on the order-th derivative of f.
 Newton = Callable[[np.ndarray, np.ndarray, int], np.ndarray]
@@ -58,6 +61,17 @@ def trig2(coef: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
     if order == 3:
         return a1 * s1 - b1 * c1 + 8 * a2 * s2 - 8 * b2 * c2
     raise ValueError(f"order must be 0..3, got {order}")
+
+
+def deflated(a1, b1, a2, b2, c0, s0):
+    """(alpha, beta, gamma) of g = f / (1 - cos(theta - theta0)) = alpha + beta cos theta + gamma sin theta, where
+    theta0 (c0 = cos theta0, s0 = sin theta0) is a double root of f with the coefficients a1, b1, a2, b2 (arrays,
+    broadcast). The two roots of f other than theta0 are real where alpha^2 < beta^2 + gamma^2 (four IK solutions:
+    the four-solution margin 1 - alpha^2 / (beta^2 + gamma^2) > 0) and coincide where they are equal (a node)."""
+    beta = -2.0 * (c0 * a2 + s0 * b2)
+    gamma = -2.0 * (c0 * b2 - s0 * a2)
+    alpha = (beta - a1) * c0 + (gamma - b1) * s0
+    return alpha, beta, gamma
 
 
 def unit_circle_roots(coef: np.ndarray, scale: np.ndarray, newton: Newton) -> np.ndarray:

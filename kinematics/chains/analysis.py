@@ -46,10 +46,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..angles import circle_angle, wrap_angle
 from ..classification import r2_zero_max_iks
 from ..errors import DegenerateDesignError
 from .structure import TOL_STRUCTURE, ChainStructure, require_analysable
-from ..ik_roots import trig2
+from ..ik_roots import TOL_MARGIN, deflated, trig2
 from .forward import as_mdh, chain_forward
 from .aspects import count_aspects
 from .boundary import shoulder_parameters
@@ -63,8 +64,6 @@ __all__ = ["ChainCusp", "ChainAnalysis", "ChainKappa", "analyse_chain", "paralle
            "theorem_counts", "TOL_MARGIN",
            "NON_GENERIC"]
 
-#: Four IK solutions exist where the margin exceeds this.
-TOL_MARGIN = 1e-9
 #: A component whose image spans less than this times the length scale is a point.
 TOL_POINT_IMAGE = 1e-9
 #: |grad det(J)| below this times length scale^3: a crossing of singular components (not a cusp).
@@ -148,9 +147,7 @@ class ChainKappa:
 
 def _margin(coef: np.ndarray, theta0: np.ndarray) -> np.ndarray:
     a1, b1, a2, b2 = coef[..., 1], coef[..., 2], coef[..., 3], coef[..., 4]
-    c0, s0 = np.cos(theta0), np.sin(theta0)
-    beta, gamma = -2 * (c0 * a2 + s0 * b2), -2 * (c0 * b2 - s0 * a2)
-    alpha = (beta - a1) * c0 + (gamma - b1) * s0
+    alpha, beta, gamma = deflated(a1, b1, a2, b2, np.cos(theta0), np.sin(theta0))
     return 1.0 - alpha**2 / (beta**2 + gamma**2)
 
 
@@ -243,8 +240,7 @@ def _cusp_seeds(c, comp, coef) -> tuple[np.ndarray, np.ndarray]:
     idx = np.flatnonzero(neg != np.roll(neg, -1))
     nxt = (idx + 1) % len(q2)
     w = k[idx] / (k[idx] - k[nxt])
-    return q2[idx] + w * np.angle(np.exp(1j * (q2[nxt] - q2[idx]))), q3[idx] + w * np.angle(
-        np.exp(1j * (q3[nxt] - q3[idx])))
+    return q2[idx] + w * circle_angle(q2[nxt] - q2[idx]), q3[idx] + w * circle_angle(q3[nxt] - q3[idx])
 
 
 def _cusps_of_seeds(c, q2: np.ndarray, q3: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -317,7 +313,7 @@ def _analysis(c, samples: int) -> tuple[ChainAnalysis, bool]:
     for a, b in zip(c2[keep], c3[keep]):
         qc = np.array([0.0, a, b])
         gc = joint1_coordinates(c, chain_forward(c, qc))
-        cusps.append(ChainCusp(q=(qc + np.pi) % (2 * np.pi) - np.pi, rho=float(np.hypot(gc[0], gc[1])), z=float(gc[2])))
+        cusps.append(ChainCusp(q=wrap_angle(qc), rho=float(np.hypot(gc[0], gc[1])), z=float(gc[2])))
     nodes = None if reasons & {"continuum", "ik_continuum"} else find_nodes(c, components, point_image)
     try:
         aspects: int | None = count_aspects(c, components=components)

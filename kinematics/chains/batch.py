@@ -41,7 +41,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..angles import wrap_angle
 from ..errors import DegenerateDesignError, InvalidDesignError
+from ..ik_roots import TOL_MARGIN
 from ..validation import as_integer
 from .analysis import NON_GENERIC, TOL_POINT_IMAGE, UNRESOLVED, theorem_counts
 from .cusps import at_continuum, cusps_of_seeds
@@ -53,13 +55,11 @@ from .nodes import nodes_form_a_continuum
 from .structure import ChainStructure, require_analysable
 from .units import power_of_two_units
 from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, even_lines,
-                      fast_segments, kappa_margin, merge_rows, near_line_grid, parabola_extremum, turning_points, wrap)
+                      fast_segments, kappa_margin, merge_rows, near_line_grid, parabola_extremum, turning_points)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES", "UNRESOLVED"]
 
 DEFAULT_BATCH_SAMPLES = 192
-#: Four IK solutions where the margin exceeds this fraction of beta^2 + gamma^2 (as kinematics.chains.analysis).
-TOL_MARGIN = 1e-9
 #: A singular line may pass between two samples where (a, b, c) flips and |(a, b, c)| is below this times its max;
 TOL_LINE = 0.2
 #: A --chains-csv row is decided by chain_structure when |sin alpha2|, |sin alpha3|, |d2| / L1 or |d4| / L1 (L1 the
@@ -239,7 +239,7 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
 def _seeds_between(rows, t2a, t2b, t3a, t3b, ka, kb):
     """Seeds (rows, theta2, theta3) of cusps: kappa interpolated linearly between samples a and b."""
     w = ka / (ka - kb)
-    return rows, t2a + w * wrap(t2b - t2a), t3a + w * (t3b - t3a)
+    return rows, t2a + w * wrap_angle(t2b - t2a), t3a + w * (t3b - t3a)
 
 
 def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np.ndarray, S0: int) -> dict:
@@ -289,7 +289,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
     br_next = np.roll(br, -1, axis=1)
     br_next = np.where(swap[..., None], br_next[..., ::-1], br_next)
     # a segment where a branch moves by more than JUMP_MAX in theta2 is followed through sub-samples
-    fast = both & ~line_seg & (np.abs(wrap(br_next - br)).max(axis=-1) > JUMP_MAX)
+    fast = both & ~line_seg & (np.abs(wrap_angle(br_next - br)).max(axis=-1) > JUMP_MAX)
     sub = fast_segments(p, D, M, np.nonzero(fast), t3, h, nu, br, br_next, k, k_next, m, m_next)
     sr, sj, sb = np.nonzero((both & ~fast)[..., None] & (np.signbit(k) != np.signbit(k_next)))
     seeds = [_seeds_between(sr, br[sr, sj, sb], br_next[sr, sj, sb], t3[sr, sj], t3[sr, sj] + h[sr, sj],
@@ -315,7 +315,7 @@ def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np
         tp = np.concatenate([t_side[:, None], tt], axis=1)
         for b, t2 in enumerate(branch_angles(at)):
             path = np.concatenate([(plus, minus)[b][rows, side][:, None], t2], axis=1)
-            turn_disp.append(np.sum(wrap(np.diff(path, axis=1)), axis=1))
+            turn_disp.append(np.sum(wrap_angle(np.diff(path, axis=1)), axis=1))
             kt, mt, _ = kappa_margin(pr, M[rows], t2, tt)
             seq_m.append(mt)
             # per branch b: side value, the extra samples, the turning point (shared by both branches)

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..ik_roots import deflated
 from .forward import as_mdh
 
 __all__ = ["shoulder_parameters", "ShoulderParameters", "det_coefficients", "det_terms", "det_value", "rz", "ik_maps",
@@ -224,7 +225,5 @@ def margin_numerator(coef: np.ndarray, theta0: np.ndarray) -> np.ndarray:
     tangency). coef (n, ..., 5) of f, theta0 (n, ...).
     """
     a1, b1, a2, b2 = coef[..., 1], coef[..., 2], coef[..., 3], coef[..., 4]
-    c0, s0 = np.cos(theta0), np.sin(theta0)
-    beta, gamma = -2 * (c0 * a2 + s0 * b2), -2 * (c0 * b2 - s0 * a2)
-    alpha = (beta - a1) * c0 + (gamma - b1) * s0
+    alpha, beta, gamma = deflated(a1, b1, a2, b2, np.cos(theta0), np.sin(theta0))
     return beta * beta + gamma * gamma - alpha * alpha

@@ -31,7 +31,7 @@ import numpy as np
 from ..design import Design, require_design
 from ..errors import DegenerateDesignError, InvalidInputError
 from .description import DHChain, MDHChain, POEChain
-from .transforms import dh_transform, mdh_transform
+from ..transforms import dh_transform, mdh_transform
 
 __all__ = ["to_poe", "to_mdh", "to_dh", "chain_from_design", "TOL_GEOMETRY"]
 

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..angles import wrap_angle
 from .sampled import split_by
 from .boundary import (ShoulderParameters, det_coefficients, det_value, frame2, ik_coefficients_of, ik_maps,
                        kappa_gradient, rz, trig_series)
@@ -97,7 +98,7 @@ def refine_cusps(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> tuple
     scale = np.sum(np.abs(coef), axis=-1)
     converged = (np.abs(det_value(D, t2, t3)) <= TOL_CUSP * _length_cubed(p)) & (
         np.abs(k) <= TOL_CUSP * np.where(scale == 0, 1.0, scale))
-    return _wrap(t2), _wrap(t3), converged
+    return wrap_angle(t2), wrap_angle(t3), converged
 
 
 def at_crossing(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> np.ndarray:
@@ -119,7 +120,7 @@ def at_crossing(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> np.nda
         x2 = x2 - np.where(ok, np.clip((h33 * g2 - h23 * g3) / det_h, -0.01, 0.01), 0.0)
         x3 = x3 - np.where(ok, np.clip((h22 * g3 - h23 * g2) / det_h, -0.01, 0.01), 0.0)
     grad = np.hypot(det_value(D, x2, x3, d2=1), det_value(D, x2, x3, d3=1))
-    near = (np.abs(_wrap(x2 - t2)) <= CROSSING_RADIUS) & (np.abs(_wrap(x3 - t3)) <= CROSSING_RADIUS)
+    near = (np.abs(wrap_angle(x2 - t2)) <= CROSSING_RADIUS) & (np.abs(wrap_angle(x3 - t3)) <= CROSSING_RADIUS)
     # ... and the IK root there is quadruple (f''' = 0 too), not the triple root of a cusp beside the crossing
     R, Z = rz(p, t2, t3)
     coef = ik_coefficients_of(ik_maps(p), R, Z)
@@ -172,8 +173,8 @@ def distinct_cusps(rows: np.ndarray, t2: np.ndarray, t3: np.ndarray, keep: np.nd
     longest = int(np.bincount(r).max()) if r.size else 0
     for d in range(1, longest):  # each pair of seeds of one chain, the earlier at a
         a, b = np.arange(idx.size - d), np.arange(d, idx.size)
-        same = (r[a] == r[b]) & (np.abs(_wrap(t2[idx[a]] - t2[idx[b]])) < TOL_SAME_CUSP) & (
-            np.abs(_wrap(t3[idx[a]] - t3[idx[b]])) < TOL_SAME_CUSP)
+        same = (r[a] == r[b]) & (np.abs(wrap_angle(t2[idx[a]] - t2[idx[b]])) < TOL_SAME_CUSP) & (
+            np.abs(wrap_angle(t3[idx[a]] - t3[idx[b]])) < TOL_SAME_CUSP)
         drop[b[same]] = True
     out = keep.copy()
     out[idx[drop]] = False
@@ -191,8 +192,6 @@ def cusp_images(p: ShoulderParameters, t2: np.ndarray, t3: np.ndarray) -> tuple[
     return np.hypot(gx, gy), ca2 * wz + sa2 * (s2 * wx + c2 * wy)
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
 
 
 def cusps_of_seeds(p: ShoulderParameters, seeds: list, n: int) -> tuple[np.ndarray, ...]:

@@ -35,7 +35,7 @@ from .description import MDHChain
 from .forward import as_mdh, chain_forward, chain_jacobian
 from .polynomials import frame2_point, ik_coefficients, ik_polynomial_map, joint1_coordinates
 from .structure import chain_structure
-from .transforms import mdh_transform
+from ..transforms import mdh_transform
 
 __all__ = ["ChainIKSolutions", "chain_inverse", "ik_degree", "require_generic_shoulder", "TOL_FK", "TOL_DEGREE"]
 

@@ -38,7 +38,7 @@ import numpy as np
 
 from .description import MDHChain
 from .forward import as_mdh, chain_jacobian
-from .transforms import mdh_transform
+from ..transforms import mdh_transform
 
 __all__ = ["DetPolynomial", "det_polynomial", "ik_polynomial_map", "ik_coefficients",
            "frame2_point", "joint1_coordinates"]

@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..angles import wrap_angle
 from .boundary import ik_coefficients_of, margin_numerator, rz, trig_series
 
-__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "wrap", "aspects_of_loops", "near_line_grid", "kappa_margin", "fast_segments", "band_aspects", "even_lines", "TOL_HIDDEN",
+__all__ = ["branch_angles", "turning_points", "smallest_norm", "confirmed_lines", "parabola_extremum", "dips", "aspects_of_loops", "near_line_grid", "kappa_margin", "fast_segments", "band_aspects", "even_lines", "TOL_HIDDEN",
            "TOL_LINE_ZERO", "merge_rows"]
 
 _BISECTION_STEPS = 40
@@ -127,8 +128,6 @@ def dips(values: np.ndarray, nxt: np.ndarray, inner: np.ndarray, parity: np.ndar
     return out
 
 
-def wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
 
 
 def aspects_of_loops(pos, plus, minus, turning) -> np.ndarray:
@@ -142,7 +141,7 @@ def aspects_of_loops(pos, plus, minus, turning) -> np.ndarray:
     if turning is not None:
         rows, cols, at_end, disp = turning
         nxt = np.roll(pos, -1, axis=1)
-        C = [np.concatenate([np.zeros((n, 1)), np.cumsum(wrap(np.roll(b, -1, axis=1) - b) * (pos & nxt), axis=1)],
+        C = [np.concatenate([np.zeros((n, 1)), np.cumsum(wrap_angle(np.roll(b, -1, axis=1) - b) * (pos & nxt), axis=1)],
                             axis=1) for b in (plus, minus)]
         order = np.lexsort((cols, rows))
         rows, cols, at_end = rows[order], cols[order], at_end[order]
@@ -212,7 +211,7 @@ def near_line_grid(D: np.ndarray, S: int) -> tuple[np.ndarray, np.ndarray, np.nd
     E = NEAR_LINE_SAMPLES
     frac = (np.arange(E)[None, None, :] + (np.arange(C)[None, :, None] + 1) / (C + 1)) / E
     phi = np.arctan(3 * h / wc)[..., None] * (2 * frac - 1)
-    extra = wrap(tc[..., None] + wc[..., None] * np.tan(phi)).reshape(n, C * E)
+    extra = wrap_angle(tc[..., None] + wc[..., None] * np.tan(phi)).reshape(n, C * E)
     grid = np.sort(np.concatenate([t3, extra], axis=1), axis=1)
     return grid, need, crowded
 
@@ -258,7 +257,7 @@ def fast_segments(p, D, M, segments, t3, h, nu, br, br_next, k, k_next, m, m_nex
         mp = np.concatenate([m[rows, cols, b][:, None], mb, m_next[rows, cols, b][:, None]], axis=1)
         ri, ji = np.nonzero(np.signbit(kp[:, 1:]) != np.signbit(kp[:, :-1]))
         w = kp[ri, ji] / (kp[ri, ji] - kp[ri, ji + 1])
-        seeds.append((rows[ri], q2[ri, ji] + w * wrap(q2[ri, ji + 1] - q2[ri, ji]),
+        seeds.append((rows[ri], q2[ri, ji] + w * wrap_angle(q2[ri, ji + 1] - q2[ri, ji]),
                       tp[ri, ji] + w * (tp[ri, ji + 1] - tp[ri, ji])))
         margin_rows.append(rows[np.nonzero(np.signbit(mp[:, 1:]) != np.signbit(mp[:, :-1]))[0]])
     return tuple(np.concatenate(x) for x in zip(*seeds)), np.concatenate(margin_rows)

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..angles import circle_angle, wrap_angle
 from ..validation import as_integer
 from .forward import as_mdh
 from .boundary import det_coefficients, shoulder_parameters
@@ -78,7 +79,7 @@ def _unit(P: DetPolynomial, q3: np.ndarray, lines: list[float] = (),
     v = np.stack([a, b, c], axis=-1)
     n = np.linalg.norm(v, axis=-1)
     for k, t in enumerate(lines):
-        on = np.flatnonzero(np.abs(np.angle(np.exp(1j * (q3 - t)))) <= TOL_ON_LINE)
+        on = np.flatnonzero(np.abs(circle_angle(q3 - t)) <= TOL_ON_LINE)
         if on.size:
             m, d = line_order(P, t)
             side = np.where(on == (after[k] if after is not None else -1), 1.0, -1.0) ** m
@@ -131,7 +132,7 @@ def _lines(P: DetPolynomial, q3: np.ndarray, norm: np.ndarray) -> list[float]:
     """q3 of the lines: local minima of |(a, b, c)| (_norm_minima), kept if <= TOL_LINE * max."""
     t, value = _norm_minima(P, q3, norm)
     keep = value <= TOL_LINE * norm.max()
-    return sorted({float(np.angle(np.exp(1j * _polish_line(P, x)))) for x in t[keep]})[: q3.size]
+    return sorted({float(circle_angle(_polish_line(P, x))) for x in t[keep]})[: q3.size]
 
 
 def merging_lines(chain: object, samples: int = DEFAULT_SAMPLES) -> bool:
@@ -178,7 +179,7 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
     # (a, b, c) changes sign only through a zero, a line between samples j - 1 and j; a fast turn of the
     # vector elsewhere (near a line that is not one) is followed, not flipped
     at_line = np.zeros(M, dtype=bool)
-    after = [int(np.searchsorted(q3, np.angle(np.exp(1j * t)), side="right")) % M for t in lines]
+    after = [int(np.searchsorted(q3, circle_angle(t), side="right")) % M for t in lines]
     at_line[after] = True
     # a sample on a line (e.g. q3 = 0 or pi of a chain with parallel axes 2 and 3) takes the limit direction
     nu, _ = _unit(P, q3, lines, after)
@@ -199,10 +200,10 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
         plus, minus = _branches(nu)
         if parity > 0:
             for br in (plus, minus):
-                out.append(SingularComponent("loop", _wrap(np.stack([br, q3], axis=-1))))
+                out.append(SingularComponent("loop", wrap_angle(np.stack([br, q3], axis=-1))))
         else:
             qq = np.concatenate([np.stack([plus, q3], -1), np.stack([minus, q3], -1)])
-            out.append(SingularComponent("loop", _wrap(qq)))
+            out.append(SingularComponent("loop", wrap_angle(qq)))
         return out
     if not np.any(pos):
         return out
@@ -230,8 +231,8 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
         end = (m - 1) % M
         t_start, t_end = turning[k], turning[end]
         lift = np.unwrap(q3[idx])
-        t_start = lift[0] - np.angle(np.exp(1j * (lift[0] - t_start)))
-        t_end = lift[-1] + np.angle(np.exp(1j * (t_end - lift[-1])))
+        t_start = lift[0] - circle_angle(lift[0] - t_start)
+        t_end = lift[-1] + circle_angle(t_end - lift[-1])
         # q2 - phi ~ sqrt(q3 - turning point): extra samples uniform in sqrt next to both turning points
         u = np.linspace(0.0, 1.0, _TURN_SAMPLES + 2)[1:-1] ** 2
         q3_all = np.concatenate([[t_start], t_start + (lift[0] - t_start) * u, lift,
@@ -245,7 +246,7 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
         plus[0], plus[-1] = _branches(v[[0, -1]])[0]
         q2_path = np.concatenate([plus, minus[-2:0:-1]])
         q3_path = np.concatenate([q3_all, q3_all[-2:0:-1]])
-        out.append(SingularComponent("loop", _wrap(np.stack([q2_path, q3_path], axis=-1))))
+        out.append(SingularComponent("loop", wrap_angle(np.stack([q2_path, q3_path], axis=-1))))
     return out
 
 
@@ -261,8 +262,6 @@ def _grid(c, M: int) -> np.ndarray:
     grid, need, _ = near_line_grid(det_coefficients(p), M)
     if not need[0]:
         return -np.pi + 2 * np.pi * np.arange(M) / M
-    return np.sort(_wrap(grid[0] - off[1]))
+    return np.sort(wrap_angle(grid[0] - off[1]))
 
 
-def _wrap(q: np.ndarray) -> np.ndarray:
-    return (q + np.pi) % (2 * np.pi) - np.pi
