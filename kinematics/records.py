@@ -10,20 +10,19 @@ method per design. The two agree to 1e-9 (tests/kinematics/test_records.py).
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 import gc
-import os
 
 import numpy as np
 
-from .classification import (CUSPIDAL_DOMAINS, domain_from_counts, r2_zero_max_iks, scaled_surfaces, supported_lengths,
+from .domains import (CUSPIDAL_DOMAINS, domain_from_counts, r2_zero_max_iks, scaled_surfaces, supported_lengths,
                              surface_max_iks)
 from .cusp_polynomial import cusp_roots
 from .cusps import CUSP_OVERFLOW, DEFAULT_SAMPLES, four_solutions_somewhere
 from .design import Design, supported_ratios
 from .errors import CuspidalError, InvalidInputError
 from .surfaces import analytic_domain, surfaces
+from .threads import thread_map
 from .validation import as_integer
 
 __all__ = ["classify_records"]
@@ -70,7 +69,7 @@ def classify_records(d2, d3, d4, r2, *, samples: int = DEFAULT_SAMPLES, workers:
     if not d2.shape == d3.shape == d4.shape == r2.shape:
         raise InvalidInputError(f"d2, d3, d4, r2 must have one length, got {d2.size}, {d3.size}, {d4.size}, {r2.size}")
     samples = as_integer("samples", samples, minimum=16)
-    nworkers = (os.cpu_count() or 1) if workers is None else as_integer("workers", workers, minimum=1)
+    nworkers = None if workers is None else as_integer("workers", workers, minimum=1)
     errors = _row_errors(d2, d3, d4, r2)
     good = np.flatnonzero([e is None for e in errors])
     parts = [good[i:i + _CHUNK] for i in range(0, good.size, _CHUNK)]
@@ -78,11 +77,7 @@ def classify_records(d2, d3, d4, r2, *, samples: int = DEFAULT_SAMPLES, workers:
     def run(rows):
         return _classify_rows(d2[rows], d3[rows], d4[rows], r2[rows], samples)
 
-    if nworkers > 1 and len(parts) > 1:
-        with ThreadPoolExecutor(min(nworkers, len(parts))) as pool:
-            results = list(pool.map(run, parts))
-    else:
-        results = [run(p) for p in parts]
+    results = thread_map(run, parts, nworkers)
     out: list[dict] = [{"error": e} if e is not None else {} for e in errors]
     for rows, (records, errs) in zip(parts, results):
         for i, rec, err in zip(rows.tolist(), records, errs):

@@ -58,7 +58,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .arrangement import LineCrossings, count_aspects
-from .classification import domain_from_counts, run_chunks
+from .domains import domain_from_counts
+from .threads import run_chunks
 from .cusps import DEFAULT_SAMPLES, count_cusps
 from .curve_roots import theta2_grid
 from .design import Design, require_design

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..angles import circle_angle, wrap_angle
-from ..classification import r2_zero_max_iks
+from ..domains import r2_zero_max_iks
 from ..errors import DegenerateDesignError
 from .structure import TOL_STRUCTURE, ChainStructure, require_analysable
 from ..ik_roots import TOL_MARGIN, deflated, trig2
