@@ -37,6 +37,7 @@ import functools
 
 import numpy as np
 
+from ._arrays import design_columns
 from .angles import wrap_angle
 from .errors import DegenerateDesignError, InvalidInputError
 
@@ -83,11 +84,10 @@ def line_crossings(d3, d4, r2) -> LineCrossings:
 def normalised_lengths(d2, d3, d4, r2):
     """(d3, d4, r2) / d2 as 1-D arrays; InvalidInputError for a non-finite or non-positive length,
     DegenerateDesignError for r2 = 0 (the public boundary of the batch functions)."""
-    arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (d2, d3, d4, r2)))
-    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in arrs)
+    d2, d3, d4, r2, valid = design_columns(d2, d3, d4, r2)
     if not all(np.all(np.isfinite(a)) for a in (d2, d3, d4, r2)):
         raise InvalidInputError("d2, d3, d4, r2 must be finite")
-    if np.any(d2 <= 0) or np.any(d3 <= 0) or np.any(d4 <= 0):
+    if not np.all(valid):
         raise InvalidInputError("d2, d3 and d4 must be > 0")
     if np.any(r2 == 0):
         raise DegenerateDesignError("r2 = 0 is a non-generic design (S1 and S2 meet)")

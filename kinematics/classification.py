@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._arrays import design_columns
 from .cusps import DEFAULT_SAMPLES, Cusp, count_cusps, find_cusps
 from .design import Design, supported_ratios
 from .domains import (CUSPIDAL_DOMAINS, TRANSITIONS, agree, domain_from_counts, r2_zero_max_iks, scaled_surfaces,
@@ -93,18 +94,6 @@ class BatchClassification:
         return self.analytic_domain == self.numeric_domain
 
 
-def _as_lengths(d2, d3, d4, r2):
-    try:
-        arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (d2, d3, d4, r2)))
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"d2, d3, d4, r2 must be numeric arrays of one shape: {exc}") from None
-    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in arrs)
-    with np.errstate(invalid="ignore"):
-        valid = (np.isfinite(d2) & np.isfinite(d3) & np.isfinite(d4) & np.isfinite(r2)
-                 & (d2 > 0) & (d3 > 0) & (d4 > 0))
-    return d2, d3, d4, r2, valid
-
-
 def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int | None = None,
                    chunk: int = 2048) -> BatchClassification:
     """Numeric and analytic classification of many designs.
@@ -123,7 +112,7 @@ def classify_batch(d2, d3, d4, r2, samples: int = DEFAULT_SAMPLES, workers: int 
     finite, or d2, d3, d4 <= 0, get domain 0 and on_surface 'invalid' (the
     other rows are classified as usual).
     """
-    d2, d3, d4, r2, valid = _as_lengths(d2, d3, d4, r2)
+    d2, d3, d4, r2, valid = design_columns(d2, d3, d4, r2)
     n = d2.size
     with np.errstate(all="ignore"):
         dom_a, on = analytic_domain(d2, d3, d4, r2)

@@ -66,6 +66,49 @@ def face_counts(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design, wall
     gap_base = np.concatenate([[0], np.cumsum(cnt + 1)[:-1]])
     total = int((cnt + 1).sum())
     rank = np.arange(sg.size) - np.searchsorted(sg, sg)
+    r, c = _edges(sg, za, zb, cnt, gap_base, total, slab_design, tol_design, wall_b, wall_z)
+    N = total + n
+    _, lab = connected_components(coo_matrix((np.ones(r.size), (r, c)), shape=(N, N)), directed=False)
+    # IK counts: count(gap above piece) - count(gap below) = +-2 from the fold side
+    A, Bc, delta = lab[gap_base[sg] + rank + 1], lab[gap_base[sg] + rank], step[pc].astype(float)
+    count = np.full(lab.max() + 1, np.nan)
+    count[lab[total:]] = 0.0
+    for _ in range(4 * int(cnt.max(initial=0)) + 4):
+        ka, kb = ~np.isnan(count[A]), ~np.isnan(count[Bc])
+        set_a, set_b = kb & ~ka, ka & ~kb
+        if not (set_a.any() or set_b.any()):
+            break
+        count[A[set_a]] = count[Bc[set_a]] + delta[set_a]
+        count[Bc[set_b]] = count[A[set_b]] - delta[set_b]
+    bad = np.zeros(n, dtype=bool)
+    bad[slab_design[sg[~(count[A] - count[Bc] == delta)]]] = True
+    node_design = np.concatenate([np.repeat(slab_design, cnt + 1), np.arange(n)])
+    comp_design = np.zeros(count.size, dtype=int)
+    comp_design[lab] = node_design
+    is_outer = np.zeros(count.size, dtype=bool)
+    is_outer[lab[total:]] = True
+    at_axis = np.zeros(count.size, dtype=bool)
+    first_slab = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
+    g = first_slab[n_slabs > 0]
+    at_axis[lab[ranges(gap_base[g], cnt[g] + 1)]] = True
+    bad[comp_design[np.isnan(count) | ~np.isin(count, (0.0, 2.0, 4.0))]] = True
+    bad |= _ik_disagrees(n, sg, rank, gap_base, lab, z_mid[order], slabs, count, comp_design)
+    faces = np.bincount(comp_design, minlength=n)
+    inner_face = ~is_outer
+
+    def tally(mask):
+        return np.bincount(comp_design[mask], minlength=n)
+
+    holes = tally(inner_face & (count == 0) & ~at_axis)
+    voids = tally(inner_face & (count == 0) & at_axis)
+    reg2, reg4 = tally(inner_face & (count == 2)), tally(inner_face & (count == 4))
+    return holes, reg2, reg4, voids, faces, bad
+
+
+def _edges(sg, za, zb, cnt, gap_base, total, slab_design, tol_design, wall_b, wall_z):
+    """The edges (rows, cols) of the face graph of :func:`face_counts`: outer gaps to the outer node of their design,
+    and gaps of consecutive slabs whose z-intervals overlap by more than the tolerance outside every wall."""
+    G = slab_design.size
     outer_node = total + slab_design
     rows = [gap_base, gap_base + cnt]
     cols = [outer_node, outer_node]
@@ -95,36 +138,16 @@ def face_counts(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design, wall
         e = np.flatnonzero(ok)
         rows.append(gap_base[B[e]] + cum_r[e])
         cols.append(gap_base[B[e] + 1] + cum_l[e])
-    r, c = np.concatenate(rows), np.concatenate(cols)
-    N = total + n
-    _, lab = connected_components(coo_matrix((np.ones(r.size), (r, c)), shape=(N, N)), directed=False)
-    # IK counts: count(gap above piece) - count(gap below) = +-2 from the fold side
-    A, Bc, delta = lab[gap_base[sg] + rank + 1], lab[gap_base[sg] + rank], step[pc].astype(float)
-    count = np.full(lab.max() + 1, np.nan)
-    count[lab[total:]] = 0.0
-    for _ in range(4 * int(cnt.max(initial=0)) + 4):
-        ka, kb = ~np.isnan(count[A]), ~np.isnan(count[Bc])
-        set_a, set_b = kb & ~ka, ka & ~kb
-        if not (set_a.any() or set_b.any()):
-            break
-        count[A[set_a]] = count[Bc[set_a]] + delta[set_a]
-        count[Bc[set_b]] = count[A[set_b]] - delta[set_b]
+    return np.concatenate(rows), np.concatenate(cols)
+
+
+def _ik_disagrees(n, sg, rank, gap_base, lab, zm, slabs, count, comp_design) -> np.ndarray:
+    """Designs (n,) bool where the inverse kinematics at one point of a bounded face (:func:`ik_root_count`)
+    disagrees with the face's propagated IK count."""
     bad = np.zeros(n, dtype=bool)
-    bad[slab_design[sg[~(count[A] - count[Bc] == delta)]]] = True
-    node_design = np.concatenate([np.repeat(slab_design, cnt + 1), np.arange(n)])
-    comp_design = np.zeros(count.size, dtype=int)
-    comp_design[lab] = node_design
-    is_outer = np.zeros(count.size, dtype=bool)
-    is_outer[lab[total:]] = True
-    at_axis = np.zeros(count.size, dtype=bool)
-    first_slab = np.concatenate([[0], np.cumsum(n_slabs)[:-1]])
-    g = first_slab[n_slabs > 0]
-    at_axis[lab[ranges(gap_base[g], cnt[g] + 1)]] = True
-    bad[comp_design[np.isnan(count) | ~np.isin(count, (0.0, 2.0, 4.0))]] = True
     # independent check: the IK solutions at the middle of the widest inner gap of each face
     same = sg[1:] == sg[:-1]
     k = np.flatnonzero(same)
-    zm = z_mid[order]
     rho_a, rho_b, S3, S4, SR = slabs
     score = np.minimum(zm[k + 1] - zm[k], (rho_b - rho_a)[sg[k]])
     comp = lab[gap_base[sg[k]] + rank[k] + 1]
@@ -135,16 +158,7 @@ def face_counts(n, n_slabs, si_glob, pp, z_mid, z_a, z_b, step, tol_design, wall
     z_in = zm[k[last]] + _IK_AT * (zm[k[last] + 1] - zm[k[last]])
     ik = ik_root_count(0.5 * (rho_a + rho_b)[g], z_in, S3[g], S4[g], SR[g])
     bad[comp_design[comp[last][(ik >= 0) & (ik != count[comp[last]])]]] = True
-    faces = np.bincount(comp_design, minlength=n)
-    inner_face = ~is_outer
-
-    def tally(mask):
-        return np.bincount(comp_design[mask], minlength=n)
-
-    holes = tally(inner_face & (count == 0) & ~at_axis)
-    voids = tally(inner_face & (count == 0) & at_axis)
-    reg2, reg4 = tally(inner_face & (count == 2)), tally(inner_face & (count == 4))
-    return holes, reg2, reg4, voids, faces, bad
+    return bad
 
 
 def ik_root_count(rho, z, d3, d4, r2) -> np.ndarray:

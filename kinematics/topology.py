@@ -57,6 +57,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._arrays import broadcast_floats, design_columns
 from .arrangement import LineCrossings, count_aspects
 from .domains import domain_from_counts
 from .threads import run_chunks
@@ -84,10 +85,6 @@ SIGNATURES = {
 }
 
 
-def _arrays(*xs):
-    return np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in xs))
-
-
 def _raw_surfaces(d2, d3, r2):
     """(A - B) / 2, d3, (A + B) / 2 and C1..C4, in the design's unit (NaN where d2 <= 0)."""
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
@@ -113,7 +110,7 @@ def topology_surfaces(d2, d3, r2) -> dict[str, np.ndarray]:
     it splits: WT2|WT3 and WT3|WT4 inside domain 2, C1 < d4 < C2; WT5|WT6 inside
     domain 3; WT8|WT9 inside domain 5).
     """
-    d2, d3, r2 = _arrays(d2, d3, r2)
+    d2, d3, r2 = broadcast_floats(d2, d3, r2)
     w23, w34, w_mid, C = _raw_surfaces(d2, d3, r2)
     with np.errstate(invalid="ignore"):
         in2 = lambda w: (w > C["C1"]) & (w < C["C2"])  # noqa: E731
@@ -132,7 +129,7 @@ def analytic_topology(d2, d3, d4, r2, tol: float = TOL_ON_SURFACE):
     topology : ndarray (n,) int, 1..9, 0 on a surface or for r2 = 0
     on_surface : ndarray (n,) str, 'C1'..'C4', 'WT2|WT3', ..., 'r2', or ''
     """
-    d2, d3, d4, r2 = _arrays(d2, d3, d4, r2)
+    d2, d3, d4, r2 = broadcast_floats(d2, d3, d4, r2)
     dom, on = analytic_domain(d2, d3, d4, r2, tol)
     on = on.astype("<U8")
     w23, _, w_mid, _ = _raw_surfaces(d2, d3, r2)
@@ -197,13 +194,6 @@ class TopologyBatch:
         return (self.numeric == self.analytic) & (self.numeric > 0)
 
 
-def _valid_rows(d2, d3, d4, r2):
-    with np.errstate(invalid="ignore"):
-        valid = (np.isfinite(d2) & np.isfinite(d3) & np.isfinite(d4) & np.isfinite(r2)
-                 & (d2 > 0) & (d3 > 0) & (d4 > 0))
-    return valid, valid & (r2 != 0)
-
-
 def topology_batch(d2, d3, d4, r2, *, tree_codes: bool = False, samples: int = DEFAULT_NODE_SAMPLES,
                    cusp_samples: int = DEFAULT_SAMPLES, workers: int | None = None,
                    chunk: int = 4096, numeric_domain=None) -> TopologyBatch:
@@ -229,9 +219,8 @@ def _batch(d2, d3, d4, r2, tree_codes, samples, cusp_samples, workers, chunk, wi
     samples = as_integer("samples", samples, minimum=16)
     cusp_samples = as_integer("cusp_samples", cusp_samples, minimum=16)
     chunk = as_integer("chunk", chunk, minimum=1)
-    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in _arrays(d2, d3, d4, r2))
-    n = d2.size
-    valid, generic = _valid_rows(d2, d3, d4, r2)
+    d2, d3, d4, r2, valid = design_columns(d2, d3, d4, r2)
+    n, generic = d2.size, valid & (r2 != 0)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         analytic, on = analytic_topology(d2, d3, d4, r2)
     on = np.where(valid, on, "invalid").astype("<U8")
@@ -365,7 +354,7 @@ def topology_records(d2, d3, d4, r2, *, samples: int = DEFAULT_NODE_SAMPLES, cus
     ``numeric_domain``: as in :func:`topology_batch`.
     """
     b, (prow, prho, pz) = _batch(d2, d3, d4, r2, True, samples, cusp_samples, workers, chunk, True, numeric_domain)
-    d2, d3, d4, r2 = (np.ascontiguousarray(a).ravel() for a in _arrays(d2, d3, d4, r2))
+    d2, d3, d4, r2, _ = design_columns(d2, d3, d4, r2)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         S = topology_surfaces(d2, d3, r2)
     surf = {k: [float(x) if np.isfinite(x) else None for x in v] for k, v in S.items()}

@@ -61,13 +61,13 @@ from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joi
 from .singular import DEFAULT_SAMPLES, SingularComponent, singular_components
 
 __all__ = ["ChainCusp", "ChainAnalysis", "ChainKappa", "analyse_chain", "parallel_axes_counts", "r2_zero_counts",
-           "theorem_counts", "TOL_MARGIN",
+           "theorem_counts", "TOL_MARGIN", "TOL_GRADIENT",
            "NON_GENERIC"]
 
 #: A component whose image spans less than this times the length scale is a point.
 TOL_POINT_IMAGE = 1e-9
 #: |grad det(J)| below this times length scale^3: a crossing of singular components (not a cusp).
-_TOL_GRADIENT = 1e-6
+TOL_GRADIENT = 1e-6
 #: The reasons of ``non_generic`` found by sampling (the structure's reasons come from chain_structure).
 NON_GENERIC = {
     "line": "a singular line q3 = const (the point meets axis 2 there, theta2 free)",
@@ -297,7 +297,7 @@ def _analysis(c, samples: int) -> tuple[ChainAnalysis, bool]:
     cusps, four, seeds = [], False, [np.zeros((2, 0))]
     for comp, is_point in zip(components, point_image):
         q2, q3 = comp.q[:, 0], comp.q[:, 1]
-        if bool(np.hypot(P(q2, q3, d2=1), P(q2, q3, d3=1)).min() <= _TOL_GRADIENT * L**3):
+        if bool(np.hypot(P(q2, q3, d2=1), P(q2, q3, d3=1)).min() <= TOL_GRADIENT * L**3):
             reasons.add("crossing")
         if is_point:
             continue

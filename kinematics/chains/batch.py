@@ -41,41 +41,24 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..angles import wrap_angle
 from ..errors import DegenerateDesignError, InvalidDesignError
-from ..ik_roots import TOL_MARGIN
 from ..validation import as_integer
-from .analysis import NON_GENERIC, TOL_POINT_IMAGE, UNRESOLVED, theorem_counts
-from .cusps import at_continuum, cusps_of_seeds
-from .aspects import count_aspects
-from .boundary import ShoulderParameters, det_coefficients, det_terms, ik_maps, rz, shoulder_parameters, trig_series
+from .analysis import NON_GENERIC, UNRESOLVED, theorem_counts
+from .boundary import ShoulderParameters, det_coefficients, shoulder_parameters
 from .description import MDHChain
 from .forward import as_mdh
-from .nodes import nodes_form_a_continuum
+from .loops import FINE_SAMPLES, REASON_BITS, counts_on
+from .sampled import merge_rows, near_line_grid
 from .structure import ChainStructure, require_analysable
 from .units import power_of_two_units
-from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, even_lines,
-                      fast_segments, kappa_margin, merge_rows, near_line_grid, parabola_extremum, turning_points)
 
 __all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES", "UNRESOLVED"]
 
 DEFAULT_BATCH_SAMPLES = 192
-#: A singular line may pass between two samples where (a, b, c) flips and |(a, b, c)| is below this times its max;
-TOL_LINE = 0.2
 #: A --chains-csv row is decided by chain_structure when |sin alpha2|, |sin alpha3|, |d2| / L1 or |d4| / L1 (L1 the
 #: sum of |lengths|, at least chain_structure's length scale) is below this: 1000 x TOL_STRUCTURE, so every row
 #: chain_structure would flag is asked; the others are in general position.
 PREFILTER = 1e-6
-#: Extra samples on each branch between a turning point and its neighbouring sample.
-TURN_SAMPLES = 6
-#: Chains where a thin loop may hide between samples are counted again with this many samples.
-FINE_SAMPLES = 2048
-#: A crossing of singular components where |grad det(J)| < this times length scale^3 (as analyse_chain).
-TOL_GRADIENT = 1e-6
-#: A segment where a branch moves by more than this (rad) in theta2 is sub-sampled (sampled.fast_segments).
-JUMP_MAX = 0.1
-#: Bits of the per-row reasons found by sampling, in the order of kinematics.chains.analysis.NON_GENERIC.
-_BIT = {key: 1 << i for i, key in enumerate(NON_GENERIC)}
 
 
 @dataclass(frozen=True)
@@ -209,7 +192,7 @@ def _counts_of(n: int, errors: list, idx: np.ndarray, counts: dict | None,
             out[name][idx[good]] = counts[name][good]
         for i, pts, bits, bad in zip(idx, counts["points"], counts["reasons"], counts["unresolved"]):
             points[i] = points[i] if bad else pts
-            reasons[i] = () if bad else tuple(NON_GENERIC[k] for k in NON_GENERIC if bits & _BIT[k])
+            reasons[i] = () if bad else tuple(NON_GENERIC[k] for k in NON_GENERIC if bits & REASON_BITS[k])
     for i, s in (by_theorem or {}).items():
         max_iks, aspects, nodes = theorem_counts(s)
         out["max_iks"][i] = -1 if max_iks is None else max_iks
@@ -232,173 +215,14 @@ def _counts(p: ShoulderParameters, S: int) -> dict:
     for rows in (np.flatnonzero(~need), np.flatnonzero(need)):
         if rows.size:
             t3 = grid[rows] if need[rows[0]] else np.broadcast_to(uniform, (rows.size, S))
-            merge_rows(out, rows, _counts_on(p.take(rows), D[rows], t3, crowded[rows], S), p.n)
+            merge_rows(out, rows, _refined(p.take(rows), D[rows], t3, crowded[rows], S), p.n)
     return out
 
 
-def _seeds_between(rows, t2a, t2b, t3a, t3b, ka, kb):
-    """Seeds (rows, theta2, theta3) of cusps: kappa interpolated linearly between samples a and b."""
-    w = ka / (ka - kb)
-    return rows, t2a + w * wrap_angle(t2b - t2a), t3a + w * (t3b - t3a)
-
-
-def _counts_on(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np.ndarray, S0: int) -> dict:
-    """Counts of the chains ``p`` (det(J) coefficients D) sampled at t3 (n, S) sorted in [-pi, pi), a grid
-    refined from S0 uniform samples; ``crowded`` rows are counted again with FINE_SAMPLES."""
-    n, S = t3.shape
-    h = np.roll(t3, -1, axis=1) - t3  # the step from each sample to the next (cyclic)
-    h[:, -1] += 2 * np.pi
-    M = ik_maps(p)
-    v = np.stack(det_terms(p, t3), axis=-1)
-    norm = np.linalg.norm(v, axis=-1)
-    nu = v / np.where(norm == 0, 1.0, norm)[..., None]
-    # raw_flip[:, j]: (a, b, c) turns by more than 90 deg from sample j - 1 to j (j = 0: across the seam)
-    raw_flip = np.sum(nu * np.roll(nu, 1, axis=1), axis=-1) < 0
-    # a singular line between samples j and j + 1: (a, b, c) flips there and is small on one side
-    small = norm <= TOL_LINE * norm.max(axis=1, keepdims=True)
-    line_seg = np.roll(raw_flip, -1, axis=1) & (small | np.roll(small, -1, axis=1))
-    line_rows = np.nonzero(line_seg)[0]
-    lr_, lc_ = np.nonzero(line_seg)
-    is_line, crossed, line_t3 = confirmed_lines(D, lr_, t3[lr_, lc_] - np.roll(h, 1, axis=1)[lr_, lc_],
-                                                t3[lr_, lc_] + h[lr_, lc_] + np.roll(h, -1, axis=1)[lr_, lc_],
-                                                norm.max(axis=1))
-    line_crossed = np.zeros_like(line_seg)
-    line_crossed[line_seg] = is_line & crossed
-    even_rows = even_lines(D, t3, h, norm, small, raw_flip)  # lines merging: non-generic, no node count
-    line_seg[line_seg] = is_line
-    # (a, b, c) changes sign only through a zero (a line); a fast turn elsewhere is followed, not flipped
-    flip = np.roll(line_seg, 1, axis=1)
-    flip[:, 0] = False
-    nu = nu * np.cumprod(np.where(flip, -1.0, 1.0), axis=1)[..., None]
-    parity = np.sum(line_seg, axis=1) % 2 == 0  # even: each branch closes on itself across the seam
-    excess = v[..., 0] ** 2 + v[..., 1] ** 2 - v[..., 2] ** 2
-    pos = excess > 0
-    plus, minus = branch_angles(nu)
-    k = np.empty((n, S, 2))
-    m, mr = np.empty_like(k), np.empty_like(k)
-    for b, t2 in enumerate((plus, minus)):
-        k[..., b], m[..., b], mr[..., b] = kappa_margin(p, M, t2, t3)
-    # next sample along each branch (the seam swaps the branches when the parity is odd)
-    swap = ~parity[:, None] & (np.arange(S) == S - 1)[None, :]
-    k_next, m_next = np.roll(k, -1, axis=1), np.roll(m, -1, axis=1)
-    k_next = np.where(swap[..., None], k_next[..., ::-1], k_next)
-    m_next = np.where(swap[..., None], m_next[..., ::-1], m_next)
-    pos_next = np.roll(pos, -1, axis=1)
-    both = pos & pos_next
-    br = np.stack([plus, minus], axis=-1)
-    br_next = np.roll(br, -1, axis=1)
-    br_next = np.where(swap[..., None], br_next[..., ::-1], br_next)
-    # a segment where a branch moves by more than JUMP_MAX in theta2 is followed through sub-samples
-    fast = both & ~line_seg & (np.abs(wrap_angle(br_next - br)).max(axis=-1) > JUMP_MAX)
-    sub = fast_segments(p, D, M, np.nonzero(fast), t3, h, nu, br, br_next, k, k_next, m, m_next)
-    sr, sj, sb = np.nonzero((both & ~fast)[..., None] & (np.signbit(k) != np.signbit(k_next)))
-    seeds = [_seeds_between(sr, br[sr, sj, sb], br_next[sr, sj, sb], t3[sr, sj], t3[sr, sj] + h[sr, sj],
-                            k[sr, sj, sb], k_next[sr, sj, sb]), sub[0]]
-    cm = np.sum((both & ~fast)[..., None] & (np.signbit(m) != np.signbit(m_next)), axis=(1, 2))
-    np.add.at(cm, sub[1], 1)
-    # across each turning point: from the side sample along both branches, through TURN_SAMPLES extra
-    # samples uniform in sqrt(distance) (theta2 - phi ~ sqrt(theta3 - turning point)), to the turning point
-    rows, cols = np.nonzero(pos != pos_next)
-    if rows.size:
-        step = h[rows, cols]
-        t = turning_points(D, rows, t3[rows, cols], t3[rows, cols] + step)
-        side = np.where(pos[rows, cols], cols, (cols + 1) % S)
-        u = (np.arange(TURN_SAMPLES, 0, -1) / (TURN_SAMPLES + 1)) ** 2  # from the side towards the turning point
-        t_side = t3[rows, cols] + np.where(pos[rows, cols], 0.0, step)
-        tt = np.concatenate([t[:, None] + (t_side - t)[:, None] * u, t[:, None]], axis=1)  # (r, TURN_SAMPLES + 1)
-        at = np.stack([trig_series(D[rows, i][:, None, :], tt) for i in range(3)], axis=-1)
-        at = at / np.linalg.norm(at, axis=-1, keepdims=True)
-        at = at * np.where(np.sum(at * nu[rows, side][:, None, :], axis=-1) < 0, -1.0, 1.0)[..., None]
-        pr = p.take(rows)
-        seq_k, seq_m = [k[rows, side]], [m[rows, side]]
-        turn_disp = []  # per branch: theta2 displacement from the side sample to the turning point
-        tp = np.concatenate([t_side[:, None], tt], axis=1)
-        for b, t2 in enumerate(branch_angles(at)):
-            path = np.concatenate([(plus, minus)[b][rows, side][:, None], t2], axis=1)
-            turn_disp.append(np.sum(wrap_angle(np.diff(path, axis=1)), axis=1))
-            kt, mt, _ = kappa_margin(pr, M[rows], t2, tt)
-            seq_m.append(mt)
-            # per branch b: side value, the extra samples, the turning point (shared by both branches)
-            kp = np.concatenate([seq_k[0][:, b:b + 1], kt], axis=1)
-            ri, ji = np.nonzero(np.signbit(kp[:, 1:]) != np.signbit(kp[:, :-1]))
-            seeds.append(_seeds_between(rows[ri], path[ri, ji], path[ri, ji + 1], tp[ri, ji], tp[ri, ji + 1], kp[ri, ji],
-                                        kp[ri, ji + 1]))
-        for b in range(2):
-            path = np.concatenate([seq_m[0][:, b:b + 1], seq_m[1 + b]], axis=1)
-            np.add.at(cm, rows, np.sum(np.signbit(path[:, 1:]) != np.signbit(path[:, :-1]), axis=1))
-    ck, crossing, unresolved, points, ik_continuum, twice = cusps_of_seeds(p, seeds, n)
-    valid = pos[..., None] & np.ones((1, 1, 2), dtype=bool)
-    # samples off the lines where f vanishes identically (a loop traced in a continuum point): no margin there
-    in_continuum = np.stack([at_continuum(p, t2, t3) for t2 in (plus, minus)], -1) & valid & ~(
-        line_seg | np.roll(line_seg, 1, axis=1))[..., None]
-    ik_continuum |= np.any(in_continuum, axis=(1, 2))
-    four = np.any(valid & ~in_continuum & (mr > TOL_MARGIN), axis=(1, 2)) | (ck > 0)
-    L3 = (np.abs(p.d2) + np.abs(p.r2) + np.abs(p.d3) + np.sqrt(p.px**2 + p.py**2 + p.pz**2)) ** 3
-    # a line is singular too: four IK solutions where its margin is positive (its image is a curve when axes 2
-    # and 3 are parallel; a point, margin <= 0, for the orthogonal family)
-    if np.any(is_line):
-        lr, lt = line_rows[is_line], line_t3[is_line]
-        q2 = np.broadcast_to(-np.pi + 2 * np.pi * np.arange(S) / S, (lr.size, S))
-        pl, tl = p.take(lr), np.broadcast_to(lt[:, None], q2.shape)
-        _, _, line_mr = kappa_margin(pl, M[lr], q2, tl)
-        R, Z = rz(pl, q2, tl)
-        L = L3[lr] ** (1 / 3)
-        curve = (np.ptp(Z, axis=1) > TOL_POINT_IMAGE * L) | (np.ptp(R, axis=1) > TOL_POINT_IMAGE * L**2)
-        np.logical_or.at(four, lr, curve & np.any(line_mr > TOL_MARGIN, axis=1))
-    dv = [trig_series(D[:, i][:, None, :], t3, 1) for i in range(3)]  # (a, b, c)' in theta3
-    grad = np.stack([np.hypot(b * np.cos(t2) - a * np.sin(t2), dv[0] * np.cos(t2) + dv[1] * np.sin(t2) + dv[2])
-                     for t2 in (plus, minus) for a, b in [(v[..., 0], v[..., 1])]], -1)
-    crossing |= np.any(valid & (grad < TOL_GRADIENT * L3[:, None, None]), axis=(1, 2))
-    generic = ~np.any(line_seg, axis=1) & ~crossing & ~even_rows
-    # near a line that is not one, (a, b, c) turns fast and a thin loop may hide between samples
-    suspect = np.any(np.roll(raw_flip, -1, axis=1) & ~line_seg, axis=1)
-    hidden = np.roll(excess, 1, axis=1), np.roll(excess, -1, axis=1)
-    # ... and where the two branches nearly meet (a near-crossing) or a loop thinner than a step may hide
-    peak = ((excess >= hidden[0]) & (excess >= hidden[1]) & ~pos) | ((excess <= hidden[0]) & (excess <= hidden[1]) & pos)
-    near_line = line_seg | np.roll(line_seg, 1, axis=1)  # a line squares a factor of N^2 - c^2: a zero extremum
-    pr_, pc_ = np.nonzero(peak & ~near_line)
-    y = excess[pr_, pc_]
-    pred = parabola_extremum(hidden[0][pr_, pc_], y, hidden[1][pr_, pc_], np.roll(h, 1, axis=1)[pr_, pc_],
-                             h[pr_, pc_])  # the extremum of the parabola through 3 samples
-    with np.errstate(invalid="ignore"):
-        hides = (np.signbit(pred) != np.signbit(y)) | (np.abs(pred) < TOL_HIDDEN * np.abs(y))
-    suspect[pr_[hides]] = True
-    # a line crossed by both branches: its image point is passed twice, one node (kinematics.chains.nodes)
-    line_nodes = np.sum(line_crossed, axis=1)
-    # two zeros of kappa or of the margin closer than a step: a dip of |value| towards zero on a branch
-    inner = pos & pos_next & np.roll(pos, 1, axis=1)
-    suspect |= dips(k, k_next, inner, parity, h) | dips(m, m_next, inner, parity, h)
-    continuum = np.any(nodes_form_a_continuum(np.moveaxis(mr, 2, 1), np.moveaxis(valid, 2, 1)), axis=1)
-    generic &= ~continuum & ~ik_continuum
-    # on smooth closed loops kappa and the margin change sign an even number of times: an odd count, a cusp seed
-    # that did not converge, or two seeds on one cusp, is a zero missed or doubled between samples
-    unresolved |= generic & ((ck % 2 == 1) | (cm % 2 == 1))
-    suspect |= unresolved | crowded | twice
-    out = {"cusps": ck, "nodes": np.where(continuum | even_rows | ik_continuum, -1, cm // 2 + line_nodes),
-           "max_iks": np.where(four, 4, 2), "generic": generic, "aspects": np.zeros(n, dtype=int),
-           "unresolved": unresolved & (S0 >= FINE_SAMPLES), "points": points}
-    simple = generic & parity
-    turning = (rows, cols, pos[rows, cols], turn_disp) if rows.size else None
-    # k >= 1 lines cut the torus into k bands, which the loops and arcs of the singular set cut further
-    band_rows = np.flatnonzero(~simple & np.any(line_seg, axis=1) & ~crossing & ~continuum & ~even_rows)
-    banded = np.full(n, -1)
-    banded[band_rows] = band_aspects(pos, line_seg, band_rows)
-    out["aspects"] = np.where(simple, aspects_of_loops(pos, plus, minus, turning), banded)
-    refine = suspect & (S0 < FINE_SAMPLES)  # counted again below with FINE_SAMPLES
-    # singular lines or crossings (the arrangement with its vertices), or a loop hidden between samples
-    for i in np.flatnonzero((out["aspects"] < 0) & ~refine):
-        try:
-            out["aspects"][i] = count_aspects(MDHChain(
-                alpha=[0.0, p.alpha2[i], p.alpha3[i]], d=[0.0, p.d2[i], p.d3[i]], r=[0.0, p.r2[i], 0.0],
-                point=[p.px[i], p.py[i], p.pz[i]]))
-        except DegenerateDesignError:
-            out["aspects"][i] = 0
-    # the reasons of non_generic (kinematics.chains.analysis.NON_GENERIC; lines merging are singular lines)
-    out["reasons"] = ((np.any(line_seg, axis=1) | even_rows) * _BIT["line"] | crossing * _BIT["crossing"]
-                      | continuum * _BIT["continuum"] | ik_continuum * _BIT["ik_continuum"]
-                      | (out["aspects"] <= 0) * _BIT["aspects"])
-    out["generic"] = out["reasons"] == 0
+def _refined(p: ShoulderParameters, D: np.ndarray, t3: np.ndarray, crowded: np.ndarray, S0: int) -> dict:
+    """kinematics.chains.loops.counts_on, with the rows it does not trust counted again with FINE_SAMPLES."""
+    out, refine = counts_on(p, D, t3, crowded, S0)
     rows = np.flatnonzero(refine)
     if rows.size:
-        merge_rows(out, rows, _counts(p.take(rows), FINE_SAMPLES), n)
+        merge_rows(out, rows, _counts(p.take(rows), FINE_SAMPLES), p.n)
     return out

@@ -217,37 +217,44 @@ def singular_components(chain: object, samples: int = DEFAULT_SAMPLES) -> list[S
         lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
     turning = dict(zip(j.tolist(), (0.5 * (lo + hi)).tolist()))
     starts = [k for k in j.tolist() if not pos[k]]  # D <= 0 at k, > 0 at k+1: an interval begins
-    for k in starts:
-        idx, s = [], []
-        m, factor = (k + 1) % M, 1.0
-        while pos[m]:
-            idx.append(m)
-            s.append(factor)
-            if m == M - 1:
-                factor *= parity
-            m = (m + 1) % M
-            if len(idx) > M:
-                break
-        end = (m - 1) % M
-        t_start, t_end = turning[k], turning[end]
-        lift = np.unwrap(q3[idx])
-        t_start = lift[0] - circle_angle(lift[0] - t_start)
-        t_end = lift[-1] + circle_angle(t_end - lift[-1])
-        # q2 - phi ~ sqrt(q3 - turning point): extra samples uniform in sqrt next to both turning points
-        u = np.linspace(0.0, 1.0, _TURN_SAMPLES + 2)[1:-1] ** 2
-        q3_all = np.concatenate([[t_start], t_start + (lift[0] - t_start) * u, lift,
-                                 t_end + (lift[-1] - t_end) * u[::-1], [t_end]])
-        v, _ = _unit(P, q3_all, lines)
-        ref = np.concatenate([np.repeat(nu[idx[0]][None] * s[0], _TURN_SAMPLES + 1, axis=0),
-                              nu[idx] * np.array(s)[:, None],
-                              np.repeat(nu[idx[-1]][None] * s[-1], _TURN_SAMPLES + 1, axis=0)])
-        v = v * np.where(np.sum(v * ref, axis=-1) < 0, -1.0, 1.0)[:, None]
-        plus, minus = _branches(v)
-        plus[0], plus[-1] = _branches(v[[0, -1]])[0]
-        q2_path = np.concatenate([plus, minus[-2:0:-1]])
-        q3_path = np.concatenate([q3_all, q3_all[-2:0:-1]])
-        out.append(SingularComponent("loop", wrap_angle(np.stack([q2_path, q3_path], axis=-1))))
+    out += [_interval_loop(P, q3, nu, pos, parity, turning, k, lines) for k in starts]
     return out
+
+
+def _interval_loop(P: DetPolynomial, q3: np.ndarray, nu: np.ndarray, pos: np.ndarray, parity: float,
+                   turning: dict, k: int, lines: list[float]) -> SingularComponent:
+    """The loop of singular_components through the interval of q3 where D > 0 that begins after sample k (its
+    turning points ``turning``, sign-continuous unit vectors ``nu``, the parity of the lines' flips)."""
+    idx, s = [], []
+    M = q3.size
+    m, factor = (k + 1) % M, 1.0
+    while pos[m]:
+        idx.append(m)
+        s.append(factor)
+        if m == M - 1:
+            factor *= parity
+        m = (m + 1) % M
+        if len(idx) > M:
+            break
+    end = (m - 1) % M
+    t_start, t_end = turning[k], turning[end]
+    lift = np.unwrap(q3[idx])
+    t_start = lift[0] - circle_angle(lift[0] - t_start)
+    t_end = lift[-1] + circle_angle(t_end - lift[-1])
+    # q2 - phi ~ sqrt(q3 - turning point): extra samples uniform in sqrt next to both turning points
+    u = np.linspace(0.0, 1.0, _TURN_SAMPLES + 2)[1:-1] ** 2
+    q3_all = np.concatenate([[t_start], t_start + (lift[0] - t_start) * u, lift,
+                             t_end + (lift[-1] - t_end) * u[::-1], [t_end]])
+    v, _ = _unit(P, q3_all, lines)
+    ref = np.concatenate([np.repeat(nu[idx[0]][None] * s[0], _TURN_SAMPLES + 1, axis=0),
+                          nu[idx] * np.array(s)[:, None],
+                          np.repeat(nu[idx[-1]][None] * s[-1], _TURN_SAMPLES + 1, axis=0)])
+    v = v * np.where(np.sum(v * ref, axis=-1) < 0, -1.0, 1.0)[:, None]
+    plus, minus = _branches(v)
+    plus[0], plus[-1] = _branches(v[[0, -1]])[0]
+    q2_path = np.concatenate([plus, minus[-2:0:-1]])
+    q3_path = np.concatenate([q3_all, q3_all[-2:0:-1]])
+    return SingularComponent("loop", wrap_angle(np.stack([q2_path, q3_path], axis=-1)))
 
 
 def _step(q3: np.ndarray) -> np.ndarray:
