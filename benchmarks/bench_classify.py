@@ -37,9 +37,10 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics.classification import classify_batch
+from kinematics.classification import classify_batch, classify_records
 from kinematics.cusps import DEFAULT_SAMPLES
 from kinematics.surfaces import surfaces
+from kinematics.topology import topology_records
 
 
 def random_designs(n: int, seed: int) -> tuple[np.ndarray, ...]:
@@ -104,9 +105,6 @@ def _time_command(csv: Path, topology: bool) -> tuple[float, float]:
 
 
 def command(args: argparse.Namespace) -> int:
-    from kinematics.classification import classify_records
-    from kinematics.topology import topology_records
-
     def records(*lengths):
         out = classify_records(*lengths)
         return out + topology_records(*lengths) if args.topology else out

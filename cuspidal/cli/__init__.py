@@ -9,6 +9,7 @@ import logging
 import os
 import sys
 from concurrent.futures.process import BrokenProcessPool
+from importlib.metadata import PackageNotFoundError, version as installed
 
 from kinematics import CuspidalError
 
@@ -48,8 +49,6 @@ examples:
 
 def version() -> str:
     """The installed version of the toolkit (package metadata), or a note that it is not installed."""
-    from importlib.metadata import PackageNotFoundError, version as installed
-
     try:
         return installed(DISTRIBUTION)
     except PackageNotFoundError:
