@@ -17,13 +17,15 @@ on the full forward kinematics.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
 from .angles import wrap_angle
 
-__all__ = ["trig2", "unit_circle_roots", "merge_roots", "gauss_newton", "deflated", "TOL_MARGIN",
+__all__ = ["IKSolutions", "trig2", "newton", "unit_circle_roots", "merge_roots", "gauss_newton", "deflated",
+           "TOL_FK", "TOL_MARGIN",
            "TOL_CIRCLE", "TOL_F", "TOL_ROOT_MERGE", "TOL_CLUSTER", "TOL_FLAT", "GN_STEPS"]
 
 #: Eigenvalues with | |w| - 1 | below this are candidate real roots.
@@ -40,12 +42,40 @@ TOL_CLUSTER = 1e-4
 TOL_FLAT = 1e-13
 #: Gauss-Newton steps of :func:`gauss_newton` at the most.
 GN_STEPS = 8
+#: A solution is kept only if |FK(q) - p| <= TOL_FK times the manipulator's length (the design's reach, a chain's
+#: length scale): 1e-9 relative.
+TOL_FK = 1e-9
 #: Four IK solutions exist where the four-solution margin 1 - alpha^2 / (beta^2 + gamma^2) of :func:`deflated`
 #: exceeds this (the seed's family, kinematics.cusps, and every chain, kinematics.chains.analysis and .batch).
 TOL_MARGIN = 1e-9
 
 #: Newton steps: (coef (n, 1, 5), t (n, 4), order) -> t, on the order-th derivative of f.
 Newton = Callable[[np.ndarray, np.ndarray, int], np.ndarray]
+
+
+@dataclass(frozen=True)
+class IKSolutions:
+    """All inverse-kinematic solutions of a batch of points (the seed's design, kinematics.inverse, and any chain,
+    kinematics.chains.inverse).
+
+    Attributes
+    ----------
+    q : ndarray, shape (..., 4, 3), rad
+        Distinct solutions in [-pi, pi), sorted by theta3; unused rows are NaN.
+    multiplicity : ndarray, shape (..., 4), int
+        Multiplicity of each solution as a root of f (0 for unused rows).
+    count : ndarray, shape (...), int
+        Number of distinct solutions (0, 2 or 4 for a generic point; 1 or 3
+        on a singular curve).
+    continuum : ndarray, shape (...), bool
+        True where a reachable P lies on the axis of joint 1 or of joint 2 (a joint is free), or (a chain) where
+        the IK polynomial vanishes identically (then with no rows).
+    """
+
+    q: np.ndarray
+    multiplicity: np.ndarray
+    count: np.ndarray
+    continuum: np.ndarray
 
 
 def trig2(coef: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
@@ -61,6 +91,31 @@ def trig2(coef: np.ndarray, t: np.ndarray, order: int = 0) -> np.ndarray:
     if order == 3:
         return a1 * s1 - b1 * c1 + 8 * a2 * s2 - 8 * b2 * c2
     raise ValueError(f"order must be 0..3, got {order}")
+
+
+def newton(coef: np.ndarray, t: np.ndarray, order: int, *, steps: int, keep_best: bool = False,
+           tiny: float = 0.0) -> np.ndarray:
+    """``steps`` clipped Newton steps (|step| <= 0.1 rad) on the ``order``-th derivative of f (0: a root, 1: a
+    stationary point), a step 0 where |f^(order+1)| <= ``tiny``. With ``keep_best`` each root keeps its iterate of
+    smallest residual (near a triple root f' is tiny too and a step can jump 1e-4 rad along the flat polynomial
+    while |f| stays at rounding level; keeping the best iterate keeps the eigenvalue estimate).
+
+    The seed's family (kinematics.inverse) takes 6 steps with tiny = 1e-300, a chain (kinematics.chains.inverse)
+    8 steps keeping the best iterate: ``functools.partial`` of this function is the :data:`Newton` each passes
+    to :func:`unit_circle_roots`.
+    """
+    best, best_res = t, (np.abs(trig2(coef, t, order)) if keep_best else None)
+    for _ in range(steps):
+        num, den = trig2(coef, t, order), trig2(coef, t, order + 1)
+        flat = ~(np.abs(den) > tiny)
+        with np.errstate(over="ignore"):  # a huge step is clipped to 0.1 below
+            step = np.where(flat, 0.0, num / np.where(flat, 1.0, den))
+        t = t - np.clip(step, -0.1, 0.1)
+        if keep_best:
+            res = np.abs(trig2(coef, t, order))
+            better = res < best_res
+            best, best_res = np.where(better, t, best), np.where(better, res, best_res)
+    return best if keep_best else t
 
 
 def deflated(a1, b1, a2, b2, c0, s0):

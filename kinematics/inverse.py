@@ -26,7 +26,7 @@ Points on the axis of joint 1 (rho = 0, theta1 free) or on the axis of joint 2
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -35,8 +35,7 @@ from .design import Design, require_design
 from .angles import wrap_angle
 from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError, UnreachablePointError
 from .forward import forward_kinematics
-from .ik_roots import TOL_ROOT_MERGE, gauss_newton, merge_roots, unit_circle_roots
-from .ik_roots import trig2 as _f  # f(theta3) of eq. (IK) and its derivatives
+from .ik_roots import TOL_FK, TOL_ROOT_MERGE, IKSolutions, gauss_newton, merge_roots, newton, unit_circle_roots
 from .jacobian import jacobian
 
 __all__ = [
@@ -52,8 +51,7 @@ __all__ = [
 #: Largest d3/d2, d4/d2, |r2|/d2 (and d2/d3, d2/d4) for which the IK polynomial's coefficients
 #: (~ lengths^4) fit in float64.
 MAX_IK_RATIO = 1e70
-#: A solution is kept only if |FK(q) - p| <= TOL_FK * reach (1e-9 relative).
-TOL_FK = 1e-9
+#: Newton steps on f of the seed's family (kinematics.ik_roots.newton).
 _NEWTON_STEPS = 6
 #: Solutions with |FK(q) - p| above this times the reach are polished (float64 rounding is ~1e-16).
 _TOL_POLISH = 1e-15
@@ -83,38 +81,7 @@ def ik_coefficients(design: Design, R: object, z: object) -> np.ndarray:
     return np.stack(np.broadcast_arrays(a0, a1, b1, a2, b2), axis=-1)
 
 
-def _newton(c: np.ndarray, t: np.ndarray, order: int) -> np.ndarray:
-    """_NEWTON_STEPS clipped Newton steps on the ``order``-th derivative of f (0: a root, 1: a stationary point)."""
-    for _ in range(_NEWTON_STEPS):
-        num, den = _f(c, t, order), _f(c, t, order + 1)
-        flat = ~(np.abs(den) > 1e-300)
-        with np.errstate(over="ignore"):  # a huge step is clipped to 0.1 below
-            step = np.where(flat, 0.0, num / np.where(flat, 1.0, den))
-        t = t - np.clip(step, -0.1, 0.1)
-    return t
-
-
-@dataclass(frozen=True)
-class IKSolutions:
-    """All inverse-kinematic solutions of a batch of points.
-
-    Attributes
-    ----------
-    q : ndarray, shape (..., 4, 3), rad
-        Distinct solutions in [-pi, pi), sorted by theta3; unused rows are NaN.
-    multiplicity : ndarray, shape (..., 4), int
-        Multiplicity of each solution as a root of f (0 for unused rows).
-    count : ndarray, shape (...), int
-        Number of distinct solutions (0, 2 or 4 for a generic point; 1 or 3
-        on a singular curve).
-    continuum : ndarray, shape (...), bool
-        True where a reachable P lies on the axis of joint 1 or of joint 2 (a joint is free).
-    """
-
-    q: np.ndarray
-    multiplicity: np.ndarray
-    count: np.ndarray
-    continuum: np.ndarray
+_newton = partial(newton, steps=_NEWTON_STEPS, tiny=1e-300)
 
 
 def _configurations(design: Design, p: np.ndarray, t3: np.ndarray) -> np.ndarray:

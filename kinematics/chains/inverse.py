@@ -23,14 +23,14 @@ formed.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from .._arrays import as_triples
 from ..angles import wrap_angle
 from ..errors import DegenerateDesignError
-from ..ik_roots import TOL_F, gauss_newton, merge_roots, trig2, unit_circle_roots
+from ..ik_roots import TOL_F, TOL_FK, IKSolutions, gauss_newton, merge_roots, newton, unit_circle_roots
 from .description import MDHChain
 from .forward import as_mdh, chain_forward, chain_jacobian
 from .polynomials import frame2_point, ik_coefficients, ik_polynomial_map, joint1_coordinates
@@ -39,28 +39,13 @@ from ..transforms import mdh_transform
 
 __all__ = ["ChainIKSolutions", "chain_inverse", "ik_degree", "require_generic_shoulder", "TOL_FK", "TOL_DEGREE"]
 
-#: A solution is kept only if |FK(q) - p| <= TOL_FK * length scale.
-TOL_FK = 1e-9
 #: The IK polynomial's harmonics of degree k (cos k theta3, sin k theta3) count where their coefficients exceed
 #: TOL_DEGREE times the largest entry of its coefficient map M (:func:`ik_degree`).
 TOL_DEGREE = 1e-12
+#: Newton steps on f of a chain (kinematics.ik_roots.newton, keeping each root's best iterate).
 _NEWTON_STEPS = 8
-
-
-@dataclass(frozen=True)
-class ChainIKSolutions:
-    """All IK solutions of a batch of points.
-
-    q : ndarray (..., 4, 3) rad, distinct solutions in [-pi, pi) sorted by q3, unused rows NaN
-    multiplicity : ndarray (..., 4) int, as roots of f (0 for unused rows)
-    count : ndarray (...) int, number of distinct solutions
-    continuum : ndarray (...) bool, a joint is free (point on axis 1 or 2) or f vanishes identically
-    """
-
-    q: np.ndarray
-    multiplicity: np.ndarray
-    count: np.ndarray
-    continuum: np.ndarray
+#: The IK result of a chain is the seed's (one type): kinematics.ik_roots.IKSolutions.
+ChainIKSolutions = IKSolutions
 
 
 def require_generic_shoulder(c: MDHChain) -> None:
@@ -74,21 +59,7 @@ def require_generic_shoulder(c: MDHChain) -> None:
         raise DegenerateDesignError(f"{reason}: non-generic chain")
 
 
-def _newton(coef, t, order):
-    """Newton steps on the order-th derivative of f; each root keeps its iterate of smallest residual.
-
-    (Near a triple root f' is tiny too and a step can jump 1e-4 rad along the flat polynomial
-    while |f| stays at rounding level; keeping the best iterate keeps the eigenvalue estimate.)
-    """
-    best, best_res = t, np.abs(trig2(coef, t, order))
-    for _ in range(_NEWTON_STEPS):
-        num, den = trig2(coef, t, order), trig2(coef, t, order + 1)
-        step = np.where(den != 0, num / np.where(den == 0, 1.0, den), 0.0)
-        t = t - np.clip(step, -0.1, 0.1)
-        res = np.abs(trig2(coef, t, order))
-        better = res < best_res
-        best, best_res = np.where(better, t, best), np.where(better, res, best_res)
-    return best
+_newton = partial(newton, steps=_NEWTON_STEPS, keep_best=True)
 
 
 def _configurations(c: MDHChain, g1: np.ndarray, theta3: np.ndarray) -> np.ndarray:
@@ -198,7 +169,7 @@ def _beyond_reach(c: MDHChain, p: np.ndarray) -> np.ndarray:
         return ~(np.max(np.abs(p - o1), axis=-1) <= 2.0 * c.length_scale)
 
 
-def chain_inverse(chain: object, point: object) -> ChainIKSolutions:
+def chain_inverse(chain: object, point: object) -> IKSolutions:
     """Every IK solution of each point.
 
     Parameters
@@ -208,7 +179,7 @@ def chain_inverse(chain: object, point: object) -> ChainIKSolutions:
 
     Returns
     -------
-    ChainIKSolutions
+    IKSolutions (kinematics.ik_roots)
 
     Raises
     ------
@@ -227,5 +198,5 @@ def chain_inverse(chain: object, point: object) -> ChainIKSolutions:
     if np.any(near):
         M = ik_polynomial_map(c)
         q[near], mult[near], count[near], continuum[near] = _solve(c, M, p[near], _degree(M))
-    return ChainIKSolutions(q=q.reshape(batch + (4, 3)), multiplicity=mult.reshape(batch + (4,)),
+    return IKSolutions(q=q.reshape(batch + (4, 3)), multiplicity=mult.reshape(batch + (4,)),
                             count=count.reshape(batch), continuum=continuum.reshape(batch))

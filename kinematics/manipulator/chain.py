@@ -16,7 +16,7 @@ from ..chains.forward import as_mdh, chain_forward, chain_jacobian
 from ..chains.inverse import chain_inverse
 from ..chains.polynomials import DetPolynomial, det_polynomial, joint1_coordinates
 from ..chains.singular import singular_components
-from ..inverse import IKSolutions
+from ..ik_roots import IKSolutions
 from .protocol import (DEFAULT_SINGULAR_SAMPLES, CuspPoint, JointLimits, NodePoint, SingularBranch, check_labels,
                        described, scaled_base)
 
@@ -66,8 +66,7 @@ class ChainManipulator:
         return det_polynomial(self.mdh)
 
     def inverse(self, points: object) -> IKSolutions:
-        s = chain_inverse(self.mdh, points)
-        return IKSolutions(q=s.q, multiplicity=s.multiplicity, count=s.count, continuum=s.continuum)
+        return chain_inverse(self.mdh, points)
 
     def singular_set(self, samples: int = DEFAULT_SINGULAR_SAMPLES) -> list[SingularBranch]:
         c = self.mdh

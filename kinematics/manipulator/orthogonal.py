@@ -17,7 +17,8 @@ from ..design import Design
 from ..det_form import fourier_coefficients
 from ..errors import InvalidInputError
 from ..forward import forward_kinematics, half_section
-from ..inverse import IKSolutions, inverse_kinematics
+from ..ik_roots import IKSolutions
+from ..inverse import inverse_kinematics
 from ..jacobian import det_jacobian, jacobian
 from ..nodes import find_nodes as design_nodes
 from ..singularities import singular_curves, singular_line_angles

@@ -11,7 +11,7 @@ import numpy as np
 from .._arrays import as_triples
 from ..chains.polynomials import DetPolynomial
 from ..errors import InvalidDesignError
-from ..inverse import IKSolutions
+from ..ik_roots import IKSolutions
 
 if TYPE_CHECKING:  # typing only: the MDH chain of as_chain
     from ..chains.description import MDHChain
