@@ -9,6 +9,7 @@ a number is expected (``True`` is not a count). Array checks live in
 
 from __future__ import annotations
 
+import json
 import math
 import numbers
 from collections.abc import Sequence
@@ -17,46 +18,72 @@ import numpy as np
 
 from .errors import InvalidInputError
 
-__all__ = ["as_integer", "as_real", "as_optional_real", "as_choice", "as_sign", "as_bool", "shown"]
+__all__ = ["as_integer", "as_real", "as_optional_real", "as_choice", "as_sign", "as_bool", "shown", "HugeInteger"]
 
 
 #: The longest text :func:`shown` gives for one value (characters, before its size note).
 SHOWN_LIMIT = 80
 
 
-def shown(value: object, limit: int = SHOWN_LIMIT) -> str:
-    """``repr(value)`` for a message, with numpy scalars and arrays written as plain Python numbers and lists
-    (``1.5``, not ``np.float64(1.5)``), cut after about ``limit`` characters: a message about a
-    12-million-element array is one short line (``[1.0, 2.0, ... (12000000 items)``), built in time
-    proportional to ``limit``, not to the value."""
+class HugeInteger:
+    """A JSON integer of too many digits to convert (a chain document's reader keeps it as its length,
+    kinematics.chains.documents): :func:`shown` writes it as ``<an integer of N digits>``."""
+
+    def __init__(self, digits: int):
+        self.digits = digits
+
+
+def shown(value: object, limit: int = SHOWN_LIMIT, *, notation: str = "python") -> str:
+    """``value`` for a message, cut after about ``limit`` characters: a message about a 12-million-element array
+    is one short line, built in time proportional to ``limit``, not to the value.
+
+    notation "python": ``repr`` with numpy scalars and arrays written as plain Python numbers and lists (``1.5``,
+    not ``np.float64(1.5)``), a cut value followed by its size (``[1.0, 2.0, ... (12000000 items)``);
+    "json": JSON text (a value read from a JSON document: ``true``, ``"a"``, objects), cut with `` ...`` alone.
+    """
+    json_text = notation == "json"
     out, size = [], 0
-    for piece in _pieces(value, limit):
+    for piece in _pieces(value, limit, json_text):
         out.append(piece)
         size += len(piece)
         if size > limit:
             text = "".join(out)[:limit] + " ..."
+            if json_text:
+                return text
             if isinstance(value, np.ndarray):
                 return f"{text} (an array of shape {value.shape})"
             return f"{text} ({len(value)} items)" if isinstance(value, (list, tuple, dict)) else text
     return "".join(out)
 
 
-def _pieces(value: object, limit: int):
+def _pieces(value: object, limit: int, json_text: bool = False):
     """The text of :func:`shown` in pieces, lazily (a caller stops after ``limit`` characters)."""
-    if isinstance(value, np.generic) or (isinstance(value, np.ndarray) and value.ndim == 0):
-        yield from _pieces(value.item(), limit)
+    if isinstance(value, HugeInteger):
+        yield f"<an integer of {value.digits} digits>"
+    elif isinstance(value, np.generic) or (isinstance(value, np.ndarray) and value.ndim == 0):
+        yield from _pieces(value.item(), limit, json_text)
     elif isinstance(value, (list, tuple, np.ndarray)):
-        yield "(" if isinstance(value, tuple) else "["
+        parens = isinstance(value, tuple) and not json_text
+        yield "(" if parens else "["
         for i, v in enumerate(value):
             yield ", " if i else ""
-            yield from _pieces(v, limit)
-        yield ("," if len(value) == 1 else "") + ")" if isinstance(value, tuple) else "]"
-    elif isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 4 * limit:
+            yield from _pieces(v, limit, json_text)
+        yield ("," if len(value) == 1 else "") + ")" if parens else "]"
+    elif isinstance(value, dict) and json_text:
+        yield "{"
+        for i, (k, v) in enumerate(value.items()):
+            yield (", " if i else "") + json.dumps(str(k)[:limit]) + ": "
+            yield from _pieces(v, limit, json_text)
+        yield "}"
+    elif isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 4 * limit and not json_text:
         yield f"<an integer of {len(str(value)) if value.bit_length() < 14000 else 'over 4000'} digits>"
     elif isinstance(value, str) and len(value) > limit:
-        yield repr(value[:limit]) + f"... ({len(value)} characters)"
+        if json_text:
+            yield json.dumps(value[:limit])[:-1] + f'..." ({len(value)} characters)'
+        else:
+            yield repr(value[:limit]) + f"... ({len(value)} characters)"
     else:
-        yield repr(value)
+        yield json.dumps(value) if json_text else repr(value)
 
 
 def as_integer(name: str, value: object, *, minimum: int | None = None, maximum: int | None = None) -> int:

@@ -21,11 +21,10 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
-
 import numpy as np
 
 from ..errors import InvalidDesignError, InvalidInputError
+from ..validation import HugeInteger, shown
 from .description import Chain, DHChain, MDHChain, POEChain
 from .units import MAX_CHAIN_LENGTH, length_out_of_range, unit_scale
 
@@ -46,13 +45,6 @@ _MAX_INTEGER_DIGITS = 400
 _ECHO = 60
 
 
-class _HugeInteger:
-    """A JSON integer of more than :data:`_MAX_INTEGER_DIGITS` digits, kept as its length (never converted)."""
-
-    def __init__(self, digits: int):
-        self.digits = digits
-
-
 class _DuplicateKey(Exception):
     pass
 
@@ -66,49 +58,21 @@ def _pairs(pairs: list[tuple[str, object]]) -> dict:
     return obj
 
 
-def _integer(text: str) -> int | _HugeInteger:
+def _integer(text: str) -> int | HugeInteger:
     digits = len(text.lstrip("-"))
-    return _HugeInteger(digits) if digits > _MAX_INTEGER_DIGITS else int(text)
-
-
-def _pieces(value: object) -> Iterator[str]:
-    """The JSON text of ``value`` in pieces, lazily (so a message can stop early on a huge value)."""
-    if isinstance(value, list):
-        yield "["
-        for i, v in enumerate(value):
-            yield ", " if i else ""
-            yield from _pieces(v)
-        yield "]"
-    elif isinstance(value, dict):
-        yield "{"
-        for i, (k, v) in enumerate(value.items()):
-            yield (", " if i else "") + json.dumps(str(k)[:_ECHO]) + ": "
-            yield from _pieces(v)
-        yield "}"
-    elif isinstance(value, _HugeInteger):
-        yield f"<an integer of {value.digits} digits>"
-    elif isinstance(value, str) and len(value) > _ECHO:
-        yield json.dumps(value[:_ECHO])[:-1] + f'..." ({len(value)} characters)'
-    else:
-        yield json.dumps(value)
+    return HugeInteger(digits) if digits > _MAX_INTEGER_DIGITS else int(text)
 
 
 def _shown(value: object) -> str:
-    """``value`` as JSON for a message, cut after about :data:`_ECHO` characters (a 12-million-number list
-    gives one short line)."""
-    out, size = [], 0
-    for piece in _pieces(value):
-        out.append(piece)
-        size += len(piece)
-        if size > _ECHO:
-            return "".join(out)[:_ECHO] + " ..."
-    return "".join(out)
+    """``value`` as JSON for a message, cut after about :data:`_ECHO` characters (kinematics.validation.shown:
+    a 12-million-number list gives one short line)."""
+    return shown(value, _ECHO, notation="json")
 
 
 def _number(value: object, where: str, kind: str = "number") -> float:
     """A finite float of a document; ``kind`` 'angle' (radians, |x| <= 2 pi) or 'length' (|x| < 2**1023)."""
     range_error = f"{where} must be a number within the float range (|x| < 1.8e308), got an integer of"
-    if isinstance(value, _HugeInteger):
+    if isinstance(value, HugeInteger):
         raise InvalidInputError(f"{range_error} {value.digits} digits")
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InvalidInputError(f"{where} must be a number, got {_shown(value)}")

@@ -62,3 +62,16 @@ def test_scalar_checks_accept_good_values():
 def test_scalar_checks_refuse_bad_values(call):
     with pytest.raises(InvalidInputError):
         call()
+
+
+def test_shown_in_json_notation_for_document_values():
+    from kinematics.validation import HugeInteger, shown
+
+    assert shown({"a": [True, None, 1.5, "b"]}, notation="json") == '{"a": [true, null, 1.5, "b"]}'
+    assert shown([HugeInteger(500)], notation="json") == "[<an integer of 500 digits>]"
+    long = "x" * 100
+    assert shown(long, 10, notation="json") == '"xxxxxxxxxx..." (100 characters)'[:10] + " ..."
+    assert shown(list(range(1000)), 20, notation="json") == "[0, 1, 2, 3, 4, 5, 6 ..."
+    # the Python notation of the same values
+    assert shown((True, None), notation="python") == "(True, None)"
+    assert shown(list(range(1000)), 20) == "[0, 1, 2, 3, 4, 5, 6 ... (1000 items)"
