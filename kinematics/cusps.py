@@ -39,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._arrays import broadcast_floats
 from .curve_roots import golden_min, theta2_grid
 from .design import Design, require_design
 from .errors import DegenerateDesignError, InvalidDesignError, InvalidInputError
@@ -142,8 +143,7 @@ class CuspCounts:
 
 
 def _validate_normalised(d3, d4, r2):
-    arrs = [np.atleast_1d(np.asarray(a, dtype=float)) for a in (d3, d4, r2)]
-    d3, d4, r2 = np.broadcast_arrays(*arrs)
+    d3, d4, r2 = broadcast_floats(d3, d4, r2)
     if d3.ndim != 1:
         raise InvalidInputError(f"d3, d4, r2 must be 1-D arrays, got shape {d3.shape}")
     if not (np.all(np.isfinite(d3)) and np.all(np.isfinite(d4)) and np.all(np.isfinite(r2))):

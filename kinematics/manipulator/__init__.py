@@ -33,9 +33,9 @@ Room for what comes next (documented fields, used by the real-robot and tracking
 from ..design import Design
 from .chain import ChainManipulator
 from .orthogonal import OrthogonalManipulator
-from .protocol import DEFAULT_SINGULAR_SAMPLES, CuspPoint, JointLimits, Manipulator, NodePoint, SingularBranch
+from .protocol import DEFAULT_SINGULAR_SAMPLES, CuspPoint, JointLimits, Labels, Manipulator, NodePoint, SingularBranch
 
-__all__ = ["Manipulator", "OrthogonalManipulator", "ChainManipulator", "JointLimits", "SingularBranch", "CuspPoint",
+__all__ = ["Manipulator", "OrthogonalManipulator", "ChainManipulator", "Labels", "JointLimits", "SingularBranch", "CuspPoint",
            "NodePoint", "as_manipulator", "DEFAULT_SINGULAR_SAMPLES"]
 
 def as_manipulator(system: object) -> Manipulator:

@@ -17,24 +17,20 @@ from ..chains.inverse import chain_inverse
 from ..chains.polynomials import DetPolynomial, det_polynomial, joint1_coordinates
 from ..chains.singular import singular_components
 from ..ik_roots import IKSolutions
-from .protocol import (DEFAULT_SINGULAR_SAMPLES, CuspPoint, JointLimits, NodePoint, SingularBranch, check_labels,
-                       described, scaled_base)
+from .protocol import DEFAULT_SINGULAR_SAMPLES, CuspPoint, Labels, NodePoint, SingularBranch, scaled_base
 
 __all__ = ["ChainManipulator"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class ChainManipulator:
+class ChainManipulator(Labels):
     """Any 3R chain (MDH / DH / POE; kept as given, analysed in its MDH form), module docstring."""
 
     chain: object
-    name: str = ""
-    source: str = ""
-    limits: JointLimits | None = None
 
     def __post_init__(self) -> None:
         as_mdh(self.chain)  # InvalidInputError for anything but a chain
-        check_labels(self.name, self.source, self.limits)
+        super().__post_init__()
 
     @cached_property
     def mdh(self) -> MDHChain:
@@ -108,4 +104,4 @@ class ChainManipulator:
         holds no base)."""
         c = self.chain
         placed = isinstance(c, (MDHChain, DHChain)) and not np.array_equal(c.base, np.eye(4))
-        return described(chain_document(to_poe(c) if placed else c), self)
+        return self.described(chain_document(to_poe(c) if placed else c))

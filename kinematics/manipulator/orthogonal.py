@@ -23,26 +23,22 @@ from ..jacobian import det_jacobian, jacobian
 from ..nodes import find_nodes as design_nodes
 from ..singularities import singular_curves, singular_line_angles
 from .chain import ChainManipulator
-from .protocol import (DEFAULT_SINGULAR_SAMPLES, CuspPoint, JointLimits, NodePoint, SingularBranch, check_labels,
-                       described, scaled_base)
+from .protocol import DEFAULT_SINGULAR_SAMPLES, CuspPoint, Labels, NodePoint, SingularBranch, scaled_base
 
 __all__ = ["OrthogonalManipulator"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class OrthogonalManipulator:
+class OrthogonalManipulator(Labels):
     """The seed's orthogonal design (its closed forms), optionally placed by ``base`` (module docstring)."""
 
     design: Design
-    name: str = ""
-    source: str = ""
-    limits: JointLimits | None = None
     placement: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.design, Design):
             raise InvalidInputError(f"design must be a kinematics.Design, got {type(self.design).__name__}")
-        check_labels(self.name, self.source, self.limits)
+        super().__post_init__()
         if self.placement is not None:
             object.__setattr__(self, "placement", _base(self.placement))
 
@@ -134,7 +130,7 @@ class OrthogonalManipulator:
         return ChainManipulator(chain=self.as_chain(), name=self.name, source=self.source, limits=self.limits)
 
     def as_dict(self) -> dict:
-        out = described(self.design.as_dict(), self)
+        out = self.described(self.design.as_dict())
         if self.placement is not None:
             out["base"] = self.placement.tolist()
         return out

@@ -16,7 +16,7 @@ from ..ik_roots import IKSolutions
 if TYPE_CHECKING:  # typing only: the MDH chain of as_chain
     from ..chains.description import MDHChain
 
-__all__ = ["Manipulator", "JointLimits", "SingularBranch", "CuspPoint", "NodePoint", "DEFAULT_SINGULAR_SAMPLES"]
+__all__ = ["Manipulator", "Labels", "JointLimits", "SingularBranch", "CuspPoint", "NodePoint", "DEFAULT_SINGULAR_SAMPLES"]
 
 #: Samples per singular branch of :meth:`Manipulator.singular_set` unless told otherwise.
 DEFAULT_SINGULAR_SAMPLES = 2049
@@ -157,24 +157,31 @@ class Manipulator(Protocol):
         ...
 
 
-def described(body: dict, m: "Manipulator") -> dict:
-    """``body`` with the manipulator's ``name``, ``source`` and ``limits`` added where they are set."""
-    out = dict(body)
-    if m.name:
-        out["name"] = m.name
-    if m.source:
-        out["source"] = m.source
-    if m.limits is not None:
-        out["limits"] = m.limits.as_dict()
-    return out
+@dataclass(frozen=True, kw_only=True)
+class Labels:
+    """The labels every manipulator carries (module docstring of kinematics.manipulator): ``name`` and ``source``
+    (strings, empty when not given) and ``limits`` (:class:`JointLimits` or None)."""
 
+    name: str = ""
+    source: str = ""
+    limits: JointLimits | None = None
 
-def check_labels(name: object, source: object, limits: object) -> None:
-    """InvalidDesignError unless name and source are strings and limits a JointLimits or None."""
-    if not isinstance(name, str) or not isinstance(source, str):
-        raise InvalidDesignError("a manipulator's name and source must be strings")
-    if limits is not None and not isinstance(limits, JointLimits):
-        raise InvalidDesignError(f"limits must be a JointLimits or None, got {type(limits).__name__}")
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not isinstance(self.source, str):
+            raise InvalidDesignError("a manipulator's name and source must be strings")
+        if self.limits is not None and not isinstance(self.limits, JointLimits):
+            raise InvalidDesignError(f"limits must be a JointLimits or None, got {type(self.limits).__name__}")
+
+    def described(self, body: dict) -> dict:
+        """``body`` with the ``name``, ``source`` and ``limits`` added where they are set."""
+        out = dict(body)
+        if self.name:
+            out["name"] = self.name
+        if self.source:
+            out["source"] = self.source
+        if self.limits is not None:
+            out["limits"] = self.limits.as_dict()
+        return out
 
 
 def scaled_base(base: np.ndarray, unit: float) -> np.ndarray:

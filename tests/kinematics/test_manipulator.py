@@ -154,3 +154,12 @@ def test_placed_chain_is_described_by_its_poe_form():
     doc = ChainManipulator(chain=m.as_chain()).as_dict()
     assert doc["convention"] == "poe"
     assert np.allclose(doc["P"], to_poe(m.as_chain()).P)
+
+
+def test_labels_are_checked():
+    with pytest.raises(InvalidDesignError):
+        OrthogonalManipulator(design=DESIGNS[0], name=3)
+    with pytest.raises(InvalidDesignError):
+        ChainManipulator(chain=OrthogonalManipulator(design=DESIGNS[0]).as_chain(), limits=[(-1, 1)] * 3)
+    with pytest.raises(InvalidInputError):
+        OrthogonalManipulator(design=(2.0, 1.5, 1.0))
