@@ -12,7 +12,8 @@ from .batch import ChainCounts, analyse_chains, analyse_mdh_columns
 from .catalogue import CATALOGUE, CatalogueEntry
 from .conversions import chain_from_design, to_dh, to_mdh, to_poe
 from .description import Chain, DHChain, MDHChain, POEChain
-from .documents import chain_document
+from .documents import CHAIN_COLUMNS, chain_document, column_chain, parse_chain_document, read_chain_document
+from .family import TOL_FAMILY, family_lengths, in_seed_family
 from .forward import base_cross_section, chain_forward, chain_frames, chain_jacobian
 from .inverse import ChainIKSolutions, chain_inverse
 from .nodes import ChainNode, find_nodes
@@ -26,5 +27,6 @@ __all__ = [
     "DetPolynomial", "MDHChain", "POEChain", "SingularComponent", "analyse_chain", "analyse_chains",
     "analyse_mdh_columns", "base_cross_section", "count_aspects", "find_nodes", "singular_crossings", "chain_forward",
     "chain_document", "chain_frames", "chain_from_design", "chain_inverse", "chain_jacobian", "det_polynomial",
-    "singular_components", "to_dh", "to_mdh", "to_poe",
+    "singular_components", "to_dh", "to_mdh", "to_poe", "CHAIN_COLUMNS", "column_chain", "parse_chain_document",
+    "read_chain_document", "TOL_FAMILY", "family_lengths", "in_seed_family",
 ]

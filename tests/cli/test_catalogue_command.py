@@ -1,6 +1,6 @@
 """``cuspidal catalogue`` and ``cuspidal --version``; :func:`kinematics.chains.chain_document` read back.
 
-The writer's documents are read by the command line's own reader (``parse_chain_document``): every form
+The writer's documents are read by the reader the command line uses (``kinematics.chains.documents.parse_chain_document``): every form
 of every catalogue entry comes back as the same chain, parameter for parameter (the reader scales
 lengths by a power of two, exact both ways).
 """
@@ -15,7 +15,8 @@ import pytest
 
 from cuspidal.cli import main
 from tests.cli._in_process import run_cli
-from cuspidal.cli.chains import chain_record, parse_chain_document
+from kinematics.chains.documents import parse_chain_document
+from kinematics.chains.records import chain_record
 from cuspidal.cli.oracle import in_unit
 from kinematics.chains import CATALOGUE, DHChain, MDHChain, chain_document, to_poe
 from kinematics.errors import InvalidInputError

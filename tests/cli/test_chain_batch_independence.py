@@ -15,7 +15,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cuspidal.cli.chains import CHAIN_COLUMNS, chain_record, classified_chains, parse_chain_document
+from cuspidal.cli.chains import classified_chains
+from kinematics.chains.documents import CHAIN_COLUMNS, parse_chain_document
+from kinematics.chains.records import chain_record
 from cuspidal.cli.csv_rows import Row
 from kinematics.chains import CATALOGUE
 from kinematics.chains.forward import as_mdh

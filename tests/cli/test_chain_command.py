@@ -16,7 +16,7 @@ import pytest
 
 from cuspidal.cli import main
 from tests.cli._in_process import run_cli
-from cuspidal.cli.chains import parse_chain_document
+from kinematics.chains.documents import parse_chain_document
 from kinematics.chains import chain_from_design, chain_structure, to_dh, to_poe
 from tests._designs import random_design
 

@@ -20,7 +20,8 @@ import numpy as np
 import pytest
 
 from tests.cli._in_process import run_cli
-from cuspidal.cli.chains import chain_record, parse_chain_document
+from kinematics.chains.documents import parse_chain_document
+from kinematics.chains.records import chain_record
 from kinematics.chains import base_cross_section
 from kinematics import Design
 from kinematics.chains import DHChain, POEChain, analyse_chain, chain_from_design, chain_jacobian, to_dh, to_mdh, to_poe
