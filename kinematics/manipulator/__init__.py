@@ -24,7 +24,10 @@ Room for what comes next (documented fields, used by the real-robot and tracking
   ``jacobian`` and ``inverse`` work in the world frame; the singular set, cusps, nodes and aspects are intrinsic
   ((rho, z) in the base frame's half cross-section), so the placement does not change them;
 * the tool: a positioning 3R has no tool orientation; its operation point in frame 3 is ``tool_point``
-  (the design's (d4, 0, 0), a chain's ``point``): a different tool point is a different manipulator.
+  (the design's (d4, 0, 0), a chain's ``point``): a different tool point is a different manipulator;
+* a task path (the tracking issue) is not part of a manipulator: it is a batch of points (m, 3) in the world
+  frame, which ``inverse`` answers row by row (every solution of each point) and ``forward`` / ``jacobian``
+  follow along a joint path (m, 3).
 
 ``as_dict`` of a manipulator without name, source and limits is exactly the description the CLI prints today
 (``Design.as_dict()``, the chain document of kinematics.chains.documents).
