@@ -26,7 +26,7 @@ from kinematics.chains import base_cross_section
 from kinematics import Design
 from kinematics.chains import DHChain, POEChain, analyse_chain, chain_from_design, chain_jacobian, to_dh, to_mdh, to_poe
 from kinematics.chains.forward import chain_forward
-from kinematics.chains.transforms import axis_rotation, dh_transform
+from kinematics.transforms import axis_rotation, dh_transform
 
 #: The README's cusps of the Fig. 2a design (classify --d3 2 --d4 1.5 --r2 1), (rho, z) by increasing z.
 PUBLISHED = [(2.46555, -1.99872), (1.35549, -0.50467), (1.35549, 0.50467), (2.46555, 1.99872)]
