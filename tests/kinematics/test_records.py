@@ -15,7 +15,8 @@ from kinematics.classification import classify, classify_records
 from kinematics.cusp_polynomial import cusp_roots, cusp_trig_cubic, kappa_polynomial
 from kinematics.curve_roots import theta2_grid as _grid
 from kinematics.cusps import kappa
-from kinematics.inverse import _f, ik_coefficients
+from kinematics.ik_roots import trig2 as _f
+from kinematics.inverse import ik_coefficients
 from kinematics.surfaces import TOL_ON_SURFACE, surfaces
 
 from tests._designs import designs, random_design

@@ -9,7 +9,8 @@ from kinematics import (Design, DegenerateDesignError, InvalidInputError, det_ja
                         inverse_kinematics)
 from kinematics.curve_roots import theta2_grid as _grid
 from kinematics.cusps import _kappa_f2, count_cusps, find_cusps, kappa
-from kinematics.inverse import _f, ik_coefficients
+from kinematics.ik_roots import trig2 as _f
+from kinematics.inverse import ik_coefficients
 from kinematics.singularities import branch_theta3, singular_curves
 from kinematics.surfaces import c1, c2
 
