@@ -35,10 +35,7 @@ from kinematics.chains.documents import DOCUMENT_KEYS
 
 from atlas.outputs import remove_stale_temporaries, remove_temporaries
 
-try:  # seam (issue 16): the document reader moves from the command line into kinematics.chains.documents
-    from kinematics.chains.documents import read_chain_document
-except ImportError:  # before that move (h16-kinematics) it is still the command line's
-    from cuspidal.cli.chains import read_chain_document
+from kinematics.chains.documents import read_chain_document
 
 from .catalogue import DEFAULT_SEED, Scenario, run_name, scenario
 
