@@ -31,11 +31,9 @@ import rerun as rr
 from cuspidal.arguments import OneLineParser, fail, finite_float, positive_float, positive_int, seed
 from kinematics import CuspidalError, Design
 from kinematics.chains import DHChain, MDHChain, POEChain
-from kinematics.chains.documents import DOCUMENT_KEYS
+from kinematics.chains.documents import DOCUMENT_KEYS, read_chain_document
 
 from atlas.outputs import remove_stale_temporaries, remove_temporaries
-
-from kinematics.chains.documents import read_chain_document
 
 from .catalogue import DEFAULT_SEED, Scenario, run_name, scenario
 
