@@ -29,7 +29,8 @@ examples:
   cuspidal classify --d3 2 --d4 1.5 --r2 1                    # a design (d2 = 1)
   cuspidal classify --csv examples/designs.csv                # a CSV of designs (header d2,d3,d4,r2)
   cuspidal classify --chain examples/chain.json               # any 3R chain: a chain document
-  cuspidal classify --chains-csv examples/chains.csv --json   # a CSV of chains"""
+  cuspidal classify --chains-csv examples/chains.csv --json   # a CSV of chains
+  cuspidal classify --chain examples/chain.json --topology    # nodes, aspects, holes, tree code of any chain"""
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -39,7 +40,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv / --chains-csv, which require it)")
     p.add_argument("--topology", action="store_true",
                    help="also the workspace topology WT1..WT9 (numeric and analytic), nodes, exact aspects, "
-                        "tree code and the node transition surfaces")
+                        "tree code and the node transition surfaces; with --chain / --chains-csv the nodes, holes, "
+                        "tree code of any generic chain and the WT label where it is in the seed's family")
     g = p.add_argument_group("any 3R chain (instead of a design)")
     g.add_argument("--chain", metavar="FILE", help="a chain as a JSON document (convention mdh, dh or poe)")
     g.add_argument("--chains-csv", metavar="FILE",
@@ -69,7 +71,7 @@ def chain_summary(record: dict) -> str:
 
 def _run_chain(args: argparse.Namespace) -> int:
     given = [f for f, v in (("--d2", args.d2), ("--d3", args.d3), ("--d4", args.d4), ("--r2", args.r2),
-                            ("--csv", args.csv), ("--topology", args.topology or None)) if v is not None]
+                            ("--csv", args.csv)) if v is not None]
     if args.chain is not None and args.chains_csv is not None:
         given.append("--chains-csv")
     if given:
@@ -77,13 +79,29 @@ def _run_chain(args: argparse.Namespace) -> int:
                                  + " does not go with " + ", ".join(given))
     if args.chains_csv is not None:
         require_json("--chains-csv", args.json)
-        return run_batch(args.chains_csv, classified_chains, CHAIN_COLUMNS)
-    record = chain_record(*read_chain_document(args.chain))
+        process = _chains_with_topology if args.topology else classified_chains
+        return run_batch(args.chains_csv, process, CHAIN_COLUMNS)
+    given_doc, chain, unit = read_chain_document(args.chain)
+    record = chain_record(given_doc, chain, unit)
+    text = None if args.json else chain_summary(record)
+    if args.topology:
+        from .topology_fields import chain_summary as topology_summary, merge_chain  # only for --topology
+
+        record = merge_chain(record, chain, unit)
+        text = None if args.json else text + "\n" + topology_summary(record)
     if args.json:
         write_json(record)
     else:
-        print(chain_summary(record))
+        print(text)
     return 0
+
+
+def _chains_with_topology(rows: Iterator[Row]) -> Iterator[Block]:
+    """:func:`cuspidal.cli.chains.classified_chains` with the topology fields of every good row."""
+    from .topology_fields import chain_rows  # the section sweep and the tree code: only for --topology
+
+    for block in classified_chains(rows):
+        yield chain_rows(block)
 
 
 def summary(c: Classification) -> str:

@@ -7,16 +7,32 @@ node transition surfaces in the design's unit) for one design, and
 (so the single design and the batch come from different code paths); :func:`merge` adds those fields to the
 ``numeric`` and ``analytic`` objects of the classification record,
 :func:`summary` is the text line of the readable output.
+
+Any chain (``classify --chain F --topology``, ``--chains-csv F --topology``): :func:`merge_chain` adds the fields
+of :meth:`kinematics.chains.topology.ChainTopology.numeric_fields` to the chain record's ``numeric`` object
+(``topology``, ``topology_reason``, ``node_points`` in the base frame, ``tree_code``, ``holes``, ``axis_voids``,
+``section_reason``; ``nodes`` and ``aspects`` are the record's own) and, for a chain in the seed's family, the
+analytic topology fields of its design to the ``orthogonal`` object; :func:`chain_rows` does it for the records of
+a batch, row by row (a row's fields never depend on the other rows); :func:`chain_summary` is the text line.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from kinematics import Design
+from kinematics import CuspidalError, Design
+from kinematics.chains.topology import chain_topology
 from kinematics.topology import topology, topology_records
 
-__all__ = ["merge", "topology_record", "topology_rows", "summary"]
+from .batch import one_line
+from .chains import CHAIN_COLUMNS, column_chain, family_lengths, unit_scale
+
+__all__ = ["merge", "topology_record", "topology_rows", "summary", "merge_chain", "chain_rows", "chain_summary"]
+
+#: Indices of the length columns of a ``--chains-csv`` row (the others are angles).
+_CHAIN_LENGTHS = [i for i, name in enumerate(CHAIN_COLUMNS) if not name.startswith("alpha")]
+#: The topology fields of a chain record's ``numeric`` object, in order (all null where not computed).
+CHAIN_FIELDS = ("topology", "topology_reason", "node_points", "tree_code", "holes", "axis_voids", "section_reason")
 
 
 def merge(record: dict, topo: dict) -> dict:
@@ -62,4 +78,69 @@ def summary(record: dict) -> str:
     lines = [f"topology  numeric {num['topology'] or 'unknown'}  analytic {a}  nodes {_value(num['nodes'])}  "
              f"aspects {_value(num['aspects'])}  tree code {tree}  ({surf})"]
     lines += [f"  node: rho={_value(rho)} z={_value(z)}" for rho, z in num["node_points"] or []]
+    return "\n".join(lines)
+
+
+def _family_design(record: dict, chain, unit: float) -> tuple[Design | None, str | None]:
+    """(the seed's design of a chain record whose ``orthogonal`` block is set, or None; the reason the WT label is
+    null when the chain is in the family but its design is not one: the orthogonal block's error)."""
+    block = record.get("orthogonal")
+    if block is None:
+        return None, None
+    if "error" in block:
+        return None, block["error"]
+    lengths = family_lengths(chain, unit)
+    if lengths is None:  # the record's own decision says the family: never here
+        return None, None
+    d2, d3, d4, r2 = lengths
+    return Design(d2=d2, d3=d3, d4=d4, r2=r2), None
+
+
+def merge_chain(record: dict, chain, unit: float = 1.0) -> dict:
+    """``record`` (a chain record of :func:`cuspidal.cli.chains.chain_record`, ``chain`` in the unit ``unit``) with
+    the topology fields added, in place. A chain the analysis cannot take here gets every field null and the one
+    line of its error as ``section_reason``."""
+    design, why = _family_design(record, chain, unit)
+    try:
+        t = chain_topology(chain, design)
+    except CuspidalError as exc:
+        fields = dict.fromkeys(CHAIN_FIELDS)
+        fields["section_reason"] = fields["topology_reason"] = one_line(str(exc).splitlines()[0])
+        record["numeric"].update(fields)
+        return record
+    fields = t.numeric_fields(unit)
+    if why is not None:
+        fields["topology_reason"] = why
+    record["numeric"].update(fields)
+    if t.analytic is not None and record.get("orthogonal") is not None:
+        record["orthogonal"].update(t.analytic)
+    return record
+
+
+def chain_rows(block: list[tuple[int, dict]]) -> list[tuple[int, dict]]:
+    """A block of ``--chains-csv`` records with the topology fields of each good row (:func:`merge_chain` of the
+    row's modified-DH chain in its own unit, kinematics.chains.topology), error rows unchanged."""
+    for _, record in block:
+        if "error" in record:
+            continue
+        values = [float(record["chain"][k]) for k in CHAIN_COLUMNS]
+        unit = unit_scale(values[i] for i in _CHAIN_LENGTHS)
+        scaled = [v / unit if i in _CHAIN_LENGTHS else v for i, v in enumerate(values)]
+        merge_chain(record, column_chain(tuple(scaled)), unit)
+    return block
+
+
+def chain_summary(record: dict) -> str:
+    """The topology lines of the readable output of a chain record with the topology fields."""
+    n = record["numeric"]
+    code = n["tree_code"]
+    tree = "-" if code is None else "(" + ", ".join(str(c) for c in code) + ")"
+    label = n["topology"] or "-"
+    lines = [f"topology  {label}  nodes {_value(n['nodes'])}  aspects {_value(n['aspects'])}  tree code {tree}  "
+             f"holes {_value(n['holes'])}  axis voids {_value(n['axis_voids'])}"]
+    if n["topology_reason"]:
+        lines.append("  no WT label: " + n["topology_reason"])
+    if n["section_reason"]:
+        lines.append("  no tree code: " + n["section_reason"])
+    lines += [f"  node (base frame): rho={_value(rho)} z={_value(z)}" for rho, z in n["node_points"] or []]
     return "\n".join(lines)
