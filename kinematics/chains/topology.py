@@ -31,11 +31,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..angles import wrap_angle
 from ..classification import classify
 from ..design import Design
 from ..errors import InvalidDesignError
 from ..topology import topology
 from .analysis import NON_GENERIC, ChainAnalysis, analyse_chain
+from .aspects import TOL_ON_LINE, singular_crossings
 from .faces import SectionFaces, section_faces
 from .forward import as_mdh, base_cross_section
 from .singular import DEFAULT_SAMPLES
@@ -47,8 +49,10 @@ __all__ = ["ChainTopology", "chain_topology", "chain_topologies", "RESAMPLE", "N
 RESAMPLE = 4
 #: The reason of a null WT label for a chain outside the seed's family.
 NOT_IN_FAMILY = "not in the seed's orthogonal family (the WT1..WT9 classification is defined there only)"
-#: The sampled degeneracies of analyse_chain that leave the section's faces well defined.
-_ALLOWED = (NON_GENERIC["line"],)
+#: The sampled degeneracies of analyse_chain that leave the section's faces well defined: singular lines, and
+#: crossings of the singular set where every one of them lies on a line (a loop through a line: its image passes
+#: through the line's image point, a line node).
+_LINE, _CROSSING = NON_GENERIC["line"], NON_GENERIC["crossing"]
 
 
 @dataclass(frozen=True)
@@ -100,6 +104,16 @@ def _faces(chain, a: ChainAnalysis, samples: int) -> tuple[ChainAnalysis, Sectio
     return a, None, reason
 
 
+def _crossings_on_lines(c, a: ChainAnalysis) -> bool:
+    """There is a singular line and every crossing of the singular set (kinematics.chains.singular_crossings) lies
+    on one, to the line tolerance of kinematics.chains.aspects (TOL_ON_LINE, rad in q3)."""
+    lines = np.array([float(comp.q[0, 1]) for comp in a.components if comp.kind == "line"])
+    if not lines.size:
+        return False
+    X = singular_crossings(c, lines.tolist())
+    return bool(np.all(np.abs(wrap_angle(X[:, 1:2] - lines[None, :])).min(axis=1) <= TOL_ON_LINE))
+
+
 def _section(chain, samples: int) -> tuple[ChainAnalysis, SectionFaces | None, str | None, bool]:
     """(analysis, faces, reason, generic): the faces of a chain, None with the reason where it is not generic for
     them (generic False) or the sweep's checks fail."""
@@ -107,7 +121,7 @@ def _section(chain, samples: int) -> tuple[ChainAnalysis, SectionFaces | None, s
     s = chain_structure(chain)
     if s.reasons:
         return a, None, "non-generic chain: " + "; ".join(s.reasons), False
-    bad = [r for r in a.non_generic if r not in _ALLOWED]
+    bad = [r for r in a.non_generic if r != _LINE and not (r == _CROSSING and _crossings_on_lines(as_mdh(chain), a))]
     if bad or a.nodes is None:
         return a, None, "non-generic chain: " + "; ".join(bad or ["the nodes are not isolated points"]), False
     return (*_faces(chain, a, samples), True)

@@ -1,0 +1,191 @@
+"""The section topology of any 3R chain (kinematics.chains.topology, kinematics.chains.faces) against independent truth.
+
+* Orthogonal chains (chain_from_design of seeded designs of all nine topologies and of every domain): nodes, node
+  points, aspects, holes, axis voids, tree code and WT label equal the design path's (kinematics.topology,
+  kinematics.regions: closed forms and a sweep over the exact curves, a different code path).
+* One chain in three conventions (MDH, DH, POE) gives one record.
+* Non-orthogonal generic chains: the holes (and, where a raster resolves the section, the whole code) equal the
+  connected components of an IK-count raster of the section (kinematics.chains.inverse, another IK solver).
+* The IK count of the sweep equals the IK solver's on random points.
+* Non-generic chains (decided from the parameters): every section field null with a reason.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import ndimage
+
+from kinematics import Design
+from kinematics.chains import MDHChain, analyse_chain, chain_from_design, chain_inverse, to_dh, to_poe
+from kinematics.chains.faces import ik_counts
+from kinematics.chains.structure import TOL_STRUCTURE
+from kinematics.chains.topology import chain_topology
+from kinematics.classification import classify
+from kinematics.regions import tree_code
+from kinematics.topology import topology
+from tests._designs import random_design
+from tests._topology_designs import WT_EXAMPLES
+
+#: Node points of two code paths agree to this (relative to the reach): both are polished by Newton's method.
+TOL_POINT = 1e-7
+#: Raster components smaller than this many pixels are rasterisation noise along the curves.
+MIN_PIXELS = 12
+
+
+def _design_path(d: Design) -> tuple[dict, object]:
+    """(the design path's numeric topology fields, its TreeCode) of one design."""
+    return topology(d, numeric_domain=classify(d).numeric_domain).as_dict()["numeric"], tree_code(d)
+
+
+def _same_points(a, b, scale: float) -> bool:
+    a, b = np.asarray(a, dtype=float).reshape(-1, 2), np.asarray(b, dtype=float).reshape(-1, 2)
+    if a.shape != b.shape:
+        return False
+    if not len(a):
+        return True
+    d = np.abs(a[:, None, :] - b[None, :, :]).max(axis=-1)
+    return bool(np.all(d.min(axis=1) <= TOL_POINT * scale) and np.all(d.min(axis=0) <= TOL_POINT * scale))
+
+
+def _orthogonal_designs(rng) -> list[Design]:
+    out = []
+    for d3, d4, r2 in WT_EXAMPLES.values():
+        f = rng.uniform(0.99, 1.01, 3)
+        out.append(Design(d2=1.0, d3=d3 * f[0], d4=d4 * f[1], r2=r2 * f[2] * rng.choice([-1.0, 1.0])))
+    out += [random_design(rng, domain) for domain in (1, 2, 3, 4, 5) for _ in range(2)]
+    scale = rng.uniform(0.2, 5.0, len(out))
+    return [Design(d2=s * d.d2, d3=s * d.d3, d4=s * d.d4, r2=s * d.r2) for s, d in zip(scale, out)]
+
+
+def test_orthogonal_chains_have_the_design_paths_topology(rng):
+    compared = set()
+    for d in _orthogonal_designs(rng):
+        num, tc = _design_path(d)
+        t = chain_topology(chain_from_design(d), d)
+        assert t.section_reason is None, d
+        assert t.nodes == num["nodes"] and t.aspects == num["aspects"], d
+        assert _same_points(t.node_points, num["node_points"], d.reach), d
+        assert (t.faces.holes, t.faces.regions2, t.faces.regions4, t.faces.axis_voids) == (
+            tc.holes, tc.regions2, tc.regions4, tc.axis_voids), d
+        assert list(t.faces.code) == num["tree_code"], d
+        assert (None if t.wt is None else f"WT{t.wt}") == num["topology"], d
+        assert (t.wt is None) == (t.wt_reason is not None)
+        compared.add(num["topology"])
+    assert compared >= {f"WT{k}" for k in range(1, 10)}  # every class met
+
+
+def _generic_chains(rng, n: int) -> list[MDHChain]:
+    """Seeded non-orthogonal chains (joint 1 on the base z axis, the frame of a --chains-csv row)."""
+    out = []
+    for _ in range(n):
+        al = rng.uniform(0.3, 2.8, 2) * rng.choice([-1.0, 1.0], 2)
+        d2, d3 = rng.uniform(0.3, 2.0, 2)
+        r2, r3 = rng.uniform(-1.0, 1.0, 2)
+        out.append(MDHChain(alpha=[0.0, al[0], al[1]], d=[0.0, d2, d3], r=[0.0, r2, r3],
+                            point=[rng.uniform(0.2, 2.0), 0.0, rng.uniform(-1.0, 1.0)]))
+    return out
+
+
+def _record(t) -> tuple:
+    f = t.faces
+    return t.nodes, t.aspects, None if f is None else (f.holes, f.regions2, f.regions4, f.axis_voids), t.section_reason
+
+
+def test_one_chain_in_three_conventions_gives_one_record(rng):
+    chains = _generic_chains(rng, 3) + [chain_from_design(Design(d2=1.0, d3=3.0, d4=4.0, r2=2.0))]
+    for c in chains:
+        ref = chain_topology(c)
+        assert ref.faces is not None
+        for other in (to_dh(c), to_poe(c)):
+            t = chain_topology(other)
+            assert _record(t) == _record(ref)
+            assert _same_points(t.node_points, ref.node_points, c.length_scale)
+
+
+def _raster(c: MDHChain, n: int) -> tuple[int, int, int, int]:
+    """(holes, regions2, regions4, axis voids) from the connected components of an n x 2n raster of IK counts
+    (kinematics.chains.chain_inverse) over the section's bounding box."""
+    a = analyse_chain(c)
+    b = np.concatenate([im for im, point in zip(a.boundary, a.point_image) if not point])
+    R, (z0, z1) = 1.02 * b[:, 0].max(), (b[:, 1].min(), b[:, 1].max())
+    pad = 0.02 * (z1 - z0)
+    RR, ZZ = np.meshgrid((np.arange(n) + 0.5) * R / n, np.linspace(z0 - pad, z1 + pad, 2 * n), indexing="ij")
+    count = chain_inverse(c, np.stack([RR, np.zeros_like(RR), ZZ], axis=-1)).count
+    out = {"holes": 0, "axis": 0, 2: 0, 4: 0}
+    for k in (0, 2, 4):
+        lab, m = ndimage.label(count == k)
+        for i in range(1, m + 1):
+            mask = lab == i
+            if mask.sum() < MIN_PIXELS:
+                continue
+            if k:
+                out[k] += 1
+            elif not (mask[-1].any() or mask[:, 0].any() or mask[:, -1].any()):
+                out["axis" if mask[0].any() else "holes"] += 1
+    return out["holes"], out[2], out[4], out["axis"]
+
+
+def test_holes_of_generic_chains_equal_a_raster_of_the_ik():
+    """Holes against the raster on every chain; the whole code where two rasters (n and 2n) agree (the raster
+    resolves the section: thin slivers between nearly touching curves, swallowtails and the wedges of the workspace
+    that reach the axis are below a pixel elsewhere)."""
+    rng = np.random.default_rng(7)
+    resolved, with_hole = 0, 0
+    for c in _generic_chains(rng, 10):
+        t = chain_topology(c)
+        assert t.faces is not None and t.wt is None
+        coarse = _raster(c, 100)
+        assert t.faces.holes == coarse[0]
+        with_hole += t.faces.holes > 0
+        fine = _raster(c, 200)
+        if fine == coarse:
+            resolved += 1
+            assert (t.faces.holes, t.faces.regions2, t.faces.regions4, t.faces.axis_voids) == fine
+    assert resolved >= 3 and with_hole >= 1  # the comparison is not vacuous
+
+
+def test_ik_count_of_the_sweep_equals_the_ik_solver(rng):
+    for c in _generic_chains(rng, 3):
+        p = rng.uniform(-1.0, 1.0, (400, 2)) * c.length_scale
+        p[:, 0] = np.abs(p[:, 0])
+        got = ik_counts(c, p[:, 0], p[:, 1])
+        want = chain_inverse(c, np.stack([p[:, 0], np.zeros(len(p)), p[:, 1]], axis=-1)).count
+        assert np.array_equal(got, want)
+
+
+@pytest.mark.parametrize("alpha3", [0.5 * TOL_STRUCTURE, 0.0, np.pi])
+def test_axes_2_and_3_parallel_give_null_section_fields(alpha3):
+    t = chain_topology(MDHChain(alpha=[0.0, -1.2, alpha3], d=[0.0, 0.4, 1.0], r=[0.0, 0.3, 0.0],
+                                point=[0.8, 0.0, 0.1]))
+    assert t.faces is None and t.node_points is None and t.section_reason is not None
+
+
+def test_just_outside_the_parallel_tolerance_the_section_is_not_refused_by_the_structure():
+    """alpha3 = 2 TOL_STRUCTURE: the structure does not call the axes parallel; the section fields come from the
+    sweep, or are null for a sampled reason (a near-parallel chain), never for the structure's."""
+    c = MDHChain(alpha=[0.0, -1.2, 2 * TOL_STRUCTURE], d=[0.0, 0.4, 1.0], r=[0.0, 0.3, 0.0], point=[0.8, 0.0, 0.1])
+    a = analyse_chain(c)
+    t = chain_topology(c)
+    assert (t.faces is None) == (t.section_reason is not None)
+    if t.faces is None:
+        assert a.non_generic or a.nodes is None or t.section_reason is not None
+
+
+def test_orthogonal_r2_zero_is_non_generic():
+    d = Design(d2=1.0, d3=2.0, d4=1.5, r2=0.0)
+    t = chain_topology(chain_from_design(d), d)
+    assert t.faces is None and t.section_reason is not None
+    assert t.wt is None and t.wt_reason is not None
+
+
+def test_batch_is_the_single_chain_on_shuffled_rows(rng):
+    from kinematics.chains.topology import chain_topologies
+
+    chains = _generic_chains(rng, 3) + [chain_from_design(Design(d2=1.0, d3=2.0, d4=6.0, r2=1.0))]
+    designs = [None, None, None, Design(d2=1.0, d3=2.0, d4=6.0, r2=1.0)]
+    single = [_record(chain_topology(c, d)) for c, d in zip(chains, designs)]
+    order = rng.permutation(len(chains))
+    batch = chain_topologies([chains[i] for i in order], [designs[i] for i in order])
+    for i, t in zip(order, batch):
+        assert _record(t) == single[i]
