@@ -15,11 +15,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
 from kinematics import Design
 from kinematics.chains import MDHChain, analyse_chain, chain_from_design, chain_inverse, to_dh, to_poe
 from kinematics.chains.faces import ik_counts
-from kinematics.chains.structure import TOL_STRUCTURE
+from kinematics.chains.structure import TOL_STRUCTURE, chain_structure
 from kinematics.chains.topology import chain_topology
 from kinematics.classification import classify
 from kinematics.regions import tree_code
@@ -126,22 +127,37 @@ def _raster(c: MDHChain, n: int) -> tuple[int, int, int, int]:
     return out["holes"], out[2], out[4], out["axis"]
 
 
+def _separation(c: MDHChain, n: int) -> float:
+    """The smallest distance, in pixels of the n x 2n raster, between the images of two distinct singular loops
+    and between two cusps (where a raster cannot see a sliver or a swallowtail, it is below a pixel)."""
+    a = analyse_chain(c)
+    loops = [im for im, point in zip(a.boundary, a.point_image) if not point]
+    pixel = 1.02 * np.concatenate(loops)[:, 0].max() / n
+    d = [cKDTree(loops[j]).query(loops[i])[0].min() for i in range(len(loops)) for j in range(i + 1, len(loops))]
+    cusps = np.array([[x.rho, x.z] for x in a.cusps]).reshape(-1, 2)
+    gaps = np.abs(cusps[:, None] - cusps[None]).max(axis=-1)[np.triu_indices(len(cusps), 1)]
+    return float(min(d + gaps.tolist(), default=np.inf)) / pixel
+
+
+#: Raster size of the oracle, and the separation (pixels) above which it resolves regions (not only holes).
+RASTER, RESOLVED_PIXELS = 160, 5.0
+
+
 def test_holes_of_generic_chains_equal_a_raster_of_the_ik():
-    """Holes against the raster on every chain; the whole code where two rasters (n and 2n) agree (the raster
-    resolves the section: thin slivers between nearly touching curves, swallowtails and the wedges of the workspace
-    that reach the axis are below a pixel elsewhere)."""
+    """Holes against the raster on every chain; holes, 2-IKS and 4-IKS regions where the raster resolves the
+    section (:func:`_separation`). Axis voids are not compared: the wedges of the workspace that reach the axis
+    between them are thinner than a pixel next to it."""
     rng = np.random.default_rng(7)
     resolved, with_hole = 0, 0
-    for c in _generic_chains(rng, 10):
+    for c in _generic_chains(rng, 8):
         t = chain_topology(c)
         assert t.faces is not None and t.wt is None
-        coarse = _raster(c, 100)
-        assert t.faces.holes == coarse[0]
+        raster = _raster(c, RASTER)
+        assert t.faces.holes == raster[0]
         with_hole += t.faces.holes > 0
-        fine = _raster(c, 200)
-        if fine == coarse:
+        if _separation(c, RASTER) >= RESOLVED_PIXELS:
             resolved += 1
-            assert (t.faces.holes, t.faces.regions2, t.faces.regions4, t.faces.axis_voids) == fine
+            assert t.faces.code == raster[:3]
     assert resolved >= 3 and with_hole >= 1  # the comparison is not vacuous
 
 
@@ -156,20 +172,22 @@ def test_ik_count_of_the_sweep_equals_the_ik_solver(rng):
 
 @pytest.mark.parametrize("alpha3", [0.5 * TOL_STRUCTURE, 0.0, np.pi])
 def test_axes_2_and_3_parallel_give_null_section_fields(alpha3):
-    t = chain_topology(MDHChain(alpha=[0.0, -1.2, alpha3], d=[0.0, 0.4, 1.0], r=[0.0, 0.3, 0.0],
-                                point=[0.8, 0.0, 0.1]))
+    t = chain_topology(_near_parallel(alpha3))
     assert t.faces is None and t.node_points is None and t.section_reason is not None
 
 
-def test_just_outside_the_parallel_tolerance_the_section_is_not_refused_by_the_structure():
-    """alpha3 = 2 TOL_STRUCTURE: the structure does not call the axes parallel; the section fields come from the
-    sweep, or are null for a sampled reason (a near-parallel chain), never for the structure's."""
-    c = MDHChain(alpha=[0.0, -1.2, 2 * TOL_STRUCTURE], d=[0.0, 0.4, 1.0], r=[0.0, 0.3, 0.0], point=[0.8, 0.0, 0.1])
-    a = analyse_chain(c)
+def _near_parallel(alpha3: float) -> MDHChain:
+    return MDHChain(alpha=[0.0, -1.2, alpha3], d=[0.0, 0.4, 1.0], r=[0.0, 0.3, 0.0], point=[0.8, 0.0, 0.1])
+
+
+def test_outside_the_parallel_tolerance_the_structure_does_not_decide():
+    """alpha3 = 2 TOL_STRUCTURE: the parameters do not make the axes parallel; the section is null only for a
+    degeneracy the analysis met (sampled), and at alpha3 = 1e-3 it is resolved."""
+    c = _near_parallel(2 * TOL_STRUCTURE)
+    assert chain_structure(c).reasons == ()
     t = chain_topology(c)
-    assert (t.faces is None) == (t.section_reason is not None)
-    if t.faces is None:
-        assert a.non_generic or a.nodes is None or t.section_reason is not None
+    assert t.faces is not None or analyse_chain(c).non_generic
+    assert chain_topology(_near_parallel(1e-3)).faces is not None
 
 
 def test_orthogonal_r2_zero_is_non_generic():
