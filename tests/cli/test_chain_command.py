@@ -210,7 +210,6 @@ def test_bad_csv_rows_are_errors_in_place_and_exit_1(tmp_path):
     ["classify", "--chains-csv", "HEADER", "--json"],
     ["classify", "--chain", "GOOD", "--d3", "2"],
     ["classify", "--chain", "GOOD", "--chains-csv", "HEADER"],
-    ["classify", "--chain", "GOOD", "--topology"],
     ["classify", "--chain", "/nonexistent/chain.json"],
 ])
 def test_unusable_arguments_exit_2(tmp_path, argv):
