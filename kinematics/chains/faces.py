@@ -126,10 +126,14 @@ def _image(c, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _on_singular_set(P, q: np.ndarray) -> np.ndarray:
-    """q (k, 2) moved onto det(J) = 0 by Newton steps along grad det(J)."""
+    """q (k, 2) moved onto det(J) = 0 by Newton steps along grad det(J) (det = a cos q2 + b sin q2 + c, (a, b, c)
+    and their q3 derivatives from DetPolynomial.theta2_form)."""
     for _ in range(_PROJECTION_STEPS):
-        g = np.stack([P(q[:, 0], q[:, 1], d2=1), P(q[:, 0], q[:, 1], d3=1)], axis=-1)
-        q = q - (P(q[:, 0], q[:, 1]) / np.maximum(np.sum(g * g, axis=-1), 1e-300))[:, None] * g
+        c2, s2 = np.cos(q[:, 0]), np.sin(q[:, 0])
+        a, b, c = P.theta2_form(q[:, 1])
+        a3, b3, c3 = P.theta2_form(q[:, 1], order=1)
+        g = np.stack([b * c2 - a * s2, a3 * c2 + b3 * s2 + c3], axis=-1)
+        q = q - ((a * c2 + b * s2 + c) / np.maximum(np.sum(g * g, axis=-1), 1e-300))[:, None] * g
     return q
 
 
@@ -157,10 +161,15 @@ def _axis_passes(c, q: np.ndarray) -> np.ndarray:
 
     lo, hi = -np.ones(i.size), np.ones(i.size)
     gold = (np.sqrt(5.0) - 1.0) / 2.0
-    for _ in range(_GOLDEN_STEPS):
-        x1, x2 = hi - gold * (hi - lo), lo + gold * (hi - lo)
-        left = rho2(x1) < rho2(x2)
+    x1, x2 = hi - gold * (hi - lo), lo + gold * (hi - lo)
+    f1, f2 = rho2(x1), rho2(x2)
+    for _ in range(_GOLDEN_STEPS):  # one new evaluation per step: the kept inner point is reused
+        left = f1 < f2
         hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
+        x_new = np.where(left, hi - gold * (hi - lo), lo + gold * (hi - lo))
+        f_new = rho2(x_new)
+        x1, x2, f1, f2 = (np.where(left, x_new, x2), np.where(left, x1, x_new),
+                          np.where(left, f_new, f2), np.where(left, f1, f_new))
     return at(0.5 * (lo + hi))
 
 
