@@ -144,7 +144,8 @@ def _axis_passes(c, q: np.ndarray) -> np.ndarray:
     to the sampled minimum, each point projected onto det(J) = 0."""
     g = joint1_coordinates(c, chain_forward(c, np.stack([np.zeros(len(q)), q[:, 0], q[:, 1]], axis=-1)))[:, :2]
     rho = np.hypot(g[:, 0], g[:, 1])
-    step = np.maximum(np.linalg.norm(g - np.roll(g, 1, axis=0), axis=-1), np.linalg.norm(np.roll(g, -1, axis=0) - g, axis=-1))
+    seg = np.linalg.norm(np.roll(g, -1, axis=0) - g, axis=-1)  # image segment lengths (sample i to i + 1)
+    step = np.maximum(seg, np.roll(seg, 1))
     i = np.flatnonzero((rho <= np.roll(rho, 1)) & (rho <= np.roll(rho, -1)) & (rho <= 2.0 * step))
     if i.size == 0:
         return np.zeros((0, 2))

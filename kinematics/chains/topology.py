@@ -60,9 +60,9 @@ class ChainTopology:
     """The section topology of one chain (module docstring).
 
     nodes : int | None, the number of nodes; node_points : (k, 2) (rho, z) in the chain's base frame, chain unit,
-    sorted by z then rho, or None (a chain not generic for the section); aspects : int | None; faces : SectionFaces | None (holes, regions2, regions4,
-    axis_voids); section_reason : why node_points / faces are None, else None; wt : 1..9 or None; wt_reason :
-    why wt is None, else None; analytic : the analytic topology fields of the seed's design
+    sorted by z then rho, or None (a chain not generic for the section); aspects : int | None;
+    faces : SectionFaces | None (holes, regions2, regions4, axis_voids); section_reason : why node_points / faces
+    are None, else None; wt : 1..9 or None; wt_reason : why wt is None, else None; analytic : the analytic topology fields of the seed's design
     ({'topology', 'topology_surfaces', 'topology_on_surface'}) for a chain in the family, else None.
     """
 
