@@ -46,8 +46,9 @@ TOL_EVENT = 1e-8
 TOL_IK_CIRCLE = 1e-6
 #: The IK count is undetermined (-1) where the leading coefficient of w^2 f is below this (relative).
 TOL_IK_DEGENERATE = 1e-9
-#: A break configuration lies on a loop when it is within this many local sample steps of its polyline.
-TOL_BREAK = 3.0
+#: A break configuration lies on a loop when it is within this many local sample steps of its polyline (the chord
+#: error is far below a step; two loops nearly touching in joint space are farther apart than this).
+TOL_BREAK = 0.5
 #: A refined minimum of rho along a loop below this times the reach is on the axis (the curve passes through it).
 TOL_AXIS = 1e-9
 _GOLDEN_STEPS = 40
@@ -98,25 +99,27 @@ def ik_counts(c, rho: np.ndarray, z: np.ndarray) -> np.ndarray:
     return np.where(ok, np.count_nonzero(real, axis=1), -1)
 
 
-def _insert(q: np.ndarray, breaks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The closed polyline q (m, 2) with the break configurations (k, 2) lying on it inserted in place, and
-    (m',) bool marking them. A break lies on q where it is within TOL_BREAK local steps of a segment."""
+def _insert(q: np.ndarray, breaks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The closed polyline q (m, 2) with the break configurations (k, 2) lying on it inserted in place, (m',) bool
+    marking them, and (k,) bool: the break lies on q (within TOL_BREAK local steps of a segment)."""
     nxt = wrap_angle(np.roll(q, -1, axis=0) - q)
     step = np.abs(nxt).max(axis=-1)
     at: list[tuple[float, np.ndarray]] = []
-    for x in breaks:
+    found = np.zeros(len(breaks), dtype=bool)
+    for k, x in enumerate(breaks):
         rel = wrap_angle(x - q)  # (m, 2)
         s = np.clip(np.sum(rel * nxt, axis=-1) / np.maximum(np.sum(nxt * nxt, axis=-1), 1e-300), 0.0, 1.0)
         d = np.abs(rel - s[:, None] * nxt).max(axis=-1)
         i = int(np.argmin(d))
         if d[i] <= TOL_BREAK * step[i] + 1e-9:
+            found[k] = True
             at.append((i + min(max(float(s[i]), 1e-6), 1 - 1e-6), q[i] + wrap_angle(x - q[i])))
     if not at:
-        return q, np.zeros(len(q), dtype=bool)
+        return q, np.zeros(len(q), dtype=bool), found
     pos = np.concatenate([np.arange(len(q), dtype=float), [p for p, _ in at]])
     pts = np.concatenate([q, np.array([x for _, x in at])])
     o = np.argsort(pos, kind="stable")
-    return pts[o], (o >= len(q))
+    return pts[o], (o >= len(q)), found
 
 
 def _image(c, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -296,9 +299,14 @@ def section_faces(c, loops: list[np.ndarray], breaks: np.ndarray) -> tuple[Secti
     reach = c.length_scale
     tol = TOL_EVENT * reach
     pieces = []
+    breaks = breaks.reshape(-1, 2)
+    placed = np.zeros(len(breaks), dtype=bool)
     for q in loops:
-        qq, brk = _insert(q, np.concatenate([breaks.reshape(-1, 2), _axis_passes(c, q)]))
+        qq, brk, found = _insert(q, np.concatenate([breaks, _axis_passes(c, q)]))
+        placed |= found[:len(breaks)]
         pieces += _loop_pieces(c, qq, brk, reach)
+    if not np.all(placed):
+        return None, "a node or cusp configuration lies on no sampled loop (the loops not resolved by the sampling)"
     E = _events(pieces, tol)
     orders, lo_ev, hi_ev, ordered = _slab_orders(pieces, E, tol)
     if not ordered:

@@ -207,3 +207,28 @@ def test_batch_is_the_single_chain_on_shuffled_rows(rng):
     batch = chain_topologies([chains[i] for i in order], [designs[i] for i in order])
     for i, t in zip(order, batch):
         assert _record(t) == single[i]
+
+
+def test_the_sweep_refuses_a_section_whose_nodes_are_not_given():
+    """Without the node configurations the pieces of a chain with nodes cross inside a slab: the sweep gives no
+    count (its order check), and a break off every loop is refused too."""
+    from kinematics.chains.faces import section_faces
+
+    chains = [chain_from_design(WT) for WT in (Design(d2=1.0, d3=3.0, d4=4.0, r2=2.0),
+                                                Design(d2=1.0, d3=1.5, d4=0.7, r2=0.5))]
+    chains += _generic_chains(np.random.default_rng(7), 5)
+    met = 0
+    for c in chains:
+        a = analyse_chain(c)
+        loops = [comp.q for comp, point in zip(a.components, a.point_image) if not point]
+        cusps = np.array([x.q[1:] for x in a.cusps]).reshape(-1, 2)
+        nodes = np.array([n.qa[1:] for n in a.nodes] + [n.qb[1:] for n in a.nodes]).reshape(-1, 2)
+        full = np.concatenate([nodes, cusps])
+        assert section_faces(c, loops, full)[0] is not None
+        if len(nodes):
+            met += 1
+            faces, reason = section_faces(c, loops, cusps)
+            assert faces is None and reason is not None
+        faces, reason = section_faces(c, loops, np.concatenate([full, full[:1] + 0.3]))
+        assert faces is None and reason is not None
+    assert met >= 3
