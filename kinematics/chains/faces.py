@@ -9,9 +9,11 @@ points of singular lines are not faces and split none.
 
 The sweep, on the image polylines of the sampled singular loops (kinematics.chains.singular):
 
-1. Each loop's polyline gets the exact configurations of its nodes and cusps inserted (``breaks``) and is cut
-   there and at every local extremum of rho along it: each *piece* is monotonic in rho, so z is a function of
-   rho on it (linear interpolation along the polyline).
+1. Each loop's polyline gets the exact configurations of its nodes and cusps inserted (``breaks``; each must lie
+   on a loop, within TOL_BREAK sample steps), and those of its passes through axis 1 (P on axis 1 is singular, so
+   the boundary meets the axis at isolated points, where rho has a V-shaped minimum 0 between samples: refined on
+   det(J) = 0, on the axis within TOL_AXIS), and is cut there and at every local extremum of rho along it: each
+   *piece* is monotonic in rho, so z is a function of rho on it (linear interpolation along the polyline).
 2. The piece ends' rho (and 0, the axis), merged within TOL_EVENT times the reach, cut the half-plane into
    *slabs*; the pieces spanning a slab are ordered by z. Their order must be the same at five points across
    the slab (else two pieces cross inside it: a node the node finder missed, and the sweep says so). Consecutive
