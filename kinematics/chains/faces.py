@@ -39,7 +39,7 @@ from .forward import chain_forward
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
 
 __all__ = ["SectionFaces", "section_faces", "ik_counts", "TOL_EVENT", "TOL_IK_CIRCLE", "TOL_IK_DEGENERATE",
-           "TOL_BREAK"]
+           "TOL_BREAK", "TOL_AXIS"]
 
 #: Piece ends closer in rho than this times the reach are one slab boundary, and gap intervals on a boundary
 #: overlap when they share more than this times the reach (also the z tolerance of the order check).
