@@ -17,8 +17,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from cuspidal.cli.topology_fields import CHAIN_FIELDS
 from kinematics import Design
-from kinematics.chains import chain_from_design, to_dh, to_poe
 from tests.cli._in_process import run_cli
+from tests.cli.test_chain_command import _documents
 
 #: Node points of the design and chain paths agree to this (absolute, d2 = 1; both polished by Newton's method).
 TOL_POINT = 1e-7
@@ -30,20 +30,6 @@ WT6 = Design(d2=1.0, d3=3.0, d4=4.0, r2=2.0)
 def _run(argv: list[str]) -> tuple[int, list[dict]]:
     status, out, _ = run_cli(argv)
     return status, [json.loads(line) for line in out.splitlines() if line.startswith("{")]
-
-
-def _documents(design: Design) -> dict[str, dict]:
-    m = chain_from_design(design)
-    dh, poe = to_dh(m), to_poe(m)
-    return {
-        "mdh": {"convention": "mdh", "point": m.point.tolist(),
-                "joints": [{"alpha": m.alpha[j], "d": m.d[j], "r": m.r[j], "theta_offset": m.theta_offset[j]}
-                           for j in range(3)]},
-        "dh": {"convention": "dh", "point": dh.point.tolist(),
-               "joints": [{"a": dh.a[j], "alpha": dh.alpha[j], "d": dh.d[j], "theta_offset": dh.theta_offset[j]}
-                          for j in range(3)]},
-        "poe": {"convention": "poe", "H": poe.H.tolist(), "P": poe.P.tolist()},
-    }
 
 
 def _write(tmp_path, name: str, text: str) -> str:

@@ -113,18 +113,18 @@ def _raster(c: MDHChain, n: int) -> tuple[int, int, int, int]:
     pad = 0.02 * (z1 - z0)
     RR, ZZ = np.meshgrid((np.arange(n) + 0.5) * R / n, np.linspace(z0 - pad, z1 + pad, 2 * n), indexing="ij")
     count = chain_inverse(c, np.stack([RR, np.zeros_like(RR), ZZ], axis=-1)).count
-    out = {"holes": 0, "axis": 0, 2: 0, 4: 0}
+    tally = {}
     for k in (0, 2, 4):
         lab, m = ndimage.label(count == k)
-        for i in range(1, m + 1):
-            mask = lab == i
-            if mask.sum() < MIN_PIXELS:
-                continue
-            if k:
-                out[k] += 1
-            elif not (mask[-1].any() or mask[:, 0].any() or mask[:, -1].any()):
-                out["axis" if mask[0].any() else "holes"] += 1
-    return out["holes"], out[2], out[4], out["axis"]
+        big = np.flatnonzero(np.bincount(lab.ravel(), minlength=m + 1)[1:] >= MIN_PIXELS) + 1
+        if k:
+            tally[k] = big.size
+            continue
+        outer = np.union1d(np.union1d(lab[-1], lab[:, 0]), lab[:, -1])  # labels on the far side, bottom, top
+        inner = np.setdiff1d(big, outer)
+        tally["axis"] = np.isin(inner, lab[0]).sum()  # labels on the axis column
+        tally["holes"] = inner.size - tally["axis"]
+    return int(tally["holes"]), int(tally[2]), int(tally[4]), int(tally["axis"])
 
 
 def _separation(c: MDHChain, n: int) -> float:
