@@ -21,11 +21,13 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics import CuspidalError, Design
+from kinematics.chains.documents import CHAIN_COLUMNS, column_chain
+from kinematics.chains.family import family_lengths
 from kinematics.chains.topology import chain_topology
+from kinematics.chains.units import unit_scale
 from kinematics.topology import topology, topology_records
 
 from .batch import one_line
-from .chains import CHAIN_COLUMNS, column_chain, family_lengths, unit_scale
 
 __all__ = ["merge", "topology_record", "topology_rows", "summary", "merge_chain", "chain_rows", "chain_summary"]
 
