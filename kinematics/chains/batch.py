@@ -37,6 +37,7 @@ the counts change there (0, 1, 2 line nodes), so ``nodes`` is -1 and ``aspects``
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -50,11 +51,11 @@ from .boundary import ShoulderParameters, det_coefficients, det_terms, ik_maps, 
 from .description import MDHChain
 from .forward import as_mdh
 from .nodes import nodes_form_a_continuum
-from .structure import ChainStructure, require_analysable
+from .structure import ChainStructure, chain_structure, require_analysable
 from .sampled import (TOL_HIDDEN, aspects_of_loops, band_aspects, branch_angles, confirmed_lines, dips, even_lines,
                       fast_segments, kappa_margin, merge_rows, near_line_grid, parabola_extremum, turning_points, wrap)
 
-__all__ = ["ChainCounts", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES", "UNRESOLVED"]
+__all__ = ["ChainCounts", "RowError", "analyse_chains", "analyse_mdh_columns", "DEFAULT_BATCH_SAMPLES", "UNRESOLVED"]
 
 DEFAULT_BATCH_SAMPLES = 192
 #: Four IK solutions where the margin exceeds this fraction of beta^2 + gamma^2 (as kinematics.chains.analysis).
@@ -77,6 +78,28 @@ JUMP_MAX = 0.1
 _BIT = {key: 1 << i for i, key in enumerate(NON_GENERIC)}
 
 
+class RowError(enum.Enum):
+    """Why a row has no counts (``ChainCounts.error_code``; its ``error`` says it in words, with the measured value)."""
+
+    NON_FINITE = "chain parameters must be finite"
+    AXES_12_PARALLEL = "axes 1 and 2 are parallel"
+    AXES_12_MEET = "axes 1 and 2 meet"
+    AXES_23_COINCIDE = "axes 2 and 3 coincide"
+    POINT_ON_AXIS_3 = "the operation point lies on axis 3"
+    UNRESOLVED = "the singular set could not be resolved by sampling"
+    INVALID = "not a valid chain"
+
+    @classmethod
+    def of_refusal(cls, exc: Exception, chain: object) -> "RowError":
+        """The code of require_analysable's refusal ``exc`` of ``chain`` (its first reason, in the same order)."""
+        if not isinstance(exc, DegenerateDesignError):
+            return cls.INVALID
+        s = chain_structure(chain)
+        flags = ((s.axes_12_parallel, cls.AXES_12_PARALLEL), (s.axes_12_meet, cls.AXES_12_MEET),
+                 (s.axes_23_coincide, cls.AXES_23_COINCIDE), (s.point_on_axis_3, cls.POINT_ON_AXIS_3))
+        return next((code for flag, code in flags if flag), cls.INVALID)
+
+
 @dataclass(frozen=True)
 class ChainCounts:
     """Counts of n chains, arrays (n,); rows with ``error`` set have zero counts.
@@ -96,7 +119,7 @@ class ChainCounts:
     else kinematics.chains.analysis.NON_GENERIC values), () for generic and error rows. Rows with axes 2 and 3
     parallel, or in the orthogonal family with r2 = 0: cusps 0, generic False, max_iks and aspects exact
     (analysis.theorem_counts; -1 and 0 where undefined),
-    nodes 0 or -1.
+    nodes 0 or -1. error_code : per row None or the :class:`RowError` of ``error`` (what callers test, not the words).
     """
 
     cusps: np.ndarray
@@ -108,6 +131,7 @@ class ChainCounts:
     error: tuple
     cusp_points: tuple = ()
     non_generic: tuple = ()
+    error_code: tuple = ()
 
 
 
@@ -115,12 +139,14 @@ class ChainCounts:
 
 def analyse_chains(chains, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
     """:func:`analyse_mdh_columns` for a sequence of chains (any convention); a bad chain is an error row."""
-    fields, errors, by_theorem = [], [], {}
+    fields, errors, codes, by_theorem = [], [], [], {}
     for i, chain in enumerate(chains):
+        c = None
         try:
             c = as_mdh(chain)
             s = require_analysable(c)
             errors.append(None)
+            codes.append(None)
             if s.no_cusp_reason is not None:
                 by_theorem[i] = s
                 fields.append(None)
@@ -129,14 +155,15 @@ def analyse_chains(chains, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
         except (DegenerateDesignError, InvalidDesignError) as exc:
             fields.append(None)
             errors.append(str(exc).splitlines()[0])
+            codes.append(RowError.INVALID if c is None else RowError.of_refusal(exc, c))
     ok = [f for f in fields if f is not None]
     idx = np.array([i for i, f in enumerate(fields) if f is not None], dtype=int)
     S = as_integer("samples", samples, minimum=32)
     if not ok:
-        return _counts_of(len(fields), errors, idx, None, by_theorem)
+        return _counts_of(len(fields), errors, idx, None, by_theorem, codes)
     p = ShoulderParameters(*(np.concatenate([getattr(f, n) for f in ok]) for n in
                              ("alpha2", "d2", "r2", "alpha3", "d3", "px", "py", "pz")))
-    return _counts_of(len(fields), errors, idx, _counts(p, S), by_theorem)
+    return _counts_of(len(fields), errors, idx, _counts(p, S), by_theorem, codes)
 
 
 def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = DEFAULT_BATCH_SAMPLES) -> ChainCounts:
@@ -169,16 +196,20 @@ def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = D
             (np.maximum(np.abs(np.cos(a2)), np.abs(np.cos(a3))) <= PREFILTER)
             & (np.maximum(np.abs(rr2), np.abs(rr3 + rr4)) <= PREFILTER * L1))
     errors: list = [None] * n
+    codes: list = [None] * n
     by_theorem: dict = {}
     for i in np.flatnonzero(ask):
         if not finite[i]:
-            errors[i] = "chain parameters must be finite"
+            errors[i], codes[i] = RowError.NON_FINITE.value, RowError.NON_FINITE
             continue
+        chain = None
         try:
-            s = require_analysable(MDHChain(alpha=[0.0, a2[i], a3[i]], d=[0.0, dd2[i], dd3[i]], r=[0.0, rr2[i], rr3[i]],
-                                            point=[dd4[i], 0.0, rr4[i]]))
+            chain = MDHChain(alpha=[0.0, a2[i], a3[i]], d=[0.0, dd2[i], dd3[i]], r=[0.0, rr2[i], rr3[i]],
+                             point=[dd4[i], 0.0, rr4[i]])
+            s = require_analysable(chain)
         except (DegenerateDesignError, InvalidDesignError) as exc:
             errors[i] = str(exc).splitlines()[0]
+            codes[i] = RowError.INVALID if chain is None else RowError.of_refusal(exc, chain)
             continue
         if s.no_cusp_reason is not None:
             by_theorem[i] = s
@@ -186,15 +217,15 @@ def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = D
     idx = np.flatnonzero(good)
     S = as_integer("samples", samples, minimum=32)
     if not idx.size:
-        return _counts_of(n, errors, idx, None, by_theorem)
+        return _counts_of(n, errors, idx, None, by_theorem, codes)
     p = ShoulderParameters(a2[idx], dd2[idx], rr2[idx], a3[idx], dd3[idx], dd4[idx], np.zeros(idx.size),
                            rr3[idx] + rr4[idx])
-    counts = _counts_of(n, errors, idx, _counts(p, S), by_theorem)
+    counts = _counts_of(n, errors, idx, _counts(p, S), by_theorem, codes)
     return replace(counts, cusp_points=tuple(pts * u for pts, u in zip(counts.cusp_points, unit)))
 
 
 def _counts_of(n: int, errors: list, idx: np.ndarray, counts: dict | None,
-               by_theorem: dict[int, ChainStructure] | None = None) -> ChainCounts:
+               by_theorem: dict[int, ChainStructure] | None = None, codes: list | None = None) -> ChainCounts:
     """ChainCounts of n rows: ``counts`` (_counts) of the rows ``idx``, the exact counts of the rows ``by_theorem``
     (row -> its structure, without cusps by a theorem: analysis.theorem_counts), zeros and ``errors`` elsewhere."""
     z = np.zeros(n, dtype=int)
@@ -203,9 +234,11 @@ def _counts_of(n: int, errors: list, idx: np.ndarray, counts: dict | None,
     points = [np.zeros((0, 2)) for _ in range(n)]
     reasons: list = [() for _ in range(n)]
     errors = list(errors)
+    codes = list(codes) if codes is not None else [None] * n
     if counts is not None:
         for i, bad in zip(idx, counts["unresolved"]):
             errors[i] = UNRESOLVED if bad else errors[i]
+            codes[i] = RowError.UNRESOLVED if bad else codes[i]
         good = ~counts["unresolved"]
         for name in out:
             out[name][idx[good]] = counts[name][good]
@@ -219,7 +252,7 @@ def _counts_of(n: int, errors: list, idx: np.ndarray, counts: dict | None,
         out["nodes"][i] = -1 if nodes is None else nodes
         reasons[i] = s.reasons
     return ChainCounts(**out, cuspidal=out["cusps"] > 0, error=tuple(errors), cusp_points=tuple(points),
-                       non_generic=tuple(reasons))
+                       non_generic=tuple(reasons), error_code=tuple(codes))
 
 
 def _counts(p: ShoulderParameters, S: int) -> dict:
