@@ -1,18 +1,16 @@
-"""The parameter-space atlas as a library: sweep a grid of designs, compare numeric and analytic domains.
+"""The parameter-space atlas as a library: sweep a grid of any family, summarise it, draw it.
 
-One concept per module: :mod:`~atlas.spec` (the grid), :mod:`~atlas.sweep`
-(classify it chunk by chunk), :mod:`~atlas.result` (the classified grid and
-its npz), :mod:`~atlas.cache` (finished chunks on disk), :mod:`~atlas.backends`
-(where the tasks run), :mod:`~atlas.oracle_sample` (the planning oracle on
-sampled designs), :mod:`~atlas.verdicts`, :mod:`~atlas.analysis` (what the
-atlas says about the paper's claims), :mod:`~atlas.figures` (Figure 7),
-:mod:`~atlas.recording` (the rerun recording), :mod:`~atlas.outputs` (locked
-output directory, atomic files) and :mod:`~atlas.run`: :func:`run_atlas`, the
-whole pipeline in one call. The chain atlas (two or three modified-DH parameters of any 3R chain
-around a base chain) reuses the same machinery: :mod:`~atlas.chain_spec`, :mod:`~atlas.chain_sweep`,
-:mod:`~atlas.chain_orthogonal` (the seed's family checked against the seed's code),
-:mod:`~atlas.chain_oracle`, :mod:`~atlas.chain_analysis`, :mod:`~atlas.chain_figures` and
-:func:`run_chain_atlas` (:mod:`~atlas.chain_run`).
+One concept per module, the same for every family: :mod:`~atlas.family` (what a family gives: its
+parameters, fields and per-chunk computation), :mod:`~atlas.orthogonal` (the seed's designs d2, d3, d4,
+r2) and :mod:`~atlas.mdh` (any 3R chain, the ``--chains-csv`` columns), :mod:`~atlas.axes` and
+:mod:`~atlas.spec` (the grid: :class:`SweepSpec`), :mod:`~atlas.sweep` (compute it chunk by chunk),
+:mod:`~atlas.result` (the swept grid and its npz), :mod:`~atlas.cache` (finished chunks on disk),
+:mod:`~atlas.backends` (where the tasks run), :mod:`~atlas.oracle_sample` (the planning oracle on a
+sample), :mod:`~atlas.analysis` (the summary; :mod:`~atlas.domains` for the seed's five domains,
+:mod:`~atlas.topology` for its topologies, :mod:`~atlas.seed_family` for the seed's designs among the
+chains), :mod:`~atlas.figures` (Figure 7; :mod:`~atlas.topology_figures`, :mod:`~atlas.cusp_figures`),
+:mod:`~atlas.recording` (the rerun recording), :mod:`~atlas.outputs` (locked output directory, atomic
+files) and :mod:`~atlas.run`: :func:`run_atlas`, the whole pipeline in one call.
 
 The names below are imported on first use, so ``import atlas.spec`` (what the
 command line needs to parse its arguments) does not load the planning oracle.
@@ -22,12 +20,12 @@ from __future__ import annotations
 
 import importlib
 
-__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted", "SweepSpec", "Axis", "parse_axis", "run_chain_atlas",
-           "ChainSweepSpec", "parse_chain_axis", "parse_base"]
+__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted", "AtlasOptions", "BackendOptions", "OracleOptions", "SweepSpec",
+           "Axis", "parse_axis", "parse_base", "orthogonal_grid"]
 
-_HOME = {"run_atlas": "run", "AtlasRun": "run", "AtlasInterrupted": "run", "SweepSpec": "spec", "Axis": "spec",
-         "parse_axis": "spec", "run_chain_atlas": "chain_run", "ChainSweepSpec": "chain_spec",
-         "parse_chain_axis": "chain_spec", "parse_base": "chain_spec"}
+_HOME = {"run_atlas": "run", "AtlasRun": "run", "AtlasInterrupted": "run", "AtlasOptions": "run",
+         "BackendOptions": "run", "OracleOptions": "run", "SweepSpec": "spec", "Axis": "spec", "parse_axis": "spec",
+         "parse_base": "spec", "orthogonal_grid": "spec"}
 
 
 def __getattr__(name: str):

@@ -1,230 +1,214 @@
-"""What an atlas says about the paper's claims: domain counts, agreement, transitions, condition (7).
+"""What an atlas says: :func:`summarize` (JSON-ready) and :func:`format_summary` (text), for any family.
 
-Transitions: for every pair of grid neighbours (along each swept axis) whose
-numeric domains are both classified, the pair of domains and the set of
-surfaces C1..C4 that lie between them (a surface lies between two designs
-when ``d4 > C`` differs between them; where C does not exist it counts as
-``+inf``, i.e. the design is below it). A surface *separates* domains a | b
-when every neighbour pair that crosses it alone changes domain from a to b,
-and every change a | b crosses it.
+The seed's designs: :func:`atlas.domains.summarize_domains` (domains, agreement with the surfaces,
+transitions, condition (7)), with topology also :func:`atlas.topology.summarize_topology`.
+
+A grid of chains (``kind: chains``):
+
+* ``counts``: how many chains have each cusp count, node count, max IKS, aspect count; how many
+  are cuspidal (numeric verdict: a cusp), generic, or refused (by reason).
+* ``transitions``: grid neighbour pairs (along each swept axis, both analysed) whose cusp count
+  differs, by pair of counts, and those whose numeric verdict changes (cuspidality appears or
+  vanishes between them).
+* ``profiles``: for a few values of the first axis (its ends, evenly spaced values between and,
+  if on the grid, the orthogonal value alpha3 = 90 deg or alpha2 = -90 deg), the intervals along
+  the second axis of constant cusp count (with the cuspidal intervals), on the middle value of a
+  third axis: how the domains of the seed's Figure 7 deform.
+* ``orthogonal``: the chains of the seed's family checked against the seed's own code
+  (:func:`atlas.seed_family.compare_with_seed`).
+* ``topology`` (a sweep with topology): nodes and exact aspects of the analysed chains, the WT labels
+  of the seed-family chains, and why the others have none (:func:`chain_topology_summary`).
+* ``oracle``: with an oracle sample, :func:`chain_oracle_summary`.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from kinematics.surfaces import c1_as_printed_in_eq7, surfaces
+from kinematics.topology import TOPOLOGY_NAMES
 
-from .result import FAR_FROM_SURFACE, AtlasResult
-from .verdicts import INCONCLUSIVE, VERDICTS, contradicts
+from .domains import format_domain_summary, summarize_domains
+from .mdh import ANGLES, CHAIN_PARAMETERS, error_reason
+from .oracle_sample import ERROR_VERDICT
+from .result import AtlasResult
+from .seed_family import NOT_IN_SEED_FAMILY, TREE_CODE_REASON, WT_REASON, compare_with_seed
+from .topology import summarize_topology
 
-__all__ = ["summarize", "transitions", "format_summary", "CLAIMS"]
+__all__ = ["summarize", "format_summary", "summarize_chains", "format_chain_summary", "profile_rows",
+           "chain_oracle_summary", "chain_topology_summary", "PROFILES", "MAX_LISTED"]
 
-SURFACES = ("C1", "C2", "C3", "C4")
-
-#: The paper's claims about the surfaces: surface -> (equation, paper's pair, pair expected numerically, scope)
-CLAIMS = {
-    "C1": ("eq. (2)", (1, 2), (1, 2), "all d3"),
-    "C2": ("eq. (4)", (2, 3), (2, 3), "all d3"),
-    "C3": ("eq. (5)", (3, 4), (3, 4), "d3 > d2"),
-    "C4": ("eq. (6)", (4, 5), (3, 5), "d3 < d2"),
-}
-
-
-def _counts(a: np.ndarray) -> dict[int, int]:
-    vals, n = np.unique(a, return_counts=True)
-    return {int(v): int(c) for v, c in zip(vals, n)}
-
-
-def _above(result: AtlasResult) -> dict[str, np.ndarray]:
-    D3, D4, R2 = result.spec.grid()
-    S = surfaces(result.spec.d2, D3, R2)
-    return {k: np.where(np.isfinite(S[k]), D4 > S[k], False) for k in SURFACES}
-
-
-def transitions(result: AtlasResult) -> list[dict]:
-    """Counts of neighbour pairs by (domain pair, surfaces crossed), over every swept axis.
-
-    Each record: {"domains": "a|b" (a <= b), "surfaces": "C1+C2" or "" , "count": n}.
-    Pairs with the same domain and no surface crossed are left out.
-    """
-    dom = result.fields["numeric_domain"].astype(int)
-    above = _above(result)
-    records: dict[tuple[int, int, int], int] = {}
-    for axis, n in enumerate(result.spec.shape):
-        if n < 2:
-            continue
-        lo = [slice(None)] * 3
-        hi = [slice(None)] * 3
-        lo[axis], hi[axis] = slice(0, -1), slice(1, None)
-        lo, hi = tuple(lo), tuple(hi)
-        a, b = dom[lo], dom[hi]
-        crossed = np.zeros(a.shape, dtype=int)
-        for bit, k in enumerate(SURFACES):
-            crossed |= (above[k][lo] != above[k][hi]).astype(int) << bit
-        keep = (a > 0) & (b > 0) & ((a != b) | (crossed != 0))
-        code = (np.minimum(a, b) * 8 + np.maximum(a, b)) * 16 + crossed
-        vals, cnt = np.unique(code[keep], return_counts=True)
-        for v, c in zip(vals, cnt):
-            key = (int(v) // 16 // 8, int(v) // 16 % 8, int(v) % 16)
-            records[key] = records.get(key, 0) + int(c)
-    out = []
-    for (x, y, bits), c in sorted(records.items()):
-        names = "+".join(k for bit, k in enumerate(SURFACES) if bits >> bit & 1)
-        out.append({"domains": f"{x}|{y}", "surfaces": names, "count": c})
-    return out
-
-
-def _surface_checks(trans: list[dict]) -> dict[str, dict]:
-    out = {}
-    for k, (eq, paper, expected, scope) in CLAIMS.items():
-        alone = [t for t in trans if t["surfaces"] == k]
-        exp = f"{expected[0]}|{expected[1]}"
-        pap = f"{paper[0]}|{paper[1]}"
-        changes = [t for t in trans if t["domains"] == exp]
-        out[k] = {
-            "equation": eq,
-            "scope": scope,
-            "paper_pair": pap,
-            "expected_pair": exp,
-            "crossings_alone": sum(t["count"] for t in alone),
-            "crossings_with_expected_pair": sum(t["count"] for t in alone if t["domains"] == exp),
-            "crossings_with_paper_pair": sum(t["count"] for t in alone if t["domains"] == pap),
-            "crossings_other": {t["domains"]: t["count"] for t in alone if t["domains"] != exp},
-            "expected_changes": sum(t["count"] for t in changes),
-            "expected_changes_not_across_it_alone": sum(t["count"] for t in changes if t["surfaces"] != k),
-        }
-    return out
-
-
-def _confusion(pred: np.ndarray, truth: np.ndarray) -> dict[str, int]:
-    return {"both": int(np.sum(pred & truth)), "neither": int(np.sum(~pred & ~truth)),
-            "condition_only": int(np.sum(pred & ~truth)), "numeric_only": int(np.sum(~pred & truth))}
+#: Oracle disagreements listed one by one in the summary (all are counted).
+MAX_LISTED = 50
 
 
 def summarize(result: AtlasResult) -> dict:
-    """Every number the atlas reports (JSON-ready)."""
-    f = result.fields
-    spec = result.spec
-    num, ana = f["numeric_domain"], f["analytic_domain"]
-    agree = result.agree
-    far = result.far
-    dis = ~agree
-    D3, D4, R2 = spec.grid()
-    trans = transitions(result)
-    classified = num > 0
-    numeric_cusp = np.isin(num, (2, 3, 4))
-    cond = result.condition7()
-    S = surfaces(spec.d2, D3, R2)
-    cond_printed = (D4 > c1_as_printed_in_eq7(spec.d2, D3, R2)) & ((D3 >= spec.d2) | (D4 < S["C4"]))
-    dist_dis = f["surface_distance"][dis]
-    out = {
-        "spec": spec.as_dict(),
-        "designs": spec.size,
-        "numeric_domains": _counts(num),
-        "analytic_domains": _counts(ana),
-        "agreement": {
-            "agree": int(agree.sum()),
-            "disagree": int(dis.sum()),
-            "far_from_surfaces": int(far.sum()),
-            "far_threshold": FAR_FROM_SURFACE,
-            "far_agree": int((agree & far).sum()),
-            "far_disagree": int((dis & far).sum()),
-            "near_agree": int((agree & ~far).sum()),
-            "near_disagree": int((dis & ~far).sum()),
-            "min_distance_to_a_surface": float(f["surface_distance"].min()),
-            "max_distance_of_a_disagreement": float(dist_dis.max()) if dist_dis.size else None,
-            "disagreements_by_pair": {f"{a}->{n}": c for (a, n), c in _pair_counts(ana[dis], num[dis]).items()},
-            "disagreements_by_nearest_surface": {("C%d" % k if k else "none"): c
-                                                 for k, c in _counts(f["nearest_surface"][dis]).items()},
-        },
-        "domain_extent": {
-            "domain4_min_d3": float(D3[num == 4].min()) if np.any(num == 4) else None,
-            "domain5_max_d3": float(D3[num == 5].max()) if np.any(num == 5) else None,
-        },
-        "transitions": trans,
-        "surfaces": _surface_checks(trans),
-        # neighbours in domains 4 and 5 across a single surface would mean a shared boundary;
-        # across C3 and C4 together they only straddle d3 = d2, where both surfaces diverge
-        "transitions_4_5": sum(t["count"] for t in trans if t["domains"] == "4|5" and t["surfaces"] != "C3+C4"),
-        "transitions_4_5_across_d3_eq_d2": sum(t["count"] for t in trans
-                                               if t["domains"] == "4|5" and t["surfaces"] == "C3+C4"),
-        "changes_without_surface": sum(t["count"] for t in trans if t["surfaces"] == ""),
-        "condition7": {
-            "classified": int(classified.sum()),
-            **_confusion(cond[classified], numeric_cusp[classified]),
-            "as_printed_in_eq7": _confusion(cond_printed[classified], numeric_cusp[classified]),
-        },
-    }
-    if result.stats is not None:
-        out["sweep"] = result.stats.as_dict()
-    if result.oracle is not None:
-        out["oracle"] = oracle_summary(result.oracle)
-    return out
-
-
-def _pair_counts(a: np.ndarray, b: np.ndarray) -> dict[tuple[int, int], int]:
-    out: dict[tuple[int, int], int] = {}
-    for x, y in zip(a.ravel().tolist(), b.ravel().tolist()):
-        out[(x, y)] = out.get((x, y), 0) + 1
-    return dict(sorted(out.items()))
-
-
-def oracle_summary(oracle: dict[str, np.ndarray]) -> dict:
-    """Verdicts of the planning oracle against condition (7) (and the numeric domain)."""
-    verdict = oracle["verdict"].astype(str)
-    cond = oracle["condition7"].astype(bool)
-    table: dict[str, dict[str, int]] = {}
-    for v in VERDICTS:
-        m = verdict == v
-        table[v] = {"condition7_true": int(np.sum(m & cond)), "condition7_false": int(np.sum(m & ~cond))}
-    decided = verdict != INCONCLUSIVE
-    contra = contradicts(verdict, cond)
-    return {"designs": int(verdict.size), "seed": int(oracle["sample_seed"][0]) if oracle["sample_seed"].size else None,
-            "table": table, "decided": int(decided.sum()), "contradictions": int(contra.sum()),
-            "contradicting_designs": [[float(oracle["d3"][i]), float(oracle["d4"][i]), float(oracle["r2"][i]),
-                                       str(verdict[i])] for i in np.flatnonzero(contra)]}
+    """Every number the atlas reports (JSON-ready; module docstring)."""
+    if result.spec.family.name == "chains":
+        return summarize_chains(result)
+    summary = summarize_domains(result)
+    if result.spec.topology:
+        summary["topology"] = summarize_topology(result)
+    return summary
 
 
 def format_summary(s: dict) -> str:
-    """Human-readable lines of :func:`summarize`."""
-    a = s["agreement"]
-    lines = [f"designs   {s['designs']}"]
-    if "sweep" in s:
-        sw = s["sweep"]
-        lines.append(f"sweep     {sw['chunks']} chunks ({sw['computed']} computed, {sw['reused']} reused from cache) "
-                     f"in {sw['seconds']:.2f} s on {sw['backend']}")
-    lines.append("numeric   " + "  ".join(f"{'unclassified' if k == 0 else 'D%d' % k}={v}"
-                                           for k, v in s["numeric_domains"].items()))
-    lines.append("analytic  " + "  ".join(f"{'on-surface' if k == 0 else 'D%d' % k}={v}"
-                                           for k, v in s["analytic_domains"].items()))
-    md = a["max_distance_of_a_disagreement"]
-    lines.append(f"agreement {a['agree']}/{s['designs']} agree; {a['disagree']} disagree "
-                 f"(max distance to a surface of a disagreement: {'-' if md is None else format(md, '.3g')}); "
-                 f"farther than {a['far_threshold']:.0%} from every surface: {a['far_agree']}/{a['far_from_surfaces']} agree, "
-                 f"within it: {a['near_agree']}/{a['near_agree'] + a['near_disagree']} agree "
-                 f"(closest design to a surface: {a['min_distance_to_a_surface']:.2g})")
-    for k, c in s["surfaces"].items():
-        lines.append(f"{k} {c['equation']:<8} crossed alone {c['crossings_alone']:>6} times, "
-                     f"{c['crossings_with_expected_pair']} as {c['expected_pair']} (paper: {c['paper_pair']}), "
-                     f"other {c['crossings_other'] or 0}; {c['expected_pair']} changes not across {k} alone: {c['expected_changes_not_across_it_alone']}")
-    lines.append(f"4|5 transitions across one surface (a shared boundary): {s['transitions_4_5']}; "
-                 f"4|5 neighbours straddling d3 = d2 (C3 and C4 crossed together, a coarse-grid artefact): "
-                 f"{s['transitions_4_5_across_d3_eq_d2']}; domain changes across no surface: "
-                 f"{s['changes_without_surface']}")
-    c7 = s["condition7"]
-    pr = c7["as_printed_in_eq7"]
-    lines.append(f"cond (7)  vs numeric cuspidality on {c7['classified']} designs: both {c7['both']}, neither "
-                 f"{c7['neither']}, mismatches {c7['condition_only'] + c7['numeric_only']} "
-                 f"(with C1 as printed in eq. (7): {pr['condition_only'] + pr['numeric_only']})")
-    if "oracle" in s:
-        o = s["oracle"]
-        t = o["table"]
-        lines.append(f"oracle    {o['designs']} designs (seed {o['seed']}): " + "  ".join(
-            f"{v}: cond7 true {t[v]['condition7_true']} / false {t[v]['condition7_false']}" for v in t)
-            + f"; contradictions {o['contradictions']}")
-    if "topology" in s:
-        from .topology import format_topology_summary
+    """The summary as lines of text (what ``cuspidal atlas`` prints)."""
+    return format_chain_summary(s) if s.get("kind") == "chains" else format_domain_summary(s)
 
-        lines.append(format_topology_summary(s["topology"]))
+
+#: Values of the first axis profiled (plus the orthogonal one, if on the grid).
+PROFILES = 5
+
+
+def _hist(a: np.ndarray) -> dict[str, int]:
+    vals, n = np.unique(a, return_counts=True)
+    return {str(int(v)): int(c) for v, c in zip(vals, n)}
+
+
+def _shown(name: str, v: float) -> float:
+    return round(math.degrees(v), 9) if name in ANGLES else round(float(v), 9)
+
+
+def _transitions(result: AtlasResult) -> dict:
+    f, names = result.fields, result.spec.names
+    ok = f["error"] == 0
+    out = {}
+    for ax, name in enumerate(names):
+        a = [slice(None)] * len(names)
+        b = list(a)
+        a[ax], b[ax] = slice(None, -1), slice(1, None)
+        a, b = tuple(a), tuple(b)
+        both = ok[a] & ok[b]
+        ca, cb = f["cusps"][a][both], f["cusps"][b][both]
+        change = ca != cb
+        pairs: dict[str, int] = {}
+        for lo, hi in zip(np.minimum(ca, cb)[change], np.maximum(ca, cb)[change]):
+            key = f"{int(lo)}|{int(hi)}"
+            pairs[key] = pairs.get(key, 0) + 1
+        flips = f["cuspidal"][a][both] != f["cuspidal"][b][both]
+        out[name] = {"neighbour_pairs": int(both.sum()), "cusp_count_changes": int(change.sum()),
+                     "by_cusp_counts": dict(sorted(pairs.items())), "cuspidality_changes": int(flips.sum())}
+    return out
+
+
+def _profile_indices(result: AtlasResult) -> list[int]:
+    ax = result.spec.axes[0]
+    idx = set(np.unique(np.round(np.linspace(0, ax.n - 1, PROFILES)).astype(int)).tolist())
+    special = {"alpha3": math.pi / 2, "alpha2": -math.pi / 2}.get(ax.name)
+    if special is not None:
+        hit = np.flatnonzero(np.abs(ax.values - special) <= 1e-12)
+        idx.update(int(i) for i in hit)
+    return sorted(idx)
+
+
+def profile_rows(result: AtlasResult) -> list[dict]:
+    """Intervals of constant cusp count along the second axis, at a few values of the first (module doc).
+
+    Each row: the first axis' value (degrees for an angle), and ``intervals``: [lo, hi, cusps,
+    cuspidal] of consecutive grid values (an interval of refused chains has cusps None).
+    """
+    spec = result.spec
+    third = spec.shape[2] // 2 if len(spec.shape) == 3 else None
+    a0, a1 = spec.axes[0], spec.axes[1]
+    rows = []
+    for i in _profile_indices(result):
+        sel = (i, slice(None)) if third is None else (i, slice(None), third)
+        cusps, err = result.fields["cusps"][sel], result.fields["error"][sel]
+        label = np.where(err == 0, cusps, -1)
+        cuts = np.flatnonzero(np.diff(label)) + 1
+        starts, ends = np.r_[0, cuts], np.r_[cuts, label.size] - 1
+        v = a1.values
+        rows.append({a0.name: _shown(a0.name, a0.values[i]),
+                     "intervals": [[_shown(a1.name, v[s]), _shown(a1.name, v[e]),
+                                    None if label[s] < 0 else int(label[s]), bool(label[s] > 0)]
+                                   for s, e in zip(starts, ends)]})
+    return rows
+
+
+def summarize_chains(result: AtlasResult) -> dict:
+    """Everything the atlas measured (JSON-ready; module docstring)."""
+    spec, f = result.spec, result.fields
+    ok = f["error"] == 0
+    errors = {error_reason(int(c)): int(n) for c, n in zip(*np.unique(f["error"][~ok], return_counts=True))}
+    counts = {"chains": int(spec.size), "analysed": int(ok.sum()), "refused": errors,
+              "cuspidal": int(f["cuspidal"][ok].sum()), "noncuspidal": int((~f["cuspidal"][ok]).sum()),
+              "generic": int(f["generic"][ok].sum()), "non_generic": int((~f["generic"][ok]).sum()),
+              "cusps": _hist(f["cusps"][ok]), "nodes": _hist(f["nodes"][ok]), "max_iks": _hist(f["max_iks"][ok]),
+              "aspects": _hist(f["aspects"][ok])}
+    s = {"kind": "chains", "spec": spec.as_dict(), "describe": spec.describe(), "counts": counts,
+         "transitions": _transitions(result), "profiles": profile_rows(result),
+         "orthogonal": compare_with_seed(result.columns(), f),
+         "sweep": result.stats.as_dict() if result.stats is not None else {}}
+    if result.stats is not None and result.stats.rejected:
+        s["sweep"]["rejected_chunks"] = {str(k): v for k, v in result.stats.rejected.items()}
+    if result.spec.topology:
+        s["topology"] = chain_topology_summary(result)
+    if result.oracle is not None:
+        s["oracle"] = chain_oracle_summary(result.oracle)
+        s["oracle"]["seed"] = int(result.oracle["sample_seed"][0]) if result.oracle["sample_seed"].size else None
+    return s
+
+
+def format_chain_summary(s: dict) -> str:
+    """The summary as a few lines of text (what ``cuspidal atlas --chains`` prints)."""
+    c = s["counts"]
+    lines = [f"chains    {s['describe']}",
+             f"counted   {c['analysed']} of {c['chains']} chains: {c['cuspidal']} cuspidal, {c['noncuspidal']} not; "
+             f"{c['generic']} generic" + (f"; refused {c['refused']}" if c["refused"] else ""),
+             "cusps     " + ", ".join(f"{k}: {v}" for k, v in c["cusps"].items()),
+             "max IKS   " + ", ".join(f"{k}: {v}" for k, v in c["max_iks"].items()),
+             "aspects   " + ", ".join(f"{k}: {v}" for k, v in c["aspects"].items())]
+    for name, t in s["transitions"].items():
+        lines.append(f"along {name}: {t['cusp_count_changes']} of {t['neighbour_pairs']} neighbour pairs change the "
+                     f"cusp count ({', '.join(f'{k}: {v}' for k, v in t['by_cusp_counts'].items()) or 'none'}); "
+                     f"{t['cuspidality_changes']} change cuspidality")
+    o = s["orthogonal"]
+    if o["designs"]:
+        agree = ", ".join(f"{k} {v['agree']}/{v['agree'] + v['disagree']}" for k, v in o["counts"].items())
+        lines.append(f"seed family: {o['designs']} orthogonal chains vs the seed's classification: {agree}"
+                     + ("" if o["all_agree"] else f" ({len(o['mismatches'])} listed in summary.json)"))
+    if "topology" in s:
+        t = s["topology"]
+        lines.append("topology  WT labels of the seed-family chains: "
+                     + (", ".join(f"{k}: {v}" for k, v in t["wt_labels"].items()) or "none")
+                     + f"; {t['not_in_seed_family']} chains outside the family have none ({t['wt_reason']})")
+    if "oracle" in s:
+        r = s["oracle"]
+        lines.append(f"oracle    {r['chains']} chains: {r['agree']} agree with the numeric verdict, {r['disagree']} "
+                     f"disagree, {r['inconclusive']} inconclusive, {r['error']} raised an error (oracle.json says which)")
     return "\n".join(lines)
+
+
+def chain_topology_summary(result: AtlasResult) -> dict:
+    """The topology part of a chain atlas's summary (JSON-ready): nodes and exact aspects of the analysed chains
+    (a node count -1: a continuum of nodes), the WT labels of the seed-family chains (``seed_topology``; a
+    seed-family chain whose counts match no WT row is counted as ``unknown``), and the chains with no WT label
+    and why; holes and tree codes are None with their reason (:data:`atlas.seed_family.TREE_CODE_REASON`)."""
+    f = result.fields
+    ok = f["error"] == 0
+    label = f["seed_topology"]
+    in_family = label != NOT_IN_SEED_FAMILY
+    vals, n = np.unique(label[in_family], return_counts=True)
+    return {"nodes": _hist(f["nodes"][ok]), "aspects": _hist(f["aspects"][ok]),
+            "wt_labels": {TOPOLOGY_NAMES.get(int(v), "unknown"): int(c) for v, c in zip(vals, n)},
+            "seed_family": int(in_family.sum()), "not_in_seed_family": int((~in_family).sum()), "wt_reason": WT_REASON,
+            "holes": None, "tree_code": None, "holes_reason": TREE_CODE_REASON}
+
+
+def chain_oracle_summary(oracle: dict[str, np.ndarray]) -> dict:
+    """Numeric verdict vs oracle over the sample (JSON-ready): counts by verdict, agreement, disagreements."""
+    verdict, numeric = oracle["verdict"], oracle["numeric_cuspidal"].astype(bool)
+    decided = (verdict == "cuspidal") | (verdict == "noncuspidal")
+    agree = decided & ((verdict == "cuspidal") == numeric)
+    table = {f"{'cuspidal' if num else 'noncuspidal'} -> {v}": int(np.sum((numeric == num) & (verdict == v)))
+             for num in (True, False) for v in ("cuspidal", "noncuspidal", "inconclusive", ERROR_VERDICT)}
+    bad = np.flatnonzero(decided & ~agree)
+    return {"chains": int(verdict.size), "decided": int(decided.sum()), "agree": int(agree.sum()),
+            "disagree": int(bad.size), "inconclusive": int(np.sum(verdict == "inconclusive")),
+            "error": int(np.sum(verdict == ERROR_VERDICT)), "numeric -> oracle": table,
+            "generic_in_sample": int(oracle["generic"].sum()),
+            "disagreements": [{"index": int(oracle["index"][i]), "cusps": int(oracle["cusps"][i]),
+                               "verdict": str(verdict[i]),
+                               "chain": {k: float(oracle[k][i]) for k in CHAIN_PARAMETERS}} for i in bad[:MAX_LISTED]]}

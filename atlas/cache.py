@@ -22,11 +22,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .outputs import atomic_output
-from .result import fields_of
-from .spec import SweepSpec
 
 if TYPE_CHECKING:
-    from .chain_spec import ChainSweepSpec
+    from .spec import SweepSpec
 
 __all__ = ["ChunkCache"]
 
@@ -34,15 +32,14 @@ __all__ = ["ChunkCache"]
 class ChunkCache:
     """Finished chunks of one sweep, one ``.npz`` each, under ``root / spec.key()``.
 
-    ``spec`` is a :class:`~atlas.spec.SweepSpec` or an :class:`~atlas.chain_spec.ChainSweepSpec`:
-    anything with ``key``, ``fingerprint``, ``as_dict``, ``n_chunks`` and ``chunk_rows``, whose
-    per-design fields :func:`~atlas.result.fields_of` names.
+    ``spec`` is a :class:`~atlas.spec.SweepSpec` (any family): it gives ``key``, ``fingerprint``,
+    ``as_dict``, ``n_chunks``, ``chunk_rows`` and the per-design ``fields``.
 
     Files are written atomically (temporary file + rename), so an interrupted
     write never leaves a partial chunk at its final name.
     """
 
-    def __init__(self, root: str | os.PathLike, spec: "SweepSpec | ChainSweepSpec", fingerprint: str | None = None):
+    def __init__(self, root: str | os.PathLike, spec: "SweepSpec", fingerprint: str | None = None):
         self.spec = spec
         self.fingerprint = fingerprint or spec.fingerprint()
         self.key = spec.key(self.fingerprint)
@@ -58,10 +55,10 @@ class ChunkCache:
         return self.dir / f"chunk-{index:06d}.npz"
 
     def save(self, index: int, part: dict) -> None:
-        """Store chunk ``index`` (its :func:`~atlas.result.fields_of` arrays), labelled with the sweep key and index."""
+        """Store chunk ``index`` (its ``spec.fields`` arrays), labelled with the sweep key and index."""
         buf = io.BytesIO()
         np.savez_compressed(buf, key=np.array(self.key), index=np.array(int(index), dtype=np.int64),
-                            **{k: part[k] for k in fields_of(self.spec)})
+                            **{k: part[k] for k in self.spec.fields})
         with atomic_output(self.path(index)) as tmp:
             tmp.write_bytes(buf.getvalue())
 
@@ -78,7 +75,7 @@ class ChunkCache:
                     raise ValueError(f"it belongs to another sweep (key {z['key']})")
                 if int(z["index"]) != index:
                     raise ValueError(f"it holds chunk {int(z['index'])}")
-                part = {k: z[k] for k in fields_of(self.spec)}
+                part = {k: z[k] for k in self.spec.fields}
             bad = [k for k, v in part.items() if v.shape != (rows,)]
             if bad:
                 raise ValueError(f"fields {bad} do not have {rows} rows")

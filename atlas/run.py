@@ -1,18 +1,17 @@
 """The whole atlas pipeline in one call: :func:`run_atlas` (sweep, oracle sample, summary, figures, files).
 
-Every argument is checked before any work. The output directory is locked for
-the run (:class:`atlas.outputs.OutputLock`: a second run into it fails at
-once) and every file is written under a temporary name and renamed when
-complete (:func:`atlas.outputs.atomic_output`), so a failure (disk full, a
-lost cluster, Ctrl-C) leaves whole files or none. Finished chunks stay in the
+One pipeline for every family (:mod:`atlas.family`). Every argument is checked before any work
+(:class:`AtlasOptions`: the backend, the oracle sample, the outputs). The output directory is locked
+for the run (:class:`atlas.outputs.OutputLock`: a second run into it fails at once) and every file is
+written under a temporary name and renamed when complete (:func:`atlas.outputs.atomic_output`), so a
+failure (disk full, a lost cluster, Ctrl-C) leaves whole files or none. Finished chunks stay in the
 chunk cache, so running the same sweep again resumes.
 
-Outputs in ``out``: ``atlas.npz`` (the grid and the parameters that made it),
-``summary.json``, the figure (``figure7.png`` for a section, ``slices.png``
-and ``slices/r2-XXXX.png`` for a volume), ``atlas.rrd`` (a rerun recording)
-and, with an oracle sample, ``oracle.json``. A sweep with topology also writes
-``topology.png`` (a section) or ``topology_slices.png`` (a volume), and its
-summary has a ``topology`` part (:func:`atlas.topology.summarize_topology`).
+Outputs in ``out`` for the seed's designs: ``atlas.npz`` (the grid and the parameters that made it),
+``summary.json``, the figure (``figure7.png`` for a section, ``slices.png`` and ``slices/r2-XXXX.png`` for
+a volume), ``atlas.rrd`` (a rerun recording) and, with an oracle sample, ``oracle.json``; with topology
+also ``topology.png`` (a section) or ``topology_slices.png`` (a volume). For chains: ``chain_atlas.npz``,
+``summary.json``, ``chain_atlas.png`` (the cusp-count map) and ``oracle.json`` (no rerun recording).
 """
 
 from __future__ import annotations
@@ -31,16 +30,22 @@ from kinematics.validation import as_bool, as_integer, as_optional_real, as_real
 from .analysis import summarize
 from .backends import DEFAULT_WORKER_TIMEOUT, ClusterLostError, open_backend
 from .cache import ChunkCache
+from .cusp_figures import cusp_map_figure
+from .figures import figure7, slice_indices, slices_figure
 from .oracle_sample import MAX_SEED, run_oracle
 from .outputs import OutputLock, atomic_output
 from .result import AtlasResult
 from .spec import SweepSpec
 from .sweep import Progress, run_sweep
+from .topology_figures import topology_figure, topology_slices_figure
 
-__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted", "keeping_chunks", "check_backend_arguments", "check_run_arguments",
-           "compute", "add_sweep_rate", "write_json"]
+__all__ = ["run_atlas", "AtlasRun", "AtlasInterrupted", "AtlasOptions", "BackendOptions", "OracleOptions",
+           "keeping_chunks", "compute", "add_sweep_rate", "write_json", "NPZ_NAMES"]
 
 log = logging.getLogger(__name__)
+
+#: The npz of each family's run.
+NPZ_NAMES = {"orthogonal": "atlas.npz", "chains": "chain_atlas.npz"}
 
 
 class AtlasInterrupted(KeyboardInterrupt):
@@ -49,6 +54,66 @@ class AtlasInterrupted(KeyboardInterrupt):
     def __init__(self, chunks_kept: int, chunks: int, cache_dir: Path):
         super().__init__(f"interrupted: {chunks_kept} of {chunks} chunks are kept in {cache_dir}")
         self.chunks_kept, self.chunks, self.cache_dir = chunks_kept, chunks, cache_dir
+
+
+@dataclass(frozen=True)
+class BackendOptions:
+    """Where the tasks run (:func:`atlas.backends.open_backend`): ``scheduler`` None (a local cluster of
+    ``workers``, processes or threads), ``"in-process"``, or a scheduler address; ``worker_timeout`` (s): how
+    long a distributed run waits while its cluster has no worker. Checked on construction (CuspidalError)."""
+
+    scheduler: str | None = None
+    workers: int | None = None
+    processes: bool = True
+    worker_timeout: float = DEFAULT_WORKER_TIMEOUT
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "worker_timeout", as_real("worker timeout", self.worker_timeout, positive=True))
+        object.__setattr__(self, "processes", as_bool("processes", self.processes))
+        if self.workers is not None:
+            object.__setattr__(self, "workers", as_integer("number of workers", self.workers, minimum=1))
+            if self.scheduler is not None:
+                raise CuspidalError("a number of workers configures the local cluster; it does not go with a "
+                                    "scheduler address")
+
+
+@dataclass(frozen=True)
+class OracleOptions:
+    """The oracle sample: ``sample`` grid points (0: none; at most the grid's size), its ``seed``
+    (0 .. 2**32 - 1) and the time limit (s) of one run (None: :class:`planning.OracleBudget`'s)."""
+
+    sample: int = 0
+    seed: int = 0
+    time_limit: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "sample", as_integer("oracle sample size", self.sample, minimum=0))
+        object.__setattr__(self, "seed", as_integer("seed", self.seed, minimum=0, maximum=MAX_SEED))
+        object.__setattr__(self, "time_limit", as_optional_real("oracle time limit", self.time_limit, positive=True))
+
+
+@dataclass(frozen=True)
+class AtlasOptions:
+    """How :func:`run_atlas` runs: ``backend``, ``oracle``, the chunk cache root (``cache_dir``, default
+    ``out/cache``), the main PNG (``figure``, default in ``out``), ``slices`` (a volume: sections drawn),
+    ``recording`` (write ``atlas.rrd``, the seed's designs) and ``topology`` (None: as the spec says)."""
+
+    backend: BackendOptions = field(default_factory=BackendOptions)
+    oracle: OracleOptions = field(default_factory=OracleOptions)
+    cache_dir: str | os.PathLike | None = None
+    figure: str | os.PathLike | None = None
+    slices: int = 6
+    recording: bool = True
+    topology: bool | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "slices", as_integer("number of slices", self.slices, minimum=1))
+        object.__setattr__(self, "recording", as_bool("recording", self.recording))
+        if self.topology is not None:
+            object.__setattr__(self, "topology", as_bool("topology", self.topology))
+        for name, kind in (("backend", BackendOptions), ("oracle", OracleOptions)):
+            if not isinstance(getattr(self, name), kind):
+                raise CuspidalError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
 
 
 @dataclass
@@ -62,29 +127,17 @@ class AtlasRun:
     cache_dir: Path | None = None
 
 
-def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.PathLike | None = None,
-              scheduler: str | None = None, workers: int | None = None, processes: bool = True,
-              worker_timeout: float = DEFAULT_WORKER_TIMEOUT, oracle: int = 0, seed: int = 0,
-              oracle_time: float | None = None, figure: str | os.PathLike | None = None, slices: int = 6,
-              recording: bool = True, progress: Progress | None = None, command: str | None = None,
-              topology: bool | None = None) -> AtlasRun:
-    """Sweep ``spec``, optionally run the planning oracle on ``oracle`` sampled designs, and write the outputs.
+def run_atlas(spec: SweepSpec, out: str | os.PathLike, options: AtlasOptions | None = None, *,
+              progress: Progress | None = None, command: str | None = None) -> AtlasRun:
+    """Sweep ``spec`` (any family), optionally run the planning oracle on a sample, and write the outputs.
 
     Parameters
     ----------
     spec : the grid (:class:`atlas.spec.SweepSpec`)
     out : output directory (created; locked for the run)
-    cache_dir : chunk cache root (default ``out/cache``)
-    scheduler, workers, processes, worker_timeout : the backend (:func:`atlas.backends.open_backend`);
-        ``worker_timeout`` (s): how long a distributed run waits while its cluster has no worker
-    oracle, seed, oracle_time : sample size, seed (0 .. 2**32 - 1) and per-run time limit (s) of the oracle
-    figure : path of the main PNG (default ``out/figure7.png``, or ``out/slices.png`` for a volume)
-    slices : volume only: sections drawn in slices.png and slices/
-    recording : write ``atlas.rrd``
-    progress : ``progress(stage, done, total)`` with stage "sweep" (chunks) or "oracle" (designs)
+    options : :class:`AtlasOptions` (default: a local cluster, no oracle, the default outputs)
+    progress : ``progress(stage, done, total)`` with stage "sweep" (chunks) or "oracle" (grid points)
     command : the command line that asked for the run (kept in the npz's metadata)
-    topology : also compute the workspace topologies WT1..WT9 (numeric and analytic) of every design;
-        None: as ``spec.topology`` says
 
     Raises
     ------
@@ -92,30 +145,28 @@ def run_atlas(spec: SweepSpec, out: str | os.PathLike, *, cache_dir: str | os.Pa
     AtlasInterrupted on Ctrl-C. Finished chunks stay in the cache in every case.
     """
     t0 = time.perf_counter()
-    oracle, seed, oracle_time, slices = check_run_arguments(spec, SweepSpec, oracle, seed, oracle_time, slices)
-    recording = as_bool("recording", recording)
-    if topology is not None:
-        spec = replace(spec, topology=as_bool("topology", topology))
-    workers, processes, worker_timeout = check_backend_arguments(scheduler, workers, processes, worker_timeout)
+    options = AtlasOptions() if options is None else options
+    if not isinstance(spec, SweepSpec):
+        raise CuspidalError(f"spec must be a SweepSpec, got {type(spec).__name__}")
+    if not isinstance(options, AtlasOptions):
+        raise CuspidalError(f"options must be AtlasOptions, got {type(options).__name__}")
+    if options.topology is not None:
+        spec = replace(spec, topology=options.topology)
+    as_integer("oracle sample size", options.oracle.sample, minimum=0, maximum=spec.size)
     out = Path(out)
     with OutputLock(out):
-        cache = ChunkCache(Path(cache_dir) if cache_dir is not None else out / "cache", spec)
-        result, records = compute(spec, cache, run_sweep, run_oracle, scheduler, workers, processes, worker_timeout,
-                                  oracle, seed, oracle_time, progress)
+        cache = ChunkCache(Path(options.cache_dir) if options.cache_dir is not None else out / "cache", spec)
+        result, records = compute(spec, cache, options, progress)
         summary = summarize(result)
-        if spec.topology:
-            from .topology import summarize_topology
-
-            summary["topology"] = summarize_topology(result)
-        add_sweep_rate(summary, result, "designs")
+        add_sweep_rate(summary, result, spec.family.what)
         result.meta = {"command": command, "cache_key": cache.key, "summary": summary}
         run = AtlasRun(result=result, summary=summary, cache_dir=cache.dir)
-        run.written.append(result.save(out / "atlas.npz"))
-        _write_figures(run, out, figure, slices)
+        run.written.append(result.save(out / NPZ_NAMES[spec.family.name]))
+        _write_figures(run, out, options.figure, options.slices)
         if records is not None:
             run.written.append(write_json(out / "oracle.json", records))
-        if recording:
-            from .recording import write_recording
+        if options.recording and spec.family.name == "orthogonal":
+            from .recording import write_recording  # defers rerun (a heavy optional import) to runs that record
 
             run.written.append(write_recording(result, out / "atlas.rrd", summary))
         summary["seconds_total"] = round(time.perf_counter() - t0, 3)
@@ -136,44 +187,19 @@ def keeping_chunks(spec, cache: ChunkCache):
                                "run the same sweep again to resume") from None
 
 
-def check_backend_arguments(scheduler, workers, processes, worker_timeout) -> tuple:
-    """(workers, processes, worker_timeout) checked (CuspidalError on a bad one)."""
-    worker_timeout = as_real("worker timeout", worker_timeout, positive=True)
-    processes = as_bool("processes", processes)
-    if workers is not None:
-        workers = as_integer("number of workers", workers, minimum=1)
-        if scheduler is not None:
-            raise CuspidalError("a number of workers configures the local cluster; it does not go with a "
-                                "scheduler address")
-    return workers, processes, worker_timeout
-
-
-def check_run_arguments(spec, spec_type: type, oracle, seed, oracle_time, slices) -> tuple:
-    """(oracle, seed, oracle_time, slices) of a run of ``spec`` (an instance of ``spec_type``) checked
-    (CuspidalError on a bad one): the sample size at most the grid's size, the seed 0 .. 2**32 - 1,
-    the time limit (s) positive or None, at least one slice."""
-    if not isinstance(spec, spec_type):
-        raise CuspidalError(f"spec must be a {spec_type.__name__}, got {type(spec).__name__}")
-    oracle = as_integer("oracle sample size", oracle, minimum=0, maximum=spec.size)
-    seed = as_integer("seed", seed, minimum=0, maximum=MAX_SEED)
-    oracle_time = as_optional_real("oracle time limit", oracle_time, positive=True)
-    slices = as_integer("number of slices", slices, minimum=1)
-    return oracle, seed, oracle_time, slices
-
-
-def compute(spec, cache: ChunkCache, sweep, sample_oracle, scheduler, workers, processes, worker_timeout, oracle,
-            seed, oracle_time, progress) -> tuple:
-    """(result, oracle records or None): ``sweep(spec, cache, backend, progress=...)`` on the backend, then,
-    with ``oracle`` > 0, ``sample_oracle(result, oracle, seed, backend, ...)`` (:func:`atlas.run_oracle`'s
-    signature) on the same backend; Ctrl-C and a lost cluster as :func:`keeping_chunks` says."""
+def compute(spec: SweepSpec, cache: ChunkCache, options: AtlasOptions, progress) -> tuple:
+    """(result, oracle records or None): :func:`atlas.sweep.run_sweep` on the backend, then, with an oracle
+    sample, :func:`atlas.oracle_sample.run_oracle` on the same backend; Ctrl-C and a lost cluster as
+    :func:`keeping_chunks` says."""
     records = None
-    with keeping_chunks(spec, cache), open_backend(scheduler, workers=workers, processes=processes,
-                                                   worker_timeout=worker_timeout) as backend:
+    b, o = options.backend, options.oracle
+    with keeping_chunks(spec, cache), open_backend(b.scheduler, workers=b.workers, processes=b.processes,
+                                                   worker_timeout=b.worker_timeout) as backend:
         log.info("running on %s; chunk cache %s", backend.name, cache.dir)
-        result = sweep(spec, cache, backend, progress=progress)
-        if oracle:
-            result.oracle, records = sample_oracle(result, oracle, seed, backend, time_limit=oracle_time,
-                                                   cache_root=cache.dir, progress=progress)
+        result = run_sweep(spec, cache, backend, progress=progress)
+        if o.sample:
+            result.oracle, records = run_oracle(result, o.sample, o.seed, backend, time_limit=o.time_limit,
+                                                cache_root=cache.dir, progress=progress)
     return result, records
 
 
@@ -187,10 +213,11 @@ def add_sweep_rate(summary: dict, result, what: str) -> None:
 
 
 def _write_figures(run: AtlasRun, out: Path, figure, slices: int) -> None:
-    from .figures import figure7, slice_indices, slices_figure
-
     result = run.result
     spec = result.spec
+    if spec.family.name == "chains":
+        run.written.append(cusp_map_figure(result, Path(figure) if figure else out / "chain_atlas.png", slices=slices))
+        return
     if spec.is_volume:
         idx = slice_indices(spec.r2.n, slices)
         run.written.append(slices_figure(result, Path(figure) if figure else out / "slices.png", idx))
@@ -198,8 +225,6 @@ def _write_figures(run: AtlasRun, out: Path, figure, slices: int) -> None:
     else:
         run.written.append(figure7(result, Path(figure) if figure else out / "figure7.png"))
     if spec.topology:
-        from .topology_figures import topology_figure, topology_slices_figure
-
         if spec.is_volume:
             run.written.append(topology_slices_figure(result, out / "topology_slices.png",
                                                       slice_indices(spec.r2.n, slices)))

@@ -1,142 +1,182 @@
-"""What an atlas sweeps: the axes d3, d4, r2 (``LO:HI:N`` ranges or single values) and the grid they span.
+"""What an atlas sweeps: one grid of any family (:class:`SweepSpec`), its axes, chunks and cache key.
 
-A :class:`SweepSpec` is d2 and three :class:`Axis` objects plus the cusp
-sampling, the chunk size and whether the sweep also computes the workspace
-topology WT1..WT9 of every design (``topology``; part of the cache key, so a
-chunk swept without it is never reused by a sweep with it). Its designs are the points of the grid
-``d3 x d4 x r2`` in C order (d3 slowest, r2 fastest); chunk ``i`` holds the
-flat indices ``[i * chunk, (i + 1) * chunk)``. Lengths are in the unit of d2
-(any consistent length unit; the paper uses d2 = 1).
+A :class:`SweepSpec` is a family (:class:`atlas.family.Family`: the seed's designs,
+:data:`atlas.orthogonal.ORTHOGONAL`, or any 3R chain, :data:`atlas.mdh.CHAINS`), the
+:class:`~atlas.axes.Axis` objects of its swept parameters (the family says which may be swept), the
+value of every other parameter (``base``), the samples of the singular curves, the chunk size and
+whether the sweep also computes the topology (part of the cache key, so a chunk swept without it is
+never reused by a sweep with it). Its designs are the points of the grid ``axes[0] x axes[1] x ...`` in
+C order (first axis slowest); chunk ``i`` holds the flat indices ``[i * chunk, (i + 1) * chunk)``.
 
-The text form of an axis is what a user writes: ``"0.05:4:400"`` (400 evenly
-spaced values from 0.05 to 4) or ``"1"`` (one value). Errors name the axis
-("d3 range ..."), never a command-line flag.
+Text forms (what a user writes): ``parse_axis("d3", "0.05:4:400")`` (400 evenly spaced values from
+0.05 to 4; ``"1"``: one value, where the family allows it), ``parse_axis("alpha3", "60:120:201",
+family=CHAINS, degrees=True)`` and ``parse_base("d3=2,r2=0.5", degrees=True)``; with ``degrees`` the
+family's angles are read in degrees (the command line's unit) and stored in radians (the library's).
+Errors name the parameter ("d3 range ..."), never a command-line flag.
 """
 
 from __future__ import annotations
 
-import functools
 import hashlib
-import importlib
 import json
 import math
-import re
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from kinematics import CuspidalError
-from kinematics.cusps import DEFAULT_SAMPLES
-from kinematics.validation import as_bool, as_integer, as_real
+from kinematics.validation import as_bool, as_integer
 
-__all__ = ["Axis", "parse_axis", "SweepSpec", "ChunkedGrid", "code_fingerprint", "DEFAULT_CHUNK", "MIN_SAMPLES", "MAX_DESIGNS",
-           "CHUNK_FORMAT"]
+from .axes import Axis, is_number, split_range
+from .family import Family
+from .mdh import CHAINS
+from .orthogonal import ORTHOGONAL
+
+__all__ = ["Axis", "parse_axis", "parse_base", "SweepSpec", "orthogonal_grid", "FAMILIES", "DEFAULT_CHUNK"]
 
 #: Designs per chunk (one task and one cache file each).
 DEFAULT_CHUNK = 1024
-#: Fewest samples of theta2 per singular curve that the cusp count accepts.
-MIN_SAMPLES = 16
-#: Largest grid one sweep holds (the result arrays, ~BYTES_PER_DESIGN per design, stay in memory).
-MAX_DESIGNS = 200_000_000
-BYTES_PER_DESIGN = 40
-#: Bumped whenever the content or layout of a chunk file changes (2: each chunk names its index).
-CHUNK_FORMAT = 2
-
-_FINGERPRINT_MODULES = ("kinematics.cusps", "kinematics.classification", "kinematics.surfaces",
-                        "kinematics.singularities", "kinematics.topology", "kinematics.nodes",
-                        "kinematics.arrangement", "kinematics.curve_roots")
-_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-_COUNT = re.compile(r"[+-]?[0-9]+")
+#: The families, by name.
+FAMILIES: dict[str, Family] = {f.name: f for f in (ORTHOGONAL, CHAINS)}
 
 
-@functools.lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """sha256 (hex, 16 digits) of the chunk format and of the source of the modules that classify a design."""
-    h = hashlib.sha256(f"chunk-format-{CHUNK_FORMAT}".encode())
-    for name in _FINGERPRINT_MODULES:
-        mod = importlib.import_module(name)
-        h.update(name.encode())
-        h.update(Path(mod.__file__).read_bytes())
-    return h.hexdigest()[:16]
+def _family(family: Family | str) -> Family:
+    if isinstance(family, Family):
+        return family
+    if family not in FAMILIES:
+        raise CuspidalError(f"family must be one of {', '.join(FAMILIES)}, got {family!r}")
+    return FAMILIES[family]
+
+
+def parse_axis(name: str, text: str, *, family: Family | str = ORTHOGONAL, allow_single: bool = True,
+               degrees: bool = False) -> Axis:
+    """The axis of parameter ``name`` written ``LO:HI:N`` (N >= 2 values, LO < HI) or, if allowed, one value.
+
+    The family checks the values (the seed's lengths are > 0; a chain's parameters any sign, N >= 2);
+    with ``degrees``, an angle's values are degrees (stored in rad). Raises CuspidalError naming the
+    parameter ("d3 range: ...").
+    """
+    family = _family(family)
+    name = family.require_parameter(name)
+    lo, hi, n = split_range(name, text, allow_single=allow_single)
+    if degrees and name in family.angles:
+        lo, hi = math.radians(lo), math.radians(hi)
+    return family.check_axis(Axis(name, lo, hi, n))
+
+
+def parse_base(text: str, *, family: Family | str = CHAINS, degrees: bool = False) -> dict[str, float]:
+    """``"d3=2,r2=0.5"`` (comma-separated NAME=VALUE) as {name: value}; angles in degrees if ``degrees``."""
+    family = _family(family)
+    out: dict[str, float] = {}
+    for item in (t for t in str(text).split(",") if t.strip()):
+        if "=" not in item:
+            raise CuspidalError(f"base chain: expected NAME=VALUE, got {item.strip()!r}")
+        name, value = (s.strip() for s in item.split("=", 1))
+        name = family.require_parameter(name)
+        if name in out:
+            raise CuspidalError(f"base chain: {name} is given twice")
+        if not is_number(value) or not math.isfinite(float(value)):
+            raise CuspidalError(f"base chain: {name} must be a finite number, got {value!r}")
+        out[name] = math.radians(float(value)) if degrees and name in family.angles else float(value)
+    return out
+
+
+def _base_values(family: Family, base) -> tuple[float, ...]:
+    """Every parameter's value (``base``: None, {name: value} over some parameters, or all values in order)."""
+    if base is None:
+        base = {}
+    if isinstance(base, dict):
+        unknown = sorted(set(base) - set(family.parameters))
+        if unknown:
+            raise CuspidalError(f"base chain: unknown parameter(s) {', '.join(unknown)}")
+        base = tuple(base.get(k, family.default_base[k]) for k in family.parameters)
+    try:
+        values = tuple(float(v) for v in base)
+    except (TypeError, ValueError):
+        values = ()
+    if len(values) != len(family.parameters):
+        raise CuspidalError(f"base chain: expected {len(family.parameters)} finite values "
+                            f"({', '.join(family.parameters)}), got {base!r}")
+    return family.check_base(values)
 
 
 @dataclass(frozen=True)
-class Axis:
-    """One parameter axis: ``n`` evenly spaced values from ``lo`` to ``hi`` (n = 1: the value lo)."""
+class SweepSpec:
+    """A grid of one family: ``axes`` swept around ``base`` (module docstring)."""
 
-    name: str
-    lo: float
-    hi: float
-    n: int
+    axes: tuple[Axis, ...]
+    base: tuple[float, ...] | dict | None = None
+    family: Family | str = ORTHOGONAL
+    samples: int | None = None
+    chunk: int = DEFAULT_CHUNK
+    topology: bool = False
+
+    def __post_init__(self) -> None:
+        family = _family(self.family)
+        object.__setattr__(self, "family", family)
+        object.__setattr__(self, "topology", as_bool("topology", self.topology))
+        object.__setattr__(self, "base", _base_values(family, self.base))
+        samples = family.default_samples if self.samples is None else self.samples
+        object.__setattr__(self, "samples", as_integer("samples", samples, minimum=family.min_samples))
+        object.__setattr__(self, "chunk", as_integer("chunk size", self.chunk, minimum=1))
+        axes = tuple(self.axes) if isinstance(self.axes, (list, tuple)) else ()
+        object.__setattr__(self, "axes", family.check_axes(axes))
+        if self.size > family.max_designs:
+            raise CuspidalError(f"the grid has {self.size:,} {family.what}, more than {family.max_designs:,}: "
+                                "its result arrays would not fit in memory; sweep it in parts")
 
     @property
-    def values(self) -> np.ndarray:
-        """The n values, shape (n,), in the unit of d2."""
-        return np.linspace(self.lo, self.hi, self.n) if self.n > 1 else np.array([self.lo])
+    def names(self) -> tuple[str, ...]:
+        return tuple(a.name for a in self.axes)
 
     @property
-    def step(self) -> float:
-        return (self.hi - self.lo) / (self.n - 1) if self.n > 1 else 0.0
+    def shape(self) -> tuple[int, ...]:
+        return tuple(a.n for a in self.axes)
 
-    def text(self) -> str:
-        return f"{self.lo:g}:{self.hi:g}:{self.n}" if self.n > 1 else f"{self.lo:g}"
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
 
-    def as_dict(self) -> dict:
-        return {"name": self.name, "lo": self.lo, "hi": self.hi, "n": self.n}
+    @property
+    def is_volume(self) -> bool:
+        """A third swept axis with more than one value (slices are drawn over it)."""
+        return len(self.axes) == 3 and self.axes[2].n > 1
 
+    @property
+    def fields(self) -> dict[str, str]:
+        """The per-design fields (name -> dtype) a sweep of this grid computes."""
+        return self.family.fields(self.topology)
 
-def _number(name: str, text: str, what: str, whole: str) -> float:
-    s = text.strip()
-    if not _NUMBER.fullmatch(s):
-        raise CuspidalError(f"{name} range: {what} must be a number, got {text!r} in {whole!r}")
-    x = float(s)
-    if not math.isfinite(x):
-        raise CuspidalError(f"{name} range: {what} must be finite (|x| < 1.8e308), got {text!r} in {whole!r}")
-    return x
+    def axis(self, name: str) -> Axis:
+        """The swept axis of parameter ``name`` (CuspidalError if it is not swept)."""
+        for a in self.axes:
+            if a.name == name:
+                return a
+        raise CuspidalError(f"{name} is not swept in this atlas (it sweeps {', '.join(self.names)})")
 
+    def value(self, name: str) -> float:
+        """The value of the parameter ``name`` that is not swept."""
+        if name in self.names:
+            raise CuspidalError(f"{name} is swept in this atlas: it has no single value")
+        return self.base[self.family.parameters.index(self.family.require_parameter(name))]
 
-def parse_axis(name: str, text: str, *, allow_single: bool = True) -> Axis:
-    """The axis written ``LO:HI:N`` (N >= 2 evenly spaced values, 0 < LO < HI) or, if allowed, a single value > 0.
+    base_value = value
 
-    Raises
-    ------
-    CuspidalError with a one-line message naming the axis ("d3 range: ...").
-    """
-    if not isinstance(text, str):
-        raise CuspidalError(f"{name} range must be text LO:HI:N, got {text!r}")
-    parts = text.strip().split(":")
-    if len(parts) == 1:
-        if not allow_single:
-            raise CuspidalError(f"{name} range: expected LO:HI:N, got {text!r}")
-        lo = _number(name, parts[0], "the value", text)
-        hi, n = lo, 1
-    elif len(parts) == 3:
-        lo = _number(name, parts[0], "LO", text)
-        hi = _number(name, parts[1], "HI", text)
-        if not _COUNT.fullmatch(parts[2].strip()):
-            raise CuspidalError(f"{name} range: N must be an integer, got {parts[2]!r} in {text!r}")
-        n = int(parts[2])
-        if n < 2:
-            raise CuspidalError(f"{name} range: N must be >= 2 in LO:HI:N, got {n} in {text!r}")
-        if not lo < hi:
-            raise CuspidalError(f"{name} range: LO must be < HI in LO:HI:N, got {text!r}")
-    else:
-        raise CuspidalError(f"{name} range: expected LO:HI:N or a single value, got {text!r}")
-    return _checked(Axis(name, lo, hi, n))
+    @property
+    def d2(self) -> float:
+        return self.value("d2")
 
+    @property
+    def d3(self) -> Axis:
+        return self.axis("d3")
 
-def _checked(ax: Axis) -> Axis:
-    if not (math.isfinite(ax.lo) and math.isfinite(ax.hi)) or ax.lo <= 0:
-        hint = " (r2 and -r2 give the same atlas)" if ax.name == "r2" else ""
-        raise CuspidalError(f"{ax.name} range: lengths must be finite and > 0, got {ax.text()}{hint}")
-    return ax
+    @property
+    def d4(self) -> Axis:
+        return self.axis("d4")
 
-
-class ChunkedGrid:
-    """The chunks and the cache key of a sweep's grid (mixed into :class:`SweepSpec` and
-    :class:`atlas.chain_spec.ChainSweepSpec`): the grid's ``size`` designs, flat-indexed, are cut into
-    chunks of ``chunk``; the spec gives ``size``, ``chunk``, ``as_dict()`` and ``fingerprint()``."""
+    @property
+    def r2(self) -> Axis:
+        return self.axis("r2")
 
     @property
     def n_chunks(self) -> int:
@@ -152,74 +192,51 @@ class ChunkedGrid:
         sl = self.chunk_slice(index)
         return sl.stop - sl.start
 
+    def columns(self, flat: np.ndarray | slice) -> dict[str, np.ndarray]:
+        """Every parameter's values (each (k,)) at the flat grid indices ``flat``."""
+        if isinstance(flat, slice):
+            flat = np.arange(flat.start, flat.stop)
+        flat = np.asarray(flat)
+        idx = np.unravel_index(flat, self.shape)
+        out = {k: np.full(flat.shape, v) for k, v in zip(self.family.parameters, self.base)}
+        for a, i in zip(self.axes, idx):
+            out[a.name] = a.values[i]
+        return out
+
+    def designs(self, flat: np.ndarray | slice) -> tuple[np.ndarray, ...]:
+        """The swept parameters' values at the flat grid indices, each of shape (k,), in axis order
+        ((d3, d4, r2) for the seed's designs)."""
+        if isinstance(flat, slice):
+            flat = np.arange(flat.start, flat.stop)
+        idx = np.unravel_index(np.asarray(flat), self.shape)
+        return tuple(a.values[i] for a, i in zip(self.axes, idx))
+
+    def grid(self) -> tuple[np.ndarray, ...]:
+        """The swept parameters over the grid ((D3, D4, R2) for the seed's designs), each of shape :attr:`shape`."""
+        return tuple(np.meshgrid(*(a.values for a in self.axes), indexing="ij"))
+
+    def as_dict(self) -> dict:
+        return self.family.spec_dict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "SweepSpec":
+        family = CHAINS if d.get("kind") == CHAINS.name else ORTHOGONAL
+        return cls(family=family, **family.spec_arguments(d))
+
+    def fingerprint(self) -> str:
+        """Fingerprint of the code that computes this sweep's fields (the family's)."""
+        return self.family.fingerprint()
+
     def key(self, fingerprint: str | None = None) -> str:
         """Cache key: sha256 of the spec and of the code that computes its chunks (``fingerprint``, default
         :meth:`fingerprint`; hex, 24 digits)."""
         payload = {"spec": self.as_dict(), "code": fingerprint or self.fingerprint()}
         return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:24]
 
-
-@dataclass(frozen=True)
-class SweepSpec(ChunkedGrid):
-    """A grid of designs d2 = const, d3 x d4 x r2 (each axis a range or a single value)."""
-
-    d3: Axis
-    d4: Axis
-    r2: Axis
-    d2: float = 1.0
-    samples: int = DEFAULT_SAMPLES
-    chunk: int = DEFAULT_CHUNK
-    topology: bool = False
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "topology", as_bool("topology", self.topology))
-        object.__setattr__(self, "d2", as_real("d2", self.d2, positive=True))
-        object.__setattr__(self, "samples", as_integer("samples", self.samples, minimum=MIN_SAMPLES))
-        object.__setattr__(self, "chunk", as_integer("chunk size", self.chunk, minimum=1))
-        for ax in (self.d3, self.d4, self.r2):
-            _checked(ax)
-        if self.size > MAX_DESIGNS:
-            raise CuspidalError(f"the grid has {self.size:,} designs, more than {MAX_DESIGNS:,}: its result arrays "
-                                f"(~{BYTES_PER_DESIGN} bytes per design) would not fit in memory; sweep it in parts")
-
-    @property
-    def shape(self) -> tuple[int, int, int]:
-        return (self.d3.n, self.d4.n, self.r2.n)
-
-    @property
-    def size(self) -> int:
-        return self.d3.n * self.d4.n * self.r2.n
-
-    @property
-    def is_volume(self) -> bool:
-        return self.r2.n > 1
-
-    def designs(self, flat: np.ndarray | slice) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(d3, d4, r2) of the designs at the given flat grid indices, each of shape (k,)."""
-        if isinstance(flat, slice):
-            flat = np.arange(flat.start, flat.stop)
-        i3, i4, ir = np.unravel_index(np.asarray(flat), self.shape)
-        return self.d3.values[i3], self.d4.values[i4], self.r2.values[ir]
-
-    def grid(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(D3, D4, R2), each of shape :attr:`shape`."""
-        return np.meshgrid(self.d3.values, self.d4.values, self.r2.values, indexing="ij")
-
-    def as_dict(self) -> dict:
-        return {"d2": self.d2, "d3": self.d3.as_dict(), "d4": self.d4.as_dict(), "r2": self.r2.as_dict(),
-                "samples": int(self.samples), "chunk": int(self.chunk), "topology": self.topology}
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "SweepSpec":
-        axes = {k: Axis(d[k]["name"], float(d[k]["lo"]), float(d[k]["hi"]), int(d[k]["n"])) for k in ("d3", "d4", "r2")}
-        return cls(d2=float(d["d2"]), samples=int(d["samples"]), chunk=int(d["chunk"]),
-                   topology=bool(d.get("topology", False)), **axes)
-
-    def fingerprint(self) -> str:
-        """Fingerprint of the code that classifies this sweep's designs (:func:`code_fingerprint`)."""
-        return code_fingerprint()
-
     def describe(self) -> str:
-        return (f"d2={self.d2:g} d3={self.d3.text()} d4={self.d4.text()} r2={self.r2.text()} "
-                f"({self.size} designs, {self.n_chunks} chunks of {self.chunk}, samples={self.samples}"
-                + (", with topology)" if self.topology else ")"))
+        return self.family.describe(self)
+
+
+def orthogonal_grid(d3: Axis, d4: Axis, r2: Axis, d2: float = 1.0, **options) -> SweepSpec:
+    """The grid d3 x d4 x r2 of the seed's designs at ``d2`` (``options``: samples, chunk, topology)."""
+    return SweepSpec(axes=(d3, d4, r2), base={"d2": d2}, family=ORTHOGONAL, **options)

@@ -1,24 +1,11 @@
-"""The sweep of an atlas: classify every design of a :class:`~atlas.spec.SweepSpec`, chunk by chunk, resumably.
+"""The sweep of an atlas: compute every grid point of a :class:`~atlas.spec.SweepSpec`, chunk by chunk, resumably.
 
-Each chunk is classified by :func:`compute_chunk` (numeric domain from the
-cusp counts, analytic domain from the surfaces, and the relative distance to
-the nearest surface; with ``spec.topology`` also the workspace topologies,
-:mod:`atlas.topology`), on whatever *backend* runs the tasks
-(:mod:`atlas.backends`: the calling thread, or a ``dask.distributed`` client,
-local or remote). Finished chunks are written by the calling process to an
-:class:`atlas.cache.ChunkCache`, so an interrupted sweep resumes where it
-stopped; a cached chunk that does not hold what it should (another chunk,
-another sweep, a truncated file) is recomputed.
-
-Distance to a surface (the "farther than 1 %" of the acceptance): for a design
-and every surface C that exists at its (d3, r2),
-
-    rel_C = |d4 - C(d2, d3, r2)| / C(d2, d3, r2),
-
-and ``surface_distance`` is the smallest rel_C (``inf`` if no surface exists
-there); ``nearest_surface`` is its index 1..4 (0: none). A design is *far from
-every surface* when ``surface_distance > FAR_FROM_SURFACE`` (= 0.01). The
-distance is measured along d4 (the paper's sections are graphs d4 = C(d3)).
+Each chunk is computed by :func:`compute_chunk` (the family's fields of its designs,
+:meth:`atlas.family.Family.chunk`), on whatever *backend* runs the tasks (:mod:`atlas.backends`:
+the calling thread, or a ``dask.distributed`` client, local or remote). Finished chunks are written
+by the calling process to an :class:`atlas.cache.ChunkCache`, so an interrupted sweep resumes where
+it stopped; a cached chunk that does not hold what it should (another chunk, another sweep, a
+truncated file) is recomputed. The sweep is the same for every family.
 """
 
 from __future__ import annotations
@@ -30,13 +17,12 @@ from collections.abc import Callable
 import numpy as np
 
 from kinematics import CuspidalError
-from kinematics.classification import classify_batch
-from kinematics.surfaces import surfaces
 
-from .result import AtlasResult, SweepStats, fields_of
-from .spec import SweepSpec, code_fingerprint
+from .backends import InProcessBackend
+from .result import AtlasResult, SweepStats
+from .spec import SweepSpec
 
-__all__ = ["compute_chunk", "surface_distance", "nearest_relative_distance", "run_sweep", "Progress"]
+__all__ = ["compute_chunk", "run_sweep", "Progress"]
 
 log = logging.getLogger(__name__)
 
@@ -44,60 +30,17 @@ log = logging.getLogger(__name__)
 Progress = Callable[[str, int, int], None]
 
 
-def nearest_relative_distance(d4: np.ndarray, curves: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest |d4 - C| / C over the surface values ``curves`` (each of d4's shape, NaN where C does not exist).
-
-    Returns (distance, inf where no surface exists; nearest, 1 + index into ``curves``, 0 if none).
-    """
-    rel = []
-    for C in curves:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = np.abs(d4 - C) / C
-        rel.append(np.where(np.isfinite(r), r, np.inf))
-    rel = np.stack(rel)
-    best = np.argmin(rel, axis=0)
-    dist = np.take_along_axis(rel, best[None], axis=0)[0]
-    return dist, np.where(np.isfinite(dist), best + 1, 0)
-
-
-def surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest relative distance |d4 - C| / C over the surfaces C1..C4 that exist, and which (1..4, 0 none).
-
-    d3, d4, r2: arrays of one shape (k,); returns (distance (k,) float, nearest (k,) int).
-    """
-    S = surfaces(d2, d3, r2)
-    return nearest_relative_distance(np.asarray(d4, dtype=float), [S[name] for name in ("C1", "C2", "C3", "C4")])
-
-
 def compute_chunk(spec: SweepSpec, index: int) -> dict:
-    """Classify the designs of one chunk (the unit of work of a task).
+    """The fields of one chunk (the unit of work of a task).
 
-    Returns a dict with the :func:`~atlas.result.fields_of` arrays (each of shape
-    ``(spec.chunk_rows(index),)``; with ``spec.topology`` also the topology
-    fields, :func:`atlas.topology.topology_chunk`), ``index`` and ``fingerprint``
-    (of the code that ran, so a client can refuse results of other code).
+    Returns a dict with the ``spec.fields`` arrays (each of shape ``(spec.chunk_rows(index),)``, of the
+    family's :meth:`~atlas.family.Family.chunk`), ``index`` and ``fingerprint`` (of the code that ran,
+    so a client can refuse results of other code).
     """
-    d3, d4, r2 = spec.designs(spec.chunk_slice(index))
-    b = classify_batch(spec.d2, d3, d4, r2, samples=spec.samples, workers=1, chunk=max(1, d3.size))
-    dist, nearest = surface_distance(spec.d2, d3, d4, r2)
-    out = {
-        "numeric_domain": b.numeric_domain,
-        "analytic_domain": b.analytic_domain,
-        "inner": b.inner,
-        "outer": b.outer,
-        "max_iks": b.max_iks,
-        "on_surface": b.on_surface,
-        "surface_distance": dist,
-        "nearest_surface": nearest,
-    }
-    if spec.topology:
-        from .topology import topology_chunk
-
-        out.update(topology_chunk(spec.d2, d3, d4, r2, spec.samples))
-    fields = fields_of(spec)
-    out = {k: np.asarray(v).astype(fields[k]) for k, v in out.items()}
+    fields = spec.fields
+    out = {k: np.asarray(v).astype(fields[k]) for k, v in spec.family.chunk(spec, index).items()}
     out["index"] = int(index)
-    out["fingerprint"] = code_fingerprint()
+    out["fingerprint"] = spec.fingerprint()
     return out
 
 
@@ -107,12 +50,11 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | No
 
     Parameters
     ----------
-    spec : the sweep (a :class:`SweepSpec`, or any spec with its own ``FIELDS`` and ``fingerprint()``,
-        e.g. :class:`atlas.chain_spec.ChainSweepSpec`)
+    spec : the sweep (a :class:`SweepSpec` of any family)
     cache : a :class:`atlas.cache.ChunkCache` keeping the finished chunks (None: none kept)
     backend : :class:`atlas.backends.InProcessBackend` (default) or ``DistributedBackend``
     task : ``task(spec, index)``, the chunk's fields (a module-level function, sent to the workers);
-        default :func:`compute_chunk` (the five-domain classification)
+        default :func:`compute_chunk` (the family's fields)
     progress : ``progress("sweep", done, total)`` in chunks, once at the start (done = chunks
         found in the cache) and after each computed chunk is stored; an exception it raises
         (e.g. KeyboardInterrupt) stops the sweep, and the chunks stored so far stay in the cache
@@ -124,14 +66,12 @@ def run_sweep(spec: SweepSpec, cache=None, backend=None, progress: Progress | No
     """
     t0 = time.perf_counter()
     if backend is None:
-        from .backends import InProcessBackend
-
         backend = InProcessBackend()
     if cache is not None and cache.spec != spec:
         raise CuspidalError("the chunk cache belongs to another sweep")
     fingerprint = cache.fingerprint if cache is not None else spec.fingerprint()
     task = compute_chunk if task is None else task
-    fields = fields_of(spec)
+    fields = spec.fields
     flat = {k: np.empty(spec.size, dtype=dt) for k, dt in fields.items()}
     stats = SweepStats(total=spec.n_chunks, backend=backend.name)
 

@@ -23,32 +23,30 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinematics.surfaces import surfaces
-from kinematics.topology import NODE_SURFACES, TOPOLOGY_NAMES, topology_batch, topology_surfaces
+from kinematics.topology import TOPOLOGY_NAMES, topology_batch
 
-from .result import FAR_FROM_SURFACE, AtlasResult
-from .sweep import nearest_relative_distance
+from .surfaces import FAR_FROM_SURFACE, TOPOLOGY_SURFACES, topology_surface_distance
 
-__all__ = ["TOPOLOGY_SURFACES", "topology_chunk", "topology_surface_distance", "summarize_topology",
+__all__ = ["TOPOLOGY_FIELDS", "TOPOLOGY_SURFACES", "topology_chunk", "topology_surface_distance", "summarize_topology",
            "format_topology_summary", "MAX_LISTED"]
 
-#: The surfaces that separate topologies: C1..C4 and the node transitions (``nearest_topology_surface`` - 1).
-TOPOLOGY_SURFACES = ("C1", "C2", "C3", "C4") + NODE_SURFACES
 #: Disagreements listed one by one in the summary (all are counted).
 MAX_LISTED = 200
 
-
-def topology_surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest |d4 - S| / S over the surfaces of :data:`TOPOLOGY_SURFACES` that exist at (d3, r2).
-
-    d3, d4, r2: arrays of one shape (k,); returns (distance (k,) float, inf if none exists;
-    nearest (k,) int, 1 + index into TOPOLOGY_SURFACES, 0 if none).
-    """
-    d3, d4, r2 = (np.asarray(a, dtype=float) for a in (d3, d4, r2))
-    S = surfaces(d2, d3, r2)
-    S.update(topology_surfaces(np.full(d3.shape, d2), d3, r2))
-    return nearest_relative_distance(d4, [np.asarray(S[name], dtype=float).reshape(d4.shape)
-                                          for name in TOPOLOGY_SURFACES])
+#: Per-design fields added by a sweep of the seed's designs with topology, with their dtypes:
+#: the topologies 1..9 (0 unknown / on a surface), the surface a design lies on ('C1'..'C4',
+#: 'WT2|WT3', ..., or ''), the relative distance |d4 - S| / S to the nearest of C1..C4 and the
+#: four node transition surfaces (inf if none exists) and which one (an index into
+#: :data:`TOPOLOGY_SURFACES` plus 1; 0 none), and the nodes and exact aspects.
+TOPOLOGY_FIELDS: dict[str, str] = {
+    "numeric_topology": "i1",
+    "analytic_topology": "i1",
+    "topology_on_surface": "U8",
+    "topology_surface_distance": "f8",
+    "nearest_topology_surface": "i1",
+    "nodes": "i1",
+    "aspects": "i1",
+}
 
 
 def topology_chunk(d2: float, d3: np.ndarray, d4: np.ndarray, r2: np.ndarray, samples: int) -> dict:
@@ -73,8 +71,9 @@ def _surface_name(k: int) -> str:
     return TOPOLOGY_SURFACES[k - 1] if k > 0 else "none"
 
 
-def summarize_topology(result: AtlasResult) -> dict:
-    """Numeric vs analytic topology over the grid (JSON-ready).
+def summarize_topology(result) -> dict:
+    """Numeric vs analytic topology over the grid of an :class:`atlas.result.AtlasResult` of the seed's designs
+    (JSON-ready).
 
     ``compared``: designs not on a surface (analytic topology > 0); ``agree`` /
     ``disagree`` among them (a numeric 0 there is a disagreement); ``on_surface``:

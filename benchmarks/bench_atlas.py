@@ -26,32 +26,39 @@ import sys
 import tempfile
 import time
 
-from atlas import run_atlas, run_chain_atlas
-from atlas.chain_spec import ChainSweepSpec, parse_chain_axis
-from atlas.spec import SweepSpec, parse_axis
+from atlas.mdh import CHAINS
+from atlas.run import AtlasOptions, BackendOptions, OracleOptions, run_atlas
+from atlas.spec import SweepSpec, orthogonal_grid, parse_axis
 
 
 def section(n: int, topology: bool = False) -> SweepSpec:
-    return SweepSpec(d3=parse_axis("d3", f"0.05:4:{n}"), d4=parse_axis("d4", f"0.05:5:{n}"), r2=parse_axis("r2", "1"),
-                     topology=topology)
+    return orthogonal_grid(parse_axis("d3", f"0.05:4:{n}"), parse_axis("d4", f"0.05:5:{n}"), parse_axis("r2", "1"),
+                           topology=topology)
 
 
 def volume(m: int, topology: bool = False) -> SweepSpec:
-    return SweepSpec(d3=parse_axis("d3", f"0.05:4:{m}"), d4=parse_axis("d4", f"0.05:5:{m}"),
-                     r2=parse_axis("r2", f"0.1:3:{m}"), topology=topology)
+    return orthogonal_grid(parse_axis("d3", f"0.05:4:{m}"), parse_axis("d4", f"0.05:5:{m}"),
+                           parse_axis("r2", f"0.1:3:{m}"), topology=topology)
 
 
-def chain_section(n: int) -> ChainSweepSpec:
+def chain_section(n: int) -> SweepSpec:
     """alpha3 from 60 to 120 deg (n values) against d4 in [0.05, 5] (n values), around the default base chain."""
-    return ChainSweepSpec(axes=(parse_chain_axis("alpha3", f"60:120:{n}", degrees=True),
-                                parse_chain_axis("d4", f"0.05:5:{n}")))
+    return SweepSpec(family=CHAINS, axes=(parse_axis("alpha3", f"60:120:{n}", family=CHAINS, degrees=True),
+                                          parse_axis("d4", f"0.05:5:{n}", family=CHAINS)))
 
 
-def run_chains(name: str, spec: ChainSweepSpec, threads: bool, scheduler: str | None, oracle: int) -> dict:
+def options(threads: bool, scheduler: str | None, oracle: int = 0) -> AtlasOptions:
+    """The run options of a benchmark run (a local cluster of processes unless ``threads``; no recording is
+    timed apart: the run writes every output, as the command does)."""
+    return AtlasOptions(backend=BackendOptions(scheduler=scheduler, processes=not threads),
+                        oracle=OracleOptions(sample=oracle))
+
+
+def run_chains(name: str, spec: SweepSpec, threads: bool, scheduler: str | None, oracle: int) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-atlas-chains-") as tmp:
         load = os.getloadavg()[0]
         t0, c0 = time.perf_counter(), _cpu()
-        s = run_chain_atlas(spec, tmp, processes=not threads, scheduler=scheduler, oracle=oracle).summary
+        s = run_atlas(spec, tmp, options(threads, scheduler, oracle)).summary
         wall, cpu = time.perf_counter() - t0, _cpu() - c0
     sw, c, o = s["sweep"], s["counts"], s["orthogonal"]
     row = {"name": name, "chains": c["chains"], "wall_s": round(wall, 2), "sweep_s": sw["seconds"],
@@ -81,7 +88,7 @@ def run(name: str, spec: SweepSpec, threads: bool, scheduler: str | None) -> dic
     with tempfile.TemporaryDirectory(prefix="bench-atlas-") as tmp:
         load = os.getloadavg()[0]
         t0, c0 = time.perf_counter(), _cpu()
-        s = run_atlas(spec, tmp, processes=not threads, scheduler=scheduler).summary
+        s = run_atlas(spec, tmp, options(threads, scheduler)).summary
         wall, cpu = time.perf_counter() - t0, _cpu() - c0
     sw = s["sweep"]
     a = s["agreement"]

@@ -15,8 +15,9 @@ import sys
 from tqdm import tqdm
 
 from atlas.backends import DEFAULT_WORKER_TIMEOUT
-from atlas.chain_spec import CHAIN_PARAMETERS, MIN_CHAIN_SAMPLES, ChainSweepSpec, parse_base, parse_chain_axis
-from atlas.spec import DEFAULT_CHUNK, MIN_SAMPLES, SweepSpec, parse_axis
+from atlas.mdh import CHAIN_PARAMETERS, CHAINS, MIN_CHAIN_SAMPLES, axis_text, shown_value
+from atlas.orthogonal import MIN_SAMPLES
+from atlas.spec import DEFAULT_CHUNK, SweepSpec, orthogonal_grid, parse_axis, parse_base
 from kinematics import CuspidalError
 from kinematics.cusps import DEFAULT_SAMPLES
 
@@ -52,8 +53,11 @@ DEGREES on this command line (radians in the library and in the npz). Per chain:
 aspects, cuspidal, generic (kinematics.chains.analyse_mdh_columns); outputs chain_atlas.npz,
 summary.json (with the seed-family chains checked against the seed's classification), chain_atlas.png
 and, with --oracle N, oracle.json (planning.chain_oracle on N chains sampled by cusp count, against the
-numeric verdict). Default axes: alpha3=60:120:201 and d4=0.05:5:200. No rerun recording is written for
-chains (--no-rerun has no effect there).
+numeric verdict). Default axes: alpha3=60:120:201 and d4=0.05:5:200. With --topology every chain also gets
+seed_topology (its WT1..WT9 label where it is in the seed's orthogonal family, -1 elsewhere: no label is
+defined there) and the summary a topology part (nodes and exact aspects of every analysed chain, the WT
+labels; holes and tree codes null with the reason). No rerun recording is written for chains (--no-rerun
+has no effect there).
 
 examples:
   cuspidal atlas --chains --axis alpha3=60:120:201 --axis d4=0.05:5:200 --oracle 40 --out atlas-out/chains
@@ -81,7 +85,7 @@ def _chain_axis(text: str):
     try:
         if not eq:
             raise CuspidalError(f"expected NAME=LO:HI:N, got {text!r}")
-        return parse_chain_axis(name.strip(), rng, degrees=True)
+        return parse_axis(name.strip(), rng, family=CHAINS, allow_single=False, degrees=True)
     except CuspidalError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
@@ -107,12 +111,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--r2", type=_axis("r2", True), default=None, help="r2 value, or range LO:HI:N for a volume (default 1)")
     g.add_argument("--samples", type=integer_at_least(MIN_SAMPLES, maximum=MAX_CHAIN_SAMPLES), default=None,
                    help=f"samples of theta2 per singular curve (default {DEFAULT_SAMPLES}); with --chains samples of "
-                        f"theta3 (at least {MIN_CHAIN_SAMPLES}, default {ChainSweepSpec.__dataclass_fields__['samples'].default}"
+                        f"theta3 (at least {MIN_CHAIN_SAMPLES}, default {CHAINS.default_samples}"
                         f"; a task takes ~{BYTES_PER_CHAIN_SAMPLE} B per chain and sample, so --chunk x --samples is at "
                         f"most {CHAIN_TASK_MEMORY // BYTES_PER_CHAIN_SAMPLE} ({CHAIN_TASK_MEMORY >> 30} GiB): "
                         f"{CHAIN_TASK_MEMORY // BYTES_PER_CHAIN_SAMPLE // DEFAULT_CHUNK} samples at the default chunk)")
     g.add_argument("--topology", action="store_true",
-                   help="also compute the workspace topology WT1..WT9 of every design (numeric and analytic)")
+                   help="also compute the workspace topology WT1..WT9 of every design (numeric and analytic); with "
+                        "--chains the WT label of the chains in the seed's family (none elsewhere)")
     c = p.add_argument_group("chains (any 3R chain; angles in DEGREES on this command line, unlike the radians of "
                              "cuspidal classify --chains-csv and of chain documents)")
     c.add_argument("--chains", action="store_true", help="sweep chain parameters around a base chain (see below)")
@@ -205,31 +210,25 @@ def run(args: argparse.Namespace) -> int:
     args.samples = DEFAULT_SAMPLES if args.samples is None else args.samples
     if args.oracle > args.d3.n * args.d4.n * args.r2.n:
         return fail("cuspidal", f"--oracle {args.oracle}: the grid has only {args.d3.n * args.d4.n * args.r2.n} designs")
-    spec = SweepSpec(d2=args.d2, d3=args.d3, d4=args.d4, r2=args.r2, samples=args.samples, chunk=args.chunk,
-                     topology=args.topology)
-    from atlas.analysis import format_summary
-    from atlas.run import run_atlas
-
-    done = _execute(args, spec, lambda progress: run_atlas(
-        spec, args.out, recording=not args.no_rerun, progress=progress, command=_command(args, spec),
-        **_run_options(args)))
-    return _report(args, done, format_summary, "designs")
+    spec = orthogonal_grid(args.d3, args.d4, args.r2, d2=args.d2, samples=args.samples, chunk=args.chunk,
+                           topology=args.topology)
+    return _run(args, spec, _command(args, spec))
 
 
 def _run_chains(args: argparse.Namespace) -> int:
-    """``cuspidal atlas --chains``: the chain atlas (:func:`atlas.chain_run.run_chain_atlas`)."""
+    """``cuspidal atlas --chains``: the atlas of chains (:func:`atlas.run_atlas` of a grid of :data:`atlas.mdh.CHAINS`)."""
     given = [f"--{k}" for k in ("d2", "d3", "d4", "r2") if getattr(args, k) is not None]
-    if given or args.topology:
-        return fail("cuspidal", f"{' '.join(given + (['--topology'] if args.topology else []))} "
-                                "(the design atlas' options) do not go with --chains: use --axis and --base")
+    if given:
+        return fail("cuspidal", f"{' '.join(given)} (the design atlas' options) do not go with --chains: use --axis "
+                                "and --base")
     if args.samples is not None and args.chunk * args.samples > CHAIN_TASK_MEMORY // BYTES_PER_CHAIN_SAMPLE:
         need = args.chunk * args.samples * BYTES_PER_CHAIN_SAMPLE
         return fail("cuspidal", f"--samples {args.samples} with --chunk {args.chunk} needs about {need / 2**30:.3g} GiB "
                                 f"per task (~{BYTES_PER_CHAIN_SAMPLE} B per chain and sample), more than "
                                 f"{CHAIN_TASK_MEMORY >> 30} GiB: use --samples <= "
                                 f"{CHAIN_TASK_MEMORY // BYTES_PER_CHAIN_SAMPLE // args.chunk} or a smaller --chunk")
-    axes = args.axis or [parse_chain_axis("alpha3", "60:120:201", degrees=True),
-                         parse_chain_axis("d4", "0.05:5:200")]
+    axes = args.axis or [parse_axis("alpha3", "60:120:201", family=CHAINS, allow_single=False, degrees=True),
+                         parse_axis("d4", "0.05:5:200", family=CHAINS, allow_single=False)]
     base: dict[str, float] = {}
     for part in args.base or []:
         twice = sorted(set(base) & set(part))
@@ -237,18 +236,23 @@ def _run_chains(args: argparse.Namespace) -> int:
             return fail("cuspidal", f"atlas: argument --base: {', '.join(twice)} given twice")
         base.update(part)
     try:
-        spec = ChainSweepSpec(axes=tuple(axes), base=base, chunk=args.chunk,
-                              **({} if args.samples is None else {"samples": args.samples}))
+        spec = SweepSpec(family=CHAINS, axes=tuple(axes), base=base, chunk=args.chunk, samples=args.samples,
+                         topology=args.topology)
     except CuspidalError as exc:
         return fail("cuspidal", f"atlas: {exc}")
     if args.oracle > spec.size:
         return fail("cuspidal", f"--oracle {args.oracle}: the grid has only {spec.size} chains")
-    from atlas.chain_analysis import format_chain_summary
-    from atlas.chain_run import run_chain_atlas
+    return _run(args, spec, _chain_command(args, spec))
 
-    done = _execute(args, spec, lambda progress: run_chain_atlas(
-        spec, args.out, progress=progress, command=_chain_command(args, spec), **_run_options(args)), unit="chain")
-    return _report(args, done, format_chain_summary, "chains")
+
+def _run(args: argparse.Namespace, spec: SweepSpec, command: str) -> int:
+    """:func:`atlas.run_atlas` of ``spec`` with the options of ``args``; its summary printed."""
+    from atlas.analysis import format_summary  # the planning oracle and matplotlib load only for a run
+    from atlas.run import run_atlas
+
+    done = _execute(args, spec, lambda progress: run_atlas(spec, args.out, _run_options(args), progress=progress,
+                                                           command=command), unit=spec.family.what[:-1])
+    return _report(args, done, format_summary, spec.family.what)
 
 
 def _execute(args: argparse.Namespace, spec, call, unit: str = "design"):
@@ -271,12 +275,14 @@ def _execute(args: argparse.Namespace, spec, call, unit: str = "design"):
         warnings.close()
 
 
-def _run_options(args: argparse.Namespace) -> dict:
-    """The keyword arguments of :func:`atlas.run_atlas` and :func:`atlas.chain_run.run_chain_atlas` that the
-    options give alike (cache, backend, oracle, figure)."""
-    return dict(cache_dir=args.cache, scheduler=args.scheduler, workers=args.workers, processes=not args.threads,
-                worker_timeout=args.worker_timeout, oracle=args.oracle, seed=args.seed, oracle_time=args.oracle_time,
-                figure=args.figure, slices=args.slices)
+def _run_options(args: argparse.Namespace):
+    """The :class:`atlas.run.AtlasOptions` the options give (backend, oracle, cache, outputs)."""
+    from atlas.run import AtlasOptions, BackendOptions, OracleOptions
+
+    return AtlasOptions(backend=BackendOptions(scheduler=args.scheduler, workers=args.workers,
+                                               processes=not args.threads, worker_timeout=args.worker_timeout),
+                        oracle=OracleOptions(sample=args.oracle, seed=args.seed, time_limit=args.oracle_time),
+                        cache_dir=args.cache, figure=args.figure, slices=args.slices, recording=not args.no_rerun)
 
 
 def _report(args: argparse.Namespace, done, format_summary, what: str) -> int:
@@ -340,13 +346,13 @@ def _command(args: argparse.Namespace, spec: SweepSpec) -> str:
     return " ".join(out + _oracle_options(args))
 
 
-def _chain_command(args: argparse.Namespace, spec: ChainSweepSpec) -> str:
-    from atlas.chain_spec import axis_text, shown_value
-
+def _chain_command(args: argparse.Namespace, spec: SweepSpec) -> str:
     out = ["cuspidal atlas --chains"] + [f"--axis {a.name}={axis_text(a)}" for a in spec.axes]
     swept = set(spec.names)
     base = ",".join(f"{k}={shown_value(k, spec.base_value(k))}" for k in CHAIN_PARAMETERS if k not in swept)
     out.append(f"--base {base} --samples {spec.samples}")
+    if spec.topology:
+        out.append("--topology")
     return " ".join(out + _oracle_options(args))
 
 

@@ -1,4 +1,4 @@
-"""The figure of a chain atlas: the cusp-count map of a section, with the cuspidal boundary and the seed's line.
+"""The figure of an atlas of chains: the cusp-count map of a section, with the cuspidal boundary and the seed's line.
 
 Each panel is a section over the first two swept parameters (a third one fixed per panel):
 
@@ -35,13 +35,13 @@ from scipy import ndimage
 
 from kinematics.surfaces import surfaces
 
-from .chain_orthogonal import orthogonal_mask
-from .chain_spec import ANGLES, CHAIN_PARAMETERS
-from .chain_sweep import ChainAtlasResult
 from .figures import DOMAIN_COLORS, LENGTH_UNIT, SURFACE_STYLES, cell_extent, save_png, slice_indices, slices_grid
+from .mdh import ANGLES, CHAIN_PARAMETERS
+from .result import AtlasResult
+from .seed_family import seed_family_mask
 
-__all__ = ["CLASS_NAMES", "CLASS_COLORS", "ChainSection", "chain_section_of", "chain_classes", "draw_chain_section",
-           "chain_atlas_figure", "VERDICT_MARKERS"]
+__all__ = ["CLASS_NAMES", "CLASS_COLORS", "CuspSection", "cusp_section_of", "cusp_classes", "draw_cusp_section",
+           "cusp_map_figure", "VERDICT_MARKERS"]
 
 #: Class of a chain in the figure: refused, 0 cusps 2 IKS, 0 cusps 4 IKS, 2, 4, 6, 8+ cusps, odd count.
 CLASS_NAMES = {0: "refused (axes 1, 2 parallel / meeting)", 1: "0 cusps, 2 IKS (noncuspidal)",
@@ -65,7 +65,7 @@ def _display(name: str, v):
 
 
 @dataclass
-class ChainSection:
+class CuspSection:
     """A section over the first two swept parameters: axis names, values (display units: degrees for an
     angle), the per-chain arrays (nx, ny) and the eight chain columns (nx, ny); ``fixed``: the third swept
     parameter's name and value (display units) or None; ``oracle``: the sampled chains of the section."""
@@ -87,7 +87,7 @@ class ChainSection:
         return cell_extent(self.x, self.y)
 
 
-def chain_section_of(result: ChainAtlasResult, k: int | None = None) -> ChainSection:
+def cusp_section_of(result: AtlasResult, k: int | None = None) -> CuspSection:
     """The section at index ``k`` of the third axis (None for a two-parameter sweep)."""
     spec = result.spec
     sel = (slice(None), slice(None)) if k is None else (slice(None), slice(None), k)
@@ -102,11 +102,11 @@ def chain_section_of(result: ChainAtlasResult, k: int | None = None) -> ChainSec
                   "verdict": result.oracle["verdict"][m].astype(str),
                   "numeric_cuspidal": result.oracle["numeric_cuspidal"][m].astype(bool)}
     f = result.fields
-    return ChainSection(a0.name, a1.name, _display(a0.name, a0.values), _display(a1.name, a1.values),
+    return CuspSection(a0.name, a1.name, _display(a0.name, a0.values), _display(a1.name, a1.values),
                         f["cusps"][sel], f["max_iks"][sel], f["error"][sel], f["cuspidal"][sel], cols, fixed, oracle)
 
 
-def chain_classes(cusps, max_iks, error) -> np.ndarray:
+def cusp_classes(cusps, max_iks, error) -> np.ndarray:
     """The figure class (:data:`CLASS_NAMES`) of each chain (arrays of one shape)."""
     cusps = np.asarray(cusps)
     cls = np.select([cusps == 0, cusps % 2 == 1, cusps == 2, cusps == 4, cusps == 6], [1, 7, 3, 4, 5], default=6)
@@ -114,9 +114,9 @@ def chain_classes(cusps, max_iks, error) -> np.ndarray:
     return np.where(np.asarray(error) != 0, 0, cls)
 
 
-def _seed_overlay(ax, sec: ChainSection) -> list:
+def _seed_overlay(ax, sec: CuspSection) -> list:
     """The seed's orthogonal columns of the section: dashed line(s) and C1..C4 marks (module docstring)."""
-    ortho = orthogonal_mask(sec.cols)
+    ortho = seed_family_mask(sec.cols)
     full = np.flatnonzero(ortho.all(axis=1))
     if full.size == 0:
         return []
@@ -150,7 +150,7 @@ def _seed_overlay(ax, sec: ChainSection) -> list:
     return handles
 
 
-def _label_place(x0: float, c: float, width: float, sec: ChainSection, o: dict | None) -> tuple[int, float]:
+def _label_place(x0: float, c: float, width: float, sec: CuspSection, o: dict | None) -> tuple[int, float]:
     """(side, y) of a mark's label: side +1 right of the line, -1 left; the first of a few places (beside the
     mark, then a little above or below it) whose box (3 mark widths from 1.4 widths off the line, 7 % of the
     axis height) holds no oracle marker, else the one with the fewest, so the label never hides one."""
@@ -170,7 +170,7 @@ def _label_place(x0: float, c: float, width: float, sec: ChainSection, o: dict |
     return best[1], best[2]
 
 
-def _thin_band(ax, sec: ChainSection, cls: np.ndarray, k: int) -> Line2D | None:
+def _thin_band(ax, sec: CuspSection, cls: np.ndarray, k: int) -> Line2D | None:
     """Class ``k`` drawn as a line through its cells, column by column (their mean y), where it is a band
     thinner than the grid (isolated cells: mostly single-cell connected regions); None if it is not."""
     mask = cls == k
@@ -187,10 +187,10 @@ def _thin_band(ax, sec: ChainSection, cls: np.ndarray, k: int) -> Line2D | None:
     return line
 
 
-def draw_chain_section(ax, sec: ChainSection, *, legend: bool = True, title: str | None = None,
+def draw_cusp_section(ax, sec: CuspSection, *, legend: bool = True, title: str | None = None,
                        marker_scale: float = 1.0) -> None:
     """Draw the section on ``ax`` (module docstring)."""
-    cls = chain_classes(sec.cusps, sec.max_iks, sec.error)
+    cls = cusp_classes(sec.cusps, sec.max_iks, sec.error)
     ax.imshow(cls.T, origin="lower", extent=sec.extent, cmap=ListedColormap(CLASS_COLORS / 255.0), vmin=-0.5,
               vmax=len(CLASS_COLORS) - 0.5, interpolation="nearest", aspect="auto")
     handles = []
@@ -230,7 +230,7 @@ def draw_chain_section(ax, sec: ChainSection, *, legend: bool = True, title: str
                   frameon=False)
 
 
-def _base_text(result: ChainAtlasResult) -> str:
+def _base_text(result: AtlasResult) -> str:
     swept = set(result.spec.names)
     parts = []
     for k, v in zip(CHAIN_PARAMETERS, result.spec.base):
@@ -239,18 +239,18 @@ def _base_text(result: ChainAtlasResult) -> str:
     return ", ".join(parts)
 
 
-def chain_atlas_figure(result: ChainAtlasResult, path: str | os.PathLike, *, slices: int = 6,
+def cusp_map_figure(result: AtlasResult, path: str | os.PathLike, *, slices: int = 6,
                        dpi: int = 110) -> Path:
     """The cusp-count map (one panel; a third axis: ``slices`` panels over it); writes a PNG."""
     spec = result.spec
     if len(spec.axes) == 3:
-        sections = [chain_section_of(result, k) for k in slice_indices(spec.axes[2].n, slices)]
-        return slices_grid(draw_chain_section, sections, path, dpi=dpi)
-    sec = chain_section_of(result)
+        sections = [cusp_section_of(result, k) for k in slice_indices(spec.axes[2].n, slices)]
+        return slices_grid(draw_cusp_section, sections, path, dpi=dpi)
+    sec = cusp_section_of(result)
     fig = Figure(figsize=(9.6, 5.8), dpi=dpi, layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     n_cusp = int(result.fields["cuspidal"].sum())
-    draw_chain_section(ax, sec, title=(f"Cusps of {spec.size:,} chains ({spec.shape[0]} x {spec.shape[1]}): "
+    draw_cusp_section(ax, sec, title=(f"Cusps of {spec.size:,} chains ({spec.shape[0]} x {spec.shape[1]}): "
                                        f"{n_cusp:,} cuspidal\nbase chain {_base_text(result)}"))
     return save_png(fig, path, dpi)
