@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from atlas.analysis import format_summary, oracle_summary, summarize, transitions
+from atlas.analysis import format_summary, summarize
+from atlas.domains import oracle_summary, transitions
 from atlas.backends import InProcessBackend
 from atlas.sweep import run_sweep
 from atlas.verdicts import CUSPIDAL, INCONCLUSIVE, NONCUSPIDAL

@@ -11,7 +11,7 @@ from atlas.outputs import TEMPORARY_SUFFIX
 from atlas.backends import InProcessBackend
 from atlas.figures import (DOMAIN_COLORS, Section, figure7, figure7_figure, label_positions,
                            section_of, slices_figure)
-from atlas.spec import SweepSpec, parse_axis
+from atlas.spec import orthogonal_grid, parse_axis
 from atlas.sweep import run_sweep
 from kinematics import Design
 from kinematics.classification import classify
@@ -21,7 +21,7 @@ from ._grids import small_spec
 
 @pytest.fixture(scope="module")
 def section_result():
-    spec = SweepSpec(d3=parse_axis("d3", "0.05:4:60"), d4=parse_axis("d4", "0.05:6:60"), r2=parse_axis("r2", "1"),
+    spec = orthogonal_grid(d3=parse_axis("d3", "0.05:4:60"), d4=parse_axis("d4", "0.05:6:60"), r2=parse_axis("r2", "1"),
                      chunk=1200)
     return run_sweep(spec, None, InProcessBackend())
 

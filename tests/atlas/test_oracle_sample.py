@@ -7,7 +7,8 @@ import pytest
 
 from atlas import oracle_sample
 from atlas.backends import InProcessBackend
-from atlas.oracle_sample import MAX_SEED, run_oracle, sample_designs
+from atlas.oracle_sample import MAX_SEED, run_oracle
+from atlas.oracle_sample import sample_points as sample_designs
 from atlas.sweep import run_sweep
 from atlas.verdicts import CUSPIDAL, INCONCLUSIVE, VERDICTS
 from kinematics import CuspidalError

@@ -10,7 +10,7 @@ from atlas.outputs import TEMPORARY_SUFFIX
 from atlas.analysis import summarize
 from atlas.backends import InProcessBackend
 from atlas.recording import write_recording
-from atlas.spec import SweepSpec, parse_axis
+from atlas.spec import orthogonal_grid, parse_axis
 from atlas.sweep import run_sweep
 from kinematics.surfaces import c2
 
@@ -32,7 +32,7 @@ def _columns(path, entity):
 
 @pytest.fixture(scope="module")
 def section_rrd(tmp_path_factory):
-    spec = SweepSpec(d3=parse_axis("d3", "0.05:4:30"), d4=parse_axis("d4", "0.05:5:20"), r2=parse_axis("r2", "1"),
+    spec = orthogonal_grid(d3=parse_axis("d3", "0.05:4:30"), d4=parse_axis("d4", "0.05:5:20"), r2=parse_axis("r2", "1"),
                      chunk=600)
     res = run_sweep(spec, None, InProcessBackend())
     res.fields["numeric_domain"][3, 4, 0] = 0  # one disagreement to show

@@ -7,7 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from atlas.spec import MAX_DESIGNS, Axis, SweepSpec, parse_axis
+from atlas.orthogonal import MAX_DESIGNS
+from atlas.spec import Axis, SweepSpec, orthogonal_grid, parse_axis
 from kinematics import CuspidalError
 
 from ._grids import small_spec
@@ -50,7 +51,7 @@ def test_spec_refuses_bad_parameters(change):
 def test_spec_refuses_a_grid_too_large_for_memory():
     n = int(MAX_DESIGNS ** 0.5) + 1
     with pytest.raises(CuspidalError):
-        SweepSpec(d3=Axis("d3", 0.1, 1, n), d4=Axis("d4", 0.1, 1, n), r2=Axis("r2", 1, 1, 1))
+        orthogonal_grid(d3=Axis("d3", 0.1, 1, n), d4=Axis("d4", 0.1, 1, n), r2=Axis("r2", 1, 1, 1))
 
 
 def test_grid_order_and_chunks_cover_every_design_once():

@@ -10,7 +10,8 @@ import pytest
 from atlas import sweep
 from atlas.backends import InProcessBackend
 from atlas.cache import ChunkCache
-from atlas.sweep import compute_chunk, run_sweep, surface_distance
+from atlas.surfaces import surface_distance
+from atlas.sweep import compute_chunk, run_sweep
 from kinematics import CuspidalError
 from kinematics.classification import classify_batch
 from kinematics.surfaces import c2, c3, c4

@@ -14,8 +14,9 @@ from atlas.backends import InProcessBackend
 from atlas.cache import ChunkCache
 from atlas.figures import label_positions
 from atlas.recording import write_recording
-from atlas.result import FIELDS, TOPOLOGY_FIELDS, AtlasResult
-from atlas.spec import SweepSpec, parse_axis
+from atlas.orthogonal import FIELDS, TOPOLOGY_FIELDS
+from atlas.result import AtlasResult
+from atlas.spec import orthogonal_grid, parse_axis
 from atlas.sweep import run_sweep
 from atlas.topology import TOPOLOGY_SURFACES, summarize_topology, topology_surface_distance
 from atlas.topology_figures import topology_figure, topology_section_of
@@ -38,7 +39,7 @@ def swept():
 @pytest.fixture(scope="module")
 def section():
     """A section at r2 = 1 fine enough for a labelled region of every topology but WT4's thin band."""
-    spec = SweepSpec(d3=parse_axis("d3", "0.05:4:48"), d4=parse_axis("d4", "0.05:5:48"), r2=parse_axis("r2", "1"),
+    spec = orthogonal_grid(d3=parse_axis("d3", "0.05:4:48"), d4=parse_axis("d4", "0.05:5:48"), r2=parse_axis("r2", "1"),
                      chunk=800, topology=True)
     return run_sweep(spec, None, InProcessBackend())
 

@@ -11,22 +11,25 @@ import pytest
 
 from atlas.backends import InProcessBackend, open_backend
 from atlas.cache import ChunkCache
-from atlas.chain_oracle import chain_from_columns
-from atlas.chain_orthogonal import compare_with_seed, orthogonal_mask
-from atlas.chain_spec import CHAIN_FIELDS, CHAIN_PARAMETERS, ChainSweepSpec, parse_chain_axis
-from atlas.chain_sweep import ERROR_REASONS, ChainAtlasResult, compute_chain_chunk, run_chain_sweep
-from atlas.spec import SweepSpec, parse_axis
+from atlas.oracle_sample import chain_from_columns
+from atlas.seed_family import compare_with_seed, seed_family_mask
+from atlas.mdh import CHAIN_FIELDS, CHAIN_PARAMETERS
+from atlas.mdh import ERROR_CODES
+from kinematics.chains.batch import RowError
+from atlas.result import AtlasResult
+from atlas.sweep import compute_chunk
+from atlas.spec import orthogonal_grid, parse_axis
 from atlas.sweep import run_sweep
 from kinematics.chains import analyse_chain
 
-from ._chain_grids import alpha3_d4_spec
+from ._grids import alpha3_d4_spec, chain_axis, chain_spec
 
 
 @pytest.fixture(scope="module")
 def generic_result():
-    spec = ChainSweepSpec(axes=(parse_chain_axis("alpha3", "50:130:6", degrees=True),
-                                parse_chain_axis("r3", "-0.8:0.8:5")), base={"d4": 1.5, "r4": 0.3}, chunk=12)
-    return run_chain_sweep(spec)
+    spec = chain_spec(axes=(chain_axis("alpha3", "50:130:6", degrees=True),
+                                chain_axis("r3", "-0.8:0.8:5")), base={"d4": 1.5, "r4": 0.3}, chunk=12)
+    return run_sweep(spec)
 
 
 def _same(a: dict, b: dict) -> None:
@@ -50,10 +53,10 @@ def test_counts_equal_the_single_chain_analysis_on_a_seeded_sample(generic_resul
 
 def test_the_orthogonal_slice_equals_the_five_domain_atlas():
     d3, d4 = "0.2:3.8:8", "0.2:4.8:10"
-    chains = run_chain_sweep(ChainSweepSpec(axes=(parse_chain_axis("d3", d3), parse_chain_axis("d4", d4)),
+    chains = run_sweep(chain_spec(axes=(chain_axis("d3", d3), chain_axis("d4", d4)),
                                             base={"r2": 1.0}, chunk=40))
-    assert orthogonal_mask(chains.columns()).all()
-    seed = run_sweep(SweepSpec(d3=parse_axis("d3", d3), d4=parse_axis("d4", d4), r2=parse_axis("r2", "1"), chunk=40))
+    assert seed_family_mask(chains.columns()).all()
+    seed = run_sweep(orthogonal_grid(d3=parse_axis("d3", d3), d4=parse_axis("d4", d4), r2=parse_axis("r2", "1"), chunk=40))
     numeric = seed["numeric_domain"][..., 0]
     assert set(np.unique(numeric)) == {1, 2, 3, 4, 5}  # every domain of the seed is met
     np.testing.assert_array_equal(chains["cusps"], (seed["inner"] + seed["outer"])[..., 0].astype(int))
@@ -66,47 +69,47 @@ def test_the_orthogonal_slice_equals_the_five_domain_atlas():
 
 
 def test_an_alpha3_line_at_90_deg_is_recognised_as_the_seed_family():
-    res = run_chain_sweep(alpha3_d4_spec())
-    mask = orthogonal_mask(res.columns())
+    res = run_sweep(alpha3_d4_spec())
+    mask = seed_family_mask(res.columns())
     assert np.array_equal(np.flatnonzero(mask.any(axis=1)), [4])  # alpha3 = 90 deg only
     check = compare_with_seed(res.columns(), res.fields)
     assert check["designs"] == 12 and check["counts"]["cusps"]["disagree"] == 0
 
 
 def test_refused_chains_do_not_disturb_the_others():
-    spec = ChainSweepSpec(axes=(parse_chain_axis("alpha2", "-90:0:4", degrees=True), parse_chain_axis("d4", "1:3:3")),
+    spec = chain_spec(axes=(chain_axis("alpha2", "-90:0:4", degrees=True), chain_axis("d4", "1:3:3")),
                           chunk=12)
-    res = run_chain_sweep(spec)
-    assert np.all(res["error"][-1] == 1 + ERROR_REASONS.index("axes 1 and 2 are parallel"))
+    res = run_sweep(spec)
+    assert np.all(res["error"][-1] == ERROR_CODES[RowError.AXES_12_PARALLEL])
     assert np.all(res["error"][:-1] == 0) and np.all(res["cusps"][-1] == 0)
-    alone = ChainSweepSpec(axes=(parse_chain_axis("alpha2", "-90:-30:3", degrees=True), parse_chain_axis("d4", "1:3:3")))
-    np.testing.assert_array_equal(run_chain_sweep(alone)["cusps"], res["cusps"][:-1])
+    alone = chain_spec(axes=(chain_axis("alpha2", "-90:-30:3", degrees=True), chain_axis("d4", "1:3:3")))
+    np.testing.assert_array_equal(run_sweep(alone)["cusps"], res["cusps"][:-1])
 
 
 def test_an_interrupted_sweep_resumes_and_a_moved_chunk_is_recomputed(tmp_path, generic_result):
     spec = generic_result.spec
     cache = ChunkCache(tmp_path, spec)
     for i in (0, 2):
-        cache.save(i, compute_chain_chunk(spec, i))
+        cache.save(i, compute_chunk(spec, i))
     shutil.copy(cache.path(0), cache.path(1))  # chunk 0's file under chunk 1's name
-    res = run_chain_sweep(spec, ChunkCache(tmp_path, spec), InProcessBackend())
+    res = run_sweep(spec, ChunkCache(tmp_path, spec), InProcessBackend())
     assert sorted(res.stats.reused) == [0, 2] and sorted(res.stats.computed) == [1]
     assert list(res.stats.rejected) == [1]
     _same(res.fields, generic_result.fields)
-    again = run_chain_sweep(spec, ChunkCache(tmp_path, spec), InProcessBackend())
+    again = run_sweep(spec, ChunkCache(tmp_path, spec), InProcessBackend())
     assert again.stats.computed == [] and len(again.stats.reused) == spec.n_chunks
 
 
 def test_the_dask_cluster_gives_the_in_process_result(generic_result):
     with open_backend(None, workers=2, processes=False) as backend:
-        res = run_chain_sweep(generic_result.spec, None, backend)
+        res = run_sweep(generic_result.spec, None, backend)
     _same(res.fields, generic_result.fields)
 
 
 def test_npz_round_trip(tmp_path, generic_result):
     generic_result.meta = {"command": "test"}
     path = generic_result.save(tmp_path / "c.npz")
-    back = ChainAtlasResult.load(path)
+    back = AtlasResult.load(path)
     assert back.spec == generic_result.spec and back.meta == {"command": "test"}
     _same(back.fields, generic_result.fields)
     with np.load(path, allow_pickle=False) as z:

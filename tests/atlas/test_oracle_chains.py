@@ -8,26 +8,25 @@ import math
 import numpy as np
 import pytest
 
-from atlas import chain_oracle as chain_oracle_module
+from atlas import oracle_sample
+from atlas.analysis import chain_oracle_summary
 from atlas.backends import InProcessBackend
-from atlas.chain_oracle import (ERROR_VERDICT, chain_oracle_summary, chain_oracle_task, run_chain_oracle,
-                                sample_chains)
-from atlas.chain_spec import chain_code_fingerprint
-from atlas.chain_sweep import run_chain_sweep
+from atlas.oracle_sample import ERROR_VERDICT, oracle_task, run_oracle, sample_points
+from atlas.sweep import run_sweep
 from kinematics import CuspidalError
 
-from ._chain_grids import alpha3_d4_spec
+from ._grids import alpha3_d4_spec
 
 
 @pytest.fixture(scope="module")
 def result():
-    return run_chain_sweep(alpha3_d4_spec())
+    return run_sweep(alpha3_d4_spec())
 
 
 def test_the_sample_is_seeded_and_stratified_by_cusp_count(result):
-    a = sample_chains(result, 9, seed=3)
-    assert np.array_equal(a, sample_chains(result, 9, seed=3))
-    assert not np.array_equal(a, sample_chains(result, 9, seed=4))
+    a = sample_points(result, 9, seed=3)
+    assert np.array_equal(a, sample_points(result, 9, seed=3))
+    assert not np.array_equal(a, sample_points(result, 9, seed=4))
     assert len(set(a.tolist())) == 9
     cusps = result["cusps"].ravel()
     present = np.unique(cusps)
@@ -41,12 +40,12 @@ def test_the_sample_is_seeded_and_stratified_by_cusp_count(result):
 @pytest.mark.parametrize("n, seed", [(-1, 0), (10_000, 0), (3, -1), (3, 2**32), (2.0, 0)])
 def test_bad_sample_sizes_and_seeds_are_refused(result, n, seed):
     with pytest.raises(CuspidalError):
-        sample_chains(result, n, seed)
+        sample_points(result, n, seed)
 
 
 def test_runs_agree_with_the_numeric_verdict_are_reproducible_and_cached(result, tmp_path, monkeypatch):
-    first, rec1 = run_chain_oracle(result, 4, seed=5, backend=InProcessBackend(), cache_root=tmp_path)
-    second, rec2 = run_chain_oracle(result, 4, seed=5, backend=InProcessBackend(), cache_root=None)
+    first, rec1 = run_oracle(result, 4, seed=5, backend=InProcessBackend(), cache_root=tmp_path)
+    second, rec2 = run_oracle(result, 4, seed=5, backend=InProcessBackend(), cache_root=None)
     assert [r["verdict"] for r in rec1] == [r["verdict"] for r in rec2]
     # the planner's verdict (certified witness or evidence) against the batch analysis' cusps
     assert set(first["verdict"]) <= {"cuspidal", "noncuspidal"}
@@ -56,14 +55,14 @@ def test_runs_agree_with_the_numeric_verdict_are_reproducible_and_cached(result,
     def must_not_run(*args):
         raise AssertionError("the cached oracle results were not used")
 
-    monkeypatch.setattr(chain_oracle_module, "chain_oracle_task", must_not_run)
-    third, rec3 = run_chain_oracle(result, 4, seed=5, backend=InProcessBackend(), cache_root=tmp_path)
+    monkeypatch.setattr(oracle_sample, "oracle_task", must_not_run)
+    third, rec3 = run_oracle(result, 4, seed=5, backend=InProcessBackend(), cache_root=tmp_path)
     assert rec3 == rec1
 
 
 def test_a_chain_the_oracle_refuses_is_an_error_verdict_not_a_crash():
     parallel = (0.0, 1.0, 1.0, math.pi / 2, 2.0, 0.0, 1.5, 0.0)  # alpha2 = 0: axes 1 and 2 parallel
-    out = chain_oracle_task(parallel, 0, None, chain_code_fingerprint())
+    out = oracle_task("chains", parallel, 0, None, "code")
     assert out["verdict"] == ERROR_VERDICT and out["record"]["error"]
 
 

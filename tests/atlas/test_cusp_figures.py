@@ -8,23 +8,22 @@ import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from atlas.chain_figures import (CLASS_COLORS, chain_atlas_figure, chain_classes, chain_section_of,
-                                 draw_chain_section)
-from atlas.chain_spec import ChainSweepSpec, parse_chain_axis
-from atlas.chain_sweep import run_chain_sweep
+from atlas.cusp_figures import (CLASS_COLORS, cusp_map_figure, cusp_classes, cusp_section_of,
+                                 draw_cusp_section)
+from atlas.sweep import run_sweep
 
-from ._chain_grids import alpha3_d4_spec
+from ._grids import alpha3_d4_spec, chain_axis, chain_spec
 
 
 @pytest.fixture(scope="module")
 def result():
-    spec = ChainSweepSpec(axes=(parse_chain_axis("alpha3", "80:100:5", degrees=True),
-                                parse_chain_axis("d4", "0.05:3.5:70")), chunk=350)
-    return run_chain_sweep(spec)
+    spec = chain_spec(axes=(chain_axis("alpha3", "80:100:5", degrees=True),
+                                chain_axis("d4", "0.05:3.5:70")), chunk=350)
+    return run_sweep(spec)
 
 
 def test_classes():
-    cls = chain_classes(np.array([0, 0, 2, 4, 6, 8, 12, 3, 4]), np.array([2, 4, 4, 4, 4, 4, 4, 4, 4]),
+    cls = cusp_classes(np.array([0, 0, 2, 4, 6, 8, 12, 3, 4]), np.array([2, 4, 4, 4, 4, 4, 4, 4, 4]),
                         np.array([0, 0, 0, 0, 0, 0, 0, 0, 2]))
     assert cls.tolist() == [1, 2, 3, 4, 5, 6, 6, 7, 0]
 
@@ -33,15 +32,15 @@ def _panel(sec):
     fig = Figure()
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    draw_chain_section(ax, sec)
+    draw_cusp_section(ax, sec)
     return ax
 
 
 def test_the_seed_surfaces_marked_on_the_90_deg_line_lie_where_the_counts_change(result):
-    sec = chain_section_of(result)
+    sec = cusp_section_of(result)
     ax = _panel(sec)
     assert sec.x[2] == 90.0
-    column = chain_classes(sec.cusps, sec.max_iks, sec.error)[2]
+    column = cusp_classes(sec.cusps, sec.max_iks, sec.error)[2]
     change = sec.y[:-1][np.diff(column) != 0], sec.y[1:][np.diff(column) != 0]
     step = sec.y[1] - sec.y[0]
     # the short horizontal marks on the 90 deg line (two points, same y)
@@ -53,9 +52,9 @@ def test_the_seed_surfaces_marked_on_the_90_deg_line_lie_where_the_counts_change
 
 
 def test_the_boundary_is_drawn_and_the_png_is_written(result, tmp_path):
-    ax = _panel(chain_section_of(result))
+    ax = _panel(cusp_section_of(result))
     assert ax.collections  # the contour cuspidal | noncuspidal
-    path = chain_atlas_figure(result, tmp_path / "c.png")
+    path = cusp_map_figure(result, tmp_path / "c.png")
     img = matplotlib.image.imread(path)
     assert img.shape[0] > 400 and img.shape[1] > 600
     rgb = (img[..., :3] * 255).round().astype(int).reshape(-1, 3)
@@ -65,11 +64,11 @@ def test_the_boundary_is_drawn_and_the_png_is_written(result, tmp_path):
 
 
 def test_three_axes_give_one_panel_per_slice(tmp_path):
-    spec = alpha3_d4_spec(axes=alpha3_d4_spec().axes + (parse_chain_axis("r3", "-0.2:0.2:3"),), chunk=400)
-    res = run_chain_sweep(spec)
-    path = chain_atlas_figure(res, tmp_path / "s.png", slices=3)
+    spec = alpha3_d4_spec(axes=alpha3_d4_spec().axes + (chain_axis("r3", "-0.2:0.2:3"),), chunk=400)
+    res = run_sweep(spec)
+    path = cusp_map_figure(res, tmp_path / "s.png", slices=3)
     assert matplotlib.image.imread(path).shape[1] > 1000
-    assert chain_section_of(res, 2).fixed == ("r3", pytest.approx(0.2))
+    assert cusp_section_of(res, 2).fixed == ("r3", pytest.approx(0.2))
 
 
 def test_each_seed_mark_has_a_legend_entry_of_its_own_colour_and_its_label_hides_no_oracle_marker(result):
@@ -79,7 +78,7 @@ def test_each_seed_mark_has_a_legend_entry_of_its_own_colour_and_its_label_hides
 
     from atlas.figures import SURFACE_STYLES
 
-    sec = chain_section_of(result)
+    sec = cusp_section_of(result)
     marks = {}
     probe = _panel(sec)
     for ln in probe.lines:
@@ -114,7 +113,7 @@ def test_each_seed_mark_has_a_legend_entry_of_its_own_colour_and_its_label_hides
 
 def test_a_band_thinner_than_the_grid_is_drawn_as_a_line():
     """Isolated cells of '8 or more cusps' along a curve become one legend line (not scattered dots)."""
-    from atlas.chain_figures import CLASS_NAMES, ChainSection
+    from atlas.cusp_figures import CLASS_NAMES, CuspSection
 
     nx, ny = 60, 50
     cusps = np.full((nx, ny), 4)
@@ -122,7 +121,7 @@ def test_a_band_thinner_than_the_grid_is_drawn_as_a_line():
     cusps[np.arange(0, nx, 2), j[::2]] = 8  # every other column: isolated cells
     cols = {k: np.ones((nx, ny)) for k in ("alpha2", "d2", "r2", "alpha3", "d3", "r3", "d4", "r4")}
     cols["alpha3"] = np.full((nx, ny), 1.0)  # not the orthogonal family: no seed overlay
-    sec = ChainSection("alpha3", "d4", np.linspace(60, 120, nx), np.linspace(0.1, 5, ny), cusps,
+    sec = CuspSection("alpha3", "d4", np.linspace(60, 120, nx), np.linspace(0.1, 5, ny), cusps,
                        np.full((nx, ny), 4), np.zeros((nx, ny), int), np.ones((nx, ny), bool), cols)
     ax = _panel(sec)
     band = [ln for ln in ax.lines if ln.get_label().startswith(CLASS_NAMES[6])]
