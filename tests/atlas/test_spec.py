@@ -76,8 +76,8 @@ def test_spec_round_trips_through_its_dict():
 
 def test_cache_key_depends_on_every_sweep_parameter():
     spec = small_spec()
-    keys = {spec.key(), replace(spec, samples=64).key(), replace(spec, chunk=61).key(), replace(spec, d2=2.0).key(),
-            replace(spec, d4=parse_axis("d4", "0.05:5:11")).key(), replace(spec, r2=parse_axis("r2", "0.5")).key()}
+    keys = {spec.key(), replace(spec, samples=64).key(), replace(spec, chunk=61).key(), small_spec(d2=2.0).key(),
+            small_spec(d4=parse_axis("d4", "0.05:5:11")).key(), small_spec(r2=parse_axis("r2", "0.5")).key()}
     assert len(keys) == 6
     assert spec.key() == small_spec().key()
     assert spec.key("other-code") != spec.key()
