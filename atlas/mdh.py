@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+import kinematics
 from kinematics import CuspidalError
 from kinematics.chains import analyse_mdh_columns
 from kinematics.chains.batch import DEFAULT_BATCH_SAMPLES, RowError
@@ -82,8 +83,6 @@ def error_reason(code: int) -> str:
 def chain_code_fingerprint() -> str:
     """sha256 (hex, 16 digits) of the chain chunk format and of the source of kinematics/chains and of the
     kinematics modules it imports: the code that counts a chain."""
-    import kinematics
-
     root = Path(kinematics.__file__).parent
     h = hashlib.sha256(f"chain-chunk-format-{CHAIN_CHUNK_FORMAT}".encode())
     shared = [root / f"{name}.py" for name in ("_arrays", "angles", "design", "errors", "ik_roots", "validation")]

@@ -35,6 +35,7 @@ from kinematics import CuspidalError, Design
 from kinematics.chains import MDHChain
 from kinematics.surfaces import condition7
 from kinematics.validation import as_integer, as_optional_real
+import planning
 from planning import OracleBudget, chain_oracle, cuspidality_oracle
 
 from .mdh import CHAIN_PARAMETERS
@@ -55,8 +56,6 @@ ERROR_VERDICT = "error"
 
 
 def _planning_fingerprint() -> str:
-    import planning
-
     h = hashlib.sha256()
     for p in sorted(Path(planning.__file__).parent.glob("*.py")):
         h.update(p.name.encode())

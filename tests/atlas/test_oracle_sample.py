@@ -8,7 +8,7 @@ import pytest
 from atlas import oracle_sample
 from atlas.backends import InProcessBackend
 from atlas.oracle_sample import MAX_SEED, run_oracle
-from atlas.oracle_sample import sample_points as sample_designs
+from atlas.oracle_sample import sample_points
 from atlas.sweep import run_sweep
 from atlas.verdicts import CUSPIDAL, INCONCLUSIVE, VERDICTS
 from kinematics import CuspidalError
@@ -23,9 +23,9 @@ def result():
 
 
 def test_oracle_sample_is_seeded_and_stratified(result):
-    a = sample_designs(result, 20, seed=3)
-    assert np.array_equal(a, sample_designs(result, 20, seed=3))
-    assert not np.array_equal(a, sample_designs(result, 20, seed=4))
+    a = sample_points(result, 20, seed=3)
+    assert np.array_equal(a, sample_points(result, 20, seed=3))
+    assert not np.array_equal(a, sample_points(result, 20, seed=4))
     assert len(set(a.tolist())) == 20
     doms = result.fields["analytic_domain"].ravel()[a]
     assert {int(d): int(np.sum(doms == d)) for d in range(1, 6)} == {1: 4, 2: 4, 3: 4, 4: 4, 5: 4}
@@ -35,7 +35,7 @@ def test_oracle_sample_is_seeded_and_stratified(result):
                                      (2.0, 0), (3, 1.5)])
 def test_oracle_sample_refuses_bad_sizes_and_seeds(result, n, seed):
     with pytest.raises(CuspidalError) as info:
-        sample_designs(result, n, seed)
+        sample_points(result, n, seed)
     assert "--" not in str(info.value)
 
 

@@ -1,4 +1,4 @@
-"""run_chain_atlas and ``cuspidal atlas --chains``: outputs, resume, the locked directory, bad input."""
+"""run_atlas over chains and ``cuspidal atlas --chains``: outputs, resume, the locked directory, bad input."""
 
 from __future__ import annotations
 
