@@ -277,7 +277,7 @@ def _execute(args: argparse.Namespace, spec, call, unit: str = "design"):
 
 def _run_options(args: argparse.Namespace):
     """The :class:`atlas.run.AtlasOptions` the options give (backend, oracle, cache, outputs)."""
-    from atlas.run import AtlasOptions, BackendOptions, OracleOptions
+    from atlas.run import AtlasOptions, BackendOptions, OracleOptions  # atlas.run loads matplotlib and planning
 
     return AtlasOptions(backend=BackendOptions(scheduler=args.scheduler, workers=args.workers,
                                                processes=not args.threads, worker_timeout=args.worker_timeout),
