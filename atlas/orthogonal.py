@@ -28,7 +28,6 @@ from kinematics.validation import as_real
 from .axes import Axis
 from .family import Family
 from .surfaces import surface_distance
-from .topology import TOPOLOGY_FIELDS, topology_chunk
 
 __all__ = ["ORTHOGONAL", "OrthogonalFamily", "FIELDS", "TOPOLOGY_FIELDS", "code_fingerprint", "MIN_SAMPLES",
            "MAX_DESIGNS", "BYTES_PER_DESIGN", "CHUNK_FORMAT", "DESIGN_AXES"]
@@ -53,6 +52,21 @@ FIELDS: dict[str, str] = {
     "on_surface": "U2",
     "surface_distance": "f8",
     "nearest_surface": "i1",
+}
+
+#: Per-design fields added by a sweep with topology (:func:`atlas.topology.topology_chunk`), with their dtypes:
+#: the topologies 1..9 (0 unknown / on a surface), the surface a design lies on ('C1'..'C4',
+#: 'WT2|WT3', ..., or ''), the relative distance |d4 - S| / S to the nearest of C1..C4 and the
+#: four node transition surfaces (inf if none exists) and which one (an index into
+#: ``atlas.topology.TOPOLOGY_SURFACES`` plus 1; 0 none), and the nodes and exact aspects.
+TOPOLOGY_FIELDS: dict[str, str] = {
+    "numeric_topology": "i1",
+    "analytic_topology": "i1",
+    "topology_on_surface": "U8",
+    "topology_surface_distance": "f8",
+    "nearest_topology_surface": "i1",
+    "nodes": "i1",
+    "aspects": "i1",
 }
 
 _FINGERPRINT_MODULES = ("kinematics.cusps", "kinematics.classification", "kinematics.surfaces",
@@ -113,6 +127,9 @@ class OrthogonalFamily(Family):
                "outer": b.outer, "max_iks": b.max_iks, "on_surface": b.on_surface, "surface_distance": dist,
                "nearest_surface": nearest}
         if spec.topology:
+            # kinematics.topology loads scipy.sparse: the command line imports this module to parse its arguments
+            from .topology import topology_chunk
+
             out.update(topology_chunk(spec.d2, d3, d4, r2, spec.samples))
         return out
 

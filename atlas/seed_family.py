@@ -24,7 +24,6 @@ import math
 import numpy as np
 
 from kinematics.classification import classify_batch
-from kinematics.topology import topology_batch
 
 __all__ = ["CHAIN_PARAMETERS", "TOL_ANGLE", "TOL_OFFSET", "seed_family_mask", "seed_counts", "compare_with_seed",
            "MAX_LISTED", "CHAIN_TOPOLOGY_FIELDS", "NOT_IN_SEED_FAMILY", "chain_topology_fields", "TREE_CODE_REASON",
@@ -65,6 +64,9 @@ def chain_topology_fields(cols: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """:data:`CHAIN_TOPOLOGY_FIELDS` of the chains ``cols`` (the eight column arrays, each (k,)): the seed's
     numeric WT label (:func:`kinematics.topology.topology_batch`, its default samples) where
     :func:`seed_family_mask`, else :data:`NOT_IN_SEED_FAMILY`. Runs in the calling thread."""
+    # kinematics.topology loads scipy.sparse; the command line imports this module (via atlas.spec) for its parser
+    from kinematics.topology import topology_batch
+
     mask = seed_family_mask(cols)
     label = np.full(mask.shape, NOT_IN_SEED_FAMILY, dtype=np.int8)
     if mask.any():
@@ -76,6 +78,8 @@ def chain_topology_fields(cols: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
 def seed_counts(d2, d3, d4, r2) -> dict[str, np.ndarray]:
     """Counts of the seed's designs (1-D arrays) from the orthogonal family's code (module docstring), at
     its default samples; ``classified``: the rows that code classifies (a numeric domain 1..5)."""
+    from kinematics.topology import topology_batch  # scipy.sparse: see chain_topology_fields
+
     b = classify_batch(d2, d3, d4, r2, workers=1)
     t = topology_batch(d2, d3, d4, r2, workers=1)
     cusps = np.asarray(b.inner, dtype=int) + np.asarray(b.outer, dtype=int)

@@ -9,7 +9,7 @@ nearest (1 + index into the list of surfaces; 0: none). A design is *far from ev
 its distance exceeds :data:`FAR_FROM_SURFACE` (= 0.01). The distance is measured along d4 (the
 paper's sections are graphs d4 = C(d3)). The five-domain surfaces are C1..C4
 (:func:`surface_distance`); the topology surfaces add the four node transitions
-(:data:`TOPOLOGY_SURFACES`, :func:`topology_surface_distance`).
+(:func:`atlas.topology.topology_surface_distance`).
 """
 
 from __future__ import annotations
@@ -17,17 +17,13 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics.surfaces import surfaces
-from kinematics.topology import NODE_SURFACES, topology_surfaces
 
-__all__ = ["FAR_FROM_SURFACE", "DOMAIN_SURFACES", "TOPOLOGY_SURFACES", "nearest_relative_distance",
-           "surface_distance", "topology_surface_distance"]
+__all__ = ["FAR_FROM_SURFACE", "DOMAIN_SURFACES", "nearest_relative_distance", "surface_distance"]
 
 #: Relative distance beyond which a design counts as "farther than 1 % from every surface".
 FAR_FROM_SURFACE = 0.01
 #: The surfaces that separate the five domains (``nearest_surface`` - 1).
 DOMAIN_SURFACES = ("C1", "C2", "C3", "C4")
-#: The surfaces that separate topologies: C1..C4 and the node transitions (``nearest_topology_surface`` - 1).
-TOPOLOGY_SURFACES = DOMAIN_SURFACES + NODE_SURFACES
 
 
 def nearest_relative_distance(d4: np.ndarray, curves: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -53,16 +49,3 @@ def surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
     """
     S = surfaces(d2, d3, r2)
     return nearest_relative_distance(np.asarray(d4, dtype=float), [S[name] for name in DOMAIN_SURFACES])
-
-
-def topology_surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest |d4 - S| / S over the surfaces of :data:`TOPOLOGY_SURFACES` that exist at (d3, r2).
-
-    d3, d4, r2: arrays of one shape (k,); returns (distance (k,) float, inf if none exists;
-    nearest (k,) int, 1 + index into TOPOLOGY_SURFACES, 0 if none).
-    """
-    d3, d4, r2 = (np.asarray(a, dtype=float) for a in (d3, d4, r2))
-    S = surfaces(d2, d3, r2)
-    S.update(topology_surfaces(np.full(d3.shape, d2), d3, r2))
-    return nearest_relative_distance(d4, [np.asarray(S[name], dtype=float).reshape(d4.shape)
-                                          for name in TOPOLOGY_SURFACES])

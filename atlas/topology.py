@@ -23,34 +23,36 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinematics.topology import TOPOLOGY_NAMES, topology_batch
+from kinematics.surfaces import surfaces
+from kinematics.topology import NODE_SURFACES, TOPOLOGY_NAMES, topology_batch, topology_surfaces
 
-from .surfaces import FAR_FROM_SURFACE, TOPOLOGY_SURFACES, topology_surface_distance
+from .surfaces import DOMAIN_SURFACES, FAR_FROM_SURFACE, nearest_relative_distance
 
-__all__ = ["TOPOLOGY_FIELDS", "TOPOLOGY_SURFACES", "topology_chunk", "topology_surface_distance", "summarize_topology",
+__all__ = ["TOPOLOGY_SURFACES", "topology_chunk", "topology_surface_distance", "summarize_topology",
            "format_topology_summary", "MAX_LISTED"]
 
 #: Disagreements listed one by one in the summary (all are counted).
 MAX_LISTED = 200
 
-#: Per-design fields added by a sweep of the seed's designs with topology, with their dtypes:
-#: the topologies 1..9 (0 unknown / on a surface), the surface a design lies on ('C1'..'C4',
-#: 'WT2|WT3', ..., or ''), the relative distance |d4 - S| / S to the nearest of C1..C4 and the
-#: four node transition surfaces (inf if none exists) and which one (an index into
-#: :data:`TOPOLOGY_SURFACES` plus 1; 0 none), and the nodes and exact aspects.
-TOPOLOGY_FIELDS: dict[str, str] = {
-    "numeric_topology": "i1",
-    "analytic_topology": "i1",
-    "topology_on_surface": "U8",
-    "topology_surface_distance": "f8",
-    "nearest_topology_surface": "i1",
-    "nodes": "i1",
-    "aspects": "i1",
-}
+#: The surfaces that separate topologies: C1..C4 and the node transitions (``nearest_topology_surface`` - 1).
+TOPOLOGY_SURFACES = DOMAIN_SURFACES + NODE_SURFACES
+
+
+def topology_surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
+    """Smallest |d4 - S| / S over the surfaces of :data:`TOPOLOGY_SURFACES` that exist at (d3, r2).
+
+    d3, d4, r2: arrays of one shape (k,); returns (distance (k,) float, inf if none exists;
+    nearest (k,) int, 1 + index into TOPOLOGY_SURFACES, 0 if none).
+    """
+    d3, d4, r2 = (np.asarray(a, dtype=float) for a in (d3, d4, r2))
+    S = surfaces(d2, d3, r2)
+    S.update(topology_surfaces(np.full(d3.shape, d2), d3, r2))
+    return nearest_relative_distance(d4, [np.asarray(S[name], dtype=float).reshape(d4.shape)
+                                          for name in TOPOLOGY_SURFACES])
 
 
 def topology_chunk(d2: float, d3: np.ndarray, d4: np.ndarray, r2: np.ndarray, samples: int) -> dict:
-    """The topology fields (``atlas.result.TOPOLOGY_FIELDS``) of the designs (d3, d4, r2), each (k,).
+    """The topology fields (``atlas.orthogonal.TOPOLOGY_FIELDS``) of the designs (d3, d4, r2), each (k,).
 
     ``samples``: theta2 samples of the cusp count (the sweep's); the node count uses its default.
     Runs in the calling thread (the sweep parallelises over chunks).
