@@ -26,16 +26,16 @@ import numpy as np
 from kinematics.surfaces import surfaces
 from kinematics.topology import NODE_SURFACES, TOPOLOGY_NAMES, topology_batch, topology_surfaces
 
-from .result import FAR_FROM_SURFACE, AtlasResult
-from .sweep import nearest_relative_distance
+from .surfaces import DOMAIN_SURFACES, FAR_FROM_SURFACE, nearest_relative_distance
 
 __all__ = ["TOPOLOGY_SURFACES", "topology_chunk", "topology_surface_distance", "summarize_topology",
            "format_topology_summary", "MAX_LISTED"]
 
-#: The surfaces that separate topologies: C1..C4 and the node transitions (``nearest_topology_surface`` - 1).
-TOPOLOGY_SURFACES = ("C1", "C2", "C3", "C4") + NODE_SURFACES
 #: Disagreements listed one by one in the summary (all are counted).
 MAX_LISTED = 200
+
+#: The surfaces that separate topologies: C1..C4 and the node transitions (``nearest_topology_surface`` - 1).
+TOPOLOGY_SURFACES = DOMAIN_SURFACES + NODE_SURFACES
 
 
 def topology_surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
@@ -52,7 +52,7 @@ def topology_surface_distance(d2, d3, d4, r2) -> tuple[np.ndarray, np.ndarray]:
 
 
 def topology_chunk(d2: float, d3: np.ndarray, d4: np.ndarray, r2: np.ndarray, samples: int) -> dict:
-    """The topology fields (``atlas.result.TOPOLOGY_FIELDS``) of the designs (d3, d4, r2), each (k,).
+    """The topology fields (``atlas.orthogonal.TOPOLOGY_FIELDS``) of the designs (d3, d4, r2), each (k,).
 
     ``samples``: theta2 samples of the cusp count (the sweep's); the node count uses its default.
     Runs in the calling thread (the sweep parallelises over chunks).
@@ -73,8 +73,9 @@ def _surface_name(k: int) -> str:
     return TOPOLOGY_SURFACES[k - 1] if k > 0 else "none"
 
 
-def summarize_topology(result: AtlasResult) -> dict:
-    """Numeric vs analytic topology over the grid (JSON-ready).
+def summarize_topology(result) -> dict:
+    """Numeric vs analytic topology over the grid of an :class:`atlas.result.AtlasResult` of the seed's designs
+    (JSON-ready).
 
     ``compared``: designs not on a surface (analytic topology > 0); ``agree`` /
     ``disagree`` among them (a numeric 0 there is a disagreement); ``on_surface``:

@@ -7,7 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from atlas.spec import MAX_DESIGNS, Axis, SweepSpec, parse_axis
+from atlas.orthogonal import MAX_DESIGNS
+from atlas.spec import Axis, SweepSpec, orthogonal_grid, parse_axis
 from kinematics import CuspidalError
 
 from ._grids import small_spec
@@ -50,7 +51,7 @@ def test_spec_refuses_bad_parameters(change):
 def test_spec_refuses_a_grid_too_large_for_memory():
     n = int(MAX_DESIGNS ** 0.5) + 1
     with pytest.raises(CuspidalError):
-        SweepSpec(d3=Axis("d3", 0.1, 1, n), d4=Axis("d4", 0.1, 1, n), r2=Axis("r2", 1, 1, 1))
+        orthogonal_grid(d3=Axis("d3", 0.1, 1, n), d4=Axis("d4", 0.1, 1, n), r2=Axis("r2", 1, 1, 1))
 
 
 def test_grid_order_and_chunks_cover_every_design_once():
@@ -75,8 +76,8 @@ def test_spec_round_trips_through_its_dict():
 
 def test_cache_key_depends_on_every_sweep_parameter():
     spec = small_spec()
-    keys = {spec.key(), replace(spec, samples=64).key(), replace(spec, chunk=61).key(), replace(spec, d2=2.0).key(),
-            replace(spec, d4=parse_axis("d4", "0.05:5:11")).key(), replace(spec, r2=parse_axis("r2", "0.5")).key()}
+    keys = {spec.key(), replace(spec, samples=64).key(), replace(spec, chunk=61).key(), small_spec(d2=2.0).key(),
+            small_spec(d4=parse_axis("d4", "0.05:5:11")).key(), small_spec(r2=parse_axis("r2", "0.5")).key()}
     assert len(keys) == 6
     assert spec.key() == small_spec().key()
     assert spec.key("other-code") != spec.key()
