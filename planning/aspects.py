@@ -176,9 +176,7 @@ def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
 def _label(model: PlanningModel, n: int) -> AspectMap:
     h = 2 * np.pi / n
     theta = -np.pi + h * np.arange(n)
-    T2, T3 = np.meshgrid(theta, theta, indexing="ij")
-    q = np.stack([np.zeros_like(T2), T2, T3], axis=-1)
-    D = model.det(q)
+    D = model.det_grid(theta)
     S = np.sign(D).astype(int)
     tol = rounding_allowance(model.terms, np.pi)
     B = [float(derivative_bound(model.terms, [h, 0.0])) / 8 + tol,

@@ -125,7 +125,17 @@ class ChainModel(PlanningModel):
         :func:`kinematics.det_form.rounding_allowance`.
         """
         q = np.asarray(q, dtype=float)
-        x, y = np.cos(q[..., 2]), np.sin(q[..., 2])
+        return self._det_of(q[..., 1], q[..., 2])
+
+    def det_grid(self, theta: np.ndarray) -> np.ndarray:
+        """det(J) on the grid theta x theta (:meth:`PlanningModel.det_grid`): the series of :meth:`det` over
+        the n values of each axis, broadcast (elementwise the same operations, so the same values)."""
+        t = np.asarray(theta, dtype=float)
+        return self._det_of(t[:, None], t[None, :])
+
+    def _det_of(self, q2: np.ndarray, q3: np.ndarray) -> np.ndarray:
+        """``a(q3) cos q2 + b(q3) sin q2 + c(q3)`` for broadcastable q2, q3 (rad), length unit^3."""
+        x, y = np.cos(q3), np.sin(q3)
         x2, y2 = x * x - y * y, 2.0 * x * y
         H = (x, y, x2, y2, x2 * x - y2 * y, y2 * x + x2 * y)
 
@@ -136,7 +146,7 @@ class ChainModel(PlanningModel):
             return total
 
         a, b, c = self._trig_rows
-        return series(a) * np.cos(q[..., 1]) + series(b) * np.sin(q[..., 1]) + series(c)
+        return series(a) * np.cos(q2) + series(b) * np.sin(q2) + series(c)
 
     def det_gradient(self, q23: np.ndarray) -> np.ndarray:
         """(d det / d q2, d det / d q3) at q23 (..., 2) rad, shape (..., 2)."""

@@ -37,6 +37,7 @@ from kinematics.cusps import Cusp, find_cusps
 from kinematics.det_form import DetTerms, det_from_trig, det_terms, scalar_det, scalar_det_and_gradient
 from kinematics.errors import DegenerateDesignError, InvalidInputError, UnreachablePointError
 from kinematics.forward import rho_z
+from kinematics.jacobian import det_eq1
 from kinematics.singularities import branch_theta3
 
 from .mp_kinematics import design_fk, exact
@@ -73,6 +74,12 @@ class PlanningModel:
     def require_generic(self) -> None:
         """DegenerateDesignError where the oracle and the aspects are not defined (default: never)."""
 
+    def det_grid(self, theta: np.ndarray) -> np.ndarray:
+        """det(J) on the grid (theta2_i, theta3_j) of the angles theta (n,) rad, shape (n, n): the value
+        :meth:`det` gives at each point (q1 = 0), computed from the n cosines and sines of each axis."""
+        T2, T3 = np.meshgrid(theta, theta, indexing="ij")
+        return self.det(np.stack([np.zeros_like(T2), T2, T3], axis=-1))
+
 
 @dataclass(frozen=True)
 class DesignModel(PlanningModel):
@@ -100,6 +107,12 @@ class DesignModel(PlanningModel):
 
     def det(self, q: object) -> np.ndarray:
         return det_jacobian(self.design, q)
+
+    def det_grid(self, theta: np.ndarray) -> np.ndarray:
+        """det(J) on the grid theta x theta (:meth:`PlanningModel.det_grid`): eq. (1) broadcast over the axes,
+        elementwise the same operations as :meth:`det`."""
+        t = np.asarray(theta, dtype=float)
+        return self.design.d4 * det_eq1(self.design, t[:, None], t[None, :])
 
     def forward(self, q: object) -> np.ndarray:
         return forward_kinematics(self.design, q)

@@ -21,6 +21,8 @@ final rounding to float64. Scalar code: a handful of calls per chain or witness.
 
 from __future__ import annotations
 
+import functools
+
 import mpmath
 import numpy as np
 
@@ -120,6 +122,17 @@ def _then(pose: tuple, joint: tuple, qj) -> tuple[list, list]:
     return _matmul(R, Rj), [a + b for a, b in zip(t, _apply(R, tj))]
 
 
+@functools.lru_cache(maxsize=1)
+def _dft_grid() -> tuple[list, list, dict, dict]:
+    """The grid angles q2s, q3s of :func:`chain_det_terms` and the factors e^(-i k q) of its DFT (60 digits; the
+    same for every chain, so computed once)."""
+    q2s = [2 * CTX.pi * a / _GRID_Q2 for a in range(_GRID_Q2)]
+    q3s = [2 * CTX.pi * b / _GRID_Q3 for b in range(_GRID_Q3)]
+    e2 = {(k, a): CTX.expj(-k * q2) for k in (0, 1) for a, q2 in enumerate(q2s)}
+    e3 = {(k, b): CTX.expj(-k * q3) for k in range(-3, 4) for b, q3 in enumerate(q3s)}
+    return q2s, q3s, e2, e3
+
+
 def chain_det_terms(chain) -> DetTerms:
     """det(J)(q2, q3) of an MDHChain as DetTerms over :data:`CHAIN_FREQUENCIES` (module docstring).
 
@@ -132,8 +145,7 @@ def chain_det_terms(chain) -> DetTerms:
     zero, one = CTX.mpf(0), CTX.mpf(1)
     identity = ([[one, zero, zero], [zero, one, zero], [zero, zero, one]], [zero, zero, zero])
     frame1 = _then(identity, joints[0], zero)
-    q2s = [2 * CTX.pi * a / _GRID_Q2 for a in range(_GRID_Q2)]
-    q3s = [2 * CTX.pi * b / _GRID_Q3 for b in range(_GRID_Q3)]
+    q2s, q3s, e2, e3 = _dft_grid()
     grid = []
     for q2 in q2s:
         frame2 = _then(frame1, joints[1], q2)
@@ -145,12 +157,12 @@ def chain_det_terms(chain) -> DetTerms:
                 z, w = [Rf[0][2], Rf[1][2], Rf[2][2]], [a - b for a, b in zip(p, o)]
                 cols.append([z[1] * w[2] - z[2] * w[1], z[2] * w[0] - z[0] * w[2], z[0] * w[1] - z[1] * w[0]])
             grid.append((q2, q3, _det3([[cols[j][i] for j in range(3)] for i in range(3)])))
-    e2 = {(k, a): CTX.expj(-k * q2) for k in (0, 1) for a, q2 in enumerate(q2s)}
-    e3 = {(k, b): CTX.expj(-k * q3) for k in range(-3, 4) for b, q3 in enumerate(q3s)}
     amp, phase = [], []
     n = _GRID_Q2 * _GRID_Q3
+    # D e^(-i k2 q2) once per grid point and k2 (the product (D e2) e3 of every frequency, in that order)
+    de2 = {k2: [D * e2[k2, i // _GRID_Q3] for i, (_, _, D) in enumerate(grid)] for k2 in (0, 1)}
     for k2, k3 in CHAIN_FREQUENCIES:
-        C = sum(D * e2[k2, i // _GRID_Q3] * e3[k3, i % _GRID_Q3] for i, (_, _, D) in enumerate(grid)) / n
+        C = sum(x * e3[k3, i % _GRID_Q3] for i, x in enumerate(de2[k2])) / n
         w = 1 if (k2, k3) == (0, 0) else 2
         amp.append(float(w * abs(C)))
         phase.append(float(-CTX.arg(C)) if C != 0 else 0.0)

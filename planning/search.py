@@ -56,7 +56,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from kinematics.angles import wrap_angle
-from kinematics.validation import as_choice, as_integer, as_optional_real, as_real
+from kinematics.validation import as_bool, as_choice, as_integer, as_optional_real, as_real
 
 from .model import PlanningModel, as_model
 from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
@@ -130,13 +130,30 @@ def _validity_checker(model: PlanningModel, sign: int, margin: float):
     return valid
 
 
+def _second_derivative_bound(model: PlanningModel):
+    """(D2, D3) -> M2 = (1 + 1e-12) sum_j A_j (k_j . D)^2 on Python floats, the bound of ``|d^2 det / dt^2|``
+    along the motion ``t D`` (module docstring).
+
+    The sum is written out as one expression over the model's terms (``((0 + t_0) + t_1) + ...``, left to
+    right as ``sum`` adds them, so every value is the one of the generator it replaces): the motion check
+    calls it once per motion, hundreds of thousands of times per oracle run.
+    """
+    amp, freq, _ = model.terms
+    names: dict[str, float] = {}
+    terms = []
+    for j, (A, k) in enumerate(zip(amp, freq, strict=True)):
+        names.update({f"a{j}": float(A), f"u{j}": float(k[0]), f"v{j}": float(k[1])})
+        terms.append(f"a{j} * (u{j} * D2 + v{j} * D3) ** 2")
+    body = " + ".join(["0", *terms])
+    return eval(f"lambda D2, D3: ({body}) * (1 + 1e-12)", names)  # noqa: S307 -- names and operators only
+
+
 class ConservativeMotionValidator(ob.MotionValidator):
     """s det >= margin at every visited state and >= margin / 2 in between (module docstring)."""
 
     def __init__(self, si, model: PlanningModel, sign: int, margin: float, max_evaluations: int = 200_000):
         super().__init__(si)
-        amp, freq, _ = model.terms
-        self._terms = [(float(A), float(k[0]), float(k[1])) for A, k in zip(amp, freq, strict=True)]
+        self._m2 = _second_derivative_bound(model)
         self._det = model.scalar_det_and_gradient()
         self._sign = sign
         self._margin = margin
@@ -149,7 +166,7 @@ class ConservativeMotionValidator(ob.MotionValidator):
         a2, a3 = s1[0].value, s1[1].value
         D2 = (s2[0].value - a2 + pi) % tau - pi
         D3 = (s2[1].value - a3 + pi) % tau - pi
-        M2 = sum(A * (k2 * D2 + k3 * D3) ** 2 for A, k2, k3 in self._terms) * (1 + 1e-12)
+        M2 = self._m2(D2, D3)
         m, half = self._margin, 0.5 * self._margin
         t, n = 0.0, 0
         while True:
@@ -190,7 +207,7 @@ def _seed_ompl(seed: int) -> None:
 def search_path(design: object, start: object, goal: object, *, margin: float, planner: str = "RRTConnect",
                 time_limit: float = 1.0, seed: int = 0, max_iterations: int = 20_000,
                 range: float | None = None,
-                simplify_steps: int = 50, max_step: float = MAX_STEP) -> SearchResult:
+                simplify_steps: int = 50, max_step: float = MAX_STEP, explore: bool = True) -> SearchResult:
     """Search a path from start to goal with s det(J) >= margin (module docstring).
 
     Parameters
@@ -205,6 +222,8 @@ def search_path(design: object, start: object, goal: object, *, margin: float, p
     range : planner's extension range (rad) for RRT-type planners; default OMPL's
     simplify_steps : reduceVertices steps on the solution (0: none)
     max_step : largest step of the returned path (rad)
+    explore : on a failed solve, return the planner's graph as ``explored`` (False: None, and the
+        graph is not copied out of OMPL: the oracle's attempts never show it)
 
     Returns
     -------
@@ -221,6 +240,7 @@ def search_path(design: object, start: object, goal: object, *, margin: float, p
     max_iterations = as_integer("max_iterations", max_iterations, minimum=1)
     range = as_optional_real("range", range, positive=True)
     simplify_steps = as_integer("simplify_steps", simplify_steps, minimum=0)
+    explore = as_bool("explore", explore)
     dets = model.det(np.stack([q0, q1]))
     s = int(np.sign(dets[0]))
     common = dict(planning_time=0.0, sign=s, margin=margin, planner=planner, seed=int(seed), iterations=0,
@@ -287,7 +307,8 @@ def search_path(design: object, start: object, goal: object, *, margin: float, p
         log.debug("search_path failed: %s", reason)
         return SearchResult(False, status_name if status_name != "EXACT_SOLUTION" else "TIMEOUT", reason, None,
                             **{**common, "planning_time": elapsed, "iterations": iterations,
-                               "motion_checks": mv.evaluations}, explored=_explored_edges(pl, si))
+                               "motion_checks": mv.evaluations},
+                            explored=_explored_edges(pl, si) if explore else None)
     p23 = unwrap_short(q0[1:], states)
     t1_end = q0[0] + float(wrap_angle(q1[0] - q0[0]))
     way = np.column_stack([theta1_along(p23, q0[0], t1_end), p23])

@@ -210,7 +210,7 @@ def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *
         return None
     stats.searches += 1
     r = search_path(model, a, b, margin=margin, seed=seed, time_limit=remaining,
-                    max_iterations=budget.planner_iterations, range=range_)
+                    max_iterations=budget.planner_iterations, range=range_, explore=False)
     if not r.success:
         return None
     stats.search_successes += 1
