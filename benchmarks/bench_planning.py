@@ -3,6 +3,7 @@
     python benchmarks/bench_planning.py [--n 40] [--seed 0]
     python benchmarks/bench_planning.py --chains [--n 100] [--seed 0]
     python benchmarks/bench_planning.py --chains --cli [--n 100]     # the command oracle --chains-csv, end to end
+    python benchmarks/bench_planning.py [--chains] --profile F      # also a cProfile of the oracle loop in F
 
 A fixed seeded set of designs: n per analytic domain 1..5 (d4 uniform inside
 the domain for random d3, r2), plus the hard designs just above C1 and just
@@ -22,7 +23,7 @@ every witness certified); a disagreement is reported and makes the exit status 1
 With ``--chains``: n seeded random generic chains in the issue's ``--chains-csv``
 columns (modified DH, alpha2 and alpha3 uniform in (-pi, pi) with |sin alpha2| >= 0.05,
 d2, d3, d4 uniform in [0.2, 2], r2, r3, r4 in [-1, 1]; point (d4, 0, r4) in frame 3).
-Reported: chains per second of ``planning.chain_oracle`` (everything included: the
+Reported: chains per second of ``planning.cuspidality_oracle`` (everything included: the
 chain analysis, exact det(J) terms, aspects, witness or evidence; target >= 2), the
 median and largest time per chain, the verdicts, and the agreement with the numeric
 verdict of ``kinematics.chains.analyse_chain`` (a cusp exists; not timed). An opposite
@@ -32,6 +33,7 @@ verdict makes the exit status 1; an 'inconclusive' is counted and listed.
 from __future__ import annotations
 
 import argparse
+import cProfile
 import json
 import statistics
 import subprocess
@@ -50,7 +52,7 @@ from planning.aspects import label_aspects
 from planning.certify import certify_path
 from planning.optimize import optimize_path
 from planning.budget import OracleBudget
-from planning.oracle import chain_oracle, cuspidality_oracle
+from planning.oracle import cuspidality_oracle
 from planning.witness import find_witness
 
 
@@ -89,17 +91,37 @@ def _chains(n: int, seed: int) -> list[MDHChain]:
     return out
 
 
-def bench_chains(n: int, seed: int) -> int:
+class _Profile:
+    """cProfile of the timed oracle loop, written to ``path`` (None: no profile); read it with
+    ``python -m pstats FILE`` (sort cumulative)."""
+
+    def __init__(self, path: str | None):
+        self.path = path
+        self.profile = cProfile.Profile() if path else None
+
+    def __enter__(self) -> "_Profile":
+        if self.profile is not None:
+            self.profile.enable()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.profile is not None:
+            self.profile.disable()
+            self.profile.dump_stats(self.path)
+
+
+def bench_chains(n: int, seed: int, profile: str | None = None) -> int:
     """The --chains benchmark (module docstring); the exit status."""
     chains = _chains(n, seed)
-    chain_oracle(_chains(1, seed + 1)[0])  # warm-up: imports, cached IPOPT problems
+    cuspidality_oracle(_chains(1, seed + 1)[0])  # warm-up: imports, cached IPOPT problems
     times, verdicts, wrong, open_ = [], {}, 0, []
     results = []
     t_all = time.perf_counter()
-    for c in chains:
-        t0 = time.perf_counter()
-        results.append(chain_oracle(c, seed=0))
-        times.append(time.perf_counter() - t0)
+    with _Profile(profile):
+        for c in chains:
+            t0 = time.perf_counter()
+            results.append(cuspidality_oracle(c, seed=0))
+            times.append(time.perf_counter() - t0)
     total = time.perf_counter() - t_all
     for i, (c, r) in enumerate(zip(chains, results)):
         verdicts[r.verdict] = verdicts.get(r.verdict, 0) + 1
@@ -149,13 +171,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--chains", action="store_true", help="the chain oracle on random generic chains")
     ap.add_argument("--cli", action="store_true", help="with --chains: time the command `cuspidal oracle --chains-csv`")
+    ap.add_argument("--profile", metavar="FILE", help="write a cProfile of the oracle throughput loop to FILE")
     args = ap.parse_args(argv)
     if args.cli and not args.chains:
         ap.error("--cli goes with --chains")
     if args.chains and args.cli:
         return bench_chains_cli(100 if args.n is None else args.n, args.seed)
     if args.chains:
-        return bench_chains(100 if args.n is None else args.n, args.seed)
+        return bench_chains(100 if args.n is None else args.n, args.seed, args.profile)
     args.n = 40 if args.n is None else args.n
     designs = _designs(args.n, args.seed)
     cusp_designs = [d for d in designs if condition7(1.0, d.d3, d.d4, d.r2)]
@@ -192,8 +215,9 @@ def main(argv: list[str] | None = None) -> int:
     # 3. oracle throughput over the whole set
     verdicts = {}
     t0 = time.perf_counter()
-    for d in designs:
-        verdicts[d] = cuspidality_oracle(d, seed=0).verdict
+    with _Profile(args.profile):
+        for d in designs:
+            verdicts[d] = cuspidality_oracle(d, seed=0).verdict
     total = time.perf_counter() - t0
     for d, v in verdicts.items():
         expected = "cuspidal" if condition7(1.0, d.d3, d.d4, d.r2) else "noncuspidal"

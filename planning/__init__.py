@@ -6,8 +6,12 @@ Everything works for the seed's orthogonal ``Design`` and for any generic 3R cha
 
 Modules (one concept each):
 
-* :mod:`planning.model`    - PlanningModel: FK, Jacobian, IK, det(J) terms, cusps of a Design
-* :mod:`planning.chain_model` - ChainModel: the same for a generic chain
+* :mod:`planning.base`     - PlanningModel (ABC): FK, Jacobian, IK, det(J) terms, cusps, what the oracle reads
+* :mod:`planning.model`    - as_model: the model of a Design or a chain
+* :mod:`planning.design_model` - DesignModel: the seed's design through its closed forms (the fast path)
+* :mod:`planning.mdh_model` - ChainModel: any generic chain in MDH form (the general one); its cusps
+  :mod:`planning.mdh_cusps`, those the sampled analysis can miss :mod:`planning.hidden_cusps`,
+  :mod:`planning.kappa_guard`
 * :mod:`planning.mp_kinematics` - 60-digit kernels (FK, a chain's Jacobian and exact det(J) terms)
 
 * :mod:`planning.aspects`  - label_aspects: connected components of det(J) != 0 on the torus
@@ -20,8 +24,10 @@ Modules (one concept each):
 * :mod:`planning.witness`  - find_witness: certified witness near the cusps
 * :mod:`planning.evidence` - sample_evidence: seeded points and the aspects of their IK solutions
 * :mod:`planning.budget`   - OracleBudget: the limits of one oracle run
-* :mod:`planning.oracle`   - cuspidality_oracle, chain_oracle: the verdict, with a witness or evidence
-* :mod:`planning.posture`  - posture_change, chain_posture_change: plan, optimise, certify for one point
+* :mod:`planning.options`  - SearchOptions, OptimizationOptions: how posture changes are searched and optimised
+* :mod:`planning.oracle`   - cuspidality_oracle (a Design or a chain; chain_oracle is the same function)
+* :mod:`planning.verdict`  - OracleEvidence (typed) and the verdict rules that read it
+* :mod:`planning.posture`  - posture_change (a Design or a chain; chain_posture_change is the same function)
 * :mod:`planning.paths`    - path conventions (continuous angles, steps <= 0.1 rad)
 * :mod:`planning.scale`    - the normalised design and the supported range of length ratios
 * :mod:`planning.parallel` - parallel_map: the one ordered process map
@@ -32,7 +38,8 @@ det(J) and its bounds are :mod:`kinematics.det_form`.
 from .aspects import AspectMap, label_aspects
 from .certify import Certificate, certify_path
 from .optimize import OptimizationResult, optimize_path
-from .oracle import OracleBudget, OracleResult, Witness, chain_oracle, cuspidality_oracle
+from .options import OptimizationOptions, SearchOptions
+from .oracle import OracleBudget, OracleEvidence, OracleResult, Witness, chain_oracle, cuspidality_oracle
 from .posture import PostureChange, chain_posture_change, posture_change
 from .search import SearchResult, search_path
 
@@ -40,9 +47,12 @@ __all__ = [
     "AspectMap",
     "Certificate",
     "OptimizationResult",
+    "OptimizationOptions",
     "OracleBudget",
+    "OracleEvidence",
     "OracleResult",
     "PostureChange",
+    "SearchOptions",
     "SearchResult",
     "Witness",
     "certify_path",

@@ -40,7 +40,7 @@ bisection can certify would be split in two. The singular set of these
 manipulators is a union of at most four smooth closed curves (S1, S2 and the
 lines theta3 = +-arccos(-d3/d4)), so such necks exist only within a pixel of
 a tangency (a design on a separating surface C2, C3 or C4); the tests compare
-the counts at several resolutions. For a generic chain (:mod:`planning.chain_model`)
+the counts at several resolutions. For a generic chain (:mod:`planning.mdh_model`)
 the same labelling runs on its exact det(J) terms; the exact count of
 :func:`kinematics.chains.count_aspects` is reported beside it by the oracle.
 
@@ -172,6 +172,26 @@ def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
     return (S != 0) & (S == Sn) & (np.minimum(S * D, Sn * Dn) > bound)
 
 
+def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
+    """(labels (n, n), count, signs (count + 1,), sizes (count + 1,)): the graph's groups that contain a safe
+    component are the aspects, numbered in order of their first grid point (row-major, for stable labels); the
+    rest is unresolved (label 0)."""
+    has_safe = np.zeros(group.max() + 1, dtype=bool)
+    has_safe[group[1 : n_safe + 1]] = True
+    gg = np.where(S != 0, group[node], -1)
+    resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
+    uniq, first = np.unique(gg[resolved], return_index=True)
+    order = np.argsort(np.flatnonzero(resolved.ravel())[first])
+    mapping = np.zeros(group.max() + 1, dtype=int)
+    mapping[uniq[order]] = np.arange(1, uniq.size + 1)
+    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0)
+    count = int(uniq.size)
+    signs = np.zeros(count + 1, dtype=int)
+    signs[labels[resolved]] = S[resolved]
+    sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
+    return labels, count, signs, sizes
+
+
 @functools.lru_cache(maxsize=64)
 def _label(model: PlanningModel, n: int) -> AspectMap:
     h = 2 * np.pi / n
@@ -234,21 +254,7 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
         c = np.concatenate([c, nc[good]])
         g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
         _, group = connected_components(g, directed=False)
-    # groups that contain a safe component are aspects; the rest is unresolved
-    has_safe = np.zeros(group.max() + 1, dtype=bool)
-    has_safe[group[1 : n_safe + 1]] = True
-    gg = np.where(S != 0, group[node], -1)
-    resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
-    uniq, first = np.unique(gg[resolved], return_index=True)
-    # number aspects in order of their first grid point (row-major), for stable labels
-    order = np.argsort(np.flatnonzero(resolved.ravel())[first])
-    mapping = np.zeros(group.max() + 1, dtype=int)
-    mapping[uniq[order]] = np.arange(1, uniq.size + 1)
-    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0)
-    count = int(uniq.size)
-    signs = np.zeros(count + 1, dtype=int)
-    signs[labels[resolved]] = S[resolved]
-    sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
+    labels, count, signs, sizes = _numbered(group, node, S, n_safe)
     unresolved = int(np.count_nonzero(labels == 0))
     if unresolved:
         log.debug("label_aspects(%s, %d): %d unresolved grid points", model, n, unresolved)

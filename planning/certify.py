@@ -230,6 +230,19 @@ def _certified_reason(sign: int, segments: int, lower: float) -> str:
     return f"certified: sign(det J) = {sign:+d} on all {segments} segments, |det J| >= {lower:.3g}"
 
 
+def _point_arg(point: object) -> np.ndarray | None:
+    """The optional point argument of :func:`certify_path` as (3,) floats; InvalidInputError if malformed."""
+    if point is None:
+        return None
+    try:
+        pt = np.asarray(point, dtype=float)
+    except (TypeError, ValueError):
+        pt = None
+    if pt is None or pt.shape != (3,) or not np.all(np.isfinite(pt)):
+        raise InvalidInputError(f"point must be 3 finite numbers, got {point!r}")
+    return pt
+
+
 def certify_path(design: object, path: object, *, sign: int | None = None, point: object = None,
                  max_step: float | None = None, max_depth: int = 40) -> Certificate:
     """Certify that ``path`` is a nonsingular posture change (module docstring).
@@ -253,14 +266,7 @@ def certify_path(design: object, path: object, *, sign: int | None = None, point
     sign = as_sign("sign", sign, allow_none=True)
     max_step = as_optional_real("max_step", max_step, positive=True)
     max_depth = as_integer("max_depth", max_depth, minimum=0)
-    pt = None
-    if point is not None:
-        try:
-            pt = np.asarray(point, dtype=float)
-        except (TypeError, ValueError):
-            pt = None
-        if pt is None or pt.shape != (3,) or not np.all(np.isfinite(pt)):
-            raise InvalidInputError(f"point must be 3 finite numbers, got {point!r}")
+    pt = _point_arg(point)
     ends = p[[0, -1]]
     d_end = model.det(ends)
     s = int(sign) if sign is not None else int(np.sign(d_end[0]))

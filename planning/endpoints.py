@@ -41,7 +41,7 @@ _UNIT_ROUNDOFF = np.finfo(float).eps / 2
 def jacobian_lipschitz(design: object) -> float:
     """L with ||J(x) - J(y)|| <= L |x - y| (2-norms, rad), everywhere, for a Design or a chain
     (the model's bound: :meth:`planning.model.DesignModel.jacobian_lipschitz`,
-    :meth:`planning.chain_model.ChainModel.jacobian_lipschitz`)."""
+    :meth:`planning.mdh_model.ChainModel.jacobian_lipschitz`)."""
     return as_model(design).jacobian_lipschitz()
 
 

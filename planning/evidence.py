@@ -14,7 +14,7 @@ the scenarios draw the same sample).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -25,7 +25,7 @@ from .budget import OracleBudget
 from .model import as_model
 from .witness import SearchStats, Witness, plan_pair
 
-__all__ = ["AspectEvidence", "gather_evidence", "sample_evidence"]
+__all__ = ["AspectEvidence", "SampleSummary", "gather_evidence", "sample_evidence"]
 
 
 @dataclass(frozen=True)
@@ -33,7 +33,7 @@ class AspectEvidence:
     """Seeded workspace points and how their IK solutions fall into the aspects (m points).
 
     points : ndarray (m, 3), design unit; section : ndarray (m, 2), their (rho, z) (a chain's: in the
-        joint-1 coordinates, :meth:`planning.chain_model.ChainModel.section`)
+        joint-1 coordinates, :meth:`planning.mdh_model.ChainModel.section`)
     solutions : ndarray (m,) int, IK counts; q : ndarray (m, 4, 3) rad, the solutions (NaN rows unused)
     labels : ndarray (m, 4) int, aspect of each solution (0: unresolved or unused)
     max_per_aspect : ndarray (m,) int, largest number of solutions of one point in one aspect
@@ -89,25 +89,42 @@ def sample_evidence(design: object, aspects: AspectMap, n_points: int,
                           same_sign_pairs=pairs)
 
 
+@dataclass
+class SampleSummary:
+    """What the oracle's evidence sample found (:func:`gather_evidence`); counts.
+
+    points_examined, solutions_examined, unresolved_solutions (aspect not certified)
+    points_with_two_solutions_in_one_aspect : the signature of a posture change
+    same_sign_pairs : pairs a planner may try to join; planner_attempts, planner_successes : of those tried
+    """
+
+    points_examined: int
+    solutions_examined: int
+    unresolved_solutions: int
+    points_with_two_solutions_in_one_aspect: int
+    same_sign_pairs: int
+    planner_attempts: int = 0
+    planner_successes: int = 0
+
+    def as_dict(self) -> dict:
+        """The ``sample`` object of the oracle's JSON evidence (the fields in order)."""
+        return asdict(self)
+
+
 def gather_evidence(design: object, aspects: AspectMap, *, seed: int, budget: OracleBudget, deadline: float,
-                    stats: SearchStats) -> tuple[dict, Witness | None]:
-    """The oracle's evidence: :func:`sample_evidence` and planner attempts, as a JSON-ready dict.
+                    stats: SearchStats) -> tuple[SampleSummary, Witness | None]:
+    """The oracle's evidence: :func:`sample_evidence` and planner attempts, summarised.
 
     Up to ``budget.planner_attempts`` same-sign pairs that share an aspect (a posture change should
     exist there) are tried first, then as many seeded ones in different aspects (no path should be
-    found). Returns the dict and the first certified Witness found by an attempt (or None).
+    found). Returns the summary and the first certified Witness found by an attempt (or None).
     """
     rng = np.random.default_rng(seed)
     ev = sample_evidence(design, aspects, budget.sample_points, rng)
-    out = {
-        "points_examined": int(ev.points.shape[0]),
-        "solutions_examined": int(np.count_nonzero(~np.isnan(ev.q[..., 0]))),
-        "unresolved_solutions": ev.unresolved,
-        "points_with_two_solutions_in_one_aspect": ev.shared,
-        "same_sign_pairs": len(ev.same_sign_pairs),
-        "planner_attempts": 0,
-        "planner_successes": 0,
-    }
+    out = SampleSummary(points_examined=int(ev.points.shape[0]),
+                        solutions_examined=int(np.count_nonzero(~np.isnan(ev.q[..., 0]))),
+                        unresolved_solutions=ev.unresolved, points_with_two_solutions_in_one_aspect=ev.shared,
+                        same_sign_pairs=len(ev.same_sign_pairs))
     lab = ev.labels
     same = [p for p in ev.same_sign_pairs if lab[p[0], p[1]] and lab[p[0], p[1]] == lab[p[0], p[2]]]
     same_set = set(same)
@@ -119,10 +136,10 @@ def gather_evidence(design: object, aspects: AspectMap, *, seed: int, budget: Or
         if time.perf_counter() > deadline:
             stats.time_limit_reached = True
             break
-        out["planner_attempts"] += 1
+        out.planner_attempts += 1
         w = plan_pair(design, ev.points[i], ev.q[i, a], ev.q[i, b], seed=seed + 1000 + j, budget=budget,
                       deadline=deadline, range_=None, source=f"sampled point {i}", stats=stats)
         if w is not None:
-            out["planner_successes"] += 1
+            out.planner_successes += 1
             witness = witness or w
     return out, witness

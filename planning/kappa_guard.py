@@ -10,18 +10,18 @@ kappa(t) ~ a (t - t0)^2 + m with m small: the samples show a local minimum of |k
 value is small against the variation to its neighbours.
 
 :func:`kappa_guard` checks, on each loop of a generic chain (lines and point images are left to
-:mod:`planning.chain_cusps`), every sampled local minimum s_i = |kappa_i| with
+:mod:`planning.hidden_cusps`), every sampled local minimum s_i = |kappa_i| with
 ``s_i <= REFINE_FACTOR * max(s_{i-1} - s_i, s_{i+1} - s_i)``: for a parabola sampled at spacing h,
 the true minimum lies within max-neighbour-variation / 4 below s_i, so with REFINE_FACTOR = 4 any
 parabola-shaped dip that could cross zero is refined (16 times more than needed). Refinement: on
 the chord between the two neighbours, projected onto det(J) = 0
-(:meth:`planning.chain_model.ChainModel.onto_singular`), the minimum of s is zoomed in on by
+(:meth:`planning.mdh_model.ChainModel.onto_singular`), the minimum of s is zoomed in on by
 :data:`_ZOOM_ROUNDS` rounds of :data:`_ZOOM_POINTS` points (the bracket shrinks by a factor of
 (_ZOOM_POINTS - 1) / 2 per round: to ~1e-10 of the sample spacing). Then, with ``noise`` =
 :data:`TOL_NOISE` times the largest |kappa| on the loop:
 
 * the refined kappa has the other sign, beyond noise: two cusps, located by bisection on each
-  side (:func:`planning.chain_cusps.bisect_kappa`) and returned; the oracle searches a witness
+  side (:func:`planning.hidden_cusps.bisect_kappa`) and returned; the oracle searches a witness
   near them like near any cusp;
 * |refined kappa| <= noise: float64 cannot tell whether a pair of cusps is there: the site is
   *ambiguous* and the oracle's verdict is 'inconclusive' (never 'noncuspidal');
@@ -43,7 +43,7 @@ import numpy as np
 from kinematics.angles import wrap_angle
 from kinematics.chains.analysis import ChainCusp
 
-from .chain_cusps import bisect_kappa, kappa_on
+from .hidden_cusps import bisect_kappa, kappa_on
 
 #: A cusp found within this distance (rad) of one already found (a tied minimum refined twice) is that one.
 TOL_SAME = 1e-9

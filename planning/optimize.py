@@ -54,13 +54,13 @@ from kinematics.det_form import second_derivative_constant
 from kinematics.validation import as_choice, as_integer, as_optional_real, as_real
 
 from .model import PlanningModel, as_model
+from .options import OBJECTIVES
 from .paths import MAX_STEP, as_path, densify, path_length, resample
 
 __all__ = ["OptimizationResult", "optimize_path", "OBJECTIVES"]
 
 log = logging.getLogger(__name__)
 
-OBJECTIVES = ("length", "clearance")
 #: Waypoint counts the cached problems are built for (an automatic N is rounded up to one of them).
 _BUCKETS = (8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512, 768, 1024)
 
@@ -110,9 +110,9 @@ def _problem(family: type, n: int, objective: str, max_iter: int, time_limit: fl
 
     prm = (det parameters of the model, s, eps, max_step, len_scale, t_ref, C2, x_scale); X = Xref + x_scale Y.
     For a Design the det parameters are (d2, d3, d4, r2) (:meth:`planning.model.DesignModel.casadi_det`),
-    for a chain the amplitudes and phases of its terms (:meth:`planning.chain_model.ChainModel.casadi_det`).
+    for a chain the amplitudes and phases of its terms (:meth:`planning.mdh_model.ChainModel.casadi_det`).
     """
-    import casadi as ca
+    import casadi as ca  # deferred: CasADi is loaded only when a path is optimised
 
     opti = ca.Opti()
     Y = opti.variable(n, 3)  # X = Xref + x_scale * Y: O(1) variables whatever the scale of the path
@@ -173,6 +173,22 @@ def _metric_resample(model: PlanningModel, s: int, dense: np.ndarray, n: int, ca
     return out
 
 
+def _automatic_n(model: PlanningModel, s: int, dense: np.ndarray, step: float) -> int:
+    """1.25 times the steps the certifiable-step metric needs along ``dense``, rounded up to a cached size."""
+    h = np.maximum(_allowed_step(model, s, dense, step), 1e-300)
+    ds = np.linalg.norm(np.diff(dense, axis=0), axis=1)
+    need = int(math.ceil(1.25 * float(np.sum(ds / np.minimum(h[:-1], h[1:]))))) + 1
+    return next((b for b in _BUCKETS if b >= need), _BUCKETS[-1])
+
+
+def _feasible(X: np.ndarray, sd: np.ndarray, steps2: np.ndarray, e: float, step: float, C2: float) -> bool:
+    """Every constraint of the problem holds at X (checked in numpy: finite, s det >= eps inside, steps capped,
+    certifiable steps)."""
+    return bool(np.all(np.isfinite(X)) and float(np.min(sd[1:-1], initial=np.inf)) >= e * (1 - 1e-6)
+                and float(np.max(steps2)) <= step**2
+                and np.all(C2 * steps2 / 8 < np.minimum(sd[:-1], sd[1:])))
+
+
 def optimize_path(design: object, path: object, *, n_waypoints: int | None = None, eps: float | None = None,
                   objective: str = "length", max_step: float | None = None, max_iter: int = 300,
                   time_limit: float = 10.0) -> OptimizationResult:
@@ -222,27 +238,18 @@ def optimize_path(design: object, path: object, *, n_waypoints: int | None = Non
     if s == 0 or np.min(sd_dense) <= 0:
         return fail("SIGN_MISMATCH", p0, float(eps or 0.0), len(p0))
     e = float(eps) if eps is not None else 0.5 * float(np.min(sd_dense))
-    if n_waypoints is not None:
-        n = int(n_waypoints)
-    else:
-        h = np.maximum(_allowed_step(model, s, dense, step), 1e-300)
-        ds = np.linalg.norm(np.diff(dense, axis=0), axis=1)
-        need = int(math.ceil(1.25 * float(np.sum(ds / np.minimum(h[:-1], h[1:]))))) + 1
-        n = next((b for b in _BUCKETS if b >= need), _BUCKETS[-1])
+    n = int(n_waypoints) if n_waypoints is not None else _automatic_n(model, s, dense, step)
     init = _metric_resample(model, s, dense, n, step)
     if np.linalg.norm(goal - start) > (n - 1) * step:
         return fail("STEP_BOUND_INFEASIBLE", init, e, n)
     fn = _problem(type(model), n, objective, int(max_iter), float(time_limit))
     lscale = max(L0, 1e-12)
-    sd0 = _signed_det(model, s, init[1:-1])
-    tref = max(1.0, float(np.min(sd0)) / e)
-    xs = max(L0 / (n - 1), 1e-12)
-    # the step cap is imposed 1e-5 below max_step so that IPOPT's constraint tolerance cannot exceed it
+    tref = max(1.0, float(np.min(_signed_det(model, s, init[1:-1]))) / e)
     C2 = second_derivative_constant(model.terms)
-    prm = np.array([*model.det_parameters, s, e, step * (1 - 1e-5), lscale, tref, C2, xs])
-    t0 = 0.0 if objective == "length" else 1.0
+    # the step cap is imposed 1e-5 below max_step so that IPOPT's constraint tolerance cannot exceed it
+    prm = np.array([*model.det_parameters, s, e, step * (1 - 1e-5), lscale, tref, C2, max(L0 / (n - 1), 1e-12)])
     t_wall = time.perf_counter()
-    X, t = fn(np.zeros_like(init), t0, init, start[None, :], goal[None, :], prm)
+    X, t = fn(np.zeros_like(init), 0.0 if objective == "length" else 1.0, init, start[None, :], goal[None, :], prm)
     solve_time = time.perf_counter() - t_wall
     st = fn.stats()
     X = np.asarray(X, dtype=float)
@@ -251,9 +258,7 @@ def optimize_path(design: object, path: object, *, n_waypoints: int | None = Non
     X[0], X[-1] = start, goal
     sd = _signed_det(model, s, X)
     steps2 = np.sum(np.diff(X, axis=0) ** 2, axis=1)
-    feasible = bool(np.all(np.isfinite(X)) and float(np.min(sd[1:-1], initial=np.inf)) >= e * (1 - 1e-6)
-                    and float(np.max(steps2)) <= step**2
-                    and np.all(C2 * steps2 / 8 < np.minimum(sd[:-1], sd[1:])))
+    feasible = _feasible(X, sd, steps2, e, step, C2)
     success = bool(st.get("success", False)) and feasible
     if not success:
         log.debug("optimize_path: IPOPT %s, feasible=%s", status, feasible)

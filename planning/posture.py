@@ -25,19 +25,18 @@ import numpy as np
 from kinematics import Design
 from kinematics._arrays import as_triples
 from kinematics.angles import wrap_angle
-from kinematics.design import require_design
 from kinematics.errors import InvalidInputError, UnreachablePointError
-from kinematics.validation import as_choice, as_integer, as_real
 
 from .aspects import label_aspects
+from .base import PlanningModel
 from .certify import Certificate, certify_path
 from .exact import snap
-from .model import PlanningModel, as_model
-from .optimize import OBJECTIVES, OptimizationResult, optimize_path
-from .oracle import OracleBudget, chain_oracle, cuspidality_oracle, design_model, require_chain
+from .optimize import OptimizationResult, optimize_path
+from .options import OptimizationOptions, SearchOptions
+from .oracle import OracleBudget, cuspidality_oracle, system_model
 from .paths import MAX_STEP
 from .scale import scale_det
-from .search import PLANNERS, SearchResult, search_path
+from .search import SearchResult, search_path
 from .witness import Witness
 
 __all__ = ["PostureChange", "chain_posture_change", "posture_change"]
@@ -84,7 +83,7 @@ class PostureChange:
         def vec(a):
             return None if a is None else [float(x) for x in a]
 
-        given = as_model(self.chain) if self.chain is not None else design_model(self.design)
+        given = system_model(self.chain if self.chain is not None else self.design)
         # search, optimisation and certificate are of the normalised model (unit k)
         norm, k = given.normalized()
         head = {"design": self.design.as_dict()} if self.chain is None else {"chain": given.as_dict()}
@@ -130,8 +129,8 @@ class PostureChange:
         return out
 
 
-def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, objective: str,
-            n_waypoints: int | None, candidates: int, unit: float, search: SearchResult | None = None,
+def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray,
+            opt: OptimizationOptions, candidates: int, unit: float, search: SearchResult | None = None,
             witness: Witness | None = None) -> PostureChange | None:
     """Optimise ``path`` (from a to b) and certify it (else the path itself); a PostureChange or None.
 
@@ -139,7 +138,8 @@ def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarr
     PostureChange reports the design or chain as given.
     """
     given = dict(search=search, witness=witness, candidates=candidates)
-    o = optimize_path(design, path, objective=objective, n_waypoints=n_waypoints)
+    objective = opt.objective
+    o = optimize_path(design, path, objective=objective, n_waypoints=opt.n_waypoints)
     if o.success:
         c = certify_path(design, o.path, point=point, max_step=MAX_STEP)
         if c.certified:
@@ -153,110 +153,90 @@ def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarr
     return None
 
 
-def posture_change(design: Design, point: object = None, *, objective: str = "length", seed: int = 0,
+def posture_change(system: object, point: object = None, *, objective: str = "length", seed: int = 0,
                    planner: str = "RRTConnect", time_limit: float = 5.0, n_waypoints: int | None = None
                    ) -> PostureChange:
-    """Plan, optimise and certify a nonsingular posture change (module docstring).
+    """Plan, optimise and certify a nonsingular posture change of a Design or a 3R chain (module docstring).
 
     Parameters
     ----------
-    design : Design (r2 = 0: planned on :func:`kinematics.chains.chain_from_design`, whose FK is the design's)
-    point : array_like (3,) or None (design unit); None: the oracle picks one near a cusp
-    objective : 'length' or 'clearance'
-    seed : int >= 0; planner : name of an OMPL planner (see planning.search.PLANNERS)
-    time_limit : s, per search; n_waypoints : N for the optimiser (default automatic)
+    system : Design (r2 = 0: planned on :func:`kinematics.chains.chain_from_design`, whose FK is the design's),
+        or MDHChain | DHChain | POEChain (certificates about its MDH form)
+    point : array_like (3,) or None (the system's unit); None: the oracle's witness (just inside a cusp: the
+        two outer IK solutions of the three near it) supplies the point and the two solutions
+    objective : 'length' or 'clearance'; n_waypoints : N for the optimiser (default automatic)
+        (:class:`planning.options.OptimizationOptions`)
+    seed : int >= 0; planner : name of an OMPL planner (see planning.search.PLANNERS); time_limit : s, per
+        search (:class:`planning.options.SearchOptions`)
 
     Returns
     -------
-    PostureChange (success False, with the reason, when no certified posture change is found)
+    PostureChange with ``design`` or ``chain`` set as given (success False, with the reason, when no certified
+    posture change is found)
 
     Raises
     ------
     UnreachablePointError if the point is outside the workspace (however far); InvalidInputError for
-    bad arguments; InvalidDesignError for length ratios outside :data:`planning.scale.MAX_LENGTH_RATIO`.
+    bad arguments; InvalidDesignError for length ratios outside :data:`planning.scale.MAX_LENGTH_RATIO`;
+    DegenerateDesignError for a chain whose axes 1 and 2 are parallel or meet.
     """
-    require_design(design)
+    model = system_model(system)
+    opt = OptimizationOptions(objective=objective, n_waypoints=n_waypoints)
+    search = SearchOptions(planner=planner, time_limit=time_limit, seed=seed)
+    is_design = isinstance(system, Design)
     try:
-        res = _posture(design_model(design), point, objective=objective, seed=seed, planner=planner,
-                       time_limit=time_limit, n_waypoints=n_waypoints)
+        res = _posture(model, point, search, opt)
     except UnreachablePointError as exc:  # named as the design, also where it is planned as its chain (r2 = 0)
-        if design.r2 != 0.0:
+        if not is_design or system.r2 != 0.0:
             raise
-        raise UnreachablePointError(f"point {np.asarray(point, dtype=float).tolist()} is not reachable by {design}"
+        raise UnreachablePointError(f"point {np.asarray(point, dtype=float).tolist()} is not reachable by {system}"
                                     ) from exc
-    return replace(res, design=design)
+    return replace(res, design=system if is_design else None, chain=None if is_design else system)
 
 
-def chain_posture_change(chain: object, point: object = None, *, objective: str = "length", seed: int = 0,
-                         planner: str = "RRTConnect", time_limit: float = 5.0, n_waypoints: int | None = None
-                         ) -> PostureChange:
-    """:func:`posture_change` for any 3R chain (MDHChain | DHChain | POEChain).
-
-    Without a point, the witness of :func:`planning.oracle.chain_oracle` (just inside a cusp: the two
-    outer IK solutions of the three near it) supplies the point and the two solutions. The result has
-    ``chain`` set and ``design`` None; points in the chain's unit, certificates about its MDH form.
-
-    Raises
-    ------
-    UnreachablePointError, InvalidInputError as :func:`posture_change`; DegenerateDesignError for axes
-    1 and 2 parallel or meeting.
-    """
-    model = require_chain(chain)
-    res = _posture(model, point, objective=objective, seed=seed, planner=planner, time_limit=time_limit,
-                   n_waypoints=n_waypoints)
-    return replace(res, design=None, chain=chain)
+#: The one posture change under the name its chain callers use (the same function: a Design or a chain).
+chain_posture_change = posture_change
 
 
-def _posture(given: PlanningModel, point: object, *, objective: str, seed: int, planner: str, time_limit: float,
-             n_waypoints: int | None) -> PostureChange:
-    """The common body of posture_change and chain_posture_change (on the normalised model)."""
-    objective = as_choice("objective", objective, OBJECTIVES)
-    seed = as_integer("seed", seed, minimum=0)
-    planner = as_choice("planner", planner, PLANNERS)
-    time_limit = as_real("time_limit", time_limit, positive=True)
-    if n_waypoints is not None:
-        n_waypoints = as_integer("n_waypoints", n_waypoints, minimum=3)
+def _posture(given: PlanningModel, point: object, search: SearchOptions, opt: OptimizationOptions) -> PostureChange:
+    """The body of posture_change (on the normalised model)."""
     p = None if point is None else as_triples("point", point)
     if p is not None and p.shape != (3,):
         raise InvalidInputError(f"point must be 3 numbers (x, y, z), got shape {p.shape}")
     norm, d2 = given.normalized()
     if p is None:
-        res = _from_witness(given, norm, d2, objective=objective, seed=seed, time_limit=time_limit,
-                            n_waypoints=n_waypoints)
+        res = _from_witness(norm, d2, search, opt)
     else:
         with np.errstate(over="ignore"):
             p_norm = p / d2
         if not np.all(np.isfinite(p_norm)):
             raise UnreachablePointError(f"point {p.tolist()} is not reachable by {given}")
         try:
-            res = _at_point(norm, p_norm, d2, objective=objective, seed=seed, planner=planner,
-                            time_limit=time_limit, n_waypoints=n_waypoints)
+            res = _at_point(norm, p_norm, d2, search, opt)
         except UnreachablePointError:  # named as given, not in the normalised unit
             raise UnreachablePointError(f"point {p.tolist()} is not reachable by {given}") from None
     return replace(res, point=None if res.point is None else (p if p is not None else res.point * d2))
 
 
-def _from_witness(given: PlanningModel, design: PlanningModel, unit: float, *, objective: str, seed: int, time_limit: float,
-                  n_waypoints: int | None) -> PostureChange:
-    """The oracle's witness (normalised model ``design`` of ``given``), re-optimised with the objective."""
-    budget = OracleBudget(time_limit=time_limit, optimize=False)
-    if given.kind == "design":
-        res = cuspidality_oracle(design.system, seed=seed, budget=budget)
-    else:
-        res = chain_oracle(design.system, seed=seed, budget=budget)
+def _from_witness(design: PlanningModel, unit: float, search: SearchOptions, opt: OptimizationOptions
+                  ) -> PostureChange:
+    """The oracle's witness (normalised model ``design``), re-optimised with the objective."""
+    budget = OracleBudget(time_limit=search.time_limit, optimize=False)
+    res = cuspidality_oracle(design.system, seed=search.seed, budget=budget)
     w = res.witness
+    objective = opt.objective
     if w is None:
         return PostureChange(False, f"the oracle found no witness ({res.verdict}): "
                              f"{res.evidence.get('reason', '')}", design, None, objective)
-    done = _finish(design, w.point, w.start, w.goal, w.path, objective, n_waypoints, 1, unit, witness=w)
+    done = _finish(design, w.point, w.start, w.goal, w.path, opt, 1, unit, witness=w)
     if done is None:  # the witness itself is certified: keep it
         return PostureChange(True, f"certified witness: {w.certificate.reason_in_unit(unit)}", design, w.point, objective,
                              w.start, w.goal, w.path, certificate=w.certificate, candidates=1, witness=w)
     return done
 
 
-def _at_point(design: PlanningModel, p: np.ndarray, unit: float, *, objective: str, seed: int, planner: str, time_limit: float,
-              n_waypoints: int | None) -> PostureChange:
+def _at_point(design: PlanningModel, p: np.ndarray, unit: float, search: SearchOptions, opt: OptimizationOptions
+              ) -> PostureChange:
     """Every same-sign pair of IK solutions of p (normalised model), nearest first (module docstring)."""
     Q = design.solve_point(p)
     dets = design.det(Q)
@@ -270,17 +250,18 @@ def _at_point(design: PlanningModel, p: np.ndarray, unit: float, *, objective: s
     if not pairs:
         why = ("the IK solutions of this point all lie in different aspects or have opposite signs of det(J)"
                if len(Q) > 1 else "the point has a single IK solution")
-        return PostureChange(False, f"no nonsingular posture change at this point: {why}", design, p, objective,
+        return PostureChange(False, f"no nonsingular posture change at this point: {why}", design, p, opt.objective,
                              candidates=0)
     last = None
     for k, (_, _, i, j) in enumerate(sorted(pairs)):
         margin = 0.3 * float(min(abs(dets[i]), abs(dets[j])))
         goal = snap(design, Q[j], Q[i])  # onto the exact point of the start (the certification's end proof)
-        r = search_path(design, Q[i], goal, margin=margin, planner=planner, time_limit=time_limit, seed=seed + k)
+        r = search_path(design, Q[i], goal, margin=margin, planner=search.planner, time_limit=search.time_limit,
+                        seed=search.seed + k)
         last = r
         if r.success:
-            done = _finish(design, p, Q[i], goal, r.path, objective, n_waypoints, len(pairs), unit, search=r)
+            done = _finish(design, p, Q[i], goal, r.path, opt, len(pairs), unit, search=r)
             if done is not None:
                 return done
     return PostureChange(False, f"no certified path for the {len(pairs)} same-sign pair(s): {last.reason}", design, p,
-                         objective, search=last, candidates=len(pairs))
+                         opt.objective, search=last, candidates=len(pairs))

@@ -59,15 +59,13 @@ from kinematics.angles import wrap_angle
 from kinematics.validation import as_bool, as_choice, as_integer, as_optional_real, as_real
 
 from .model import PlanningModel, as_model
+from .options import PLANNERS
 from .paths import MAX_STEP, as_configuration, densify, theta1_along, unwrap_short
 
 __all__ = ["SearchResult", "search_path", "PLANNERS"]
 
 log = logging.getLogger(__name__)
 
-#: Planners that can be selected by name. (PRM and PRMstar grow their roadmap in a helper thread
-#: that calls the Python validity checker while solve() holds the GIL: they deadlock, so are excluded.)
-PLANNERS = ("RRTConnect", "RRT", "RRTstar")
 
 # the wheel's default level LOG_DEBUG writes Info lines to stdout on every solve; warnings go to stderr
 ou.setLogLevel(ou.LOG_WARN)
@@ -204,6 +202,71 @@ def _seed_ompl(seed: int) -> None:
         ou.setLogLevel(level)
 
 
+def _refusal(dets: np.ndarray, s: int, margin: float, common: dict) -> SearchResult | None:
+    """The failed SearchResult of ends that no search can join (signs differ, or an end below the margin)."""
+    if s == 0 or np.sign(dets[1]) != s:
+        return SearchResult(False, "SIGN_MISMATCH", f"det(J) is {dets[0]:.3g} at start and {dets[1]:.3g} at goal: "
+                            "no nonsingular path can join them", None, **common)
+    if s * dets[0] < margin:
+        return SearchResult(False, "INVALID_START", f"s det(J) = {s * dets[0]:.3g} < margin {margin:.3g} at start",
+                            None, **common)
+    if s * dets[1] < margin:
+        return SearchResult(False, "INVALID_GOAL", f"s det(J) = {s * dets[1]:.3g} < margin {margin:.3g} at goal",
+                            None, **common)
+    return None
+
+
+def _setup(model: PlanningModel, s: int, margin: float, w0: np.ndarray, w1: np.ndarray, planner: str,
+           range: float | None) -> tuple:
+    """(SimpleSetup, SpaceInformation, motion validator, planner, (start, goal) states) on the (theta2, theta3)
+    torus, with the wrapped ends w0, w1 as start and goal (module docstring)."""
+    space = ob.CompoundStateSpace()
+    for _ in (0, 1):
+        space.addSubspace(ob.SO2StateSpace(), 1.0)
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(_validity_checker(model, s, margin))
+    si = ss.getSpaceInformation()
+    mv = ConservativeMotionValidator(si, model, s, margin)
+    si.setMotionValidator(mv)
+    a, b = si.allocState(), si.allocState()
+    a[0].value, a[1].value = float(w0[0]), float(w0[1])
+    b[0].value, b[1].value = float(w1[0]), float(w1[1])
+    ss.setStartAndGoalStates(a, b)
+    pl = _make_planner(planner, si)
+    if range is not None and hasattr(pl, "setRange"):
+        pl.setRange(float(range))
+    ss.setPlanner(pl)
+    ss.setup()
+    return ss, si, mv, pl, (a, b)
+
+
+def _solve(ss, si, ends: tuple, w0: np.ndarray, w1: np.ndarray, planner: str, max_iterations: int, deadline: float,
+           time_limit: float, simplify_steps: int) -> tuple[bool, str, str, np.ndarray | None, int]:
+    """(exact, status, reason, states (m, 2) or None, iterations): the direct motion, else the planner up to
+    ``max_iterations`` iterations (``deadline`` a safety net) and ``simplify_steps`` reduceVertices steps."""
+    counter = [0]
+
+    def stop() -> bool:
+        counter[0] += 1
+        return counter[0] > max_iterations or time.perf_counter() > deadline
+
+    if si.checkMotion(*ends):
+        return True, "EXACT_SOLUTION", "the direct motion is valid", np.array([w0, w1]), 0
+    st = ss.solve(ob.PlannerTerminationCondition(stop))
+    status_name = st.getStatus().name
+    if ss.haveExactSolutionPath():
+        path = ss.getSolutionPath()
+        if simplify_steps > 0:
+            ss.getPathSimplifier().reduceVertices(path, int(simplify_steps))
+        states = np.array([[st_[0].value, st_[1].value] for st_ in path.getStates()])
+        return True, status_name, f"{planner} found a path with {len(states)} states in {counter[0]} iterations", \
+            states, counter[0]
+    if time.perf_counter() > deadline:
+        return False, "TIMEOUT", f"no exact solution within the time limit of {time_limit:g} s", None, counter[0]
+    return False, status_name, f"no exact solution within {max_iterations} iterations ({status_name})", None, \
+        counter[0]
+
+
 def search_path(design: object, start: object, goal: object, *, margin: float, planner: str = "RRTConnect",
                 time_limit: float = 1.0, seed: int = 0, max_iterations: int = 20_000,
                 range: float | None = None,
@@ -245,63 +308,15 @@ def search_path(design: object, start: object, goal: object, *, margin: float, p
     s = int(np.sign(dets[0]))
     common = dict(planning_time=0.0, sign=s, margin=margin, planner=planner, seed=int(seed), iterations=0,
                   range=float(range or 0.0))
-    if s == 0 or np.sign(dets[1]) != s:
-        return SearchResult(False, "SIGN_MISMATCH", f"det(J) is {dets[0]:.3g} at start and {dets[1]:.3g} at goal: "
-                            "no nonsingular path can join them", None, **common)
-    if s * dets[0] < margin:
-        return SearchResult(False, "INVALID_START", f"s det(J) = {s * dets[0]:.3g} < margin {margin:.3g} at start",
-                            None, **common)
-    if s * dets[1] < margin:
-        return SearchResult(False, "INVALID_GOAL", f"s det(J) = {s * dets[1]:.3g} < margin {margin:.3g} at goal",
-                            None, **common)
+    refused = _refusal(dets, s, margin, common)
+    if refused is not None:
+        return refused
     t_start = time.perf_counter()
     _seed_ompl(seed)
-    space = ob.CompoundStateSpace()
-    for _ in (0, 1):
-        space.addSubspace(ob.SO2StateSpace(), 1.0)
-    ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(_validity_checker(model, s, margin))
-    si = ss.getSpaceInformation()
-    mv = ConservativeMotionValidator(si, model, s, margin)
-    si.setMotionValidator(mv)
-    a, b = si.allocState(), si.allocState()
     w0, w1 = wrap_angle(q0[1:]), wrap_angle(q1[1:])
-    a[0].value, a[1].value = float(w0[0]), float(w0[1])
-    b[0].value, b[1].value = float(w1[0]), float(w1[1])
-    ss.setStartAndGoalStates(a, b)
-    pl = _make_planner(planner, si)
-    if range is not None and hasattr(pl, "setRange"):
-        pl.setRange(float(range))
-    ss.setPlanner(pl)
-    counter = [0]
-    deadline = t_start + float(time_limit)
-
-    def stop() -> bool:
-        counter[0] += 1
-        return counter[0] > max_iterations or time.perf_counter() > deadline
-
-    ss.setup()
-    if si.checkMotion(a, b):
-        states = np.array([w0, w1])
-        status_name, exact = "EXACT_SOLUTION", True
-        reason = "the direct motion is valid"
-    else:
-        st = ss.solve(ob.PlannerTerminationCondition(stop))
-        status_name = st.getStatus().name
-        exact = bool(ss.haveExactSolutionPath())
-        states = None
-        if exact:
-            path = ss.getSolutionPath()
-            if simplify_steps > 0:
-                ss.getPathSimplifier().reduceVertices(path, int(simplify_steps))
-            states = np.array([[st_[0].value, st_[1].value] for st_ in path.getStates()])
-            reason = f"{planner} found a path with {len(states)} states in {counter[0]} iterations"
-        elif time.perf_counter() > deadline:
-            status_name = "TIMEOUT"
-            reason = f"no exact solution within the time limit of {time_limit:g} s"
-        else:
-            reason = f"no exact solution within {max_iterations} iterations ({status_name})"
-    iterations = counter[0]
+    ss, si, mv, pl, ends = _setup(model, s, margin, w0, w1, planner, range)
+    exact, status_name, reason, states, iterations = _solve(
+        ss, si, ends, w0, w1, planner, max_iterations, t_start + float(time_limit), time_limit, simplify_steps)
     if not exact:
         elapsed = time.perf_counter() - t_start
         log.debug("search_path failed: %s", reason)

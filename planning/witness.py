@@ -35,10 +35,10 @@ used), easiest first (largest gap to the next cusp on its curve):
 Generic chains
 --------------
 The same steps run on any chain's model (:mod:`planning.model`): the cusps come
-from :func:`kinematics.chains.analyse_chain` (:mod:`planning.chain_cusps`),
+from :func:`kinematics.chains.analyse_chain` (:mod:`planning.hidden_cusps`),
 their gap is the distance on the (q2, q3) torus to the nearest other cusp, and
 the point inside a cusp is the chord midpoint of the singular curve's images at
-arc length +- tau (:meth:`planning.chain_model.ChainModel.point_inside`). Step 0
+arc length +- tau (:meth:`planning.mdh_model.ChainModel.point_inside`). Step 0
 (the lens) exists only for the orthogonal family.
 
 Cusps beside a singular line

@@ -127,11 +127,11 @@ def summary(r: OracleResult, head: str | None = None) -> str:
 def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget) -> dict:
     """The oracle's JSON object of one CSV row: a design (``kind`` 'design', CSV_COLUMNS) or a chain ('chain',
     CHAIN_COLUMNS, with the row's columns as its ``chain``)."""
-    from planning import chain_oracle, cuspidality_oracle
+    from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when a row runs
 
     if kind == "design":
         return cuspidality_oracle(Design(**dict(zip(CSV_COLUMNS, values))), seed=seed_, budget=budget).as_dict()
-    result = chain_oracle(column_chain(values), seed=seed_, budget=budget)
+    result = cuspidality_oracle(column_chain(values), seed=seed_, budget=budget)
     return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values))}
 
 
@@ -141,7 +141,7 @@ def oracle_row(task: tuple[str, Row, int, float]) -> Block:
     ``task`` = (kind, row, seed, time limit), kind 'design' (``--csv``) or 'chain' (``--chains-csv``).
     Every error of the row's design or chain is caught here, so that a bad row costs only its own result.
     """
-    from planning.oracle import OracleBudget
+    from planning.oracle import OracleBudget  # planning (OMPL, CasADi) is imported when a row runs
 
     kind, row, seed_, time_limit = task
     if row.lengths is None:
@@ -154,7 +154,7 @@ def oracle_row(task: tuple[str, Row, int, float]) -> Block:
 
 def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
     """``--csv`` (kind 'design') or ``--chains-csv`` (kind 'chain'): rows in input order over the workers."""
-    from planning.parallel import parallel_map
+    from planning.parallel import parallel_map  # planning (OMPL, CasADi) is imported when the command runs
 
     def process(rows: Iterator[Row]) -> Iterator[Block]:
         tasks = ((kind, row, args.seed, budget.time_limit) for row in rows)
@@ -164,7 +164,7 @@ def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    from planning.oracle import OracleBudget, cuspidality_oracle
+    from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the command runs
 
     budget = OracleBudget(time_limit=args.time_limit)
     if getattr(args, "chains_csv", None) is not None:
@@ -199,9 +199,9 @@ def chain_head(document: dict) -> str:
 
 
 def _run_chain(args: argparse.Namespace, document: dict, chain, budget) -> int:
-    from planning import chain_oracle
+    from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when the command runs
 
-    r = chain_oracle(chain, seed=args.seed, budget=budget)
+    r = cuspidality_oracle(chain, seed=args.seed, budget=budget)
     if args.json:
         write_json({**r.as_dict(), "chain": document})
     else:

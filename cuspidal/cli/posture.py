@@ -89,20 +89,15 @@ def summary(r: PostureChange, head: str | None = None) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from planning.posture import posture_change  # planning (OMPL, CasADi) is imported when the command runs
+
     chain = chain_from_args(args, also=())
-    if chain is not None:
-        from planning import chain_posture_change
-
-        document, system = chain
-        r = chain_posture_change(system, args.point, objective=args.objective, seed=args.seed, planner=args.planner,
-                                 time_limit=args.time_limit)
-        record, head = {**r.as_dict(), "chain": document}, chain_head(document)
-    else:
-        from planning.posture import posture_change
-
-        r = posture_change(design_from_args(args), args.point, objective=args.objective, seed=args.seed,
-                           planner=args.planner, time_limit=args.time_limit)
-        record, head = r.as_dict(), None
+    system = chain[1] if chain is not None else design_from_args(args)
+    r = posture_change(system, args.point, objective=args.objective, seed=args.seed, planner=args.planner,
+                       time_limit=args.time_limit)
+    record, head = r.as_dict(), None
+    if chain is not None:  # the chain as its document gave it
+        record, head = {**record, "chain": chain[0]}, chain_head(chain[0])
     if args.json:
         write_json(record)
     else:

@@ -135,8 +135,8 @@ def test_chain_posture_change_without_and_with_a_point():
 
 
 def test_bad_and_non_generic_chains_raise_clear_errors():
-    with pytest.raises(InvalidInputError):
-        chain_oracle(Design(d3=2.0, d4=1.5, r2=1.0))
+    with pytest.raises(InvalidInputError):  # the one oracle takes a Design or a chain, nothing else
+        cuspidality_oracle("not a chain")
     with pytest.raises(InvalidInputError):
         chain_posture_change("not a chain")
     parallel = MDHChain(alpha=[0.0, 0.0, 1.0], d=[0.0, 1.0, 1.0], r=[0.0, 0.0, 0.0], point=[1.0, 0.0, 0.0])

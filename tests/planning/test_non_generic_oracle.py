@@ -201,10 +201,12 @@ def test_every_catalogue_chain_gets_its_source_statement_in_every_form(name):
 def test_a_sample_contradicting_the_theorem_is_inconclusive_not_noncuspidal():
     """A chain within TOL_STRUCTURE of parallel axes but not on them could show two solutions in one aspect; the
     verdict is then 'inconclusive' (never a 'noncuspidal' against the evidence, never a 'cuspidal' by tolerance)."""
-    from planning.oracle import _by_theorem
+    from planning.evidence import SampleSummary
+    from planning.verdict import by_theorem
     from planning.witness import SearchStats
 
-    sample = {"points_with_two_solutions_in_one_aspect": 0, "same_sign_pairs": 0, "planner_attempts": 0}
-    assert _by_theorem("theorem", None, sample, SearchStats(), OracleBudget(), {})[0] == "noncuspidal"
-    sample["points_with_two_solutions_in_one_aspect"] = 1
-    assert _by_theorem("theorem", None, sample, SearchStats(), OracleBudget(), {}) == ("inconclusive", None)
+    sample = SampleSummary(points_examined=8, solutions_examined=16, unresolved_solutions=0,
+                           points_with_two_solutions_in_one_aspect=0, same_sign_pairs=0)
+    assert by_theorem("theorem", None, sample, SearchStats(), OracleBudget())[0] == "noncuspidal"
+    sample.points_with_two_solutions_in_one_aspect = 1
+    assert by_theorem("theorem", None, sample, SearchStats(), OracleBudget())[0] == "inconclusive"

@@ -1,4 +1,5 @@
-"""The planning model of a generic 3R chain (:class:`ChainModel`, see :mod:`planning.model`).
+"""The planning model of a generic 3R chain in modified-DH form (:class:`ChainModel`, the general
+implementation of :class:`planning.base.PlanningModel`; :mod:`planning.model` picks it).
 
 The chain is used in its modified-DH form (:func:`kinematics.chains.forward.as_mdh`; an MDH
 chain as given, a DH or POE chain through its exact conversion), which *defines* the
@@ -12,7 +13,7 @@ manipulator every certificate is about. Its pieces:
   60-digit FK from :mod:`planning.mp_kinematics`;
 * a Lipschitz constant of J (:meth:`ChainModel.jacobian_lipschitz`);
 * the cusps from :func:`kinematics.chains.analyse_chain` (and those it set aside as crossings
-  where no crossing is, :mod:`planning.chain_cusps`; for a generic chain without either, those
+  where no crossing is, :mod:`planning.hidden_cusps`; for a generic chain without either, those
   hidden between the samples of a singular loop, :mod:`planning.kappa_guard`) and a point just inside one
   (:meth:`ChainModel.point_inside`): the two points of the singular curve at arc length
   +- tau from the cusp (tangent step, then Newton back onto det = 0), the midpoint of their
@@ -34,6 +35,7 @@ manipulator every certificate is about. Its pieces:
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -41,22 +43,20 @@ from functools import cached_property
 import numpy as np
 
 from kinematics._arrays import as_triples
-from kinematics.angles import wrap_angle
-from kinematics.chains import MDHChain, analyse_chain, chain_forward, chain_inverse, chain_jacobian
-from kinematics.chains.analysis import ChainAnalysis, ChainCusp, ChainKappa
+from kinematics.chains import MDHChain, chain_forward, chain_inverse, chain_jacobian
+from kinematics.chains.analysis import ChainCusp
 from kinematics.chains.forward import as_mdh
-from kinematics.chains.inverse import ik_degree
-from kinematics.chains.structure import ChainStructure, chain_structure, require_analysable
 from kinematics.chains.polynomials import joint1_coordinates
 from kinematics.chains.transforms import mdh_transform
 from kinematics.det_form import DetTerms
 from kinematics.errors import InvalidDesignError
 
-from .model import PlanningModel
+from .base import PlanningModel
+from .mdh_cusps import ChainCusps
 from .mp_kinematics import CHAIN_FREQUENCIES, chain_det_terms, chain_frames, chain_jacobian as mp_jacobian
 from .mp_kinematics import chain_parameters, exact
 
-__all__ = ["ChainModel", "chain_model_system", "chain_document"]
+__all__ = ["ChainModel", "chain_model_of", "chain_model_system", "chain_document"]
 
 _NEWTON_STEPS = 30
 
@@ -88,11 +88,10 @@ def _scaled(c: MDHChain, unit: float) -> MDHChain:
 
 
 @dataclass(frozen=True)
-class ChainModel(PlanningModel):
+class ChainModel(ChainCusps, PlanningModel):
     """A generic 3R chain (module docstring); ``chain`` is its MDH form."""
 
     chain: MDHChain
-    kind = "chain"
     n_det_parameters = 2 * len(CHAIN_FREQUENCIES)
 
     def __str__(self) -> str:
@@ -231,7 +230,7 @@ class ChainModel(PlanningModel):
     @staticmethod
     def casadi_det(prm, X):
         """det(J) of the waypoints X (n, 3) (CasADi) with prm = (A_j..., phi_j...) over CHAIN_FREQUENCIES."""
-        import casadi as ca
+        import casadi as ca  # deferred: CasADi is loaded only when a path is optimised
 
         m = len(CHAIN_FREQUENCIES)
         total = 0.0
@@ -274,100 +273,6 @@ class ChainModel(PlanningModel):
         B0 = c.base @ mdh_transform(c.alpha[0], c.d[0], 0.0, 0.0)
         return B0[:3, :3] @ np.array([rho, 0.0, z + c.r[0]]) + B0[:3, 3]
 
-    @cached_property
-    def structure(self) -> ChainStructure:
-        """The special positions of the axes (:func:`kinematics.chains.structure.chain_structure`)."""
-        return chain_structure(self.chain)
-
-    @cached_property
-    def ik_degree(self) -> int:
-        """The degree in theta3 of the IK polynomial (:func:`kinematics.chains.inverse.ik_degree`)."""
-        return ik_degree(self.chain)
-
-    @cached_property
-    def no_cusp_theorem(self) -> str | None:
-        """Why the chain has no cusp and no posture change, from its parameters (module docstring), or None."""
-        s = self.structure
-        if s.no_cusp_reason is not None:  # axes 2 and 3 parallel, or the orthogonal family with r2 = 0
-            return s.no_cusp_reason
-        if self.ik_degree < 2:
-            return (f"the IK polynomial has degree {self.ik_degree} in theta3: at most two IK solutions at a regular "
-                    "point, of opposite signs of det(J) (the FK map has degree 0), so no nonsingular path joins "
-                    "two of them, no cusp")
-        return None
-
-    def require_generic(self) -> None:
-        """DegenerateDesignError for axes 1 and 2 parallel or meeting, or det(J) = 0 at every configuration."""
-        require_analysable(self.chain)  # the refusal of classify, in its words
-
-    @cached_property
-    def analysis(self) -> ChainAnalysis:
-        return analyse_chain(self.chain)
-
-    @cached_property
-    def kappa(self) -> ChainKappa:
-        """kappa(q2, q3) of the chain, the one of :func:`kinematics.chains.analyse_chain`."""
-        return ChainKappa(self.chain)
-
-    @cached_property
-    def set_aside_cusps(self) -> list[ChainCusp]:
-        """Cusps analyse_chain counted as crossings where no crossing is (:mod:`planning.chain_cusps`)."""
-        if self.no_cusp_theorem is not None:
-            return []
-        from .chain_cusps import set_aside_cusps
-
-        return set_aside_cusps(self)
-
-    @cached_property
-    def lens_sites(self) -> list[np.ndarray]:
-        """Crossings of a singular curve with a singular line of point image: cusps may hide there
-        (:func:`planning.chain_cusps.lens_sites`)."""
-        if self.no_cusp_theorem is not None:
-            return []
-        from .chain_cusps import lens_sites
-
-        return lens_sites(self)
-
-    @cached_property
-    def kappa_guard(self):
-        """Cusps hidden between the samples of the singular loops (:func:`planning.kappa_guard.kappa_guard`);
-        None where it is not run: a non-generic chain, one without a cusp by a theorem, or one with cusps found
-        without it."""
-        if self.no_cusp_theorem is not None:
-            return None
-        if self.analysis.cusps or self.set_aside_cusps or not self.analysis.generic:
-            return None
-        from .kappa_guard import kappa_guard
-
-        return kappa_guard(self)
-
-    def cusps(self) -> list[ChainCusp]:
-        """analyse_chain's cusps, then :attr:`set_aside_cusps`; without any, for a generic chain, the
-        cusps :attr:`kappa_guard` finds in the dips of kappa between samples; none for a chain without a
-        cusp by a theorem (:attr:`no_cusp_theorem`)."""
-        if self.no_cusp_theorem is not None:
-            return []
-        found = [*self.analysis.cusps, *self.set_aside_cusps]
-        if found or self.kappa_guard is None:
-            return found
-        return list(self.kappa_guard.cusps)
-
-    def singular_lines(self) -> list[float]:
-        """q3 of the singular lines (q3 = const for every q2)."""
-        return [float(comp.q[0, 1]) for comp in self.analysis.components if comp.kind == "line"]
-
-    @staticmethod
-    def cusp_gap(cusp: ChainCusp, cusps: list[ChainCusp]) -> float:
-        """Distance in (q2, q3) (rad, on the torus) to the nearest other cusp."""
-        others = [c.q[1:] for c in cusps if c is not cusp]
-        if not others:
-            return math.pi
-        return float(np.min(np.linalg.norm(wrap_angle(np.array(others) - cusp.q[1:]), axis=1)))
-
-    @staticmethod
-    def cusp_label(cusp: ChainCusp) -> str:
-        return f"cusp at (q2, q3)=({cusp.q[1]:.6g}, {cusp.q[2]:.6g})"
-
     def onto_singular(self, q23: np.ndarray) -> np.ndarray:
         """Newton steps along the gradient onto det = 0 (rows of q23 (m, 2))."""
         q = q23.copy()
@@ -395,9 +300,13 @@ class ChainModel(PlanningModel):
         unit = math.ldexp(1.0, math.frexp(self.chain.length_scale)[1])
         if unit == 1.0:
             return self, 1.0
-        from .model import as_model
-
-        return as_model(_scaled(self.chain, unit)), unit
+        return chain_model_of(_scaled(self.chain, unit)), unit
 
     def as_dict(self) -> dict:
         return chain_document(self.chain)
+
+
+@functools.lru_cache(maxsize=256)
+def chain_model_of(chain: object) -> ChainModel:
+    """The (cached) ChainModel of an MDHChain | DHChain | POEChain (its MDH form, :func:`chain_model_system`)."""
+    return ChainModel(chain_model_system(chain))

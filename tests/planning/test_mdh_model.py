@@ -1,4 +1,4 @@
-"""planning.chain_model (the generic chain's planning model) against independent evaluations.
+"""planning.mdh_model (the generic chain's planning model) against independent evaluations.
 
 det(J) terms (60-digit DFT) vs np.linalg.det of kinematics.chains' Jacobian and vs H's float
 DFT; the scalar callbacks and the CasADi expression vs the vectorised det; the Lipschitz constant
@@ -18,7 +18,7 @@ from kinematics.chains import (CATALOGUE, MDHChain, analyse_chain, chain_forward
                                chain_jacobian, det_polynomial, to_dh, to_poe)
 from kinematics.cusps import find_cusps
 from kinematics.surfaces import c4
-from planning.chain_model import ChainModel
+from planning.mdh_model import ChainModel
 from planning.model import DesignModel, as_model
 
 from tests.kinematics.chains._chains import random_dh, random_mdh, random_poe
