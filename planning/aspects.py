@@ -165,11 +165,10 @@ class AspectMap:
         }
 
 
-def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
-    """Certified 4-edges along ``axis`` (with wrap-around): boolean mask on the first end."""
-    Dn = np.roll(D, -1, axis=axis)
-    Sn = np.roll(S, -1, axis=axis)
-    return (S != 0) & (S == Sn) & (np.minimum(S * D, Sn * Dn) > bound)
+def _edges(SD: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
+    """Certified 4-edges along ``axis`` (with wrap-around): boolean mask on the first end. ``SD`` is S * D (the
+    rolled product is the product of the rolled factors, element for element)."""
+    return (S != 0) & (S == np.roll(S, -1, axis=axis)) & (np.minimum(SD, np.roll(SD, -1, axis=axis)) > bound)
 
 
 def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
@@ -212,10 +211,11 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     node[unsafe] = n_safe + 1 + np.arange(np.count_nonzero(unsafe))
     n_nodes = n_safe + 1 + np.count_nonzero(unsafe)
     rows, cols = [], []
-    idx = np.indices((n, n))
+    SD = S * D
     for axis in (0, 1):
-        ok = _edges(D, S, B[axis], axis)
-        seam = idx[axis] == n - 1
+        ok = _edges(SD, S, B[axis], axis)
+        seam = np.zeros((n, n), dtype=bool)
+        seam[(slice(None),) * axis + (n - 1,)] = True  # the last row (axis 0) or column (axis 1)
         keep = ok & (seam | unsafe | np.roll(unsafe, -1, axis=axis))
         rows.append(node[keep])
         cols.append(np.roll(node, -1, axis=axis)[keep])
