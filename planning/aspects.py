@@ -40,7 +40,7 @@ bisection can certify would be split in two. The singular set of these
 manipulators is a union of at most four smooth closed curves (S1, S2 and the
 lines theta3 = +-arccos(-d3/d4)), so such necks exist only within a pixel of
 a tangency (a design on a separating surface C2, C3 or C4); the tests compare
-the counts at several resolutions. For a generic chain (:mod:`planning.chain_model`)
+the counts at several resolutions. For a generic chain (:mod:`planning.mdh_model`)
 the same labelling runs on its exact det(J) terms; the exact count of
 :func:`kinematics.chains.count_aspects` is reported beside it by the oracle.
 
@@ -165,20 +165,37 @@ class AspectMap:
         }
 
 
-def _edges(D: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
-    """Certified 4-edges along ``axis`` (with wrap-around): boolean mask on the first end."""
-    Dn = np.roll(D, -1, axis=axis)
-    Sn = np.roll(S, -1, axis=axis)
-    return (S != 0) & (S == Sn) & (np.minimum(S * D, Sn * Dn) > bound)
+def _edges(SD: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray:
+    """Certified 4-edges along ``axis`` (with wrap-around): boolean mask on the first end. ``SD`` is S * D (the
+    rolled product is the product of the rolled factors, element for element)."""
+    return (S != 0) & (S == np.roll(S, -1, axis=axis)) & (np.minimum(SD, np.roll(SD, -1, axis=axis)) > bound)
+
+
+def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
+    """(labels (n, n), count, signs (count + 1,), sizes (count + 1,)): the graph's groups that contain a safe
+    component are the aspects, numbered in order of their first grid point (row-major, for stable labels); the
+    rest is unresolved (label 0)."""
+    has_safe = np.zeros(group.max() + 1, dtype=bool)
+    has_safe[group[1 : n_safe + 1]] = True
+    gg = np.where(S != 0, group[node], -1)
+    resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
+    uniq, first = np.unique(gg[resolved], return_index=True)
+    order = np.argsort(np.flatnonzero(resolved.ravel())[first])
+    mapping = np.zeros(group.max() + 1, dtype=int)
+    mapping[uniq[order]] = np.arange(1, uniq.size + 1)
+    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0)
+    count = int(uniq.size)
+    signs = np.zeros(count + 1, dtype=int)
+    signs[labels[resolved]] = S[resolved]
+    sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
+    return labels, count, signs, sizes
 
 
 @functools.lru_cache(maxsize=64)
 def _label(model: PlanningModel, n: int) -> AspectMap:
     h = 2 * np.pi / n
     theta = -np.pi + h * np.arange(n)
-    T2, T3 = np.meshgrid(theta, theta, indexing="ij")
-    q = np.stack([np.zeros_like(T2), T2, T3], axis=-1)
-    D = model.det(q)
+    D = model.det_grid(theta)
     S = np.sign(D).astype(int)
     tol = rounding_allowance(model.terms, np.pi)
     B = [float(derivative_bound(model.terms, [h, 0.0])) / 8 + tol,
@@ -194,10 +211,11 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     node[unsafe] = n_safe + 1 + np.arange(np.count_nonzero(unsafe))
     n_nodes = n_safe + 1 + np.count_nonzero(unsafe)
     rows, cols = [], []
-    idx = np.indices((n, n))
+    SD = S * D
     for axis in (0, 1):
-        ok = _edges(D, S, B[axis], axis)
-        seam = idx[axis] == n - 1
+        ok = _edges(SD, S, B[axis], axis)
+        seam = np.zeros((n, n), dtype=bool)
+        seam[(slice(None),) * axis + (n - 1,)] = True  # the last row (axis 0) or column (axis 1)
         keep = ok & (seam | unsafe | np.roll(unsafe, -1, axis=axis))
         rows.append(node[keep])
         cols.append(np.roll(node, -1, axis=axis)[keep])
@@ -236,21 +254,7 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
         c = np.concatenate([c, nc[good]])
         g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
         _, group = connected_components(g, directed=False)
-    # groups that contain a safe component are aspects; the rest is unresolved
-    has_safe = np.zeros(group.max() + 1, dtype=bool)
-    has_safe[group[1 : n_safe + 1]] = True
-    gg = np.where(S != 0, group[node], -1)
-    resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
-    uniq, first = np.unique(gg[resolved], return_index=True)
-    # number aspects in order of their first grid point (row-major), for stable labels
-    order = np.argsort(np.flatnonzero(resolved.ravel())[first])
-    mapping = np.zeros(group.max() + 1, dtype=int)
-    mapping[uniq[order]] = np.arange(1, uniq.size + 1)
-    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0)
-    count = int(uniq.size)
-    signs = np.zeros(count + 1, dtype=int)
-    signs[labels[resolved]] = S[resolved]
-    sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
+    labels, count, signs, sizes = _numbered(group, node, S, n_safe)
     unresolved = int(np.count_nonzero(labels == 0))
     if unresolved:
         log.debug("label_aspects(%s, %d): %d unresolved grid points", model, n, unresolved)

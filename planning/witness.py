@@ -35,10 +35,10 @@ used), easiest first (largest gap to the next cusp on its curve):
 Generic chains
 --------------
 The same steps run on any chain's model (:mod:`planning.model`): the cusps come
-from :func:`kinematics.chains.analyse_chain` (:mod:`planning.chain_cusps`),
+from :func:`kinematics.chains.analyse_chain` (:mod:`planning.hidden_cusps`),
 their gap is the distance on the (q2, q3) torus to the nearest other cusp, and
 the point inside a cusp is the chord midpoint of the singular curve's images at
-arc length +- tau (:meth:`planning.chain_model.ChainModel.point_inside`). Step 0
+arc length +- tau (:meth:`planning.mdh_model.ChainModel.point_inside`). Step 0
 (the lens) exists only for the orthogonal family.
 
 Cusps beside a singular line
@@ -210,7 +210,7 @@ def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *
         return None
     stats.searches += 1
     r = search_path(model, a, b, margin=margin, seed=seed, time_limit=remaining,
-                    max_iterations=budget.planner_iterations, range=range_)
+                    max_iterations=budget.planner_iterations, range=range_, explore=False)
     if not r.success:
         return None
     stats.search_successes += 1
