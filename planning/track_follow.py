@@ -1,0 +1,243 @@
+"""Following every branch of a task path: IK on a grid, links, one vectorised proof, adaptive refinement.
+
+1. The IK of every grid point in one vectorised call (closed forms for a Design, the chain's IK for a
+   chain): Q (N, 4, 3), count (N,).
+2. Every solution slot x at sample k is linked to the nearest slot (angles modulo 2 pi) at k + 1, and
+   every one of these <= 4 (N - 1) straight joint segments is certified in one call
+   (:func:`planning.track_certify.certify_links`). A link is only a guess; the certificate is the proof.
+3. A branch walks its certified links. Where a link is not certified, that grid interval is refined by
+   predictor-corrector continuation (Newton on FK(q) = p(s) from the last certified configuration,
+   vectorised over the branches being refined): a step is kept when its segment is certified, the
+   step doubles after a success and halves after a failure. Arriving at the next grid point, the branch
+   snaps to the IK slot there (the same exact solution: within SNAP rad) and walks on. When the step
+   falls below ``h_min`` the branch stops there: s* (the singular set, where the branch merges with
+   another, or the workspace boundary lies within h_min of it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from kinematics.angles import wrap_angle
+
+from .track_certify import H_MAX, certify_links
+from .track_fold import locate_fold, newton
+
+__all__ = ["Grid", "BranchNodes", "build_grid", "follow_branches", "SNAP"]
+
+#: A Newton-continued configuration is the grid's IK slot when they differ by < SNAP rad (mod 2 pi).
+SNAP = 1e-7
+#: Below this step in s a refined branch looks for the fold ahead (planning.track_fold) before going on.
+H_FOLD = 1e-4
+
+
+@dataclass(frozen=True)
+class Grid:
+    """Samples and their IK (normalised model): s (N,), P (N, 3), Q (N, 4, 3), count (N,), and per link
+    (k, x) -> (k + 1, succ[k, x]): the unwrapped end B (N-1, 4, 3), certified ok (N-1, 4), det lower bound."""
+
+    s: np.ndarray
+    P: np.ndarray
+    Q: np.ndarray
+    count: np.ndarray
+    succ: np.ndarray
+    B: np.ndarray
+    ok: np.ndarray
+    det_lower: np.ndarray
+
+
+@dataclass
+class BranchNodes:
+    """The nodes of one branch: s, q (continuous angles), the smallest certified det lower bound; the end."""
+
+    sign: float
+    s: list = field(default_factory=list)
+    q: list = field(default_factory=list)
+    det_lower: float = np.inf
+    done: bool = False
+    failed: bool = False
+    end_slot: int | None = None
+    fold: tuple | None = None  # (s*, q*) where it meets the singular set
+
+
+def build_grid(model, path, s: np.ndarray, tol: float) -> Grid:
+    """IK at every sample and the certificate of every nearest-slot link (module docstring, 1-2)."""
+    P = path.point(s)
+    sol = model.inverse(P)
+    Q, count = np.asarray(sol.q, dtype=float), np.asarray(sol.count)
+    N = s.size
+    diff = wrap_angle(Q[1:, None, :, :] - Q[:-1, :, None, :])  # (N-1, x, y, 3)
+    dist = np.linalg.norm(diff, axis=-1)
+    dist = np.where(np.isnan(dist), np.inf, dist)
+    succ = np.argmin(dist, axis=-1)  # (N-1, 4)
+    best = np.take_along_axis(dist, succ[..., None], axis=-1)[..., 0]
+    step = np.take_along_axis(diff, succ[..., None, None], axis=2)[:, :, 0, :]
+    A = Q[:-1]
+    B = A + step
+    valid = np.isfinite(best) & np.all(np.isfinite(A), axis=-1)
+    k, x = np.nonzero(valid)
+    ok = np.zeros((N - 1, 4), dtype=bool)
+    det_lower = np.full((N - 1, 4), -np.inf)
+    if k.size:
+        a, b = A[k, x], B[k, x]
+        sign = np.sign(model.det(a))
+        res = certify_links(model, path.point, path.accel_bound, a, b, s[k], s[k + 1], sign, tol,
+                            pa=P[k], pb=P[k + 1])
+        ok[k, x] = res.certified
+        det_lower[k, x] = res.det_lower
+    return Grid(s=s, P=P, Q=Q, count=count, succ=succ, B=B, ok=ok, det_lower=det_lower)
+
+
+def _walk(grid: Grid, br: BranchNodes, k: int, x: int, ok: list, succ: list) -> tuple[int, int]:
+    """Follow certified links from slot x at sample k; return where the walk stops."""
+    last = len(ok)
+    ks, xs = [], []
+    while k < last and ok[k][x]:
+        ks.append(k)
+        xs.append(x)
+        x = succ[k][x]
+        k += 1
+    if ks:
+        kk, xx = np.array(ks), np.array(xs)
+        br.s.append(grid.s[kk + 1])
+        br.q.append(grid.B[kk, xx])
+        br.det_lower = min(br.det_lower, float(np.min(grid.det_lower[kk, xx])))
+    return k, x
+
+
+def _snap(grid: Grid, k: np.ndarray, qb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """At grid sample k (arrays), the IK slot within SNAP of qb (unwrapped near qb), or -1."""
+    d = wrap_angle(grid.Q[k] - qb[:, None, :])  # (m, 4, 3)
+    dist = np.linalg.norm(d, axis=-1)
+    dist = np.where(np.isnan(dist), np.inf, dist)
+    slot = np.argmin(dist, axis=-1)
+    near = dist[np.arange(k.size), slot] < SNAP
+    q = qb + d[np.arange(k.size), slot]
+    return np.where(near, slot, -1), np.where(near[:, None], q, qb)
+
+
+def _next_step(taken: np.ndarray, res, good: np.ndarray, tol: float) -> np.ndarray:
+    """The next step in s from the bounds of the last one: the error and the Kantorovich number grow like
+    the step squared, so aim at half their limits (at most doubling, at least a tenth); halve after a
+    failure the bounds cannot size (det(J) not proven, Newton not converged)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        by_kant = np.sqrt(0.5 * H_MAX / res.kantorovich)
+        by_err = np.sqrt(0.5 * tol / res.error)
+    ratio = np.where(np.isfinite(by_kant), np.minimum(by_kant, by_err), np.where(res.error > tol, by_err, 0.5))
+    ratio = np.where(np.isfinite(ratio), ratio, 0.5)
+    ratio = np.where(good, np.clip(ratio, 0.5, 2.0), np.clip(ratio, 0.1, 0.5))
+    return taken * ratio
+
+
+class _Active:
+    """The branches being refined, as arrays over them: ids, grid interval kk, last certified (sa, qa), the
+    next step h, the sign, and the step floor (H_FOLD until the fold check found none ahead, then h_min)."""
+
+    def __init__(self, grid: Grid, branches: list, jobs: list):
+        self.ids = np.array([j[0] for j in jobs])
+        self.kk = np.array([j[1] for j in jobs])
+        self.qa = np.array([j[2] for j in jobs], dtype=float)
+        self.sa = grid.s[self.kk].astype(float)
+        self.h = (grid.s[self.kk + 1] - self.sa) / 2
+        self.sign = np.array([branches[i].sign for i in self.ids])
+        self.floor = np.full(self.ids.size, H_FOLD)
+
+    def keep(self, mask: np.ndarray) -> None:
+        for name in ("ids", "kk", "qa", "sa", "h", "sign", "floor"):
+            setattr(self, name, getattr(self, name)[mask])
+
+
+def _step(model, grid: Grid, path, branches: list, act: _Active, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """One predictor-corrector step of every active branch; records the certified ones; (arrived, slot)."""
+    send = grid.s[act.kk + 1]
+    sb = np.minimum(act.sa + act.h, send)
+    at_end = sb >= send
+    pb = path.point(sb)
+    qb, conv = newton(model, act.qa, pb)
+    slot = np.full(act.ids.size, -1)
+    if np.any(at_end):
+        e = np.flatnonzero(at_end)
+        slot[e], qb[e] = _snap(grid, act.kk[e] + 1, qb[e])
+    res = certify_links(model, path.point, path.accel_bound, act.qa, qb, act.sa, sb, act.sign, tol, pb=pb)
+    good = conv & res.certified
+    for j in np.flatnonzero(good):
+        br = branches[act.ids[j]]
+        br.s.append(sb[j:j + 1])
+        br.q.append(qb[j:j + 1])
+        br.det_lower = min(br.det_lower, float(res.det_lower[j]))
+    act.h = _next_step(sb - act.sa, res, good, tol)
+    act.sa = np.where(good, sb, act.sa)
+    act.qa = np.where(good[:, None], qb, act.qa)
+    return good & at_end, slot
+
+
+def _stalled(model, path, branches: list, act: _Active, h_min: float) -> np.ndarray:
+    """Branches whose step fell below their floor: at H_FOLD, look for the fold ahead (found: the branch
+    ends there; not found: the floor drops to h_min); at h_min the branch stops. Returns the stopped mask."""
+    low = act.h < act.floor
+    stop = np.zeros(act.ids.size, dtype=bool)
+    check = np.flatnonzero(low & (act.floor > h_min))
+    if check.size:
+        s_star, q_star, found = locate_fold(model, path, act.sa[check], act.qa[check])
+        for j, s1, q1, f in zip(check, s_star, q_star, found):
+            if f:
+                branches[act.ids[j]].fold = (float(s1), q1)
+        stop[check[found]] = True
+        act.floor[check[~found]] = h_min
+        act.h[check[~found]] = np.maximum(act.h[check[~found]], 4 * h_min)
+    stop |= low & (act.floor <= h_min)
+    for j in np.flatnonzero(stop):
+        branches[act.ids[j]].failed = True
+    return stop
+
+
+def _refine(model, grid: Grid, path, branches: list, jobs: list, tol: float, h_min: float) -> list:
+    """Continue the branches of ``jobs`` [(branch, k, q)] from grid sample k (module docstring, 3) until the
+    grid's own link from their IK slot is certified again, they reach s = 1, or they stop.
+
+    Returns [(branch, k, slot)]: where to walk on."""
+    out = []
+    act = _Active(grid, branches, jobs)
+    last = grid.s.size - 1
+    while act.ids.size:
+        arrived, slot = _step(model, grid, path, branches, act, tol)
+        stop = _stalled(model, path, branches, act, h_min) & ~arrived
+        k1 = act.kk + 1
+        walk_on = arrived & (slot >= 0) & ((k1 == last) | grid.ok[np.minimum(k1, last - 1), np.maximum(slot, 0)])
+        for j in np.flatnonzero(walk_on):
+            out.append((int(act.ids[j]), int(k1[j]), int(slot[j])))
+        finished = arrived & (slot < 0) & (k1 == last)
+        for j in np.flatnonzero(finished):
+            branches[act.ids[j]].done = True
+        onward = arrived & ~walk_on & ~finished  # the next grid link is not certified: refine it too
+        act.kk = np.where(onward, k1, act.kk)
+        act.h = np.where(onward, np.maximum(act.h, (grid.s[np.minimum(act.kk + 1, last)] - act.sa) / 2), act.h)
+        act.keep(~(stop | walk_on | finished))
+    return out
+
+
+def follow_branches(model, grid: Grid, path, tol: float, h_min: float) -> list[BranchNodes]:
+    """Follow every start slot of grid sample 0 (module docstring); BranchNodes per start, in slot order."""
+    n0 = int(grid.count[0])
+    q0 = grid.Q[0, :n0]
+    signs = np.sign(model.det(q0))
+    branches = [BranchNodes(sign=float(signs[i]), s=[grid.s[:1]], q=[q0[i:i + 1]]) for i in range(n0)]
+    ok, succ = grid.ok.tolist(), grid.succ.tolist()
+    todo = [(i, 0, i) for i in range(n0)]
+    last = grid.s.size - 1
+    while todo:
+        jobs = []
+        for i, k, x in todo:
+            br = branches[i]
+            k, x = _walk(grid, br, k, x, ok, succ)
+            if k == last:
+                br.done, br.end_slot = True, x
+            elif br.sign == 0:
+                br.failed = True
+            else:
+                qa = br.q[-1][-1]
+                jobs.append((i, k, qa))
+        todo = _refine(model, grid, path, branches, jobs, tol, h_min) if jobs else []
+    return branches

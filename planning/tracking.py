@@ -1,0 +1,278 @@
+"""Task-space path tracking: which IK solutions at p(0) can follow p(s), where the others fail, where each ends.
+
+For a non-redundant arm the answer is exact: from a start solution q0 at p(0), a continuous joint path
+q(s) with FK(q(s)) = p(s) and det J(q(s)) != 0 is unique while it exists (implicit function theorem).
+:func:`track_path` computes it for every start and, with ``method="certified"`` (default), proves it:
+
+* a branch that reaches s = 1 is returned as nodes (s_i, q_i) whose straight joint segments are each
+  certified (:mod:`planning.track_certify`): |FK(q(s)) - p(s)| <= tol * reach on the whole segment, det J
+  of one strict sign on it (the bound of :mod:`planning.certify`), and the Newton-Kantorovich condition
+  that makes the exact branch unique and within ``2 beta eta`` of the segment; its end IK solution
+  (``end_index`` into the solutions at p(1)) is therefore the exact branch's end, and on a closed path
+  ``posture_changed`` says whether it differs from the start solution (a posture change along the path);
+* a branch that cannot be continued stops at s* (``s_fail``, with ``p_fail`` and ``q_fail``): the last
+  certified configuration, within ``h_min`` (in s) of where the continuation cannot go on, i.e. where
+  the branch meets the singular set (|det J| -> 0, it merges with another branch: ``merges_with``, the
+  start whose branch fails at the same place) or the workspace boundary. The part up to s* is
+  certified; that no continuation exists beyond it is a numerical finding (steps down to h_min), not
+  a proof, so such a branch has ``certified = False``.
+
+``method="graph"`` is the published baseline (:mod:`planning.track_graph`). Metrics (``metric``):
+``rms_speed`` (RMS joint speed, rad per length unit, traversing the path at unit task speed, as the
+anchor's ``calculate_RMS``: sqrt(sum |dq|^2 / ds) / length), ``min_det`` (min |det J| at the nodes) and
+``joint_travel`` (sum |dq|, rad); ``best`` is the feasible (certified) branch with the best metric.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinematics.angles import wrap_angle
+from kinematics.errors import InvalidInputError
+from kinematics.validation import as_choice, as_integer, as_real
+
+from .model import as_model
+from .task_paths import PathError, TaskPath, UnreachablePathError
+from .track_follow import build_grid, follow_branches
+
+__all__ = ["TrackOptions", "BranchTrack", "TrackResult", "track_path", "TOL_TRACK", "H_MIN"]
+
+#: Default tracking tolerance, relative to the manipulator's reach: |FK(q(s)) - p(s)| <= TOL_TRACK * reach.
+TOL_TRACK = 1e-5
+#: A branch's continuation gives up when its step in s falls below H_MIN; the fold ahead is then located.
+H_MIN = 1e-5
+#: Two joint configurations are one IK solution when they differ by < SAME_SOLUTION rad (mod 2 pi).
+SAME_SOLUTION = 1e-6
+#: Two failing branches merge when they stop within MERGE_S in s and MERGE_Q rad of each other.
+MERGE_S, MERGE_Q = 1e-5, 0.05
+METRICS = ("rms_speed", "min_det", "joint_travel")
+
+
+@dataclass(frozen=True)
+class TrackOptions:
+    """samples : grid points (>= 2; the path's breaks are added); method : 'certified' | 'graph';
+    tol : tracking tolerance relative to the reach; graph_threshold : the anchor's edge threshold on the
+    squared joint distance (rad^2; 1.0 as in its CRX example); graph_reach : how many samples ahead an
+    edge may go (1, the anchor's default); graph_det_sign : the anchor's optional det(J)-sign filter;
+    metric : 'rms_speed' | 'min_det' | 'joint_travel'; h_min : smallest continuation step in s."""
+
+    samples: int = 1000
+    method: str = "certified"
+    tol: float = TOL_TRACK
+    graph_threshold: float = 1.0
+    graph_reach: int = 1
+    graph_det_sign: bool = False
+    metric: str = "rms_speed"
+    h_min: float = H_MIN
+
+    def validated(self) -> "TrackOptions":
+        as_integer("samples", self.samples, minimum=2)
+        as_choice("method", self.method, ("certified", "graph"))
+        as_choice("metric", self.metric, METRICS)
+        for name in ("tol", "graph_threshold", "h_min"):
+            as_real(name, getattr(self, name), positive=True)
+        as_integer("graph_reach", self.graph_reach, minimum=1)
+        if self.tol >= 1e-2:
+            raise InvalidInputError(f"tol must be < 1e-2 (relative to the reach), got {self.tol}")
+        return self
+
+
+@dataclass(frozen=True)
+class BranchTrack:
+    """One start's branch (module docstring). Lengths in the manipulator's unit, det in unit^3, angles rad.
+
+    s (m,), q (m, 3) continuous angles, det (m,): the nodes. min_det: min |det J| at the nodes;
+    min_det_bound: the certified lower bound of |det J| along the certified part (0 if none).
+    reason: one line."""
+
+    q0: np.ndarray
+    feasible: bool
+    certified: bool
+    end_q: np.ndarray | None
+    end_index: int | None
+    posture_changed: bool | None
+    s_fail: float | None
+    p_fail: np.ndarray | None
+    q_fail: np.ndarray | None
+    merges_with: int | None
+    min_det: float
+    min_det_bound: float
+    joint_length: float | None
+    rms_speed: float | None
+    s: np.ndarray
+    q: np.ndarray
+    det: np.ndarray
+    reason: str = ""
+
+    def metric(self, name: str) -> float:
+        """The value to minimise for ``name`` (min_det is maximised: its negative)."""
+        if name == "min_det":
+            return -self.min_det
+        return self.rms_speed if name == "rms_speed" else self.joint_length
+
+    def to_json(self) -> dict:
+        f = (lambda a: None if a is None else [float(v) for v in a])
+        return {"q": f(self.q0), "feasible": self.feasible, "certified": self.certified, "end_q": f(self.end_q),
+                "end_index": self.end_index, "posture_changed": self.posture_changed, "s_fail": self.s_fail,
+                "min_det": self.min_det, "rms_speed": self.rms_speed}
+
+
+@dataclass(frozen=True)
+class TrackResult:
+    """path, method, starts (one BranchTrack per IK solution at p(0)), ends (k, 3): the IK solutions at
+    p(1) (end_index indexes them), best: index of the best feasible start by options.metric, or None."""
+
+    path: TaskPath
+    method: str
+    starts: tuple
+    ends: np.ndarray
+    best: int | None
+    options: TrackOptions
+
+    def to_json(self) -> dict:
+        return {"path": self.path.describe(), "starts": [b.to_json() for b in self.starts],
+                "ends": [[float(v) for v in e] for e in self.ends], "best": self.best, "placement": None}
+
+
+def _grid_s(path: TaskPath, samples: int) -> np.ndarray:
+    s = np.union1d(np.linspace(0.0, 1.0, samples), np.asarray(path.breaks, dtype=float))
+    return s[(s >= 0.0) & (s <= 1.0)]
+
+
+class _Scaled:
+    """The path in the normalised model's unit (points / unit)."""
+
+    def __init__(self, path: TaskPath, unit: float):
+        self.path, self.unit = path, unit
+
+    def point(self, s):
+        return self.path.point(s) / self.unit
+
+    def tangent(self, s):
+        return self.path.tangent(s) / self.unit
+
+    def accel_bound(self, s0, s1):
+        return self.path.accel_bound(s0, s1) / self.unit
+
+
+def _end_points(model, path: _Scaled, grid_s: np.ndarray):
+    sol = model.inverse(path.point(grid_s[[0, -1]]))
+    for i, where in ((0, "start"), (1, "end")):
+        if int(sol.count[i]) == 0:
+            raise UnreachablePathError(f"the path's {where} point {(path.point(grid_s[[0, -1]][i:i + 1])[0] * path.unit).tolist()}"
+                                       " is not reachable")
+        if bool(sol.continuum[i]):
+            raise PathError(f"the path's {where} point lies on a joint axis (a continuum of IK solutions)")
+
+
+def track_path(manipulator: object, path: TaskPath, options: TrackOptions = TrackOptions()) -> TrackResult:
+    """Follow ``path`` from every IK solution at p(0) (module docstring).
+
+    Parameters
+    ----------
+    manipulator : kinematics.Design or a chain (anything :func:`planning.model.as_model` accepts)
+    path : TaskPath (:mod:`planning.task_paths`), in the manipulator's length unit
+    options : TrackOptions
+
+    Returns
+    -------
+    TrackResult. Raises UnreachablePathError if p(0) or p(1) has no IK solution, PathError if either lies
+    on a joint axis, InvalidInputError for bad options; a path that leaves the workspace mid-way gives
+    every branch infeasible with its s_fail (an explicit verdict).
+    """
+    if not isinstance(path, TaskPath):
+        raise PathError(f"path must be a TaskPath (planning.task_paths), got {type(path).__name__}")
+    if not isinstance(options, TrackOptions):
+        raise InvalidInputError(f"options must be TrackOptions, got {type(options).__name__}")
+    options = options.validated()
+    model, unit = as_model(manipulator).normalized()
+    scaled = _Scaled(path, unit)
+    s = _grid_s(path, int(options.samples))
+    _end_points(model, scaled, s)
+    if options.method == "graph":
+        from .track_graph import graph_branches  # the baseline module imports this one (cycle)
+
+        starts, ends = graph_branches(model, scaled, s, options)
+        return _result(path, "graph", starts, ends, unit, options)
+    tol = options.tol * model.reach
+    grid = build_grid(model, scaled, s, tol)
+    nodes = follow_branches(model, grid, scaled, tol, options.h_min)
+    ends = grid.Q[-1, : int(grid.count[-1])]
+    starts = [_branch(model, scaled, n, grid.Q[0, i], ends, path.closed, grid.Q[0, : int(grid.count[0])])
+              for i, n in enumerate(nodes)]
+    starts = _merges(starts)
+    return _result(path, "certified", starts, ends, unit, options)
+
+
+def _nearest(q: np.ndarray, sols: np.ndarray) -> tuple[int, float]:
+    d = np.linalg.norm(wrap_angle(sols - q), axis=-1)
+    i = int(np.argmin(d))
+    return i, float(d[i])
+
+
+def _branch(model, path: _Scaled, nodes, q0, ends, closed: bool, starts) -> dict:
+    """The fields of a BranchTrack (normalised units) from the followed nodes."""
+    s = np.concatenate(nodes.s)
+    q = np.unwrap(np.concatenate(nodes.q), axis=0)
+    det = model.det(q)
+    out = dict(q0=q0, s=s, q=q, det=det, min_det=float(np.min(np.abs(det))), merges_with=None,
+               min_det_bound=float(nodes.det_lower) if np.isfinite(nodes.det_lower) else 0.0,
+               end_q=None, end_index=None, posture_changed=None, s_fail=None, p_fail=None, q_fail=None,
+               joint_length=None, rms_speed=None)
+    if nodes.done:
+        idx, dist = _nearest(q[-1], ends) if nodes.end_slot is None else (nodes.end_slot, 0.0)
+        dq, ds = np.diff(q, axis=0), np.diff(s)
+        out.update(feasible=True, certified=dist < SAME_SOLUTION, end_q=ends[idx], end_index=idx,
+                   joint_length=float(np.sum(np.linalg.norm(dq, axis=1))),
+                   rms_speed=float(np.sqrt(np.sum(np.sum(dq * dq, axis=1) / ds))) / path.path.length,
+                   reason="certified to s = 1" if dist < SAME_SOLUTION else "reached s = 1 off the listed IK solutions")
+        if closed:
+            j, _ = _nearest(ends[idx], starts)
+            out["posture_changed"] = bool(j != _nearest(q0, starts)[0])
+    elif nodes.fold is not None:
+        s1, q1 = nodes.fold
+        out.update(feasible=False, certified=False, s_fail=s1, q_fail=q[-1] + wrap_angle(q1 - q[-1]),
+                   p_fail=path.point(np.array([s1]))[0],
+                   reason=f"the branch meets the singular set (det J = 0) at s = {s1:.9g}; certified up to "
+                          f"s = {s[-1]:.9g}")
+    else:
+        out.update(feasible=False, certified=False, s_fail=float(s[-1]), q_fail=q[-1],
+                   p_fail=path.point(s[-1:])[0],
+                   reason=f"the continuation stalls at s = {s[-1]:.9g} (|det J| = {abs(det[-1]):.3g})")
+    return out
+
+
+def _merges(starts: list[dict]) -> list[dict]:
+    """merges_with: another failing start stopping within MERGE_S in s and MERGE_Q rad (opposite det sign)."""
+    for i, a in enumerate(starts):
+        if a["feasible"]:
+            continue
+        best, dist = None, MERGE_Q
+        for j, b in enumerate(starts):
+            if j == i or b["feasible"] or abs(a["s_fail"] - b["s_fail"]) > MERGE_S:
+                continue
+            if np.sign(a["det"][0]) == np.sign(b["det"][0]):
+                continue
+            d = float(np.linalg.norm(wrap_angle(a["q_fail"] - b["q_fail"])))
+            if d < dist:
+                best, dist = j, d
+        a["merges_with"] = best
+    return starts
+
+
+def _result(path, method, starts, ends, unit, options) -> TrackResult:
+    u3 = unit**3
+    out = []
+    for b in starts:
+        b = dict(b)
+        b["det"] = b["det"] * u3
+        b["min_det"], b["min_det_bound"] = b["min_det"] * u3, b["min_det_bound"] * u3
+        if b["p_fail"] is not None:
+            b["p_fail"] = b["p_fail"] * unit
+        out.append(BranchTrack(**b))
+    ok = [i for i, b in enumerate(out) if b.feasible and (b.certified or method == "graph")]
+    best = min(ok, key=lambda i: out[i].metric(options.metric)) if ok else None
+    return TrackResult(path=path, method=method, starts=tuple(out), ends=np.array(ends, dtype=float).reshape(-1, 3),
+                       best=best, options=options)
