@@ -280,8 +280,10 @@ class _Sampled(TaskPath):
             P[-1] = P[0]
         self.spline = CubicSpline(self.knots, P, axis=0, bc_type="periodic" if periodic else "natural")
         self.breaks = self.knots[1:-1]
-        g, w = np.polynomial.legendre.leggauss(8)
-        a, b = self.knots[:-1, None], self.knots[1:, None]
+        g, w = np.polynomial.legendre.leggauss(16)  # on 16 sub-intervals per piece: |p'| may nearly vanish
+        edges = (self.knots[:-1, None] + np.diff(self.knots)[:, None] * np.linspace(0, 1, 17)).ravel()
+        edges = np.unique(np.append(edges, 1.0))
+        a, b = edges[:-1, None], edges[1:, None]
         x = 0.5 * (a + b) + 0.5 * (b - a) * g
         speed = np.linalg.norm(self.spline(x.ravel(), 1), axis=-1).reshape(x.shape)
         self._length = float(np.sum(0.5 * (b - a)[:, 0] * (speed @ w)))

@@ -36,6 +36,7 @@ from kinematics.validation import as_choice, as_integer, as_real
 from .model import as_model
 from .task_paths import PathError, TaskPath, UnreachablePathError
 from .track_follow import build_grid, follow_branches
+from .track_graph import graph_branches
 
 __all__ = ["TrackOptions", "BranchTrack", "TrackResult", "track_path", "TOL_TRACK", "H_MIN"]
 
@@ -192,8 +193,6 @@ def track_path(manipulator: object, path: TaskPath, options: TrackOptions = Trac
     s = _grid_s(path, int(options.samples))
     _end_points(model, scaled, s)
     if options.method == "graph":
-        from .track_graph import graph_branches  # the baseline module imports this one (cycle)
-
         starts, ends = graph_branches(model, scaled, s, options)
         return _result(path, "graph", starts, ends, unit, options)
     tol = options.tol * model.reach
