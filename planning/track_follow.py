@@ -29,6 +29,12 @@ __all__ = ["Grid", "BranchNodes", "build_grid", "follow_branches", "SNAP"]
 
 #: A Newton-continued configuration is the grid's IK slot when they differ by < SNAP rad (mod 2 pi).
 SNAP = 1e-7
+#: Batched grid refinement (build_grid): at most GRID_LEVELS rounds, an interval split into at most
+#: GRID_SPLIT pieces per round, the grid at most GRID_GROWTH times larger (or GRID_CAP samples).
+GRID_LEVELS = 3
+GRID_SPLIT = 16
+GRID_GROWTH = 16
+GRID_CAP = 16384
 #: Below this step in s a refined branch looks for the fold ahead (planning.track_fold) before going on.
 H_FOLD = 1e-4
 
@@ -62,11 +68,8 @@ class BranchNodes:
     fold: tuple | None = None  # (s*, q*) where it meets the singular set
 
 
-def build_grid(model, path, s: np.ndarray, tol: float) -> Grid:
-    """IK at every sample and the certificate of every nearest-slot link (module docstring, 1-2)."""
-    P = path.point(s)
-    sol = model.inverse(P)
-    Q, count = np.asarray(sol.q, dtype=float), np.asarray(sol.count)
+def _links(model, path, s: np.ndarray, P: np.ndarray, Q: np.ndarray, tol: float):
+    """Nearest-slot successors and the certificate of every link (module docstring, 2)."""
     N = s.size
     diff = wrap_angle(Q[1:, None, :, :] - Q[:-1, :, None, :])  # (N-1, x, y, 3)
     dist = np.linalg.norm(diff, axis=-1)
@@ -80,6 +83,7 @@ def build_grid(model, path, s: np.ndarray, tol: float) -> Grid:
     k, x = np.nonzero(valid)
     ok = np.zeros((N - 1, 4), dtype=bool)
     det_lower = np.full((N - 1, 4), -np.inf)
+    split = np.ones(N - 1, dtype=int)
     if k.size:
         a, b = A[k, x], B[k, x]
         sign = np.sign(model.det(a))
@@ -87,6 +91,40 @@ def build_grid(model, path, s: np.ndarray, tol: float) -> Grid:
                             pa=P[k], pb=P[k + 1])
         ok[k, x] = res.certified
         det_lower[k, x] = res.det_lower
+        # pieces a failed link needs: the error and the Kantorovich number shrink like the step squared
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            need = np.sqrt(np.maximum(res.kantorovich / (0.5 * H_MAX), res.error / (0.5 * tol)))
+        need = np.where(np.isfinite(need), np.ceil(need), 4.0)
+        need = np.where(res.certified, 1, np.clip(need, 2, GRID_SPLIT)).astype(int)
+        np.maximum.at(split, k, need)
+    return succ, B, ok, det_lower, split
+
+
+def build_grid(model, path, s: np.ndarray, tol: float) -> Grid:
+    """IK at every sample and the certificate of every nearest-slot link (module docstring, 1-2); the
+    intervals with a link that is not certified are split (batched IK of the new samples) into as many
+    pieces as its error bound asks for (2 .. GRID_SPLIT), up to GRID_LEVELS times, while the grid stays
+    below GRID_GROWTH times its first size (or GRID_CAP samples)."""
+    P = path.point(s)
+    sol = model.inverse(P)
+    Q, count = np.asarray(sol.q, dtype=float), np.asarray(sol.count)
+    cap = max(GRID_GROWTH * s.size, GRID_CAP)
+    for level in range(GRID_LEVELS + 1):
+        succ, B, ok, det_lower, split = _links(model, path, s, P, Q, tol)
+        bad = np.flatnonzero(split > 1)
+        if level == GRID_LEVELS or bad.size == 0 or s.size + int(np.sum(split[bad] - 1)) > cap:
+            break
+        m = split[bad]
+        rep = np.repeat(bad, m - 1)
+        frac = np.concatenate([np.arange(1, j) / j for j in m])
+        mid = s[rep] + frac * (s[rep + 1] - s[rep])
+        Pm = path.point(mid)
+        sm = model.inverse(Pm)
+        order = np.argsort(np.concatenate([s, mid]), kind="stable")
+        s = np.concatenate([s, mid])[order]
+        P = np.concatenate([P, Pm])[order]
+        Q = np.concatenate([Q, np.asarray(sm.q, dtype=float)])[order]
+        count = np.concatenate([count, np.asarray(sm.count)])[order]
     return Grid(s=s, P=P, Q=Q, count=count, succ=succ, B=B, ok=ok, det_lower=det_lower)
 
 
@@ -133,7 +171,8 @@ def _next_step(taken: np.ndarray, res, good: np.ndarray, tol: float) -> np.ndarr
 
 class _Active:
     """The branches being refined, as arrays over them: ids, grid interval kk, last certified (sa, qa), the
-    next step h, the sign, and the step floor (H_FOLD until the fold check found none ahead, then h_min)."""
+    next step h, the sign, and the step floor (H_FOLD, a tenth of it after each fold check that found none
+    ahead, ..., h_min)."""
 
     def __init__(self, grid: Grid, branches: list, jobs: list):
         self.ids = np.array([j[0] for j in jobs])
@@ -174,8 +213,9 @@ def _step(model, grid: Grid, path, branches: list, act: _Active, tol: float) -> 
 
 
 def _stalled(model, path, branches: list, act: _Active, h_min: float) -> np.ndarray:
-    """Branches whose step fell below their floor: at H_FOLD, look for the fold ahead (found: the branch
-    ends there; not found: the floor drops to h_min); at h_min the branch stops. Returns the stopped mask."""
+    """Branches whose step fell below their floor look for the fold ahead (found: the branch ends there;
+    not found: the floor drops tenfold, from H_FOLD down to h_min); below h_min the branch stops (the
+    continuation stalls). Returns the stopped mask."""
     low = act.h < act.floor
     stop = np.zeros(act.ids.size, dtype=bool)
     check = np.flatnonzero(low & (act.floor > h_min))
@@ -185,9 +225,9 @@ def _stalled(model, path, branches: list, act: _Active, h_min: float) -> np.ndar
             if f:
                 branches[act.ids[j]].fold = (float(s1), q1)
         stop[check[found]] = True
-        act.floor[check[~found]] = h_min
-        act.h[check[~found]] = np.maximum(act.h[check[~found]], 4 * h_min)
-    stop |= low & (act.floor <= h_min)
+        act.floor[check[~found]] = np.maximum(act.floor[check[~found]] / 10, h_min)
+        act.h[check[~found]] = np.maximum(act.h[check[~found]], 4 * act.floor[check[~found]])
+    stop |= (act.h < act.floor) & (act.floor <= h_min)
     for j in np.flatnonzero(stop):
         branches[act.ids[j]].failed = True
     return stop

@@ -43,7 +43,7 @@ __all__ = ["TrackOptions", "BranchTrack", "TrackResult", "track_path", "TOL_TRAC
 #: Default tracking tolerance, relative to the manipulator's reach: |FK(q(s)) - p(s)| <= TOL_TRACK * reach.
 TOL_TRACK = 1e-5
 #: A branch's continuation gives up when its step in s falls below H_MIN; the fold ahead is then located.
-H_MIN = 1e-5
+H_MIN = 1e-9
 #: Two joint configurations are one IK solution when they differ by < SAME_SOLUTION rad (mod 2 pi).
 SAME_SOLUTION = 1e-6
 #: Two failing branches merge when they stop within MERGE_S in s and MERGE_Q rad of each other.
