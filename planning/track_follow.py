@@ -27,8 +27,9 @@ from .track_fold import locate_fold, newton
 
 __all__ = ["Grid", "BranchNodes", "build_grid", "follow_branches", "SNAP"]
 
-#: A Newton-continued configuration is the grid's IK slot when they differ by < SNAP rad (mod 2 pi).
-SNAP = 1e-7
+#: A Newton-continued configuration is snapped to the grid's IK slot within SNAP rad (mod 2 pi); the
+#: certificate is then computed for the snapped configuration, so a wrong snap only fails it.
+SNAP = 1e-4
 #: Batched grid refinement (build_grid): at most GRID_LEVELS rounds, an interval split into at most
 #: GRID_SPLIT pieces per round, the grid at most GRID_GROWTH times larger (or GRID_CAP samples).
 GRID_LEVELS = 3
