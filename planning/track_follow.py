@@ -5,13 +5,16 @@
 2. Every solution slot x at sample k is linked to the nearest slot (angles modulo 2 pi) at k + 1, and
    every one of these <= 4 (N - 1) straight joint segments is certified in one call
    (:func:`planning.track_certify.certify_links`). A link is only a guess; the certificate is the proof.
-3. A branch walks its certified links. Where a link is not certified, that grid interval is refined by
-   predictor-corrector continuation (Newton on FK(q) = p(s) from the last certified configuration,
-   vectorised over the branches being refined): a step is kept when its segment is certified, the
-   step doubles after a success and halves after a failure. Arriving at the next grid point, the branch
-   snaps to the IK slot there (the same exact solution: within SNAP rad) and walks on. When the step
-   falls below ``h_min`` the branch stops there: s* (the singular set, where the branch merges with
-   another, or the workspace boundary lies within h_min of it).
+   Intervals with a failed link are split as their error bound asks (batched IK of the new samples),
+   up to GRID_LEVELS rounds.
+3. A branch walks its certified links. Where a link is still not certified, the branch is continued
+   by predictor-corrector steps (Newton on FK(q) = p(s) from the last certified configuration,
+   vectorised over the branches being refined): a step is kept when its segment is certified, the next
+   step is sized by the error and Kantorovich bounds. Arriving at a grid point, the branch snaps to the
+   IK slot there (within SNAP rad; the certificate is computed for the snapped configuration) and walks
+   on once the grid's link from that slot is certified. When the step falls below H_FOLD the fold ahead
+   is looked for (:func:`planning.track_fold.locate_fold`): found, the branch ends there; not found, the
+   floor drops tenfold, down to ``h_min``, below which the branch stops (the continuation stalls).
 """
 
 from __future__ import annotations

@@ -10,12 +10,14 @@ q(s) with FK(q(s)) = p(s) and det J(q(s)) != 0 is unique while it exists (implic
   that makes the exact branch unique and within ``2 beta eta`` of the segment; its end IK solution
   (``end_index`` into the solutions at p(1)) is therefore the exact branch's end, and on a closed path
   ``posture_changed`` says whether it differs from the start solution (a posture change along the path);
-* a branch that cannot be continued stops at s* (``s_fail``, with ``p_fail`` and ``q_fail``): the last
-  certified configuration, within ``h_min`` (in s) of where the continuation cannot go on, i.e. where
-  the branch meets the singular set (|det J| -> 0, it merges with another branch: ``merges_with``, the
-  start whose branch fails at the same place) or the workspace boundary. The part up to s* is
-  certified; that no continuation exists beyond it is a numerical finding (steps down to h_min), not
-  a proof, so such a branch has ``certified = False``.
+* a branch that cannot be continued stops at s* (``s_fail``, with ``p_fail`` and ``q_fail``) where it
+  meets the singular set: the fold (det J = 0, FK(q*) = p(s*)) located by Newton on (q, s) from the last
+  certified configuration (:mod:`planning.track_fold`), where it merges with another branch
+  (``merges_with``: the start whose branch stops at the same place) or reaches the workspace boundary;
+  where no fold is found the continuation goes on with smaller steps down to ``h_min`` (then s* is the
+  last certified s: "the continuation stalls"). The part up to the last certified node is certified;
+  that no continuation exists beyond is a numerical finding, not a proof, so such a branch has
+  ``certified = False``.
 
 ``method="graph"`` is the published baseline (:mod:`planning.track_graph`). Metrics (``metric``):
 ``rms_speed`` (RMS joint speed, rad per length unit, traversing the path at unit task speed, as the
@@ -31,7 +33,7 @@ import numpy as np
 
 from kinematics.angles import wrap_angle
 from kinematics.errors import InvalidInputError
-from kinematics.validation import as_choice, as_integer, as_real
+from kinematics.validation import as_bool, as_choice, as_integer, as_real
 
 from .model import as_model
 from .task_paths import PathError, TaskPath, UnreachablePathError
@@ -42,7 +44,7 @@ __all__ = ["TrackOptions", "BranchTrack", "TrackResult", "track_path", "TOL_TRAC
 
 #: Default tracking tolerance, relative to the manipulator's reach: |FK(q(s)) - p(s)| <= TOL_TRACK * reach.
 TOL_TRACK = 1e-5
-#: A branch's continuation gives up when its step in s falls below H_MIN; the fold ahead is then located.
+#: The continuation gives up when its step in s falls below H_MIN (after fold checks at 1e-4, 1e-5, ...).
 H_MIN = 1e-9
 #: Two joint configurations are one IK solution when they differ by < SAME_SOLUTION rad (mod 2 pi).
 SAME_SOLUTION = 1e-6
@@ -75,6 +77,7 @@ class TrackOptions:
         for name in ("tol", "graph_threshold", "h_min"):
             as_real(name, getattr(self, name), positive=True)
         as_integer("graph_reach", self.graph_reach, minimum=1)
+        as_bool("graph_det_sign", self.graph_det_sign)
         if self.tol >= 1e-2:
             raise InvalidInputError(f"tol must be < 1e-2 (relative to the reach), got {self.tol}")
         return self
