@@ -1,5 +1,5 @@
 """The ``cuspidal`` command: one sub-command per module of this package (classify, atlas, oracle, posture,
-catalogue)."""
+catalogue, track)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from concurrent.futures.process import BrokenProcessPool
 from kinematics import CuspidalError
 
 from . import (atlas as cmd_atlas, catalogue as cmd_catalogue, classify as cmd_classify, oracle as cmd_oracle,
-               posture as cmd_posture)
+               posture as cmd_posture, track as cmd_track)
 from .arguments import OneLineParser, fail
 from .batch import one_line
 
@@ -26,7 +26,7 @@ UNITS = ("units: angles are in radians in chain documents (--chain: alpha, theta
          "(cuspidal atlas --chains takes degrees on its command line.)")
 
 #: Sub-command modules; each has add_parser(subparsers) that sets ``run``.
-COMMANDS = [cmd_classify, cmd_atlas, cmd_oracle, cmd_posture, cmd_catalogue]
+COMMANDS = [cmd_classify, cmd_atlas, cmd_oracle, cmd_posture, cmd_catalogue, cmd_track]
 
 #: The distribution whose metadata gives ``--version``.
 DISTRIBUTION = "cuspidal3r"
