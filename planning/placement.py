@@ -47,8 +47,8 @@ from kinematics.errors import InvalidInputError
 from kinematics.validation import as_bool, as_choice, as_integer, as_real
 
 from .model import PlanningModel, as_model
-from .task_paths import PathError, TaskPath
-from .tracking import BranchTrack, TrackOptions, TrackResult, UnreachablePathError, track_path
+from .task_paths import PathError, TaskPath, UnreachablePathError
+from .tracking import BranchTrack, TrackOptions, TrackResult, track_path
 
 __all__ = ["PlacementOptions", "PlacementResult", "optimize_placement", "PLACEMENT_OBJECTIVES"]
 
@@ -86,8 +86,8 @@ class PlacementOptions:
     track_samples: int = 1000
     max_step: float = 0.1
     limits: tuple | None = None
-    max_iter: int = 300
-    time_limit: float = 10.0
+    max_iter: int = 150
+    time_limit: float = 5.0
 
     def __post_init__(self):
         as_choice("objective", self.objective, PLACEMENT_OBJECTIVES)

@@ -140,16 +140,19 @@ def _number(v, spec: str = ".4g") -> str:
 def table(result: TrackResult) -> list[str]:
     """One line per start solution: its q0, whether it follows the path, where it ends or fails."""
     closed = bool(result.path.closed)
-    lines = [f"{'#':>2}  {'q0 (rad)':<34} {'follows':<8} {'certified':<9} {'end':>3}  "
-             + ("posture   " if closed else "") + f"{'s_fail':<8} {'merges':>6}  {'min|det J|':>10}  {'rms speed':>9}"]
+    widths = [(">", 2), ("<", 34), ("<", 7), ("<", 9), (">", 3)] + ([("<", 7)] if closed else []) + \
+        [(">", 8), (">", 6), (">", 10), (">", 9)]
+    head = ["#", "q0 (rad)", "follows", "certified", "end"] + (["posture"] if closed else []) + \
+        ["s_fail", "merges", "min|det J|", "rms speed"]
+    rows = [head]
     for i, b in enumerate(result.starts):
         changed = "-" if b.posture_changed is None else ("changed" if b.posture_changed else "same")
-        lines.append(f"{i:>2}  {_vector(b.q0):<34} {'yes' if b.feasible else 'no':<8} "
-                     f"{('yes' if b.certified else 'no') if b.feasible else '-':<9} "
-                     f"{_number(b.end_index, 'd'):>3}  " + (f"{changed:<9} " if closed else "")
-                     + f"{_number(b.s_fail, '.6f'):<8} {_number(b.merges_with, 'd'):>6}  "
-                     f"{_number(b.min_det, '.3g'):>10}  {_number(b.rms_speed, '.4g'):>9}")
-    return lines
+        rows.append([str(i), _vector(b.q0), "yes" if b.feasible else "no",
+                     ("yes" if b.certified else "no") if b.feasible else "-", _number(b.end_index, "d")]
+                    + ([changed] if closed else [])
+                    + [_number(b.s_fail, ".6f"), _number(b.merges_with, "d"), _number(b.min_det, ".3g"),
+                       _number(b.rms_speed, ".4g")])
+    return ["  ".join(format(f, a + str(w)) for f, (a, w) in zip(row, widths)).rstrip() for row in rows]
 
 
 def summary(result: TrackResult, head: str, placement=None) -> str:
