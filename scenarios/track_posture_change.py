@@ -8,9 +8,10 @@ branch, on one timeline ``step`` (s = step / 200):
 1. the anchor's line (2, 0, 0) -> (1, 0, 0) (Elias & Wen 2025, find_feasible_moveL_graph.m) from each of
    its four start solutions: two follow it, two meet the singular set at s* (marked, with the
    solution they merge with);
-2. a closed circle about the cusp of WS1 at (rho, z) = (2.4656, 1.9987), radius 0.3, in the plane
-   y = 0: a certified branch goes round it and ends in another IK solution of its start point, a
-   posture change along a task path;
+2. a closed circle about the cusp of WS1 at (rho, z) = (1.3555, 0.5047), radius 0.3, in the plane
+   y = 0, from the point (1.6555, 0, 0.5047) (four IK solutions): a certified branch goes round the
+   cusp and ends in another IK solution of its start point, a posture change along a task path (a
+   branch from a point with two IK solutions near the cusp cannot: only one of them is near it);
 3. the anchor's line (1, 0, 0) -> (4, 0, 0), which no start can follow ("0 feasible" in the anchor),
    placed by :func:`planning.placement.optimize_placement` (largest min |det J|): before (grey) and
    after (green), the robot following the re-certified branch.
@@ -38,15 +39,15 @@ from planning.placement import PlacementOptions, PlacementResult, optimize_place
 from planning.task_paths import TaskPath, arc_path, line_path
 from planning.tracking import TrackOptions, TrackResult, track_path
 
-from .palette import BLACK, BLUE, GREEN, GREY, MAGENTA, ORANGE, RED, VIOLET
+from .palette import BLUE, GREEN, GREY, MAGENTA, ORANGE, RED, VIOLET, YELLOW
 
 NAME = "track_posture_change"
 DESIGN = Design(d3=2.0, d4=1.5, r2=1.0)
 #: Frames of the timeline (s = step / FRAMES).
 FRAMES = 200
 BRANCH_COLORS = (BLUE, ORANGE, VIOLET, MAGENTA)
-#: The cusp the circle goes round: WS1's upper outer cusp of the Fig. 2a design, and the circle's radius.
-CUSP_INDEX, CIRCLE_RADIUS = -1, 0.3
+#: The radius of the circle about WS1's inner upper cusp of the Fig. 2a design.
+CIRCLE_RADIUS = 0.3
 
 
 @dataclass(frozen=True)
@@ -63,8 +64,7 @@ class Part:
 
 def circle_about_cusp() -> TaskPath:
     """The closed circle of radius CIRCLE_RADIUS about the chosen cusp, in the plane y = 0."""
-    cusps = sorted(find_cusps(DESIGN), key=lambda c: (c.rho, c.z))
-    c = max(cusps, key=lambda c: (c.rho, c.z))
+    c = min((c for c in find_cusps(DESIGN) if c.z > 0), key=lambda c: c.rho)
     centre = np.array([c.rho, 0.0, c.z])
     return arc_path(centre, centre + [CIRCLE_RADIUS, 0.0, 0.0], [0.0, 1.0, 0.0], 2 * np.pi)
 
@@ -135,7 +135,7 @@ def _static_part(rec, part: Part, curves, cusps) -> None:
     k = part.key
     s = np.linspace(0.0, 1.0, 400)
     pts = part.path.point(s)
-    rec.log(f"{k}/world/path", rr.LineStrips3D([pts], colors=[GREEN[0] if part.before else BLACK[0]], radii=0.015,
+    rec.log(f"{k}/world/path", rr.LineStrips3D([pts], colors=[GREEN[0] if part.before else YELLOW[0]], radii=0.015,
                                               labels=["path" + (" (placed)" if part.before else "")]), static=True)
     rec.log(f"{k}/section/plane", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
     for name, (color, _) in (("WS1", RED), ("WS2", BLUE)):
@@ -143,7 +143,7 @@ def _static_part(rec, part: Part, curves, cusps) -> None:
                                                              labels=[name]), static=True)
     rec.log(f"{k}/section/plane/cusps", rr.Points2D([[c.rho, c.z] for c in cusps], colors=[RED[0]], radii=0.04,
                                                    labels=["cusp"] * len(cusps)), static=True)
-    rec.log(f"{k}/section/plane/path", rr.LineStrips2D([rho_z(pts)], colors=[GREEN[0] if part.before else BLACK[0]],
+    rec.log(f"{k}/section/plane/path", rr.LineStrips2D([rho_z(pts)], colors=[GREEN[0] if part.before else YELLOW[0]],
                                                        radii=0.012, labels=["path"]), static=True)
     if part.before is not None:
         old = part.before.point(s)
@@ -156,8 +156,7 @@ def _static_part(rec, part: Part, curves, cusps) -> None:
         rec.log(f"{k}/det/start_{i}", rr.SeriesLines(colors=[color], names=f"start {i} ({cname})", widths=2),
                 static=True)
         if not b.feasible and b.s_fail is not None:
-            label = f"start {i} fails at s*={b.s_fail:.3f}" + ("" if b.merges_with is None else
-                                                               f", merges with {b.merges_with}")
+            label = f"{i}: s*={b.s_fail:.3f}"
             p = np.asarray(b.p_fail if b.p_fail is not None else part.path.point([b.s_fail])[0])
             rec.log(f"{k}/world/fail_{i}", rr.Points3D([p], colors=[RED[0]], radii=0.06, labels=[label]), static=True)
             rec.log(f"{k}/section/plane/fail_{i}", rr.Points2D(rho_z(p[None]), colors=[RED[0]], radii=0.05,
@@ -181,10 +180,9 @@ def _frames_part(rec, part: Part) -> None:
                          columns=rr.Scalars.columns(scalars=det))
         for j in range(len(s)):  # a failed branch stays drawn at s* (rerun shows the latest value)
             rec.set_time("step", sequence=j)
-            rec.log(f"{k}/world/robot_{i}", rr.LineStrips3D([links[j]], colors=[color], radii=0.03,
-                                                           labels=[f"start {i}"]))
+            rec.log(f"{k}/world/robot_{i}", rr.LineStrips3D([links[j]], colors=[color], radii=0.03))
             rec.log(f"{k}/section/plane/point_{i}", rr.Points2D(rho_z(links[j, -1][None]), colors=[color],
-                                                                radii=0.05, labels=[f"start {i}"]))
+                                                                radii=0.05))
 
 
 def write_recording(parts: list[Part], placed: PlacementResult, out: Path) -> None:
@@ -204,9 +202,11 @@ def write_recording(parts: list[Part], placed: PlacementResult, out: Path) -> No
             _static_part(rec, p, curves, cusps)
             _frames_part(rec, p)
             text += [f"## {p.title}", *[f"* {n}" for n in p.notes], ""]
-        text += ["Each colour is one IK solution at p(0) and the branch that starts there (blue 0, orange 1, "
-                 "violet 2, magenta 3); a red point marks where a branch meets the singular set (s*); "
-                 "WS1 red, WS2 blue; grey: the path as given, green: placed."]
+        text += ["Each colour is one IK solution at p(0) and the robot following its branch (blue 0, orange 1, "
+                 "violet 2, magenta 3); a red point 'i: s*=...' marks where branch i meets the singular set "
+                 "(the red cross in the det J plot; it merges with the branch that fails at the same place). "
+                 "Yellow: the path; in the half-section WS1 red, WS2 blue, the cusps red; grey: the path as "
+                 "given, green: placed. A failed branch's robot stays where it stopped."]
         rec.log("notes", rr.TextDocument("\n".join(text), media_type="text/markdown"), static=True)
         rec.log("complete", rr.AnyValues(entities=["/notes"] + [f"/{p.key}" for p in parts]), static=True)
         rec.flush()
