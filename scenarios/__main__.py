@@ -70,10 +70,13 @@ def main(argv: list[str] | None = None) -> int:
         n_figs = len(figs) + len(topo[1:]) + sum(r.figure is not None for r in results)
         if topo:
             print(f"the nine workspace topologies: {topo[0]} and {topo[1]}")
-        n_recordings = len(results) + len(topo[:1])
+        from .track_posture_change import run_scenario as run_tracking  # issue 18's scenario, self-contained
+
+        tracked = args.only is not None or run_tracking(args.out, seed=args.seed) == 0
+        n_recordings = len(results) + len(topo[:1]) + (args.only is None)
         print(f"{n_recordings} recordings and {n_figs} figures in {args.out} ({time.perf_counter() - t0:.1f} s); "
               f"open one with: rerun {results[0].recording}")
-        return 0 if all(r.consistent for r in results) else 1
+        return 0 if all(r.consistent for r in results) and tracked else 1
 
     return guarded(PROG, run)
 

@@ -117,6 +117,24 @@ def consistent(parts: list[Part], placed: PlacementResult) -> list[str]:
     return problems
 
 
+class _Logged:
+    """A RecordingStream that remembers the entities logged (for the completeness marker ``/complete``)."""
+
+    def __init__(self, stream):
+        self.stream, self.entities = stream, set()
+
+    def log(self, entity: str, *args, **kwargs):
+        self.entities.add("/" + entity)
+        self.stream.log(entity, *args, **kwargs)
+
+    def send_columns(self, entity: str, *args, **kwargs):
+        self.entities.add("/" + entity)
+        self.stream.send_columns(entity, *args, **kwargs)
+
+    def set_time(self, *args, **kwargs):
+        self.stream.set_time(*args, **kwargs)
+
+
 def _blueprint(parts: list[Part]):
     import rerun.blueprint as rrb
 
@@ -193,9 +211,10 @@ def write_recording(parts: list[Part], placed: PlacementResult, out: Path) -> No
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".part", dir=out.parent)
     os.close(fd)
     try:
-        rec = rr.RecordingStream("cuspidal3r", recording_id=NAME)
-        rec.save(tmp, default_blueprint=_blueprint(parts))
-        rec.set_log_time_enabled(False)
+        stream = rr.RecordingStream("cuspidal3r", recording_id=NAME)
+        stream.save(tmp, default_blueprint=_blueprint(parts))
+        stream.set_log_time_enabled(False)
+        rec = _Logged(stream)
         curves, cusps = singular_curves(DESIGN), find_cusps(DESIGN)
         text = [f"# Tracking task paths: {DESIGN}", "", f"Timeline `step`: s = step / {FRAMES}.", ""]
         for p in parts:
@@ -208,13 +227,28 @@ def write_recording(parts: list[Part], placed: PlacementResult, out: Path) -> No
                  "Yellow: the path; in the half-section WS1 red, WS2 blue, the cusps red; grey: the path as "
                  "given, green: placed. A failed branch's robot stays where it stopped."]
         rec.log("notes", rr.TextDocument("\n".join(text), media_type="text/markdown"), static=True)
-        rec.log("complete", rr.AnyValues(entities=["/notes"] + [f"/{p.key}" for p in parts]), static=True)
-        rec.flush()
-        rec.disconnect()
+        stream.log("complete", rr.AnyValues(entities=sorted(rec.entities)), static=True)
+        stream.flush()
+        stream.disconnect()
         os.replace(tmp, out)
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def run_scenario(out_dir: str | Path = "recordings", samples: int = 1000, starts: int = 8, seed: int = 0) -> int:
+    """Compute, record and print the three parts; 0 if every statement holds, else 1 (module docstring)."""
+    parts, placed = compute(samples, starts, seed)
+    name = NAME if (samples, starts, seed) == (1000, 8, 0) else f"{NAME}-samples_{samples}-starts_{starts}-seed_{seed}"
+    out = Path(out_dir) / f"{name}.rrd"
+    write_recording(parts, placed, out)
+    for p in parts:
+        print(f"{p.key:<10} {p.title:<34} " + "; ".join(p.notes))
+    problems = consistent(parts, placed)
+    for p in problems:
+        print(f"CONTRADICTION: {NAME}: {p}")
+    print(f"recording {out}; open it with: rerun {out}")
+    return 1 if problems else 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -227,18 +261,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--starts", type=positive_int, default=8, help="placements tried (default 8)")
     ap.add_argument("--seed", type=seed, default=0, help="seed of the placements (default 0)")
     args = ap.parse_args(argv)
-    parts, placed = compute(args.samples, args.starts, args.seed)
-    name = NAME if (args.samples, args.starts, args.seed) == (1000, 8, 0) else \
-        f"{NAME}-samples_{args.samples}-starts_{args.starts}-seed_{args.seed}"
-    out = Path(args.out) / f"{name}.rrd"
-    write_recording(parts, placed, out)
-    for p in parts:
-        print(f"{p.key:<10} {p.title:<34} " + "; ".join(p.notes))
-    problems = consistent(parts, placed)
-    for p in problems:
-        print(f"CONTRADICTION: {p}")
-    print(f"recording {out}; open it with: rerun {out}")
-    return 1 if problems else 0
+    try:
+        return run_scenario(args.out, args.samples, args.starts, args.seed)
+    except (ValueError, OSError) as exc:  # bad input or an unwritable folder: one line
+        print(f"{ap.prog}: error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":
