@@ -157,10 +157,10 @@ def _static_part(rec, part: Part, curves, cusps) -> None:
                                               labels=["path" + (" (placed)" if part.before else "")]), static=True)
     rec.log(f"{k}/section/plane", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
     for name, (color, _) in (("WS1", RED), ("WS2", BLUE)):
-        rec.log(f"{k}/section/plane/{name}", rr.LineStrips2D([curves.section[name]], colors=[color], radii=0.01,
-                                                             labels=[name]), static=True)
-    rec.log(f"{k}/section/plane/cusps", rr.Points2D([[c.rho, c.z] for c in cusps], colors=[RED[0]], radii=0.04,
-                                                   labels=["cusp"] * len(cusps)), static=True)
+        rec.log(f"{k}/section/plane/{name}", rr.LineStrips2D([curves.section[name]], colors=[color], radii=0.01),
+                static=True)
+    rec.log(f"{k}/section/plane/cusps", rr.Points2D([[c.rho, c.z] for c in cusps], colors=[RED[0]], radii=0.04),
+            static=True)
     rec.log(f"{k}/section/plane/path", rr.LineStrips2D([rho_z(pts)], colors=[GREEN[0] if part.before else YELLOW[0]],
                                                        radii=0.012, labels=["path"]), static=True)
     if part.before is not None:

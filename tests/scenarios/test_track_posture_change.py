@@ -47,4 +47,4 @@ def test_the_recording_shows_each_branch(tmp_path):
             assert steps[-1] == FRAMES and (np.all(det > 0) or np.all(det < 0))
         else:  # stops at s*, where |det J| has fallen to a small fraction of its start
             assert abs(steps[-1] - b.s_fail * FRAMES) <= 1
-            assert abs(det[-1, 0]) < 0.5 * abs(det[0, 0])
+            assert abs(det[-1, 0]) < 0.15 * abs(det[0, 0])
