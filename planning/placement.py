@@ -13,8 +13,8 @@ joint samples ``q_k`` (rad), the offset ``o`` (length unit) and, with ``rotation
 objective ``'det'``: maximise ``t`` with ``s det J(q_k) >= t D`` at every sample (the smallest |det J|
 along the branch), plus 1e-3 times the scaled energy below to keep the problem regular;
 objective ``'speed'``: minimise the energy ``sum_k |q_{k+1} - q_k|^2``, which is ``(N - 1)`` times the
-discrete integral of ``|dq/ds|^2`` over s in [0, 1], so its minimiser is that of the RMS joint speed
-``sqrt(integral |dq/ds|^2 ds)`` (rad per unit of s).
+discrete integral of ``|dq/ds|^2`` over s in [0, 1], so its minimiser is that of the tracker's RMS joint
+speed ``sqrt(integral |dq/ds|^2 ds) / length`` (rad per length unit, the anchor's calculate_RMS).
 
 ``D = sum_j A_j`` is the bound of |det J| from its polar form (:class:`kinematics.det_form.DetTerms`,
 length unit^3), so ``margin`` is relative. ``h`` is the larger of ``max_step`` and twice the largest

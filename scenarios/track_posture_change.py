@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cuspidal.cli.arguments import OneLineParser, positive_int, seed
 from kinematics import Design
 from kinematics.cusps import find_cusps
 from kinematics.forward import joint_positions, rho_z
@@ -252,8 +253,6 @@ def run_scenario(out_dir: str | Path = "recordings", samples: int = 1000, starts
 
 
 def main(argv: list[str] | None = None) -> int:
-    from cuspidal.cli.arguments import OneLineParser, positive_int, seed
-
     ap = OneLineParser(prog=f"python -m scenarios.{NAME}", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default="recordings", help="output folder (default recordings)")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import csv
 import io
+import sys
 from typing import TYPE_CHECKING
 
 from kinematics.errors import InvalidInputError
@@ -83,8 +84,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def read_path_csv(source: str) -> list[list[float]]:
     """The points of a --path CSV (header naming x, y, z in any order and case); InvalidInputError naming the
     line of the first bad row, a missing column, a file that is not UTF-8 text or is too long."""
-    import sys
-
     stream = sys.stdin.buffer if source == "-" else open(source, "rb")
     try:
         data = stream.read(MAX_PATH_BYTES + 1)
