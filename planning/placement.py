@@ -26,12 +26,13 @@ about axis 1, so every placement is a swing, an offset and a shift of q1.
 
 The warm starts are seeded: placement 0 is the path as given (R = I, o = 0), the others put the
 path's centroid at ``FK(q)`` for q uniform on the torus (and, with ``rotation``, a random swing of
-angle below 0.9 pi). On each placement every feasible branch the tracker finds
-(:func:`planning.tracking.track_path`) is a warm start: its q at the N samples, snapped by Newton
-steps onto the placed path. Each IPOPT solution is placed and tracked again (``track_path``, certified
-method), and only a certified branch from the IK solution at p(0) nearest to ``q_0`` and of the same
-det sign counts; the best of them by the objective (``min_det`` of the tracker, or its
-``rms_speed``) is the result. The reported values are the tracker's, never the NLP's.
+angle below 0.9 pi). On each placement, every IK solution at p_0 followed through the IK solutions of
+the next samples (the nearest one, steps below WARM_STEP rad, one det sign: a heuristic seed) is a
+warm start of IPOPT. The solutions are then re-certified best first by the NLP's objective: placed
+and tracked again (:func:`planning.tracking.track_path`, certified method), a solution counts only
+with a certified branch from the IK solution at p(0) nearest to ``q_0`` and of the same det sign (and
+within the limits); the first that does is the result. The reported values (``before``, ``after``:
+``min_det`` or ``rms_speed``) are the tracker's, never the NLP's.
 """
 
 from __future__ import annotations
@@ -52,13 +53,13 @@ from .tracking import BranchTrack, TrackOptions, TrackResult, track_path
 
 __all__ = ["PlacementOptions", "PlacementResult", "optimize_placement", "PLACEMENT_OBJECTIVES"]
 
-PLACEMENT_OBJECTIVES = ("det", "speed")
-#: The tracker's metric that each objective is judged by (and whether larger is better).
+PLACEMENT_OBJECTIVES = ("det", "speed")  # judged by the tracker's metric (and whether larger is better):
 _METRIC = {"det": ("min_det", True), "speed": ("rms_speed", False)}
-#: Weight of the scaled energy in the 'det' objective.
-_ENERGY_WEIGHT = 1e-3
-#: Newton steps that snap a warm start onto the placed path.
-_SNAP_STEPS = 8
+_ENERGY_WEIGHT = 1e-3  # weight of the scaled energy in the 'det' objective
+#: Slack (rad) of the joint-limit check of a re-certified branch (IPOPT's constraint tolerance is 1e-9).
+TOL_LIMITS = 1e-9
+#: Largest joint step (rad) between consecutive samples of a warm start (a seed of the NLP only).
+WARM_STEP = 0.5
 
 
 @dataclass(frozen=True)
@@ -90,17 +91,14 @@ class PlacementOptions:
     time_limit: float = 5.0
 
     def __post_init__(self):
-        as_choice("objective", self.objective, PLACEMENT_OBJECTIVES)
-        as_bool("rotation", self.rotation)
+        as_choice("objective", self.objective, PLACEMENT_OBJECTIVES), as_bool("rotation", self.rotation)
         as_integer("starts", self.starts, minimum=1, maximum=10_000)
         as_integer("seed", self.seed, minimum=0, maximum=2**32 - 1)
         as_integer("samples", self.samples, minimum=3, maximum=100_000)
-        as_integer("track_samples", self.track_samples, minimum=2)
-        as_integer("max_iter", self.max_iter, minimum=1)
+        as_integer("track_samples", self.track_samples, minimum=2), as_integer("max_iter", self.max_iter, minimum=1)
         if not 0.0 < as_real("margin", self.margin, positive=True) < 1.0:
             raise InvalidInputError(f"margin must be in (0, 1), got {self.margin}")
-        as_real("max_step", self.max_step, positive=True)
-        as_real("time_limit", self.time_limit, positive=True)
+        as_real("max_step", self.max_step, positive=True), as_real("time_limit", self.time_limit, positive=True)
         if self.limits is not None:
             lim = np.asarray(self.limits, dtype=float)
             if lim.shape != (3, 2) or not np.all(np.isfinite(lim)) or np.any(lim[:, 0] >= lim[:, 1]):
@@ -138,8 +136,7 @@ class PlacementResult:
     history: tuple = field(default=(), repr=False)
 
     def to_json(self) -> dict:
-        """``{"objective", "offset", "rotation", "before", "after", "success", "branch", "start", "solves",
-        "solve_time", "ipopt_time", "status"}`` (the CLI's "placement" object)."""
+        """The CLI's "placement" object: every field but ``track`` and ``history``."""
         return {"objective": self.objective, "offset": [float(x) for x in self.offset],
                 "rotation": [[float(x) for x in row] for row in self.rotation], "before": self.before,
                 "after": self.after, "success": self.success, "branch": self.branch, "start": self.start,
@@ -198,8 +195,8 @@ def _casadi_mdh(alpha: float, d: float, theta, r: float):
     import casadi as ca  # deferred with the caller
 
     ct, st, cal, sal = ca.cos(theta), ca.sin(theta), math.cos(alpha), math.sin(alpha)
-    return ca.vertcat(ca.horzcat(ct, -st, 0, d), ca.horzcat(cal * st, cal * ct, -sal, -r * sal),
-                      ca.horzcat(sal * st, sal * ct, cal, r * cal), ca.horzcat(0, 0, 0, 1))
+    rows = ((ct, -st, 0, d), (cal * st, cal * ct, -sal, -r * sal), (sal * st, sal * ct, cal, r * cal), (0, 0, 0, 1))
+    return ca.vertcat(*[ca.horzcat(*row) for row in rows])
 
 
 @functools.lru_cache(maxsize=32)
@@ -213,7 +210,7 @@ def _problem(model: PlanningModel, n: int, objective: str, rotation: bool, limit
 
     opti = ca.Opti()
     Y, o, t = opti.variable(n, 3), opti.variable(3), opti.variable()
-    g = opti.variable(3) if rotation else opti.parameter(3)
+    g = opti.variable(3) if rotation else opti.parameter(3)  # the swing's quaternion (module docstring)
     Qref, P, prm, lim = opti.parameter(n, 3), opti.parameter(n, 3), opti.parameter(12), opti.parameter(6)
     s, margin, D, h, lscale, E0 = (prm[i] for i in range(6))
     Q = Qref + Y
@@ -247,26 +244,14 @@ def _problem(model: PlanningModel, n: int, objective: str, rotation: bool, limit
 
 def _value(branch: BranchTrack, objective: str) -> float | None:
     """The tracker's metric of a feasible, certified branch (None otherwise)."""
-    if not (branch.feasible and branch.certified):
-        return None
-    v = getattr(branch, _METRIC[objective][0])
+    v = getattr(branch, _METRIC[objective][0]) if branch.feasible and branch.certified else None
     return None if v is None else float(v)
 
 
-def _better(a: float | None, b: float | None, objective: str) -> bool:
-    """a is a better value than b (None is the worst)."""
-    if a is None:
-        return False
-    return b is None or (a > b if _METRIC[objective][1] else a < b)
-
-
 def _best_value(track: TrackResult, objective: str) -> float | None:
-    best = None
-    for b in track.starts:
-        v = _value(b, objective)
-        if _better(v, best, objective):
-            best = v
-    return best
+    """The best metric over the certified branches of ``track`` (None if there is none)."""
+    values = [v for v in (_value(b, objective) for b in track.starts) if v is not None]
+    return None if not values else (max(values) if _METRIC[objective][1] else min(values))
 
 
 def _track(model: PlanningModel, path: TaskPath, R: np.ndarray, o: np.ndarray, options: PlacementOptions):
@@ -294,14 +279,29 @@ def _placements(model: PlanningModel, centroid: np.ndarray, options: PlacementOp
         yield g, R, model.forward(q) - R @ centroid
 
 
-def _warm_start(model: PlanningModel, branch: BranchTrack, s: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """The branch's q at the samples s (linear in s), snapped by Newton steps onto FK(q_k) = target_k."""
-    q = np.stack([np.interp(s, branch.s, branch.q[:, j]) for j in range(3)], axis=1)
-    for _ in range(_SNAP_STEPS):
-        r = model.forward(q) - target
-        J = model.jacobian(q)
-        q = q - np.linalg.solve(J, r[..., None])[..., 0]
-    return q
+def _warm_starts(model: PlanningModel, targets: np.ndarray) -> list[tuple[np.ndarray, int]]:
+    """Joint samples (n, 3) through the IK solutions of ``targets`` (n, 3), one per solution at the first:
+    each step to the nearest solution of the next sample (angles on the circle), kept only when every
+    step is below WARM_STEP rad and det J keeps one sign. A heuristic seed of the NLP, never an answer."""
+    sol = model.inverse(targets)
+    count = np.asarray(sol.count, dtype=int)
+    if np.any(count == 0):
+        return []
+    out = []
+    for i in range(count[0]):
+        q = [sol.q[0, i]]
+        for k in range(1, len(targets)):
+            step = np.angle(np.exp(1j * (sol.q[k, :count[k]] - q[-1])))
+            best = int(np.argmin(np.linalg.norm(step, axis=1)))
+            if np.linalg.norm(step[best]) > WARM_STEP:
+                break
+            q.append(q[-1] + step[best])
+        if len(q) == len(targets):
+            Q = np.array(q)
+            det = model.det(Q)
+            if np.all(det > 0) or np.all(det < 0):
+                out.append((Q, int(np.sign(det[0]))))
+    return out
 
 
 def _matching_branch(track: TrackResult, q0: np.ndarray, sign: int) -> int | None:
@@ -321,8 +321,7 @@ def _within_limits(branch: BranchTrack, q0: np.ndarray, limits: np.ndarray | Non
     if limits is None:
         return True
     q = branch.q + 2 * np.pi * np.round((q0 - branch.q[0]) / (2 * np.pi))
-    tol = 1e-9
-    return bool(np.all(q >= limits[:, 0] - tol) and np.all(q <= limits[:, 1] + tol))
+    return bool(np.all(q >= limits[:, 0] - TOL_LIMITS) and np.all(q <= limits[:, 1] + TOL_LIMITS))
 
 
 def _solve(fn, model: PlanningModel, Q0: np.ndarray, P: np.ndarray, g0, o0, sign: int, options: PlacementOptions,
@@ -372,33 +371,30 @@ def optimize_placement(manipulator: object, path: TaskPath,
     P = path.point(s_grid)
     fn = _problem(model, n, objective, bool(options.rotation), limits is not None, options.max_iter,
                   float(options.time_limit))
-    before, given, best, history, ipopt_time = None, None, None, [], 0.0
+    before, given, history, ipopt_time, solved = None, None, [], 0.0, []
     for j, (g0, R0, o0) in enumerate(_placements(model, P.mean(axis=0), options, *axes)):
-        tr = _track(model, path, R0, o0, options)
         if j == 0:
-            given, before = tr, (None if tr is None else _best_value(tr, objective))
-        for b in () if tr is None else tr.starts:
-            if not b.feasible:
-                continue
-            sign = int(np.sign(b.det[0]))
-            Q0 = _warm_start(model, b, s_grid, P @ R0.T + o0)
+            given = _track(model, path, R0, o0, options)
+            before = None if given is None else _best_value(given, objective)
+        for Q0, sign in _warm_starts(model, P @ R0.T + o0):
             ok, Q, o, g, status, seconds = _solve(fn, model, Q0, P, g0, o0, sign, options, axes, limits)
             ipopt_time += seconds
-            value, placed, i = None, None, None
-            if ok:
-                R = swing_rotation(g, *axes)
-                placed = _track(model, path, R, o, options)
-                i = None if placed is None else _matching_branch(placed, Q[0], sign)
-                if i is not None and _within_limits(placed.starts[i], Q[0], limits):
-                    value = _value(placed.starts[i], objective)
-            history.append({"start": j, "status": status, "initial": _value(b, objective), "value": value,
-                            "seconds": seconds})
-            if value is not None and _better(value, None if best is None else best[0], objective):
-                best = (value, placed, i, j, R, o, status)
-    solve_time = time.perf_counter() - t_start
-    if best is None:
-        return PlacementResult(np.zeros(3), np.eye(3), before, None, given, False, solve_time, objective,
-                               solves=len(history), ipopt_time=ipopt_time, history=tuple(history))
-    value, placed, i, j, R, o, status = best
-    return PlacementResult(o, R, before, value, placed, True, solve_time, objective, branch=i, start=j,
-                           solves=len(history), ipopt_time=ipopt_time, status=status, history=tuple(history))
+            score = None
+            if ok:  # the NLP's own objective, larger is better: min s det J / D, or minus the energy
+                score = float(np.min(sign * model.det(Q)) if objective == "det" else -np.sum(np.diff(Q, axis=0) ** 2))
+                solved.append((-score, len(history), Q, o, g, sign, status, j))
+            history.append({"start": j, "status": status, "score": score, "seconds": seconds, "certified": None})
+    for _, h, Q, o, g, sign, status, j in sorted(solved, key=lambda c: c[:2]):  # best first, then in order
+        R = swing_rotation(g, *axes)
+        placed = _track(model, path, R, o, options)
+        i = None if placed is None else _matching_branch(placed, Q[0], sign)
+        value = None
+        if i is not None and _within_limits(placed.starts[i], Q[0], limits):
+            value = _value(placed.starts[i], objective)
+        history[h]["certified"] = value is not None
+        if value is not None:
+            return PlacementResult(o, R, before, value, placed, True, time.perf_counter() - t_start, objective,
+                                   branch=i, start=j, solves=len(history), ipopt_time=ipopt_time, status=status,
+                                   history=tuple(history))
+    return PlacementResult(np.zeros(3), np.eye(3), before, None, given, False, time.perf_counter() - t_start,
+                           objective, solves=len(history), ipopt_time=ipopt_time, history=tuple(history))
