@@ -49,7 +49,8 @@ examples:
   cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0              # the seed's Fig. 2a design (d2 = 1)
   cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --method graph  # the graph baseline
   cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --optimize-placement --objective speed
-  cuspidal track --chain examples/chain.json --path path.csv --json      # any 3R chain, a sampled path"""
+  cuspidal track --d3 2 --d4 1.5 --r2 1 --path examples/track_circle.csv   # a closed path: a posture change
+  cuspidal track --chain examples/chain.json --line 2.6 0 -0.25 2.4 0.3 -0.2 --json   # any 3R chain"""
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
