@@ -134,3 +134,15 @@ def test_chain_documents_are_accepted():
     assert not err and status in (0, 1)
     d = json.loads(out)
     assert d["chain"]["convention"] == "mdh" and d["starts"]
+
+
+def test_help_names_both_input_kinds_and_the_exit_status():
+    status, out, err = run_cli(["track", "--help"])
+    assert status == 0 and not err
+    examples = [line.strip() for line in out.split("examples:", 1)[1].splitlines() if line.strip().startswith("cuspidal")]
+    assert any("--d3" in line for line in examples) and any("--chain " in line for line in examples)
+    for line in examples:  # every example file exists
+        for word in line.split():
+            if word.startswith("examples/"):
+                assert (ROOT / word).is_file()
+    assert "exit status" in out
