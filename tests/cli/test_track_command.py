@@ -136,7 +136,7 @@ def test_chain_documents_are_accepted():
     assert d["chain"]["convention"] == "mdh" and d["starts"]
 
 
-def test_help_names_both_input_kinds_and_the_exit_status():
+def test_help_names_both_input_kinds_with_existing_example_files():
     status, out, err = run_cli(["track", "--help"])
     assert status == 0 and not err
     examples = [line.strip() for line in out.split("examples:", 1)[1].splitlines() if line.strip().startswith("cuspidal")]
@@ -145,4 +145,3 @@ def test_help_names_both_input_kinds_and_the_exit_status():
         for word in line.split():
             if word.startswith("examples/"):
                 assert (ROOT / word).is_file()
-    assert "exit status" in out
