@@ -380,7 +380,7 @@ def optimize_placement(manipulator: object, path: TaskPath,
             ok, Q, o, g, status, seconds = _solve(fn, model, Q0, P, g0, o0, sign, options, axes, limits)
             ipopt_time += seconds
             score = None
-            if ok:  # the NLP's own objective, larger is better: min s det J / D, or minus the energy
+            if ok:  # the NLP's own objective, larger is better: min s det J, or minus the energy
                 score = float(np.min(sign * model.det(Q)) if objective == "det" else -np.sum(np.diff(Q, axis=0) ** 2))
                 solved.append((-score, len(history), Q, o, g, sign, status, j))
             history.append({"start": j, "status": status, "score": score, "seconds": seconds, "certified": None})
