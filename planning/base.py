@@ -105,6 +105,15 @@ class PlanningModel(ABC):
         """det(J) of the CasADi waypoints X (n, 3) with the det parameters prm."""
 
     @abstractmethod
+    def casadi_forward(self, q):
+        """FK of the symbolic configuration q (CasADi SX, shape (3,)): the point in the base frame, (3,)."""
+
+    @property
+    @abstractmethod
+    def axis_1(self) -> np.ndarray:
+        """Direction of joint axis 1 in the base frame, a unit vector of shape (3,)."""
+
+    @abstractmethod
     def fk_mp(self, x: list) -> list:
         """FK of an mpf configuration (list of 3 mpf), 60 digits."""
 

@@ -100,6 +100,19 @@ class DesignModel(PlanningModel):
     def _mp_lengths(self) -> tuple:
         return tuple(exact(self.design.lengths))
 
+    def casadi_forward(self, q):
+        """FK (eq. of :func:`kinematics.forward_kinematics`) of the symbolic q (CasADi SX (3,))."""
+        import casadi as ca  # deferred: CasADi is loaded only when a placement is optimised
+
+        d2, d3, d4, r2 = self.design.lengths
+        A = d3 + ca.cos(q[2]) * d4
+        u, v, z = d2 + ca.cos(q[1]) * A, r2 + ca.sin(q[2]) * d4, -ca.sin(q[1]) * A
+        return ca.vertcat(ca.cos(q[0]) * u - ca.sin(q[0]) * v, ca.sin(q[0]) * u + ca.cos(q[0]) * v, z)
+
+    @property
+    def axis_1(self) -> np.ndarray:
+        return np.array([0.0, 0.0, 1.0])
+
     def fk_mp(self, x: list) -> list:
         return design_fk(self._mp_lengths, x)
 

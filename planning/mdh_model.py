@@ -45,7 +45,7 @@ import numpy as np
 from kinematics._arrays import as_triples
 from kinematics.chains import MDHChain, chain_forward, chain_inverse, chain_jacobian
 from kinematics.chains.analysis import ChainCusp
-from kinematics.chains.forward import as_mdh
+from kinematics.chains.forward import as_mdh, chain_frames as float_frames
 from kinematics.chains.polynomials import joint1_coordinates
 from kinematics.chains.transforms import mdh_transform
 from kinematics.det_form import DetTerms
@@ -226,6 +226,24 @@ class ChainModel(ChainCusps, PlanningModel):
     def det_parameters(self) -> tuple[float, ...]:
         amp, _, phase = self.terms
         return (*amp.tolist(), *phase.tolist())
+
+    def casadi_forward(self, q):
+        """FK of the symbolic q (CasADi SX (3,)): base @ T1 T2 T3 applied to the point (MDH, eq. of mdh_transform)."""
+        import casadi as ca  # deferred: CasADi is loaded only when a placement is optimised
+
+        c = self.chain
+        T = ca.DM(c.base)
+        for j in range(3):
+            theta = q[j] + c.theta_offset[j]
+            ct, st, cal, sal = ca.cos(theta), ca.sin(theta), math.cos(c.alpha[j]), math.sin(c.alpha[j])
+            rows = ((ct, -st, 0, c.d[j]), (cal * st, cal * ct, -sal, -c.r[j] * sal),
+                    (sal * st, sal * ct, cal, c.r[j] * cal), (0, 0, 0, 1))
+            T = T @ ca.vertcat(*[ca.horzcat(*row) for row in rows])
+        return T[:3, :3] @ ca.DM(c.point) + T[:3, 3]
+
+    @property
+    def axis_1(self) -> np.ndarray:
+        return float_frames(self.chain, np.zeros(3))[0][0, :3, 2]
 
     @staticmethod
     def casadi_det(prm, X):

@@ -161,11 +161,7 @@ def swing_rotation(g: object, e1: object, e2: object, lib=np) -> object:
 
 def swing_axes(model: PlanningModel) -> tuple[np.ndarray, np.ndarray]:
     """Two orthonormal vectors perpendicular to joint axis 1 (its direction in the base frame)."""
-    if model.kind == "design":
-        return np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
-    from kinematics.chains.forward import chain_frames
-
-    a = chain_frames(model.system, np.zeros(3))[0][0, :3, 2]
+    a = model.axis_1
     e1 = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
     e1 /= np.linalg.norm(e1)
     return e1, np.cross(a, e1)
@@ -176,27 +172,8 @@ def _casadi_fk_det(model: PlanningModel):
     import casadi as ca  # deferred: casadi is imported only when a placement is optimised
 
     q = ca.SX.sym("q", 3)
-    if model.kind == "design":
-        d2, d3, d4, r2 = model.system.lengths
-        A = d3 + ca.cos(q[2]) * d4
-        u, v, z = d2 + ca.cos(q[1]) * A, r2 + ca.sin(q[2]) * d4, -ca.sin(q[1]) * A
-        p = ca.vertcat(ca.cos(q[0]) * u - ca.sin(q[0]) * v, ca.sin(q[0]) * u + ca.cos(q[0]) * v, z)
-    else:
-        c = model.system
-        T = ca.DM(c.base)
-        for j in range(3):
-            T = T @ _casadi_mdh(c.alpha[j], c.d[j], q[j] + c.theta_offset[j], c.r[j])
-        p = T[:3, :3] @ ca.DM(c.point) + T[:3, 3]
     det = model.casadi_det(ca.DM(model.det_parameters), q.T)
-    return ca.Function("fk_det", [q], [ca.vertcat(p, det)])
-
-
-def _casadi_mdh(alpha: float, d: float, theta, r: float):
-    import casadi as ca  # deferred with the caller
-
-    ct, st, cal, sal = ca.cos(theta), ca.sin(theta), math.cos(alpha), math.sin(alpha)
-    rows = ((ct, -st, 0, d), (cal * st, cal * ct, -sal, -r * sal), (sal * st, sal * ct, cal, r * cal), (0, 0, 0, 1))
-    return ca.vertcat(*[ca.horzcat(*row) for row in rows])
+    return ca.Function("fk_det", [q], [ca.vertcat(model.casadi_forward(q), det)])
 
 
 @functools.lru_cache(maxsize=32)
