@@ -224,7 +224,25 @@ def _points(name: str, points: object) -> np.ndarray:
     return P
 
 
-class _Polyline(TaskPath):
+class _ThroughPoints(TaskPath):
+    """A path given by its points P (n, 3): the length, the JSON parameters and the transform they share."""
+
+    P: np.ndarray
+    _length: float
+
+    @property
+    def length(self):
+        return self._length
+
+    def _parameters(self):
+        return {"points": self.P.tolist()}
+
+    def transformed(self, R, o):
+        M, t = _rotation(R), _vector("o", o)
+        return type(self)(self.P @ M.T + t)
+
+
+class _Polyline(_ThroughPoints):
     kind = "polyline"
 
     def __init__(self, points: np.ndarray):
@@ -251,25 +269,15 @@ class _Polyline(TaskPath):
         span = self._piece(s0) != self._piece(np.maximum(s0, np.nextafter(s1, -np.inf)))
         return np.where(span, np.inf, 0.0)
 
-    @property
-    def length(self):
-        return self._length
-
-    def _parameters(self):
-        return {"points": self.P.tolist()}
-
-    def transformed(self, R, o):
-        M, t = _rotation(R), _vector("o", o)
-        return _Polyline(self.P @ M.T + t)
 
 
-class _Sampled(TaskPath):
+class _Sampled(_ThroughPoints):
     """Cubic spline through the points at chord-length knots (periodic when the points close, else natural)."""
 
     kind = "sampled"
 
     def __init__(self, points: np.ndarray):
-        from scipy.interpolate import CubicSpline
+        from scipy.interpolate import CubicSpline  # deferred: only a sampled path needs scipy.interpolate
 
         self.P = points
         self.knots, chord = _knots(points)
@@ -305,16 +313,6 @@ class _Sampled(TaskPath):
             out[i] = max(out[i], float(np.linalg.norm(self.spline(k, 2), axis=-1).max()))
         return out * (1 + 1e-9) + 1e-12 * max(1.0, float(np.abs(self.P).max()))
 
-    @property
-    def length(self):
-        return self._length
-
-    def _parameters(self):
-        return {"points": self.P.tolist()}
-
-    def transformed(self, R, o):
-        M, t = _rotation(R), _vector("o", o)
-        return _Sampled(self.P @ M.T + t)
 
 
 def line_path(p0: object, p1: object) -> TaskPath:

@@ -7,19 +7,15 @@ temporary directory is written ``{dir}`` in argv and replaced back by ``{dir}`` 
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import math
-import sys
 import tempfile
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from cuspidal.cli import main
+from tests.cli._in_process import run_cli as in_process
 
 from .items import Atlas, Command
 
@@ -47,17 +43,7 @@ def run_cli(argv: list[str], tmp: Path | None = None) -> Output:
     """``cuspidal argv`` in this process, ``{dir}`` standing for ``tmp`` (if given)."""
     if tmp is not None:
         argv = [a.replace("{dir}", str(tmp)) for a in argv]
-    out, err = io.TextIOWrapper(io.BytesIO(), encoding="utf-8"), io.StringIO()
-    saved = sys.stdin
-    sys.stdin = io.TextIOWrapper(io.BytesIO(b""), encoding="utf-8")
-    try:
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), warnings.catch_warnings():
-            warnings.simplefilter("always")
-            status = main(argv)
-    finally:
-        sys.stdin = saved
-    out.flush()
-    text, err_text = out.buffer.getvalue().decode("utf-8"), err.getvalue()
+    status, text, err_text = in_process(argv)
     if tmp is not None:
         text, err_text = text.replace(str(tmp), "{dir}"), err_text.replace(str(tmp), "{dir}")
     return Output(int(status), text, err_text)
