@@ -36,7 +36,7 @@ from kinematics.chains import MDHChain
 from kinematics.surfaces import condition7
 from kinematics.validation import as_integer, as_optional_real
 import planning
-from planning import OracleBudget, chain_oracle, cuspidality_oracle
+from planning import OracleBudget, cuspidality_oracle
 
 from .mdh import CHAIN_PARAMETERS
 from .outputs import atomic_output
@@ -189,7 +189,7 @@ def oracle_task(family: str, values: tuple[float, ...], seed: int, time_limit: f
         warnings.simplefilter("always")
         try:
             if family == "chains":
-                res = chain_oracle(chain_from_columns(*values), seed=int(seed), budget=budget)
+                res = cuspidality_oracle(chain_from_columns(*values), seed=int(seed), budget=budget)
             else:
                 d2, d3, d4, r2 = values
                 res = cuspidality_oracle(Design(d3=d3, d4=d4, r2=r2, d2=d2), seed=int(seed), budget=budget)

@@ -19,7 +19,7 @@ are analyse_chain's. For each kept chain, two independent verdicts:
 
 * numeric: a cusp exists (analyse_chain; a generic 3R chain is cuspidal iff its
   workspace has a cusp, Salunkhe, Spartalis, Capco, Chablat, Wenger 2022);
-* oracle: :func:`planning.chain_oracle` (a certified posture-change witness, or
+* oracle: :func:`planning.cuspidality_oracle` (a certified posture-change witness, or
   evidence that none exists, or inconclusive).
 
 A disagreement is a finding: it is written to the golden data and to the table,
@@ -126,9 +126,9 @@ def draw_chains(strata: dict = STRATA, seed: int = SEED) -> tuple[list[dict], di
 
 def oracle_verdict(v, seed: int = ORACLE_SEED) -> dict:
     """The oracle side of one row: verdict, whether a witness is certified, and the reason (or the certificate's)."""
-    from planning import chain_oracle
+    from planning import cuspidality_oracle
 
-    r = chain_oracle(chain_of(v), seed=seed)
+    r = cuspidality_oracle(chain_of(v), seed=seed)
     w = r.witness
     return {"verdict": r.verdict, "certified_witness": bool(w is not None and w.certified),
             "reason": r.evidence.get("reason", "") if w is None else r.evidence["certificate"]["reason"]}

@@ -25,9 +25,9 @@ Modules (one concept each):
 * :mod:`planning.evidence` - sample_evidence: seeded points and the aspects of their IK solutions
 * :mod:`planning.budget`   - OracleBudget: the limits of one oracle run
 * :mod:`planning.options`  - SearchOptions, OptimizationOptions: how posture changes are searched and optimised
-* :mod:`planning.oracle`   - cuspidality_oracle (a Design or a chain; chain_oracle is the same function)
+* :mod:`planning.oracle`   - cuspidality_oracle (one oracle: a Design or any chain)
 * :mod:`planning.verdict`  - OracleEvidence (typed) and the verdict rules that read it
-* :mod:`planning.posture`  - posture_change (a Design or a chain; chain_posture_change is the same function)
+* :mod:`planning.posture`  - posture_change (one posture change: a Design or any chain)
 * :mod:`planning.paths`    - path conventions (continuous angles, steps <= 0.1 rad)
 * :mod:`planning.scale`    - the normalised design and the supported range of length ratios
 * :mod:`planning.parallel` - parallel_map: the one ordered process map
@@ -39,8 +39,8 @@ from .aspects import AspectMap, label_aspects
 from .certify import Certificate, certify_path
 from .optimize import OptimizationResult, optimize_path
 from .options import OptimizationOptions, SearchOptions
-from .oracle import OracleBudget, OracleEvidence, OracleResult, Witness, chain_oracle, cuspidality_oracle
-from .posture import PostureChange, chain_posture_change, posture_change
+from .oracle import OracleBudget, OracleEvidence, OracleResult, Witness, cuspidality_oracle
+from .posture import PostureChange, posture_change
 from .search import SearchResult, search_path
 
 __all__ = [
@@ -56,8 +56,6 @@ __all__ = [
     "SearchResult",
     "Witness",
     "certify_path",
-    "chain_oracle",
-    "chain_posture_change",
     "cuspidality_oracle",
     "label_aspects",
     "optimize_path",

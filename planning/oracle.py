@@ -15,8 +15,7 @@ anything else is ``'inconclusive'`` (also when ``budget.time_limit`` runs out).
 Everything is seeded: the same design, seed and budget give the same result
 (unless a time limit is what stopped the search or the optimisation).
 
-:func:`cuspidality_oracle` takes a Design or any 3R chain (MDHChain | DHChain | POEChain;
-``chain_oracle`` is the same function, its name kept for the callers written against it) and decides
+:func:`cuspidality_oracle` takes a Design or any 3R chain (MDHChain | DHChain | POEChain) and decides
 on the model of :mod:`planning.model`; the evidence is an :class:`planning.verdict.OracleEvidence`
 and the verdict rules (:mod:`planning.verdict`) read its fields. For a chain the cusps are those of
 :func:`kinematics.chains.analyse_chain` plus those it sets aside as crossings
@@ -65,7 +64,7 @@ from .scale import scale_det, scale_point
 from .verdict import OracleEvidence, by_evidence, by_theorem
 from .witness import SearchStats, Witness, find_witness
 
-__all__ = ["OracleBudget", "OracleEvidence", "OracleResult", "Witness", "chain_oracle", "cuspidality_oracle",
+__all__ = ["OracleBudget", "OracleEvidence", "OracleResult", "Witness", "cuspidality_oracle",
            "find_witness", "VERDICTS", "require_chain", "system_model"]
 
 log = logging.getLogger(__name__)
@@ -161,10 +160,6 @@ def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: 
     is_design = isinstance(system, Design)
     return OracleResult(design=system if is_design else None, chain=None if is_design else system, verdict=verdict,
                         witness=witness, evidence=evidence, timings=timings)
-
-
-#: The one oracle under the name its chain callers use (the same function: a Design or a chain).
-chain_oracle = cuspidality_oracle
 
 
 def system_model(system: object) -> PlanningModel:

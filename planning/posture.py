@@ -39,7 +39,7 @@ from .scale import scale_det
 from .search import SearchResult, search_path
 from .witness import Witness
 
-__all__ = ["PostureChange", "chain_posture_change", "posture_change"]
+__all__ = ["PostureChange", "posture_change"]
 
 log = logging.getLogger(__name__)
 
@@ -193,9 +193,6 @@ def posture_change(system: object, point: object = None, *, objective: str = "le
                                     ) from exc
     return replace(res, design=system if is_design else None, chain=None if is_design else system)
 
-
-#: The one posture change under the name its chain callers use (the same function: a Design or a chain).
-chain_posture_change = posture_change
 
 
 def _posture(given: PlanningModel, point: object, search: SearchOptions, opt: OptimizationOptions) -> PostureChange:

@@ -114,7 +114,7 @@ SCENARIOS: tuple[Scenario, ...] = (
         "r2 = 1, r3 = 0.4, point (1.5, 0, 0.3) in frame 3): no closed form applies, and the half cross-section "
         "is no longer symmetric in z. kinematics.chains finds its singular curves on the (q2, q3) torus, their "
         "images in the half cross-section with four cusps (triple IK solutions), so the chain is cuspidal "
-        "(Salunkhe et al. 2022). planning.chain_posture_change joins two IK solutions of one point in one aspect "
+        "(Salunkhe et al. 2022). planning.posture_change joins two IK solutions of one point in one aspect "
         "(OMPL, CasADi) and certifies that det(J) keeps its sign along the path; on the timeline the manipulator "
         "changes posture without meeting a singularity.",
         source="this project: the seed's Fig. 2a lengths (d2 = 1, d3 = 2, r2 = 1) with twists alpha2 = -80 deg, "
@@ -127,7 +127,7 @@ SCENARIOS: tuple[Scenario, ...] = (
         "chain is noncuspidal (Baili, Wenger, Chablat 2004, Sec. I): it has no cusp, and its singular set is "
         "non-generic: the elbow singularities (the lines q3 = 0 and q3 = pi) cross the two shoulder loops, whose "
         "images coincide (the inner cylinder rho = 0.25 of the workspace). The evidence: the oracle's verdict "
-        "(planning.chain_oracle); the aspects; seeded workspace points whose IK solutions all lie in distinct "
+        "(planning.cuspidality_oracle); the aspects; seeded workspace points whose IK solutions all lie in distinct "
         "aspects; for a point with four IK solutions, the planner's failed attempts to join the solutions "
         "with the same sign of det(J), drawn as the trees it grew; and, on the timeline, the straight joint "
         "motion between the first such pair, along which det(J) changes sign.",

@@ -2,8 +2,8 @@
 
 Both work on a :class:`scenarios.subjects.Subject`: the seed's design (described
 below) or any 3R chain (the kind follows the chain's numeric verdict, the oracle
-is :func:`planning.chain_oracle`, the posture change
-:func:`planning.chain_posture_change`).
+is :func:`planning.cuspidality_oracle`, the posture change
+:func:`planning.posture_change`).
 
 The runner (:func:`scenarios.runner.run_scenario`) picks the kind from the
 subject's expected verdict: for a design its **analytic** classification

@@ -17,7 +17,7 @@ forms as the fast path:
   :func:`planning.posture.posture_change`; it draws the PNG figure too;
 * a chain is judged by its numeric analysis (:func:`kinematics.chains.analyse_chain`:
   a generic 3R chain is cuspidal iff it has a cusp), with its singular components,
-  :func:`planning.oracle.chain_oracle` and :func:`planning.posture.chain_posture_change`.
+  :func:`planning.oracle.cuspidality_oracle` and :func:`planning.posture.posture_change`.
 """
 
 from __future__ import annotations
@@ -33,8 +33,8 @@ from kinematics.errors import InvalidDesignError
 from kinematics.singularities import singular_curves
 from kinematics.topology import Topology, topology
 from planning.aspects import AspectMap
-from planning.oracle import OracleBudget, OracleResult, chain_oracle, cuspidality_oracle
-from planning.posture import chain_posture_change, posture_change
+from planning.oracle import OracleBudget, OracleResult, cuspidality_oracle
+from planning.posture import posture_change
 
 from .analysis import ik_count_grid, ik_solutions, singular_components_drawn
 from .bodies import body_of
@@ -211,10 +211,10 @@ class _ChainSubject(Subject):
         return self.body.reach**3
 
     def oracle(self, seed: int, budget: OracleBudget) -> OracleResult:
-        return chain_oracle(self.system, seed=seed, budget=budget)
+        return cuspidality_oracle(self.system, seed=seed, budget=budget)
 
     def plan(self, point, objective, seed, time_limit, n_waypoints):
-        return chain_posture_change(self.system, point, objective=objective, seed=seed, time_limit=time_limit,
+        return posture_change(self.system, point, objective=objective, seed=seed, time_limit=time_limit,
                                     n_waypoints=n_waypoints)
 
     def header(self, amap: AspectMap) -> str:

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cuspidal.cli.arguments import OneLineParser, positive_int, seed
+from cuspidal.arguments import OneLineParser, positive_int, seed
 from kinematics import Design
 from kinematics.cusps import find_cusps
 from kinematics.forward import joint_positions, rho_z

@@ -15,7 +15,7 @@ from kinematics import CuspidalError
 
 from . import (atlas as cmd_atlas, catalogue as cmd_catalogue, classify as cmd_classify, oracle as cmd_oracle,
                posture as cmd_posture, track as cmd_track)
-from .arguments import OneLineParser, fail
+from ..arguments import OneLineParser, fail
 from .batch import one_line
 
 PROG = "cuspidal"

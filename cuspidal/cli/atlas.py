@@ -1,7 +1,7 @@
 """``cuspidal atlas``: the parameter-space atlas (the paper's Figure 7, and volumes over r2).
 
 Argument parsing only: every argument is checked by argparse (types from
-:mod:`cuspidal.cli.arguments`) before any work, then :func:`atlas.run_atlas`
+:mod:`cuspidal.arguments`) before any work, then :func:`atlas.run_atlas`
 does the work; progress bars are tqdm's, on stderr.
 """
 
@@ -21,7 +21,7 @@ from atlas.spec import DEFAULT_CHUNK, SweepSpec, orthogonal_grid, parse_axis, pa
 from kinematics import CuspidalError
 from kinematics.cusps import DEFAULT_SAMPLES
 
-from .arguments import fail, integer_at_least, optional_positive_float, positive_float, positive_int, seed
+from ..arguments import fail, integer_at_least, optional_positive_float, positive_float, positive_int, seed
 
 #: Memory of the chain analysis per chain and theta3 sample (bytes): measured 364-371 B for chunks of 16 and
 #: 64 chains at 4,096-16,384 samples (tracemalloc peak of kinematics.chains.analyse_mdh_columns), rounded up.
@@ -52,7 +52,7 @@ d2 = 1, d3 = 2, r2 = 1, d4 = 3: alpha2 = -90, alpha3 = 90, r3 = r4 = 0). ANGLES 
 DEGREES on this command line (radians in the library and in the npz). Per chain: cusps, nodes, max IKS,
 aspects, cuspidal, generic (kinematics.chains.analyse_mdh_columns); outputs chain_atlas.npz,
 summary.json (with the seed-family chains checked against the seed's classification), chain_atlas.png
-and, with --oracle N, oracle.json (planning.chain_oracle on N chains sampled by cusp count, against the
+and, with --oracle N, oracle.json (planning.cuspidality_oracle on N chains sampled by cusp count, against the
 numeric verdict). Default axes: alpha3=60:120:201 and d4=0.05:5:200. With --topology every chain also gets
 seed_topology (its WT1..WT9 label where it is in the seed's orthogonal family, -1 elsewhere: no label is
 defined there) and the summary a topology part (nodes and exact aspects of every analysed chain, the WT

@@ -13,8 +13,8 @@ error for that row alone and every other row is read as usual. The rules:
 - a row has exactly as many fields as the header (a decimal comma, ``1,5``,
   would otherwise shift the values silently); fields may be quoted, but a
   quoted field does not span lines;
-- the four design fields are numbers as :func:`cuspidal.cli.arguments.parse_number`
-  reads them (finite, at most :data:`~cuspidal.cli.arguments.MAX_NUMBER_CHARS`
+- the four design fields are numbers as :func:`cuspidal.arguments.parse_number`
+  reads them (finite, at most :data:`~cuspidal.arguments.MAX_NUMBER_CHARS`
   characters; ranges are checked by the classifier, as for one design);
 - a line is at most :data:`MAX_LINE_BYTES` bytes: a longer one is an error row (read
   on without holding it), a longer header an error before any row;
@@ -43,7 +43,7 @@ from typing import BinaryIO
 from kinematics.chains.units import MAX_CHAIN_LENGTH, length_out_of_range
 from kinematics.errors import InvalidInputError
 
-from .arguments import clip, number_line, parse_number
+from ..arguments import clip, number_line, parse_number
 
 __all__ = ["CSV_COLUMNS", "ANGLE_COLUMNS", "DEGREES_SUFFIX", "MAX_LINE_BYTES", "MAX_CHAIN_LENGTH", "length_out_of_range", "Row",
            "open_source", "read_rows", "chunked"]

@@ -7,7 +7,7 @@ import argparse
 from kinematics import Design
 from kinematics.errors import InvalidDesignError
 
-from .arguments import finite_float
+from ..arguments import finite_float
 from .csv_rows import CSV_COLUMNS
 
 __all__ = ["add_design_arguments", "design_from_args", "csv_source"]

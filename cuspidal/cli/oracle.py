@@ -10,7 +10,7 @@ from kinematics import CuspidalError, Design
 from kinematics.chains import DHChain, MDHChain, POEChain
 from kinematics.errors import InvalidDesignError
 
-from .arguments import positive_float, positive_int, seed
+from ..arguments import positive_float, positive_int, seed
 from .batch import Block, error_record, one_line, require_json, run_batch
 from .chains import CHAIN_COLUMNS, column_chain, read_chain_document
 from .csv_rows import CSV_COLUMNS, Row

@@ -7,7 +7,7 @@ import importlib
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from .arguments import finite_float, positive_float, seed
+from ..arguments import finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
 from .oracle import add_chain_argument, chain_from_args, chain_head
 from .output import det_text, write_json

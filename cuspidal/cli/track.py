@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 from kinematics.errors import InvalidInputError
 
-from .arguments import finite_float, integer_at_least, positive_int, seed
+from ..arguments import finite_float, integer_at_least, positive_int, seed
 from .designs import add_design_arguments, design_from_args
 from .oracle import add_chain_argument, chain_from_args, chain_head
 from .output import write_json

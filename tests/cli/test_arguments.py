@@ -1,4 +1,4 @@
-"""cuspidal.cli.arguments: every string gives a value or one ArgumentTypeError, never another exception."""
+"""cuspidal.arguments: every string gives a value or one ArgumentTypeError, never another exception."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from cuspidal.cli.arguments import (
+from cuspidal.arguments import (
     MAX_SEED,
     finite_float,
     integer_at_least,
@@ -86,7 +86,7 @@ def test_number_line_agrees_with_parse_number_field_by_field(cells, count):
 
 @pytest.mark.parametrize("text", ["-2.5e-05", "-1E3", "-.5e+2", "-3", "-0.25"])
 def test_negative_numbers_in_any_notation_are_values_not_options(text):
-    from cuspidal.cli.arguments import OneLineParser
+    from cuspidal.arguments import OneLineParser
 
     p = OneLineParser(prog="t")
     p.add_argument("--point", nargs=3, type=finite_float)
@@ -96,7 +96,7 @@ def test_negative_numbers_in_any_notation_are_values_not_options(text):
 
 @given(st.floats(allow_nan=False, allow_infinity=False, max_value=-1e-300))
 def test_any_negative_float_as_written_by_repr_is_a_value(x):
-    from cuspidal.cli.arguments import OneLineParser
+    from cuspidal.arguments import OneLineParser
 
     p = OneLineParser(prog="t")
     p.add_argument("--point", nargs=3, type=finite_float)

@@ -15,7 +15,7 @@ import pytest
 from cuspidal.cli import main
 from kinematics.chains import chain_forward, chain_inverse, chain_jacobian
 from kinematics.errors import UnreachablePointError
-from planning import chain_posture_change
+from planning import posture_change
 
 from .test_oracle_chain import PUMA, SKEW, TOL_FK, chain_of, scaled
 
@@ -93,7 +93,7 @@ def test_a_point_beyond_the_reach_is_not_reachable_like_the_design_form(capsys, 
         design_code = main(["posture-change", "--d3", "2", "--d4", "1.5", "--r2", "1", "--point", *point])
         design_out, design_err = capsys.readouterr()
         with pytest.raises(UnreachablePointError):
-            chain_posture_change(chain_of(SKEW), [float(v) for v in point])
+            posture_change(chain_of(SKEW), [float(v) for v in point])
     assert code == design_code == 2 and out == design_out == ""
     assert len(err.splitlines()) == len(design_err.splitlines()) == 1
     assert "argument --point" not in err  # not an argument error: the point was read, and found beyond the reach

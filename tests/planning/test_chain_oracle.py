@@ -1,4 +1,4 @@
-"""planning.chain_oracle and planning.chain_posture_change on generic 3R chains.
+"""planning.cuspidality_oracle and planning.posture_change on generic 3R chains.
 
 Every witness is re-checked with kinematics.chains only (its FK, IK and Jacobian): the ends reach
 the witness point, are two distinct entries of chain_inverse's solutions of that point, and
@@ -16,7 +16,7 @@ from kinematics import DegenerateDesignError, Design, InvalidInputError, Unreach
 from kinematics.chains import (CATALOGUE, MDHChain, analyse_chain, chain_forward, chain_from_design, chain_inverse,
                                chain_jacobian, to_dh, to_mdh, to_poe)
 from kinematics.surfaces import c4
-from planning import chain_oracle, chain_posture_change, cuspidality_oracle
+from planning import cuspidality_oracle, posture_change
 from planning.paths import densify
 
 from tests.kinematics.chains._chains import random_dh, random_mdh, random_poe, wrapped
@@ -57,7 +57,7 @@ def to_mdh_of(chain):
 def test_random_chains_agree_with_the_numeric_verdict(k):
     chain = _seeded_chains()[k]
     numeric = analyse_chain(chain)
-    r = chain_oracle(chain, seed=0)
+    r = cuspidality_oracle(chain, seed=0)
     assert r.verdict == ("cuspidal" if numeric.cuspidal else "noncuspidal")
     assert (r.witness is not None) == (r.verdict == "cuspidal")
     if r.witness is not None:
@@ -70,7 +70,7 @@ def test_random_chains_agree_with_the_numeric_verdict(k):
 
 def test_the_same_chain_in_three_conventions_gets_the_same_verdict():
     chain = CATALOGUE["orthogonal-twist-80"].chain
-    verdicts = {chain_oracle(c).verdict for c in (chain, to_dh(chain), to_poe(chain))}
+    verdicts = {cuspidality_oracle(c).verdict for c in (chain, to_dh(chain), to_poe(chain))}
     assert verdicts == {"cuspidal"}
 
 
@@ -78,17 +78,17 @@ def test_the_same_chain_in_three_conventions_gets_the_same_verdict():
                                     Design(d3=0.5, d4=0.3, r2=0.4), Design(d3=1.2, d4=3.5, r2=0.6),
                                     Design(d3=0.7, d4=float(c4(1.0, 0.7, 0.5)) * 0.999, r2=0.5)])
 def test_the_orthogonal_family_as_a_chain_agrees_with_the_design_oracle(design):
-    r = chain_oracle(chain_from_design(design))
+    r = cuspidality_oracle(chain_from_design(design))
     assert r.verdict == cuspidality_oracle(design).verdict
     if r.witness is not None:
         _check_ends(chain_from_design(design), r.witness.point, r.witness.start, r.witness.goal, r.witness.path)
 
 
 def test_noncuspidal_chains_get_noncuspidal_with_evidence():
-    puma = chain_oracle(CATALOGUE["puma-like-offset"].chain)
+    puma = cuspidality_oracle(CATALOGUE["puma-like-offset"].chain)
     assert puma.verdict == "noncuspidal" and puma.evidence["generic"] is False
     assert puma.evidence["sample"]["points_with_two_solutions_in_one_aspect"] == 0
-    domain1 = chain_oracle(chain_from_design(Design(d3=0.5, d4=0.3, r2=0.4)))
+    domain1 = cuspidality_oracle(chain_from_design(Design(d3=0.5, d4=0.3, r2=0.4)))
     assert domain1.verdict == "noncuspidal" and domain1.evidence["cusps"] == 0 and domain1.witness is None
 
 
@@ -100,19 +100,19 @@ def test_a_cusp_beside_a_singular_line_without_witness_is_inconclusive(d3, r2, e
     the crossing of S1 with the point-image line A = 0 still forbids 'noncuspidal' (planning.chain_cusps).
     """
     design = Design(d3=d3, d4=float(c4(1.0, d3, r2)) * (1 - eps), r2=r2)
-    r = chain_oracle(chain_from_design(design))
+    r = cuspidality_oracle(chain_from_design(design))
     assert r.verdict == "inconclusive" and r.witness is None
     assert r.evidence["cusps"] + r.evidence["lens_crossings"] >= 1
 
 
 def test_same_seed_same_result_and_exact_scaling():
     chain = _seeded_chains()[0]
-    a, b = chain_oracle(chain, seed=3), chain_oracle(chain, seed=3)
+    a, b = cuspidality_oracle(chain, seed=3), cuspidality_oracle(chain, seed=3)
     assert a.as_dict() == b.as_dict()
     m = to_mdh_of(chain)
     big = MDHChain(alpha=m.alpha, d=m.d * 4.0, r=m.r * 4.0, theta_offset=m.theta_offset, point=m.point * 4.0,
                    base=m.base)
-    c = chain_oracle(big, seed=3)
+    c = cuspidality_oracle(big, seed=3)
     assert c.verdict == a.verdict
     assert np.array_equal(np.array(c.evidence["cusp_points"]), 4.0 * np.array(a.evidence["cusp_points"]))
     if a.witness is not None:
@@ -122,32 +122,32 @@ def test_same_seed_same_result_and_exact_scaling():
 
 def test_chain_posture_change_without_and_with_a_point():
     chain = CATALOGUE["orthogonal-twist-80"].chain
-    res = chain_posture_change(chain)
+    res = posture_change(chain)
     assert res.success and res.certificate.certified and res.chain is chain and res.design is None
     _check_ends(chain, res.point, res.start, res.goal, res.path)
     d = json.loads(json.dumps(res.as_dict()))
     assert "chain" in d and d["certified"] is True
-    again = chain_posture_change(chain, res.point, objective="clearance")
+    again = posture_change(chain, res.point, objective="clearance")
     assert again.success
     _check_ends(chain, res.point, again.start, again.goal, again.path)
     with pytest.raises(UnreachablePointError):
-        chain_posture_change(chain, [100.0, 0.0, 0.0])
+        posture_change(chain, [100.0, 0.0, 0.0])
 
 
 def test_bad_and_non_generic_chains_raise_clear_errors():
     with pytest.raises(InvalidInputError):  # the one oracle takes a Design or a chain, nothing else
         cuspidality_oracle("not a chain")
     with pytest.raises(InvalidInputError):
-        chain_posture_change("not a chain")
+        posture_change("not a chain")
     parallel = MDHChain(alpha=[0.0, 0.0, 1.0], d=[0.0, 1.0, 1.0], r=[0.0, 0.0, 0.0], point=[1.0, 0.0, 0.0])
     meeting = MDHChain(alpha=[0.0, 1.0, 0.5], d=[0.0, 0.0, 1.0], r=[0.0, 1.0, 0.0], point=[1.0, 0.0, 0.0])
     for chain in (parallel, meeting):
         with pytest.raises(DegenerateDesignError):
-            chain_oracle(chain)
+            cuspidality_oracle(chain)
         with pytest.raises(DegenerateDesignError):
-            chain_posture_change(chain, [1.0, 0.5, 0.5])
+            posture_change(chain, [1.0, 0.5, 0.5])
     with pytest.raises(InvalidInputError):
-        chain_oracle(CATALOGUE["seed-fig2a"].chain, seed=-1)
+        cuspidality_oracle(CATALOGUE["seed-fig2a"].chain, seed=-1)
 
 
 def test_a_chain_with_det_at_rounding_level_on_grid_points():
@@ -155,5 +155,5 @@ def test_a_chain_with_det_at_rounding_level_on_grid_points():
     labelling; the neck merges take the grid's signs (a fresh evaluation gave 0 and an InvalidInputError)."""
     chain = MDHChain(alpha=[0, -np.pi / 2, 1.4556045961632706], d=[0, 1, 0.7], r=[0, 1, 0],
                      point=[0.19824120603015077, 0, 0])
-    r = chain_oracle(chain, seed=2416193258)
+    r = cuspidality_oracle(chain, seed=2416193258)
     assert r.verdict == ("cuspidal" if analyse_chain(chain).cuspidal else "noncuspidal")

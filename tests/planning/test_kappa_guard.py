@@ -13,7 +13,7 @@ from kinematics import Design
 from kinematics.chains import CATALOGUE, analyse_chain, chain_from_design
 from kinematics.chains.boundary import det_coefficients, det_value, ik_maps, kappa, shoulder_parameters
 from kinematics.surfaces import c1, c2
-from planning import chain_oracle
+from planning import cuspidality_oracle
 from planning.model import as_model
 
 #: Seeded (d3, r2) of orthogonal designs (d2 = 1) on both sides of C1 and C2.
@@ -42,15 +42,15 @@ def _never_wrongly_noncuspidal(r):
 @pytest.mark.parametrize("surface", [c1, c2], ids=["C1", "C2"])
 def test_just_above_c1_and_around_c2_is_never_noncuspidal(d3, r2, surface):
     for eps in EPS:
-        _never_wrongly_noncuspidal(chain_oracle(_chain(d3, r2, surface, eps)))
+        _never_wrongly_noncuspidal(cuspidality_oracle(_chain(d3, r2, surface, eps)))
         if surface is c2:
-            _never_wrongly_noncuspidal(chain_oracle(_chain(d3, r2, surface, -eps)))
+            _never_wrongly_noncuspidal(cuspidality_oracle(_chain(d3, r2, surface, -eps)))
 
 
 @pytest.mark.parametrize("d3, r2", DESIGNS)
 def test_just_below_c1_stays_noncuspidal_with_the_guard_in_the_evidence(d3, r2):
     for eps in EPS:
-        r = chain_oracle(_chain(d3, r2, c1, -eps))
+        r = cuspidality_oracle(_chain(d3, r2, c1, -eps))
         assert r.verdict == "noncuspidal"
         guard = r.evidence["kappa_guard"]
         assert guard["cusps_found"] == 0 and guard["ambiguous_sites"] == []
@@ -82,7 +82,7 @@ def test_the_cusps_found_between_samples_are_the_finely_sampled_ones():
 
 def test_on_c1_itself_the_guard_cannot_decide_and_says_so():
     d3, r2 = DESIGNS[0]
-    r = chain_oracle(_chain(d3, r2, c1, 0.0))
+    r = cuspidality_oracle(_chain(d3, r2, c1, 0.0))
     assert r.verdict == "inconclusive" and r.witness is None
     assert len(r.evidence["kappa_guard"]["ambiguous_sites"]) >= 1
 
@@ -90,6 +90,6 @@ def test_on_c1_itself_the_guard_cannot_decide_and_says_so():
 def test_non_generic_and_cuspidal_chains_are_not_guarded():
     puma = as_model(CATALOGUE["puma-like-offset"].chain)
     assert puma.analysis.generic is False and puma.kappa_guard is None
-    assert "kappa_guard" not in chain_oracle(CATALOGUE["puma-like-offset"].chain).evidence
+    assert "kappa_guard" not in cuspidality_oracle(CATALOGUE["puma-like-offset"].chain).evidence
     cuspidal = as_model(_chain(*DESIGNS[0], c1, 1e-3))
     assert cuspidal.analysis.cusps and cuspidal.kappa_guard is None

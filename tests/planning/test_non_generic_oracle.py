@@ -20,7 +20,7 @@ from kinematics.chains import CATALOGUE, DHChain, MDHChain, POEChain, analyse_ch
     chain_jacobian, to_dh, to_mdh, to_poe
 from kinematics.chains.structure import TOL_STRUCTURE, chain_structure
 from kinematics.errors import DegenerateDesignError
-from planning import OracleBudget, chain_oracle, chain_posture_change
+from planning import OracleBudget, cuspidality_oracle, posture_change
 
 EX, EY, EZ = np.eye(3)
 #: |e| and |det / e| above this times the length scale^k at a solution: its class is decided with margin.
@@ -103,7 +103,7 @@ def test_parallel_axes_ik_solutions_lie_in_different_aspect_classes(name):
 def test_parallel_axes_chains_are_noncuspidal_in_every_form_and_seed(name):
     for form in FORMS.values():
         for seed in (0, 5):
-            r = chain_oracle(form(PARALLEL[name]), seed=seed)
+            r = cuspidality_oracle(form(PARALLEL[name]), seed=seed)
             ev = r.evidence
             assert r.verdict == "noncuspidal" and r.witness is None
             assert ev["cusps"] == 0 and ev["cusp_points"] == [] and ev["generic"] is False
@@ -121,11 +121,11 @@ def _puma(alpha3: float) -> MDHChain:
 
 
 def test_both_sides_of_the_parallel_tolerance():
-    inside = chain_oracle(_puma(0.5 * TOL_STRUCTURE))
+    inside = cuspidality_oracle(_puma(0.5 * TOL_STRUCTURE))
     assert chain_structure(_puma(0.5 * TOL_STRUCTURE)).axes_23_parallel
     assert inside.verdict == "noncuspidal" and inside.evidence["structure"] != []
     # well outside the tolerance the twisted Puma is cuspidal: a certified witness (the theorem does not apply)
-    outside = chain_oracle(_puma(1e-3))
+    outside = cuspidality_oracle(_puma(1e-3))
     assert not chain_structure(_puma(1e-3)).axes_23_parallel and outside.evidence["structure"] == []
     assert outside.verdict == "cuspidal" and outside.witness is not None and outside.witness.certified
 
@@ -149,7 +149,7 @@ def test_degree_1_sample_points_have_two_solutions_of_opposite_signs():
 def test_the_degree_1_chain_is_noncuspidal_in_every_form_and_seed(form):
     chain = FORMS[form](DEGREE_1)
     for seed in (0, 1, 2):
-        r = chain_oracle(chain, seed=seed)
+        r = cuspidality_oracle(chain, seed=seed)
         ev = r.evidence
         assert r.verdict == "noncuspidal" and r.witness is None
         assert ev["ik_degree"] == 1 and ev["cusps"] == 0 and ev["search"]["points_tried"] == 0
@@ -175,17 +175,17 @@ def test_degenerate_chains_are_refused_in_every_form(name):
     for form in FORMS.values():
         assert chain_structure(form(chain)).degenerate
         with pytest.raises(DegenerateDesignError) as exc:
-            chain_oracle(form(chain))
+            cuspidality_oracle(form(chain))
         assert "\n" not in str(exc.value)
         with pytest.raises(DegenerateDesignError):
-            chain_posture_change(form(chain), [1.0, 0.5, 0.2])
+            posture_change(form(chain), [1.0, 0.5, 0.2])
 
 
 def test_just_outside_the_degenerate_tolerance_the_chain_is_answered():
     chain = MDHChain(alpha=[0.0, -np.pi / 2, np.pi / 2], d=[0.0, 1.0, 1.0], r=[0.0, 0.5, 0.3],
                      point=[1e-2, 0.0, 0.7])
     assert not chain_structure(chain).degenerate
-    r = chain_oracle(chain)
+    r = cuspidality_oracle(chain)
     assert r.verdict == ("cuspidal" if analyse_chain(chain).cuspidal else "noncuspidal")
 
 
@@ -193,7 +193,7 @@ def test_just_outside_the_degenerate_tolerance_the_chain_is_answered():
 def test_every_catalogue_chain_gets_its_source_statement_in_every_form(name):
     entry = CATALOGUE[name]
     for form in ("mdh", "dh", "poe"):
-        r = chain_oracle(FORMS[form](entry.chain), seed=0)
+        r = cuspidality_oracle(FORMS[form](entry.chain), seed=0)
         assert r.verdict == ("cuspidal" if entry.cuspidal else "noncuspidal"), (form, r.evidence.get("reason"))
         assert (r.witness is not None) == entry.cuspidal
 

@@ -19,7 +19,7 @@ import pytest
 from cuspidal.cli import main
 from kinematics import Design, det_jacobian, forward_kinematics
 from kinematics.chains import MDHChain, chain_from_design, to_dh, to_poe
-from planning import chain_oracle, cuspidality_oracle, posture_change
+from planning import cuspidality_oracle, posture_change
 from kinematics.chains import chain_structure
 from kinematics.chains.structure import TOL_STRUCTURE
 
@@ -115,7 +115,7 @@ def test_oracle_says_noncuspidal_for_the_design_and_its_chain(lengths):
     assert r.evidence["cusps"] == 0 and r.evidence["cusp_points"] == []
     d = r.as_dict()
     assert d["design"] == design.as_dict() and "chain" not in d
-    c = chain_oracle(chain_from_design(design), seed=0)
+    c = cuspidality_oracle(chain_from_design(design), seed=0)
     assert (c.verdict, c.evidence) == (r.verdict, r.evidence)
 
 
@@ -123,7 +123,7 @@ def test_every_convention_of_the_chain_gives_the_same_verdict():
     chain = chain_from_design(Design(d2=1.0, d3=3.0, d4=3.0, r2=0.0))
     for form in (chain, to_dh(chain), to_poe(chain)):
         assert chain_structure(form).orthogonal_r2_zero
-        assert chain_oracle(form, seed=1).verdict == "noncuspidal"
+        assert cuspidality_oracle(form, seed=1).verdict == "noncuspidal"
 
 
 @pytest.mark.parametrize("field, inside", [("r2", True), ("r2", False), ("alpha3", True), ("alpha3", False),
@@ -200,7 +200,7 @@ def test_mirrored_and_offset_forms_are_noncuspidal_with_the_sample_agreeing(alph
 
     chain = MDHChain(alpha=alpha, d=[0.4, 1.0, 2.0], r=[0.3, 0.0, 0.0], theta_offset=[0.2, 0.4, 0.7],
                      point=[2.0, 1.5, 0.0])
-    r = chain_oracle(chain, seed=4, budget=OracleBudget(sample_points=200))
+    r = cuspidality_oracle(chain, seed=4, budget=OracleBudget(sample_points=200))
     assert chain_structure(chain).orthogonal_r2_zero and r.verdict == "noncuspidal"
     assert r.evidence["sample"]["solutions_examined"] >= 400
     assert r.evidence["sample"]["points_with_two_solutions_in_one_aspect"] == 0

@@ -17,7 +17,7 @@ from kinematics.chains import CATALOGUE, analyse_chain, chain_forward, chain_jac
 from kinematics.classification import classify
 from kinematics.design import Design
 from kinematics.forward import forward_kinematics
-from planning import chain_oracle
+from planning import cuspidality_oracle
 
 #: FK of two descriptions of one chain agree to this, relative to the chain's length scale.
 TOL_FK = 1e-12
@@ -96,7 +96,7 @@ def test_stated_verdict_agrees_with_the_analysis_and_the_oracle(name):
     entry = CATALOGUE[name]
     a = analyse_chain(entry.chain)
     assert a.generic and a.cuspidal == entry.cuspidal
-    result = chain_oracle(entry.chain, seed=0)
+    result = cuspidality_oracle(entry.chain, seed=0)
     assert result.verdict == ("cuspidal" if entry.cuspidal else "noncuspidal")
     if entry.cuspidal:
         assert result.witness is not None and result.witness.certified

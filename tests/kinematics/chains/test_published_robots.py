@@ -1,6 +1,6 @@
 """The catalogue's chains (kinematics.chains.CATALOGUE) against their sources' statements, in every convention
 each is given in: the numeric verdict (analyse_chain), the batch (analyse_chains, classify --chains-csv), the
-chain document (classify --chain) and the certified oracle (planning.chain_oracle, oracle --chains-csv).
+chain document (classify --chain) and the certified oracle (planning.cuspidality_oracle, oracle --chains-csv).
 
 The industrial arms' statement is the general theorem for parallel axes 2 and 3 (noncuspidal); their premise is
 decided here from the parameters (kinematics.chains.structure). The transcriptions are checked independently:
@@ -21,7 +21,7 @@ import pytest
 from cuspidal.cli import main
 from kinematics.chains import (CATALOGUE, DHChain, MDHChain, POEChain, analyse_chain, analyse_chains, chain_forward, chain_frames,
                                chain_structure, to_mdh)
-from planning import chain_oracle
+from planning import cuspidality_oracle
 from planning.budget import OracleBudget
 
 #: FK of two forms of one arm agree to this, relative to the chain's length scale (pure transcription: exact).
@@ -256,7 +256,7 @@ def test_chains_csv_rows_give_the_statement_in_classify_and_oracle(name, label, 
 
 @pytest.mark.parametrize("name,label", FORMS)
 def test_oracle_gives_the_statement(name, label):
-    result = chain_oracle(CATALOGUE[name].conventions()[label], seed=0, budget=BUDGET)
+    result = cuspidality_oracle(CATALOGUE[name].conventions()[label], seed=0, budget=BUDGET)
     assert result.verdict == _stated_verdict(name), result.evidence
     if CATALOGUE[name].cuspidal:
         assert result.witness is not None and result.witness.certified
