@@ -185,7 +185,7 @@ def _axis(arrays: dict[str, np.ndarray], name: str) -> np.ndarray:
 
 
 def check_command(name: str, entry: dict, files: dict[str, str], quick: bool) -> diff.Outcome:
-    out = diff.Outcome(name)
+    out = diff.Outcome(name, rel_tol=_tolerance(name)["rel"])
     item = items.Command(name, tuple(entry["argv"]), tuple(entry["files"]),
                          entry["quick"] if not isinstance(entry["quick"], dict) else dict(entry["quick"]))
     new = run.run_command(item, files, quick=quick)
@@ -230,7 +230,8 @@ def _compare_npz(golden: dict[str, np.ndarray], new: dict[str, np.ndarray], out:
 
 
 def check_atlas(name: str, entry: dict, quick: bool) -> diff.Outcome:
-    out, tol = diff.Outcome(name), _tolerance(name)
+    tol = _tolerance(name)
+    out = diff.Outcome(name, rel_tol=tol["rel"])
     with np.load(_npz_path(name), allow_pickle=False) as z:
         golden = {k: z[k] for k in z.files}
     if quick:
@@ -301,7 +302,7 @@ def main(argv: list[str] | None = None) -> int:
     outcomes = check(args.quick, args.only)
     bad = [o for o in outcomes if not o.ok]
     same = sum(o.identical for o in outcomes)
-    print(f"{len(outcomes)} outputs: {same} identical, {len(outcomes) - same - len(bad)} within tolerance, "
+    print(f"{len(outcomes)} outputs: {same} identical, {len(outcomes) - same - len(bad)} equal within tolerance, "
           f"{len(bad)} differ ({time.perf_counter() - t0:.0f} s)")
     return 1 if bad else 0
 

@@ -41,6 +41,7 @@ class Outcome:
     max_abs: float = 0.0
     max_rel: float = 0.0
     compared: int = 0
+    rel_tol: float = REL_TOL
 
     def differ(self, path: str, what: str) -> None:
         self.identical = False
@@ -57,11 +58,15 @@ class Outcome:
         return self.n_differences == 0
 
     def status(self) -> str:
+        """'identical' (bit for bit), 'within <tol>' (floats moved, all within the tolerance), 'equal values'
+        (the text differs, e.g. by an allowed addition, the values do not), or 'DIFFERS (n differences)'."""
         if not self.ok:
             return f"DIFFERS ({self.n_differences} differences)"
         if self.identical:
             return "identical"
-        return f"within tolerance (max abs {self.max_abs:.1e}, max rel {self.max_rel:.1e})"
+        if self.max_abs > 0 or self.max_rel > 0:
+            return f"within {self.rel_tol:g} (max abs {self.max_abs:.1e}, max rel {self.max_rel:.1e})"
+        return "equal values (the text differs)"
 
 
 def _float_close(a: float, b: float, rel: float, abs_: float) -> tuple[bool, float, float]:
