@@ -30,9 +30,10 @@ non-generic.
 Special positions of the axes are decided first, from the parameters (kinematics.chains.structure,
 TOL_STRUCTURE), the same in analyse_chain and the batch (kinematics.chains.batch):
 
-* axes 1 and 2 parallel or meeting, axes 2 and 3 one line, the point on axis 3: DegenerateDesignError with
-  the structure's reason (eq. (IK) does not apply, or det(J) vanishes identically);
-* axes 2 and 3 parallel, or the orthogonal family with r2 = 0: no cusp by a theorem (ChainStructure.no_cusp_reason),
+* axes 1 and 2 parallel, axes 2 and 3 one line, the point on axis 3, axes 1 and 2 meeting on axis 3:
+  DegenerateDesignError with the structure's reason (eq. (IK) does not apply, or det(J) vanishes identically);
+* axes 1 and 2 meeting (kinematics.chains.meeting), axes 2 and 3 parallel, or the orthogonal family with r2 = 0:
+  no cusp by a theorem (ChainStructure.no_cusp_reason),
   noncuspidal, non-generic, and the counts from :func:`theorem_counts` (exact, no sampling of kappa).
 
 ``generic`` (both paths): the singular set is a union of smooth closed curves without crossings, no singular
@@ -55,6 +56,7 @@ from .forward import as_mdh, chain_forward
 from .aspects import count_aspects
 from .boundary import shoulder_parameters
 from .cusps import TOL_CONTINUUM, distinct_cusps, refine_cusps, verified_cusps
+from .meeting import meeting_counts
 
 from .nodes import ChainNode, find_nodes, nodes_form_a_continuum
 from .polynomials import det_polynomial, ik_coefficients, ik_polynomial_map, joint1_coordinates
@@ -196,8 +198,11 @@ def r2_zero_counts(s: ChainStructure) -> tuple[int | None, int | None, None]:
 
 
 def theorem_counts(s: ChainStructure) -> tuple[int | None, int | None, int | None]:
-    """(max_iks, aspects, nodes) of a chain without cusps by a theorem (s.no_cusp_reason): parallel_axes_counts or
+    """(max_iks, aspects, nodes) of a chain without cusps by a theorem (s.no_cusp_reason): meeting_counts
+    (kinematics.chains.meeting; axes 1 and 2 meeting, also with axes 2 and 3 parallel), parallel_axes_counts or
     r2_zero_counts."""
+    if s.meeting is not None:
+        return meeting_counts(s.meeting)
     return parallel_axes_counts(s) if s.axes_23_parallel else r2_zero_counts(s)
 
 
@@ -221,12 +226,16 @@ def _component_images(c, components) -> tuple[list, list, list]:
 def _theorem_analysis(c, s: ChainStructure, samples: int) -> ChainAnalysis:
     """analyse_chain of a chain without cusps by a theorem (s.no_cusp_reason): the components for plotting, the
     counts exact (theorem_counts); ik_continuum where the point can meet axis 2 (its distance to axis 2 reaches 0:
-    |d3 - d4| for parallel axes 2 and 3, d4 >= d3 for the orthogonal family)."""
+    |d3 - d4| for parallel axes 2 and 3, d4 >= d3 for the orthogonal family), or, axes 1 and 2 meeting, where it can
+    reach axis 1 or axis 2 (kinematics.chains.meeting)."""
     components = singular_components(c, samples)
     boundary, point_image, _ = _component_images(c, components)
     max_iks, aspects, nodes = theorem_counts(s)
-    meets_axis_2 = (abs(s.gap_23 - s.point_gap_3) <= TOL_STRUCTURE if s.axes_23_parallel
-                    else s.point_gap_3 >= s.gap_23 - TOL_STRUCTURE)
+    if s.meeting is not None:
+        meets_axis_2 = s.meeting.reach_axis_1 or s.meeting.reach_axis_2
+    else:
+        meets_axis_2 = (abs(s.gap_23 - s.point_gap_3) <= TOL_STRUCTURE if s.axes_23_parallel
+                        else s.point_gap_3 >= s.gap_23 - TOL_STRUCTURE)
     return ChainAnalysis(components=components, boundary=boundary, point_image=point_image, cusps=[],
                          nodes=None if nodes is None else [], aspects=aspects, max_iks=max_iks, cuspidal=False,
                          generic=False, ik_continuum=meets_axis_2, non_generic=s.reasons)
@@ -272,8 +281,8 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
     Raises
     ------
     DegenerateDesignError
-        Axes 1 and 2 parallel or meeting (eq. (IK) does not apply), axes 2 and 3 one line or the point on axis 3
-        (det(J) = 0 identically), all with kinematics.chains.structure's reason; or the sampling unresolved.
+        Axes 1 and 2 parallel (eq. (IK) does not apply), axes 2 and 3 one line, the point on axis 3 or axes 1 and 2
+        meeting on axis 3 (det(J) = 0 identically), all with kinematics.chains.structure's reason; or the sampling unresolved.
     """
     c = as_mdh(chain)
     s = require_analysable(c)

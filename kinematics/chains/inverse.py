@@ -10,8 +10,9 @@ one solution with its multiplicity (2 on a singular curve, 3 at a cusp). The roo
 merging and Gauss-Newton polishing are :mod:`kinematics.ik_roots`, shared with the seed
 family's IK (:mod:`kinematics.inverse`).
 
-Non-generic cases are said explicitly: axes 1 and 2 parallel or meeting raise
-DegenerateDesignError; a chain whose f has degree < 2 in theta3 (:func:`ik_degree`, decided
+Non-generic cases are said explicitly: axes 1 and 2 parallel raise DegenerateDesignError; axes 1 and 2
+meeting (MDH d2 = 0 to TOL_STRUCTURE, the Puma 560) are solved in closed form by
+:func:`kinematics.chains.meeting_ik.meeting_solve` (at most 2 theta3, 2 theta2 each); a chain whose f has degree < 2 in theta3 (:func:`ik_degree`, decided
 from the coefficient map M with TOL_DEGREE; e.g. the orthogonal r2 = 0 chains) has its roots
 in closed form (f = a0 + r cos(theta3 - phi): at most two, so at most two IK solutions per
 point), the rest as above; a point on axis 1 (theta1 free) or on axis 2 (theta2 free) is
@@ -34,6 +35,7 @@ from ..ik_roots import TOL_F, TOL_FK, IKSolutions, gauss_newton, merge_roots, ne
 from .description import MDHChain
 from .forward import as_mdh, chain_forward, chain_jacobian
 from .polynomials import frame2_point, ik_coefficients, ik_polynomial_map, joint1_coordinates
+from .meeting_ik import meeting_solve
 from .structure import chain_structure
 from ..transforms import mdh_transform
 
@@ -49,7 +51,7 @@ ChainIKSolutions = IKSolutions
 
 
 def require_generic_shoulder(c: MDHChain) -> None:
-    """DegenerateDesignError unless axes 1 and 2 are neither parallel nor meeting (the elimination's condition).
+    """DegenerateDesignError where axes 1 and 2 are parallel (meeting axes are solved by chain_inverse in closed form).
 
     Decided by kinematics.chains.structure.chain_structure (relative to the chain's length scale, TOL_STRUCTURE);
     the message states the unit-free measure and the tolerance.
@@ -184,10 +186,11 @@ def chain_inverse(chain: object, point: object) -> IKSolutions:
     Raises
     ------
     DegenerateDesignError
-        Axes 1 and 2 parallel or meeting.
+        Axes 1 and 2 parallel.
     """
     c = as_mdh(chain)
     require_generic_shoulder(c)
+    meet = chain_structure(c).axes_12_meet
     p = as_triples("point", point)
     batch = p.shape[:-1]
     p = p.reshape(-1, 3)
@@ -195,7 +198,9 @@ def chain_inverse(chain: object, point: object) -> IKSolutions:
     q, mult = np.full((n, 4, 3), np.nan), np.zeros((n, 4), dtype=int)
     count, continuum = np.zeros(n, dtype=int), np.zeros(n, dtype=bool)
     near = ~_beyond_reach(c, p)
-    if np.any(near):
+    if np.any(near) and meet:
+        q[near], mult[near], count[near], continuum[near] = meeting_solve(c, p[near])
+    elif np.any(near):
         M = ik_polynomial_map(c)
         q[near], mult[near], count[near], continuum[near] = _solve(c, M, p[near], _degree(M))
     return IKSolutions(q=q.reshape(batch + (4, 3)), multiplicity=mult.reshape(batch + (4,)),

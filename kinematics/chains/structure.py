@@ -8,7 +8,10 @@ length scale |P[0]| + ... + |P[3]|; an angle below ``TOL_STRUCTURE`` rad, as |h_
 
 * ``axes_12_parallel``, ``axes_12_meet``: axes 1 and 2 parallel, or meeting (their common normal has
   length 0, MDH d2 = 0). The elimination of theta1, theta2 (eq. (IK), kinematics.chains.polynomials)
-  needs neither.
+  needs neither. Meeting axes (the Puma 560, the Staubli TX40) have **no cusp** by the theorem of
+  kinematics.chains.meeting (|P - O|^2 depends on q3 alone, det(J) = (d|P - O|^2/dq3 / 2) dZ/dq2, two IK
+  solutions of a point lie in different aspects): noncuspidal; ``meeting`` holds its measured geometry
+  (the loci with a continuum of IK solutions); axis 3 through their common point O is degenerate.
 * ``axes_23_parallel``: axes 2 and 3 parallel (MDH alpha3 = 0 or pi, most industrial arms). The point
   then moves in a plane normal to axis 2 as a planar 2R arm, at a fixed height along axis 2; its IK is
   a quadratic in theta1 (the height condition a cos theta1 + b sin theta1 = c) times a quadratic in
@@ -39,6 +42,7 @@ import numpy as np
 
 from ..errors import DegenerateDesignError
 from .conversions import to_poe
+from .meeting import MeetingGeometry, meeting_geometry
 
 __all__ = ["ChainStructure", "chain_structure", "require_analysable", "TOL_STRUCTURE"]
 
@@ -66,21 +70,24 @@ class ChainStructure:
     gap_23: float
     point_gap_3: float
     orthogonal_r2_zero: bool = False
+    meeting: MeetingGeometry | None = None
 
     @property
     def degenerate(self) -> bool:
-        """det(J) vanishes at every configuration (axes 2 and 3 one line, or the point on axis 3)."""
-        return self.axes_23_coincide or self.point_on_axis_3
+        """det(J) vanishes at every configuration (axes 2 and 3 one line, the point on axis 3, or axes 1 and 2 meeting
+        at a point of axis 3)."""
+        return self.axes_23_coincide or self.point_on_axis_3 or self._axis_3_through_o
 
     @property
     def shoulder_reason(self) -> str | None:
-        """Why eq. (IK) does not apply (axes 1 and 2 parallel or meeting), or None."""
+        """Why the 3R analysis does not apply (axes 1 and 2 parallel), or None (meeting axes: ``no_cusp_reason``)."""
         if self.axes_12_parallel:
             return f"axes 1 and 2 are parallel (|sin alpha2| = {self.sin_12:.3g} <= {TOL_STRUCTURE:g})"
-        if self.axes_12_meet:
-            return (f"axes 1 and 2 meet (their distance d2 is {_relative(self.gap_12)} of the chain's length scale, "
-                    f"<= {TOL_STRUCTURE:g})")
         return None
+
+    @property
+    def _axis_3_through_o(self) -> bool:
+        return self.meeting is not None and self.meeting.o_gap_3 <= TOL_STRUCTURE
 
     @property
     def degenerate_reason(self) -> str | None:
@@ -90,12 +97,19 @@ class ChainStructure:
         if self.point_on_axis_3:
             return (f"the operation point lies on axis 3 (its distance is {_relative(self.point_gap_3)} of the chain's "
                     f"length scale, <= {TOL_STRUCTURE:g}): joint 3 does not move it, det(J) = 0 at every configuration")
+        if self._axis_3_through_o:
+            return (f"axes 1 and 2 meet at a point of axis 3 (its distance is {_relative(self.meeting.o_gap_3)} of the "
+                    f"chain's length scale, <= {TOL_STRUCTURE:g}): |P - O| is constant, det(J) = 0 at every configuration")
         return None
 
     @property
     def no_cusp_reason(self) -> str | None:
         """The theorem by which an analysable chain has no cusp (axes 2 and 3 parallel, or the orthogonal family
-        with r2 = 0; module docstring), or None."""
+        with r2 = 0, or axes 1 and 2 meeting; module docstring), or None."""
+        if self.meeting is not None:
+            return (f"axes 1 and 2 meet (their distance d2 is {_relative(self.gap_12)} of the chain's length scale, "
+                    f"<= {TOL_STRUCTURE:g}): |P - O|^2 depends on q3 alone and det(J) = (d|P - O|^2/dq3 / 2) dZ/dq2, so "
+                    "two IK solutions of a point differ in the sign of a factor of det(J): no posture change, no cusp")
         if self.axes_23_parallel and not self.axes_23_coincide:
             return "axes 2 and 3 parallel: the IK is a quadratic in each branch, no cusp"
         if self.orthogonal_r2_zero:
@@ -108,6 +122,15 @@ class ChainStructure:
     def reasons(self) -> tuple[str, ...]:
         """Every special position in words (empty for a chain in general position)."""
         out = [r for r in (self.shoulder_reason, self.degenerate_reason, self.no_cusp_reason) if r is not None]
+        if self.meeting is not None and not self.degenerate:
+            if self.axes_23_parallel:
+                out.append("axes 2 and 3 parallel as well")
+            if self.meeting.reach_axis_1:
+                out.append("the point can reach axis 1: the points of axis 1 it reaches have a circle of IK solutions "
+                           "(theta1 free)")
+            if self.meeting.reach_axis_2:
+                out.append("the point can reach axis 2: a singular line q3 = const (theta2 free there); aspects not "
+                           "counted")
         return tuple(out)
 
 
@@ -142,6 +165,12 @@ def _orthogonal_r2_zero(H: np.ndarray, P: np.ndarray, L: float) -> bool:
     return abs(t12 - s23) <= TOL_STRUCTURE * L and abs(float(np.dot(P[3], H[2])) - t23) <= TOL_STRUCTURE * L
 
 
+def _meeting_point(H: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """O: the midpoint of the feet of the common normal of axes 1 and 2 (not parallel), base frame."""
+    s, t = _feet(H[0], H[1], P[1])
+    return P[0] + (s * H[0] + P[1] + t * H[1]) / 2
+
+
 def chain_structure(chain: object) -> ChainStructure:
     """The special positions of ``chain`` (MDHChain | DHChain | POEChain), module docstring."""
     poe = to_poe(chain)
@@ -157,8 +186,10 @@ def chain_structure(chain: object) -> ChainStructure:
     point_gap_3 = float(np.linalg.norm(w - np.dot(w, H[2]) * H[2])) / L
     par_12, par_23 = sin_12 <= TOL_STRUCTURE, sin_23 <= TOL_STRUCTURE
     r2_zero = not (par_12 or par_23) and _orthogonal_r2_zero(H, P, L)
+    meet = not par_12 and gap_12 <= TOL_STRUCTURE
+    meeting = meeting_geometry(H, P, _meeting_point(H, P), L, TOL_STRUCTURE) if meet else None
     return ChainStructure(
-        axes_12_parallel=par_12, axes_12_meet=not par_12 and gap_12 <= TOL_STRUCTURE,
+        axes_12_parallel=par_12, axes_12_meet=meet, meeting=meeting,
         axes_23_parallel=par_23, axes_23_coincide=par_23 and gap_23 <= TOL_STRUCTURE,
         point_on_axis_3=point_gap_3 <= TOL_STRUCTURE, sin_12=sin_12, sin_23=sin_23, gap_12=gap_12,
         gap_23=gap_23, point_gap_3=point_gap_3, orthogonal_r2_zero=r2_zero)
@@ -167,7 +198,7 @@ def chain_structure(chain: object) -> ChainStructure:
 def require_analysable(chain: object) -> ChainStructure:
     """chain_structure(chain), or DegenerateDesignError with its first reason when the 3R analysis cannot take it.
 
-    Refused: axes 1 and 2 parallel or meeting (``shoulder_reason``), det(J) identically 0 (``degenerate_reason``).
+    Refused: axes 1 and 2 parallel (``shoulder_reason``), det(J) identically 0 (``degenerate_reason``).
     The one decision of analyse_chain and of the batch (kinematics.chains.batch), so both give the same message.
     """
     s = chain_structure(chain)
