@@ -95,10 +95,12 @@ def test_bad_rows_get_an_error_and_do_not_change_the_good_rows():
             rng.uniform(0.2, 2, n), rng.uniform(-1, 1, n), rng.uniform(0.2, 2, n), rng.uniform(-1, 1, n)]
     clean = analyse_mdh_columns(*cols)
     bad = [c.copy() for c in cols]
-    bad[0][3], bad[1][5], bad[4][7] = 0.0, 0.0, np.nan  # axes 1, 2 parallel; meeting; not finite
+    bad[0][3], bad[4][7], bad[6][9] = 0.0, np.nan, 0.0  # axes 1, 2 parallel; not finite; the point on axis 3
+    bad[1][5] = 0.0  # axes 1 and 2 meeting: answered by the theorem (kinematics.chains.meeting), not an error
     out = analyse_mdh_columns(*bad)
-    assert [i for i, e in enumerate(out.error) if e is not None] == [3, 5, 7]
-    good = [i for i in range(n) if i not in (3, 5, 7)]
+    assert [i for i, e in enumerate(out.error) if e is not None] == [3, 7, 9]
+    assert out.cusps[5] == 0 and out.max_iks[5] == 4
+    good = [i for i in range(n) if i not in (3, 5, 7, 9)]
     for name in ("cusps", "nodes", "max_iks", "aspects"):
         assert np.array_equal(getattr(out, name)[good], getattr(clean, name)[good])
     # a column chain is the MDH chain with joint 1 on the base z axis and the point (d4, 0, r4)

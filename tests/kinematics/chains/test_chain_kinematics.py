@@ -111,13 +111,16 @@ def test_double_roots_on_the_singular_set():
         assert np.mean(sol.multiplicity[np.arange(len(q)), k] >= 2) >= 0.95
 
 
-def test_non_generic_shoulders_are_refused():
+def test_parallel_shoulders_are_refused_and_meeting_ones_solved():
     parallel = MDHChain(alpha=[0.0, 0.0, 1.0], d=[0.0, 1.0, 1.0], r=[0.0, 0.3, 0.0], point=[1.0, 0.0, 0.0])
+    with pytest.raises(DegenerateDesignError) as exc:
+        chain_inverse(parallel, [[1.0, 0.2, 0.1]])
+    assert "np." not in str(exc.value)  # numbers as plain numbers, not numpy reprs such as np.float64(0.0)
     meeting = MDHChain(alpha=[0.0, -np.pi / 2, 0.0], d=[0.0, 0.0, 1.0], r=[0.0, 0.3, 0.0], point=[1.0, 0.0, 0.0])
-    for chain in (parallel, meeting):
-        with pytest.raises(DegenerateDesignError) as exc:
-            chain_inverse(chain, [[1.0, 0.2, 0.1]])
-        assert "np." not in str(exc.value)  # numbers as plain numbers, not numpy reprs such as np.float64(0.0)
+    p = chain_forward(meeting, np.array([0.3, -0.4, 1.1]))
+    sol = chain_inverse(meeting, p)
+    assert sol.count >= 1
+    assert np.max(np.linalg.norm(chain_forward(meeting, sol.q[sol.multiplicity > 0]) - p, axis=-1)) <= 1e-9
 
 
 def test_a_bad_parameter_is_reported_without_numpy_reprs():

@@ -5,7 +5,7 @@
   a grid labelling of sign(det J); both sides of the tangency d3 + d4 = d2;
 * det(J) identically 0 (axes 2 and 3 one line, the point on axis 3): one DegenerateDesignError with the structure's
   reason, the same line as the batch's error row, no numpy RuntimeWarning; both sides of TOL_STRUCTURE;
-* axes 1 and 2 meeting: the message is unit-free (the same for the chain in any length unit);
+* axes 1 and 2 meeting: the answer is unit-free (the same for the chain in any length unit);
 * orthogonal designs with singular lines: non-generic in both paths, with the same reasons.
 """
 
@@ -129,24 +129,25 @@ def test_degenerate_chains_are_one_error_in_both_paths_without_warnings(make):
     assert _columns([outside]).error[0] != str(exc.value)
 
 
-def test_meeting_axes_message_is_unit_free():
-    # d2 = 1e-9 beside lengths ~1 meets to TOL_STRUCTURE; the message states the relative measure, the same in any unit
+def test_meeting_axes_answer_is_unit_free():
+    # d2 = 1e-9 beside lengths ~1 meets to TOL_STRUCTURE: answered by the theorem (kinematics.chains.meeting), with
+    # the relative measure in its reason, the same in any unit and in the batch
     msgs = set()
     for unit in (1.0, 2.0**-30, 2.0**40):
         chain = MDHChain(alpha=[0.0, 1.0, 1.2], d=[0.0, 1e-9 * unit, unit], r=[0.0, 0.3 * unit, 0.0],
                          point=[unit, 0.0, 0.5 * unit])
-        with pytest.raises(DegenerateDesignError) as exc:
-            analyse_chain(chain)
-        assert _columns([chain]).error[0] == str(exc.value)
-        msgs.add(str(exc.value))
+        a = analyse_chain(chain)
+        assert not a.cuspidal and _columns([chain]).error[0] is None
+        assert _columns([chain]).non_generic[0] == a.non_generic
+        msgs.add(a.non_generic)
     assert len(msgs) == 1
     # the measured relative distance (2.5e-10), not "d2 = 0"
-    assert f"{chain_structure(chain).gap_12:.3g}" in msgs.pop()
+    assert f"{chain_structure(chain).gap_12:.3g}" in msgs.pop()[0]
     # d2 = 1 beside lengths ~1 is never meeting; d2 = 1 beside 1e12 is (relative 1e-13)
     ok = MDHChain(alpha=[0.0, 1.0, 1.2], d=[0.0, 1.0, 1.0], r=[0.0, 0.3, 0.0], point=[1.0, 0.0, 0.5])
-    assert _columns([ok]).error == (None,)
+    assert _columns([ok]).error == (None,) and chain_structure(ok).meeting is None
     far = MDHChain(alpha=[0.0, 1.0, 1.2], d=[0.0, 1.0, 1e12], r=[0.0, 0.3, 0.0], point=[1e12, 0.0, 0.5])
-    assert chain_structure(far).axes_12_meet and _columns([far]).error[0] is not None
+    assert chain_structure(far).axes_12_meet and _columns([far]).error[0] is None and _columns([far]).cusps[0] == 0
 
 
 @pytest.mark.parametrize("d3, d4, r2", [(0.5, 2.0, 0.5), (3.0, 4.0, 3.0), (0.5, 3.0, 1.0)])
