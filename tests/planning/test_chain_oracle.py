@@ -140,12 +140,14 @@ def test_bad_and_non_generic_chains_raise_clear_errors():
     with pytest.raises(InvalidInputError):
         chain_posture_change("not a chain")
     parallel = MDHChain(alpha=[0.0, 0.0, 1.0], d=[0.0, 1.0, 1.0], r=[0.0, 0.0, 0.0], point=[1.0, 0.0, 0.0])
+    with pytest.raises(DegenerateDesignError):
+        chain_oracle(parallel)
+    with pytest.raises(DegenerateDesignError):
+        chain_posture_change(parallel, [1.0, 0.5, 0.5])
+    # axes 1 and 2 meeting: answered (kinematics.chains.meeting: noncuspidal by a theorem), no posture change
     meeting = MDHChain(alpha=[0.0, 1.0, 0.5], d=[0.0, 0.0, 1.0], r=[0.0, 1.0, 0.0], point=[1.0, 0.0, 0.0])
-    for chain in (parallel, meeting):
-        with pytest.raises(DegenerateDesignError):
-            chain_oracle(chain)
-        with pytest.raises(DegenerateDesignError):
-            chain_posture_change(chain, [1.0, 0.5, 0.5])
+    assert chain_oracle(meeting, seed=1).verdict == "noncuspidal"
+    assert not chain_posture_change(meeting, [1.0, 0.5, 0.5]).success
     with pytest.raises(InvalidInputError):
         chain_oracle(CATALOGUE["seed-fig2a"].chain, seed=-1)
 
