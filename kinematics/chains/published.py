@@ -28,7 +28,9 @@ y3 = Rot(y, q2 + q3) e_x and z3 = e_y, so C = (c3, a2, b) in frame 3.
 Here q are OPW's geometric angles: opw_kinematics maps a controller's joint value qs to
 q = qs * sign_correction - offset.
 
-Every arm here has axes 2 and 3 parallel and axes 1 and 2 perpendicular at a distance a1 > 0 (not meeting).
+Every arm here has axes 2 and 3 parallel and axes 1 and 2 perpendicular; at a distance a1 > 0 for most, meeting
+(a1 = 0, kinematics.chains.meeting) for the Puma 560 and the Staubli TX40, whose offset b along axis 2 keeps the
+wrist centre off axis 1.
 """
 
 from __future__ import annotations
@@ -95,6 +97,9 @@ _RTB_M = "github petercorke/robotics-toolbox-matlab, models/{}, commit {}"
 _ROSI = "github ros-industrial/{}, {}, commit {}"
 _OPW = ("github Jmeyer1292/opw_kinematics (ROS-Industrial's opw_kinematics), include/opw_kinematics/"
         "opw_parameters_examples.h, commit b8e7d88dc79d7c2de22e8bc3c8f7fdc54f2c78bb, {}")
+_RTB_PY_PUMA = ("github petercorke/robotics-toolbox-python, roboticstoolbox/models/DH/Puma560.py, commit "
+                "078064ded7a20389f87f0b903bd6cddc3d53d8ea (d1 = 0.672, a2 = 0.4318, d3 = 0.15005, a3 = 0.0203, "
+                "alpha = pi/2, 0, -pi/2; d4 = 0.4318: the wrist centre is (0, 0, d4) in frame 3)")
 _IKGEO = "github rpiRobotics/ik-geo, +hardcoded_IK_setups/IRB_6640.m, commit c68a4f4563de0160555e6ee7dd39aaaa20c2ebf0"
 _READ = "this catalogue's reading of {} as OPW parameters (a1, a2, b, c1, c2, c3) = {}"
 
@@ -186,6 +191,21 @@ PUBLISHED_FORMS: dict[str, tuple[str, dict[str, tuple]]] = {
                           "db63260f5994af86f2c0f603f43a5833d00f62a1", ((0, 0, 0.445), (0.15, 0, 0), (0, 0, 0.7)),
                           (_Z, _Y, _Y), ((0, 0, 0.115), (0.795, 0, 0))),
         **_opw((0.15, -0.115, 0.0, 0.445, 0.7, 0.795), "the irb2600_12_165 URDF"),
+    }),
+    "puma-560": ("Unimation Puma 560", {
+        "dh": (DHChain(a=[0.0, 0.4318, 0.0203], alpha=[_PI2, 0.0, -_PI2], d=[0.672, 0.0, 0.15005],
+                       point=[0.0, 0.0, 0.4318]), _RTB_PY_PUMA),
+        **_opw((0.0, -0.0203, 0.15005, 0.672, 0.4318, 0.4318), "the Puma560.py DH table", poe=True),
+    }),
+    "staubli-tx40": ("Staubli TX40", {
+        **_opw((0.0, 0.0, 0.035, 0.320, 0.225, 0.225), _OPW.format("makeStaubliTX40 (marked UN-TESTED there; its "
+                                                                   "offsets 'a guess')"), poe=True),
+    }),
+    "staubli-tx90": ("Staubli TX90", {
+        "poe-urdf": _urdf("staubli_experimental", "staubli_tx90_support/urdf/tx90_macro.xacro",
+                          "079b04a42b8c54d752e34082744af0126752faf9", ((0, 0, 0.478), (0.050, 0, 0), (0, 0.05, 0.425)),
+                          (_Z, _Y, _Y), (_0, (0, 0, 0.425))),
+        **_opw((0.05, 0.0, 0.05, 0.478, 0.425, 0.425), "the tx90 URDF"),
     }),
     "fanuc-lrmate200ic": ("Fanuc LR Mate 200iC", {
         "poe-urdf": _urdf("fanuc", "fanuc_lrmate200ic_support/urdf/lrmate200ic_macro.xacro",

@@ -56,11 +56,14 @@ MAP = {
     ("abb-irb6640-185-280", "poe-urdf"): ((1, 1, 1), (0, 0, 1)),
     ("abb-irb2600-12-165", "poe-urdf"): ((1, 1, 1), (0, 0, 1)),
     ("fanuc-lrmate200ic", "poe-urdf"): ((1, 1, -1), (0, 0, 1)),
+    ("puma-560", "dh"): ((1, 1, 1), (2, 3, 1)),  # found by trying every sign and quarter turn (FK to 1e-12)
+    ("staubli-tx90", "poe-urdf"): ((1, 1, 1), (0, 0, 0)),
 }
 # opw_kinematics' parameter sets (opw_parameters_examples.h): a1, a2, b, c1, c2, c3 (c4 is beyond the wrist)
 OPW = {"abb-irb2400": (0.100, -0.135, 0.000, 0.615, 0.705, 0.755),
        "kuka-kr6-r700-sixx": (0.025, -0.035, 0.000, 0.400, 0.315, 0.365),
-       "fanuc-r2000ib-200r": (0.720, -0.225, 0.000, 0.600, 1.075, 1.280)}
+       "fanuc-r2000ib-200r": (0.720, -0.225, 0.000, 0.600, 1.075, 1.280),
+       "staubli-tx40": (0.000, 0.000, 0.035, 0.320, 0.225, 0.225)}
 
 
 def _configurations(n: int = 40, seed: int = 15) -> np.ndarray:
