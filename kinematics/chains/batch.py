@@ -22,9 +22,9 @@ two seeds on one cusp, or signs of a loop hidden between samples, make the chain
 FINE_SAMPLES, and if that does not resolve it the row is an error row (never a silent number).
 
 Special positions of the axes are decided per row from the parameters, as in analyse_chain
-(kinematics.chains.structure, TOL_STRUCTURE): axes 1 and 2 parallel or meeting, axes 2 and 3 one line, the
-point on axis 3 make an error row with the structure's reason (``require_analysable``); axes 2 and 3 parallel
-and the orthogonal family with r2 = 0 give 0 cusps (a theorem, ChainStructure.no_cusp_reason), non-generic, and
+(kinematics.chains.structure, TOL_STRUCTURE): axes 1 and 2 parallel, axes 2 and 3 one line, the
+point on axis 3 make an error row with the structure's reason (``require_analysable``); axes 1 and 2 meeting
+(kinematics.chains.meeting), axes 2 and 3 parallel and the orthogonal family with r2 = 0 give 0 cusps (a theorem, ChainStructure.no_cusp_reason), non-generic, and
 the exact counts of kinematics.chains.analysis.theorem_counts (-1 / 0
 where undefined), never sampled. Each refined seed is tested by kinematics.chains.cusps.verified_cusps and
 seeds on one cusp counted once (distinct_cusps), the functions analyse_chain uses.
@@ -128,7 +128,7 @@ def analyse_mdh_columns(alpha2, d2, r2, alpha3, d3, r3, d4, r4, samples: int = D
 
     Modified DH, joint 1 on the base z axis (alpha1 = d1 = r1 = 0), the operation point (d4, 0, r4)
     in frame 3. A row with a non-finite value, or one that kinematics.chains.structure.require_analysable refuses
-    (axes 1 and 2 parallel or meeting, axes 2 and 3 one line, the point on axis 3), gets an ``error`` (the
+    (axes 1 and 2 parallel, axes 2 and 3 one line, the point on axis 3), gets an ``error`` (the
     structure's reason) and zero counts; a row without cusps by a theorem its exact counts (ChainCounts); the
     other rows are unaffected.
     """

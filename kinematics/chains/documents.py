@@ -6,8 +6,20 @@ The three forms (angles in radians, |angle| <= 2 pi; lengths in any one unit, be
     {"convention": "mdh", "joints": [{"alpha", "d", "r", "theta_offset"} x3], "point": [x, y, z]}
     {"convention": "dh", "joints": [{"a", "alpha", "d", "theta_offset"} x3], "point": [x, y, z]}
     {"convention": "poe", "H": [3 unit axes], "P": [4 offsets]}
+    {"convention": "craig", "joints": [{"a", "alpha", "d", "theta_offset"} x3], "point": [x, y, z]}
+    {"convention": "opw", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets": [6], "sign_corrections": [6]}
 
-exactly these keys; the chain is built by :mod:`kinematics.chains` (which checks the values: finite numbers, unit
+exactly these keys. ``craig`` is Craig's modified DH table, row i = (a_{i-1}, alpha_{i-1}, d_i, theta_i), frame i
+reached by Rot(x, alpha_{i-1}) Trans(x, a_{i-1}) Rot(z, theta_i) Trans(z, d_i): exactly the MDH class with
+alpha = alpha_{i-1}, d = a_{i-1}, r = d_i, theta_offset = theta_i (:func:`craig_chain`). ``opw`` holds the OPW
+parameters exactly as opw_kinematics defines them (include/opw_kinematics/opw_parameters.h; the positioning chain is
+joints 1-3 with the wrist centre as the point, c4 plays no part): opw_kinematics maps a controller's joint value
+qs to its geometric angle q = qs * sign_correction - offset; the chain is built so that **its joint values are the
+controller's** (qs, joints 1-3; :func:`opw_chain`), so every joint value reported for it (IK solutions, witness
+paths) is a controller value; offsets and sign corrections of joints 4-6 are checked (a sign correction is 1 or -1)
+and kept in the document, not used.
+
+The chain is built by :mod:`kinematics.chains` (which checks the values: finite numbers, unit
 axes). :func:`read_chain_document` / :func:`parse_chain_document` read one (InvalidInputError, one line, for a bad
 document), :func:`chain_document` writes one; the reader builds the written chain back. A document has no base
 transform, so a DH form whose ``base`` is not the identity has no document of its own: it is refused (write
@@ -28,11 +40,14 @@ from ..validation import HugeInteger, shown
 from .description import Chain, DHChain, MDHChain, POEChain
 from .units import MAX_CHAIN_LENGTH, length_out_of_range, unit_scale
 
-__all__ = ["chain_document", "DOCUMENT_KEYS", "CHAIN_COLUMNS", "column_chain", "parse_chain_document",
+__all__ = ["chain_document", "DOCUMENT_KEYS", "OPW_KEYS", "craig_chain", "opw_chain", "opw_document", "CHAIN_COLUMNS", "column_chain", "parse_chain_document",
            "read_chain_document", "MAX_DOCUMENT_BYTES"]
 
 #: The keys of one joint of a DH-form document, by convention (the reader takes exactly these).
-DOCUMENT_KEYS = {"mdh": ("alpha", "d", "r", "theta_offset"), "dh": ("a", "alpha", "d", "theta_offset")}
+DOCUMENT_KEYS = {"mdh": ("alpha", "d", "r", "theta_offset"), "dh": ("a", "alpha", "d", "theta_offset"),
+                 "craig": ("a", "alpha", "d", "theta_offset")}
+#: The keys of an OPW document (opw_kinematics' Parameters: lengths, then the two joint maps of 6 numbers).
+OPW_KEYS = ("convention", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets", "sign_corrections")
 #: The columns of ``--chains-csv``, in the order of the values of :func:`column_chain`.
 CHAIN_COLUMNS = ("alpha2", "d2", "r2", "alpha3", "d3", "r3", "d4", "r4")
 #: The joint parameters that are angles (radians); the others are lengths.
@@ -115,10 +130,13 @@ def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POECha
     Angles (alpha, theta_offset) are in radians, |angle| <= 2 pi; lengths below 2**1023 in magnitude.
     InvalidInputError if the document is malformed.
     """
-    if not isinstance(doc, dict) or doc.get("convention") not in ("mdh", "dh", "poe"):
+    if not isinstance(doc, dict) or doc.get("convention") not in ("mdh", "dh", "poe", "craig", "opw"):
         got = doc.get("convention") if isinstance(doc, dict) else doc
-        raise InvalidInputError(f"chain convention must be \"mdh\", \"dh\" or \"poe\", got {_shown(got)}")
+        raise InvalidInputError("chain convention must be \"mdh\", \"dh\", \"poe\", \"craig\" or \"opw\", got "
+                                f"{_shown(got)}")
     convention = doc["convention"]
+    if convention == "opw":
+        return _parse_opw(doc)
     if convention == "poe":
         _keys(doc, ("convention", "H", "P"), "chain")
         if not isinstance(doc["H"], list) or len(doc["H"]) != 3:
@@ -143,9 +161,11 @@ def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POECha
     lengths = [k for k in names if k in ("a", "d", "r")]
     unit = unit_scale([j[k] for j in joints for k in lengths] + point)
     columns = {k: [j[k] / unit if k in lengths else j[k] for j in joints] for k in names}
+    given = {"convention": convention, "joints": joints, "point": point}
+    if convention == "craig":
+        return given, craig_chain(**columns, point=[v / unit for v in point]), unit
     cls = MDHChain if convention == "mdh" else DHChain
-    return ({"convention": convention, "joints": joints, "point": point},
-            cls(**columns, point=[v / unit for v in point]), unit)
+    return given, cls(**columns, point=[v / unit for v in point]), unit
 
 
 def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain, float]:
@@ -173,13 +193,22 @@ def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain,
             from None
 
 
-def chain_document(chain: Chain) -> dict:
+def chain_document(chain: Chain, convention: str | None = None) -> dict:
     """The chain document of ``chain`` (a JSON-ready dict of floats: ``json.dumps`` writes it exactly).
 
-    MDHChain -> convention "mdh", DHChain -> "dh", POEChain -> "poe", parameters copied as they are
-    (no conversion, so no rounding). InvalidInputError for a DH form with a base other than the identity
-    (a document cannot hold it) or for an object that is not a chain.
+    MDHChain -> convention "mdh" (or "craig" where ``convention`` says so: the same numbers, a = d, d = r),
+    DHChain -> "dh", POEChain -> "poe", parameters copied as they are (no conversion, so no rounding).
+    InvalidInputError for a DH form with a base other than the identity (a document cannot hold it) or for an
+    object that is not a chain. An OPW document is written from its parameters (:func:`opw_document`).
     """
+    if convention == "craig":
+        if not isinstance(chain, MDHChain) or not np.array_equal(chain.base, np.eye(4)):
+            raise InvalidInputError("a craig document is written of an MDHChain without a base transform")
+        joints = [{"a": float(chain.d[j]), "alpha": float(chain.alpha[j]), "d": float(chain.r[j]),
+                   "theta_offset": float(chain.theta_offset[j])} for j in range(3)]
+        return {"convention": "craig", "joints": joints, "point": np.asarray(chain.point, dtype=float).tolist()}
+    if convention is not None and convention not in ("mdh", "dh", "poe"):
+        raise InvalidInputError(f"chain_document writes the conventions mdh, dh, poe and craig, got {_shown(convention)}")
     if isinstance(chain, POEChain):
         return {"convention": "poe", "H": np.asarray(chain.H, dtype=float).tolist(),
                 "P": np.asarray(chain.P, dtype=float).tolist()}
@@ -199,3 +228,58 @@ def column_chain(v: tuple[float, ...]) -> MDHChain:
     """The modified-DH chain of one ``--chains-csv`` row (values in the order of :data:`CHAIN_COLUMNS`)."""
     alpha2, d2, r2, alpha3, d3, r3, d4, r4 = v
     return MDHChain(alpha=[0.0, alpha2, alpha3], d=[0.0, d2, d3], r=[0.0, r2, r3], point=[d4, 0.0, r4])
+
+
+def craig_chain(a, alpha, d, theta_offset, point) -> MDHChain:
+    """The MDH chain of Craig's table (module docstring): alpha_{i-1} -> alpha, a_{i-1} -> d, d_i -> r, theta_i ->
+    theta_offset (shape (3,) each; exactly, no arithmetic)."""
+    return MDHChain(alpha=alpha, d=a, r=d, theta_offset=theta_offset, point=point)
+
+
+def _rot(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rodrigues' rotation about the unit ``axis`` by ``angle`` rad."""
+    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * K @ K
+
+
+def opw_chain(a1: float, a2: float, b: float, c1: float, c2: float, c3: float, offsets=(0.0, 0.0, 0.0),
+              sign_corrections=(1, 1, 1)) -> POEChain:
+    """The OPW positioning chain whose joint values are the controller's qs (module docstring).
+
+    The OPW geometry (kinematics.chains.published.opw_poe: axes h = ez, ey, ey, offsets P) at the geometric angle
+    q = s qs - o: rot(h_j, s_j qs_j - o_j) = rot(h_j, -o_j) rot(s_j h_j, qs_j), and the rotations about one axis
+    commute, so with C_j = rot(h_1, -o_1) ... rot(h_j, -o_j) the chain is the POE form H = (s_1 h_1, C_1 s_2 h_2,
+    C_2 s_3 h_3), P = (P_0, C_1 P_1, C_2 P_2, C_3 P_3): FK(qs) = OPW's wrist centre at q = s qs - o.
+    """
+    ex, ey, ez = np.eye(3)
+    H = [ez, ey, ey]
+    P = [np.zeros(3), a1 * ex + c1 * ez, c2 * ez, a2 * ex + b * ey + c3 * ez]
+    C = [np.eye(3)]
+    for j in range(3):
+        C.append(C[-1] @ _rot(H[j], -float(offsets[j])))
+    return POEChain(H=[float(sign_corrections[j]) * (C[j] @ H[j]) for j in range(3)],
+                    P=[P[0]] + [C[j + 1] @ P[j + 1] for j in range(3)])
+
+
+def opw_document(a1: float, a2: float, b: float, c1: float, c2: float, c3: float, c4: float,
+                 offsets=(0.0,) * 6, sign_corrections=(1,) * 6) -> dict:
+    """The OPW chain document of opw_kinematics' parameters (JSON-ready; read back by :func:`parse_chain_document`)."""
+    lengths = dict(a1=a1, a2=a2, b=b, c1=c1, c2=c2, c3=c3, c4=c4)
+    return {"convention": "opw", **{k: float(v) for k, v in lengths.items()},
+            "offsets": [float(v) for v in offsets], "sign_corrections": [int(v) for v in sign_corrections]}
+
+
+def _parse_opw(doc: dict) -> tuple[dict, POEChain, float]:
+    """:func:`parse_chain_document` of an OPW document (module docstring)."""
+    _keys(doc, OPW_KEYS, "chain")
+    lengths = {k: _number(doc[k], k, "length") for k in OPW_KEYS[1:8]}
+    offsets = _vector(doc["offsets"], 6, "offsets", "angle")
+    signs = _vector(doc["sign_corrections"], 6, "sign_corrections")
+    bad = [i for i, v in enumerate(signs) if v not in (1.0, -1.0)]
+    if bad:
+        raise InvalidInputError(f"sign_corrections[{bad[0]}] must be 1 or -1 (opw_kinematics' sign correction), got "
+                                f"{signs[bad[0]]:g}")
+    unit = unit_scale(lengths.values())
+    given = {"convention": "opw", **lengths, "offsets": offsets, "sign_corrections": [int(v) for v in signs]}
+    scaled = {k: lengths[k] / unit for k in ("a1", "a2", "b", "c1", "c2", "c3")}
+    return given, opw_chain(**scaled, offsets=offsets[:3], sign_corrections=signs[:3]), unit

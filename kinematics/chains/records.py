@@ -47,7 +47,7 @@ def orthogonal_blocks(lengths: list[tuple[float, float, float, float] | None]) -
 def chain_record(given: dict, chain: object, unit: float = 1.0) -> dict:
     """The record of one chain (lengths in ``unit``; ``given``: the document as written, kinematics.chains.documents).
 
-    Raises DegenerateDesignError where analyse_chain does (axes 1 and 2 parallel or meeting, det(J) = 0
+    Raises DegenerateDesignError where analyse_chain does (axes 1 and 2 parallel, det(J) = 0
     identically: kinematics.chains.structure.require_analysable; the batch gives the same line as an error row).
     ``max_iks`` null on a tangency (kinematics.chains.analysis.parallel_axes_counts). The cusp points are
     :func:`kinematics.chains.base_cross_section` of the cusps' configurations (``"frame": "base"``), by increasing z.
