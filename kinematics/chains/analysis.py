@@ -282,7 +282,8 @@ def analyse_chain(chain: object, samples: int = DEFAULT_SAMPLES) -> ChainAnalysi
     ------
     DegenerateDesignError
         Axes 1 and 2 parallel (eq. (IK) does not apply), axes 2 and 3 one line, the point on axis 3 or axes 1 and 2
-        meeting on axis 3 (det(J) = 0 identically), all with kinematics.chains.structure's reason; or the sampling unresolved.
+        meeting on axis 3 (det(J) = 0 identically), all with kinematics.chains.structure's reason; or the sampling
+        unresolved.
     """
     c = as_mdh(chain)
     s = require_analysable(c)

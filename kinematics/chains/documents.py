@@ -40,7 +40,8 @@ from ..validation import HugeInteger, shown
 from .description import Chain, DHChain, MDHChain, POEChain
 from .units import MAX_CHAIN_LENGTH, length_out_of_range, unit_scale
 
-__all__ = ["chain_document", "DOCUMENT_KEYS", "OPW_KEYS", "craig_chain", "opw_chain", "opw_document", "CHAIN_COLUMNS", "column_chain", "parse_chain_document",
+__all__ = ["chain_document", "DOCUMENT_KEYS", "OPW_KEYS", "craig_chain", "opw_chain", "opw_document",
+           "CHAIN_COLUMNS", "column_chain", "parse_chain_document",
            "read_chain_document", "MAX_DOCUMENT_BYTES"]
 
 #: The keys of one joint of a DH-form document, by convention (the reader takes exactly these).
@@ -208,7 +209,8 @@ def chain_document(chain: Chain, convention: str | None = None) -> dict:
                    "theta_offset": float(chain.theta_offset[j])} for j in range(3)]
         return {"convention": "craig", "joints": joints, "point": np.asarray(chain.point, dtype=float).tolist()}
     if convention is not None and convention not in ("mdh", "dh", "poe"):
-        raise InvalidInputError(f"chain_document writes the conventions mdh, dh, poe and craig, got {_shown(convention)}")
+        raise InvalidInputError("chain_document writes the conventions mdh, dh, poe and craig, got "
+                                f"{_shown(convention)}")
     if isinstance(chain, POEChain):
         return {"convention": "poe", "H": np.asarray(chain.H, dtype=float).tolist(),
                 "P": np.asarray(chain.P, dtype=float).tolist()}

@@ -12,7 +12,8 @@ family's IK (:mod:`kinematics.inverse`).
 
 Non-generic cases are said explicitly: axes 1 and 2 parallel raise DegenerateDesignError; axes 1 and 2
 meeting (MDH d2 = 0 to TOL_STRUCTURE, the Puma 560) are solved in closed form by
-:func:`kinematics.chains.meeting_ik.meeting_solve` (at most 2 theta3, 2 theta2 each); a chain whose f has degree < 2 in theta3 (:func:`ik_degree`, decided
+:func:`kinematics.chains.meeting_ik.meeting_solve` (at most 2 theta3, 2 theta2 each); a chain
+whose f has degree < 2 in theta3 (:func:`ik_degree`, decided
 from the coefficient map M with TOL_DEGREE; e.g. the orthogonal r2 = 0 chains) has its roots
 in closed form (f = a0 + r cos(theta3 - phi): at most two, so at most two IK solutions per
 point), the rest as above; a point on axis 1 (theta1 free) or on axis 2 (theta2 free) is

@@ -98,8 +98,9 @@ class ChainStructure:
             return (f"the operation point lies on axis 3 (its distance is {_relative(self.point_gap_3)} of the chain's "
                     f"length scale, <= {TOL_STRUCTURE:g}): joint 3 does not move it, det(J) = 0 at every configuration")
         if self._axis_3_through_o:
-            return (f"axes 1 and 2 meet at a point of axis 3 (its distance is {_relative(self.meeting.o_gap_3)} of the "
-                    f"chain's length scale, <= {TOL_STRUCTURE:g}): |P - O| is constant, det(J) = 0 at every configuration")
+            return (f"axes 1 and 2 meet at a point of axis 3 (its distance is {_relative(self.meeting.o_gap_3)} of "
+                    f"the chain's length scale, <= {TOL_STRUCTURE:g}): |P - O| is constant, det(J) = 0 at every "
+                    "configuration")
         return None
 
     @property
@@ -108,8 +109,8 @@ class ChainStructure:
         with r2 = 0, or axes 1 and 2 meeting; module docstring), or None."""
         if self.meeting is not None:
             return (f"axes 1 and 2 meet (their distance d2 is {_relative(self.gap_12)} of the chain's length scale, "
-                    f"<= {TOL_STRUCTURE:g}): |P - O|^2 depends on q3 alone and det(J) = (d|P - O|^2/dq3 / 2) dZ/dq2, so "
-                    "two IK solutions of a point differ in the sign of a factor of det(J): no posture change, no cusp")
+                    f"<= {TOL_STRUCTURE:g}): |P - O|^2 depends on q3 alone and det(J) = (d|P - O|^2/dq3 / 2) dZ/dq2, "
+                    "so two IK solutions of a point differ in the sign of a factor of det(J): no posture change, no cusp")
         if self.axes_23_parallel and not self.axes_23_coincide:
             return "axes 2 and 3 parallel: the IK is a quadratic in each branch, no cusp"
         if self.orthogonal_r2_zero:

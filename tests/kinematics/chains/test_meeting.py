@@ -100,9 +100,9 @@ def test_ik_finds_every_solution_of_a_dense_newton_search(c):
 def _aspect_labels(c, n=GRID):
     """Labels (n, n) of the connected components of det(J) > 0 and < 0 on a periodic (q2, q3) grid, and the count.
 
-    Only cells whose (2 ERODE + 1)^2 neighbourhood has one sign are labelled: where a singular curve crosses a singular line
-    transversally, 4-connected cells on either side of a steep crossing would bridge opposite quadrants (a grid
-    artefact at every resolution)."""
+    Only cells whose (2 ERODE + 1)^2 neighbourhood has one sign are labelled: where a singular curve crosses a
+    singular line transversally, 4-connected cells on either side of a steep crossing would bridge opposite
+    quadrants (a grid artefact at every resolution)."""
     g = -np.pi + 2 * np.pi * (np.arange(n) + 0.5) / n
     Q2, Q3 = np.meshgrid(g, g, indexing="ij")
     D = np.linalg.det(chain_jacobian(c, np.stack([np.zeros_like(Q2), Q2, Q3], axis=-1)))
@@ -145,8 +145,9 @@ def test_solutions_of_a_point_lie_in_different_aspects(c):
         qi = ik.q[i][ik.multiplicity[i] > 0]
         ii, jj = cell(qi[:, 1]), cell(qi[:, 2])
         # skip solutions whose cell neighbourhood meets the singular set (the grid cannot label them)
-        near = [np.any(np.sign(D[np.ix_(np.arange(a - ERODE, a + ERODE + 1) % GRID, np.arange(b - ERODE, b + ERODE + 1) % GRID)])
-                       != np.sign(D[a, b])) for a, b in zip(ii, jj)]
+        box = lambda a, b: np.ix_(np.arange(a - ERODE, a + ERODE + 1) % GRID,  # noqa: E731
+                                  np.arange(b - ERODE, b + ERODE + 1) % GRID)
+        near = [np.any(np.sign(D[box(a, b)]) != np.sign(D[a, b])) for a, b in zip(ii, jj)]
         lab = [labels[a, b] for a, b, bad in zip(ii, jj, near) if not bad]
         checked += len(lab) > 1
         assert len(set(lab)) == len(lab)
