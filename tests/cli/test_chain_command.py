@@ -164,8 +164,10 @@ MALFORMED = {
     "boolean": {"convention": "dh", "joints": [JOINT] * 3, "point": [1, 0, True]},
     "string number": {"convention": "dh", "joints": [JOINT] * 3, "point": [1, 0, "0"]},
     "axes 1 and 2 parallel": {**GOOD_POE, "H": [[0, 0, 1], [0, 0, 1], [0, 1, 0]]},
-    "axes 1 and 2 meet": {**GOOD_POE, "P": [[0, 0, 0], [0, 0, 1], [1, 0, 0], [1, 0, 0]]},
+    "point on axis 3": {**GOOD_POE, "P": [[0, 0, 0], [0, 1, 0.5], [1, 0, 0], [0, 0.3, 0]]},
 }
+#: Axes 1 and 2 meeting: answered by the theorem of kinematics.chains.meeting (it was refused before).
+MEETING_POE = {**GOOD_POE, "P": [[0, 0, 0], [0, 0, 1], [1, 0, 0], [1, 0, 0]]}
 
 
 @pytest.mark.parametrize("name", sorted(MALFORMED))
@@ -185,6 +187,12 @@ def test_a_malformed_or_non_generic_document_is_one_line_and_exit_2(tmp_path, na
 def test_the_good_poe_document_is_accepted(tmp_path):
     status, (record,), _ = _run(["classify", "--chain", _write(tmp_path, "p.json", GOOD_POE), "--json"])
     assert status == 0 and record["chain"]["H"] == GOOD_POE["H"]
+
+
+def test_a_meeting_document_is_answered(tmp_path):
+    status, (record,), _ = _run(["classify", "--chain", _write(tmp_path, "m.json", MEETING_POE), "--json"])
+    assert status == 0 and record["numeric"]["cuspidal"] is False and record["numeric"]["cusps"] == 0
+    assert not record["numeric"]["generic"] and record["numeric"]["non_generic"]
 
 
 def test_text_output_of_a_chain(tmp_path, capsys):

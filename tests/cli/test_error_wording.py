@@ -23,9 +23,9 @@ HALF_PI = repr(math.pi / 2)
 #: Bad rows of a design CSV, each refused by classify and oracle alike (one good row keeps them company).
 BAD_DESIGN_ROWS = ["1,-1,1.5,1", "1,2,0,1", "1,x,1.5,1", "1,2,1.5", "1,2,1.5,1,7", '1,"2,1.5,1', "1,nan,1.5,1",
                    "1,2,1e999,1", "0,2,1.5,1", "1," + "9" * 2000 + ",1.5,1"]
-#: Bad rows of a chains CSV: axes 1 and 2 parallel, axes 1 and 2 meeting, an angle in degrees, not a number,
-#: a length beyond the float range, too few fields.
-BAD_CHAIN_ROWS = [f"0,1,1,{HALF_PI},2,0,1.5,0", f"-{HALF_PI},0,0,{HALF_PI},2,0,1.5,0", f"-90,1,1,{HALF_PI},2,0,1.5,0",
+#: Bad rows of a chains CSV: axes 1 and 2 parallel, the point on axis 3 (axes 1 and 2 meeting are answered now,
+#: kinematics.chains.meeting), an angle in degrees, not a number, a length beyond the float range, too few fields.
+BAD_CHAIN_ROWS = [f"0,1,1,{HALF_PI},2,0,1.5,0", f"-{HALF_PI},1,1,{HALF_PI},2,0,0,1", f"-90,1,1,{HALF_PI},2,0,1.5,0",
                   f"-{HALF_PI},1,x,{HALF_PI},2,0,1.5,0", f"-{HALF_PI},1,1,{HALF_PI},2,0,1e308,1e308",
                   f"-{HALF_PI},1,1"]
 GOOD_CHAIN_ROW = f"-{HALF_PI},1,1,{HALF_PI},2,0,1.5,0"
