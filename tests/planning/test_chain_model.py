@@ -187,8 +187,10 @@ def test_grid_aspects_of_chains_equal_the_exact_count():
     from kinematics.chains import count_aspects
     from planning.aspects import label_aspects
 
-    # accuracy-maker-noncuspidal-3r: two singular lines merge at theta3 = pi, count_aspects raises (explicitly)
-    chains = [e.chain for e in CATALOGUE.values() if e.name != "accuracy-maker-noncuspidal-3r"] + _chains(8, 1)
+    # accuracy-maker-noncuspidal-3r: two singular lines merge at theta3 = pi, count_aspects raises (explicitly); so
+    # do the Staubli TX40 and TX90 (c2 = c3: the wrist centre reaches axis 2, their aspects are not counted)
+    undefined = ("accuracy-maker-noncuspidal-3r", "staubli-tx40", "staubli-tx90")
+    chains = [e.chain for e in CATALOGUE.values() if e.name not in undefined] + _chains(8, 1)
     counts = []
     for chain in chains:
         counts.append(label_aspects(chain).count)
