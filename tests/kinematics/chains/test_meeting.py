@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from kinematics.chains import MDHChain, analyse_chain, chain_forward, chain_inverse, chain_jacobian, to_dh, to_poe
+from kinematics.chains import MDHChain, analyse_chain, count_aspects, chain_forward, chain_inverse, chain_jacobian, to_dh, to_poe
 from kinematics.chains.batch import analyse_chains, analyse_mdh_columns
 from kinematics.chains.structure import TOL_STRUCTURE, chain_structure
 from kinematics.errors import DegenerateDesignError
@@ -136,6 +136,7 @@ def test_solutions_of_a_point_lie_in_different_aspects(c):
     labels, total, D = _aspect_labels(c)
     a = analyse_chain(c)
     assert not a.cuspidal and a.aspects == total == 4 and a.max_iks == 4
+    assert count_aspects(c) == 4  # the toolkit's exact count from the sampled singular set (no theorem)
     rng = np.random.default_rng(3)
     p = chain_forward(c, rng.uniform(-np.pi, np.pi, (300, 3)))
     ik = chain_inverse(c, p)
