@@ -39,7 +39,7 @@ import numpy as np
 
 from .description import DHChain, MDHChain, POEChain
 
-__all__ = ["opw_poe", "opw_mdh", "urdf_poe", "PUBLISHED_FORMS"]
+__all__ = ["opw_poe", "opw_mdh", "urdf_poe", "origins_poe", "PUBLISHED_FORMS"]
 
 _PI2 = np.pi / 2
 
@@ -73,17 +73,28 @@ def urdf_poe(joints: list[tuple], wrist: list[tuple]) -> POEChain:
     joint_5). The axes are the joint axes in the base_link frame, P[0] the origin of joint_1, P[1], P[2] the
     origins of joint_2, joint_3 relative to the previous one, P[3] the wrist centre relative to joint_3.
     """
+    return origins_poe([(_origin(xyz, rpy), axis) for xyz, rpy, axis in joints],
+                       [_origin(xyz, rpy) for xyz, rpy in wrist])
+
+
+def _origin(xyz, rpy) -> np.ndarray:
+    """The 4x4 transform of a URDF ``<origin xyz rpy>``."""
+    step = np.eye(4)
+    step[:3, :3], step[:3, 3] = _rpy(*rpy), xyz
+    return step
+
+
+def origins_poe(joints: list[tuple], wrist: list[np.ndarray]) -> POEChain:
+    """:func:`urdf_poe` of joint origins given as 4x4 transforms: ``joints`` three (origin (4, 4), axis (3,)),
+    each origin in the previous joint's child frame (fixed joints before it composed in), ``wrist`` the
+    transforms (4, 4) from joint 3's child frame to the point, composed in order."""
     T = np.eye(4)
     H, points = [], []
-    for xyz, rpy, axis in joints:
-        step = np.eye(4)
-        step[:3, :3], step[:3, 3] = _rpy(*rpy), xyz
+    for step, axis in joints:
         T = T @ step
         H.append(T[:3, :3] @ np.asarray(axis, dtype=float))
         points.append(T[:3, 3].copy())
-    for xyz, rpy in wrist:
-        step = np.eye(4)
-        step[:3, :3], step[:3, 3] = _rpy(*rpy), xyz
+    for step in wrist:
         T = T @ step
     points.append(T[:3, 3].copy())
     P = [points[0]] + [points[k] - points[k - 1] for k in range(1, 4)]
