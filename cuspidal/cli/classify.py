@@ -16,6 +16,7 @@ from .csv_rows import Row, chunked
 from .chains import CHAIN_COLUMNS, chain_record, classified_chains, read_chain_document
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import write_json
+from .urdf import add_urdf_arguments, urdf_document, urdf_fields, urdf_head
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
 
@@ -46,6 +47,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--chain", metavar="FILE", help="a chain as a JSON document (convention mdh, dh or poe)")
     g.add_argument("--chains-csv", metavar="FILE",
                    help="batch: CSV with header " + ",".join(CHAIN_COLUMNS) + " (modified DH, radians; '-' for stdin)")
+    add_urdf_arguments(g)
     p.set_defaults(run=run)
 
 
@@ -72,25 +74,27 @@ def chain_summary(record: dict) -> str:
 def _run_chain(args: argparse.Namespace) -> int:
     given = [f for f, v in (("--d2", args.d2), ("--d3", args.d3), ("--d4", args.d4), ("--r2", args.r2),
                             ("--csv", args.csv)) if v is not None]
-    if args.chain is not None and args.chains_csv is not None:
-        given.append("--chains-csv")
+    inputs = [f for f, v in (("--chain", args.chain), ("--urdf", args.urdf), ("--chains-csv", args.chains_csv))
+              if v is not None]
+    given += inputs[1:]
     if given:
-        raise InvalidDesignError(("--chain" if args.chain is not None else "--chains-csv")
-                                 + " does not go with " + ", ".join(given))
+        raise InvalidDesignError(inputs[0] + " does not go with " + ", ".join(given))
     if args.chains_csv is not None:
         require_json("--chains-csv", args.json)
         process = _chains_with_topology if args.topology else classified_chains
         return run_batch(args.chains_csv, process, CHAIN_COLUMNS)
-    given_doc, chain, unit = read_chain_document(args.chain)
+    given_doc, chain, unit = read_chain_document(args.chain) if args.urdf is None else urdf_document(args)
     record = chain_record(given_doc, chain, unit)
     text = None if args.json else chain_summary(record)
+    if text is not None and args.urdf is not None:
+        text = urdf_head(args) + "\n" + text
     if args.topology:
         from .topology_fields import chain_summary as topology_summary, merge_chain  # only for --topology
 
         record = merge_chain(record, chain, unit)
         text = None if args.json else text + "\n" + topology_summary(record)
     if args.json:
-        write_json(record)
+        write_json({**record, **urdf_fields(args)})
     else:
         print(text)
     return 0
@@ -160,8 +164,9 @@ def classified(rows: Iterator[Row], topology: bool = False) -> Iterator[Block]:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.chain is not None or args.chains_csv is not None:
+    if args.chain is not None or args.chains_csv is not None or args.urdf is not None:
         return _run_chain(args)
+    urdf_document(args)  # --joints / --point-link without --urdf: one line
     path = csv_source(args)
     if path is not None:
         require_json("--csv", args.json)

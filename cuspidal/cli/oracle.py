@@ -16,6 +16,7 @@ from .chains import CHAIN_COLUMNS, column_chain, read_chain_document
 from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
 from .output import det_text, write_json
+from .urdf import add_urdf_arguments, urdf_document, urdf_fields, urdf_head
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
     from planning.oracle import OracleResult
@@ -60,6 +61,7 @@ def add_chain_argument(parser: argparse.ArgumentParser) -> argparse._ArgumentGro
     g = parser.add_argument_group("any 3R chain (instead of a design)")
     g.add_argument("--chain", metavar="FILE",
                    help="a chain as a JSON document: convention mdh, dh or poe (see cuspidal classify --chain)")
+    add_urdf_arguments(g)
     return g
 
 
@@ -83,12 +85,17 @@ def chain_from_args(args: argparse.Namespace, *, also: tuple[str, ...] = ("csv",
     InvalidDesignError if design flags (or ``--<also>``) are given with it; InvalidInputError for a malformed
     document (one line: exit status 2).
     """
-    if args.chain is None:
+    urdf = getattr(args, "urdf", None)
+    if args.chain is None and urdf is None:
+        urdf_document(args)  # --joints / --point-link without --urdf: one line
         return None
     given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", *also) if getattr(args, k, None) is not None]
+    if args.chain is not None and urdf is not None:
+        given.append("--urdf")
     if given:
-        raise InvalidDesignError("--chain does not go with " + ", ".join(given))
-    document, chain, unit = read_chain_document(args.chain)
+        raise InvalidDesignError(("--chain" if args.chain is not None else "--urdf") + " does not go with "
+                                 + ", ".join(given))
+    document, chain, unit = read_chain_document(args.chain) if urdf is None else urdf_document(args)
     return document, in_unit(chain, unit)
 
 
@@ -168,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
 
     budget = OracleBudget(time_limit=args.time_limit)
     if getattr(args, "chains_csv", None) is not None:
-        given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain") if getattr(args, k, None) is not None]
+        given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain", "urdf") if getattr(args, k, None) is not None]
         if given:
             raise InvalidDesignError("--chains-csv does not go with " + ", ".join(given))
         require_json("--chains-csv", args.json)
@@ -203,7 +210,8 @@ def _run_chain(args: argparse.Namespace, document: dict, chain, budget) -> int:
 
     r = cuspidality_oracle(chain, seed=args.seed, budget=budget)
     if args.json:
-        write_json({**r.as_dict(), "chain": document})
+        write_json({**r.as_dict(), "chain": document, **urdf_fields(args)})
     else:
-        print(summary(r, chain_head(document)))
+        head = urdf_head(args)
+        print(summary(r, chain_head(document) if head is None else head + "\n" + chain_head(document)))
     return 0

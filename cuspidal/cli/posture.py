@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 from ..arguments import finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
 from .oracle import add_chain_argument, chain_from_args, chain_head
+from .urdf import urdf_fields, urdf_head
 from .output import det_text, write_json
 
 if TYPE_CHECKING:
@@ -97,7 +98,8 @@ def run(args: argparse.Namespace) -> int:
                        time_limit=args.time_limit)
     record, head = r.as_dict(), None
     if chain is not None:  # the chain as its document gave it
-        record, head = {**record, "chain": chain[0]}, chain_head(chain[0])
+        record, head = {**record, "chain": chain[0], **urdf_fields(args)}, chain_head(chain[0])
+        head = head if urdf_head(args) is None else urdf_head(args) + "\n" + head
     if args.json:
         write_json(record)
     else:

@@ -19,6 +19,7 @@ from kinematics.errors import InvalidInputError
 from ..arguments import finite_float, integer_at_least, positive_int, seed
 from .designs import add_design_arguments, design_from_args
 from .oracle import add_chain_argument, chain_from_args, chain_head
+from .urdf import urdf_fields, urdf_head
 from .output import write_json
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
@@ -179,7 +180,8 @@ def run(args: argparse.Namespace) -> int:
     chain = chain_from_args(args, also=())
     if chain is not None:
         document, system = chain
-        record, head = {"chain": document}, chain_head(document)
+        record, head = {"chain": document, **urdf_fields(args)}, chain_head(document)
+        head = head if urdf_head(args) is None else urdf_head(args) + "\n" + head
     else:
         system = design_from_args(args)
         d = system

@@ -24,6 +24,7 @@ Every failure is one InvalidInputError line naming why.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,6 +68,8 @@ def _read(path: str):
     """The yourdfpy model of ``path``, meshes not loaded; InvalidInputError if it cannot be read."""
     import yourdfpy  # the URDF parser (lxml, trimesh): imported only when a URDF is read
 
+    log = logging.getLogger("yourdfpy")
+    level, log.level = log.level, logging.CRITICAL + 1  # its parse warnings: the error below says it in one line
     try:
         return yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False, load_collision_meshes=False)
     except OSError as exc:
@@ -74,6 +77,8 @@ def _read(path: str):
     except Exception as exc:  # noqa: BLE001 - lxml / yourdfpy raise many kinds for a malformed file
         raise InvalidInputError(f"{path} is not a readable URDF ({type(exc).__name__}: {exc})".splitlines()[0]) \
             from None
+    finally:
+        log.setLevel(level)
 
 
 class _Tree:
