@@ -83,8 +83,12 @@ def seed_counts(d2, d3, d4, r2) -> dict[str, np.ndarray]:
     b = classify_batch(d2, d3, d4, r2, workers=1)
     t = topology_batch(d2, d3, d4, r2, workers=1)
     cusps = np.asarray(b.inner, dtype=int) + np.asarray(b.outer, dtype=int)
+    # on a surface or a node transition (a tangency) nodes and aspects are not defined, as in the seed's records
+    # (kinematics.topology.topology_records: null) and the chain batch (-1 and 0): not counts to compare
+    tangency = np.asarray(t.on_surface) != ""
     return {"cusps": cusps, "max_iks": np.asarray(b.max_iks, dtype=int), "cuspidal": cusps > 0,
-            "nodes": np.asarray(t.nodes, dtype=int), "aspects": np.asarray(t.aspects, dtype=int),
+            "nodes": np.where(tangency, -1, np.asarray(t.nodes, dtype=int)),
+            "aspects": np.where(tangency, 0, np.asarray(t.aspects, dtype=int)),
             "numeric_domain": np.asarray(b.numeric_domain, dtype=int),
             "classified": np.asarray(b.numeric_domain) > 0}
 

@@ -76,6 +76,22 @@ def test_an_alpha3_line_at_90_deg_is_recognised_as_the_seed_family():
     assert check["designs"] == 12 and check["counts"]["cusps"]["disagree"] == 0
 
 
+def test_a_design_on_a_node_transition_is_not_a_count_to_compare():
+    # d4 = d3 is the transition WT3|WT4 (the point meets axis 2 on the line q3 = pi): nodes and aspects are not
+    # defined there, neither by the seed's records (null) nor by the chain batch (-1 and 0); the comparison
+    # must say so instead of comparing topology_batch's raw arrays (which carry numbers beside on_surface)
+    from kinematics import Design
+    from kinematics.topology import topology
+
+    spec = chain_spec(axes=(chain_axis("d4", "1.5:2.5:3"), chain_axis("r2", "0.5:1:2")), base={"d3": 2.0}, chunk=6)
+    res = run_sweep(spec)
+    assert topology(Design(d2=1.0, d3=2.0, d4=2.0, r2=1.0)).as_dict()["numeric"]["aspects"] is None
+    check = compare_with_seed(res.columns(), res.fields)
+    assert check["designs"] == 6
+    assert check["counts"]["nodes"]["disagree"] == 0 and check["counts"]["aspects"]["disagree"] == 0
+    assert check["all_agree"]
+
+
 def test_refused_chains_do_not_disturb_the_others():
     spec = chain_spec(axes=(chain_axis("alpha2", "-90:0:4", degrees=True), chain_axis("d4", "1:3:3")),
                           chunk=12)
