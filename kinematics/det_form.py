@@ -128,7 +128,7 @@ class DetTerms(NamedTuple):
 
     amplitude (m,) >= 0 (length unit^3), frequency (m, 2) integer-valued, phase (m,) rad. The bounds
     below take a Design (its :func:`det_terms`) or such terms (e.g. a generic chain's, built by
-    :mod:`planning.chain_model`): they hold for every finite trigonometric polynomial.
+    :mod:`planning.mdh_model`): they hold for every finite trigonometric polynomial.
     """
 
     amplitude: np.ndarray

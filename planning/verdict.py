@@ -120,7 +120,7 @@ def _hidden_cusp_reason(facts: AnalysisFacts | None) -> str | None:
         # the module's old name stays in the words: the oracle's JSON is kept identical
         return (f"no cusp found, but a singular line whose image is one point crosses a singular curve "
                 f"({facts.lens_crossings} crossings): cusps closer to such a crossing than float64 "
-                "resolves cannot be excluded (planning.chain_cusps)")
+                "resolves cannot be excluded (planning.hidden_cusps)")
     return None
 
 

@@ -130,7 +130,7 @@ class ChainAnalysis:
 class ChainKappa:
     """kappa(q2, q3) = f''(theta3) / |f|_1 and the IK polynomial coefficients at the points P(0, q2, q3) of one chain.
 
-    Calls take q2, q3 of one shape (rad) and return that shape; the chain's planning (planning.chain_cusps,
+    Calls take q2, q3 of one shape (rad) and return that shape; the chain's planning (planning.hidden_cusps,
     planning.kappa_guard) evaluates the same kappa.
     """
 

@@ -97,7 +97,7 @@ def test_a_cusp_beside_a_singular_line_without_witness_is_inconclusive(d3, r2, e
     """Closer to C4 only the orthogonal family's lens construction certifies; as a chain: inconclusive.
 
     At 1e-8 and below the two cusps lie between two samples of the singular curve and no cusp is found;
-    the crossing of S1 with the point-image line A = 0 still forbids 'noncuspidal' (planning.chain_cusps).
+    the crossing of S1 with the point-image line A = 0 still forbids 'noncuspidal' (planning.hidden_cusps).
     """
     design = Design(d3=d3, d4=float(c4(1.0, d3, r2)) * (1 - eps), r2=r2)
     r = cuspidality_oracle(chain_from_design(design))

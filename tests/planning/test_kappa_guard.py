@@ -3,7 +3,7 @@
 Orthogonal designs given as chains just above C1 (kinematics.surfaces; domain 2, four cusps born in
 two pairs at C1) and around C2 are cuspidal; below C1 they are not (condition (7)). The cusps the
 guard finds are checked against analyse_chain at 32 times its default sampling and with
-kinematics.chains.boundary's own kappa (an implementation independent of planning.chain_cusps').
+kinematics.chains.boundary's own kappa (an implementation independent of planning.hidden_cusps').
 """
 
 import numpy as np

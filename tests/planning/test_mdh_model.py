@@ -153,7 +153,7 @@ def test_point_inside_a_cusp_has_three_solutions_near_it():
 
 def test_cusps_beside_a_singular_line_are_kept():
     """Just below C4 the lens cusps sit next to crossings of S1 with the line A = 0: the model's cusps are the
-    Design's; and if the analysis drops them as crossings (as analyse_chain once did), chain_cusps finds them."""
+    Design's; and if the analysis drops them as crossings (as analyse_chain once did), planning.hidden_cusps finds them."""
     design = Design(d3=0.7, d4=float(c4(1.0, 0.7, 0.5)) * 0.999, r2=0.5)
     expected = np.array([c.q[1:] for c in find_cusps(design, samples=512)])
     chain = chain_from_design(design)
