@@ -9,7 +9,10 @@ The three forms (angles in radians, |angle| <= 2 pi; lengths in any one unit, be
     {"convention": "craig", "joints": [{"a", "alpha", "d", "theta_offset"} x3], "point": [x, y, z]}
     {"convention": "opw", "a1", "a2", "b", "c1", "c2", "c3", "c4", "offsets": [6], "sign_corrections": [6]}
 
-exactly these keys. ``craig`` is Craig's modified DH table, row i = (a_{i-1}, alpha_{i-1}, d_i, theta_i), frame i
+exactly these keys, and optionally ``"limits": [[lo, hi] or null] x 3`` (rad, finite, lo < hi, |value| <= 2 pi; null
+for a joint that turns freely) in any of them: read into the parameters as given (``given["limits"]``, the pairs as
+written; :func:`kinematics.manipulator.limits_from_pairs` makes the JointLimits), written by
+``chain_document(..., limits=...)``. ``craig`` is Craig's modified DH table, row i = (a_{i-1}, alpha_{i-1}, d_i, theta_i), frame i
 reached by Rot(x, alpha_{i-1}) Trans(x, a_{i-1}) Rot(z, theta_i) Trans(z, d_i): exactly the MDH class with
 alpha = alpha_{i-1}, d = a_{i-1}, r = d_i, theta_offset = theta_i (:func:`craig_chain`). ``opw`` holds the OPW
 parameters exactly as opw_kinematics defines them (include/opw_kinematics/opw_parameters.h; the positioning chain is
@@ -135,6 +138,10 @@ def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POECha
         got = doc.get("convention") if isinstance(doc, dict) else doc
         raise InvalidInputError("chain convention must be \"mdh\", \"dh\", \"poe\", \"craig\" or \"opw\", got "
                                 f"{_shown(got)}")
+    if "limits" in doc:
+        limits = _limits(doc["limits"])
+        given, chain, unit = parse_chain_document({k: v for k, v in doc.items() if k != "limits"})
+        return {**given, "limits": limits}, chain, unit
     convention = doc["convention"]
     if convention == "opw":
         return _parse_opw(doc)
@@ -169,6 +176,23 @@ def parse_chain_document(doc: object) -> tuple[dict, MDHChain | DHChain | POECha
     return given, cls(**columns, point=[v / unit for v in point]), unit
 
 
+def _limits(value: object) -> list:
+    """The ``limits`` of a document: ``[[lo, hi] or None] x 3`` (rad, lo < hi), checked (module docstring)."""
+    if not isinstance(value, list) or len(value) != 3:
+        raise InvalidInputError(f"limits must be a list of 3 items, [lo, hi] (rad) or null per joint, got "
+                                f"{_shown(value)}")
+    out: list = []
+    for j, pair in enumerate(value):
+        if pair is None:
+            out.append(None)
+            continue
+        lo, hi = _vector(pair, 2, f"limits[{j}]", "angle")
+        if not lo < hi:
+            raise InvalidInputError(f"limits[{j}] = [{lo:g}, {hi:g}] must have lo < hi (rad)")
+        out.append([lo, hi])
+    return out
+
+
 def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain, float]:
     """:func:`parse_chain_document` of the JSON file at ``path``; InvalidInputError if it is not a JSON document
     of at most :data:`MAX_DOCUMENT_BYTES` bytes, nested too deeply, or gives a key twice in one object."""
@@ -194,14 +218,18 @@ def read_chain_document(path: str) -> tuple[dict, MDHChain | DHChain | POEChain,
             from None
 
 
-def chain_document(chain: Chain, convention: str | None = None) -> dict:
+def chain_document(chain: Chain, convention: str | None = None, limits: object = None) -> dict:
     """The chain document of ``chain`` (a JSON-ready dict of floats: ``json.dumps`` writes it exactly).
 
     MDHChain -> convention "mdh" (or "craig" where ``convention`` says so: the same numbers, a = d, d = r),
     DHChain -> "dh", POEChain -> "poe", parameters copied as they are (no conversion, so no rounding).
     InvalidInputError for a DH form with a base other than the identity (a document cannot hold it) or for an
     object that is not a chain. An OPW document is written from its parameters (:func:`opw_document`).
+    ``limits`` (``[[lo, hi] or None] x 3`` rad, checked as the reader checks them) adds the ``"limits"`` key.
     """
+    if limits is not None:
+        pairs = [p if p is None else list(p) for p in limits] if isinstance(limits, (list, tuple)) else limits
+        return {**chain_document(chain, convention), "limits": _limits(pairs)}
     if convention == "craig":
         if not isinstance(chain, MDHChain) or not np.array_equal(chain.base, np.eye(4)):
             raise InvalidInputError("a craig document is written of an MDHChain without a base transform")

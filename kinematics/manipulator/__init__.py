@@ -18,7 +18,8 @@ Room for what comes next (documented fields, used by the real-robot and tracking
 
 * ``name``, ``source`` -- a robot's name and where its parameters come from (empty strings when not given);
 * ``limits`` -- per-joint limits (:class:`JointLimits`, rad), or None (every joint turns freely); read by
-  :meth:`JointLimits.contains`, not applied by the kinematics here (an IK solution outside them is still a solution);
+  :meth:`JointLimits.contains`, not applied by ``inverse`` (an IK solution outside them is still a solution);
+  :func:`ik_within_limits` (:mod:`kinematics.manipulator.limits`) gives the solutions within them and how many were cut;
 * ``base`` -- the pose (4 x 4 rigid transform) of the manipulator's base frame in the world frame. For a chain it is
   the chain's own ``base`` (MDH form); for the orthogonal design a field, identity when None. ``forward``,
   ``jacobian`` and ``inverse`` work in the world frame; the singular set, cusps, nodes and aspects are intrinsic
@@ -35,11 +36,13 @@ Room for what comes next (documented fields, used by the real-robot and tracking
 
 from ..design import Design
 from .chain import ChainManipulator
+from .limits import TOL_LIMITS, LimitedIK, ik_within_limits, into_limits, limits_from_pairs, limits_pairs
 from .orthogonal import OrthogonalManipulator
 from .protocol import DEFAULT_SINGULAR_SAMPLES, CuspPoint, JointLimits, Labels, Manipulator, NodePoint, SingularBranch
 
 __all__ = ["Manipulator", "OrthogonalManipulator", "ChainManipulator", "Labels", "JointLimits", "SingularBranch", "CuspPoint",
-           "NodePoint", "as_manipulator", "DEFAULT_SINGULAR_SAMPLES"]
+           "NodePoint", "as_manipulator", "DEFAULT_SINGULAR_SAMPLES", "TOL_LIMITS", "LimitedIK", "ik_within_limits",
+           "into_limits", "limits_from_pairs", "limits_pairs"]
 
 def as_manipulator(system: object) -> Manipulator:
     """The manipulator of a :class:`kinematics.Design` or an MDH / DH / POE chain, or a Manipulator itself."""
