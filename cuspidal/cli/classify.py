@@ -15,6 +15,7 @@ from .batch import Block, error_record, require_json, run_batch
 from .csv_rows import Row, chunked
 from .chains import CHAIN_COLUMNS, chain_record, classified_chains, read_chain_document
 from .designs import add_design_arguments, csv_source, design_from_args
+from .limits import add_limits_argument, limits_from_args, limits_text, with_limits
 from .output import write_json
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
@@ -37,6 +38,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("classify", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     add_design_arguments(p)
+    add_limits_argument(p)
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv / --chains-csv, which require it)")
     p.add_argument("--topology", action="store_true",
                    help="also the workspace topology WT1..WT9 (numeric and analytic), nodes, exact aspects, "
@@ -80,20 +82,27 @@ def _run_chain(args: argparse.Namespace) -> int:
     if args.chains_csv is not None:
         require_json("--chains-csv", args.json)
         process = _chains_with_topology if args.topology else classified_chains
-        return run_batch(args.chains_csv, process, CHAIN_COLUMNS)
+        return run_batch(args.chains_csv, with_limits(process, limits_from_args(args)), CHAIN_COLUMNS)
     given_doc, chain, unit = read_chain_document(args.chain)
+    limits = limits_from_args(args, given_doc)
+    given_doc = {k: v for k, v in given_doc.items() if k != "limits"}  # the chain as given; its limits on their own
     record = chain_record(given_doc, chain, unit)
-    text = None if args.json else chain_summary(record)
+    text = None if args.json else _with_line(chain_summary(record), limits_text(limits))
     if args.topology:
         from .topology_fields import chain_summary as topology_summary, merge_chain  # only for --topology
 
         record = merge_chain(record, chain, unit)
         text = None if args.json else text + "\n" + topology_summary(record)
     if args.json:
-        write_json(record)
+        write_json({**record, "limits": limits})
     else:
         print(text)
     return 0
+
+
+def _with_line(text: str, line: str) -> str:
+    """``text`` and, when not empty, ``line`` with the note that the classification is without the limits."""
+    return text + (f"\n{line}  (the classification above is of the robot without limits)" if line else "")
 
 
 def _chains_with_topology(rows: Iterator[Row]) -> Iterator[Block]:
@@ -166,17 +175,18 @@ def run(args: argparse.Namespace) -> int:
     if path is not None:
         require_json("--csv", args.json)
         process: Callable[[Iterator[Row]], Iterator[Block]] = partial(classified, topology=args.topology)
-        return run_batch(path, process)
+        return run_batch(path, with_limits(process, limits_from_args(args)))
     design = design_from_args(args)
+    limits = limits_from_args(args)
     c = classify(design)
-    record, text = c.as_dict(), summary(c)
+    record, text = c.as_dict(), _with_line(summary(c), limits_text(limits))
     if args.topology:
         from .topology_fields import merge, summary as topology_summary, topology_record  # only for --topology
 
         record = merge(record, topology_record(design, record))
         text += "\n" + topology_summary(record)
     if args.json:
-        write_json(record)
+        write_json({**record, "limits": limits})
     else:
         print(text)
     return 0
