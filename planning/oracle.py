@@ -122,8 +122,16 @@ def _check(seed: object, budget: object) -> tuple[int, OracleBudget]:
     return seed, budget
 
 
+def refuse_limits(limits: object) -> None:
+    """InvalidInputError (one line) for joint limits (anything but None): the oracle and the posture change do not
+    decide a posture change within limits yet (issue 17), and never answer as if the joints were free."""
+    if limits is not None:
+        raise InvalidInputError("joint limits are not applied by the oracle and the posture change yet: a posture "
+                                "change within limits is not decided (drop the limits for the unlimited answer)")
+
+
 def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: int = 0,
-                       budget: OracleBudget | None = None) -> OracleResult:
+                       budget: OracleBudget | None = None, limits: object = None) -> OracleResult:
     """Decide empirically whether a Design or a 3R chain is cuspidal (module docstring).
 
     For a chain the cusps are :func:`kinematics.chains.analyse_chain`'s; a witness is searched just inside each
@@ -141,6 +149,7 @@ def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: 
     system : Design, or MDHChain | DHChain | POEChain (certificates are about its MDH form)
     seed : int >= 0, seeds the planner and the evidence sample
     budget : OracleBudget (default OracleBudget())
+    limits : None; joint limits are refused (:func:`refuse_limits`)
 
     Returns
     -------
@@ -153,6 +162,7 @@ def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: 
     chain whose axes 1 and 2 are parallel or meet, or with det(J) = 0 at every configuration; InvalidInputError for
     anything else than a Design or a chain, or a bad seed or budget.
     """
+    refuse_limits(limits)
     model = system_model(system)
     seed, budget = _check(seed, budget)
     verdict, witness, evidence, timings = _decide(model, seed, budget)

@@ -33,7 +33,7 @@ from .certify import Certificate, certify_path
 from .exact import snap
 from .optimize import OptimizationResult, optimize_path
 from .options import OptimizationOptions, SearchOptions
-from .oracle import OracleBudget, cuspidality_oracle, system_model
+from .oracle import OracleBudget, cuspidality_oracle, refuse_limits, system_model
 from .paths import MAX_STEP
 from .scale import scale_det
 from .search import SearchResult, search_path
@@ -154,8 +154,8 @@ def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarr
 
 
 def posture_change(system: object, point: object = None, *, objective: str = "length", seed: int = 0,
-                   planner: str = "RRTConnect", time_limit: float = 5.0, n_waypoints: int | None = None
-                   ) -> PostureChange:
+                   planner: str = "RRTConnect", time_limit: float = 5.0, n_waypoints: int | None = None,
+                   limits: object = None) -> PostureChange:
     """Plan, optimise and certify a nonsingular posture change of a Design or a 3R chain (module docstring).
 
     Parameters
@@ -168,6 +168,7 @@ def posture_change(system: object, point: object = None, *, objective: str = "le
         (:class:`planning.options.OptimizationOptions`)
     seed : int >= 0; planner : name of an OMPL planner (see planning.search.PLANNERS); time_limit : s, per
         search (:class:`planning.options.SearchOptions`)
+    limits : None; joint limits are refused (:func:`planning.oracle.refuse_limits`)
 
     Returns
     -------
@@ -180,6 +181,7 @@ def posture_change(system: object, point: object = None, *, objective: str = "le
     bad arguments; InvalidDesignError for length ratios outside :data:`planning.scale.MAX_LENGTH_RATIO`;
     DegenerateDesignError for a chain whose axes 1 and 2 are parallel or meet.
     """
+    refuse_limits(limits)
     model = system_model(system)
     opt = OptimizationOptions(objective=objective, n_waypoints=n_waypoints)
     search = SearchOptions(planner=planner, time_limit=time_limit, seed=seed)

@@ -15,6 +15,7 @@ from .batch import Block, error_record, one_line, require_json, run_batch
 from .chains import CHAIN_COLUMNS, column_chain, read_chain_document
 from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
+from .limits import add_limits_argument, limits_from_args
 from .output import det_text, write_json
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
@@ -42,6 +43,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("oracle", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     add_design_arguments(p)
+    add_limits_argument(p)
     p.add_argument("--seed", type=seed, default=0, help="seed of the planner and of the evidence sample (default 0)")
     p.add_argument("--time-limit", type=positive_float, default=10.0, metavar="S",
                    help="wall-clock limit per design in seconds (default 10)")
@@ -92,6 +94,12 @@ def chain_from_args(args: argparse.Namespace, *, also: tuple[str, ...] = ("csv",
     return document, in_unit(chain, unit)
 
 
+def oracle_limits(args: argparse.Namespace, document: dict | None = None) -> tuple[dict | None, list | None]:
+    """(the chain document without its ``"limits"``, the limits of --limits or the document, None without)."""
+    limits = limits_from_args(args, document)
+    return (None if document is None else {k: v for k, v in document.items() if k != "limits"}), limits
+
+
 def summary(r: OracleResult, head: str | None = None) -> str:
     """The text of one result; ``head`` replaces the design line (a chain's)."""
     d = r.design
@@ -130,9 +138,10 @@ def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget) -> dic
     from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when a row runs
 
     if kind == "design":
-        return cuspidality_oracle(Design(**dict(zip(CSV_COLUMNS, values))), seed=seed_, budget=budget).as_dict()
+        return {**cuspidality_oracle(Design(**dict(zip(CSV_COLUMNS, values))), seed=seed_, budget=budget).as_dict(),
+                "limits": None}
     result = cuspidality_oracle(column_chain(values), seed=seed_, budget=budget)
-    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values))}
+    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values)), "limits": None}
 
 
 def oracle_row(task: tuple[str, Row, int, float]) -> Block:
@@ -164,9 +173,10 @@ def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the command runs
+    from planning.oracle import OracleBudget, cuspidality_oracle, refuse_limits  # OMPL, CasADi: when it runs
 
     budget = OracleBudget(time_limit=args.time_limit)
+    refuse_limits(limits_from_args(args))  # a batch's or a design's (a chain document's: in _run_chain)
     if getattr(args, "chains_csv", None) is not None:
         given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain") if getattr(args, k, None) is not None]
         if given:
@@ -182,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
         return _run_csv(args, "design", path, budget)
     r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget)
     if args.json:
-        write_json(r.as_dict())
+        write_json({**r.as_dict(), "limits": None})
     else:
         print(summary(r))
     return 0
@@ -201,9 +211,10 @@ def chain_head(document: dict) -> str:
 def _run_chain(args: argparse.Namespace, document: dict, chain, budget) -> int:
     from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when the command runs
 
-    r = cuspidality_oracle(chain, seed=args.seed, budget=budget)
+    document, limits = oracle_limits(args, document)
+    r = cuspidality_oracle(chain, seed=args.seed, budget=budget, limits=limits)
     if args.json:
-        write_json({**r.as_dict(), "chain": document})
+        write_json({**r.as_dict(), "chain": document, "limits": limits})
     else:
         print(summary(r, chain_head(document)))
     return 0

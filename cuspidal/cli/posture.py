@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING
 
 from ..arguments import finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
-from .oracle import add_chain_argument, chain_from_args, chain_head
+from .limits import add_limits_argument
+from .oracle import add_chain_argument, chain_from_args, chain_head, oracle_limits
 from .output import det_text, write_json
 
 if TYPE_CHECKING:
@@ -49,6 +50,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("posture-change", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     add_design_arguments(p, csv_batch=False)
+    add_limits_argument(p)
     p.add_argument("--point", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
                    help="operation point (default: one the oracle picks near a cusp)")
     # a metavar, so that argparse does not read the choices (and import planning) to build the parser
@@ -93,13 +95,14 @@ def run(args: argparse.Namespace) -> int:
 
     chain = chain_from_args(args, also=())
     system = chain[1] if chain is not None else design_from_args(args)
+    document, limits = oracle_limits(args, None if chain is None else chain[0])
     r = posture_change(system, args.point, objective=args.objective, seed=args.seed, planner=args.planner,
-                       time_limit=args.time_limit)
+                       time_limit=args.time_limit, limits=limits)
     record, head = r.as_dict(), None
     if chain is not None:  # the chain as its document gave it
-        record, head = {**record, "chain": chain[0]}, chain_head(chain[0])
+        record, head = {**record, "chain": document}, chain_head(document)
     if args.json:
-        write_json(record)
+        write_json({**record, "limits": limits})
     else:
         print(summary(r, head))
     return 0 if r.success else 1  # the reason is in the output above (text or JSON), once
