@@ -21,7 +21,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._arrays import as_triples
 from ..errors import InvalidInputError
 from ..ik_roots import IKSolutions
 from .protocol import JointLimits
@@ -68,16 +67,20 @@ def into_limits(q: object, limits: JointLimits | None) -> tuple[np.ndarray, np.n
 
     NaN rows stay NaN and are not inside. Without limits: (q, True where q is finite).
     """
-    q = as_triples("q", q)
+    q = np.asarray(q, dtype=float)  # NaN rows allowed (unused IK rows)
+    if q.ndim == 0 or q.shape[-1] != 3:
+        raise InvalidInputError(f"q must have shape (..., 3), got shape {q.shape}")
     if limits is None:
         return q, np.all(np.isfinite(q), axis=-1)
     lo, hi = limits.lower, limits.upper
     limited = np.isfinite(lo)
     base = np.where(limited, lo - TOL_LIMITS, 0.0)
-    already = (q >= base) & (q <= hi + TOL_LIMITS)  # kept bit for bit
-    mapped = np.where(limited & ~already, base + np.mod(q - base, _TWO_PI), q)
+    with np.errstate(invalid="ignore"):
+        already = (q >= base) & (q <= hi + TOL_LIMITS)  # kept bit for bit
+        mapped = np.where(limited & ~already, base + np.mod(q - base, _TWO_PI), q)
     # a value within TOL_LIMITS below lo keeps its own value (mod puts it there, up to rounding)
-    inside = np.all(np.isfinite(mapped) & (~limited | (mapped <= hi + TOL_LIMITS)), axis=-1)
+    with np.errstate(invalid="ignore"):
+        inside = np.all(np.isfinite(mapped) & (~limited | (mapped <= hi + TOL_LIMITS)), axis=-1)
     return mapped, inside
 
 
