@@ -1,0 +1,77 @@
+"""``--limits`` and a chain document's ``"limits"`` on classify / oracle / posture-change (issue 17): the JSON's
+``"limits"`` key, one line for bad limits, and the oracle refusing limits it does not apply yet."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from tests.cli._in_process import run_cli
+
+DESIGN = ["--d3", "2", "--d4", "1.5", "--r2", "1"]
+LIMITS = ["--limits", "-1", "1", "none", "none", "0", "2"]
+PAIRS = [[-1.0, 1.0], None, [0.0, 2.0]]
+
+
+@pytest.fixture
+def chain_file(tmp_path):
+    status, out, _ = run_cli(["catalogue", "seed-fig2a"])
+    assert status == 0
+    path = tmp_path / "chain.json"
+    path.write_text(out)
+    return path, json.loads(out)
+
+
+def test_classify_json_limits():
+    s0, plain, _ = run_cli(["classify", *DESIGN, "--json"])
+    s1, limited, _ = run_cli(["classify", *DESIGN, "--json", *LIMITS])
+    assert (s0, s1) == (0, 0)
+    a, b = json.loads(plain), json.loads(limited)
+    assert a["limits"] is None and b["limits"] == PAIRS
+    assert {k: v for k, v in a.items() if k != "limits"} == {k: v for k, v in b.items() if k != "limits"}
+
+
+def test_classify_chain_document_limits(chain_file, tmp_path):
+    path, doc = chain_file
+    with_limits = tmp_path / "limited.json"
+    with_limits.write_text(json.dumps({**doc, "limits": PAIRS}))
+    _, a, _ = run_cli(["classify", "--chain", str(with_limits), "--json"])
+    _, b, _ = run_cli(["classify", "--chain", str(path), "--json", *LIMITS])
+    assert json.loads(a) == json.loads(b)
+    assert json.loads(a)["limits"] == PAIRS and "limits" not in json.loads(a)["chain"]
+    status, out, err = run_cli(["classify", "--chain", str(with_limits), "--json", *LIMITS])  # given twice
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("bad", [["1", "1", "none", "none", "0", "2"], ["0", "1", "none", "3", "0", "2"],
+                                 ["0", "1", "0", "1", "0", "nan"]])
+def test_bad_limits_one_line(bad):
+    status, out, err = run_cli(["classify", *DESIGN, "--limits", *bad])
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("command", [["oracle", *DESIGN], ["posture-change", *DESIGN, "--point", "2.5", "0", "1.7"]])
+def test_oracle_and_posture_refuse_limits(command):
+    status, out, err = run_cli([*command, *LIMITS])
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+def test_oracle_refuses_document_limits(chain_file, tmp_path):
+    _, doc = chain_file
+    with_limits = tmp_path / "limited.json"
+    with_limits.write_text(json.dumps({**doc, "limits": PAIRS}))
+    status, out, err = run_cli(["oracle", "--chain", str(with_limits), "--json"])
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+def test_free_joints_are_no_limits(chain_file, tmp_path):
+    """A document whose every joint is null is the robot without limits: today's answer, "limits": null."""
+    path, doc = chain_file
+    free = tmp_path / "free.json"
+    free.write_text(json.dumps({**doc, "limits": [None, None, None]}))
+    _, a, _ = run_cli(["oracle", "--chain", str(free), "--json", "--time-limit", "5"])
+    _, b, _ = run_cli(["oracle", "--chain", str(path), "--json", "--time-limit", "5"])
+    ra, rb = json.loads(a), json.loads(b)
+    assert ra["limits"] is None and ra["verdict"] == rb["verdict"]
+    assert ra["witness"] == rb["witness"]
