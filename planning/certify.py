@@ -55,6 +55,7 @@ from kinematics.errors import InvalidInputError
 from kinematics.validation import as_integer, as_optional_real, as_sign
 
 from .endpoints import distinct_solutions
+from .limits import limits_reason
 from .model import as_model
 from .paths import as_path
 
@@ -244,7 +245,7 @@ def _point_arg(point: object) -> np.ndarray | None:
 
 
 def certify_path(design: object, path: object, *, sign: int | None = None, point: object = None,
-                 max_step: float | None = None, max_depth: int = 40) -> Certificate:
+                 max_step: float | None = None, max_depth: int = 40, limits: object = None) -> Certificate:
     """Certify that ``path`` is a nonsingular posture change (module docstring).
 
     Parameters
@@ -255,11 +256,11 @@ def certify_path(design: object, path: object, *, sign: int | None = None, point
     point : array_like (3,), optional: the ends must also reach this point
     max_step : float, optional: also require every Euclidean step <= max_step (rad)
     max_depth : bisection levels per segment
+    limits : JointLimits, optional: also require every waypoint, hence the whole path, inside (:mod:`planning.limits`)
 
     Returns
     -------
-    Certificate (never raises for a path that merely fails; raises
-    InvalidInputError for malformed arguments).
+    Certificate (never raises for a path that merely fails; raises InvalidInputError for malformed arguments).
     """
     model = as_model(design)
     p = as_path(path)
@@ -292,7 +293,8 @@ def certify_path(design: object, path: object, *, sign: int | None = None, point
     if seg is not None:
         sampled = min(sampled, float(np.min(seg.min_sampled)))
     lower = float(np.min(seg.lower_bound)) if segs_ok else 0.0
-    certified = bool(segs_ok and endpoints_ok and steps_ok)
+    outside = limits_reason(p, limits)
+    certified = bool(segs_ok and endpoints_ok and steps_ok and outside is None)
     if s == 0:
         reason = "det(J) = 0 at the start: no sign to certify"
     elif crossing:
@@ -308,6 +310,8 @@ def certify_path(design: object, path: object, *, sign: int | None = None, point
         reason = "the ends do not reach the given point"
     elif not steps_ok:
         reason = f"a step of {max_taken:.4g} rad exceeds max_step {max_step:g}"
+    elif outside is not None:
+        reason = outside
     else:
         reason = _certified_reason(s, len(steps), lower)
     log.debug("certify_path: %s", reason)

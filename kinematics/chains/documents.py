@@ -12,7 +12,9 @@ The three forms (angles in radians, |angle| <= 2 pi; lengths in any one unit, be
 exactly these keys, and optionally ``"limits": [[lo, hi] or null] x 3`` (rad, finite, lo < hi, |value| <= 2 pi; null
 for a joint that turns freely) in any of them: read into the parameters as given (``given["limits"]``, the pairs as
 written; :func:`kinematics.manipulator.limits_from_pairs` makes the JointLimits), written by
-``chain_document(..., limits=...)``. ``craig`` is Craig's modified DH table, row i = (a_{i-1}, alpha_{i-1}, d_i, theta_i), frame i
+``chain_document(..., limits=...)``.
+
+``craig`` is Craig's modified DH table, row i = (a_{i-1}, alpha_{i-1}, d_i, theta_i), frame i
 reached by Rot(x, alpha_{i-1}) Trans(x, a_{i-1}) Rot(z, theta_i) Trans(z, d_i): exactly the MDH class with
 alpha = alpha_{i-1}, d = a_{i-1}, r = d_i, theta_offset = theta_i (:func:`craig_chain`). ``opw`` holds the OPW
 parameters exactly as opw_kinematics defines them (include/opw_kinematics/opw_parameters.h; the positioning chain is

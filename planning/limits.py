@@ -1,0 +1,47 @@
+"""Joint limits on a path: the check the certificate makes (:func:`planning.certify.certify_path`, ``limits=``).
+
+A path's motion between two waypoints is the straight segment in joint space (:mod:`planning.certify`), and a
+limit box ``lo_j <= q_j <= hi_j`` is convex: a segment whose two ends are inside the box is inside it at every
+point. So the whole path stays inside the box iff every waypoint does -- the endpoint checks suffice, and this is a
+proof about the exact straight segments, not a sample. The values checked are the path's own (continuous angles,
+the joint values the robot would take), each limited joint within :data:`kinematics.manipulator.TOL_LIMITS` of its
+interval; a free joint is not checked.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from kinematics.errors import InvalidInputError
+from kinematics.manipulator import TOL_LIMITS, JointLimits
+
+from .paths import as_path
+
+__all__ = ["path_outside_limits", "limits_reason"]
+
+
+def path_outside_limits(path: object, limits: JointLimits | None) -> tuple[int, int] | None:
+    """(the first waypoint outside the box, its first joint outside) of ``path`` (k, 3) rad, or None where every
+    waypoint -- hence every straight segment (module docstring) -- is inside ``limits`` (None: no limits)."""
+    p = as_path(path)
+    if limits is None:
+        return None
+    if not isinstance(limits, JointLimits):
+        raise InvalidInputError(f"limits must be a JointLimits or None, got {type(limits).__name__}")
+    outside = (p < limits.lower - TOL_LIMITS) | (p > limits.upper + TOL_LIMITS)
+    rows = np.flatnonzero(outside.any(axis=1))
+    if rows.size == 0:
+        return None
+    k = int(rows[0])
+    return k, int(np.flatnonzero(outside[k])[0])
+
+
+def limits_reason(path: object, limits: JointLimits | None) -> str | None:
+    """The certificate's reason where ``path`` leaves the box (one line), None where it stays inside."""
+    where = path_outside_limits(path, limits)
+    if where is None:
+        return None
+    k, j = where
+    q = float(as_path(path)[k, j])
+    return (f"waypoint {k} leaves the joint limits: joint {j + 1} at {q:.6g} rad, outside "
+            f"[{limits.lower[j]:.6g}, {limits.upper[j]:.6g}]")
