@@ -13,11 +13,11 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics.errors import InvalidInputError
-from kinematics.manipulator import TOL_LIMITS, JointLimits
+from kinematics.manipulator import TOL_LIMITS, JointLimits, into_limits
 
 from .paths import as_path
 
-__all__ = ["path_outside_limits", "limits_reason"]
+__all__ = ["path_outside_limits", "limits_reason", "shifted_into"]
 
 
 def path_outside_limits(path: object, limits: JointLimits | None) -> tuple[int, int] | None:
@@ -45,3 +45,13 @@ def limits_reason(path: object, limits: JointLimits | None) -> str | None:
     q = float(as_path(path)[k, j])
     return (f"waypoint {k} leaves the joint limits: joint {j + 1} at {q:.6g} rad, outside "
             f"[{limits.lower[j]:.6g}, {limits.upper[j]:.6g}]")
+
+
+def shifted_into(path: np.ndarray, limits: JointLimits | None) -> np.ndarray:
+    """``path`` (k, 3) rad shifted, joint by joint, by the multiple of 2 pi that maps its start into the box
+    (:func:`kinematics.manipulator.into_limits`; the same motion of the robot, det(J) and FK unchanged); the path
+    itself where there are no limits or its start has no representative in the box (the check then refuses it)."""
+    if limits is None:
+        return path
+    start, inside = into_limits(path[0], limits)
+    return path + (start - path[0]) if inside else path

@@ -52,6 +52,7 @@ from kinematics import Design
 from kinematics.chains import DHChain, MDHChain, POEChain, chain_from_design
 from kinematics.design import require_design
 from kinematics.errors import InvalidDesignError, InvalidInputError
+from kinematics.manipulator import JointLimits, limits_from_pairs, limits_pairs
 from kinematics.validation import as_integer
 
 from .aspects import label_aspects
@@ -63,6 +64,7 @@ from .model import as_model
 from .scale import scale_det, scale_point
 from .verdict import OracleEvidence, by_evidence, by_theorem
 from .witness import SearchStats, Witness, find_witness
+from .within_limits import box_sample, cusps_inside, limited_verdict
 
 __all__ = ["OracleBudget", "OracleEvidence", "OracleResult", "Witness", "cuspidality_oracle",
            "find_witness", "VERDICTS", "require_chain", "system_model"]
@@ -123,11 +125,20 @@ def _check(seed: object, budget: object) -> tuple[int, OracleBudget]:
 
 
 def refuse_limits(limits: object) -> None:
-    """InvalidInputError (one line) for joint limits (anything but None): the oracle and the posture change do not
-    decide a posture change within limits yet (issue 17), and never answer as if the joints were free."""
+    """InvalidInputError (one line) for joint limits (anything but None): the posture change does not plan
+    within limits yet (issue 17), and never answers as if the joints were free."""
     if limits is not None:
-        raise InvalidInputError("joint limits are not applied by the oracle and the posture change yet: a posture "
-                                "change within limits is not decided (drop the limits for the unlimited answer)")
+        raise InvalidInputError("joint limits are not applied by posture-change yet: a posture change within limits "
+                                "is planned by the oracle (cuspidal oracle --limits); drop the limits for the "
+                                "unlimited answer")
+
+
+def as_limits(limits: object) -> JointLimits | None:
+    """JointLimits of ``limits`` (a JointLimits, or ``[[lo, hi] or None] x 3`` rad), None where every joint is
+    free; InvalidInputError for anything else."""
+    if limits is None or isinstance(limits, JointLimits):
+        return None if limits is None or np.all(np.isinf(limits.lower) & np.isinf(limits.upper)) else limits
+    return limits_from_pairs(limits)
 
 
 def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: int = 0,
@@ -149,7 +160,8 @@ def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: 
     system : Design, or MDHChain | DHChain | POEChain (certificates are about its MDH form)
     seed : int >= 0, seeds the planner and the evidence sample
     budget : OracleBudget (default OracleBudget())
-    limits : None; joint limits are refused (:func:`refuse_limits`)
+    limits : JointLimits or ``[[lo, hi] or None] x 3`` (rad), optional: the question becomes "is there a
+        nonsingular posture change within the limits?" (:mod:`planning.within_limits`); None: today's answer
 
     Returns
     -------
@@ -162,10 +174,13 @@ def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: 
     chain whose axes 1 and 2 are parallel or meet, or with det(J) = 0 at every configuration; InvalidInputError for
     anything else than a Design or a chain, or a bad seed or budget.
     """
-    refuse_limits(limits)
+    limits = as_limits(limits)
     model = system_model(system)
     seed, budget = _check(seed, budget)
-    verdict, witness, evidence, timings = _decide(model, seed, budget)
+    if limits is None:
+        verdict, witness, evidence, timings = _decide(model, seed, budget)
+    else:
+        verdict, witness, evidence, timings = _decide_within(model, seed, budget, limits)
     log.info("oracle %s: %s (%.1f ms)", model, verdict, 1e3 * timings["total"])
     is_design = isinstance(system, Design)
     return OracleResult(design=system if is_design else None, chain=None if is_design else system, verdict=verdict,
@@ -233,6 +248,43 @@ def _decide(given: PlanningModel, seed: int, budget: OracleBudget
     else:
         verdict, evidence.reason = by_evidence(model, cusps, witness, evidence.sample, stats, budget, facts,
                                                LINE_NEIGHBOURHOOD)
+    if witness is not None:
+        witness = _witness_fields(evidence, witness, d2)
+    return verdict, witness, evidence, timings
+
+
+def _decide_within(given: PlanningModel, seed: int, budget: OracleBudget, limits: JointLimits
+                   ) -> tuple[str, Witness | None, OracleEvidence, dict]:
+    """:func:`_decide` within joint limits (:mod:`planning.within_limits`; angles are not scaled, so the limits
+    hold on the normalised model as given)."""
+    if given.no_cusp_theorem is not None:  # noncuspidal without limits by a theorem, so within any limits
+        verdict, witness, evidence, timings = _decide(given, seed, budget)
+        evidence.limits = {"box": limits_pairs(limits), "decided": "without the limits: no cusp by a theorem, so "
+                           "no posture change within any limits"}
+        return verdict, witness, evidence, timings
+    model, d2 = given.normalized()
+    t0 = time.perf_counter()
+    deadline = t0 + budget.time_limit
+    cusps = model.cusps()
+    aspects = label_aspects(model)
+    stats = SearchStats()
+    witness = find_witness(model, cusps, aspects, seed=seed, budget=budget, deadline=deadline, stats=stats,
+                           limits=limits)
+    t_witness = time.perf_counter() - t0
+    facts = model.analysis_facts()
+    evidence = OracleEvidence(seed=int(seed), cusps=len(cusps),
+                              cusp_points=[_scaled_or_none(list(rz), d2) for rz in model.cusp_points(cusps)],
+                              aspects=aspects.as_dict(), facts=facts)
+    inside = cusps_inside(cusps, limits)
+    box = {"box": limits_pairs(limits), "cusps_inside": inside}
+    if witness is None:
+        evidence.sample, found, witness = box_sample(model, aspects, limits, seed=seed, budget=budget,
+                                                     deadline=deadline, stats=stats)
+        box.update(found)
+    evidence.limits = box
+    evidence.search = stats.as_dict()
+    verdict, evidence.reason = limited_verdict(inside, witness, evidence.sample, box, stats, budget, facts)
+    timings = {"witness_search": t_witness, "total": time.perf_counter() - t0}
     if witness is not None:
         witness = _witness_fields(evidence, witness, d2)
     return verdict, witness, evidence, timings

@@ -30,7 +30,8 @@ class OracleEvidence(Mapping):
     sample : SampleSummary, or None when a witness was found near a cusp (no sample drawn)
     search : :meth:`planning.witness.SearchStats.as_dict`; reason : why the verdict is not 'cuspidal' (else None)
     witness_source, witness_optimized, certificate : of the witness (None without one); certificate in the
-    system's unit
+    system's unit; limits : with joint limits, the box and what the sample found inside it
+    (:mod:`planning.within_limits`), else None (no key)
     """
 
     seed: int
@@ -44,6 +45,7 @@ class OracleEvidence(Mapping):
     witness_source: str | None = None
     witness_optimized: bool | None = None
     certificate: dict | None = None
+    limits: dict | None = None
 
     def as_dict(self) -> dict:
         """The ``evidence`` object of the oracle's JSON (keys in the order they always had)."""
@@ -63,6 +65,8 @@ class OracleEvidence(Mapping):
         if self.witness_source is not None:
             out.update({"witness_source": self.witness_source, "witness_optimized": self.witness_optimized,
                         "certificate": self.certificate})
+        if self.limits is not None:
+            out["limits"] = self.limits
         return out
 
     def __getitem__(self, key: str):

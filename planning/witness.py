@@ -61,12 +61,14 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from kinematics.angles import wrap_angle
+from kinematics.manipulator import into_limits
 
 from .aspects import AspectMap
 from .budget import OracleBudget
 from .certify import Certificate, certify_path
 from .exact import snap
 from .lens import LENS_ENDS, LensSite, lens_pair, lens_path
+from .limits import shifted_into
 from .model import PlanningModel, as_model
 from .optimize import optimize_path
 from .paths import MAX_STEP
@@ -155,7 +157,7 @@ class Witness:
 
 
 def _lens_witness(design: object, cusp, site: LensSite, *, budget: OracleBudget, deadline: float,
-                  stats: SearchStats) -> Witness | None:
+                  stats: SearchStats, limits: object = None) -> Witness | None:
     """Certified witness for a cusp beside a singular line (module docstring; a Design), or None."""
     model = as_model(design)
     design = model.system
@@ -184,7 +186,7 @@ def _lens_witness(design: object, cusp, site: LensSite, *, budget: OracleBudget,
         source = (f"cusp on {cusp.boundary} at theta2={cusp.q[1]:.6g}, beside the singular line "
                   f"theta3={site.t3s + site.delta:.6g} (lens, ends at A/mu={xa:g}, {xb:g})")
         w = _certify_and_optimize(model, point, start, goal, path, budget=budget, deadline=deadline,
-                                  source=source, stats=stats)
+                                  source=source, stats=stats, limits=limits)
         if w is not None:
             return w
     return None
@@ -199,8 +201,10 @@ def _make_witness(model: PlanningModel, point: np.ndarray, start: np.ndarray, go
 
 
 def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *, seed: int, budget: OracleBudget,
-               deadline: float, range_: float | None, source: str, stats: SearchStats) -> Witness | None:
-    """Search, certify and optimise one candidate pair; a certified Witness or None."""
+               deadline: float, range_: float | None, source: str, stats: SearchStats,
+               limits: object = None) -> Witness | None:
+    """Search, certify and optimise one candidate pair; a certified Witness or None (with ``limits``, a
+    JointLimits: certified inside the box, :func:`_certify_and_optimize`)."""
     model = as_model(design)
     b = snap(model, b, a)  # onto the exact point of a: what the certification's end proof needs
     dets = model.det(np.stack([a, b]))
@@ -215,17 +219,23 @@ def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *
         return None
     stats.search_successes += 1
     return _certify_and_optimize(model, point, a, b, r.path, budget=budget, deadline=deadline, source=source,
-                                 stats=stats)
+                                 stats=stats, limits=limits)
 
 
 def _certify_and_optimize(model: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray, *,
-                          budget: OracleBudget, deadline: float, source: str, stats: SearchStats) -> Witness | None:
-    """Certify ``path`` (from a to b, through the point) and optimise it; a certified Witness or None."""
-    cert = certify_path(model, path, point=point, max_step=MAX_STEP)
+                          budget: OracleBudget, deadline: float, source: str, stats: SearchStats,
+                          limits: object = None) -> Witness | None:
+    """Certify ``path`` (from a to b, through the point) and optimise it; a certified Witness or None. With
+    ``limits`` (JointLimits) each path is first shifted by the multiples of 2 pi that bring its start into the box
+    (:func:`planning.limits.shifted_into`: the same motion of the robot) and must be certified inside the box."""
+    path = shifted_into(path, limits)
+    cert = certify_path(model, path, point=point, max_step=MAX_STEP, limits=limits)
     if not cert.certified:
         stats.certification_failures += 1
         log.info("path not certified (%s): %s", source, cert.reason)
         return None
+    if limits is not None:  # the ends as the robot reaches them: inside the box
+        a, b = path[0], path[-1]
     witness = _make_witness(model, point, a, b, path, cert, source, False)
     if budget.optimize and deadline - time.perf_counter() < budget.optimize_time_limit:
         stats.optimization = {"status": "skipped: less than optimize_time_limit left", "success": False}
@@ -235,9 +245,10 @@ def _certify_and_optimize(model: PlanningModel, point: np.ndarray, a: np.ndarray
                                  "n_waypoints": o.n_waypoints}
         stats.optimization_time = o.solve_time
         if o.success:
-            c2 = certify_path(model, o.path, point=point, max_step=MAX_STEP)
+            opath = shifted_into(o.path, limits)
+            c2 = certify_path(model, opath, point=point, max_step=MAX_STEP, limits=limits)
             if c2.certified:
-                witness = _make_witness(model, point, a, b, o.path, c2, source, True)
+                witness = _make_witness(model, point, a, b, opath, c2, source, True)
             else:
                 log.info("optimised path not certified: %s", c2.reason)
     return witness
@@ -245,10 +256,12 @@ def _certify_and_optimize(model: PlanningModel, point: np.ndarray, a: np.ndarray
 
 def find_witness(design: object, cusps: list, aspects: AspectMap, *, seed: int = 0,
                  budget: OracleBudget | None = None, deadline: float | None = None,
-                 stats: SearchStats | None = None) -> Witness | None:
+                 stats: SearchStats | None = None, limits: object = None) -> Witness | None:
     """Certified witness near one of ``cusps`` (module docstring, steps 1-3), or None.
 
-    ``design`` is a Design or a chain (its model's cusps: :meth:`planning.model.PlanningModel.cusps`).
+    ``design`` is a Design or a chain (its model's cusps: :meth:`planning.model.PlanningModel.cusps`). With
+    ``limits`` (JointLimits) the witness is certified inside the box (:func:`_certify_and_optimize`) and a pair of
+    ends without representatives in the box is not tried.
     """
     model = as_model(design)
     budget = budget or OracleBudget()
@@ -264,7 +277,7 @@ def find_witness(design: object, cusps: list, aspects: AspectMap, *, seed: int =
             # its mirror image (theta2 -> -theta2) has the same site and the mirrored witness
             lens_tried.add(site.key)
             stats.lens_sites += 1
-            w = _lens_witness(model, cusp, site, budget=budget, deadline=deadline, stats=stats)
+            w = _lens_witness(model, cusp, site, budget=budget, deadline=deadline, stats=stats, limits=limits)
             if w is not None:
                 return w
         tau = min(0.2, 0.45 * model.cusp_gap(cusp, cusps))
@@ -288,6 +301,8 @@ def find_witness(design: object, cusps: list, aspects: AspectMap, *, seed: int =
             if len(pair) < 2:
                 continue
             a, b = Q[pair[0]], Q[pair[1]]
+            if limits is not None and not np.all(into_limits(np.stack([a, b]), limits)[1]):
+                continue
             la, lb = aspects.aspect_of(np.stack([a, b]))
             if la and lb and la != lb:
                 stats.different_aspects += 1
@@ -295,7 +310,7 @@ def find_witness(design: object, cusps: list, aspects: AspectMap, *, seed: int =
             sep = float(np.linalg.norm(wrap_angle(b - a)[1:]))
             source = f"{model.cusp_label(cusp)}, tau={tau_here:.3g}"
             w = plan_pair(model, point, a, b, seed=seed + attempt, budget=budget, deadline=deadline,
-                           range_=min(1.25, max(3 * sep, 1e-6)), source=source, stats=stats)
+                           range_=min(1.25, max(3 * sep, 1e-6)), source=source, stats=stats, limits=limits)
             attempt += 1
             if w is not None:
                 stats.witness_tau = tau_here

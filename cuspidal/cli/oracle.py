@@ -15,7 +15,7 @@ from .batch import Block, error_record, one_line, require_json, run_batch
 from .chains import CHAIN_COLUMNS, column_chain, read_chain_document
 from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
-from .limits import add_limits_argument, limits_from_args
+from .limits import add_limits_argument, limits_from_args, limits_text
 from .output import det_text, write_json
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
@@ -100,10 +100,13 @@ def oracle_limits(args: argparse.Namespace, document: dict | None = None) -> tup
     return (None if document is None else {k: v for k, v in document.items() if k != "limits"}), limits
 
 
-def summary(r: OracleResult, head: str | None = None) -> str:
-    """The text of one result; ``head`` replaces the design line (a chain's)."""
+def summary(r: OracleResult, head: str | None = None, limits: list | None = None) -> str:
+    """The text of one result; ``head`` replaces the design line (a chain's); with ``limits`` the verdict is
+    within them."""
     d = r.design
     lines = [head or f"design   d2={d.d2:g} d3={d.d3:g} d4={d.d4:g} r2={d.r2:g}", f"verdict  {r.verdict}"]
+    if limits is not None:
+        lines += [limits_text(limits) + "  (the verdict is within these limits)"]
     ev = r.evidence
     lines.append(f"cusps    {ev['cusps']}   aspects {ev['aspects']['count']} (signs {ev['aspects']['signs']})")
     if ev.get("structure"):
@@ -132,31 +135,32 @@ def summary(r: OracleResult, head: str | None = None) -> str:
     return "\n".join(lines)
 
 
-def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget) -> dict:
+def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget, limits: list | None = None) -> dict:
     """The oracle's JSON object of one CSV row: a design (``kind`` 'design', CSV_COLUMNS) or a chain ('chain',
     CHAIN_COLUMNS, with the row's columns as its ``chain``)."""
     from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when a row runs
 
     if kind == "design":
-        return {**cuspidality_oracle(Design(**dict(zip(CSV_COLUMNS, values))), seed=seed_, budget=budget).as_dict(),
-                "limits": None}
-    result = cuspidality_oracle(column_chain(values), seed=seed_, budget=budget)
-    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values)), "limits": None}
+        design = Design(**dict(zip(CSV_COLUMNS, values)))
+        return {**cuspidality_oracle(design, seed=seed_, budget=budget, limits=limits).as_dict(), "limits": limits}
+    result = cuspidality_oracle(column_chain(values), seed=seed_, budget=budget, limits=limits)
+    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values)), "limits": limits}
 
 
-def oracle_row(task: tuple[str, Row, int, float]) -> Block:
+def oracle_row(task: tuple[str, Row, int, float, list | None]) -> Block:
     """The oracle's record of one CSV row (run in a worker process), or the row's error record.
 
-    ``task`` = (kind, row, seed, time limit), kind 'design' (``--csv``) or 'chain' (``--chains-csv``).
+    ``task`` = (kind, row, seed, time limit, limits), kind 'design' (``--csv``) or 'chain' (``--chains-csv``),
+    limits None or ``[[lo, hi] or None] x 3`` (rad, every row's).
     Every error of the row's design or chain is caught here, so that a bad row costs only its own result.
     """
     from planning.oracle import OracleBudget  # planning (OMPL, CasADi) is imported when a row runs
 
-    kind, row, seed_, time_limit = task
+    kind, row, seed_, time_limit, limits = task
     if row.lengths is None:
         return [(row.number, error_record(row))]
     try:
-        return [(row.number, _row_result(kind, row.lengths, seed_, OracleBudget(time_limit=time_limit)))]
+        return [(row.number, _row_result(kind, row.lengths, seed_, OracleBudget(time_limit=time_limit), limits))]
     except (CuspidalError, ValueError, ArithmeticError) as exc:
         return [(row.number, {"error": one_line(exc)})]
 
@@ -166,17 +170,16 @@ def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
     from planning.parallel import parallel_map  # planning (OMPL, CasADi) is imported when the command runs
 
     def process(rows: Iterator[Row]) -> Iterator[Block]:
-        tasks = ((kind, row, args.seed, budget.time_limit) for row in rows)
+        tasks = ((kind, row, args.seed, budget.time_limit, limits_from_args(args)) for row in rows)
         return parallel_map(oracle_row, tasks, workers=args.workers)
 
     return run_batch(path, process, CSV_COLUMNS if kind == "design" else CHAIN_COLUMNS)
 
 
 def run(args: argparse.Namespace) -> int:
-    from planning.oracle import OracleBudget, cuspidality_oracle, refuse_limits  # OMPL, CasADi: when it runs
+    from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the command runs
 
     budget = OracleBudget(time_limit=args.time_limit)
-    refuse_limits(limits_from_args(args))  # a batch's or a design's (a chain document's: in _run_chain)
     if getattr(args, "chains_csv", None) is not None:
         given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain") if getattr(args, k, None) is not None]
         if given:
@@ -190,11 +193,12 @@ def run(args: argparse.Namespace) -> int:
     if path is not None:
         require_json("--csv", args.json)
         return _run_csv(args, "design", path, budget)
-    r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget)
+    limits = limits_from_args(args)
+    r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget, limits=limits)
     if args.json:
-        write_json({**r.as_dict(), "limits": None})
+        write_json({**r.as_dict(), "limits": limits})
     else:
-        print(summary(r))
+        print(summary(r, limits=limits))
     return 0
 
 
@@ -216,5 +220,5 @@ def _run_chain(args: argparse.Namespace, document: dict, chain, budget) -> int:
     if args.json:
         write_json({**r.as_dict(), "chain": document, "limits": limits})
     else:
-        print(summary(r, chain_head(document)))
+        print(summary(r, chain_head(document), limits))
     return 0

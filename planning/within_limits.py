@@ -1,0 +1,108 @@
+"""The oracle's question within joint limits: is there a nonsingular posture change inside the limit box?
+
+A nonsingular posture change within limits ``lo_j <= q_j <= hi_j`` is a path inside the box along which det(J)
+keeps one strict sign, joining two distinct IK solutions of one point. :func:`decide_within_limits` answers on the
+normalised model (:mod:`planning.oracle`):
+
+* a witness: the witness search near the cusps (:func:`planning.witness.find_witness`) and the sample's planner
+  attempts, each path shifted by multiples of 2 pi into the box (:func:`planning.limits.shifted_into`) and
+  certified inside it (:func:`planning.certify.certify_path` with ``limits``: every waypoint inside, so, segments
+  straight and the box convex, the whole path) -- verdict 'cuspidal' (within the limits);
+* else the evidence: configurations drawn uniformly in the box (a free joint on [-pi, pi)), their points, the IK
+  solutions inside the box (:func:`kinematics.manipulator.ik_within_limits`, with the number cut). Two solutions
+  can be joined within the limits only if they are inside the box, share the sign of det(J) and lie in one aspect
+  of the torus (an aspect within the box, a connected component of the regular set inside it, lies in one aspect
+  of the torus). 'noncuspidal' (within the limits) requires no cusp configuration inside the box, no sampled point
+  with two such solutions, no successful attempt and no doubt about hidden cusps (planning.verdict); else
+  'inconclusive' with the reason. The count of points with two solutions in one aspect is an upper bound within
+  the limits (the box can split a torus aspect; its aspects are not labelled here).
+
+A system without a cusp by a theorem is noncuspidal, hence noncuspidal within any limits: it is decided as without
+limits (:func:`planning.oracle._decide`), with that said in ``evidence.limits``.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from kinematics.manipulator import JointLimits, ik_within_limits, into_limits, limits_pairs
+
+from .aspects import AspectMap
+from .base import PlanningModel
+from .budget import OracleBudget
+from .evidence import SampleSummary
+from .verdict import _hidden_cusp_reason
+from .witness import SearchStats, Witness, plan_pair
+
+__all__ = ["box_sample", "cusps_inside", "limited_verdict"]
+
+
+def cusps_inside(cusps: list, limits: JointLimits) -> int:
+    """How many cusp configurations have a representative inside the box."""
+    if not cusps:
+        return 0
+    return int(np.count_nonzero(into_limits(np.stack([c.q for c in cusps]), limits)[1]))
+
+
+def box_sample(model: PlanningModel, aspects: AspectMap, limits: JointLimits, *, seed: int, budget: OracleBudget,
+               deadline: float, stats: SearchStats) -> tuple[SampleSummary, dict, Witness | None]:
+    """(the sample summary, the box facts, a certified witness inside the box or None) (module docstring)."""
+    rng = np.random.default_rng(seed)
+    lo = np.where(np.isfinite(limits.lower), limits.lower, -np.pi)
+    hi = np.where(np.isfinite(limits.upper), limits.upper, np.pi)
+    n = budget.sample_points
+    points = model.forward(rng.uniform(lo, hi, size=(n, 3)))
+    ik = ik_within_limits(model, points, limits)
+    Q, count = ik.solutions.q, ik.solutions.count
+    pairs, shared = [], 0
+    for i in range(n):
+        if ik.solutions.continuum[i] or count[i] < 2:
+            continue
+        q = Q[i, :count[i]]
+        sg, lab = np.sign(model.det(q)).astype(int), aspects.aspect_of(q)
+        same = [(i, a, b) for a in range(count[i]) for b in range(a + 1, count[i]) if sg[a] == sg[b] != 0]
+        pairs += same
+        shared += any(lab[a] == 0 or lab[a] == lab[b] for _, a, b in same)  # unresolved counts as shared
+    out = SampleSummary(points_examined=n, solutions_examined=int(count.sum()), unresolved_solutions=0,
+                        points_with_two_solutions_in_one_aspect=shared, same_sign_pairs=len(pairs))
+    witness = None
+    for j, (i, a, b) in enumerate(pairs[:budget.planner_attempts]):
+        if time.perf_counter() > deadline:
+            stats.time_limit_reached = True
+            break
+        out.planner_attempts += 1
+        w = plan_pair(model, points[i], Q[i, a], Q[i, b], seed=seed + 1000 + j, budget=budget, deadline=deadline,
+                      range_=None, source=f"sampled point {i} (within the limits)", stats=stats, limits=limits)
+        if w is not None:
+            out.planner_successes += 1
+            witness = witness or w
+    facts = {"box": limits_pairs(limits), "solutions_cut": int(ik.cut.sum()),
+             "points_with_two_same_sign_solutions": int(sum(1 for _ in {p[0] for p in pairs}))}
+    return out, facts, witness
+
+
+def limited_verdict(cusps_in_box: int, witness: Witness | None, sample: SampleSummary, box: dict, stats: SearchStats,
+                    budget: OracleBudget, facts) -> tuple[str, str | None]:
+    """(verdict, reason) within the limits (module docstring); reason None for 'cuspidal'. ``box``: the facts of
+    :func:`box_sample`; ``facts``: the analysis facts (hidden cusps, planning.verdict)."""
+    if witness is not None:
+        return "cuspidal", None
+    if stats.time_limit_reached:
+        return "inconclusive", f"time limit of {budget.time_limit:g} s reached"
+    if cusps_in_box:
+        return "inconclusive", (f"within the joint limits: {cusps_in_box} cusps inside the limit box but no "
+                                "certified witness inside it within the budget")
+    if sample.points_with_two_solutions_in_one_aspect or sample.planner_successes:
+        return "inconclusive", ("within the joint limits: sampled points have two IK solutions of one sign in one "
+                                "aspect inside the box, but no witness was certified (the aspects within the box "
+                                "are not labelled: they may split these)")
+    hidden = _hidden_cusp_reason(facts)
+    if hidden is not None:
+        return "inconclusive", hidden
+    return "noncuspidal", ("within the joint limits: no cusp inside the limit box; no sampled point has two IK "
+                           "solutions inside the box with one sign of det(J) in one aspect; "
+                           f"{sample.points_examined} configurations drawn in the box, {sample.solutions_examined} "
+                           f"IK solutions inside it, {box['solutions_cut']} cut by the limits; "
+                           f"{sample.planner_attempts} planner attempts failed")
