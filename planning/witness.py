@@ -301,11 +301,12 @@ def find_witness(design: object, cusps: list, aspects: AspectMap, *, seed: int =
             if len(pair) < 2:
                 continue
             a, b = Q[pair[0]], Q[pair[1]]
-            if limits is not None and not np.all(into_limits(np.stack([a, b]), limits)[1]):
-                continue
             la, lb = aspects.aspect_of(np.stack([a, b]))
             if la and lb and la != lb:
                 stats.different_aspects += 1
+                continue
+            if limits is not None and not np.all(into_limits(np.stack([a, b]), limits)[1]):
+                attempt += 1  # the seeds of the later attempts as without limits
                 continue
             sep = float(np.linalg.norm(wrap_angle(b - a)[1:]))
             source = f"{model.cusp_label(cusp)}, tau={tau_here:.3g}"

@@ -51,18 +51,24 @@ def test_bad_limits_one_line(bad):
     assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("command", [["oracle", *DESIGN], ["posture-change", *DESIGN, "--point", "2.5", "0", "1.7"]])
-def test_oracle_and_posture_refuse_limits(command):
-    status, out, err = run_cli([*command, *LIMITS])
+def test_posture_change_refuses_limits():
+    status, out, err = run_cli(["posture-change", *DESIGN, "--point", "2.5", "0", "1.7", *LIMITS])
     assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
 
 
-def test_oracle_refuses_document_limits(chain_file, tmp_path):
-    _, doc = chain_file
+def test_oracle_within_limits(chain_file, tmp_path):
+    """The oracle with --limits and with the same limits in the document: one answer, within the limits."""
+    path, doc = chain_file
+    narrow = [[-0.3, 0.3]] * 3
     with_limits = tmp_path / "limited.json"
-    with_limits.write_text(json.dumps({**doc, "limits": PAIRS}))
-    status, out, err = run_cli(["oracle", "--chain", str(with_limits), "--json"])
-    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+    with_limits.write_text(json.dumps({**doc, "limits": narrow}))
+    s1, a, _ = run_cli(["oracle", "--chain", str(with_limits), "--json"])
+    s2, b, _ = run_cli(["oracle", "--chain", str(path), "--json", "--limits", *["-0.3", "0.3"] * 3])
+    s3, c, _ = run_cli(["oracle", *DESIGN, "--json", "--limits", *["-0.3", "0.3"] * 3])
+    assert s1 == s2 == s3 == 0
+    ra, rb, rc = json.loads(a), json.loads(b), json.loads(c)
+    assert ra == rb and ra["limits"] == narrow and "limits" not in ra["chain"]
+    assert ra["verdict"] == rc["verdict"] == "noncuspidal" and rc["limits"] == narrow
 
 
 def test_free_joints_are_no_limits(chain_file, tmp_path):
