@@ -241,9 +241,10 @@ def _setup(model: PlanningModel, s: int, margin: float, w0: np.ndarray, w1: np.n
 
 
 def _solve(ss, si, ends: tuple, w0: np.ndarray, w1: np.ndarray, planner: str, max_iterations: int, deadline: float,
-           time_limit: float, simplify_steps: int) -> tuple[bool, str, str, np.ndarray | None, int]:
+           time_limit: float, simplify_steps: int, read=None) -> tuple[bool, str, str, np.ndarray | None, int]:
     """(exact, status, reason, states (m, 2) or None, iterations): the direct motion, else the planner up to
-    ``max_iterations`` iterations (``deadline`` a safety net) and ``simplify_steps`` reduceVertices steps."""
+    ``max_iterations`` iterations (``deadline`` a safety net) and ``simplify_steps`` reduceVertices steps.
+    ``read``: state -> (theta2, theta3) (default the two SO2 values; planning.box_search's bounded joints)."""
     counter = [0]
 
     def stop() -> bool:
@@ -258,7 +259,7 @@ def _solve(ss, si, ends: tuple, w0: np.ndarray, w1: np.ndarray, planner: str, ma
         path = ss.getSolutionPath()
         if simplify_steps > 0:
             ss.getPathSimplifier().reduceVertices(path, int(simplify_steps))
-        states = np.array([[st_[0].value, st_[1].value] for st_ in path.getStates()])
+        states = np.array([[st_[0].value, st_[1].value] if read is None else read(st_) for st_ in path.getStates()])
         return True, status_name, f"{planner} found a path with {len(states)} states in {counter[0]} iterations", \
             states, counter[0]
     if time.perf_counter() > deadline:

@@ -68,10 +68,11 @@ from .budget import OracleBudget
 from .certify import Certificate, certify_path
 from .exact import snap
 from .lens import LENS_ENDS, LensSite, lens_pair, lens_path
-from .limits import shifted_into
+from .limits import path_outside_limits, shifted_into
 from .model import PlanningModel, as_model
 from .optimize import optimize_path
 from .paths import MAX_STEP
+from .box_search import search_in_box
 from .search import search_path
 
 __all__ = ["SearchStats", "Witness", "find_witness", "plan_pair"]
@@ -203,8 +204,10 @@ def _make_witness(model: PlanningModel, point: np.ndarray, start: np.ndarray, go
 def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *, seed: int, budget: OracleBudget,
                deadline: float, range_: float | None, source: str, stats: SearchStats,
                limits: object = None) -> Witness | None:
-    """Search, certify and optimise one candidate pair; a certified Witness or None (with ``limits``, a
-    JointLimits: certified inside the box, :func:`_certify_and_optimize`)."""
+    """Search, certify and optimise one candidate pair; a certified Witness or None. With ``limits`` (JointLimits)
+    the torus search's path is kept where it stays inside the box (so limits it does not touch change nothing),
+    else the search runs in the bounded space (:func:`planning.box_search.search_in_box`); the witness is
+    certified inside the box (:func:`_certify_and_optimize`)."""
     model = as_model(design)
     b = snap(model, b, a)  # onto the exact point of a: what the certification's end proof needs
     dets = model.det(np.stack([a, b]))
@@ -215,6 +218,11 @@ def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *
     stats.searches += 1
     r = search_path(model, a, b, margin=margin, seed=seed, time_limit=remaining,
                     max_iterations=budget.planner_iterations, range=range_, explore=False)
+    if limits is not None and (not r.success or path_outside_limits(shifted_into(r.path, limits), limits)):
+        # the torus path leaves the box (or none was found): the OMPL space bounded on the limited joints
+        r = search_in_box(model, a, b, limits, margin=margin, planner="RRTConnect", seed=seed,
+                          time_limit=max(deadline - time.perf_counter(), 1e-3), max_iterations=budget.planner_iterations,
+                          range=range_, simplify_steps=50, max_step=MAX_STEP)
     if not r.success:
         return None
     stats.search_successes += 1

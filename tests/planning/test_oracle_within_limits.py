@@ -96,3 +96,30 @@ def test_free_limits_are_todays_answer():
     a = cuspidality_oracle(FIG2A).as_dict()
     b = cuspidality_oracle(FIG2A, limits=[None, None, None]).as_dict()
     assert a == b
+
+
+def test_bounded_search_stays_inside_the_box():
+    """planning.box_search: the OMPL space bounded on the limited joints; its path checked on dense samples and
+    certified inside the box (the certificate's own check)."""
+    from kinematics.manipulator import JointLimits
+    from planning.box_search import search_in_box
+    from planning.certify import certify_path
+    from planning.model import as_model
+
+    w = cuspidality_oracle(FIG2A, budget=NO_OPT).witness
+    model = as_model(FIG2A)
+    ends = np.stack([w.start, w.goal])
+    lo, hi = ends.min(axis=0) - 0.4, ends.max(axis=0) + 0.4
+    limits = JointLimits(lower=lo, upper=hi)
+    margin = 0.3 * float(np.min(np.abs(model.det(ends))))
+    r = search_in_box(model, w.start, w.goal, limits, margin=margin, planner="RRTConnect", time_limit=5.0, seed=0,
+                      max_iterations=20_000, range=None, simplify_steps=50, max_step=0.05)
+    assert r.success
+    dense = _dense(r.path)
+    assert np.all((dense >= lo - TOL_LIMITS) & (dense <= hi + TOL_LIMITS))
+    assert np.all(np.sign(model.det(dense)) == r.sign)
+    assert certify_path(model, r.path, limits=limits, point=w.point).certified
+    outside = JointLimits(lower=hi + 0.1, upper=hi + 0.2)
+    miss = search_in_box(model, w.start, w.goal, outside, margin=margin, planner="RRTConnect", time_limit=1.0, seed=0,
+                         max_iterations=100, range=None, simplify_steps=0, max_step=0.05)
+    assert not miss.success and miss.path is None
