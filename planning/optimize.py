@@ -104,9 +104,17 @@ class OptimizationResult:
 RHO = 0.81
 
 
+#: How far inside its limits (rad) the optimiser keeps a limited joint at the interior waypoints: above IPOPT's
+#: constraint tolerance (1e-7), so that its solution is inside the box to kinematics.manipulator.TOL_LIMITS.
+LIMIT_INSET = 1e-6
+
+
 @functools.lru_cache(maxsize=64)
-def _problem(family: type, n: int, objective: str, max_iter: int, time_limit: float):
-    """CasADi function (Y0, t0, Xref, qa, qb, prm) -> (X, t) for N = n and a model class ``family``.
+def _problem(family: type, n: int, objective: str, max_iter: int, time_limit: float, limited: tuple = ()):
+    """CasADi function (Y0, t0, Xref, qa, qb, prm[, lo, hi]) -> (X, t) for N = n and a model class ``family``.
+
+    ``limited``: the joints (0-2) with limits: then lo, hi (1, 3) are parameters and every interior waypoint keeps
+    lo_j <= X_ij <= hi_j on those joints (the ends are fixed: they are inside the box already).
 
     prm = (det parameters of the model, s, eps, max_step, len_scale, t_ref, C2, x_scale); X = Xref + x_scale Y.
     For a Design the det parameters are (d2, d3, d4, r2) (:meth:`planning.model.DesignModel.casadi_det`),
@@ -141,12 +149,31 @@ def _problem(family: type, n: int, objective: str, max_iter: int, time_limit: fl
         opti.subject_to(f[1:-1] >= t * tref)
         opti.subject_to(t * tref >= 1)
         opti.minimize(-t + 1e-3 * energy)
+    lo, hi = opti.parameter(1, 3), opti.parameter(1, 3)
+    for j in limited:
+        opti.subject_to((X[1:n - 1, j] - lo[0, j]) / xs >= 0)
+        opti.subject_to((hi[0, j] - X[1:n - 1, j]) / xs >= 0)
     opti.solver("ipopt", {"print_time": False, "record_time": True, "expand": True},
                 {"print_level": 0, "sb": "yes", "max_iter": max_iter, "tol": 1e-8, "acceptable_tol": 1e-6,
                  "constr_viol_tol": 1e-7, "max_wall_time": time_limit,
                  "mu_strategy": "adaptive", "max_hessian_perturbation": 1e8})
-    return opti.to_function("optimize_path", [Y, t, Xref, qa, qb, prm], [X, t],
-                            ["Y0", "t0", "Xref", "qa", "qb", "prm"], ["X", "t"])
+    if not limited:
+        return opti.to_function("optimize_path", [Y, t, Xref, qa, qb, prm], [X, t],
+                                ["Y0", "t0", "Xref", "qa", "qb", "prm"], ["X", "t"])
+    return opti.to_function("optimize_path", [Y, t, Xref, qa, qb, prm, lo, hi], [X, t],
+                            ["Y0", "t0", "Xref", "qa", "qb", "prm", "lo", "hi"], ["X", "t"])
+
+
+def _box(limits: object) -> tuple[tuple, tuple]:
+    """(the limited joints, the (lo, hi) parameters (1, 3) each, :data:`LIMIT_INSET` inside) of JointLimits or
+    None (no joint, no parameter)."""
+    if limits is None:
+        return (), ()
+    limited = tuple(int(j) for j in np.flatnonzero(np.isfinite(limits.lower)))
+    inset = np.minimum(LIMIT_INSET, 0.25 * (limits.upper - limits.lower))
+    lo = np.where(np.isfinite(limits.lower), limits.lower + inset, 0.0)
+    hi = np.where(np.isfinite(limits.upper), limits.upper - inset, 0.0)
+    return limited, (lo[None, :], hi[None, :]) if limited else ()
 
 
 def _signed_det(model: PlanningModel, s: int, path: np.ndarray) -> np.ndarray:
@@ -191,7 +218,7 @@ def _feasible(X: np.ndarray, sd: np.ndarray, steps2: np.ndarray, e: float, step:
 
 def optimize_path(design: object, path: object, *, n_waypoints: int | None = None, eps: float | None = None,
                   objective: str = "length", max_step: float | None = None, max_iter: int = 300,
-                  time_limit: float = 10.0) -> OptimizationResult:
+                  time_limit: float = 10.0, limits: object = None) -> OptimizationResult:
     """Optimise a nonsingular path with fixed ends (module docstring).
 
     Parameters
@@ -209,6 +236,7 @@ def optimize_path(design: object, path: object, *, n_waypoints: int | None = Non
     max_iter : IPOPT iteration cap
     time_limit : s, IPOPT's wall-clock cap (``max_wall_time``); reaching it is a failed solve
         (status ``Maximum_WallTime_Exceeded``)
+    limits : JointLimits, optional: the interior waypoints kept inside the box (:data:`LIMIT_INSET` inside it)
 
     Returns
     -------
@@ -242,14 +270,14 @@ def optimize_path(design: object, path: object, *, n_waypoints: int | None = Non
     init = _metric_resample(model, s, dense, n, step)
     if np.linalg.norm(goal - start) > (n - 1) * step:
         return fail("STEP_BOUND_INFEASIBLE", init, e, n)
-    fn = _problem(type(model), n, objective, int(max_iter), float(time_limit))
+    fn = _problem(type(model), n, objective, int(max_iter), float(time_limit), (box := _box(limits))[0])
     lscale = max(L0, 1e-12)
     tref = max(1.0, float(np.min(_signed_det(model, s, init[1:-1]))) / e)
     C2 = second_derivative_constant(model.terms)
     # the step cap is imposed 1e-5 below max_step so that IPOPT's constraint tolerance cannot exceed it
     prm = np.array([*model.det_parameters, s, e, step * (1 - 1e-5), lscale, tref, C2, max(L0 / (n - 1), 1e-12)])
     t_wall = time.perf_counter()
-    X, t = fn(np.zeros_like(init), 0.0 if objective == "length" else 1.0, init, start[None, :], goal[None, :], prm)
+    X, t = fn(np.zeros_like(init), float(objective != "length"), init, start[None, :], goal[None, :], prm, *box[1])
     solve_time = time.perf_counter() - t_wall
     st = fn.stats()
     X = np.asarray(X, dtype=float)

@@ -248,7 +248,7 @@ def _certify_and_optimize(model: PlanningModel, point: np.ndarray, a: np.ndarray
     if budget.optimize and deadline - time.perf_counter() < budget.optimize_time_limit:
         stats.optimization = {"status": "skipped: less than optimize_time_limit left", "success": False}
     elif budget.optimize:
-        o = optimize_path(model, path, objective="length", time_limit=budget.optimize_time_limit)
+        o = optimize_path(model, path, objective="length", time_limit=budget.optimize_time_limit, limits=limits)
         stats.optimization = {"status": o.status, "success": o.success, "iterations": o.iterations,
                                  "n_waypoints": o.n_waypoints}
         stats.optimization_time = o.solve_time

@@ -123,3 +123,23 @@ def test_bounded_search_stays_inside_the_box():
     miss = search_in_box(model, w.start, w.goal, outside, margin=margin, planner="RRTConnect", time_limit=1.0, seed=0,
                          max_iterations=100, range=None, simplify_steps=0, max_step=0.05)
     assert not miss.success and miss.path is None
+
+
+def test_optimised_path_within_limits():
+    """CasADi with bounds (planning.optimize, limits=): the interior waypoints stay inside a box as tight as the
+    warm start's own span (plus 1e-3 rad), checked on dense samples; the result certifies inside the box."""
+    from kinematics.manipulator import JointLimits
+    from planning.certify import certify_path
+    from planning.model import as_model
+    from planning.optimize import optimize_path
+
+    w = cuspidality_oracle(FIG2A, budget=NO_OPT).witness
+    lo, hi = w.path.min(axis=0) - 1e-3, w.path.max(axis=0) + 1e-3
+    limits = JointLimits(lower=lo, upper=hi)
+    free = optimize_path(FIG2A, w.path, objective="clearance")
+    assert free.success and np.any((free.path < lo) | (free.path > hi))  # without bounds it leaves the box
+    o = optimize_path(FIG2A, w.path, objective="clearance", limits=limits)
+    assert o.success
+    dense = _dense(o.path)
+    assert np.all((dense >= lo - TOL_LIMITS) & (dense <= hi + TOL_LIMITS))
+    assert certify_path(as_model(FIG2A), o.path, limits=limits, point=w.point).certified
