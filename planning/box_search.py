@@ -23,10 +23,11 @@ from kinematics.angles import wrap_angle
 from kinematics.manipulator import JointLimits, into_limits
 
 from .base import PlanningModel
-from .paths import densify, theta1_along, unwrap_short
-from .search import ConservativeMotionValidator, SearchResult, _make_planner, _refusal, _seed_ompl, _solve
+from .paths import MAX_STEP, densify, theta1_along, unwrap_short
+from .limits import path_outside_limits, shifted_into
+from .search import ConservativeMotionValidator, SearchResult, _make_planner, _refusal, _seed_ompl, _solve, search_path
 
-__all__ = ["search_in_box"]
+__all__ = ["search_in_box", "search_within"]
 
 
 def _readers(wrap: tuple[bool, bool]):
@@ -133,3 +134,19 @@ def search_in_box(model: PlanningModel, q0: np.ndarray, q1: np.ndarray, limits: 
     way = np.column_stack([theta1_along(p23, q0[0], t1_end), p23])
     return SearchResult(True, "EXACT_SOLUTION", reason, densify(way, max_step),
                         **{**stats, "planning_time": time.perf_counter() - t_start}, waypoints=way)
+
+
+def search_within(model: PlanningModel, a: np.ndarray, b: np.ndarray, limits: JointLimits | None, *, margin: float,
+                  planner: str, time_limit: float, seed: int, max_iterations: int, range: float | None,
+                  explore: bool) -> SearchResult:
+    """:func:`planning.search.search_path` from a to b, and with ``limits`` its path kept only where it stays inside
+    the box (shifted there, :func:`planning.limits.shifted_into`: so limits it does not touch change nothing), else
+    :func:`search_in_box` (the bounded space) within what is left of ``time_limit``."""
+    t0 = time.perf_counter()
+    r = search_path(model, a, b, margin=margin, planner=planner, seed=seed, time_limit=time_limit,
+                    max_iterations=max_iterations, range=range, explore=explore)
+    if limits is None or (r.success and path_outside_limits(shifted_into(r.path, limits), limits) is None):
+        return r
+    return search_in_box(model, a, b, limits, margin=margin, planner=planner, seed=seed,
+                         time_limit=max(time_limit - (time.perf_counter() - t0), 1e-3), max_iterations=max_iterations,
+                         range=range, simplify_steps=50, max_step=MAX_STEP)

@@ -124,15 +124,6 @@ def _check(seed: object, budget: object) -> tuple[int, OracleBudget]:
     return seed, budget
 
 
-def refuse_limits(limits: object) -> None:
-    """InvalidInputError (one line) for joint limits (anything but None): the posture change does not plan
-    within limits yet (issue 17), and never answers as if the joints were free."""
-    if limits is not None:
-        raise InvalidInputError("joint limits are not applied by posture-change yet: a posture change within limits "
-                                "is planned by the oracle (cuspidal oracle --limits); drop the limits for the "
-                                "unlimited answer")
-
-
 def as_limits(limits: object) -> JointLimits | None:
     """JointLimits of ``limits`` (a JointLimits, or ``[[lo, hi] or None] x 3`` rad), None where every joint is
     free; InvalidInputError for anything else."""

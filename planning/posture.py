@@ -26,6 +26,7 @@ from kinematics import Design
 from kinematics._arrays import as_triples
 from kinematics.angles import wrap_angle
 from kinematics.errors import InvalidInputError, UnreachablePointError
+from kinematics.manipulator import JointLimits, into_limits
 
 from .aspects import label_aspects
 from .base import PlanningModel
@@ -33,10 +34,12 @@ from .certify import Certificate, certify_path
 from .exact import snap
 from .optimize import OptimizationResult, optimize_path
 from .options import OptimizationOptions, SearchOptions
-from .oracle import OracleBudget, cuspidality_oracle, refuse_limits, system_model
+from .oracle import OracleBudget, as_limits, cuspidality_oracle, system_model
 from .paths import MAX_STEP
 from .scale import scale_det
-from .search import SearchResult, search_path
+from .box_search import search_within
+from .limits import shifted_into
+from .search import SearchResult
 from .witness import Witness
 
 __all__ = ["PostureChange", "posture_change"]
@@ -131,22 +134,24 @@ class PostureChange:
 
 def _finish(design: PlanningModel, point: np.ndarray, a: np.ndarray, b: np.ndarray, path: np.ndarray,
             opt: OptimizationOptions, candidates: int, unit: float, search: SearchResult | None = None,
-            witness: Witness | None = None) -> PostureChange | None:
+            witness: Witness | None = None, limits: JointLimits | None = None) -> PostureChange | None:
     """Optimise ``path`` (from a to b) and certify it (else the path itself); a PostureChange or None.
 
     ``design`` is the normalised model (``unit`` its length unit, in which the reason is written); the
-    PostureChange reports the design or chain as given.
+    PostureChange reports the design or chain as given. With ``limits`` the paths are shifted into the box and
+    optimised and certified inside it.
     """
     given = dict(search=search, witness=witness, candidates=candidates)
     objective = opt.objective
-    o = optimize_path(design, path, objective=objective, n_waypoints=opt.n_waypoints)
+    path = shifted_into(path, limits)
+    o = optimize_path(design, path, objective=objective, n_waypoints=opt.n_waypoints, limits=limits)
     if o.success:
-        c = certify_path(design, o.path, point=point, max_step=MAX_STEP)
+        c = certify_path(design, o.path, point=point, max_step=MAX_STEP, limits=limits)
         if c.certified:
             return PostureChange(True, f"certified ({objective}-optimised): {c.reason_in_unit(unit)}", design, point, objective,
                                  a, b, o.path, optimization=o, certificate=c, **given)
         log.info("optimised path not certified: %s", c.reason)
-    c = certify_path(design, path, point=point, max_step=MAX_STEP)
+    c = certify_path(design, path, point=point, max_step=MAX_STEP, limits=limits)
     if c.certified:
         return PostureChange(True, f"certified (planner path; optimisation: {o.status}): {c.reason_in_unit(unit)}", design, point,
                              objective, a, b, path, optimization=o, certificate=c, **given)
@@ -168,7 +173,8 @@ def posture_change(system: object, point: object = None, *, objective: str = "le
         (:class:`planning.options.OptimizationOptions`)
     seed : int >= 0; planner : name of an OMPL planner (see planning.search.PLANNERS); time_limit : s, per
         search (:class:`planning.options.SearchOptions`)
-    limits : None; joint limits are refused (:func:`planning.oracle.refuse_limits`)
+    limits : JointLimits or ``[[lo, hi] or None] x 3`` (rad), optional: a posture change within them (the IK
+        solutions inside the box, the search, optimisation and certificate inside it: planning.within_limits)
 
     Returns
     -------
@@ -181,13 +187,13 @@ def posture_change(system: object, point: object = None, *, objective: str = "le
     bad arguments; InvalidDesignError for length ratios outside :data:`planning.scale.MAX_LENGTH_RATIO`;
     DegenerateDesignError for a chain whose axes 1 and 2 are parallel or meet.
     """
-    refuse_limits(limits)
+    limits = as_limits(limits)
     model = system_model(system)
     opt = OptimizationOptions(objective=objective, n_waypoints=n_waypoints)
     search = SearchOptions(planner=planner, time_limit=time_limit, seed=seed)
     is_design = isinstance(system, Design)
     try:
-        res = _posture(model, point, search, opt)
+        res = _posture(model, point, search, opt, limits)
     except UnreachablePointError as exc:  # named as the design, also where it is planned as its chain (r2 = 0)
         if not is_design or system.r2 != 0.0:
             raise
@@ -197,47 +203,52 @@ def posture_change(system: object, point: object = None, *, objective: str = "le
 
 
 
-def _posture(given: PlanningModel, point: object, search: SearchOptions, opt: OptimizationOptions) -> PostureChange:
+def _posture(given: PlanningModel, point: object, search: SearchOptions, opt: OptimizationOptions,
+             limits: JointLimits | None = None) -> PostureChange:
     """The body of posture_change (on the normalised model)."""
     p = None if point is None else as_triples("point", point)
     if p is not None and p.shape != (3,):
         raise InvalidInputError(f"point must be 3 numbers (x, y, z), got shape {p.shape}")
     norm, d2 = given.normalized()
     if p is None:
-        res = _from_witness(norm, d2, search, opt)
+        res = _from_witness(norm, d2, search, opt, limits)
     else:
         with np.errstate(over="ignore"):
             p_norm = p / d2
         if not np.all(np.isfinite(p_norm)):
             raise UnreachablePointError(f"point {p.tolist()} is not reachable by {given}")
         try:
-            res = _at_point(norm, p_norm, d2, search, opt)
+            res = _at_point(norm, p_norm, d2, search, opt, limits)
         except UnreachablePointError:  # named as given, not in the normalised unit
             raise UnreachablePointError(f"point {p.tolist()} is not reachable by {given}") from None
     return replace(res, point=None if res.point is None else (p if p is not None else res.point * d2))
 
 
-def _from_witness(design: PlanningModel, unit: float, search: SearchOptions, opt: OptimizationOptions
-                  ) -> PostureChange:
+def _from_witness(design: PlanningModel, unit: float, search: SearchOptions, opt: OptimizationOptions,
+                  limits: JointLimits | None = None) -> PostureChange:
     """The oracle's witness (normalised model ``design``), re-optimised with the objective."""
     budget = OracleBudget(time_limit=search.time_limit, optimize=False)
-    res = cuspidality_oracle(design.system, seed=search.seed, budget=budget)
+    res = cuspidality_oracle(design.system, seed=search.seed, budget=budget, limits=limits)
     w = res.witness
     objective = opt.objective
     if w is None:
         return PostureChange(False, f"the oracle found no witness ({res.verdict}): "
                              f"{res.evidence.get('reason', '')}", design, None, objective)
-    done = _finish(design, w.point, w.start, w.goal, w.path, opt, 1, unit, witness=w)
+    done = _finish(design, w.point, w.start, w.goal, w.path, opt, 1, unit, witness=w, limits=limits)
     if done is None:  # the witness itself is certified: keep it
         return PostureChange(True, f"certified witness: {w.certificate.reason_in_unit(unit)}", design, w.point, objective,
                              w.start, w.goal, w.path, certificate=w.certificate, candidates=1, witness=w)
     return done
 
 
-def _at_point(design: PlanningModel, p: np.ndarray, unit: float, search: SearchOptions, opt: OptimizationOptions
-              ) -> PostureChange:
-    """Every same-sign pair of IK solutions of p (normalised model), nearest first (module docstring)."""
+def _at_point(design: PlanningModel, p: np.ndarray, unit: float, search: SearchOptions, opt: OptimizationOptions,
+              limits: JointLimits | None = None) -> PostureChange:
+    """Every same-sign pair of IK solutions of p (normalised model), nearest first (module docstring); with
+    ``limits`` the solutions inside the box only, mapped into it."""
     Q = design.solve_point(p)
+    if limits is not None:
+        Q, inside = into_limits(Q, limits)
+        Q = Q[inside]
     dets = design.det(Q)
     labels = label_aspects(design).aspect_of(Q)
     pairs = []
@@ -249,17 +260,21 @@ def _at_point(design: PlanningModel, p: np.ndarray, unit: float, search: SearchO
     if not pairs:
         why = ("the IK solutions of this point all lie in different aspects or have opposite signs of det(J)"
                if len(Q) > 1 else "the point has a single IK solution")
+        if limits is not None:
+            why = (why + " (those inside the joint limits)" if len(Q) > 1
+                   else f"the point has {len(Q)} IK solution(s) inside the joint limits")
         return PostureChange(False, f"no nonsingular posture change at this point: {why}", design, p, opt.objective,
                              candidates=0)
     last = None
     for k, (_, _, i, j) in enumerate(sorted(pairs)):
         margin = 0.3 * float(min(abs(dets[i]), abs(dets[j])))
         goal = snap(design, Q[j], Q[i])  # onto the exact point of the start (the certification's end proof)
-        r = search_path(design, Q[i], goal, margin=margin, planner=search.planner, time_limit=search.time_limit,
-                        seed=search.seed + k)
+        r = search_within(design, Q[i], goal, limits, margin=margin, planner=search.planner,
+                          time_limit=search.time_limit, seed=search.seed + k, max_iterations=20_000, range=None,
+                          explore=True)
         last = r
         if r.success:
-            done = _finish(design, p, Q[i], goal, r.path, opt, len(pairs), unit, search=r)
+            done = _finish(design, p, Q[i], goal, r.path, opt, len(pairs), unit, search=r, limits=limits)
             if done is not None:
                 return done
     return PostureChange(False, f"no certified path for the {len(pairs)} same-sign pair(s): {last.reason}", design, p,

@@ -68,12 +68,11 @@ from .budget import OracleBudget
 from .certify import Certificate, certify_path
 from .exact import snap
 from .lens import LENS_ENDS, LensSite, lens_pair, lens_path
-from .limits import path_outside_limits, shifted_into
+from .limits import shifted_into
 from .model import PlanningModel, as_model
 from .optimize import optimize_path
 from .paths import MAX_STEP
-from .box_search import search_in_box
-from .search import search_path
+from .box_search import search_within
 
 __all__ = ["SearchStats", "Witness", "find_witness", "plan_pair"]
 
@@ -216,13 +215,8 @@ def plan_pair(design: object, point: np.ndarray, a: np.ndarray, b: np.ndarray, *
     if remaining <= 0 or margin <= 0:
         return None
     stats.searches += 1
-    r = search_path(model, a, b, margin=margin, seed=seed, time_limit=remaining,
-                    max_iterations=budget.planner_iterations, range=range_, explore=False)
-    if limits is not None and (not r.success or path_outside_limits(shifted_into(r.path, limits), limits)):
-        # the torus path leaves the box (or none was found): the OMPL space bounded on the limited joints
-        r = search_in_box(model, a, b, limits, margin=margin, planner="RRTConnect", seed=seed,
-                          time_limit=max(deadline - time.perf_counter(), 1e-3), max_iterations=budget.planner_iterations,
-                          range=range_, simplify_steps=50, max_step=MAX_STEP)
+    r = search_within(model, a, b, limits, margin=margin, planner="RRTConnect", seed=seed, time_limit=remaining,
+                      max_iterations=budget.planner_iterations, range=range_, explore=False)
     if not r.success:
         return None
     stats.search_successes += 1

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from ..arguments import finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
-from .limits import add_limits_argument
+from .limits import add_limits_argument, limits_text
 from .oracle import add_chain_argument, chain_from_args, chain_head, oracle_limits
 from .output import det_text, write_json
 
@@ -104,5 +104,5 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         write_json({**record, "limits": limits})
     else:
-        print(summary(r, head))
+        print(summary(r, head) + ("" if limits is None else "\n" + limits_text(limits) + "  (the path stays within them)"))
     return 0 if r.success else 1  # the reason is in the output above (text or JSON), once

@@ -51,9 +51,18 @@ def test_bad_limits_one_line(bad):
     assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
 
 
-def test_posture_change_refuses_limits():
-    status, out, err = run_cli(["posture-change", *DESIGN, "--point", "2.5", "0", "1.7", *LIMITS])
-    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+def test_posture_change_within_limits():
+    """posture-change --limits: narrow limits leave one IK solution inside (not found, exit 1); wide limits give a
+    certified path whose every waypoint is inside the box (straight segments: the whole path, planning.limits)."""
+    point = ["--point", "2.51853", "0", "1.70936"]
+    s1, narrow, _ = run_cli(["posture-change", *DESIGN, *point, "--json", "--limits", *["-0.3", "0.3"] * 3])
+    s2, wide, _ = run_cli(["posture-change", *DESIGN, *point, "--json", *LIMITS[:1], "-3.2", "3.2", "none", "none",
+                           "-3", "3"])
+    rn, rw = json.loads(narrow), json.loads(wide)
+    assert s1 == 1 and rn["path"] is None and rn["limits"] == [[-0.3, 0.3]] * 3
+    assert s2 == 0 and rw["certified"] and rw["limits"] == [[-3.2, 3.2], None, [-3.0, 3.0]]
+    for q in rw["path"]:
+        assert -3.2 - 1e-9 <= q[0] <= 3.2 + 1e-9 and -3.0 - 1e-9 <= q[2] <= 3.0 + 1e-9  # TOL_LIMITS
 
 
 def test_oracle_within_limits(chain_file, tmp_path):
