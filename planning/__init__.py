@@ -18,6 +18,9 @@ Modules (one concept each):
 * :mod:`planning.search`   - search_path: OMPL search with s det(J) >= margin
 * :mod:`planning.optimize` - optimize_path: CasADi/IPOPT optimisation with certifiable steps
 * :mod:`planning.certify`  - certify_path: proof that a path is a nonsingular posture change
+* :mod:`planning.limits`   - joint limits on a path: the certificate's box check (waypoints suffice: convex box)
+* :mod:`planning.box_search` - search_in_box / search_within: OMPL bounded on the limited joints
+* :mod:`planning.within_limits` - the oracle's question within joint limits: the box sample and the verdict
 * :mod:`planning.endpoints` - the ends are two distinct exact IK solutions (Newton-Kantorovich)
 * :mod:`planning.exact`    - 60-digit FK (mpmath) and snapping a configuration onto a point
 * :mod:`planning.lens`     - the witness construction for cusps beside a singular line

@@ -36,7 +36,7 @@ def _readers(wrap: tuple[bool, bool]):
 
 
 class BoxMotionValidator(ConservativeMotionValidator):
-    """:class:`planning.search.ConservativeMotionValidator` with Delta straight on a limited joint (module docstring)."""
+    """:class:`planning.search.ConservativeMotionValidator`, Delta straight on a limited joint (module docstring)."""
 
     def __init__(self, si, model: PlanningModel, sign: int, margin: float, wrap: tuple[bool, bool]):
         super().__init__(si, model, sign, margin)

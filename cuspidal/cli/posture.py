@@ -104,5 +104,6 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         write_json({**record, "limits": limits})
     else:
-        print(summary(r, head) + ("" if limits is None else "\n" + limits_text(limits) + "  (the path stays within them)"))
+        tail = "" if limits is None else "\n" + limits_text(limits) + "  (the path stays within them)"
+        print(summary(r, head) + tail)
     return 0 if r.success else 1  # the reason is in the output above (text or JSON), once

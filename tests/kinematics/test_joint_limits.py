@@ -38,7 +38,8 @@ def _brute_inside(q: np.ndarray, pairs: list) -> bool:
 
 
 def test_document_limits_round_trip():
-    doc = {"convention": "poe", "H": [[0, 0, 1], [0, 1, 0], [1, 0, 0]], "P": [[0, 0, 0], [1, 0, 0], [0, 0, 2], [1, 0, 0]]}
+    doc = {"convention": "poe", "H": [[0, 0, 1], [0, 1, 0], [1, 0, 0]],
+           "P": [[0, 0, 0], [1, 0, 0], [0, 0, 2], [1, 0, 0]]}
     given, chain, _ = parse_chain_document({**doc, "limits": BOX})
     assert given["limits"] == BOX
     written = chain_document(chain, limits=given["limits"])
