@@ -14,7 +14,9 @@ normalised model (:mod:`planning.oracle`):
   of the torus (an aspect within the box, a connected component of the regular set inside it, lies in one aspect
   of the torus). 'noncuspidal' (within the limits) requires no cusp configuration inside the box, no sampled point
   with two such solutions, no successful attempt and no doubt about hidden cusps (planning.verdict); else
-  'inconclusive' with the reason. The count of points with two solutions in one aspect is an upper bound within
+  'inconclusive' with the reason (a cusp's (q2, q3) inside the box counts whatever joint 1's limits: the witness
+  near it is searched at q1 near the cusp's, and a limit on joint 1 that excludes those makes the verdict
+  'inconclusive', not 'noncuspidal'). The count of points with two solutions in one aspect is an upper bound within
   the limits (the box can split a torus aspect; its aspects are not labelled here).
 
 A system without a cusp by a theorem is noncuspidal, hence noncuspidal within any limits: it is decided as without
@@ -40,10 +42,13 @@ __all__ = ["box_sample", "cusps_inside", "limited_verdict"]
 
 
 def cusps_inside(cusps: list, limits: JointLimits) -> int:
-    """How many cusp configurations have a representative inside the box."""
+    """How many cusps have a configuration inside the box: (q2, q3) with a representative inside (det(J) does
+    not depend on q1, so every q1 of the cusp's circle is a cusp too, and joint 1's interval holds one)."""
     if not cusps:
         return 0
-    return int(np.count_nonzero(into_limits(np.stack([c.q for c in cusps]), limits)[1]))
+    q = np.stack([c.q for c in cusps]).astype(float)
+    q[:, 0] = np.where(np.isfinite(limits.lower[0]), limits.lower[0], 0.0)
+    return int(np.count_nonzero(into_limits(q, limits)[1]))
 
 
 def box_sample(model: PlanningModel, aspects: AspectMap, limits: JointLimits, *, seed: int, budget: OracleBudget,

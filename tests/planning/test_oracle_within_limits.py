@@ -143,3 +143,14 @@ def test_optimised_path_within_limits():
     dense = _dense(o.path)
     assert np.all((dense >= lo - TOL_LIMITS) & (dense <= hi + TOL_LIMITS))
     assert certify_path(as_model(FIG2A), o.path, limits=limits, point=w.point).certified
+
+
+def test_a_limit_on_joint_1_alone_is_never_noncuspidal():
+    """det(J) does not depend on q1: with joint 1 limited alone every cusp is inside the box (its (q2, q3) is), and
+    the design turned about axis 1 still changes posture, so the answer is never 'noncuspidal'; a witness, where
+    found, stays inside the box."""
+    r = cuspidality_oracle(FIG2A, limits=[[1.0, 1.5], None, None])
+    assert r.verdict != "noncuspidal"
+    assert r.evidence["limits"]["cusps_inside"] == r.evidence["cusps"]
+    if r.witness is not None:
+        assert np.all((r.witness.path[:, 0] >= 1.0 - TOL_LIMITS) & (r.witness.path[:, 0] <= 1.5 + TOL_LIMITS))
