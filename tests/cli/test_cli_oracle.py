@@ -23,7 +23,7 @@ def test_oracle_json_cuspidal(capsys):
     code, out, err = _run(capsys, ["oracle", *FIG2A, "--seed", "2", "--json"])
     assert code == 0
     obj = json.loads(out)
-    assert set(obj) == {"design", "verdict", "witness", "evidence"}
+    assert set(obj) == {"design", "verdict", "witness", "evidence", "limits"} and obj["limits"] is None
     assert obj["design"] == {"d2": 1.0, "d3": 2.0, "d4": 1.5, "r2": 1.0}
     assert obj["verdict"] == "cuspidal"
     w = obj["witness"]

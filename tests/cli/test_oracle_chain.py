@@ -69,7 +69,7 @@ def test_cuspidal_chain_json_has_the_document_and_a_certified_witness(capsys, tm
     code, out, err = run(capsys, tmp_path, SKEW, "--json")
     assert code == 0 and err == ""
     obj = json.loads(out)
-    assert set(obj) == {"chain", "verdict", "witness", "evidence"}
+    assert set(obj) == {"chain", "verdict", "witness", "evidence", "limits"} and obj["limits"] is None
     assert obj["chain"] == SKEW
     assert obj["verdict"] == "cuspidal" and obj["evidence"]["cusps"] == 4 and obj["evidence"]["generic"] is True
     check_witness(obj["witness"], chain_of(SKEW))

@@ -84,7 +84,8 @@ def test_arrays_integers_exact_floats_within_tolerance():
 def test_a_moved_golden_number_fails_the_check():
     files = compare._load(compare.INPUTS)["files"]
     entry = copy.deepcopy(compare._load(compare.COMMANDS)["items"]["classify one design"])
-    assert compare.check_command("classify one design", entry, files, quick=True).identical
+    first = compare.check_command("classify one design", entry, files, quick=True)
+    assert first.ok and first.additions == ["line 1.limits"]  # issue 17's "limits" key, the one allowed addition
     record = json.loads(entry["stdout"])
     point = record["numeric"]["cusp_points"][0]
     point[0] *= 1 + 1e-9

@@ -167,7 +167,7 @@ def test_cli_csv_rows_with_r2_zero_equal_the_single_answer(capsys, tmp_path):
     assert code == 0
     batch = [json.loads(line) for line in out.splitlines()]
     for (d2, d3, d4), got in zip(rows, batch):
-        single = cuspidality_oracle(Design(d2=d2, d3=d3, d4=d4, r2=0.0), seed=0).as_dict()
+        single = {**cuspidality_oracle(Design(d2=d2, d3=d3, d4=d4, r2=0.0), seed=0).as_dict(), "limits": None}
         assert json.loads(json.dumps(single)) == got
     assert batch[3]["verdict"] == "cuspidal"
 
