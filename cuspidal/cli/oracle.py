@@ -15,6 +15,7 @@ from .batch import Block, error_record, one_line, require_json, run_batch
 from .chains import CHAIN_COLUMNS, column_chain, read_chain_document
 from .csv_rows import CSV_COLUMNS, Row
 from .designs import add_design_arguments, csv_source, design_from_args
+from .limits import add_limits_argument, limits_from_args, limits_text
 from .output import det_text, write_json
 from .urdf import add_urdf_arguments, urdf_document, urdf_fields, urdf_head
 
@@ -43,6 +44,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("oracle", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     add_design_arguments(p)
+    add_limits_argument(p)
     p.add_argument("--seed", type=seed, default=0, help="seed of the planner and of the evidence sample (default 0)")
     p.add_argument("--time-limit", type=positive_float, default=10.0, metavar="S",
                    help="wall-clock limit per design in seconds (default 10)")
@@ -99,10 +101,19 @@ def chain_from_args(args: argparse.Namespace, *, also: tuple[str, ...] = ("csv",
     return document, in_unit(chain, unit)
 
 
-def summary(r: OracleResult, head: str | None = None) -> str:
-    """The text of one result; ``head`` replaces the design line (a chain's)."""
+def oracle_limits(args: argparse.Namespace, document: dict | None = None) -> tuple[dict | None, list | None]:
+    """(the chain document without its ``"limits"``, the limits of --limits or the document, None without)."""
+    limits = limits_from_args(args, document)
+    return (None if document is None else {k: v for k, v in document.items() if k != "limits"}), limits
+
+
+def summary(r: OracleResult, head: str | None = None, limits: list | None = None) -> str:
+    """The text of one result; ``head`` replaces the design line (a chain's); with ``limits`` the verdict is
+    within them."""
     d = r.design
     lines = [head or f"design   d2={d.d2:g} d3={d.d3:g} d4={d.d4:g} r2={d.r2:g}", f"verdict  {r.verdict}"]
+    if limits is not None:
+        lines += [limits_text(limits) + "  (the verdict is within these limits)"]
     ev = r.evidence
     lines.append(f"cusps    {ev['cusps']}   aspects {ev['aspects']['count']} (signs {ev['aspects']['signs']})")
     if ev.get("structure"):
@@ -131,30 +142,32 @@ def summary(r: OracleResult, head: str | None = None) -> str:
     return "\n".join(lines)
 
 
-def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget) -> dict:
+def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget, limits: list | None = None) -> dict:
     """The oracle's JSON object of one CSV row: a design (``kind`` 'design', CSV_COLUMNS) or a chain ('chain',
     CHAIN_COLUMNS, with the row's columns as its ``chain``)."""
     from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when a row runs
 
     if kind == "design":
-        return cuspidality_oracle(Design(**dict(zip(CSV_COLUMNS, values))), seed=seed_, budget=budget).as_dict()
-    result = cuspidality_oracle(column_chain(values), seed=seed_, budget=budget)
-    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values))}
+        design = Design(**dict(zip(CSV_COLUMNS, values)))
+        return {**cuspidality_oracle(design, seed=seed_, budget=budget, limits=limits).as_dict(), "limits": limits}
+    result = cuspidality_oracle(column_chain(values), seed=seed_, budget=budget, limits=limits)
+    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values)), "limits": limits}
 
 
-def oracle_row(task: tuple[str, Row, int, float]) -> Block:
+def oracle_row(task: tuple[str, Row, int, float, list | None]) -> Block:
     """The oracle's record of one CSV row (run in a worker process), or the row's error record.
 
-    ``task`` = (kind, row, seed, time limit), kind 'design' (``--csv``) or 'chain' (``--chains-csv``).
+    ``task`` = (kind, row, seed, time limit, limits), kind 'design' (``--csv``) or 'chain' (``--chains-csv``),
+    limits None or ``[[lo, hi] or None] x 3`` (rad, every row's).
     Every error of the row's design or chain is caught here, so that a bad row costs only its own result.
     """
     from planning.oracle import OracleBudget  # planning (OMPL, CasADi) is imported when a row runs
 
-    kind, row, seed_, time_limit = task
+    kind, row, seed_, time_limit, limits = task
     if row.lengths is None:
         return [(row.number, error_record(row))]
     try:
-        return [(row.number, _row_result(kind, row.lengths, seed_, OracleBudget(time_limit=time_limit)))]
+        return [(row.number, _row_result(kind, row.lengths, seed_, OracleBudget(time_limit=time_limit), limits))]
     except (CuspidalError, ValueError, ArithmeticError) as exc:
         return [(row.number, {"error": one_line(exc)})]
 
@@ -164,7 +177,7 @@ def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
     from planning.parallel import parallel_map  # planning (OMPL, CasADi) is imported when the command runs
 
     def process(rows: Iterator[Row]) -> Iterator[Block]:
-        tasks = ((kind, row, args.seed, budget.time_limit) for row in rows)
+        tasks = ((kind, row, args.seed, budget.time_limit, limits_from_args(args)) for row in rows)
         return parallel_map(oracle_row, tasks, workers=args.workers)
 
     return run_batch(path, process, CSV_COLUMNS if kind == "design" else CHAIN_COLUMNS)
@@ -187,11 +200,12 @@ def run(args: argparse.Namespace) -> int:
     if path is not None:
         require_json("--csv", args.json)
         return _run_csv(args, "design", path, budget)
-    r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget)
+    limits = limits_from_args(args)
+    r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget, limits=limits)
     if args.json:
-        write_json(r.as_dict())
+        write_json({**r.as_dict(), "limits": limits})
     else:
-        print(summary(r))
+        print(summary(r, limits=limits))
     return 0
 
 
@@ -208,10 +222,11 @@ def chain_head(document: dict) -> str:
 def _run_chain(args: argparse.Namespace, document: dict, chain, budget) -> int:
     from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when the command runs
 
-    r = cuspidality_oracle(chain, seed=args.seed, budget=budget)
+    document, limits = oracle_limits(args, document)
+    r = cuspidality_oracle(chain, seed=args.seed, budget=budget, limits=limits)
     if args.json:
-        write_json({**r.as_dict(), "chain": document, **urdf_fields(args)})
+        write_json({**r.as_dict(), "chain": document, **urdf_fields(args), "limits": limits})
     else:
         head = urdf_head(args)
-        print(summary(r, chain_head(document) if head is None else head + "\n" + chain_head(document)))
+        print(summary(r, chain_head(document) if head is None else head + "\n" + chain_head(document), limits))
     return 0

@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING
 
 from ..arguments import finite_float, positive_float, seed
 from .designs import add_design_arguments, design_from_args
-from .oracle import add_chain_argument, chain_from_args, chain_head
+from .limits import add_limits_argument, limits_text
+from .oracle import add_chain_argument, chain_from_args, chain_head, oracle_limits
 from .urdf import urdf_fields, urdf_head
 from .output import det_text, write_json
 
@@ -50,6 +51,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("posture-change", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     add_design_arguments(p, csv_batch=False)
+    add_limits_argument(p)
     p.add_argument("--point", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
                    help="operation point (default: one the oracle picks near a cusp)")
     # a metavar, so that argparse does not read the choices (and import planning) to build the parser
@@ -94,14 +96,16 @@ def run(args: argparse.Namespace) -> int:
 
     chain = chain_from_args(args, also=())
     system = chain[1] if chain is not None else design_from_args(args)
+    document, limits = oracle_limits(args, None if chain is None else chain[0])
     r = posture_change(system, args.point, objective=args.objective, seed=args.seed, planner=args.planner,
-                       time_limit=args.time_limit)
+                       time_limit=args.time_limit, limits=limits)
     record, head = r.as_dict(), None
     if chain is not None:  # the chain as its document gave it
-        record, head = {**record, "chain": chain[0], **urdf_fields(args)}, chain_head(chain[0])
+        record, head = {**record, "chain": document, **urdf_fields(args)}, chain_head(document)
         head = head if urdf_head(args) is None else urdf_head(args) + "\n" + head
     if args.json:
-        write_json(record)
+        write_json({**record, "limits": limits})
     else:
-        print(summary(r, head))
+        tail = "" if limits is None else "\n" + limits_text(limits) + "  (the path stays within them)"
+        print(summary(r, head) + tail)
     return 0 if r.success else 1  # the reason is in the output above (text or JSON), once
