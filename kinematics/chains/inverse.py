@@ -32,11 +32,12 @@ import numpy as np
 from .._arrays import as_triples
 from ..angles import wrap_angle
 from ..errors import DegenerateDesignError
-from ..ik_roots import TOL_F, TOL_FK, IKSolutions, gauss_newton, merge_roots, newton, unit_circle_roots
+from ..ik_roots import TOL_F, TOL_FK, IKSolutions, merge_roots, newton, unit_circle_roots
 from .description import MDHChain
-from .forward import as_mdh, chain_forward, chain_jacobian
+from .forward import as_mdh
 from .polynomials import frame2_point, ik_coefficients, ik_polynomial_map, joint1_coordinates
 from .meeting_ik import meeting_solve
+from .polish import kept_solutions
 from .structure import chain_structure
 from ..transforms import mdh_transform
 
@@ -79,21 +80,6 @@ def _configurations(c: MDHChain, g1: np.ndarray, theta3: np.ndarray) -> np.ndarr
     gy = ca2 * (s2 * wx + c2 * wy) - sa2 * wz
     theta1 = np.arctan2(g1[:, 1:2], g1[:, 0:1]) - np.arctan2(gy, gx)
     return wrap_angle(np.stack([theta1, theta2, theta3], axis=-1) - c.theta_offset)
-
-
-def _residual(c: MDHChain, q: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """target - FK(q) and its norm (float64)."""
-    r = target - chain_forward(c, q)
-    return r, np.linalg.norm(r, axis=-1)
-
-
-def _polish(c, q, p, used):
-    """Gauss-Newton steps on the full FK (:func:`kinematics.ik_roots.gauss_newton`); q wrapped, and the residuals."""
-    qq = np.where(used[..., None], q, 0.0)
-    target = np.broadcast_to(p[:, None, :], qq.shape)
-    qq, res = gauss_newton(qq, target, used, lambda q, t: _residual(c, q, t), lambda q: chain_jacobian(c, q),
-                           1e-15 * c.length_scale)
-    return np.where(used[..., None], wrap_angle(qq), np.nan), res
 
 
 def _low_degree_roots(coef: np.ndarray, scale: np.ndarray) -> np.ndarray:
@@ -143,14 +129,7 @@ def _solve(c: MDHChain, M: np.ndarray, p: np.ndarray, degree: int) -> tuple[np.n
     q = _configurations(c, g1, np.where(valid, t, 0.0))
     q = np.where(valid[..., None], q, np.nan)
     q, mult = merge_roots(coef, t, q, valid, scale)
-    q, res = _polish(c, q, p, mult > 0)
-    spurious = (mult > 0) & ~(res <= TOL_FK * L)
-    mult = np.where(spurious, 0, mult)
-    q = np.where(spurious[..., None], np.nan, q)
-    order = np.argsort(np.where(mult > 0, np.nan_to_num(q[..., 2], nan=np.inf), np.inf), axis=-1, kind="stable")
-    mult = np.take_along_axis(mult, order, axis=-1)
-    q = np.take_along_axis(q, order[..., None], axis=-2)
-    count = np.count_nonzero(mult, axis=-1)
+    q, mult, count, _ = kept_solutions(c, q, p, mult)
     tiny = TOL_FK * L
     on_axis1 = np.hypot(g1[:, 0], g1[:, 1]) < tiny
     wx, wy, _ = frame2_point(c, np.nan_to_num(q[..., 2]) + c.theta_offset[2])

@@ -19,9 +19,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..angles import wrap_angle
-from ..ik_roots import TOL_F, TOL_FK, gauss_newton
+from ..ik_roots import TOL_F, TOL_FK
 from .description import MDHChain
-from .forward import chain_forward, chain_jacobian
+from .polish import kept_solutions
 from .polynomials import frame2_point, joint1_coordinates
 
 __all__ = ["meeting_solve"]
@@ -65,19 +65,6 @@ def _joint_23(c: MDHChain, R: np.ndarray, Z: np.ndarray) -> tuple[np.ndarray, ..
     return theta, mult, vanishing
 
 
-def _polish(c: MDHChain, q: np.ndarray, p: np.ndarray, used: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss-Newton on the full FK (kinematics.ik_roots.gauss_newton): q (n, 4, 3) wrapped, residual norms (n, 4)."""
-    qq = np.where(used[..., None], q, 0.0)
-    target = np.broadcast_to(p[:, None, :], qq.shape)
-
-    def residual(q, t):
-        r = t - chain_forward(c, q)
-        return r, np.linalg.norm(r, axis=-1)
-
-    qq, res = gauss_newton(qq, target, used, residual, lambda q: chain_jacobian(c, q), 1e-15 * c.length_scale)
-    return np.where(used[..., None], wrap_angle(qq), np.nan), res
-
-
 def meeting_solve(c: MDHChain, p: np.ndarray) -> tuple[np.ndarray, ...]:
     """q (n, 4, 3) rad sorted by q3 (NaN rows unused), multiplicities (n, 4), counts (n,), continuum (n,) of the
     points p (n, 3) of a chain whose axes 1 and 2 meet (module docstring)."""
@@ -93,14 +80,7 @@ def meeting_solve(c: MDHChain, p: np.ndarray) -> tuple[np.ndarray, ...]:
     gy = ca2 * (s2 * wx + c2 * wy) - sa2 * wz
     t1 = np.arctan2(g1[:, 1:2], g1[:, 0:1]) - np.arctan2(gy, gx)
     q = wrap_angle(np.stack([t1, t2, t3], axis=-1) - c.theta_offset)
-    q, res = _polish(c, q, p, mult > 0)
-    bad = (mult > 0) & ~(res <= TOL_FK * L)
-    mult = np.where(bad, 0, mult)
-    q = np.where((mult > 0)[..., None], q, np.nan)
-    order = np.argsort(np.where(mult > 0, np.nan_to_num(q[..., 2], nan=np.inf), np.inf), axis=-1, kind="stable")
-    mult = np.take_along_axis(mult, order, axis=-1)
-    q = np.take_along_axis(q, order[..., None], axis=-2)
-    count = np.count_nonzero(mult, axis=-1)
+    q, mult, count, order = kept_solutions(c, q, p, mult)
     tiny = TOL_FK * L
     on_axis1 = np.hypot(g1[:, 0], g1[:, 1]) < tiny
     on_axis2 = np.any((np.take_along_axis(np.hypot(wx, wy), order, axis=-1) < tiny) & (mult > 0), axis=-1)
