@@ -39,9 +39,11 @@ Counting convention (checked against the paper's tree codes in
 ``docs/validation.md``): the half cross-section is bounded by the axis rho = 0.
 A face that touches the axis is one region (in 3-D it is a solid of
 revolution around the axis, still one region), so the axis never splits or
-merges faces. A hole is a face with 0 IK solutions other than the unbounded
-outer face, whether it touches the axis or not (in 3-D it is a void enclosed
-by the workspace). The isolated image points of the singular lines are not
+merges faces. A hole is a bounded face with 0 IK solutions (not the unbounded
+outer face) that does not touch the axis (in 3-D a void enclosed by the
+workspace); a 0-solution face that touches the axis is an axis void
+(``TreeCode.axis_voids``), counted apart: in 3-D it is a spindle around the axis
+that meets the outer void, not a hole (docs/validation.md). The isolated image points of the singular lines are not
 faces and do not split them.
 """
 
