@@ -16,6 +16,7 @@ import numpy as np
 from ..design import PAPER_EXAMPLES
 from .conversions import chain_from_design, to_mdh
 from .description import Chain, DHChain, MDHChain, POEChain
+from .arm_limits import ARM_LIMITS, NO_LIMITS_FOUND, form_limits
 from .published import PUBLISHED_FORMS
 
 __all__ = ["CatalogueEntry", "CATALOGUE", "PARALLEL_23_THEOREM"]
@@ -53,6 +54,10 @@ class CatalogueEntry:
     theorem : the statement is a general theorem applied to the chain (axes 2 and 3 parallel), not a claim the
         source makes about this chain
     industrial : an industrial arm's positioning chain (joints 1-3 and the wrist centre)
+    limits_source : an industrial arm's joint limits as its source writes them (kinematics.chains.arm_limits:
+        the source, its form and the values as written), or why it has none; None for the other entries
+    limits : (convention, ``[[lo, hi] x 3]`` rad or None) per form: the source's limits in that form's joint
+        values (:func:`kinematics.chains.arm_limits.form_limits`); empty where the entry has no source of limits
     """
 
     name: str
@@ -63,6 +68,14 @@ class CatalogueEntry:
     forms: tuple[tuple[str, Chain, str], ...] = ()
     theorem: bool = False
     industrial: bool = False
+    limits_source: str | None = None
+    limits: tuple[tuple[str, tuple | None], ...] = ()
+
+    def limits_in(self, convention: str) -> list | None:
+        """The entry's joint limits ``[[lo, hi] x 3]`` (rad) in the joint values of form ``convention``, None
+        where it has none."""
+        pairs = dict(self.limits).get(convention)
+        return None if pairs is None else [list(p) for p in pairs]
 
     def conventions(self) -> dict[str, Chain]:
         """Convention label -> the chain in that convention (module docstring of kinematics.chains.published)."""
@@ -124,9 +137,15 @@ def _published_entry(name: str, title: str, forms: dict[str, tuple]) -> Catalogu
     """An industrial arm of kinematics.chains.published: ``chain`` is its first MDH form (no conversion)."""
     chain = next(c for c, _ in forms.values() if isinstance(c, MDHChain))
     sources = "; ".join(f"{label}: {src}" for label, (_, src) in forms.items())
+    lim = ARM_LIMITS.get(name)
+    if lim is None:
+        limits_source, limits = NO_LIMITS_FOUND[name], ()
+    else:
+        limits_source = f"{lim.source} ({lim.form} joint values, {lim.unit}): {lim.written}"
+        limits = tuple((label, tuple(tuple(p) for p in form_limits(name, label))) for label in forms)
     return CatalogueEntry(name, chain, sources, f"{title}: {PARALLEL_23_THEOREM}", False,
                           forms=tuple((label, c, src) for label, (c, src) in forms.items()), theorem=True,
-                          industrial=True)
+                          industrial=True, limits_source=limits_source, limits=limits)
 
 
 CATALOGUE.update({name: _published_entry(name, title, forms) for name, (title, forms) in PUBLISHED_FORMS.items()})
