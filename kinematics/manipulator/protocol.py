@@ -45,8 +45,11 @@ class JointLimits:
         q = as_triples("q", q)
         return np.all((q >= self.lower) & (q <= self.upper), axis=-1)
 
-    def as_dict(self) -> dict:
-        return {"lower": self.lower.tolist(), "upper": self.upper.tolist()}
+    def as_dict(self) -> list:
+        """The records' form ``[[lo, hi] or None] x 3`` (rad; None: a free joint, lo = -inf and hi = +inf), as
+        :func:`kinematics.manipulator.limits_pairs` and the chain documents' ``"limits"`` write it."""
+        return [None if np.isinf(lo) and np.isinf(hi) else [float(lo), float(hi)]
+                for lo, hi in zip(self.lower, self.upper)]
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ import pytest
 from kinematics import Design
 from kinematics.errors import InvalidDesignError, InvalidInputError
 from kinematics.manipulator import (ChainManipulator, JointLimits, Manipulator, OrthogonalManipulator,
-                                    as_manipulator)
+                                    as_manipulator, limits_pairs)
 
 #: FK, Jacobian and det agree to this relative to the reach (powers of it): the same products, other order.
 TOL_KIN = 1e-12
@@ -119,7 +119,9 @@ def test_descriptions_are_the_cli_ones():
     assert b.as_dict()["convention"] == "mdh"
     named = OrthogonalManipulator(design=d, name="seed", source="paper", limits=JointLimits([-1, -2, -3], [1, 2, 3]))
     assert named.as_dict() == {**d.as_dict(), "name": "seed", "source": "paper",
-                               "limits": {"lower": [-1.0, -2.0, -3.0], "upper": [1.0, 2.0, 3.0]}}
+                               "limits": [[-1.0, 1.0], [-2.0, 2.0], [-3.0, 3.0]]}
+    free = JointLimits([-1.0, -np.inf, 0.0], [1.0, np.inf, 0.5])
+    assert free.as_dict() == limits_pairs(free) == [[-1.0, 1.0], None, [0.0, 0.5]]
 
 
 def test_joint_limits():
