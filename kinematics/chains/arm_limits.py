@@ -25,6 +25,7 @@ import numpy as np
 
 __all__ = ["LimitsSource", "ARM_LIMITS", "NO_LIMITS_FOUND", "JOINT_MAPS", "joint_map", "form_limits"]
 
+_DEG = np.pi / 180.0
 _ID = ((1, 1, 1), (0, 0, 0))
 _OPW_FORMS = {"mdh-opw": _ID, "poe-opw": _ID}
 
@@ -75,9 +76,11 @@ class LimitsSource:
     source: str
 
     def radians(self) -> list[list[float]]:
-        """The values in rad ([[lo, hi] x 3]): as written, or degrees times pi/180."""
+        """The values in rad ([[lo, hi] x 3]): as written, or degrees times pi/180 as the sources compute it (xacro's
+        ``radians(x)`` = x * (pi/180); kuka_resources' DEG2RAD = 0.017453292519943295, the double of pi/180;
+        robotics-toolbox's ``deg = pi/180``)."""
         if self.unit == "deg":
-            return [[float(lo) * np.pi / 180.0, float(hi) * np.pi / 180.0] for lo, hi in self.values]
+            return [[float(lo) * _DEG, float(hi) * _DEG] for lo, hi in self.values]
         return [[float(lo), float(hi)] for lo, hi in self.values]
 
 

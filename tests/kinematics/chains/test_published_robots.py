@@ -21,6 +21,7 @@ import pytest
 from cuspidal.cli import main
 from kinematics.chains import (CATALOGUE, DHChain, MDHChain, POEChain, analyse_chain, analyse_chains, chain_forward, chain_frames,
                                chain_structure, to_mdh)
+from kinematics.chains.arm_limits import JOINT_MAPS
 from planning import cuspidality_oracle
 from planning.budget import OracleBudget
 
@@ -36,29 +37,9 @@ FORMS = [(n, label) for n in STATED for label in CATALOGUE[n].conventions()]
 INDUSTRIAL = [n for n in STATED if CATALOGUE[n].industrial]
 INDUSTRIAL_FORMS = [(n, label) for n, label in FORMS if n in INDUSTRIAL]
 
-# Joint map of each form to the arm's mdh-opw form: q_opw = sign * q + quarter * pi/2 (found by the sources'
-# zero poses: DH and URDF tables put the upper arm or the forearm horizontal at q = 0, OPW both vertical; a URDF
-# axis -z or -y, or a DH alpha = pi, reverses the joint). For abb-irb2400 and kuka-kr6-r700-sixx the poe-urdf maps
-# are opw_kinematics' own (q = qs * sign_corrections - offsets; KR6: sign_corrections[0] = -1, offsets[1] = -pi/2;
-# IRB2400: offsets[2] = -pi/2), i.e. the OPW parameter set and the URDF, two sources, agree.
-MAP = {
-    ("abb-irb140", "mdh"): ((1, -1, -1), (0, 1, 1)),
-    ("abb-irb140", "dh"): ((1, 1, 1), (0, 1, 1)),
-    ("kuka-kr5-arc", "dh"): ((1, 1, 1), (0, 1, 1)),
-    ("kuka-kr5-arc", "poe-urdf"): ((-1, 1, 1), (0, 1, 0)),
-    ("abb-irb2400", "poe-urdf"): ((1, 1, 1), (0, 0, 1)),
-    ("kuka-kr6-r700-sixx", "poe-urdf"): ((-1, 1, 1), (0, 1, 0)),
-    ("fanuc-m16ib20", "poe-urdf"): ((1, 1, -1), (0, 0, 1)),
-    ("fanuc-m16-rtb", "dh"): ((1, 1, -1), (0, 1, 1)),
-    ("abb-s4-2.8", "dh"): ((1, 1, 1), (0, 1, 1)),
-    ("fanuc-am120ib-10l", "dh"): ((1, 1, -1), (0, 1, 1)),
-    ("abb-irb6640-ikgeo", "poe-ikgeo"): ((1, 1, 1), (0, 0, 1)),
-    ("abb-irb6640-185-280", "poe-urdf"): ((1, 1, 1), (0, 0, 1)),
-    ("abb-irb2600-12-165", "poe-urdf"): ((1, 1, 1), (0, 0, 1)),
-    ("fanuc-lrmate200ic", "poe-urdf"): ((1, 1, -1), (0, 0, 1)),
-    ("puma-560", "dh"): ((1, 1, 1), (2, 3, 1)),  # found by trying every sign and quarter turn (FK to 1e-12)
-    ("staubli-tx90", "poe-urdf"): ((1, 1, 1), (0, 0, 0)),
-}
+# Joint map of each form to the arm's mdh-opw form: q_opw = sign * q + quarter * pi/2 (the catalogue's data,
+# kinematics.chains.arm_limits.JOINT_MAPS, which maps the arms' joint limits between forms; checked here by FK).
+MAP = {(name, label): m for name, forms in JOINT_MAPS.items() for label, m in forms.items()}
 # opw_kinematics' parameter sets (opw_parameters_examples.h): a1, a2, b, c1, c2, c3 (c4 is beyond the wrist)
 OPW = {"abb-irb2400": (0.100, -0.135, 0.000, 0.615, 0.705, 0.755),
        "kuka-kr6-r700-sixx": (0.025, -0.035, 0.000, 0.400, 0.315, 0.365),
