@@ -122,3 +122,28 @@ def test_top_level_help_mentions_chains_and_the_catalogue(capsys):
     assert main(["--help"]) == 0
     text = capsys.readouterr().out
     assert "--chain FILE" in text and "--chains-csv" in text and "catalogue" in text and "--csv" in text
+
+
+def test_with_limits_writes_the_arms_limits_and_is_one_line_elsewhere():
+    status, out, err = run(["catalogue", "puma-560", "--convention", "dh", "--with-limits"])
+    doc = json.loads(out)
+    assert status == 0 and err == "" and doc["limits"] == CATALOGUE["puma-560"].limits_in("dh")
+    given, _, _ = parse_chain_document(doc)
+    assert given["limits"] == doc["limits"]  # a chain document the reader takes, limits and all
+    _, plain, _ = run(["catalogue", "puma-560", "--convention", "dh"])
+    assert json.loads(plain) == {k: v for k, v in doc.items() if k != "limits"}
+    for argv in (["catalogue", "staubli-tx40", "--with-limits"],  # no source of limits found
+                 ["catalogue", "seed-fig2a", "--with-limits"],  # not an industrial arm
+                 ["catalogue", "--with-limits"]):  # without NAME
+        status, out, err = run(argv)
+        assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+def test_the_list_gives_every_entrys_limits_and_their_source():
+    status, out, _ = run(["catalogue", "--json"])
+    records = [json.loads(line) for line in out.splitlines()]
+    assert status == 0 and [r["name"] for r in records] == list(CATALOGUE)
+    for r in records:
+        e = CATALOGUE[r["name"]]
+        assert r["limits_source"] == e.limits_source and (r["limits_source"] is None) == (not e.industrial)
+        assert r["limits"] == ({label: e.limits_in(label) for label in e.conventions()} if e.limits else None)
