@@ -29,9 +29,9 @@ _DEG = np.pi / 180.0
 _ID = ((1, 1, 1), (0, 0, 0))
 _OPW_FORMS = {"mdh-opw": _ID, "poe-opw": _ID}
 
-#: Per arm, per form but the OPW ones: (sign, quarter) of q_opw = sign * q + quarter * pi/2 (module docstring). DH and URDF tables put
-#: the upper arm or the forearm horizontal at q = 0, OPW both vertical; a URDF axis -z or -y, or a DH alpha = pi,
-#: reverses the joint. For abb-irb2400 and kuka-kr6-r700-sixx the poe-urdf maps are opw_kinematics' own
+#: Per arm, per form but the OPW ones: (sign, quarter) of q_opw = sign * q + quarter * pi/2 (module docstring).
+#: DH and URDF tables put the upper arm or the forearm horizontal at q = 0, OPW both vertical; a URDF axis -z or
+#: -y, or a DH alpha = pi, reverses the joint. For abb-irb2400 and kuka-kr6-r700-sixx the poe-urdf maps are opw_kinematics' own
 #: (q = qs * sign_corrections - offsets; KR6: sign_corrections[0] = -1, offsets[1] = -pi/2; IRB2400:
 #: offsets[2] = -pi/2): the OPW parameter set and the URDF, two sources, agree.
 JOINT_MAPS: dict[str, dict[str, tuple[tuple[int, int, int], tuple[int, int, int]]]] = {
@@ -111,7 +111,8 @@ ARM_LIMITS: dict[str, LimitsSource] = {
     "abb-irb2400": _urdf_rad("abb", "abb_irb2400_support/urdf/irb2400_macro.xacro",
                              "7f6a1b189991b00fc64948c7def652629519ae88",
                              ((-3.1416, 3.1416), (-1.7453, 1.9199), (-1.0472, 1.1345))),
-    "kuka-kr6-r700-sixx": _deg("poe-urdf", _ROSI.format("kuka_experimental", "kuka_kr6_support/urdf/kr6r700sixx_macro.xacro",
+    "kuka-kr6-r700-sixx": _deg("poe-urdf", _ROSI.format("kuka_experimental",
+                                                        "kuka_kr6_support/urdf/kr6r700sixx_macro.xacro",
                                                         "c5337c29ac1573b9d4df1cc9fc931c176a054cb4"),
                                ((-170, 170), (-190, 45), (-120, 156)),
                                'joint_a{j} lower="${{{lo:g} * DEG2RAD}}" upper="${{{hi:g} * DEG2RAD}}"'),

@@ -66,7 +66,8 @@ def test_classify_urdf_equals_classify_chain_of_its_document_with_its_limits(tmp
     if path == IRB2400:  # the limits in the chain document
         status_doc, by_doc = _json(["classify", "--chain", _document(tmp_path, robot.chain, limits=pairs), "--json"])
     else:  # the UR5's +-6.28318530718 exceed a document's |angle| <= 2 pi: the same limits on the command line
-        status_doc, by_doc = _json(["classify", "--chain", _document(tmp_path, robot.chain), *_as_flags(pairs), "--json"])
+        status_doc, by_doc = _json(["classify", "--chain", _document(tmp_path, robot.chain), *_as_flags(pairs),
+                                    "--json"])
     assert status == status_doc == 0
     assert by_urdf.pop("urdf") == {**robot.as_dict(), "source": path}
     assert by_urdf == by_doc and by_urdf["limits"] == pairs
