@@ -31,9 +31,9 @@ _OPW_FORMS = {"mdh-opw": _ID, "poe-opw": _ID}
 
 #: Per arm, per form but the OPW ones: (sign, quarter) of q_opw = sign * q + quarter * pi/2 (module docstring).
 #: DH and URDF tables put the upper arm or the forearm horizontal at q = 0, OPW both vertical; a URDF axis -z or
-#: -y, or a DH alpha = pi, reverses the joint. For abb-irb2400 and kuka-kr6-r700-sixx the poe-urdf maps are opw_kinematics' own
-#: (q = qs * sign_corrections - offsets; KR6: sign_corrections[0] = -1, offsets[1] = -pi/2; IRB2400:
-#: offsets[2] = -pi/2): the OPW parameter set and the URDF, two sources, agree.
+#: -y, or a DH alpha = pi, reverses the joint. For abb-irb2400 and kuka-kr6-r700-sixx the poe-urdf maps are
+#: opw_kinematics' own (q = qs * sign_corrections - offsets; KR6: sign_corrections[0] = -1, offsets[1] = -pi/2;
+#: IRB2400: offsets[2] = -pi/2): the OPW parameter set and the URDF, two sources, agree.
 JOINT_MAPS: dict[str, dict[str, tuple[tuple[int, int, int], tuple[int, int, int]]]] = {
     "abb-irb140": {"mdh": ((1, -1, -1), (0, 1, 1)), "dh": ((1, 1, 1), (0, 1, 1))},
     "kuka-kr5-arc": {"dh": ((1, 1, 1), (0, 1, 1)), "poe-urdf": ((-1, 1, 1), (0, 1, 0))},
