@@ -18,7 +18,9 @@ to J6), so the verdict is decided from the URDF's numbers, not from rounding. El
 of that link, which must be fixed in joint 3's child link (only fixed joints between them, or a revolute /
 continuous last joint, whose child origin lies on its own axis and so does not move with it).
 
-Joint limits are read and reported (``UrdfRobot.limits``): revolute lower/upper (rad), continuous none.
+Joint limits are read as the file writes them (``UrdfRobot.limits``): revolute lower/upper (rad, the URDF
+specification's unit, taken as written even beyond +-2 pi: an interval wider than 2 pi is a joint that turns
+more than once between its stops), continuous none; the CLI applies them (cuspidal.cli.urdf).
 Every failure is one InvalidInputError line naming why.
 """
 

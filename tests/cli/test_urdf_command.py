@@ -160,6 +160,37 @@ def test_posture_change_and_track_urdf_equal_their_chain_forms(tmp_path):
         assert _untimed(by_urdf) == _untimed(by_doc)
 
 
+#: The cuspidal 3R of catalogue entry elias-wen-cuspidal-3r (H = [ez, ey, ez], P = [0, ex, 2ex + ey, 1.5ex]) as a
+#: URDF, every joint turning 7 rad either way (more than a full turn: a real interval, not free, not wrapped).
+CUSPIDAL_URDF = """<robot name="elias_wen_cuspidal">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-7" upper="7" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-7" upper="7" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="2 1 0"/><axis xyz="0 0 1"/>
+    <limit lower="-7" upper="7" effort="1" velocity="1"/></joint>
+  <joint name="tip_joint" type="fixed"><parent link="l3"/><child link="tip"/><origin xyz="1.5 0 0"/></joint>
+</robot>"""
+
+
+def test_a_cuspidal_urdf_with_limits_beyond_two_pi_has_its_witness_inside_them(tmp_path):
+    from kinematics.manipulator import TOL_LIMITS
+
+    path = tmp_path / "cuspidal.urdf"
+    path.write_text(CUSPIDAL_URDF)
+    box = [[-7.0, 7.0]] * 3
+    argv = ["--json", "--time-limit", "10", "--seed", "0"]
+    status, by_urdf = _json(["oracle", "--urdf", str(path), "--point-link", "tip", *argv])
+    doc = _document(tmp_path, load_urdf(str(path), point_link="tip").chain)
+    status_doc, by_doc = _json(["oracle", "--chain", doc, *_as_flags(box), *argv])
+    assert status == status_doc == 0 and by_urdf.pop("urdf")["limits"] == box
+    assert _untimed(by_urdf) == _untimed(by_doc)
+    assert by_urdf["verdict"] == "cuspidal" and by_urdf["limits"] == box and by_urdf["witness"]["certified"]
+    waypoints = np.array(by_urdf["witness"]["path"])
+    assert np.all((waypoints >= -7.0 - TOL_LIMITS) & (waypoints <= 7.0 + TOL_LIMITS))
+
+
 def _one_error(argv: list[str]) -> None:
     status, out, err = run_cli(argv)
     assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
