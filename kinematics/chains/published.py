@@ -39,7 +39,7 @@ import numpy as np
 
 from .description import DHChain, MDHChain, POEChain
 
-__all__ = ["opw_poe", "opw_mdh", "urdf_poe", "origins_poe", "PUBLISHED_FORMS"]
+__all__ = ["opw_poe", "opw_mdh", "urdf_poe", "origin_transform", "origins_poe", "PUBLISHED_FORMS"]
 
 _PI2 = np.pi / 2
 
@@ -73,11 +73,11 @@ def urdf_poe(joints: list[tuple], wrist: list[tuple]) -> POEChain:
     joint_5). The axes are the joint axes in the base_link frame, P[0] the origin of joint_1, P[1], P[2] the
     origins of joint_2, joint_3 relative to the previous one, P[3] the wrist centre relative to joint_3.
     """
-    return origins_poe([(_origin(xyz, rpy), axis) for xyz, rpy, axis in joints],
-                       [_origin(xyz, rpy) for xyz, rpy in wrist])
+    return origins_poe([(origin_transform(xyz, rpy), axis) for xyz, rpy, axis in joints],
+                       [origin_transform(xyz, rpy) for xyz, rpy in wrist])
 
 
-def _origin(xyz, rpy) -> np.ndarray:
+def origin_transform(xyz, rpy) -> np.ndarray:
     """The 4x4 transform of a URDF ``<origin xyz rpy>``."""
     step = np.eye(4)
     step[:3, :3], step[:3, 3] = _rpy(*rpy), xyz

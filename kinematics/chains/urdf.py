@@ -1,4 +1,5 @@
-"""A robot's positioning 3R read from a URDF file (parsed by ``yourdfpy``; no XML walking here).
+"""A robot's positioning 3R read from a URDF file (parsed by ``urdf_parser_py``, ROS's URDF parser
+(PyPI ``urdfdom-py``); no XML walking here).
 
 The chain: the first three revolute (or continuous) joints on the serial path from the root link (or the
 three joints named), composed at the zero configuration into a POE chain (:func:`kinematics.chains.published.
@@ -33,7 +34,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from .description import POEChain
-from .published import origins_poe
+from .published import origin_transform, origins_poe
 
 __all__ = ["UrdfRobot", "load_urdf", "TOL_WRIST", "TOL_WRIST_PARALLEL"]
 
@@ -44,6 +45,7 @@ TOL_WRIST = 1e-9
 TOL_WRIST_PARALLEL = 1e-9
 
 _MOVING = ("revolute", "continuous")
+_LOG = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -67,20 +69,29 @@ class UrdfRobot:
 
 
 def _read(path: str):
-    """The yourdfpy model of ``path``, meshes not loaded; InvalidInputError if it cannot be read."""
-    import yourdfpy  # the URDF parser (lxml, trimesh): imported only when a URDF is read
+    """The URDF model of ``path`` (``urdf_parser_py.urdf.Robot``); InvalidInputError if it cannot be read.
 
-    log = logging.getLogger("yourdfpy")
-    level, log.level = log.level, logging.CRITICAL + 1  # its parse warnings: the error below says it in one line
+    The parser's warnings (unknown tags, e.g. a vendor's extensions) go to the ``kinematics.chains.urdf`` log at
+    DEBUG, not to stderr: a file it cannot read is one error line below, a file it reads is answered.
+    """
+    from urdf_parser_py import urdf as urdf_parser  # imported only when a URDF is read
+    from urdf_parser_py.xml_reflection import core
+
+    def to_log(message: str) -> None:
+        _LOG.debug("%s: %s", path, message)
+
+    shown, core.on_error = core.on_error, to_log
     try:
-        return yourdfpy.URDF.load(path, build_scene_graph=False, load_meshes=False, load_collision_meshes=False)
+        with open(path, "rb") as handle:
+            text = handle.read()
+        return urdf_parser.URDF.from_xml_string(text)
     except OSError as exc:
         raise InvalidInputError(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    except Exception as exc:  # noqa: BLE001 - lxml / yourdfpy raise many kinds for a malformed file
+    except Exception as exc:  # noqa: BLE001 - lxml / urdf_parser_py raise many kinds for a malformed file
         raise InvalidInputError(f"{path} is not a readable URDF ({type(exc).__name__}: {exc})".splitlines()[0]) \
             from None
     finally:
-        log.setLevel(level)
+        core.on_error = shown
 
 
 class _Tree:
@@ -88,16 +99,16 @@ class _Tree:
 
     def __init__(self, model, path: str):
         self.path = path
-        self.joints = {j.name: j for j in model.robot.joints}
-        self.by_child = {j.child: j for j in model.robot.joints}
+        self.joints = {j.name: j for j in model.joints}
+        self.by_child = {j.child: j for j in model.joints}
         self.by_parent: dict[str, list] = {}
-        for j in model.robot.joints:
+        for j in model.joints:
             self.by_parent.setdefault(j.parent, []).append(j)
-        roots = [link.name for link in model.robot.links if link.name not in self.by_child]
+        roots = [link.name for link in model.links if link.name not in self.by_child]
         if len(roots) != 1:
             raise InvalidInputError(f"{path}: the URDF has {len(roots)} root links ({', '.join(roots[:5])}), not one")
         self.root = roots[0]
-        self.name = str(model.robot.name)
+        self.name = str(model.name)
 
     def _moves(self, link: str) -> bool:
         """Whether a non-fixed joint lies below ``link``."""
@@ -128,7 +139,13 @@ class _Tree:
 
 
 def _origin(joint) -> np.ndarray:
-    return np.eye(4) if joint.origin is None else np.asarray(joint.origin, dtype=float)
+    """The 4x4 transform of a joint's ``<origin xyz rpy>`` (identity where absent, zeros where a part is)."""
+    pose = joint.origin
+    if pose is None:
+        return np.eye(4)
+    xyz = [0.0, 0.0, 0.0] if pose.xyz is None else pose.xyz
+    rpy = [0.0, 0.0, 0.0] if pose.rpy is None else pose.rpy
+    return origin_transform(np.asarray(xyz, dtype=float), np.asarray(rpy, dtype=float))
 
 
 def _axis(joint) -> np.ndarray:
@@ -136,7 +153,8 @@ def _axis(joint) -> np.ndarray:
 
 
 def _limits(joint) -> tuple[float, float] | None:
-    """(lower, upper) of a revolute joint (rad), None for a continuous one or a revolute one without both."""
+    """(lower, upper) of a revolute joint (rad), None for a continuous one or a revolute one without ``<limit>``
+    (the specification requires it; an attribute ``lower`` or ``upper`` left out is 0, as the specification says)."""
     lim = joint.limit
     if joint.type == "continuous" or lim is None or lim.lower is None or lim.upper is None:
         return None
