@@ -2,17 +2,20 @@
 
 Writes ``<out>/<scenario>.rrd`` for the five design scenarios and the two chain scenarios (a
 non-orthogonal cuspidal chain, a Puma-like chain), ``<out>/figures/<scenario>.png`` (design scenarios),
-the paper figures ``<out>/figures/fig*.png``, and the nine workspace topologies WT1..WT9
-(``<out>/workspace_topologies.rrd``, ``<out>/figures/workspace_topologies.png``), then
+the paper figures ``<out>/figures/fig*.png``, the nine workspace topologies WT1..WT9
+(``<out>/workspace_topologies.rrd``, ``<out>/figures/workspace_topologies.png``) and, in a run without
+``--only``, the joint-limits scenario (``<out>/limits_posture_change.rrd`` and its figure,
+:mod:`scenarios.limits_posture_change`) and the tracking scenario, then
 prints one row per scenario (design, analytic domain, numeric cusps, oracle verdict,
-certification, path length, certified min |det(J)|, recording file), and one table of the chain scenarios.
+certification, path length, certified min |det(J)|, recording file), one table of the chain scenarios,
+and one of the joint-limits scenario (narrow limits, wide limits, the IRB 2400 within its URDF limits).
 
 Exit status: 0 if every scenario agrees with the analytic classification
 (a certified nonsingular posture change in domains 2-4; no witness, no
 aspect holding two IK solutions of a sampled point and no successful planner
 attempt in domains 1 and 5; numeric domain = analytic domain; for a chain, the
-same against its numeric verdict, a cusp or none), 1 if one does
-not, 2 on bad input, 130 when interrupted (Ctrl-C or SIGTERM: every worker
+same against its numeric verdict, a cusp or none; within joint limits, the
+verdicts the joint-limits scenario states), 1 if one does not, 2 on bad input, 130 when interrupted (Ctrl-C or SIGTERM: every worker
 stops at once, and only whole files are left in the output folder).
 """
 
@@ -54,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
         names = [name for name in NAMES if not args.only or name in args.only]
         results, figs, topo = run_suite(names, args.out, args.seed, budget_from_args(args), jobs=args.jobs,
                                         paper_figures=not args.no_paper_figures, topologies=not args.no_topologies,
-                                        figure_pixels=max(args.grid, 240))
+                                        limits=args.only is None, figure_pixels=max(args.grid, 240))
         if results:
             print(summary_table(results))
         for r in results:
@@ -62,13 +65,13 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"note: {r.name}: {note}")
             for p in r.problems:
                 print(f"CONTRADICTION: {r.name}: {p}")
-        n_figs = len(figs) + len(topo[1:]) + sum(r.figure is not None for r in results)
+        n_figs = len(figs) + len(topo[1:]) + len({r.figure for r in results if r.figure is not None})
         if topo:
             print(f"the nine workspace topologies: {topo[0]} and {topo[1]}")
         from .track_posture_change import run_scenario as run_tracking  # issue 18's scenario, self-contained
 
         tracked = args.only is not None or run_tracking(args.out, seed=args.seed) == 0
-        n_recordings = len(results) + len(topo[:1]) + (args.only is None)
+        n_recordings = len({r.recording for r in results}) + len(topo[:1]) + (args.only is None)
         print(f"{n_recordings} recordings and {n_figs} figures in {args.out} ({time.perf_counter() - t0:.1f} s); "
               f"open one with: rerun {results[0].recording}")
         return 0 if all(r.consistent for r in results) and tracked else 1

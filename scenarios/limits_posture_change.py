@@ -232,8 +232,9 @@ def _deg_box(limits: list) -> str:
     return ", ".join(f"q{j + 1} [{np.rad2deg(lo):.4g}, {np.rad2deg(hi):.4g}]" for j, (lo, hi) in enumerate(limits))
 
 
-def summary_rows(c: Computed, recording: Path | None, problems: dict[str, list[str]]):
-    """The three rows of this scenario in ``python -m scenarios``' summary table (ScenarioResult objects)."""
+def summary_rows(c: Computed, recording: Path | None, problems: dict[str, list[str]], figure: Path | None = None):
+    """The three rows of this scenario in ``python -m scenarios``' summary table (ScenarioResult objects; each
+    names the one recording and the one figure)."""
     from .core import ScenarioResult  # deferred: core imports the planners' stack the script itself does not need
 
     columns = ("limits scenario", "robot", "limits (deg)", "claim")
@@ -255,7 +256,8 @@ def summary_rows(c: Computed, recording: Path | None, problems: dict[str, list[s
             name=f"{NAME}: {shown}", manipulator=system, columns=columns,
             cells=(robot, _deg_box(part.limits), claim), described=claim, expected_cuspidal=expected,
             verdict=part.oracle.verdict, certified=certified, path_length=length_, min_abs_det=det,
-            det_sign_changes=0, recording=recording, seconds=c.seconds, problems=list(problems[key])))
+            det_sign_changes=0, recording=recording, seconds=c.seconds, figure=figure,
+            problems=list(problems[key])))
     return rows
 
 
@@ -269,9 +271,8 @@ def run_scenario(out_dir: str | Path = "recordings", seed: int = 0, token: str |
     out = Path(out_dir) / f"{name}.rrd"
     problems = consistent(c)
     write_recording(c, out, token=token, problems=problems)
-    if figure:
-        write_figure(c, Path(out_dir) / "figures" / f"{name}.png", token=token)
-    return summary_rows(c, out, problems), problems
+    fig = write_figure(c, Path(out_dir) / "figures" / f"{name}.png", token=token) if figure else None
+    return summary_rows(c, out, problems, fig), problems
 
 
 def main(argv: list[str] | None = None) -> int:

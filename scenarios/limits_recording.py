@@ -97,36 +97,50 @@ def _sweep(limits: list, frames: int) -> np.ndarray:
     return q
 
 
+def _axis(*values) -> rrb.ScalarAxis:
+    """A y range over ``values`` with an empty band above them (45 % of their span) for the legend."""
+    v = np.concatenate([np.ravel(x) for x in values])
+    lo, hi = float(v.min()), float(v.max())
+    span = max(hi - lo, 1e-9)
+    return rrb.ScalarAxis(range=(lo - 0.05 * span, hi + 0.45 * span), zoom_lock=False)
+
+
 def _blueprint(c, reach: float) -> rrb.Blueprint:
     """The layout (module docstring); ``reach``: the arm's (its 3-D camera)."""
+    motion = np.zeros((1, 3)) if c.motion is None else c.motion
+    det_axis = _axis(body_of(c.design).det(motion), 0.0)
+    limits_axis = _axis(_deg(motion[:, 1:]), _deg(c.boxes[0].limits[1:]))
+    arm_axis = _axis(_deg(c.arm.limits))
     legend = rrb.PlotLegend(corner=rrb.components.Corner2D.LeftTop, visible=True)
     eye = rrb.EyeControls3D(kind="Orbital", position=[0.5, -7.0, 3.0], look_target=[0.8, 0.0, 0.0],
                             eye_up=[0.0, 0.0, 1.0])
-    arm_eye = rrb.EyeControls3D(kind="Orbital", position=[2.2 * reach, -2.6 * reach, 1.6 * reach],
+    arm_eye = rrb.EyeControls3D(kind="Orbital", position=[1.3 * reach, -1.7 * reach, 1.2 * reach],
                                 look_target=[0.0, 0.0, 0.5 * reach], eye_up=[0.0, 0.0, 1.0])
     joint = rrb.Spatial2DView(origin="/joint", name="joint space (q2, q3), deg: limit boxes, aspects",
-                              visual_bounds=rrb.VisualBounds2D(x_range=[-190.0, 190.0], y_range=[-190.0, 190.0]))
+                              visual_bounds=rrb.VisualBounds2D(x_range=[-185.0, 0.0], y_range=[-190.0, 100.0]))
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Vertical(rrb.Spatial3DView(origin="/world", name="3-D: Fig. 2a design, posture change", eye_controls=eye),
                      rrb.TimeSeriesView(origin="/series/det", name="det(J) along the posture change",
-                                        plot_legend=legend), row_shares=[3, 2]),
+                                        plot_legend=legend, axis_y=det_axis), row_shares=[3, 2]),
         rrb.Vertical(joint, rrb.TimeSeriesView(origin="/series/limits", name="q2, q3 (deg) along it, narrow limits",
-                                               plot_legend=legend), row_shares=[3, 2]),
+                                               plot_legend=legend, axis_y=limits_axis), row_shares=[3, 2]),
         rrb.Vertical(rrb.Spatial3DView(origin="/arm", name=f"3-D: {c.arm.robot.robot} within its URDF limits",
                                        eye_controls=arm_eye),
                      rrb.TimeSeriesView(origin="/series/arm", name="arm joints (deg) and their limits",
-                                        plot_legend=legend), row_shares=[3, 2]),
+                                        plot_legend=legend, axis_y=arm_axis), row_shares=[3, 2]),
         rrb.TextDocumentView(origin="/info", name="verdicts and what you see"),
-        column_shares=[1.1, 1.2, 1.1, 0.9]),
+        column_shares=[1.0, 1.15, 1.0, 1.05]),
         rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
         rrb.TimePanel(state="collapsed", timeline=TIMELINE))
 
 
-def _labelled(rec: _Logged, entity: str, what: str, pos, color, radius: float, labels) -> None:
-    """Points with their labels in white on the child entity ``label`` (readable on any background)."""
+def _labelled(rec: _Logged, entity: str, what: str | None, pos, color, radius: float, labels, offset=None) -> None:
+    """Points with their labels in white on the child entity ``label`` (readable on any background), the labels
+    moved by ``offset`` (data units) off the points they name."""
     kind = rr.Points3D if np.shape(pos)[-1] == 3 else rr.Points2D
+    at = np.asarray(pos, dtype=float) + (0.0 if offset is None else np.asarray(offset, dtype=float))
     rec.log(entity, what, kind(pos, colors=[color], radii=radius, labels=labels, show_labels=False), static=True)
-    rec.log(f"{entity}/label", None, kind(pos, colors=[LABEL], radii=0.3 * radius, labels=labels, show_labels=True),
+    rec.log(f"{entity}/label", None, kind(at, colors=[LABEL], radii=0.3 * radius, labels=labels, show_labels=True),
             static=True)
 
 
@@ -160,7 +174,7 @@ def _joint_static(rec: _Logged, c) -> None:
             split_wrapped(_deg(curves.joint[name]), jump=180.0), colors=[color[0]], radii=0.8), static=True)
     cusps = np.array([_wrapped_deg(cp.q[1:3]) for cp in find_cusps(c.design)])
     _labelled(rec, "joint/plane/cusps", f"the cusps' (q2, q3) ({BLACK[1]})", cusps, BLACK[0], 2.5,
-              ["cusp"] * len(cusps))
+              ["cusp"] * len(cusps), offset=[-20.0, -4.0])
     for part, color in ((narrow, RED), (wide, GREEN)):
         rec.log(f"joint/plane/{part.key}_box", f"the {part.key} limits of joints 2 and 3 ({color[1]} rectangle)",
                 rr.LineStrips2D([_rectangle(part.limits)], colors=[color[0]], radii=1.0,
@@ -171,10 +185,10 @@ def _joint_static(rec: _Logged, c) -> None:
                                              f"{_deg(narrow.limits[j - 1])[1]:.0f}]" for j in (2, 3))])
     q = narrow.solutions
     sign = narrow.signs
-    labels = [f"IK {k + 1} (det {'+' if s > 0 else '-'}, {'in' if i else 'out of'} the box)"
+    labels = [f"IK {k + 1}: det {'+' if s > 0 else '-'}, {'inside' if i else 'outside'}"
               for k, (s, i) in enumerate(zip(sign, narrow.inside))]
     _labelled(rec, "joint/plane/ik_solutions", f"the target's IK solutions ({GREEN[1]}: inside the narrow box, "
-              f"{GREY[1]}: outside)", _wrapped_deg(q[:, 1:3]), GREY[0], 3.0, labels)
+              f"{GREY[1]}: outside)", _wrapped_deg(q[:, 1:3]), GREY[0], 3.0, labels, offset=[22.0, 5.0])
     rec.log("joint/plane/ik_solutions", None, rr.Points2D(_wrapped_deg(q[:, 1:3]), colors=[
         GREEN[0] if i else GREY[0] for i in narrow.inside], radii=3.0, labels=labels, show_labels=False), static=True)
     w = c.free.witness
@@ -189,7 +203,7 @@ def _joint_static(rec: _Logged, c) -> None:
         e = c.exit
         _labelled(rec, "joint/plane/exit", f"where the witness path leaves the narrow box ({YELLOW[1]})",
                   [_wrapped_deg(e["q"][1:3])], YELLOW[0], 3.0,
-                  [f"leaves the box: q{e['joint']} = {_deg(e['limit']):.0f} deg ({e['side']} limit)"])
+                  [f"leaves the box: q{e['joint']} = {_deg(e['limit']):.0f} ({e['side']} limit)"], offset=[38.0, -9.0])
 
 
 def _world(rec: _Logged, c, motion: np.ndarray) -> None:
@@ -276,9 +290,12 @@ def _arm(rec: _Logged, c, frames: int) -> None:
         rec.log(f"arm/arc_{j + 1}", f"the wrist centre as joint {j + 1} turns from its lower to its upper limit "
                 f"(joint {j + 1}'s colour)", rr.LineStrips3D([arc], colors=[_JOINT_COLORS[j]], radii=0.006 * s),
                 static=True)
-        _labelled(rec, f"arm/limits_{j + 1}", f"the limits of joint {j + 1} at the ends of its arc",
-                  arc[[0, -1]], _JOINT_COLORS[j], 0.015 * s,
-                  [f"J{j + 1} = {np.rad2deg(lo[j]):.1f} deg (lower)", f"J{j + 1} = {np.rad2deg(hi[j]):.1f} deg (upper)"])
+        ends, text = arc[[0, -1]], [f"J{j + 1} = {np.rad2deg(lo[j]):.1f} deg (lower)",
+                                    f"J{j + 1} = {np.rad2deg(hi[j]):.1f} deg (upper)"]
+        if np.linalg.norm(ends[0] - ends[1]) < 0.05 * s:  # a full turn: one label for both ends
+            ends, text = ends[:1], [f"J{j + 1}: {np.rad2deg(lo[j]):.1f} to {np.rad2deg(hi[j]):.1f} deg"]
+        _labelled(rec, f"arm/limits_{j + 1}", f"the limits of joint {j + 1} at the ends of its arc", ends,
+                  _JOINT_COLORS[j], 0.015 * s, text)
     links = body.links(sweep)
     for k in range(len(sweep)):
         rec.set_time(TIMELINE, sequence=k)
@@ -334,29 +351,40 @@ def write_figure(c, out: Path, *, token: str | None = None) -> Path:
     from .figures import _one_panel, draw_joint_space, save
 
     narrow, wide = c.boxes
-    paths = [("witness path without limits", c.free.witness.path, dict(color="#c800c8", lw=1.2, ls="--"))]
+    paths = []
     if c.motion is not None:
-        paths.append(("certified posture change, wide limits", c.motion, dict(color="#54278f", lw=2.0)))
+        paths.append(("certified posture change (wide limits)", c.motion, dict(color="#54278f", lw=2.4, zorder=3)))
+    paths.append(("witness path without limits", c.free.witness.path, dict(color="#c800c8", lw=1.2, ls="--",
+                                                                            zorder=4)))
 
     def draw(ax, design, **kw):
-        draw_joint_space(ax, design, aspects=c.aspects, ik=narrow.solutions, legend=False)
+        draw_joint_space(ax, design, aspects=c.aspects, legend=False)
         for name, path, style in paths:
             for k, seg in enumerate(split_wrapped(wrap_angle(np.asarray(path)[:, 1:3]))):
-                ax.plot(seg[:, 0], seg[:, 1], label=name if k == 0 else None, zorder=3, **style)
+                ax.plot(seg[:, 0], seg[:, 1], label=name if k == 0 else None, **style)
         for part, color in ((narrow, "#d62728"), (wide, "#2ca02c")):
             (a, b), (lo, hi) = part.limits[1], part.limits[2]
             ax.add_patch(Rectangle((a, lo), b - a, hi - lo, fill=False, ec=color, lw=2.0, zorder=4,
-                                   label=f"{part.key} limits ({_box_text(part.limits)})"))
+                                   label=f"{part.key} limits: {_box_text(part.limits)}"))
+        cusps = np.array([wrap_angle(cp.q[1:3]) for cp in find_cusps(c.design)])
+        ax.plot(cusps[:, 0], cusps[:, 1], "o", color="k", ms=5, zorder=5, label="cusps")
+        q = wrap_angle(narrow.solutions[:, 1:3])
+        for k, (inside, point) in enumerate(zip(narrow.inside, q)):
+            ax.plot(*point, "o", color="#2ca02c" if inside else "#9a9a9a", mec="k", ms=7, zorder=6,
+                    label=("IK solution inside the narrow box" if inside else "IK solution outside the narrow box")
+                    if k == int(np.flatnonzero(narrow.inside == inside)[0]) else None)
+            ax.annotate(f"IK {k + 1} ({'+' if narrow.signs[k] > 0 else '-'})", point, textcoords="offset points",
+                        xytext=(6, 4), fontsize=8, zorder=7)
         if c.exit is not None:
             e = c.exit
             ax.plot(*e["q"][1:3], "X", color="#ffbf00", mec="k", ms=10, zorder=6,
                     label=f"leaves the narrow box (q{e['joint']} {e['side']} limit)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, frameon=False)
 
-    fig = _one_panel(draw, (8.6, 5.6), c.design, f"{c.design} within joint limits: narrow {narrow.oracle.verdict}, "
-                     f"wide {wide.oracle.verdict}")
+    fig = _one_panel(draw, (9.6, 5.6), c.design, "Fig. 2a design (d2 = 1, d3 = 2, d4 = 1.5, r2 = 1) within joint limits: "
+                     f"narrow {narrow.oracle.verdict}, wide {wide.oracle.verdict}; (+/-: sign of det J)")
     return save(fig, out, token)
 
 
 def _box_text(limits: list) -> str:
-    return ", ".join(f"q{j} [{_deg(limits[j - 1])[0]:.0f}, {_deg(limits[j - 1])[1]:.0f}] deg" for j in (2, 3))
+    return ", ".join(f"q{j} [{_deg(limits[j - 1])[0]:.0f}, {_deg(limits[j - 1])[1]:.0f}]" for j in (2, 3)) + " deg"

@@ -27,14 +27,16 @@ def _verdicts(c, problems: dict) -> list[str]:
     n_problems = sum(len(v) for v in problems.values())
     return [
         VERDICT_HEADING,
-        "| part | limits | oracle within them | shows |", "| --- | --- | --- | --- |",
-        f"| no limits | none | **{c.free.verdict}** | the witness (magenta path) |",
-        f"| narrow | {_box(narrow.limits)} | **{narrow.oracle.verdict}** | no posture change inside the box |",
-        f"| wide | {_box(wide.limits)} | **{wide.oracle.verdict}** | certified posture change inside: "
+        "| part | oracle | shows |", "| --- | --- | --- |",
+        f"| no limits | **{c.free.verdict}** | its witness |",
+        f"| narrow | **{narrow.oracle.verdict}** | no posture change in the box |",
+        f"| wide | **{wide.oracle.verdict}** | certified in the box: "
         f"**{fmt(bool(ch.success and ch.certificate is not None and ch.certificate.certified))}** |",
-        f"| {c.arm.robot.robot} | its URDF's | **{c.arm.oracle.verdict}** | the catalogue states "
+        f"| {c.arm.robot.robot} | **{c.arm.oracle.verdict}** | catalogue: "
         f"{'cuspidal' if c.arm.stated_cuspidal else 'noncuspidal'} |",
-        "", f"* problems: {'none' if not n_problems else f'**{n_problems}** (listed at the end)'}", ""]
+        "", f"* Fig. 2a design (d2 = 1, d3 = 2, d4 = 1.5, r2 = 1); narrow: {_box(narrow.limits)}; wide: "
+        f"{_box(wide.limits)}; the oracle's verdict is within the limits.",
+        f"* problems: {'none' if not n_problems else f'**{n_problems}** (listed at the end)'}", ""]
 
 
 def _narrow(c) -> list[str]:

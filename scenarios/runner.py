@@ -28,11 +28,12 @@ from . import figures
 from .analysis import sign_changes
 from .catalogue import DEFAULT_SEED, run_name, scenario
 from .core import Budget, NoPostureChangeJob, PostureChangeJob, ScenarioResult
+from .limits_posture_change import run_scenario as run_limits
 from .recording import ScenarioRecorder, Sink
 from .subjects import subject_of
 from .topologies import write_workspace_topologies
 
-__all__ = ["TOPOLOGIES_TASK", "new_token", "run_one", "run_scenario", "run_suite"]
+__all__ = ["LIMITS_TASK", "TOPOLOGIES_TASK", "new_token", "run_one", "run_scenario", "run_suite"]
 
 
 def new_token() -> str:
@@ -97,6 +98,8 @@ def run_one(name: str, out: Path, seed: int, budget: Budget, token: str | None =
 
 #: The suite's task that writes the workspace-topology recording and gallery (:mod:`scenarios.topologies`).
 TOPOLOGIES_TASK = "workspace topologies"
+#: The suite's task that runs the joint-limits scenario (:mod:`scenarios.limits_posture_change`): three rows.
+LIMITS_TASK = "joint limits"
 
 
 def _task(task: tuple) -> ScenarioResult | list[Path]:
@@ -106,13 +109,16 @@ def _task(task: tuple) -> ScenarioResult | list[Path]:
         return figures.write_paper_figures(Path(out) / "figures", n_rho=pixels, token=token)
     if what == TOPOLOGIES_TASK:
         return write_workspace_topologies(out, n_rho=budget.grid, token=token)
+    if what == LIMITS_TASK:
+        return run_limits(out, seed, token=token, figure=budget.figure)[0]
     return run_one(what, out, seed, budget, token)
 
 
 def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: int = 2,
-              paper_figures: bool = True, topologies: bool = True,
+              paper_figures: bool = True, topologies: bool = True, limits: bool = False,
               figure_pixels: int = 240) -> tuple[list[ScenarioResult], list[Path], list[Path]]:
-    """Run the scenarios ``names`` and (optionally) write the paper figures and the workspace topologies.
+    """Run the scenarios ``names`` and (optionally) write the paper figures and the workspace topologies, and
+    run the joint-limits scenario (``limits``: its three rows follow those of ``names``).
 
     ``jobs`` worker processes (1: in this process) of :func:`planning.parallel.parallel_map`.
     Returns the results in the order of ``names``, the paper figures' paths, and the paths of
@@ -122,7 +128,8 @@ def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: i
     """
     out, token = Path(out), new_token()
     remove_stale_temporaries(out)
-    extra = ([None] if paper_figures else []) + ([TOPOLOGIES_TASK] if topologies else [])
+    extra = ([None] if paper_figures else []) + ([TOPOLOGIES_TASK] if topologies else []) + (
+        [LIMITS_TASK] if limits else [])
     tasks = [(what, out, seed, budget, token, figure_pixels) for what in extra + list(names)]
     results = parallel_map(_task, tasks, workers=jobs)
     try:
@@ -133,4 +140,5 @@ def run_suite(names: list[str], out: Path, seed: int, budget: Budget, *, jobs: i
         raise
     figs = done.pop(0) if paper_figures else []
     topology_files = done.pop(0) if topologies else []
-    return done, figs, topology_files
+    limit_rows = done.pop(0) if limits else []
+    return done + limit_rows, figs, topology_files
