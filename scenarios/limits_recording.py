@@ -97,20 +97,20 @@ def _sweep(limits: list, frames: int) -> np.ndarray:
     return q
 
 
-def _axis(*values) -> rrb.ScalarAxis:
-    """A y range over ``values`` with an empty band above them (45 % of their span) for the legend."""
+def _axis(*values, band: float = 0.45) -> rrb.ScalarAxis:
+    """A y range over ``values`` with an empty band above them (``band`` times their span) for the legend."""
     v = np.concatenate([np.ravel(x) for x in values])
     lo, hi = float(v.min()), float(v.max())
     span = max(hi - lo, 1e-9)
-    return rrb.ScalarAxis(range=(lo - 0.05 * span, hi + 0.45 * span), zoom_lock=False)
+    return rrb.ScalarAxis(range=(lo - 0.05 * span, hi + band * span), zoom_lock=False)
 
 
 def _blueprint(c, reach: float) -> rrb.Blueprint:
     """The layout (module docstring); ``reach``: the arm's (its 3-D camera)."""
     motion = np.zeros((1, 3)) if c.motion is None else c.motion
     det_axis = _axis(body_of(c.design).det(motion), 0.0)
-    limits_axis = _axis(_deg(motion[:, 1:]), _deg(c.boxes[0].limits[1:]))
-    arm_axis = _axis(_deg(c.arm.limits))
+    limits_axis = _axis(_deg(motion[:, 1:]), _deg(c.boxes[0].limits[1:]), band=1.1)  # a tall legend: 7 lines
+    arm_axis = _axis(_deg(c.arm.limits), band=1.3)  # 9 lines
     legend = rrb.PlotLegend(corner=rrb.components.Corner2D.LeftTop, visible=True)
     eye = rrb.EyeControls3D(kind="Orbital", position=[0.5, -7.0, 3.0], look_target=[0.8, 0.0, 0.0],
                             eye_up=[0.0, 0.0, 1.0])
@@ -218,6 +218,10 @@ def _world(rec: _Logged, c, motion: np.ndarray) -> None:
             f"{GREY[1]}: outside)", rr.LineStrips3D(list(ghosts), colors=[
                 GREEN[0] if i else GREY[0] for i in narrow.inside], radii=0.006 * s,
                 labels=[f"IK {k + 1}" for k in range(len(ghosts))], show_labels=False), static=True)
+    elbows = ghosts[:, ghosts.shape[1] // 2]
+    rec.log("world/ik_arms/label", None, rr.Points3D(elbows, colors=[LABEL], radii=0.004 * s, labels=[
+        f"IK {k + 1} ({'inside' if i else 'outside'})" for k, i in enumerate(narrow.inside)], show_labels=True),
+            static=True)
     _labelled(rec, "world/target", f"the target: the witness point ({GREEN[1]})", [c.free.witness.point], GREEN[0],
               0.02 * s, ["target"])
     links, P = body.links(motion), body.forward(motion)
