@@ -126,12 +126,13 @@ def leaves_box(path: np.ndarray, limits: list) -> dict | None:
     out = np.flatnonzero(np.any((p < lo - TOL_LIMITS) | (p > hi + TOL_LIMITS), axis=1))
     if out.size == 0:
         return None
-    a, b = p[out[0] - 1], p[out[0]]
+    a, b = p[out[0] - 1], p[out[0]]  # a inside (to TOL_LIMITS), b outside: the segment crosses a limit
     best = (2.0, 0, "", 0.0)
     for j in range(3):
-        for side, bound in (("lower", lo[j]), ("upper", hi[j])):
-            if np.isfinite(bound) and (b[j] - bound) * (a[j] - bound) < 0:
-                t = (bound - a[j]) / (b[j] - a[j])
+        for side, bound, beyond in (("lower", lo[j], b[j] < lo[j] - TOL_LIMITS),
+                                    ("upper", hi[j], b[j] > hi[j] + TOL_LIMITS)):
+            if beyond:
+                t = float(np.clip((bound - a[j]) / (b[j] - a[j]), 0.0, 1.0))
                 best = min(best, (t, j + 1, side, float(bound)))
     t, joint, side, limit = best
     return {"q": a + t * (b - a), "joint": joint, "side": side, "limit": limit, "path": p}

@@ -121,3 +121,13 @@ def test_the_recording_and_the_rows(tmp_path):
                    "/series/det/det", "/series/limits/q3_limits", "/arm/robot/links", "/arm/arc_2", "/arm/limits_3",
                    "/series/arm/J1_limits", "/info"):
         assert entity in rec.entities, entity
+
+
+def test_leaves_box_from_a_waypoint_on_the_limit():
+    """A path whose last inside waypoint lies on the limit (within the tolerance) leaves the box there."""
+    limits = [[-1.0, 1.0], [-0.5, 0.5], [0.0, 2.0]]
+    out = leaves_box(np.array([[0.0, 0.0, 1.0], [0.0, 0.5 + 5e-10, 1.0], [0.0, 0.9, 1.0]]), limits)
+    assert out["joint"] == 2 and out["side"] == "upper"
+    np.testing.assert_allclose(out["q"], [0.0, 0.5 + 5e-10, 1.0], atol=1e-15)
+    out = leaves_box(np.array([[0.0, 0.0, 1.0], [0.0, -0.2, -1.0]]), limits)  # q3 crosses 0 first (t = 1/2)
+    assert out["joint"] == 3 and out["side"] == "lower" and out["q"][2] == 0.0
