@@ -13,11 +13,13 @@ from collections.abc import Iterator
 
 from kinematics.chains.documents import CHAIN_COLUMNS, column_chain, parse_chain_document, read_chain_document
 from kinematics.chains.family import TOL_FAMILY, family_lengths
-from kinematics.chains.records import chain_record, column_records
+from kinematics.chains.records import chain_record
 from kinematics.chains.units import unit_scale
 
-from .batch import Block, error_record
+from .batch import Block
+from .classify import classify_chunk
 from .csv_rows import Row, chunked
+from .subject import CHAIN_ROWS
 
 __all__ = ["CHAIN_COLUMNS", "TOL_FAMILY", "read_chain_document", "parse_chain_document", "chain_record",
            "classified_chains", "column_chain", "family_lengths", "unit_scale"]
@@ -26,13 +28,8 @@ __all__ = ["CHAIN_COLUMNS", "TOL_FAMILY", "read_chain_document", "parse_chain_do
 CHUNK = 4096
 
 
-def _chunk_records(chunk: list[Row]) -> Block:
-    good = [row.lengths for row in chunk if row.lengths is not None]
-    it = iter(column_records(good))
-    return [(row.number, next(it) if row.lengths is not None else error_record(row)) for row in chunk]
-
-
-def classified_chains(rows: Iterator[Row]) -> Iterator[Block]:
-    """Blocks of chain records, in input order, one chunk of :data:`CHUNK` rows at a time."""
+def classified_chains(rows: Iterator[Row], topology: bool = False) -> Iterator[Block]:
+    """Blocks of chain records, in input order, one chunk of :data:`CHUNK` rows at a time (the rows of
+    ``classify --chains-csv``: :func:`cuspidal.cli.classify.classify_chunk` of :data:`~cuspidal.cli.subject.CHAIN_ROWS`)."""
     for chunk in chunked(rows, CHUNK):
-        yield _chunk_records(chunk)
+        yield classify_chunk(chunk, topology, CHAIN_ROWS)

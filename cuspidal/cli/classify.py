@@ -3,21 +3,20 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from functools import partial
 
 import numpy as np
 
-from kinematics.classification import Classification, classify, classify_records
-from kinematics.errors import InvalidDesignError
+from kinematics.chains.records import chain_record
+from kinematics.classification import Classification, classify
+from kinematics.manipulator import ChainManipulator, OrthogonalManipulator
 
 from .batch import Block, error_record, require_json, run_batch
 from .csv_rows import Row, chunked
-from .chains import CHAIN_COLUMNS, chain_record, classified_chains, read_chain_document
-from .designs import add_design_arguments, csv_source, design_from_args
-from .limits import add_limits_argument, limits_from_args, limits_text, with_limits
+from .limits import limits_text, with_limits
 from .output import write_json
-from .urdf import add_urdf_arguments, urdf_document, urdf_fields, urdf_head
+from .subject import DESIGN_ROWS, Batch, RowKind, Subject, add_manipulator_arguments, read_manipulator
 
 HELP = "classify a design into the paper's five domains (analytic and numeric)"
 
@@ -38,18 +37,12 @@ examples:
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("classify", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_design_arguments(p)
-    add_limits_argument(p)
+    add_manipulator_arguments(p)
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv / --chains-csv, which require it)")
     p.add_argument("--topology", action="store_true",
                    help="also the workspace topology WT1..WT9 (numeric and analytic), nodes, exact aspects, "
                         "tree code and the node transition surfaces; with --chain / --chains-csv the nodes, holes, "
                         "tree code of any generic chain and the WT label where it is in the seed's family")
-    g = p.add_argument_group("any 3R chain (instead of a design)")
-    g.add_argument("--chain", metavar="FILE", help="a chain as a JSON document (convention mdh, dh or poe)")
-    g.add_argument("--chains-csv", metavar="FILE",
-                   help="batch: CSV with header " + ",".join(CHAIN_COLUMNS) + " (modified DH, radians; '-' for stdin)")
-    add_urdf_arguments(g)
     p.set_defaults(run=run)
 
 
@@ -73,48 +66,9 @@ def chain_summary(record: dict) -> str:
     return "\n".join(lines)
 
 
-def _run_chain(args: argparse.Namespace) -> int:
-    given = [f for f, v in (("--d2", args.d2), ("--d3", args.d3), ("--d4", args.d4), ("--r2", args.r2),
-                            ("--csv", args.csv)) if v is not None]
-    inputs = [f for f, v in (("--chain", args.chain), ("--urdf", args.urdf), ("--chains-csv", args.chains_csv))
-              if v is not None]
-    given += inputs[1:]
-    if given:
-        raise InvalidDesignError(inputs[0] + " does not go with " + ", ".join(given))
-    if args.chains_csv is not None:
-        require_json("--chains-csv", args.json)
-        process = _chains_with_topology if args.topology else classified_chains
-        return run_batch(args.chains_csv, with_limits(process, limits_from_args(args)), CHAIN_COLUMNS)
-    given_doc, chain, unit = read_chain_document(args.chain) if args.urdf is None else urdf_document(args)
-    limits = limits_from_args(args, given_doc)
-    given_doc = {k: v for k, v in given_doc.items() if k != "limits"}  # the chain as given; its limits on their own
-    record = chain_record(given_doc, chain, unit)
-    text = None if args.json else _with_line(chain_summary(record), limits_text(limits))
-    if text is not None and args.urdf is not None:
-        text = urdf_head(args) + "\n" + text
-    if args.topology:
-        from .topology_fields import chain_summary as topology_summary, merge_chain  # only for --topology
-
-        record = merge_chain(record, chain, unit)
-        text = None if args.json else text + "\n" + topology_summary(record)
-    if args.json:
-        write_json({**record, **urdf_fields(args), "limits": limits})
-    else:
-        print(text)
-    return 0
-
-
 def _with_line(text: str, line: str) -> str:
     """``text`` and, when not empty, ``line`` with the note that the classification is without the limits."""
     return text + (f"\n{line}  (the classification above is of the robot without limits)" if line else "")
-
-
-def _chains_with_topology(rows: Iterator[Row]) -> Iterator[Block]:
-    """:func:`cuspidal.cli.chains.classified_chains` with the topology fields of every good row."""
-    from .topology_fields import chain_rows  # the section sweep and the tree code: only for --topology
-
-    for block in classified_chains(rows):
-        yield chain_rows(block)
 
 
 def summary(c: Classification) -> str:
@@ -145,53 +99,59 @@ def _where(surface: str) -> str:
 NON_GENERIC = "non-generic (r2 = 0)"
 
 
-def _with_topology(records: list[dict], lengths: np.ndarray) -> list[dict]:
-    """Each classified record with its topology fields (rows that were not classified keep their error)."""
-    from .topology_fields import merge, topology_rows  # scipy.sparse and the tree code: only for --topology
+def _design(subject: Subject, topology: bool) -> tuple[dict, str, str | None]:
+    """(record, summary, topology summary or None) of a design (kinematics.classification.classify)."""
+    c = classify(subject.system)
+    record, text = c.as_dict(), summary(c)
+    if not topology:
+        return record, text, None
+    from .topology_fields import merge, summary as topology_summary, topology_record  # only for --topology
 
-    rows = [i for i, r in enumerate(records) if "error" not in r]
-    for i, topo in zip(rows, topology_rows(lengths[rows], [records[i] for i in rows])):
-        records[i] = topo if "error" in topo else merge(records[i], topo)
-    return records
+    record = merge(record, topology_record(subject.system, record))
+    return record, text, topology_summary(record)
 
 
-def _classify_chunk(chunk: list[Row], topology: bool = False) -> Block:
+def _chain(subject: Subject, topology: bool) -> tuple[dict, str, str | None]:
+    """(record, summary, topology summary or None) of a chain (kinematics.chains.records.chain_record)."""
+    record = chain_record(subject.document, subject.chain, subject.unit)
+    text = chain_summary(record)
+    if not topology:
+        return record, text, None
+    from .topology_fields import chain_summary as topology_summary, merge_chain  # only for --topology
+
+    record = merge_chain(record, subject.chain, subject.unit)
+    return record, text, topology_summary(record)
+
+
+#: The record of each kind of manipulator: the library's classification of a design, or of a chain.
+RECORDS = {OrthogonalManipulator: _design, ChainManipulator: _chain}
+
+
+def classify_chunk(chunk: list[Row], topology: bool = False, kind: RowKind = DESIGN_ROWS) -> Block:
     """The records of one chunk of rows, in order (rows that could not be read keep their error)."""
     good = [row for row in chunk if row.lengths is not None]
-    lengths = np.array([row.lengths for row in good], dtype=float).reshape(-1, 4)
-    records = classify_records(*lengths.T) if good else []
-    if topology:
-        records = _with_topology(records, lengths)
-    it = iter(records)
+    values = np.array([row.lengths for row in good], dtype=float).reshape(-1, len(kind.columns))
+    it = iter(kind.records(values, topology))
     return [(row.number, next(it) if row.lengths is not None else error_record(row)) for row in chunk]
 
 
-def classified(rows: Iterator[Row], topology: bool = False) -> Iterator[Block]:
-    """Blocks of classified rows, in input order, one chunk of :data:`CHUNK` rows at a time."""
+def classified(rows: Iterator[Row], topology: bool = False, kind: RowKind = DESIGN_ROWS) -> Iterator[Block]:
+    """Blocks of classified rows (designs, or ``kind``'s), in input order, one chunk of :data:`CHUNK` rows at a
+    time."""
     for chunk in chunked(rows, CHUNK):
-        yield _classify_chunk(chunk, topology)
+        yield classify_chunk(chunk, topology, kind)
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.chain is not None or args.chains_csv is not None or args.urdf is not None:
-        return _run_chain(args)
-    urdf_document(args)  # --joints / --point-link without --urdf: one line
-    path = csv_source(args)
-    if path is not None:
-        require_json("--csv", args.json)
-        process: Callable[[Iterator[Row]], Iterator[Block]] = partial(classified, topology=args.topology)
-        return run_batch(path, with_limits(process, limits_from_args(args)))
-    design = design_from_args(args)
-    limits = limits_from_args(args)
-    c = classify(design)
-    record, text = c.as_dict(), _with_line(summary(c), limits_text(limits))
-    if args.topology:
-        from .topology_fields import merge, summary as topology_summary, topology_record  # only for --topology
-
-        record = merge(record, topology_record(design, record))
-        text += "\n" + topology_summary(record)
+    source = read_manipulator(args)
+    if isinstance(source, Batch):
+        require_json(source.kind.flag, args.json)
+        process = partial(classified, topology=args.topology, kind=source.kind)
+        return run_batch(source.path, with_limits(process, source.limits), source.kind.columns)
+    record, text, topology = RECORDS[type(source.manipulator)](source, args.topology)
     if args.json:
-        write_json({**record, "limits": limits})
-    else:
-        print(text)
+        write_json({**record, **source.echo, "limits": source.limits})
+        return 0
+    text = "\n".join(source.source_lines + (_with_line(text, limits_text(source.limits)),))
+    print(text if topology is None else text + "\n" + topology)
     return 0

@@ -6,18 +6,17 @@ import argparse
 from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
-from kinematics import CuspidalError, Design
-from kinematics.chains import DHChain, MDHChain, POEChain
-from kinematics.errors import InvalidDesignError
+from kinematics import CuspidalError
+from kinematics.chains.documents import in_unit
 
 from ..arguments import positive_float, positive_int, seed
 from .batch import Block, error_record, one_line, require_json, run_batch
-from .chains import CHAIN_COLUMNS, column_chain, read_chain_document
-from .csv_rows import CSV_COLUMNS, Row
-from .designs import add_design_arguments, csv_source, design_from_args
-from .limits import add_limits_argument, limits_from_args, limits_text
+from .csv_rows import Row
+from .limits import limits_text
 from .output import det_text, write_json
-from .urdf import add_urdf_arguments, urdf_document, urdf_fields, urdf_head
+from .subject import Batch, RowKind, add_manipulator_arguments, read_manipulator
+
+__all__ = ["add_parser", "summary", "oracle_row", "run", "in_unit"]
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
     from planning.oracle import OracleResult
@@ -43,8 +42,8 @@ examples:
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("oracle", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_design_arguments(p)
-    add_limits_argument(p)
+    add_manipulator_arguments(p, chain_help="a chain as a JSON document: convention mdh, dh or poe (see cuspidal "
+                              "classify --chain)", chains_csv_help=", one JSON line per chain")
     p.add_argument("--seed", type=seed, default=0, help="seed of the planner and of the evidence sample (default 0)")
     p.add_argument("--time-limit", type=positive_float, default=10.0, metavar="S",
                    help="wall-clock limit per design in seconds (default 10)")
@@ -52,59 +51,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="with --csv: worker processes, one design each at a time (default "
                         f"{DEFAULT_WORKERS}: starting a pool costs ~2-3 s, a row 30-250 ms)")
     p.add_argument("--json", action="store_true", help="one JSON object per design (JSON Lines with --csv / --chains-csv, which require it)")
-    add_chain_argument(p).add_argument(
-        "--chains-csv", metavar="FILE", help="batch: CSV with header " + ",".join(CHAIN_COLUMNS)
-        + " (modified DH, radians; '-' for stdin), one JSON line per chain")
     p.set_defaults(run=run)
-
-
-def add_chain_argument(parser: argparse.ArgumentParser) -> argparse._ArgumentGroup:
-    """--chain FILE: any 3R chain as a JSON document (:mod:`cuspidal.cli.chains`) instead of a design."""
-    g = parser.add_argument_group("any 3R chain (instead of a design)")
-    g.add_argument("--chain", metavar="FILE",
-                   help="a chain as a JSON document: convention mdh, dh or poe (see cuspidal classify --chain)")
-    add_urdf_arguments(g)
-    return g
-
-
-def in_unit(chain: MDHChain | DHChain | POEChain, unit: float) -> MDHChain | DHChain | POEChain:
-    """``chain`` (lengths in ``unit``) with its lengths in the document's unit: times ``unit``, a power of two,
-    so exactly the document's numbers (:func:`cuspidal.cli.chains.unit_scale`)."""
-    if unit == 1.0:
-        return chain
-    if isinstance(chain, POEChain):
-        return POEChain(H=chain.H, P=chain.P * unit)
-    if isinstance(chain, MDHChain):
-        return MDHChain(alpha=chain.alpha, d=chain.d * unit, r=chain.r * unit, theta_offset=chain.theta_offset,
-                        point=chain.point * unit)
-    return DHChain(a=chain.a * unit, alpha=chain.alpha, d=chain.d * unit, theta_offset=chain.theta_offset,
-                   point=chain.point * unit)
-
-
-def chain_from_args(args: argparse.Namespace, *, also: tuple[str, ...] = ("csv",)) -> tuple[dict, object] | None:
-    """(the document as given, the chain in its unit) of ``--chain FILE``, or None without --chain.
-
-    InvalidDesignError if design flags (or ``--<also>``) are given with it; InvalidInputError for a malformed
-    document (one line: exit status 2).
-    """
-    urdf = getattr(args, "urdf", None)
-    if args.chain is None and urdf is None:
-        urdf_document(args)  # --joints / --point-link without --urdf: one line
-        return None
-    given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", *also) if getattr(args, k, None) is not None]
-    if args.chain is not None and urdf is not None:
-        given.append("--urdf")
-    if given:
-        raise InvalidDesignError(("--chain" if args.chain is not None else "--urdf") + " does not go with "
-                                 + ", ".join(given))
-    document, chain, unit = read_chain_document(args.chain) if urdf is None else urdf_document(args)
-    return document, in_unit(chain, unit)
-
-
-def oracle_limits(args: argparse.Namespace, document: dict | None = None) -> tuple[dict | None, list | None]:
-    """(the chain document without its ``"limits"``, the limits of --limits or the document, None without)."""
-    limits = limits_from_args(args, document)
-    return (None if document is None else {k: v for k, v in document.items() if k != "limits"}), limits
 
 
 def summary(r: OracleResult, head: str | None = None, limits: list | None = None) -> str:
@@ -142,24 +89,22 @@ def summary(r: OracleResult, head: str | None = None, limits: list | None = None
     return "\n".join(lines)
 
 
-def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget, limits: list | None = None) -> dict:
-    """The oracle's JSON object of one CSV row: a design (``kind`` 'design', CSV_COLUMNS) or a chain ('chain',
-    CHAIN_COLUMNS, with the row's columns as its ``chain``)."""
+def _row_result(kind: RowKind, values: tuple[float, ...], seed_: int, budget, limits: list | None = None) -> dict:
+    """The oracle's JSON object of one CSV row of ``kind`` (a design, or a chain with the row's columns as its
+    ``chain``)."""
     from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when a row runs
 
-    if kind == "design":
-        design = Design(**dict(zip(CSV_COLUMNS, values)))
-        return {**cuspidality_oracle(design, seed=seed_, budget=budget, limits=limits).as_dict(), "limits": limits}
-    result = cuspidality_oracle(column_chain(values), seed=seed_, budget=budget, limits=limits)
-    return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values)), "limits": limits}
+    result = cuspidality_oracle(kind.system(values), seed=seed_, budget=budget, limits=limits)
+    return {**result.as_dict(), **kind.echo(values), "limits": limits}
 
 
-def oracle_row(task: tuple[str, Row, int, float, list | None]) -> Block:
+def oracle_row(task: tuple[RowKind, Row, int, float, list | None]) -> Block:
     """The oracle's record of one CSV row (run in a worker process), or the row's error record.
 
-    ``task`` = (kind, row, seed, time limit, limits), kind 'design' (``--csv``) or 'chain' (``--chains-csv``),
-    limits None or ``[[lo, hi] or None] x 3`` (rad, every row's).
-    Every error of the row's design or chain is caught here, so that a bad row costs only its own result.
+    ``task`` = (kind, row, seed, time limit, limits), kind :data:`cuspidal.cli.subject.DESIGN_ROWS` (``--csv``) or
+    :data:`~cuspidal.cli.subject.CHAIN_ROWS` (``--chains-csv``), limits None or ``[[lo, hi] or None] x 3`` (rad,
+    every row's). Every error of the row's design or chain is caught here, so that a bad row costs only its own
+    result.
     """
     from planning.oracle import OracleBudget  # planning (OMPL, CasADi) is imported when a row runs
 
@@ -172,61 +117,28 @@ def oracle_row(task: tuple[str, Row, int, float, list | None]) -> Block:
         return [(row.number, {"error": one_line(exc)})]
 
 
-def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
-    """``--csv`` (kind 'design') or ``--chains-csv`` (kind 'chain'): rows in input order over the workers."""
+def _run_batch(args: argparse.Namespace, batch: Batch, budget) -> int:
+    """``--csv`` or ``--chains-csv``: rows in input order over the workers."""
     from planning.parallel import parallel_map  # planning (OMPL, CasADi) is imported when the command runs
 
     def process(rows: Iterator[Row]) -> Iterator[Block]:
-        tasks = ((kind, row, args.seed, budget.time_limit, limits_from_args(args)) for row in rows)
+        tasks = ((batch.kind, row, args.seed, budget.time_limit, batch.limits) for row in rows)
         return parallel_map(oracle_row, tasks, workers=args.workers)
 
-    return run_batch(path, process, CSV_COLUMNS if kind == "design" else CHAIN_COLUMNS)
+    return run_batch(batch.path, process, batch.kind.columns)
 
 
 def run(args: argparse.Namespace) -> int:
     from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the command runs
 
+    source = read_manipulator(args)
     budget = OracleBudget(time_limit=args.time_limit)
-    if getattr(args, "chains_csv", None) is not None:
-        given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain", "urdf") if getattr(args, k, None) is not None]
-        if given:
-            raise InvalidDesignError("--chains-csv does not go with " + ", ".join(given))
-        require_json("--chains-csv", args.json)
-        return _run_csv(args, "chain", args.chains_csv, budget)
-    chain = chain_from_args(args)
-    if chain is not None:
-        return _run_chain(args, *chain, budget)
-    path = csv_source(args)
-    if path is not None:
-        require_json("--csv", args.json)
-        return _run_csv(args, "design", path, budget)
-    limits = limits_from_args(args)
-    r = cuspidality_oracle(design_from_args(args), seed=args.seed, budget=budget, limits=limits)
+    if isinstance(source, Batch):
+        require_json(source.kind.flag, args.json)
+        return _run_batch(args, source, budget)
+    r = cuspidality_oracle(source.system, seed=args.seed, budget=budget, limits=source.limits)
     if args.json:
-        write_json({**r.as_dict(), "limits": limits})
+        write_json({**r.as_dict(), **source.echo, "limits": source.limits})
     else:
-        print(summary(r, limits=limits))
-    return 0
-
-
-def chain_head(document: dict) -> str:
-    """The first line of a chain's text summary: its convention and numbers as given."""
-    if document["convention"] == "poe":
-        numbers = f"H={document['H']} P={document['P']}"
-    else:
-        numbers = ("joints=[" + "; ".join(" ".join(f"{k}={v:g}" for k, v in j.items()) for j in document["joints"])
-                   + f"] point={document['point']}")
-    return f"chain    {document['convention']} {numbers}"
-
-
-def _run_chain(args: argparse.Namespace, document: dict, chain, budget) -> int:
-    from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when the command runs
-
-    document, limits = oracle_limits(args, document)
-    r = cuspidality_oracle(chain, seed=args.seed, budget=budget, limits=limits)
-    if args.json:
-        write_json({**r.as_dict(), "chain": document, **urdf_fields(args), "limits": limits})
-    else:
-        head = urdf_head(args)
-        print(summary(r, chain_head(document) if head is None else head + "\n" + chain_head(document), limits))
+        print(summary(r, source.title, source.limits))
     return 0

@@ -8,11 +8,9 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from ..arguments import finite_float, positive_float, seed
-from .designs import add_design_arguments, design_from_args
-from .limits import add_limits_argument, limits_text
-from .oracle import add_chain_argument, chain_from_args, chain_head, oracle_limits
-from .urdf import urdf_fields, urdf_head
+from .limits import limits_text
 from .output import det_text, write_json
+from .subject import add_manipulator_arguments, read_manipulator
 
 if TYPE_CHECKING:
     from planning.posture import PostureChange
@@ -50,8 +48,8 @@ examples:
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("posture-change", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_design_arguments(p, csv_batch=False)
-    add_limits_argument(p)
+    add_manipulator_arguments(p, batch=False, chain_help="a chain as a JSON document: convention mdh, dh or poe (see "
+                              "cuspidal classify --chain)")
     p.add_argument("--point", type=finite_float, nargs=3, metavar=("X", "Y", "Z"),
                    help="operation point (default: one the oracle picks near a cusp)")
     # a metavar, so that argparse does not read the choices (and import planning) to build the parser
@@ -64,7 +62,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--time-limit", type=positive_float, default=5.0, metavar="S",
                    help="time limit per search (default 5 s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    add_chain_argument(p)
     p.set_defaults(run=run)
 
 
@@ -94,18 +91,12 @@ def summary(r: PostureChange, head: str | None = None) -> str:
 def run(args: argparse.Namespace) -> int:
     from planning.posture import posture_change  # planning (OMPL, CasADi) is imported when the command runs
 
-    chain = chain_from_args(args, also=())
-    system = chain[1] if chain is not None else design_from_args(args)
-    document, limits = oracle_limits(args, None if chain is None else chain[0])
-    r = posture_change(system, args.point, objective=args.objective, seed=args.seed, planner=args.planner,
-                       time_limit=args.time_limit, limits=limits)
-    record, head = r.as_dict(), None
-    if chain is not None:  # the chain as its document gave it
-        record, head = {**record, "chain": document, **urdf_fields(args)}, chain_head(document)
-        head = head if urdf_head(args) is None else urdf_head(args) + "\n" + head
+    subject = read_manipulator(args)
+    r = posture_change(subject.system, args.point, objective=args.objective, seed=args.seed, planner=args.planner,
+                       time_limit=args.time_limit, limits=subject.limits)
     if args.json:
-        write_json({**record, "limits": limits})
+        write_json({**r.as_dict(), **subject.echo, "limits": subject.limits})
     else:
-        tail = "" if limits is None else "\n" + limits_text(limits) + "  (the path stays within them)"
-        print(summary(r, head) + tail)
+        tail = "" if subject.limits is None else "\n" + limits_text(subject.limits) + "  (the path stays within them)"
+        print(summary(r, "\n".join(subject.lines) or None) + tail)
     return 0 if r.success else 1  # the reason is in the output above (text or JSON), once

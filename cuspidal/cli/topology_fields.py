@@ -12,7 +12,7 @@ Any chain (``classify --chain F --topology``, ``--chains-csv F --topology``): :f
 of :meth:`kinematics.chains.topology.ChainTopology.numeric_fields` to the chain record's ``numeric`` object
 (``topology``, ``topology_reason``, ``node_points`` in the base frame, ``tree_code``, ``holes``, ``axis_voids``,
 ``section_reason``; ``nodes`` and ``aspects`` are the record's own) and, for a chain in the seed's family, the
-analytic topology fields of its design to the ``orthogonal`` object; :func:`chain_rows` does it for the records of
+analytic topology fields of its design to the ``orthogonal`` object; :func:`chain_records` does it for the records of
 a batch, row by row (a row's fields never depend on the other rows); :func:`chain_summary` is the text line.
 """
 
@@ -29,7 +29,8 @@ from kinematics.topology import topology, topology_records
 
 from .batch import one_line
 
-__all__ = ["merge", "topology_record", "topology_rows", "summary", "merge_chain", "chain_rows", "chain_summary"]
+__all__ = ["merge", "topology_record", "topology_rows", "with_topology", "summary", "merge_chain", "chain_records",
+           "chain_summary"]
 
 #: Indices of the length columns of a ``--chains-csv`` row (the others are angles).
 _CHAIN_LENGTHS = [i for i, name in enumerate(CHAIN_COLUMNS) if not name.startswith("alpha")]
@@ -63,6 +64,15 @@ def topology_rows(lengths: np.ndarray, records: list[dict]) -> list[dict]:
         return []
     domains = np.array([_domain(r) for r in records], dtype=int)
     return topology_records(*np.asarray(lengths, dtype=float).reshape(-1, 4).T, numeric_domain=domains)
+
+
+def with_topology(records: list[dict], lengths: np.ndarray) -> list[dict]:
+    """Each classified record of the rows ``lengths`` (n, 4) with its topology fields (:func:`topology_rows`,
+    :func:`merge`), in place; rows that were not classified keep their error."""
+    rows = [i for i, r in enumerate(records) if "error" not in r]
+    for i, topo in zip(rows, topology_rows(lengths[rows], [records[i] for i in rows])):
+        records[i] = topo if "error" in topo else merge(records[i], topo)
+    return records
 
 
 def _value(v: object) -> str:
@@ -119,17 +129,17 @@ def merge_chain(record: dict, chain, unit: float = 1.0) -> dict:
     return record
 
 
-def chain_rows(block: list[tuple[int, dict]]) -> list[tuple[int, dict]]:
-    """A block of ``--chains-csv`` records with the topology fields of each good row (:func:`merge_chain` of the
-    row's modified-DH chain in its own unit, kinematics.chains.topology), error rows unchanged."""
-    for _, record in block:
+def chain_records(records: list[dict]) -> list[dict]:
+    """``--chains-csv`` records with the topology fields of each good row (:func:`merge_chain` of the row's
+    modified-DH chain in its own unit, kinematics.chains.topology), in place; error rows unchanged."""
+    for record in records:
         if "error" in record:
             continue
         values = [float(record["chain"][k]) for k in CHAIN_COLUMNS]
         unit = unit_scale(values[i] for i in _CHAIN_LENGTHS)
         scaled = [v / unit if i in _CHAIN_LENGTHS else v for i, v in enumerate(values)]
         merge_chain(record, column_chain(tuple(scaled)), unit)
-    return block
+    return records
 
 
 def chain_summary(record: dict) -> str:

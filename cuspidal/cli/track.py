@@ -17,10 +17,8 @@ from typing import TYPE_CHECKING
 from kinematics.errors import InvalidInputError
 
 from ..arguments import finite_float, integer_at_least, positive_int, seed
-from .designs import add_design_arguments, design_from_args
-from .oracle import add_chain_argument, chain_from_args, chain_head
-from .urdf import urdf_fields, urdf_head
 from .output import write_json
+from .subject import add_manipulator_arguments, read_manipulator
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
     from planning.tracking import TrackResult
@@ -57,7 +55,8 @@ examples:
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("track", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_design_arguments(p, csv_batch=False)
+    add_manipulator_arguments(p, batch=False, limits=False, chain_help="a chain as a JSON document: convention mdh, "
+                              "dh or poe (see cuspidal classify --chain)")
     g = p.add_argument_group("the task path (one of)").add_mutually_exclusive_group(required=True)
     g.add_argument("--line", type=finite_float, nargs=6, metavar=("X0", "Y0", "Z0", "X1", "Y1", "Z1"),
                    help="straight line from (X0, Y0, Z0) to (X1, Y1, Z1)")
@@ -79,7 +78,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="seeded placements tried (default 8; the first is the path as given)")
     o.add_argument("--seed", type=seed, default=0, help="seed of the placements (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    add_chain_argument(p)
     p.set_defaults(run=run)
 
 
@@ -177,15 +175,8 @@ def run(args: argparse.Namespace) -> int:
     from planning.placement import PlacementOptions, optimize_placement
     from planning.tracking import TrackOptions, track_path
 
-    chain = chain_from_args(args, also=())
-    if chain is not None:
-        document, system = chain
-        record, head = {"chain": document, **urdf_fields(args)}, chain_head(document)
-        head = head if urdf_head(args) is None else urdf_head(args) + "\n" + head
-    else:
-        system = design_from_args(args)
-        d = system
-        record, head = {"design": system.as_dict()}, f"design   d2={d.d2:g} d3={d.d3:g} d4={d.d4:g} r2={d.r2:g}"
+    subject = read_manipulator(args)
+    system = subject.system
     path = task_path(args)
     placement = None
     if args.optimize_placement:
@@ -203,9 +194,9 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         out = result.to_json()
         out["placement"] = None if placement is None else placement.to_json()
-        write_json({**record, **out})
+        write_json({**subject.echo, **out})
     else:
-        print(summary(result, head, placement))
+        print(summary(result, subject.title, placement))
     if placement is not None:
         return 0 if placement.success else 1
     return 0 if any(b.feasible for b in result.starts) else 1

@@ -14,7 +14,7 @@ from kinematics.chains.documents import chain_document, parse_chain_document
 from kinematics.chains.urdf import UrdfRobot, load_urdf
 from kinematics.errors import InvalidInputError
 
-__all__ = ["add_urdf_arguments", "urdf_document", "urdf_fields", "urdf_head"]
+__all__ = ["add_urdf_arguments", "urdf_document", "urdf_fields", "urdf_head", "urdf_robot"]
 
 
 def add_urdf_arguments(group: argparse._ArgumentGroup) -> None:
@@ -39,6 +39,11 @@ def _loaded(args: argparse.Namespace) -> UrdfRobot | None:
             raise InvalidInputError(f"{' and '.join(given)} only go with --urdf FILE")
         return None
     return _robot(args.urdf, None if args.joints is None else tuple(args.joints), args.point_link)
+
+
+def urdf_robot(args: argparse.Namespace) -> UrdfRobot | None:
+    """The robot of ``--urdf`` (name, source, chain, limits read), None without it."""
+    return _loaded(args)
 
 
 def urdf_document(args: argparse.Namespace) -> tuple[dict, object, float] | None:

@@ -47,7 +47,7 @@ from .units import MAX_CHAIN_LENGTH, length_out_of_range, unit_scale
 
 __all__ = ["chain_document", "DOCUMENT_KEYS", "OPW_KEYS", "craig_chain", "opw_chain", "opw_document",
            "CHAIN_COLUMNS", "column_chain", "parse_chain_document",
-           "read_chain_document", "MAX_DOCUMENT_BYTES"]
+           "read_chain_document", "MAX_DOCUMENT_BYTES", "in_unit"]
 
 #: The keys of one joint of a DH-form document, by convention (the reader takes exactly these).
 DOCUMENT_KEYS = {"mdh": ("alpha", "d", "r", "theta_offset"), "dh": ("a", "alpha", "d", "theta_offset"),
@@ -315,3 +315,18 @@ def _parse_opw(doc: dict) -> tuple[dict, POEChain, float]:
     given = {"convention": "opw", **lengths, "offsets": offsets, "sign_corrections": [int(v) for v in signs]}
     scaled = {k: lengths[k] / unit for k in ("a1", "a2", "b", "c1", "c2", "c3")}
     return given, opw_chain(**scaled, offsets=offsets[:3], sign_corrections=signs[:3]), unit
+
+
+def in_unit(chain: MDHChain | DHChain | POEChain, unit: float) -> MDHChain | DHChain | POEChain:
+    """``chain`` (lengths in ``unit``, as :func:`parse_chain_document` gives it) with its lengths in the document's
+    unit: times ``unit``, a power of two (:func:`kinematics.chains.units.unit_scale`), so exactly the document's
+    numbers; the chain itself for ``unit`` 1."""
+    if unit == 1.0:
+        return chain
+    if isinstance(chain, POEChain):
+        return POEChain(H=chain.H, P=chain.P * unit)
+    if isinstance(chain, MDHChain):
+        return MDHChain(alpha=chain.alpha, d=chain.d * unit, r=chain.r * unit, theta_offset=chain.theta_offset,
+                        point=chain.point * unit)
+    return DHChain(a=chain.a * unit, alpha=chain.alpha, d=chain.d * unit, theta_offset=chain.theta_offset,
+                   point=chain.point * unit)
