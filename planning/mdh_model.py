@@ -43,7 +43,8 @@ from functools import cached_property
 import numpy as np
 
 from kinematics._arrays import as_triples
-from kinematics.chains import MDHChain, chain_forward, chain_inverse, chain_jacobian
+from kinematics.chains import MDHChain, chain_forward, chain_inverse, chain_jacobian, to_poe
+from kinematics.chains.documents import chain_document as write_chain_document
 from kinematics.chains.analysis import ChainCusp
 from kinematics.chains.forward import as_mdh, chain_frames as float_frames
 from kinematics.chains.polynomials import joint1_coordinates
@@ -70,14 +71,10 @@ def chain_model_system(chain: object) -> MDHChain:
 
 
 def chain_document(chain: MDHChain) -> dict:
-    """The chain as the issue's JSON document (``{"convention": "mdh", "joints": [...], "point": [...]}``),
-    with ``"base"`` (4 x 4 rows) only when it is not the identity."""
-    joints = [{"alpha": float(a), "d": float(d), "r": float(r), "theta_offset": float(t)}
-              for a, d, r, t in zip(chain.alpha, chain.d, chain.r, chain.theta_offset)]
-    out = {"convention": "mdh", "joints": joints, "point": [float(x) for x in chain.point]}
-    if not np.array_equal(chain.base, np.eye(4)):
-        out["base"] = [[float(x) for x in row] for row in chain.base]
-    return out
+    """The chain as a chain document (:func:`kinematics.chains.documents.chain_document`, which
+    :func:`~kinematics.chains.documents.parse_chain_document` reads back): its MDH form, or its POE form
+    (:func:`kinematics.chains.to_poe`) where it has a base transform, which a document cannot hold."""
+    return write_chain_document(to_poe(chain) if not np.array_equal(chain.base, np.eye(4)) else chain)
 
 
 def _scaled(c: MDHChain, unit: float) -> MDHChain:

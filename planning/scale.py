@@ -40,10 +40,11 @@ __all__ = ["MAX_LENGTH_RATIO", "RATIO_RANGES", "normalize", "scale_det", "scale_
 
 #: Largest supported ratio of two of the lengths d2, d3, d4, |r2| (module docstring).
 MAX_LENGTH_RATIO = 1e6
-#: Supported (low, high) of each ratio to d2 (module docstring): the upper bounds of d3 and |r2| are the
-#: classification's (the oracle's "no cusp" relies on it), the rest planning's own float64 limits.
-RATIO_RANGES = {"d3/d2": (1e-6, SUPPORTED_RATIOS["d3"][1]), "d4/d2": (1e-6, MAX_LENGTH_RATIO),
-                "|r2|/d2": (1e-6, SUPPORTED_RATIOS["|r2|"][1])}
+#: Supported (low, high) of each ratio to d2 (module docstring): the one table of supported ratios
+#: (kinematics.design.SUPPORTED_RATIOS, which the oracle's "no cusp" relies on) within planning's own float64 range
+#: [1 / MAX_LENGTH_RATIO, MAX_LENGTH_RATIO]: d3/d2 and |r2|/d2 in [1e-6, 1e3], d4/d2 in [1e-6, 1e6].
+RATIO_RANGES = {f"{name}/d2": (max(low, 1.0 / MAX_LENGTH_RATIO), min(high, MAX_LENGTH_RATIO))
+                for name, (low, high) in SUPPORTED_RATIOS.items()}
 
 
 def normalize(design: Design) -> tuple[Design, float]:

@@ -219,7 +219,10 @@ def chain_line(document: dict) -> str:
     """The first line of a chain's text summary: its convention and numbers as given."""
     if document["convention"] == "poe":
         numbers = f"H={document['H']} P={document['P']}"
-    else:
+    elif "joints" in document:
         numbers = ("joints=[" + "; ".join(" ".join(f"{k}={v:g}" for k, v in j.items()) for j in document["joints"])
                    + f"] point={document['point']}")
+    else:  # an OPW document: its parameters, as given
+        numbers = " ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in document.items()
+                           if k != "convention")
     return f"chain    {document['convention']} {numbers}"
