@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Iterator
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from kinematics import CuspidalError
@@ -16,7 +17,7 @@ from .limits import limits_text
 from .output import det_text, write_json
 from .subject import Batch, RowKind, add_manipulator_arguments, read_manipulator
 
-__all__ = ["add_parser", "summary", "oracle_row", "run", "in_unit"]
+__all__ = ["add_parser", "OracleRun", "summary", "oracle_row", "run", "in_unit"]
 
 if TYPE_CHECKING:  # planning is imported when the command runs, not when any command starts
     from planning.oracle import OracleResult
@@ -89,56 +90,65 @@ def summary(r: OracleResult, head: str | None = None, limits: list | None = None
     return "\n".join(lines)
 
 
-def _row_result(kind: RowKind, values: tuple[float, ...], seed_: int, budget, limits: list | None = None) -> dict:
-    """The oracle's JSON object of one CSV row of ``kind`` (a design, or a chain with the row's columns as its
-    ``chain``)."""
-    from planning import cuspidality_oracle  # planning (OMPL, CasADi) is imported when a row runs
+@dataclass(frozen=True)
+class OracleRun:
+    """The oracle's settings of one command line, the same for the one manipulator and for every row of a batch
+    (picklable: a worker process gets it with each row). ``limits``: ``[[lo, hi] or None] x 3`` rad, or None."""
 
-    result = cuspidality_oracle(kind.system(values), seed=seed_, budget=budget, limits=limits)
-    return {**result.as_dict(), **kind.echo(values), "limits": limits}
+    seed: int
+    time_limit: float
+    limits: list | None = None
+
+    @classmethod
+    def of(cls, args: argparse.Namespace, limits: list | None) -> "OracleRun":
+        return cls(seed=args.seed, time_limit=args.time_limit, limits=limits)
+
+    def answer(self, system: object, echo: dict) -> tuple[OracleResult, dict]:
+        """(the oracle's result for ``system``, its JSON record with ``echo`` and the limits)."""
+        from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the oracle runs
+
+        r = cuspidality_oracle(system, seed=self.seed, budget=OracleBudget(time_limit=self.time_limit),
+                               limits=self.limits)
+        return r, {**r.as_dict(), **echo, "limits": self.limits}
 
 
-def oracle_row(task: tuple[RowKind, Row, int, float, list | None]) -> Block:
+def oracle_row(task: tuple[RowKind, Row, OracleRun]) -> Block:
     """The oracle's record of one CSV row (run in a worker process), or the row's error record.
 
-    ``task`` = (kind, row, seed, time limit, limits), kind :data:`cuspidal.cli.subject.DESIGN_ROWS` (``--csv``) or
-    :data:`~cuspidal.cli.subject.CHAIN_ROWS` (``--chains-csv``), limits None or ``[[lo, hi] or None] x 3`` (rad,
-    every row's). Every error of the row's design or chain is caught here, so that a bad row costs only its own
+    ``task`` = (kind, row, settings), kind :data:`cuspidal.cli.subject.DESIGN_ROWS` (``--csv``) or
+    :data:`~cuspidal.cli.subject.CHAIN_ROWS` (``--chains-csv``: the record has the row's columns as its
+    ``chain``). Every error of the row's design or chain is caught here, so that a bad row costs only its own
     result.
     """
-    from planning.oracle import OracleBudget  # planning (OMPL, CasADi) is imported when a row runs
-
-    kind, row, seed_, time_limit, limits = task
+    kind, row, settings = task
     if row.lengths is None:
         return [(row.number, error_record(row))]
     try:
-        return [(row.number, _row_result(kind, row.lengths, seed_, OracleBudget(time_limit=time_limit), limits))]
+        return [(row.number, settings.answer(kind.system(row.lengths), kind.echo(row.lengths))[1])]
     except (CuspidalError, ValueError, ArithmeticError) as exc:
         return [(row.number, {"error": one_line(exc)})]
 
 
-def _run_batch(args: argparse.Namespace, batch: Batch, budget) -> int:
+def _run_batch(args: argparse.Namespace, batch: Batch) -> int:
     """``--csv`` or ``--chains-csv``: rows in input order over the workers."""
     from planning.parallel import parallel_map  # planning (OMPL, CasADi) is imported when the command runs
 
+    settings = OracleRun.of(args, batch.limits)
+
     def process(rows: Iterator[Row]) -> Iterator[Block]:
-        tasks = ((batch.kind, row, args.seed, budget.time_limit, batch.limits) for row in rows)
-        return parallel_map(oracle_row, tasks, workers=args.workers)
+        return parallel_map(oracle_row, ((batch.kind, row, settings) for row in rows), workers=args.workers)
 
     return run_batch(batch.path, process, batch.kind.columns)
 
 
 def run(args: argparse.Namespace) -> int:
-    from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the command runs
-
     source = read_manipulator(args)
-    budget = OracleBudget(time_limit=args.time_limit)
     if isinstance(source, Batch):
         require_json(source.kind.flag, args.json)
-        return _run_batch(args, source, budget)
-    r = cuspidality_oracle(source.system, seed=args.seed, budget=budget, limits=source.limits)
+        return _run_batch(args, source)
+    r, record = OracleRun.of(args, source.limits).answer(source.system, source.echo)
     if args.json:
-        write_json({**r.as_dict(), **source.echo, "limits": source.limits})
+        write_json(record)
     else:
         print(summary(r, source.title, source.limits))
     return 0
