@@ -262,14 +262,16 @@ def _refine(model, grid: Grid, path, branches: list, jobs: list, tol: float, h_m
     return out
 
 
-def follow_branches(model, grid: Grid, path, tol: float, h_min: float) -> list[BranchNodes]:
-    """Follow every start slot of grid sample 0 (module docstring); BranchNodes per start, in slot order."""
+def follow_branches(model, grid: Grid, path, tol: float, h_min: float, slots=None) -> list[BranchNodes]:
+    """Follow the start slots ``slots`` (default: every slot) of grid sample 0 (module docstring); BranchNodes
+    per start, in the order of ``slots``."""
     n0 = int(grid.count[0])
+    slots = list(range(n0)) if slots is None else [int(x) for x in slots]
     q0 = grid.Q[0, :n0]
     signs = np.sign(model.det(q0))
-    branches = [BranchNodes(sign=float(signs[i]), s=[grid.s[:1]], q=[q0[i:i + 1]]) for i in range(n0)]
+    branches = [BranchNodes(sign=float(signs[x]), s=[grid.s[:1]], q=[q0[x:x + 1]]) for x in slots]
     ok, succ = grid.ok.tolist(), grid.succ.tolist()
-    todo = [(i, 0, i) for i in range(n0)]
+    todo = [(i, 0, x) for i, x in enumerate(slots)]
     last = grid.s.size - 1
     while todo:
         jobs = []

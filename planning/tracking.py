@@ -19,6 +19,14 @@ q(s) with FK(q(s)) = p(s) and det J(q(s)) != 0 is unique while it exists (implic
   that no continuation exists beyond is a numerical finding, not a proof, so such a branch has
   ``certified = False``.
 
+With joint limits (``TrackOptions.limits``, else the manipulator's own ``limits`` where it is a
+:class:`kinematics.manipulator.Manipulator`) the starts and ends are the IK solutions inside the box (the others
+cut and counted: ``TrackResult.cut``), every branch is followed from its start's representative in the box, its
+certified joint path is proven inside the box (every node inside; straight segments, convex box), and a branch
+that leaves the box stops at its exit s* (``stop = "joint_limit"``, ``limit`` = (joint, bound, value)), located on
+the exact branch (:mod:`planning.track_limits`). ``stop`` is ``"singular"`` (a fold), ``"stalled"`` or
+``"joint_limit"``, None for a branch that follows the whole path. Without limits nothing changes.
+
 ``method="graph"`` is the published baseline (:mod:`planning.track_graph`). Metrics (``metric``):
 ``rms_speed`` (RMS joint speed, rad per length unit, traversing the path at unit task speed, as the
 anchor's ``calculate_RMS``: sqrt(sum |dq|^2 / ds) / length), ``min_det`` (min |det J| at the nodes) and
@@ -33,12 +41,14 @@ import numpy as np
 
 from kinematics.angles import wrap_angle
 from kinematics.errors import InvalidInputError
+from kinematics.manipulator import ChainManipulator, OrthogonalManipulator, limits_pairs
 from kinematics.validation import as_bool, as_choice, as_integer, as_real
 
 from .model import as_model
 from .task_paths import PathError, TaskPath, UnreachablePathError
 from .track_follow import build_grid, follow_branches
 from .track_graph import graph_branches
+from .track_limits import as_track_limits, limit_branch, start_shift
 
 __all__ = ["TrackOptions", "BranchTrack", "TrackResult", "track_path", "TOL_TRACK", "H_MIN"]
 
@@ -59,7 +69,8 @@ class TrackOptions:
     tol : tracking tolerance relative to the reach; graph_threshold : the anchor's edge threshold on the
     squared joint distance (rad^2; 1.0 as in its CRX example); graph_reach : how many samples ahead an
     edge may go (1, the anchor's default); graph_det_sign : the anchor's optional det(J)-sign filter;
-    metric : 'rms_speed' | 'min_det' | 'joint_travel'; h_min : smallest continuation step in s."""
+    metric : 'rms_speed' | 'min_det' | 'joint_travel'; h_min : smallest continuation step in s;
+    limits : joint limits (JointLimits or [[lo, hi] or None] x 3, rad), None: the manipulator's own (if any)."""
 
     samples: int = 1000
     method: str = "certified"
@@ -69,6 +80,7 @@ class TrackOptions:
     graph_det_sign: bool = False
     metric: str = "rms_speed"
     h_min: float = H_MIN
+    limits: object = None
 
     def validated(self) -> "TrackOptions":
         as_integer("samples", self.samples, minimum=2)
@@ -80,6 +92,7 @@ class TrackOptions:
         as_bool("graph_det_sign", self.graph_det_sign)
         if self.tol >= 1e-2:
             raise InvalidInputError(f"tol must be < 1e-2 (relative to the reach), got {self.tol}")
+        as_track_limits(self.limits)
         return self
 
 
@@ -89,7 +102,8 @@ class BranchTrack:
 
     s (m,), q (m, 3) continuous angles, det (m,): the nodes. min_det: min |det J| at the nodes;
     min_det_bound: the certified lower bound of |det J| along the certified part (0 if none).
-    reason: one line."""
+    reason: one line. stop: None (follows the path), 'singular', 'stalled' or 'joint_limit'; limit: where it
+    stops at a joint limit, (joint 0-based, 'lower' | 'upper', the bound in rad), else None."""
 
     q0: np.ndarray
     feasible: bool
@@ -109,6 +123,8 @@ class BranchTrack:
     q: np.ndarray
     det: np.ndarray
     reason: str = ""
+    stop: str | None = None
+    limit: tuple | None = None
 
     def metric(self, name: str) -> float:
         """The value to minimise for ``name`` (min_det is maximised: its negative)."""
@@ -120,13 +136,17 @@ class BranchTrack:
         f = (lambda a: None if a is None else [float(v) for v in a])
         return {"q": f(self.q0), "feasible": self.feasible, "certified": self.certified, "end_q": f(self.end_q),
                 "end_index": self.end_index, "posture_changed": self.posture_changed, "s_fail": self.s_fail,
-                "min_det": self.min_det, "rms_speed": self.rms_speed}
+                "min_det": self.min_det, "rms_speed": self.rms_speed, "stop": self.stop,
+                "p_fail": f(self.p_fail), "q_fail": f(self.q_fail),
+                "limit": None if self.limit is None else {"joint": self.limit[0] + 1, "bound": self.limit[1],
+                                                          "value": float(self.limit[2])}}
 
 
 @dataclass(frozen=True)
 class TrackResult:
     """path, method, starts (one BranchTrack per IK solution at p(0)), ends (k, 3): the IK solutions at
-    p(1) (end_index indexes them), best: index of the best feasible start by options.metric, or None."""
+    p(1) (end_index indexes them), best: index of the best feasible start by options.metric, or None;
+    limits: the JointLimits honoured (None: none), cut: (starts, ends) IK solutions outside them (None: none)."""
 
     path: TaskPath
     method: str
@@ -134,10 +154,14 @@ class TrackResult:
     ends: np.ndarray
     best: int | None
     options: TrackOptions
+    limits: object = None
+    cut: tuple | None = None
 
     def to_json(self) -> dict:
         return {"path": self.path.describe(), "starts": [b.to_json() for b in self.starts],
-                "ends": [[float(v) for v in e] for e in self.ends], "best": self.best, "placement": None}
+                "ends": [[float(v) for v in e] for e in self.ends], "best": self.best, "placement": None,
+                "limits": limits_pairs(self.limits),
+                "cut": None if self.cut is None else {"starts": self.cut[0], "ends": self.cut[1]}}
 
 
 def _grid_s(path: TaskPath, samples: int) -> np.ndarray:
@@ -191,21 +215,36 @@ def track_path(manipulator: object, path: TaskPath, options: TrackOptions = Trac
     if not isinstance(options, TrackOptions):
         raise InvalidInputError(f"options must be TrackOptions, got {type(options).__name__}")
     options = options.validated()
+    limits = as_track_limits(options.limits if options.limits is not None else getattr(manipulator, "limits", None))
+    if isinstance(manipulator, OrthogonalManipulator):
+        manipulator = manipulator.design
+    elif isinstance(manipulator, ChainManipulator):
+        manipulator = manipulator.chain
     model, unit = as_model(manipulator).normalized()
     scaled = _Scaled(path, unit)
     s = _grid_s(path, int(options.samples))
     _end_points(model, scaled, s)
     if options.method == "graph":
+        if limits is not None:
+            raise InvalidInputError("the graph baseline does not take joint limits: use method='certified'")
         starts, ends = graph_branches(model, scaled, s, options)
         return _result(path, "graph", starts, ends, unit, options)
     tol = options.tol * model.reach
     grid = build_grid(model, scaled, s, tol)
-    nodes = follow_branches(model, grid, scaled, tol, options.h_min)
-    ends = grid.Q[-1, : int(grid.count[-1])]
-    starts = [_branch(model, scaled, n, grid.Q[0, i], ends, path.closed, grid.Q[0, : int(grid.count[0])])
-              for i, n in enumerate(nodes)]
-    starts = _merges(starts)
-    return _result(path, "certified", starts, ends, unit, options)
+    Q0, ends = grid.Q[0, : int(grid.count[0])], grid.Q[-1, : int(grid.count[-1])]
+    if limits is None:
+        nodes = follow_branches(model, grid, scaled, tol, options.h_min)
+        starts = [_branch(model, scaled, n, Q0[i], ends, path.closed, Q0) for i, n in enumerate(nodes)]
+        return _result(path, "certified", _merges(starts), ends, unit, options)
+    shift, inside = start_shift(Q0, limits)
+    end_shift, end_inside = start_shift(ends, limits)
+    kept = np.flatnonzero(inside)
+    nodes = follow_branches(model, grid, scaled, tol, options.h_min, slots=kept)
+    box_ends = (ends + end_shift)[end_inside]
+    starts = [limit_branch(model, scaled, _branch(model, scaled, n, Q0[x], ends, path.closed, Q0), shift[x], limits,
+                           box_ends) for x, n in zip(kept, nodes)]
+    cut = (int(Q0.shape[0] - kept.size), int(ends.shape[0] - box_ends.shape[0]))
+    return _result(path, "certified", _merges(starts), box_ends, unit, options, limits, cut)
 
 
 def _nearest(q: np.ndarray, sols: np.ndarray) -> tuple[int, float]:
@@ -219,7 +258,7 @@ def _branch(model, path: _Scaled, nodes, q0, ends, closed: bool, starts) -> dict
     s = np.concatenate(nodes.s)
     q = np.unwrap(np.concatenate(nodes.q), axis=0)
     det = model.det(q)
-    out = dict(q0=q0, s=s, q=q, det=det, min_det=float(np.min(np.abs(det))), merges_with=None,
+    out = dict(q0=q0, s=s, q=q, det=det, min_det=float(np.min(np.abs(det))), merges_with=None, stop=None,
                min_det_bound=float(nodes.det_lower) if np.isfinite(nodes.det_lower) else 0.0,
                end_q=None, end_index=None, posture_changed=None, s_fail=None, p_fail=None, q_fail=None,
                joint_length=None, rms_speed=None)
@@ -236,12 +275,12 @@ def _branch(model, path: _Scaled, nodes, q0, ends, closed: bool, starts) -> dict
     elif nodes.fold is not None:
         s1, q1 = nodes.fold
         out.update(feasible=False, certified=False, s_fail=s1, q_fail=q[-1] + wrap_angle(q1 - q[-1]),
-                   p_fail=path.point(np.array([s1]))[0],
+                   p_fail=path.point(np.array([s1]))[0], stop="singular",
                    reason=f"the branch meets the singular set (det J = 0) at s = {s1:.9g}; certified up to "
                           f"s = {s[-1]:.9g}")
     else:
         out.update(feasible=False, certified=False, s_fail=float(s[-1]), q_fail=q[-1],
-                   p_fail=path.point(s[-1:])[0],
+                   p_fail=path.point(s[-1:])[0], stop="stalled",
                    reason=f"the continuation stalls at s = {s[-1]:.9g} (|det J| = {abs(det[-1]):.3g})")
     return out
 
@@ -249,11 +288,11 @@ def _branch(model, path: _Scaled, nodes, q0, ends, closed: bool, starts) -> dict
 def _merges(starts: list[dict]) -> list[dict]:
     """merges_with: another failing start stopping within MERGE_S in s and MERGE_Q rad (opposite det sign)."""
     for i, a in enumerate(starts):
-        if a["feasible"]:
+        if a["feasible"] or a.get("stop") == "joint_limit":
             continue
         best, dist = None, MERGE_Q
         for j, b in enumerate(starts):
-            if j == i or b["feasible"] or abs(a["s_fail"] - b["s_fail"]) > MERGE_S:
+            if j == i or b["feasible"] or b.get("stop") == "joint_limit" or abs(a["s_fail"] - b["s_fail"]) > MERGE_S:
                 continue
             if np.sign(a["det"][0]) == np.sign(b["det"][0]):
                 continue
@@ -264,7 +303,7 @@ def _merges(starts: list[dict]) -> list[dict]:
     return starts
 
 
-def _result(path, method, starts, ends, unit, options) -> TrackResult:
+def _result(path, method, starts, ends, unit, options, limits=None, cut=None) -> TrackResult:
     u3 = unit**3
     out = []
     for b in starts:
@@ -277,4 +316,4 @@ def _result(path, method, starts, ends, unit, options) -> TrackResult:
     ok = [i for i, b in enumerate(out) if b.feasible and (b.certified or method == "graph")]
     best = min(ok, key=lambda i: out[i].metric(options.metric)) if ok else None
     return TrackResult(path=path, method=method, starts=tuple(out), ends=np.array(ends, dtype=float).reshape(-1, 3),
-                       best=best, options=options)
+                       best=best, options=options, limits=limits, cut=cut)

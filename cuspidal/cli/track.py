@@ -18,7 +18,8 @@ from kinematics.errors import InvalidInputError
 
 from ..arguments import finite_float, integer_at_least, positive_int, seed
 from .designs import add_design_arguments, design_from_args
-from .oracle import add_chain_argument, chain_from_args, chain_head
+from .limits import add_limits_argument, limits_from_args, limits_text
+from .oracle import add_chain_argument, chain_from_args, chain_head, oracle_limits
 from .urdf import urdf_fields, urdf_head
 from .output import write_json
 
@@ -51,7 +52,9 @@ examples:
   cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --method graph  # the graph baseline
   cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --optimize-placement --objective speed
   cuspidal track --d3 2 --d4 1.5 --r2 1 --path examples/track_circle.csv   # a closed path: a posture change
-  cuspidal track --chain examples/chain.json --line 2.6 0 -0.25 2.4 0.3 -0.2 --json   # any 3R chain"""
+  cuspidal track --chain examples/chain.json --line 2.6 0 -0.25 2.4 0.3 -0.2 --json   # any 3R chain
+  cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --limits none none none none -1.25 3.2
+                                # within joint limits: the starts inside them; a branch stops at a limit"""
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -78,6 +81,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     o.add_argument("--starts", type=positive_int, default=8, metavar="N",
                    help="seeded placements tried (default 8; the first is the path as given)")
     o.add_argument("--seed", type=seed, default=0, help="seed of the placements (default 0)")
+    add_limits_argument(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_chain_argument(p)
     p.set_defaults(run=run)
@@ -166,11 +170,36 @@ def summary(result: TrackResult, head: str, placement=None) -> str:
         lines.append(f"placement  {placement.objective}: {verdict}, {_number(placement.before)} -> "
                      f"{_number(placement.after)}, offset {_vector(placement.offset)}, {placement.solves} solves")
     lines += table(result)
+    if result.limits is not None:
+        lines += _limit_lines(result)
     lines.append("best     " + ("none: no start follows the whole path" if result.best is None else
                                 f"start {result.best}"))
     lines.append(f"ends     {len(result.ends)} IK solutions at p(1)")
     lines += [f"  {i}  {_vector(q)}" for i, q in enumerate(result.ends)]
     return "\n".join(lines)
+
+
+def _limit_lines(result: TrackResult) -> list[str]:
+    """With joint limits: the box, how many IK solutions it cut, and each start stopped at a limit."""
+    from kinematics.manipulator import limits_pairs
+
+    lines = [limits_text(limits_pairs(result.limits)) + "  (the starts, ends and branches within them)",
+             f"cut      {result.cut[0]} IK solutions at p(0) and {result.cut[1]} at p(1) outside the limits"]
+    for i, b in enumerate(result.starts):
+        if b.stop == "joint_limit":
+            j, bound, value = b.limit
+            lines.append(f"  {i}  stops at the {bound} limit {value:.6g} rad of joint {j + 1}: s* = {b.s_fail:.9f}, "
+                         f"p(s*) = {_vector(b.p_fail)}, q(s*) = {_vector(b.q_fail)}")
+    return lines
+
+
+def _placement_limits(limits: list | None) -> tuple | None:
+    """The limits as PlacementOptions takes them (every joint limited), or None; one line for a free joint."""
+    if limits is None:
+        return None
+    if any(p is None for p in limits):
+        raise InvalidInputError("--optimize-placement takes limits on all three joints (its NLP bounds every joint)")
+    return tuple(tuple(p) for p in limits)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -180,9 +209,11 @@ def run(args: argparse.Namespace) -> int:
     chain = chain_from_args(args, also=())
     if chain is not None:
         document, system = chain
+        document, limits = oracle_limits(args, document)
         record, head = {"chain": document, **urdf_fields(args)}, chain_head(document)
         head = head if urdf_head(args) is None else urdf_head(args) + "\n" + head
     else:
+        limits = limits_from_args(args)
         system = design_from_args(args)
         d = system
         record, head = {"design": system.as_dict()}, f"design   d2={d.d2:g} d3={d.d3:g} d4={d.d4:g} r2={d.r2:g}"
@@ -193,16 +224,19 @@ def run(args: argparse.Namespace) -> int:
             raise InvalidInputError("--optimize-placement re-certifies with the certified method; drop --method graph")
         placement = optimize_placement(system, path, PlacementOptions(
             objective=args.objective, rotation=args.rotation, starts=args.starts, seed=args.seed,
-            track_samples=args.samples))
+            track_samples=args.samples, limits=_placement_limits(limits)))
         result = placement.track
         if result is None:
             raise InvalidInputError("no placement tried reaches every point of the path (the path as given has a "
                                     "point out of reach and no seeded placement was followed)")
     else:
-        result = track_path(system, path, TrackOptions(samples=args.samples, method=args.method))
+        if limits is not None and args.method == "graph":
+            raise InvalidInputError("--limits is honoured by the certified method only; drop --method graph")
+        result = track_path(system, path, TrackOptions(samples=args.samples, method=args.method, limits=limits))
     if args.json:
         out = result.to_json()
         out["placement"] = None if placement is None else placement.to_json()
+        out["limits"] = limits
         write_json({**record, **out})
     else:
         print(summary(result, head, placement))

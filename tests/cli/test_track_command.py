@@ -13,7 +13,8 @@ from tests.cli._in_process import run_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 SEED = ["--d3", "2", "--d4", "1.5", "--r2", "1"]
-STARTS_KEYS = {"q", "feasible", "certified", "end_q", "end_index", "posture_changed", "s_fail", "min_det", "rms_speed"}
+STARTS_KEYS = {"q", "feasible", "certified", "end_q", "end_index", "posture_changed", "s_fail", "min_det", "rms_speed",
+               "stop", "p_fail", "q_fail", "limit"}
 #: FK of a reported configuration against the path's point it belongs to (the tracker's tolerance is 1e-5 x reach).
 TOL_POINT = 1e-4
 
@@ -28,7 +29,8 @@ def test_the_anchors_line_has_two_starts_that_follow_it():
     """find_feasible_moveL_graph.m: (2,0,0) -> (1,0,0) '2 feasible' (of the four IK solutions at (2,0,0))."""
     status, d = _json([*SEED, "--line", "2", "0", "0", "1", "0", "0"])
     assert status == 0
-    assert set(d) == {"design", "path", "starts", "ends", "best", "placement"}
+    assert set(d) == {"design", "path", "starts", "ends", "best", "placement", "limits", "cut"}
+    assert d["limits"] is None and d["cut"] is None
     assert all(set(s) == STARTS_KEYS for s in d["starts"])
     assert len(d["starts"]) == 4 and sum(s["feasible"] for s in d["starts"]) == 2
     design = Design(d3=2, d4=1.5, r2=1)
@@ -145,3 +147,48 @@ def test_help_names_both_input_kinds_with_existing_example_files():
         for word in line.split():
             if word.startswith("examples/"):
                 assert (ROOT / word).is_file()
+
+
+LIMITS = ["--limits", "none", "none", "none", "none", "-1.25", "3.2"]
+#: The exit of a branch at a joint limit: |q*_j - bound| (rad) and |FK(q*) - p(s*)| relative to the reach.
+TOL_EXIT = 1e-9
+
+
+def test_limits_on_the_command_line_stop_branches_at_the_limit():
+    status, d = _json([*SEED, "--line", "2", "0", "0", "1", "0", "0", *LIMITS])
+    assert status == 1  # no start follows the line within the limits: the verdict
+    assert d["limits"] == [None, None, [-1.25, 3.2]] and d["cut"]["starts"] + len(d["starts"]) == 4
+    design = Design(d3=2, d4=1.5, r2=1)
+    for s in d["starts"]:
+        assert set(s) == STARTS_KEYS and -1.25 - 1e-9 <= s["q"][2] <= 3.2 + 1e-9
+        assert s["stop"] == "joint_limit" and s["limit"]["joint"] == 3
+        bound = -1.25 if s["limit"]["bound"] == "lower" else 3.2
+        assert abs(s["q_fail"][2] - bound) <= TOL_EXIT
+        assert np.allclose(s["p_fail"], [2 - s["s_fail"], 0, 0], atol=1e-12)
+        assert np.linalg.norm(forward_kinematics(design, s["q_fail"]) - s["p_fail"]) <= TOL_EXIT * design.reach
+
+
+def test_a_chain_documents_limits_equal_the_option(tmp_path):
+    doc = json.loads((ROOT / "examples/chain.json").read_text())
+    line = ["--line", "2.6", "0", "-0.25", "2.4", "0.3", "-0.2"]
+    status_a, a = _json(["--chain", str(ROOT / "examples/chain.json"), *line, "--limits", "-0.5", "0.5", "none",
+                         "none", "none", "none"])
+    f = tmp_path / "limited.json"
+    f.write_text(json.dumps({**doc, "limits": [[-0.5, 0.5], None, None]}))
+    status_b, b = _json(["--chain", str(f), *line])
+    assert status_a == status_b and a["limits"] == b["limits"] == [[-0.5, 0.5], None, None]
+    assert a["starts"] == b["starts"] and a["cut"] == b["cut"]
+    assert all(-0.5 - 1e-9 <= s["q"][0] <= 0.5 + 1e-9 for s in a["starts"])
+    status, out, err = run_cli(["track", "--chain", str(f), *line, "--limits", "-1", "1", "none", "none", "none",
+                                "none"])
+    assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("argv", [
+    ["--line", "2", "0", "0", "1", "0", "0", *LIMITS, "--method", "graph"],    # the graph takes no limits
+    ["--line", "2", "0", "0", "1", "0", "0", "--limits", "1", "0", "none", "none", "none", "none"],  # lo > hi
+    ["--line", "2", "0", "0", "1", "0", "0", "--limits", "1", "none", "none", "none", "none", "none"],  # one 'none'
+    ["--line", "2", "0", "0", "1", "0", "0", *LIMITS, "--optimize-placement"],  # placement bounds every joint
+])
+def test_bad_limits_are_one_line_and_status_2(tmp_path, argv):
+    _bad(tmp_path, argv)

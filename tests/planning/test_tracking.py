@@ -150,9 +150,9 @@ def test_chain_gives_the_design_verdict():
 def test_json_has_the_issue_fields():
     r = track_path(FIG2A, line_path((2, 0, 0), (1, 0, 0)), TrackOptions(samples=200))
     doc = json.loads(json.dumps(r.to_json()))
-    assert set(doc) == {"path", "starts", "ends", "best", "placement"}
+    assert set(doc) == {"path", "starts", "ends", "best", "placement", "limits", "cut"}
     assert set(doc["starts"][0]) == {"q", "feasible", "certified", "end_q", "end_index", "posture_changed",
-                                     "s_fail", "min_det", "rms_speed"}
+                                     "s_fail", "min_det", "rms_speed", "stop", "p_fail", "q_fail", "limit"}
     best = doc["starts"][doc["best"]]
     assert best["feasible"] and best["rms_speed"] == min(s["rms_speed"] for s in doc["starts"] if s["feasible"])
 
