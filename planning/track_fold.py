@@ -12,13 +12,20 @@ kernel), so Newton from the last certified configuration (q_a, s_a) converges qu
 FOLD_RADIUS rad of q_a; and when Newton from the mirror point 2 q* - q_a at s_a finds the fold's other branch (another IK solution,
 det J of the opposite sign); otherwise the continuation goes on with smaller steps.
 grad det comes from the model's det(J) terms ``sum_j A_j cos(k_j . (q2, q3) - phi_j)``.
+
+:func:`approach_fold` carries the certified part of the branch up to near the fold in a few batches: near a
+generic fold the branch is ``q(s) ~ q* + c sqrt(s* - s)``, so points uniform in ``u = sqrt(s* - s)`` are about
+equally spaced in joint space; each batch solves (Newton) and certifies (:func:`planning.track_certify.certify_links`)
+all of its segments at once and keeps the certified prefix, the next batch starting from its last node.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["locate_fold", "newton", "det_gradient", "FOLD_WINDOW", "FOLD_RADIUS"]
+from .track_certify import certify_links
+
+__all__ = ["locate_fold", "approach_fold", "newton", "det_gradient", "FOLD_WINDOW", "FOLD_RADIUS"]
 
 #: A fold is accepted within FOLD_WINDOW (in s) ahead of the last certified point ...
 FOLD_WINDOW = 5e-2
@@ -98,3 +105,53 @@ def locate_fold(model, path, s_a: np.ndarray, q_a: np.ndarray) -> tuple[np.ndarr
         f = np.flatnonzero(found)
         found[f] = _partner(model, path, s_a[f], q_a[f], q[f])
     return np.where(found, np.maximum(s, s_a), s_a), np.where(found[:, None], q, q_a), found
+
+
+#: approach_fold: the joint step (rad) aimed at by the first segment of a batch, the segments per batch, the
+#: batches, and how far (in u = sqrt(s* - s), relative) one batch goes.
+APPROACH_DQ = 0.01
+APPROACH_MAX = 48
+APPROACH_BATCHES = 4
+APPROACH_REACH = 1e-3
+
+
+def approach_fold(model, path, s_a: float, q_a: np.ndarray, s_star: float, q_star: np.ndarray, sign: float,
+                  tol: float, near: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
+    """Certified nodes (s (m,), q (m, 3), the smallest det lower bound) continuing the branch from its last
+    certified node (s_a, q_a) toward its fold (s*, q*) (module docstring); each node an exact solution of the
+    branch's det sign, each segment certified (tolerance tol, model unit). m may be 0. It stops once the last
+    node is within ``near`` (in s) of s*.
+
+    The points of a batch are geometric in u = sqrt(s* - s), u_j = u_a r^j: the joint step ~ c u_j (1 - r) and
+    the Kantorovich number ~ (L c (1 - r))^2 / 128 are then the same on every segment; 1 - r is set by the
+    first step (APPROACH_DQ) and halved after a batch whose first segment fails."""
+    out_s, out_q, lower = [], [], np.inf
+    shrink = 1.0
+    for _ in range(APPROACH_BATCHES):
+        d = s_star - s_a
+        if not d > near:
+            break
+        one_minus_r = shrink * min(0.5, APPROACH_DQ / max(float(np.linalg.norm(q_a - q_star)), 1e-300))
+        r = 1.0 - one_minus_r
+        n = int(np.clip(np.ceil(np.log(APPROACH_REACH) / np.log(r)), 2, APPROACH_MAX))
+        u = np.sqrt(d) * r ** np.arange(1, n + 1)
+        s = s_star - u * u
+        q, conv = newton(model, q_star + (q_a - q_star) * (u / np.sqrt(d))[:, None], path.point(s))
+        conv &= np.sign(model.det(q)) == sign
+        m = int(np.argmin(np.append(conv, False)))
+        res = None
+        if m:
+            a = np.vstack([q_a[None], q[: m - 1]])
+            sa = np.append(s_a, s[: m - 1])
+            res = certify_links(model, path.point, path.accel_bound, a, q[:m], sa, s[:m], np.full(m, sign), tol)
+            m = int(np.argmin(np.append(res.certified, False)))
+        if m == 0:
+            shrink /= 2
+            continue
+        out_s.append(s[:m])
+        out_q.append(q[:m])
+        lower = min(lower, float(np.min(res.det_lower[:m])))
+        s_a, q_a = float(s[m - 1]), q[m - 1]
+    if not out_s:
+        return np.zeros(0), np.zeros((0, 3)), lower
+    return np.concatenate(out_s), np.concatenate(out_q), lower

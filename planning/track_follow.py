@@ -1,19 +1,21 @@
 """Following every branch of a task path: IK on a grid, links, one vectorised proof, adaptive refinement.
 
-1. The IK of every grid point in one vectorised call (closed forms for a Design, the chain's IK for a
-   chain): Q (N, 4, 3), count (N,).
+1. The grid (:mod:`planning.track_grid`): every IK solution at coarse samples, the solutions continued from
+   them by Newton at the samples in between: Q (N, 4, 3).
 2. Every solution slot x at sample k is linked to the nearest slot (angles modulo 2 pi) at k + 1, and
-   every one of these <= 4 (N - 1) straight joint segments is certified in one call
-   (:func:`planning.track_certify.certify_links`). A link is only a guess; the certificate is the proof.
-   Intervals with a failed link are split as their error bound asks (batched IK of the new samples),
-   up to GRID_LEVELS rounds.
-3. A branch walks its certified links. Where a link is still not certified, the branch is continued
+   every one of these <= 4 (N - 1) straight joint segments is certified in one call (:func:`links`,
+   :func:`planning.track_certify.certify_links`). A link is only a guess; the certificate is the proof.
+   Intervals with a failed link are split as their error bound asks (:mod:`planning.track_grid`).
+3. A branch walks its certified links. Where its walk stops, the fold ahead is looked for at once
+   (:func:`planning.track_fold.locate_fold`); a fold found ends the branch when the branch is certified up
+   to within FOLD_REACHED of it (:func:`planning.track_fold.approach_fold`, a few batches). Otherwise,
+   and where a link is still not certified, the branch is continued
    by predictor-corrector steps (Newton on FK(q) = p(s) from the last certified configuration,
    vectorised over the branches being refined): a step is kept when its segment is certified, the next
    step is sized by the error and Kantorovich bounds. Arriving at a grid point, the branch snaps to the
    IK slot there (within SNAP rad; the certificate is computed for the snapped configuration) and walks
    on once the grid's link from that slot is certified. When the step falls below H_FOLD the fold ahead
-   is looked for (:func:`planning.track_fold.locate_fold`): found, the branch ends there; not found, the
+   is looked for again: found, the branch is certified toward it (approach_fold) and ends there; not found, the
    floor drops tenfold, down to ``h_min``, below which the branch stops (the continuation stalls).
 """
 
@@ -26,26 +28,25 @@ import numpy as np
 from kinematics.angles import wrap_angle
 
 from .track_certify import H_MAX, certify_links
-from .track_fold import locate_fold, newton
+from .track_fold import approach_fold, locate_fold, newton
 
-__all__ = ["Grid", "BranchNodes", "build_grid", "follow_branches", "SNAP"]
+__all__ = ["Grid", "BranchNodes", "links", "follow_branches", "SNAP", "GRID_SPLIT"]
 
 #: A Newton-continued configuration is snapped to the grid's IK slot within SNAP rad (mod 2 pi); the
 #: certificate is then computed for the snapped configuration, so a wrong snap only fails it.
 SNAP = 1e-4
-#: Batched grid refinement (build_grid): at most GRID_LEVELS rounds, an interval split into at most
-#: GRID_SPLIT pieces per round, the grid at most GRID_GROWTH times larger (or GRID_CAP samples).
-GRID_LEVELS = 3
+#: A failed link asks for its interval to be split into at most GRID_SPLIT pieces (links, planning.track_grid).
 GRID_SPLIT = 16
-GRID_GROWTH = 16
-GRID_CAP = 16384
 #: Below this step in s a refined branch looks for the fold ahead (planning.track_fold) before going on.
 H_FOLD = 1e-4
+#: A fold found where a walk stops ends the branch when the branch is certified up to FOLD_REACHED (in s) of it.
+FOLD_REACHED = 1e-6
 
 
 @dataclass(frozen=True)
 class Grid:
-    """Samples and their IK (normalised model): s (N,), P (N, 3), Q (N, 4, 3), count (N,), and per link
+    """Samples and their solutions (normalised model; planning.track_grid): s (N,), P (N, 3), Q (N, 4, 3) (NaN:
+    an empty slot), count (N,) (the number of IK solutions at a coarse sample, 0 elsewhere), and per link
     (k, x) -> (k + 1, succ[k, x]): the unwrapped end B (N-1, 4, 3), certified ok (N-1, 4), det lower bound."""
 
     s: np.ndarray
@@ -72,64 +73,46 @@ class BranchNodes:
     fold: tuple | None = None  # (s*, q*) where it meets the singular set
 
 
-def _links(model, path, s: np.ndarray, P: np.ndarray, Q: np.ndarray, tol: float):
-    """Nearest-slot successors and the certificate of every link (module docstring, 2)."""
-    N = s.size
-    diff = wrap_angle(Q[1:, None, :, :] - Q[:-1, :, None, :])  # (N-1, x, y, 3)
+def links(model, path, s: np.ndarray, P: np.ndarray, Q: np.ndarray, tol: float, certify: bool = True,
+          ks: np.ndarray | None = None, own: np.ndarray | None = None):
+    """Nearest-slot successors and the certificate of every link (module docstring, 2) of the intervals ks
+    (k -> k + 1; default all): (succ, B, ok, det_lower, split, valid), one row per interval, with split the
+    pieces each interval asks for, valid the links with both ends; certify=False: the links only (ok all
+    False, split all 1). own (N,) bool: at a sample where it is True every slot x continues slot x of the
+    sample before (planning.track_grid), so a link there goes from slot x to slot x (or is not valid)."""
+    ks = np.arange(s.size - 1) if ks is None else np.asarray(ks, dtype=int)
+    n = ks.size
+    A = Q[ks]
+    diff = wrap_angle(Q[ks + 1][:, None, :, :] - A[:, :, None, :])  # (n, x, y, 3)
     dist = np.linalg.norm(diff, axis=-1)
     dist = np.where(np.isnan(dist), np.inf, dist)
-    succ = np.argmin(dist, axis=-1)  # (N-1, 4)
+    if own is not None:
+        eye = np.eye(dist.shape[-1], dtype=bool)
+        dist = np.where(own[ks + 1][:, None, None] & ~eye, np.inf, dist)
+    succ = np.argmin(dist, axis=-1)  # (n, 4)
     best = np.take_along_axis(dist, succ[..., None], axis=-1)[..., 0]
     step = np.take_along_axis(diff, succ[..., None, None], axis=2)[:, :, 0, :]
-    A = Q[:-1]
     B = A + step
     valid = np.isfinite(best) & np.all(np.isfinite(A), axis=-1)
-    k, x = np.nonzero(valid)
-    ok = np.zeros((N - 1, 4), dtype=bool)
-    det_lower = np.full((N - 1, 4), -np.inf)
-    split = np.ones(N - 1, dtype=int)
-    if k.size:
-        a, b = A[k, x], B[k, x]
+    i, x = np.nonzero(valid)
+    ok = np.zeros((n, 4), dtype=bool)
+    det_lower = np.full((n, 4), -np.inf)
+    split = np.ones(n, dtype=int)
+    if i.size and certify:
+        k = ks[i]
+        a, b = A[i, x], B[i, x]
         sign = np.sign(model.det(a))
         res = certify_links(model, path.point, path.accel_bound, a, b, s[k], s[k + 1], sign, tol,
                             pa=P[k], pb=P[k + 1])
-        ok[k, x] = res.certified
-        det_lower[k, x] = res.det_lower
+        ok[i, x] = res.certified
+        det_lower[i, x] = res.det_lower
         # pieces a failed link needs: the error and the Kantorovich number shrink like the step squared
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             need = np.sqrt(np.maximum(res.kantorovich / (0.5 * H_MAX), res.error / (0.5 * tol)))
         need = np.where(np.isfinite(need), np.ceil(need), 4.0)
         need = np.where(res.certified, 1, np.clip(need, 2, GRID_SPLIT)).astype(int)
-        np.maximum.at(split, k, need)
-    return succ, B, ok, det_lower, split
-
-
-def build_grid(model, path, s: np.ndarray, tol: float) -> Grid:
-    """IK at every sample and the certificate of every nearest-slot link (module docstring, 1-2); the
-    intervals with a link that is not certified are split (batched IK of the new samples) into as many
-    pieces as its error bound asks for (2 .. GRID_SPLIT), up to GRID_LEVELS times, while the grid stays
-    below GRID_GROWTH times its first size (or GRID_CAP samples)."""
-    P = path.point(s)
-    sol = model.inverse(P)
-    Q, count = np.asarray(sol.q, dtype=float), np.asarray(sol.count)
-    cap = max(GRID_GROWTH * s.size, GRID_CAP)
-    for level in range(GRID_LEVELS + 1):
-        succ, B, ok, det_lower, split = _links(model, path, s, P, Q, tol)
-        bad = np.flatnonzero(split > 1)
-        if level == GRID_LEVELS or bad.size == 0 or s.size + int(np.sum(split[bad] - 1)) > cap:
-            break
-        m = split[bad]
-        rep = np.repeat(bad, m - 1)
-        frac = np.concatenate([np.arange(1, j) / j for j in m])
-        mid = s[rep] + frac * (s[rep + 1] - s[rep])
-        Pm = path.point(mid)
-        sm = model.inverse(Pm)
-        order = np.argsort(np.concatenate([s, mid]), kind="stable")
-        s = np.concatenate([s, mid])[order]
-        P = np.concatenate([P, Pm])[order]
-        Q = np.concatenate([Q, np.asarray(sm.q, dtype=float)])[order]
-        count = np.concatenate([count, np.asarray(sm.count)])[order]
-    return Grid(s=s, P=P, Q=Q, count=count, succ=succ, B=B, ok=ok, det_lower=det_lower)
+        np.maximum.at(split, i, need)
+    return succ, B, ok, det_lower, split, valid
 
 
 def _walk(grid: Grid, br: BranchNodes, k: int, x: int, ok: list, succ: list) -> tuple[int, int]:
@@ -210,16 +193,19 @@ def _step(model, grid: Grid, path, branches: list, act: _Active, tol: float) -> 
         br.s.append(sb[j:j + 1])
         br.q.append(qb[j:j + 1])
         br.det_lower = min(br.det_lower, float(res.det_lower[j]))
-    act.h = _next_step(sb - act.sa, res, good, tol)
+    # a step cut short by the grid sample says nothing about a longer one: it keeps the step it was given
+    act.h = np.where(good & at_end, np.maximum(act.h, _next_step(sb - act.sa, res, good, tol)),
+                     _next_step(sb - act.sa, res, good, tol))
     act.sa = np.where(good, sb, act.sa)
     act.qa = np.where(good[:, None], qb, act.qa)
     return good & at_end, slot
 
 
-def _stalled(model, path, branches: list, act: _Active, h_min: float) -> np.ndarray:
+def _stalled(model, path, branches: list, act: _Active, h_min: float, tol: float) -> np.ndarray:
     """Branches whose step fell below their floor look for the fold ahead (found: the branch ends there;
     not found: the floor drops tenfold, from H_FOLD down to h_min); below h_min the branch stops (the
-    continuation stalls). Returns the stopped mask."""
+    continuation stalls); a branch that stops at its fold is first certified up to near it
+    (:func:`planning.track_fold.approach_fold`). Returns the stopped mask."""
     low = act.h < act.floor
     stop = np.zeros(act.ids.size, dtype=bool)
     check = np.flatnonzero(low & (act.floor > h_min))
@@ -227,7 +213,14 @@ def _stalled(model, path, branches: list, act: _Active, h_min: float) -> np.ndar
         s_star, q_star, found = locate_fold(model, path, act.sa[check], act.qa[check])
         for j, s1, q1, f in zip(check, s_star, q_star, found):
             if f:
-                branches[act.ids[j]].fold = (float(s1), q1)
+                br = branches[act.ids[j]]
+                s_add, q_add, lower = approach_fold(model, path, float(act.sa[j]), act.qa[j], float(s1), q1,
+                                                    float(act.sign[j]), tol)
+                if s_add.size:
+                    br.s.append(s_add)
+                    br.q.append(q_add)
+                    br.det_lower = min(br.det_lower, lower)
+                br.fold = (float(s1), q1)
         stop[check[found]] = True
         act.floor[check[~found]] = np.maximum(act.floor[check[~found]] / 10, h_min)
         act.h[check[~found]] = np.maximum(act.h[check[~found]], 4 * act.floor[check[~found]])
@@ -247,7 +240,7 @@ def _refine(model, grid: Grid, path, branches: list, jobs: list, tol: float, h_m
     last = grid.s.size - 1
     while act.ids.size:
         arrived, slot = _step(model, grid, path, branches, act, tol)
-        stop = _stalled(model, path, branches, act, h_min) & ~arrived
+        stop = _stalled(model, path, branches, act, h_min, tol) & ~arrived
         k1 = act.kk + 1
         walk_on = arrived & (slot >= 0) & ((k1 == last) | grid.ok[np.minimum(k1, last - 1), np.maximum(slot, 0)])
         for j in np.flatnonzero(walk_on):
@@ -285,5 +278,31 @@ def follow_branches(model, grid: Grid, path, tol: float, h_min: float, slots=Non
             else:
                 qa = br.q[-1][-1]
                 jobs.append((i, k, qa))
+        jobs = _fold_first(model, grid, path, branches, jobs, tol)
         todo = _refine(model, grid, path, branches, jobs, tol, h_min) if jobs else []
     return branches
+
+
+def _fold_first(model, grid: Grid, path, branches: list, jobs: list, tol: float) -> list:
+    """Where a walk stops, the fold ahead is looked for at once (:func:`planning.track_fold.locate_fold`); it
+    ends the branch only when :func:`planning.track_fold.approach_fold` certifies the branch up to within
+    FOLD_REACHED (in s) of it; the other jobs are returned for the continuation."""
+    if not jobs:
+        return jobs
+    sa = np.array([grid.s[k] for _, k, _ in jobs], dtype=float)
+    qa = np.array([q for _, _, q in jobs], dtype=float)
+    s_star, q_star, found = locate_fold(model, path, sa, qa)
+    rest = []
+    for j, (i, k, q) in enumerate(jobs):
+        br = branches[i]
+        if found[j]:
+            s_add, q_add, lower = approach_fold(model, path, sa[j], qa[j], float(s_star[j]), q_star[j], br.sign, tol,
+                                                FOLD_REACHED / 10)
+            if s_add.size and s_star[j] - s_add[-1] <= FOLD_REACHED:
+                br.s.append(s_add)
+                br.q.append(q_add)
+                br.det_lower = min(br.det_lower, lower)
+                br.fold, br.failed = (float(s_star[j]), q_star[j]), True
+                continue
+        rest.append((i, k, q))
+    return rest

@@ -70,7 +70,8 @@ def as_track_limits(limits: object) -> JointLimits | None:
         return None if np.all(np.isinf(limits.lower) & np.isinf(limits.upper)) else limits
     if isinstance(limits, (list, tuple)):
         return limits_from_pairs([None if p is None else list(p) for p in limits])
-    raise InvalidInputError(f"limits must be a JointLimits or [[lo, hi] or None] x 3 (rad), got {type(limits).__name__}")
+    raise InvalidInputError("limits must be a JointLimits or [[lo, hi] or None] x 3 (rad), got "
+                            f"{type(limits).__name__}")
 
 
 def inside_box(q: np.ndarray, limits: JointLimits) -> np.ndarray:

@@ -46,7 +46,8 @@ from kinematics.validation import as_bool, as_choice, as_integer, as_real
 
 from .model import as_model
 from .task_paths import PathError, TaskPath, UnreachablePathError
-from .track_follow import build_grid, follow_branches
+from .track_follow import follow_branches
+from .track_grid import build_grid, coarse_samples
 from .track_graph import graph_branches
 from .track_limits import as_track_limits, limit_branch, start_shift
 
@@ -65,7 +66,8 @@ METRICS = ("rms_speed", "min_det", "joint_travel")
 
 @dataclass(frozen=True)
 class TrackOptions:
-    """samples : grid points (>= 2; the path's breaks are added); method : 'certified' | 'graph';
+    """samples : output samples (>= 2; the path's breaks are added; the certified method solves the IK at
+    planning.track_grid.COARSE of them and puts every one on its certified segments); method : 'certified' | 'graph';
     tol : tracking tolerance relative to the reach; graph_threshold : the anchor's edge threshold on the
     squared joint distance (rad^2; 1.0 as in its CRX example); graph_reach : how many samples ahead an
     edge may go (1, the anchor's default); graph_det_sign : the anchor's optional det(J)-sign filter;
@@ -185,8 +187,10 @@ class _Scaled:
         return self.path.accel_bound(s0, s1) / self.unit
 
 
-def _end_points(model, path: _Scaled, grid_s: np.ndarray):
-    sol = model.inverse(path.point(grid_s[[0, -1]]))
+def _end_points(model, path: _Scaled, grid_s: np.ndarray, sol=None):
+    """UnreachablePathError / PathError for p(0), p(1); sol: the IK of path.point(grid_s) when solved."""
+    sol = model.inverse(path.point(grid_s[[0, -1]])) if sol is None else sol
+    sol = type("_Ends", (), {"count": np.asarray(sol.count)[[0, -1]], "continuum": np.asarray(sol.continuum)[[0, -1]]})
     for i, where in ((0, "start"), (1, "end")):
         if int(sol.count[i]) == 0:
             raise UnreachablePathError(f"the path's {where} point {(path.point(grid_s[[0, -1]][i:i + 1])[0] * path.unit).tolist()}"
@@ -223,25 +227,28 @@ def track_path(manipulator: object, path: TaskPath, options: TrackOptions = Trac
     model, unit = as_model(manipulator).normalized()
     scaled = _Scaled(path, unit)
     s = _grid_s(path, int(options.samples))
-    _end_points(model, scaled, s)
     if options.method == "graph":
+        _end_points(model, scaled, s)
         if limits is not None:
             raise InvalidInputError("the graph baseline does not take joint limits: use method='certified'")
         starts, ends = graph_branches(model, scaled, s, options)
         return _result(path, "graph", starts, ends, unit, options)
     tol = options.tol * model.reach
-    grid = build_grid(model, scaled, s, tol)
+    coarse = coarse_samples(s, path.breaks)
+    ik = model.inverse(scaled.point(coarse))
+    _end_points(model, scaled, coarse, ik)
+    grid = build_grid(model, scaled, s, tol, ik=ik)
     Q0, ends = grid.Q[0, : int(grid.count[0])], grid.Q[-1, : int(grid.count[-1])]
     if limits is None:
         nodes = follow_branches(model, grid, scaled, tol, options.h_min)
-        starts = [_branch(model, scaled, n, Q0[i], ends, path.closed, Q0) for i, n in enumerate(nodes)]
+        starts = [_branch(model, scaled, n, Q0[i], ends, path.closed, Q0, s) for i, n in enumerate(nodes)]
         return _result(path, "certified", _merges(starts), ends, unit, options)
     shift, inside = start_shift(Q0, limits)
     end_shift, end_inside = start_shift(ends, limits)
     kept = np.flatnonzero(inside)
     nodes = follow_branches(model, grid, scaled, tol, options.h_min, slots=kept)
     box_ends = (ends + end_shift)[end_inside]
-    starts = [limit_branch(model, scaled, _branch(model, scaled, n, Q0[x], ends, path.closed, Q0), shift[x], limits,
+    starts = [limit_branch(model, scaled, _branch(model, scaled, n, Q0[x], ends, path.closed, Q0, s), shift[x], limits,
                            box_ends) for x, n in zip(kept, nodes)]
     cut = (int(Q0.shape[0] - kept.size), int(ends.shape[0] - box_ends.shape[0]))
     return _result(path, "certified", _merges(starts), box_ends, unit, options, limits, cut)
@@ -253,10 +260,19 @@ def _nearest(q: np.ndarray, sols: np.ndarray) -> tuple[int, float]:
     return i, float(d[i])
 
 
-def _branch(model, path: _Scaled, nodes, q0, ends, closed: bool, starts) -> dict:
-    """The fields of a BranchTrack (normalised units) from the followed nodes."""
-    s = np.concatenate(nodes.s)
-    q = np.unwrap(np.concatenate(nodes.q), axis=0)
+def _at_samples(s: np.ndarray, q: np.ndarray, samples: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The nodes (s, q) with every requested sample strictly inside (s[0], s[-1]) that is not a node added, on
+    the straight segment between its two nodes (the certified joint path is unchanged: the output resolution)."""
+    x = samples[(samples > s[0]) & (samples < s[-1])]
+    i = np.searchsorted(s, x)
+    x, i = x[s[i] != x], i[s[i] != x]
+    t = ((x - s[i - 1]) / (s[i] - s[i - 1]))[:, None]
+    return np.insert(s, i, x), np.insert(q, i, q[i - 1] + t * (q[i] - q[i - 1]), axis=0)
+
+
+def _branch(model, path: _Scaled, nodes, q0, ends, closed: bool, starts, samples) -> dict:
+    """The fields of a BranchTrack (normalised units) from the followed nodes, at least at the samples."""
+    s, q = _at_samples(np.concatenate(nodes.s), np.unwrap(np.concatenate(nodes.q), axis=0), samples)
     det = model.det(q)
     out = dict(q0=q0, s=s, q=q, det=det, min_det=float(np.min(np.abs(det))), merges_with=None, stop=None,
                min_det_bound=float(nodes.det_lower) if np.isfinite(nodes.det_lower) else 0.0,

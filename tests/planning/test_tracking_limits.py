@@ -72,7 +72,8 @@ def test_line_crossing_a_limit_stops_where_the_dense_truth_leaves_the_box():
         assert b.limit[0] == j
         bound = limits.lower[j] if b.limit[1] == "lower" else limits.upper[j]
         assert abs(b.q_fail[j] - bound) <= TOL_EXIT_Q
-        assert np.linalg.norm(forward_kinematics(FIG2A, b.q_fail) - LINE.point([b.s_fail])[0]) <= TOL_EXIT_FK * FIG2A.reach
+        p_star = LINE.point([b.s_fail])[0]
+        assert np.linalg.norm(forward_kinematics(FIG2A, b.q_fail) - p_star) <= TOL_EXIT_FK * FIG2A.reach
         # the certified part is inside the box at every node (straight segments, convex box: everywhere)
         assert np.all(b.q >= limits.lower - TOL_LIMITS) and np.all(b.q <= limits.upper + TOL_LIMITS)
         assert b.s[-1] <= b.s_fail
