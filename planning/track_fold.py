@@ -111,7 +111,7 @@ def locate_fold(model, path, s_a: np.ndarray, q_a: np.ndarray) -> tuple[np.ndarr
 #: batches, and how far (in u = sqrt(s* - s), relative) one batch goes.
 APPROACH_DQ = 0.01
 APPROACH_MAX = 48
-APPROACH_BATCHES = 4
+APPROACH_BATCHES = 8
 APPROACH_REACH = 1e-3
 
 

@@ -9,7 +9,8 @@ cut into proven pieces by Newton from the straight joint segment.
    FIRST_SPLIT), and at each new sample slot x holds the solution that Newton on FK(q) = p(s) reaches from
    the cubic Hermite predictor of its link (through its two ends with the branch's tangents J^-1 p' there),
    vectorised over every new point; where Newton does not converge, or converges to a solution whose det J
-   has not the sign of the link's start (another branch), the slot is empty (NaN). At a new sample slot x
+   has not the sign of the link's start (another branch), the slot takes the IK solution there nearest its
+   predictor with that sign (one batched IK of those samples), else it is empty (NaN). At a new sample slot x
    continues slot x (``own``): a link into it stays in its slot.
 3. Every link of the grid is certified in one call (:func:`planning.track_follow.links`); the intervals with a
    failed link are cut again, as the failed link's bounds ask (2 .. GRID_SPLIT pieces), with Newton from each
@@ -27,6 +28,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from kinematics.angles import wrap_angle
+
 from .track_certify import PIECES
 from .track_fold import NEWTON_STEPS, NEWTON_TOL
 from .track_follow import GRID_SPLIT, Grid, links
@@ -39,8 +42,13 @@ COARSE = 33
 FIRST_SPLIT = 64
 #: ... then, up to GRID_LEVELS rounds, an interval with a failed link into 2 .. GRID_SPLIT pieces
 #: (planning.track_follow), while the grid stays below GRID_CAP samples.
-GRID_LEVELS = 4
+GRID_LEVELS = 6
 GRID_CAP = 16384
+#: A coarse interval where a solution has no link ahead (none at k + 1: the path leaves the workspace, or a
+#: fold, inside it) is cut into LOST_SPLIT pieces with every IK solution at each.
+LOST_SPLIT = 32
+#: Two slots within SAME rad (mod 2 pi) at one sample are one solution (planning.tracking.SAME_SOLUTION).
+SAME = 1e-6
 
 
 def coarse_samples(s: np.ndarray, breaks) -> np.ndarray:
@@ -97,11 +105,13 @@ def _tangents(model, path, s: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 def _cut(model, path, s, P, Q, pieces: np.ndarray, A: np.ndarray, B: np.ndarray, ok_slot: np.ndarray,
-         hermite: bool = False):
+         hermite: bool = False, by_ik: np.ndarray | None = None):
     """Cut interval k into pieces[k] (>= 1) equal pieces: the new samples, their points, and per slot the Newton
     solution from the straight segment A[k, x] -> B[k, x] (``hermite``: from the cubic through A and B with the
     branch's tangents there); NaN where ok_slot[k, x] is False, Newton fails or the solution's det J has not
-    the sign of A's (it is on another branch: a branch keeps its sign)."""
+    the sign of A's (it is on another branch: a branch keeps its sign). ``by_ik`` (N-1,): intervals whose new
+    samples get every IK solution instead (no slot continues another there). Returns (s, P, Q, order, own)
+    with own (new samples) True where slot x continues slot x."""
     bad = np.flatnonzero(pieces > 1)
     rep = np.repeat(bad, pieces[bad] - 1)
     frac = np.concatenate([np.arange(1, j) / j for j in pieces[bad]]) if bad.size else np.zeros(0)
@@ -118,15 +128,43 @@ def _cut(model, path, s, P, Q, pieces: np.ndarray, A: np.ndarray, B: np.ndarray,
         guess = guess + (3 * f**2 - 2 * f**3 - f) * (B[rep] - A[rep]) + (f - 2 * f**2 + f**3) * ta[k] \
             + (f**3 - f**2) * tb[k]
     use = ok_slot[rep]
+    own = np.ones(mid.size, dtype=bool)
+    if by_ik is not None:
+        own = ~by_ik[rep]
+        use = use & own[:, None]
     Qm = np.full(guess.shape, np.nan)
+    if not np.all(own):
+        Qm[~own] = np.asarray(model.inverse(Pm[~own]).q, dtype=float)
     if np.any(use):
         i, x = np.nonzero(use)
         q, conv = newton_rows(model, guess[i, x], Pm[i])
-        conv &= np.sign(model.det(q)) == np.sign(model.det(A[rep[i], x]))
+        sign = np.sign(model.det(A[rep[i], x]))
+        conv &= np.sign(model.det(q)) == sign
         Qm[i[conv], x[conv]] = q[conv]
+        if hermite and not np.all(conv):
+            _from_ik(model, Pm, Qm, guess, i[~conv], x[~conv], sign[~conv])
     order = np.argsort(np.concatenate([s, mid]), kind="stable")
     return (np.concatenate([s, mid])[order], np.concatenate([P, Pm])[order], np.concatenate([Q, Qm])[order],
-            order)
+            order, own)
+
+
+def _from_ik(model, Pm, Qm, guess, i: np.ndarray, x: np.ndarray, sign: np.ndarray) -> None:
+    """Slots (i, x) Newton did not fill: the IK solution at sample i (one batched call) nearest its guess (mod
+    2 pi, unwrapped near it), of its det sign and not already another slot there (within SAME rad); in place.
+    Only a guess, as every slot: the certificate of its links decides."""
+    samples, at = np.unique(i, return_inverse=True)
+    sol = np.asarray(model.inverse(Pm[samples]).q, dtype=float)[at]  # (r, 4, 3)
+    d = wrap_angle(sol - guess[i, x][:, None, :])
+    dist = np.linalg.norm(d, axis=-1)
+    with np.errstate(invalid="ignore"):
+        det_ok = np.sign(model.det(np.nan_to_num(sol.reshape(-1, 3)))).reshape(dist.shape) == sign[:, None]
+    taken = np.linalg.norm(wrap_angle(sol[:, :, None, :] - Qm[i][:, None, :, :]), axis=-1)  # (r, 4, 4)
+    taken = np.any(np.where(np.isnan(taken), False, taken < SAME), axis=-1)
+    dist = np.where(np.isnan(dist) | taken | ~det_ok, np.inf, dist)
+    y = np.argmin(dist, axis=-1)
+    for j in np.flatnonzero(np.isfinite(dist[np.arange(y.size), y])):  # in order: no solution taken twice
+        if not np.any(np.linalg.norm(wrap_angle(Qm[i[j]] - sol[j, y[j]]), axis=-1) < SAME):
+            Qm[i[j], x[j]] = guess[i[j], x[j]] + d[j, y[j]]
 
 
 def _relinked(model, path, s, P, Q, tol, order, full: int, cut: np.ndarray, old: tuple, own: np.ndarray) -> tuple:
@@ -166,8 +204,10 @@ def build_grid(model, path, s: np.ndarray, tol: float, *, ik=None) -> Grid:
     Q, count = np.asarray(sol.q, dtype=float), np.asarray(sol.count)
     succ, B, ok, det_lower, split, valid = links(model, path, s, P, Q, tol, certify=False)
     pieces = _first_pieces(model, Q[:-1], B, valid, tol)
-    s, P, Q, order = _cut(model, path, s, P, Q, pieces, Q[:-1], B, valid, hermite=True)
-    own = np.concatenate([np.zeros(count.size, dtype=bool), np.ones(s.size - count.size, dtype=bool)])[order]
+    lost = np.any(np.all(np.isfinite(Q[:-1]), axis=-1) & ~valid, axis=1)  # a solution with no link ahead
+    pieces = np.where(lost, np.maximum(pieces, LOST_SPLIT), pieces)
+    s, P, Q, order, own_new = _cut(model, path, s, P, Q, pieces, Q[:-1], B, valid, hermite=True, by_ik=lost)
+    own = np.concatenate([np.zeros(count.size, dtype=bool), own_new])[order]
     count = np.concatenate([count, np.zeros(s.size - count.size, dtype=count.dtype)])[order]
     res = links(model, path, s, P, Q, tol, own=own)
     for _ in range(GRID_LEVELS):
@@ -176,8 +216,8 @@ def build_grid(model, path, s: np.ndarray, tol: float, *, ik=None) -> Grid:
         if cut.size == 0 or s.size + int(np.sum(split - 1)) > GRID_CAP:
             break
         full = s.size
-        s, P, Q, order = _cut(model, path, s, P, Q, split, Q[:-1], res[1], valid)
-        own = np.concatenate([own, np.ones(s.size - full, dtype=bool)])[order]
+        s, P, Q, order, own_new = _cut(model, path, s, P, Q, split, Q[:-1], res[1], valid)
+        own = np.concatenate([own, own_new])[order]
         count = np.concatenate([count, np.zeros(s.size - full, dtype=count.dtype)])[order]
         res = _relinked(model, path, s, P, Q, tol, order, full, cut, res, own)
     succ, B, ok, det_lower = res[:4]
