@@ -6,13 +6,16 @@
 Speed (default): the seed's Fig. 2a design (d2 = 1, d3 = 2, d4 = 1.5, r2 = 1) and the anchor's two lines
 (2,0,0)->(1,0,0) and (1,0,0)->(4,0,0); the best of ``--repeat`` runs of
 
-* ``track_path(method="certified")``: the whole verdict for every start (IK, proof, refinement, folds);
+* ``track_path(method="certified")``: the whole verdict for every start (IK at the coarse samples, proof,
+  refinement, folds; planning.track_grid);
 * ``track_path(method="graph")``: the baseline with the batched IK of every sample (a strong baseline);
 * the graph as published: the same graph with the IK solved sample by sample, as ``generate_Q_path.m``
   does (its time = the batched graph's time - the batched IK + the per-sample IK loop, both measured).
 
 Each is reported as wall time and as process CPU time (``time.process_time``): on a loaded machine the
 CPU time is the one that measures the code. Targets: certified <= 100 ms, >= 10x faster than the graph.
+Also printed: the ratios graph / certified (CPU), the IK at the certified method's coarse samples (its
+floor: planning.track_grid.COARSE of them), and a fold-free line (every start follows it) for comparison.
 
 Compare (``--compare``): per start, the graph's verdict against the certified one on the anchor's
 paths and on seeded random lines and arcs (ends = FK of uniform random joint angles, so reachable; an
@@ -49,6 +52,8 @@ from planning.tracking import TrackOptions, track_path  # noqa: E402
 
 FIG2A = Design(d2=1, d3=2, d4=1.5, r2=1)
 ANCHOR_LINES = [((2.0, 0.0, 0.0), (1.0, 0.0, 0.0)), ((1.0, 0.0, 0.0), (4.0, 0.0, 0.0))]
+#: A line on which every start of Fig. 2a follows the path (no fold): the certified method's cost without folds.
+FOLD_FREE_LINE = ((2.5, 0.5, 0.5), (2.0, 1.0, 0.8))
 
 
 def _best(fn, repeat: int) -> tuple[float, float]:
@@ -62,9 +67,11 @@ def _best(fn, repeat: int) -> tuple[float, float]:
 
 
 def speed(samples: int, repeat: int) -> dict:
+    from planning.track_grid import coarse_samples
+
     model = as_model(FIG2A)
     rows = []
-    for a, b in ANCHOR_LINES:
+    for a, b in ANCHOR_LINES + [FOLD_FREE_LINE]:
         path = line_path(a, b)
         s = np.linspace(0, 1, samples)
         P = path.point(s)
@@ -72,13 +79,18 @@ def speed(samples: int, repeat: int) -> dict:
         graph = _best(lambda: track_path(FIG2A, path, TrackOptions(samples=samples, method="graph")), repeat)
         ik_batch = _best(lambda: model.inverse(P), repeat)
         ik_loop = _best(lambda: [model.inverse(P[i]) for i in range(samples)], max(1, repeat // 2))
+        Pc = path.point(coarse_samples(s, path.breaks))
+        ik_coarse = _best(lambda: model.inverse(Pc), repeat)
         published = tuple(g - ib + il for g, ib, il in zip(graph, ik_batch, ik_loop))
         r = track_path(FIG2A, path, TrackOptions(samples=samples))
         rows.append({"path": [list(a), list(b)], "samples": samples,
                      "feasible": [st.feasible for st in r.starts],
                      "certified_ms": [1e3 * x for x in cert], "graph_ms": [1e3 * x for x in graph],
                      "graph_published_ms": [1e3 * x for x in published],
-                     "ik_batch_ms": [1e3 * x for x in ik_batch], "ik_loop_ms": [1e3 * x for x in ik_loop]})
+                     "ik_batch_ms": [1e3 * x for x in ik_batch], "ik_loop_ms": [1e3 * x for x in ik_loop],
+                     "ik_coarse_ms": [1e3 * x for x in ik_coarse], "coarse_samples": int(Pc.shape[0]),
+                     "graph_over_certified_cpu": graph[1] / cert[1],
+                     "published_over_certified_cpu": published[1] / cert[1]})
     return {"load_average": os.getloadavg(), "rows": rows}
 
 
@@ -196,8 +208,10 @@ def main(argv=None) -> int:
         out = speed((args.samples or [1000])[0], args.repeat)
         for r in out["rows"]:
             print(f"{r['path']} N={r['samples']} feasible={r['feasible']}")
-            for k in ("certified_ms", "graph_ms", "graph_published_ms", "ik_batch_ms", "ik_loop_ms"):
+            for k in ("certified_ms", "graph_ms", "graph_published_ms", "ik_batch_ms", "ik_loop_ms", "ik_coarse_ms"):
                 print(f"  {k:20s} wall {r[k][0]:8.1f} ms   cpu {r[k][1]:8.1f} ms")
+            print(f"  graph / certified (cpu) {r['graph_over_certified_cpu']:.2f}x, published graph / certified "
+                  f"{r['published_over_certified_cpu']:.1f}x (target 10x); IK at {r['coarse_samples']} coarse samples")
         print(f"load average {out['load_average']}")
     if args.json:
         with open(args.json, "w") as fh:
