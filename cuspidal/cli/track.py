@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 from kinematics.errors import InvalidInputError
 
 from ..arguments import finite_float, integer_at_least, positive_int, seed
+from .limits import limits_text
 from .output import write_json
 from .subject import add_manipulator_arguments, read_manipulator
 
@@ -49,13 +50,15 @@ examples:
   cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --method graph  # the graph baseline
   cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --optimize-placement --objective speed
   cuspidal track --d3 2 --d4 1.5 --r2 1 --path examples/track_circle.csv   # a closed path: a posture change
-  cuspidal track --chain examples/chain.json --line 2.6 0 -0.25 2.4 0.3 -0.2 --json   # any 3R chain"""
+  cuspidal track --chain examples/chain.json --line 2.6 0 -0.25 2.4 0.3 -0.2 --json   # any 3R chain
+  cuspidal track --d3 2 --d4 1.5 --r2 1 --line 2 0 0 1 0 0 --limits none none none none -1.25 3.2
+                                # within joint limits: the starts inside them; a branch stops at a limit"""
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("track", help=HELP, description=HELP, epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_manipulator_arguments(p, batch=False, limits=False, chain_help="a chain as a JSON document: convention mdh, "
+    add_manipulator_arguments(p, batch=False, limits=True, chain_help="a chain as a JSON document: convention mdh, "
                               "dh or poe (see cuspidal classify --chain)")
     g = p.add_argument_group("the task path (one of)").add_mutually_exclusive_group(required=True)
     g.add_argument("--line", type=finite_float, nargs=6, metavar=("X0", "Y0", "Z0", "X1", "Y1", "Z1"),
@@ -164,6 +167,8 @@ def summary(result: TrackResult, head: str, placement=None) -> str:
         lines.append(f"placement  {placement.objective}: {verdict}, {_number(placement.before)} -> "
                      f"{_number(placement.after)}, offset {_vector(placement.offset)}, {placement.solves} solves")
     lines += table(result)
+    if result.limits is not None:
+        lines += _limit_lines(result)
     lines.append("best     " + ("none: no start follows the whole path" if result.best is None else
                                 f"start {result.best}"))
     lines.append(f"ends     {len(result.ends)} IK solutions at p(1)")
@@ -171,12 +176,35 @@ def summary(result: TrackResult, head: str, placement=None) -> str:
     return "\n".join(lines)
 
 
+def _limit_lines(result: TrackResult) -> list[str]:
+    """With joint limits: the box, how many IK solutions it cut, and each start stopped at a limit."""
+    from kinematics.manipulator import limits_pairs
+
+    lines = [limits_text(limits_pairs(result.limits)) + "  (the starts, ends and branches within them)",
+             f"cut      {result.cut[0]} IK solutions at p(0) and {result.cut[1]} at p(1) outside the limits"]
+    for i, b in enumerate(result.starts):
+        if b.stop == "joint_limit":
+            j, bound, value = b.limit
+            lines.append(f"  {i}  stops at the {bound} limit {value:.6g} rad of joint {j + 1}: s* = {b.s_fail:.9f}, "
+                         f"p(s*) = {_vector(b.p_fail)}, q(s*) = {_vector(b.q_fail)}")
+    return lines
+
+
+def _placement_limits(limits: list | None) -> tuple | None:
+    """The limits as PlacementOptions takes them (every joint limited), or None; one line for a free joint."""
+    if limits is None:
+        return None
+    if any(p is None for p in limits):
+        raise InvalidInputError("--optimize-placement takes limits on all three joints (its NLP bounds every joint)")
+    return tuple(tuple(p) for p in limits)
+
+
 def run(args: argparse.Namespace) -> int:
     from planning.placement import PlacementOptions, optimize_placement
     from planning.tracking import TrackOptions, track_path
 
     subject = read_manipulator(args)
-    system = subject.system
+    system, limits = subject.system, subject.limits
     path = task_path(args)
     placement = None
     if args.optimize_placement:
@@ -184,16 +212,19 @@ def run(args: argparse.Namespace) -> int:
             raise InvalidInputError("--optimize-placement re-certifies with the certified method; drop --method graph")
         placement = optimize_placement(system, path, PlacementOptions(
             objective=args.objective, rotation=args.rotation, starts=args.starts, seed=args.seed,
-            track_samples=args.samples))
+            track_samples=args.samples, limits=_placement_limits(limits)))
         result = placement.track
         if result is None:
             raise InvalidInputError("no placement tried reaches every point of the path (the path as given has a "
                                     "point out of reach and no seeded placement was followed)")
     else:
-        result = track_path(system, path, TrackOptions(samples=args.samples, method=args.method))
+        if limits is not None and args.method == "graph":
+            raise InvalidInputError("--limits is honoured by the certified method only; drop --method graph")
+        result = track_path(system, path, TrackOptions(samples=args.samples, method=args.method, limits=limits))
     if args.json:
         out = result.to_json()
         out["placement"] = None if placement is None else placement.to_json()
+        out["limits"] = limits
         write_json({**subject.echo, **out})
     else:
         print(summary(result, subject.title, placement))

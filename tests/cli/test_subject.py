@@ -62,9 +62,11 @@ def test_a_documents_limits_are_the_subjects_and_not_given_twice(tmp_path):
     assert s.limits == doc["limits"] and "limits" not in s.document and "limits" not in s.echo["chain"]
     with pytest.raises(InvalidInputError):
         _read(["classify", "--chain", str(path), "--limits", "-1", "1", "none", "none", "-2", "2"])
-    # a command without --limits (track) leaves them in the document as given, and applies none
+    # track honours them too (issue 17): its manipulator carries the document's box
     t = _read(["track", "--chain", str(path), *EXTRA["track"]])
-    assert t.limits is None and t.manipulator.limits is None and t.echo["chain"]["limits"] == doc["limits"]
+    assert t.limits == doc["limits"] and "limits" not in t.echo["chain"]
+    np.testing.assert_array_equal(t.manipulator.limits.lower, [-1.0, -np.inf, -2.0])
+    np.testing.assert_array_equal(t.manipulator.limits.upper, [1.0, np.inf, 2.0])
 
 
 def test_the_csv_batches_are_row_kinds_that_go_to_worker_processes():
