@@ -10,14 +10,17 @@ normalised model (:mod:`planning.oracle`):
   straight and the box convex, the whole path) -- verdict 'cuspidal' (within the limits);
 * else the evidence: configurations drawn uniformly in the box (a free joint on [-pi, pi)), their points, the IK
   solutions inside the box (:func:`kinematics.manipulator.ik_within_limits`, with the number cut). Two solutions
-  can be joined within the limits only if they are inside the box, share the sign of det(J) and lie in one aspect
-  of the torus (an aspect within the box, a connected component of the regular set inside it, lies in one aspect
-  of the torus). 'noncuspidal' (within the limits) requires no cusp configuration inside the box, no sampled point
-  with two such solutions, no successful attempt and no doubt about hidden cusps (planning.verdict); else
-  'inconclusive' with the reason (a cusp's (q2, q3) inside the box counts whatever joint 1's limits: the witness
-  near it is searched at q1 near the cusp's, and a limit on joint 1 that excludes those makes the verdict
-  'inconclusive', not 'noncuspidal'). The count of points with two solutions in one aspect is an upper bound within
-  the limits (the box can split a torus aspect; its aspects are not labelled here).
+  can be joined within the limits only if they are distinct configurations inside the box, share the sign of
+  det(J) and lie in one aspect OF THE BOX (:mod:`planning.box_aspects`: a connected component of the regular set
+  inside the box, no wrap across a limited joint; joint 1's limits never split one). Where a limited interval is
+  wider than 2 pi a solution has several representatives in the box (:func:`planning.box_aspects.box_lifts`), each
+  its own point: two solutions share a box aspect when some lift of one and some lift of the other do (two lifts of
+  one configuration are not a posture change); a lift whose box aspect is unresolved counts as shared.
+  'noncuspidal' (within the limits) requires no cusp configuration inside the box, no sampled point with two such
+  solutions, no successful attempt and no doubt about hidden cusps (planning.verdict); else 'inconclusive' with the
+  reason (a cusp's (q2, q3) inside the box counts whatever joint 1's limits: the witness near it is searched at q1
+  near the cusp's, and a limit on joint 1 that excludes those makes the verdict 'inconclusive', not
+  'noncuspidal'). ``evidence.limits["aspects_in_box"]`` is the number of box aspects.
 
 A system without a cusp by a theorem is noncuspidal, hence noncuspidal within any limits: it is decided as without
 limits (:func:`planning.oracle._decide`), with that said in ``evidence.limits``.
@@ -32,6 +35,7 @@ import numpy as np
 from kinematics.manipulator import JointLimits, ik_within_limits, into_limits, limits_pairs
 
 from .aspects import AspectMap
+from .box_aspects import box_aspects, box_lifts
 from .base import PlanningModel
 from .budget import OracleBudget
 from .evidence import SampleSummary
@@ -61,16 +65,20 @@ def box_sample(model: PlanningModel, aspects: AspectMap, limits: JointLimits, *,
     points = model.forward(rng.uniform(lo, hi, size=(n, 3)))
     ik = ik_within_limits(model, points, limits)
     Q, count = ik.solutions.q, ik.solutions.count
+    inbox = box_aspects(model, limits, aspects.resolution)  # the torus grid's resolution
+    labels = inbox.aspect_of(box_lifts(Q, limits))  # (n, rows, lifts): -1 unused or outside, 0 unresolved
     pairs, shared = [], 0
     for i in range(n):
         if ik.solutions.continuum[i] or count[i] < 2:
             continue
         q = Q[i, :count[i]]
-        sg, lab = np.sign(model.det(q)).astype(int), aspects.aspect_of(q)
+        sg = np.sign(model.det(q)).astype(int)
         same = [(i, a, b) for a in range(count[i]) for b in range(a + 1, count[i]) if sg[a] == sg[b] != 0]
         pairs += same
-        shared += any(lab[a] == 0 or lab[a] == lab[b] for _, a, b in same)  # unresolved counts as shared
-    out = SampleSummary(points_examined=n, solutions_examined=int(count.sum()), unresolved_solutions=0,
+        shared += any(_one_box_aspect(labels[i, a], labels[i, b]) for _, a, b in same)
+    used = labels[np.arange(Q.shape[1])[None, :] < count[:, None]]
+    out = SampleSummary(points_examined=n, solutions_examined=int(count.sum()),
+                        unresolved_solutions=int(np.count_nonzero(np.any(used == 0, axis=-1))),
                         points_with_two_solutions_in_one_aspect=shared, same_sign_pairs=len(pairs))
     witness = None
     for j, (i, a, b) in enumerate(pairs[:budget.planner_attempts]):
@@ -83,9 +91,16 @@ def box_sample(model: PlanningModel, aspects: AspectMap, limits: JointLimits, *,
         if w is not None:
             out.planner_successes += 1
             witness = witness or w
-    facts = {"box": limits_pairs(limits), "solutions_cut": int(ik.cut.sum()),
+    facts = {"box": limits_pairs(limits), "solutions_cut": int(ik.cut.sum()), "aspects_in_box": inbox.count,
              "points_with_two_same_sign_solutions": int(sum(1 for _ in {p[0] for p in pairs}))}
     return out, facts, witness
+
+
+def _one_box_aspect(lab_a: np.ndarray, lab_b: np.ndarray) -> bool:
+    """Whether two solutions, given the box-aspect labels of their lifts (L,) each (-1: no such lift), may lie in one
+    box aspect: a lift of each in one aspect, or an unresolved lift (counted as shared)."""
+    a, b = lab_a[lab_a >= 0], lab_b[lab_b >= 0]
+    return bool(np.any(a == 0) or np.any(b == 0) or np.intersect1d(a, b).size)
 
 
 def limited_verdict(cusps_in_box: int, witness: Witness | None, sample: SampleSummary, box: dict, stats: SearchStats,
@@ -101,13 +116,13 @@ def limited_verdict(cusps_in_box: int, witness: Witness | None, sample: SampleSu
                                 "certified witness inside it within the budget")
     if sample.points_with_two_solutions_in_one_aspect or sample.planner_successes:
         return "inconclusive", ("within the joint limits: sampled points have two IK solutions of one sign in one "
-                                "aspect inside the box, but no witness was certified (the aspects within the box "
-                                "are not labelled: they may split these)")
+                                "aspect of the box, but no witness was certified")
     hidden = _hidden_cusp_reason(facts)
     if hidden is not None:
         return "inconclusive", hidden
     return "noncuspidal", ("within the joint limits: no cusp inside the limit box; no sampled point has two IK "
-                           "solutions inside the box with one sign of det(J) in one aspect; "
+                           "solutions inside the box with one sign of det(J) in one aspect of the box "
+                           f"({box['aspects_in_box']} box aspects); "
                            f"{sample.points_examined} configurations drawn in the box, {sample.solutions_examined} "
                            f"IK solutions inside it, {box['solutions_cut']} cut by the limits; "
                            f"{sample.planner_attempts} planner attempts failed")
