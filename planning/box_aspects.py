@@ -275,11 +275,12 @@ def box_aspects(system: object, limits: JointLimits | None, resolution: int = DE
 
 
 def box_lifts(q: object, limits: JointLimits | None) -> np.ndarray:
-    """Every representative inside the box of configurations q (..., 3) rad: (..., L, 3), NaN-padded.
+    """Every representative inside the box of configurations q (..., 3) rad: (..., L, 3), NaN-padded at the end.
 
-    A limited joint of width w has up to ``floor(w / 2 pi) + 1`` representatives ``q_j' + 2 pi k`` (q_j' the smallest,
-    :func:`kinematics.manipulator.into_limits`); L is the product over the joints (1 for a free joint). The first
-    row is into_limits' (a value already inside kept as it is); a configuration outside the box gives only NaN.
+    A limited joint of width w has up to ``floor(w / 2 pi) + 1`` representatives ``q_j + 2 pi k`` within
+    [lo - TOL_LIMITS, hi + TOL_LIMITS]; L is the product over the joints (1 for a free joint). The rows are in
+    increasing k (joint 1 slowest); a value already inside is one of them as it is (k = 0); a configuration outside
+    the box, or with NaN, gives only NaN rows.
     """
     q = np.asarray(q, dtype=float)
     mapped, inside = into_limits(q, limits)
@@ -287,12 +288,16 @@ def box_lifts(q: object, limits: JointLimits | None) -> np.ndarray:
     if limits is None:
         return mapped[..., None, :]
     width = np.where(np.isfinite(limits.lower), limits.upper - limits.lower, 0.0)
-    turns = [np.arange(int(np.floor((w + TOL_LIMITS) / _TWO_PI)) + 1) for w in width]
-    K = np.stack(np.meshgrid(*turns, indexing="ij"), axis=-1).reshape(-1, 3) * _TWO_PI  # (L, 3)
+    most = [int(np.floor((w + 2 * TOL_LIMITS) / _TWO_PI)) + 1 for w in width]  # representatives per joint, at most
+    turns = [np.arange(-k + 1, k) for k in most]
+    K = np.stack(np.meshgrid(*turns, indexing="ij"), axis=-1).reshape(-1, 3) * _TWO_PI  # (L', 3)
     lifts = mapped[..., None, :] + K
     with np.errstate(invalid="ignore"):
-        ok = np.all(~np.isfinite(limits.upper) | (lifts <= limits.upper + TOL_LIMITS), axis=-1)
-    return np.where(ok[..., None], lifts, np.nan)
+        ok = np.all(~np.isfinite(limits.lower) | ((lifts >= limits.lower - TOL_LIMITS)
+                                                    & (lifts <= limits.upper + TOL_LIMITS)), axis=-1)
+    order = np.argsort(~ok, axis=-1, kind="stable")[..., :int(np.prod(most))]
+    lifts = np.take_along_axis(np.where(ok[..., None], lifts, np.nan), order[..., None], axis=-2)
+    return lifts
 
 
 class _LimitsKey(JointLimits):
