@@ -43,8 +43,9 @@ import numpy as np  # noqa: E402
 
 from benchmarks.golden import diff, items, run  # noqa: E402
 
-#: Keys that may appear in the new output only (issue 17 adds ``"limits": null`` to every JSON record).
-ALLOWED_ADDITIONS = frozenset({"limits"})
+#: Keys that may appear in the new output only (issue 17 adds ``"limits": null`` to every JSON record, and
+#: ``"within_limits": null`` to every classify record: the box aspects, planning.box_records).
+ALLOWED_ADDITIONS = frozenset({"limits", "within_limits"})
 #: Tolerance of an item whose floats come out of IPOPT (the oracle's optimised witness path, and its det(J)
 #: bound): IPOPT's ``tol`` (planning/optimize.py), relative, and 1e-9 absolute. Measured: under
 #: OPENBLAS_CORETYPE=Nehalem or Sandybridge (golden: the machine's default kernel) one chain's optimised

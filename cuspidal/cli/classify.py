@@ -84,7 +84,8 @@ def _run_chain(args: argparse.Namespace) -> int:
     if args.chains_csv is not None:
         require_json("--chains-csv", args.json)
         process = _chains_with_topology if args.topology else classified_chains
-        return run_batch(args.chains_csv, with_limits(process, limits_from_args(args)), CHAIN_COLUMNS)
+        limits = limits_from_args(args)
+        return run_batch(args.chains_csv, with_limits(_with_box(process, limits), limits), CHAIN_COLUMNS)
     given_doc, chain, unit = read_chain_document(args.chain) if args.urdf is None else urdf_document(args)
     limits = limits_from_args(args, given_doc)
     given_doc = {k: v for k, v in given_doc.items() if k != "limits"}  # the chain as given; its limits on their own
@@ -98,10 +99,33 @@ def _run_chain(args: argparse.Namespace) -> int:
         record = merge_chain(record, chain, unit)
         text = None if args.json else text + "\n" + topology_summary(record)
     if args.json:
-        write_json({**record, **urdf_fields(args), "limits": limits})
+        write_json({**record, **urdf_fields(args), "limits": limits, "within_limits": _within_limits(chain, limits)})
     else:
         print(text)
     return 0
+
+
+def _within_limits(system: object, limits: list | None) -> dict | None:
+    """The record's "within_limits" block (planning.box_records): null without limits."""
+    if limits is None:
+        return None
+    from planning.box_records import within_limits_record  # planning imports OMPL: only with limits
+
+    return within_limits_record(system, limits)
+
+
+def _with_box(process: Callable[[Iterator], Iterator[Block]], limits: list | None
+              ) -> Callable[[Iterator], Iterator[Block]]:
+    """``process`` with each good record's "within_limits" block (planning.box_records; null without limits)."""
+    def run(rows: Iterator) -> Iterator[Block]:
+        if limits is not None:
+            from planning.box_records import within_limits_records  # planning imports OMPL: only with limits
+        for block in process(rows):
+            done = within_limits_records([r for _, r in block], limits) if limits is not None else \
+                [r if "error" in r else {**r, "within_limits": None} for _, r in block]
+            yield [(n, r) for (n, _), r in zip(block, done)]
+
+    return run
 
 
 def _with_line(text: str, line: str) -> str:
@@ -180,7 +204,8 @@ def run(args: argparse.Namespace) -> int:
     if path is not None:
         require_json("--csv", args.json)
         process: Callable[[Iterator[Row]], Iterator[Block]] = partial(classified, topology=args.topology)
-        return run_batch(path, with_limits(process, limits_from_args(args)))
+        limits = limits_from_args(args)
+        return run_batch(path, with_limits(_with_box(process, limits), limits))
     design = design_from_args(args)
     limits = limits_from_args(args)
     c = classify(design)
@@ -191,7 +216,7 @@ def run(args: argparse.Namespace) -> int:
         record = merge(record, topology_record(design, record))
         text += "\n" + topology_summary(record)
     if args.json:
-        write_json({**record, "limits": limits})
+        write_json({**record, "limits": limits, "within_limits": _within_limits(design, limits)})
     else:
         print(text)
     return 0

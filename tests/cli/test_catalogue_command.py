@@ -65,7 +65,7 @@ def test_the_written_document_is_read_by_chain(tmp_path, name):
     status, out, _ = run(["classify", "--chain", str(path), "--json"])
     entry = CATALOGUE[name].conventions()
     first = next(iter(entry.values()))
-    expected = {**chain_record(json.loads(text), first), "limits": None}  # a document without limits
+    expected = {**chain_record(json.loads(text), first), "limits": None, "within_limits": None}  # without limits
     assert status == 0 and json.loads(out) == json.loads(json.dumps(expected))
 
 

@@ -19,7 +19,8 @@ def test_json_schema_paper_example(capsys):
     status, out, err = run_cli(["classify", "--d3", "2", "--d4", "1.5", "--r2", "1", "--json"], capsys)
     assert status == 0 and err == ""
     obj = json.loads(out)
-    assert set(obj) == {"design", "analytic", "numeric", "agree", "limits"} and obj["limits"] is None
+    assert set(obj) == {"design", "analytic", "numeric", "agree", "limits", "within_limits"}
+    assert obj["limits"] is None and obj["within_limits"] is None
     assert obj["design"] == {"d2": 1.0, "d3": 2.0, "d4": 1.5, "r2": 1.0}
     assert obj["analytic"]["domain"] == 2 and obj["analytic"]["cuspidal"] is True
     assert set(obj["analytic"]["surfaces"]) == {"C1", "C2", "C3", "C4"}

@@ -29,7 +29,9 @@ def test_classify_json_limits():
     assert (s0, s1) == (0, 0)
     a, b = json.loads(plain), json.loads(limited)
     assert a["limits"] is None and b["limits"] == PAIRS
-    assert {k: v for k, v in a.items() if k != "limits"} == {k: v for k, v in b.items() if k != "limits"}
+    own = ("limits", "within_limits")  # the unlimited counts unchanged; the box aspects beside them
+    assert {k: v for k, v in a.items() if k not in own} == {k: v for k, v in b.items() if k not in own}
+    assert a["within_limits"] is None and b["within_limits"]["box"] == PAIRS and b["within_limits"]["aspects"] >= 1
 
 
 def test_classify_chain_document_limits(chain_file, tmp_path):
