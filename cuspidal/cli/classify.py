@@ -90,7 +90,8 @@ def _run_chain(args: argparse.Namespace) -> int:
     limits = limits_from_args(args, given_doc)
     given_doc = {k: v for k, v in given_doc.items() if k != "limits"}  # the chain as given; its limits on their own
     record = chain_record(given_doc, chain, unit)
-    text = None if args.json else _with_line(chain_summary(record), limits_text(limits))
+    within = _within_limits(chain, limits)
+    text = None if args.json else _with_line(chain_summary(record), limits_text(limits), within)
     if text is not None and args.urdf is not None:
         text = urdf_head(args) + "\n" + text
     if args.topology:
@@ -99,7 +100,7 @@ def _run_chain(args: argparse.Namespace) -> int:
         record = merge_chain(record, chain, unit)
         text = None if args.json else text + "\n" + topology_summary(record)
     if args.json:
-        write_json({**record, **urdf_fields(args), "limits": limits, "within_limits": _within_limits(chain, limits)})
+        write_json({**record, **urdf_fields(args), "limits": limits, "within_limits": within})
     else:
         print(text)
     return 0
@@ -128,9 +129,16 @@ def _with_box(process: Callable[[Iterator], Iterator[Block]], limits: list | Non
     return run
 
 
-def _with_line(text: str, line: str) -> str:
-    """``text`` and, when not empty, ``line`` with the note that the classification is without the limits."""
-    return text + (f"\n{line}  (the classification above is of the robot without limits)" if line else "")
+def _with_line(text: str, line: str, within: dict | None = None) -> str:
+    """``text`` and, when not empty, ``line`` with the note that the classification is without the limits, then the
+    aspects inside the limit box (``within``, planning.box_records) when given."""
+    text += f"\n{line}  (the classification above is of the robot without limits)" if line else ""
+    if within is None:
+        return text
+    if within["aspects"] is None:
+        return text + f"\nbox       aspects inside the limit box not labelled: {within['reason']}"
+    signs = ", ".join("+" if x > 0 else "-" for x in within["signs"])
+    return text + f"\nbox       {within['aspects']} aspects inside the limit box (det J signs {signs})"
 
 
 def _chains_with_topology(rows: Iterator[Row]) -> Iterator[Block]:
@@ -209,14 +217,15 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     limits = limits_from_args(args)
     c = classify(design)
-    record, text = c.as_dict(), _with_line(summary(c), limits_text(limits))
+    within = _within_limits(design, limits)
+    record, text = c.as_dict(), _with_line(summary(c), limits_text(limits), within)
     if args.topology:
         from .topology_fields import merge, summary as topology_summary, topology_record  # only for --topology
 
         record = merge(record, topology_record(design, record))
         text += "\n" + topology_summary(record)
     if args.json:
-        write_json({**record, "limits": limits, "within_limits": _within_limits(design, limits)})
+        write_json({**record, "limits": limits, "within_limits": within})
     else:
         print(text)
     return 0
