@@ -184,29 +184,36 @@ def test_bad_limits_are_one_clear_error():
     assert box_aspects(FIG2A, limits_from_pairs([None, [0.0, 2 * np.pi * MAX_TURNS], None])).count > 0
 
 
-def test_oracle_proves_noncuspidal_where_the_box_splits_a_torus_aspect():
-    r = cuspidality_oracle(FIG2A, limits=SPLIT)
+#: q2 in [-4, 4] (wider than 2 pi: some configurations have two representatives) and SPLIT's q3.
+LIFTED = [None, [-4.0, 4.0], [-2.9, 1.0]]
+
+
+@pytest.mark.parametrize("pairs, count", [(SPLIT, 4), (LIFTED, 5)])
+def test_oracle_proves_noncuspidal_where_the_box_splits_a_torus_aspect(pairs, count):
+    r = cuspidality_oracle(FIG2A, limits=pairs)
     assert cuspidality_oracle(FIG2A).verdict == "cuspidal"
     assert r.verdict == "noncuspidal" and r.witness is None
     ev = r.evidence
-    assert ev["limits"]["cusps_inside"] == 0 and ev["limits"]["aspects_in_box"] == 4
+    assert ev["limits"]["cusps_inside"] == 0 and ev["limits"]["aspects_in_box"] == count
     assert ev["sample"]["same_sign_pairs"] > 0 and ev["sample"]["points_with_two_solutions_in_one_aspect"] == 0
 
 
-def test_no_two_same_sign_solutions_in_one_flood_component():
-    """The verdict's premise, independently: dense configurations in the box; every two IK solutions inside it with
-    one sign of det(J) lie in two components of the flood fill; and some lie in one torus aspect (the torus evidence
-    could not tell them apart)."""
-    m, limits = as_manipulator(FIG2A), limits_from_pairs(SPLIT)
-    flood, torus = _flood(FIG2A, SPLIT), label_aspects(FIG2A)
-    ik = ik_within_limits(m, m.forward(_uniform(SPLIT, 3000, 7)), limits).solutions
+@pytest.mark.parametrize("pairs", [SPLIT, LIFTED])
+def test_no_two_same_sign_solutions_in_one_flood_component(pairs):
+    """The verdict's premise, independently: dense configurations in the box; for every two IK solutions inside it
+    with one sign of det(J), every representative of one and every representative of the other lie in two components
+    of the flood fill; and some such pairs lie in one torus aspect (the torus evidence could not tell them apart)."""
+    m, limits = as_manipulator(FIG2A), limits_from_pairs(pairs)
+    flood, torus = _flood(FIG2A, pairs), label_aspects(FIG2A)
+    ik = ik_within_limits(m, m.forward(_uniform(pairs, 3000, 7)), limits).solutions
     same_torus = 0
     for i in np.flatnonzero(ik.count >= 2):
         q = ik.q[i, :ik.count[i]]
-        s, f, t = np.sign(m.det(q)), _flood_label(q, flood), torus.aspect_of(q)
+        s, t, lifts = np.sign(m.det(q)), torus.aspect_of(q), box_lifts(q, limits)
         for a in range(len(q)):
             for c in range(a + 1, len(q)):
                 if s[a] == s[c] and min(abs(m.det(q[[a, c]]))) > SAFE_DET:
-                    assert f[a] != f[c]
+                    fa, fc = (_flood_label(x[~np.isnan(x[:, 0])], flood) for x in (lifts[a], lifts[c]))
+                    assert not set(fa.tolist()) & set(fc.tolist())
                     same_torus += t[a] == t[c]
     assert same_torus > 0
