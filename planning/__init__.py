@@ -15,6 +15,8 @@ Modules (one concept each):
 * :mod:`planning.mp_kinematics` - 60-digit kernels (FK, a chain's Jacobian and exact det(J) terms)
 
 * :mod:`planning.aspects`  - label_aspects: connected components of det(J) != 0 on the torus
+* :mod:`planning.box_aspects` - box_aspects / box_lifts: the components inside a joint-limit box (no wrap across
+  a limited joint); :mod:`planning.box_records` - classify's ``"within_limits"`` block
 * :mod:`planning.search`   - search_path: OMPL search with s det(J) >= margin
 * :mod:`planning.optimize` - optimize_path: CasADi/IPOPT optimisation with certifiable steps
 * :mod:`planning.certify`  - certify_path: proof that a path is a nonsingular posture change
