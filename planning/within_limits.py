@@ -20,7 +20,9 @@ normalised model (:mod:`planning.oracle`):
   solutions, no successful attempt and no doubt about hidden cusps (planning.verdict); else 'inconclusive' with the
   reason (a cusp's (q2, q3) inside the box counts whatever joint 1's limits: the witness near it is searched at q1
   near the cusp's, and a limit on joint 1 that excludes those makes the verdict 'inconclusive', not
-  'noncuspidal'). ``evidence.limits["aspects_in_box"]`` is the number of box aspects.
+  'noncuspidal'). ``evidence.limits["aspects_in_box"]`` is the number of box aspects (None where a limited interval
+  is wider than :data:`planning.box_aspects.MAX_TURNS` turns: then the torus aspects are used, which can only make
+  the answer 'inconclusive', never wrongly 'noncuspidal').
 
 A system without a cusp by a theorem is noncuspidal, hence noncuspidal within any limits: it is decided as without
 limits (:func:`planning.oracle._decide`), with that said in ``evidence.limits``.
@@ -32,6 +34,7 @@ import time
 
 import numpy as np
 
+from kinematics.errors import InvalidInputError
 from kinematics.manipulator import JointLimits, ik_within_limits, into_limits, limits_pairs
 
 from .aspects import AspectMap
@@ -65,8 +68,7 @@ def box_sample(model: PlanningModel, aspects: AspectMap, limits: JointLimits, *,
     points = model.forward(rng.uniform(lo, hi, size=(n, 3)))
     ik = ik_within_limits(model, points, limits)
     Q, count = ik.solutions.q, ik.solutions.count
-    inbox = box_aspects(model, limits, aspects.resolution)  # the torus grid's resolution
-    labels = inbox.aspect_of(box_lifts(Q, limits))  # (n, rows, lifts): -1 unused or outside, 0 unresolved
+    labels, in_box = _box_labels(model, aspects, limits, Q)
     pairs, shared = [], 0
     for i in range(n):
         if ik.solutions.continuum[i] or count[i] < 2:
@@ -91,9 +93,24 @@ def box_sample(model: PlanningModel, aspects: AspectMap, limits: JointLimits, *,
         if w is not None:
             out.planner_successes += 1
             witness = witness or w
-    facts = {"box": limits_pairs(limits), "solutions_cut": int(ik.cut.sum()), "aspects_in_box": inbox.count,
+    facts = {"box": limits_pairs(limits), "solutions_cut": int(ik.cut.sum()), "aspects_in_box": in_box,
              "points_with_two_same_sign_solutions": int(sum(1 for _ in {p[0] for p in pairs}))}
     return out, facts, witness
+
+
+def _box_labels(model: PlanningModel, aspects: AspectMap, limits: JointLimits, Q: np.ndarray
+                ) -> tuple[np.ndarray, int | None]:
+    """(labels (n, rows, lifts) of every lift of the solutions Q (n, rows, 3): -1 unused or outside, 0 unresolved;
+    the number of box aspects). A limited interval wider than :data:`planning.box_aspects.MAX_TURNS` turns is not
+    labelled: then the torus aspects (n, rows, 1) and None (sound, weaker: a box aspect lies in one torus aspect)."""
+    try:
+        inbox = box_aspects(model, limits, aspects.resolution)  # the torus grid's resolution
+    except InvalidInputError:
+        used = ~np.isnan(Q[..., 0])
+        labels = np.full(Q.shape[:-1], -1)
+        labels[used] = aspects.aspect_of(Q[used])
+        return labels[..., None], None
+    return inbox.aspect_of(box_lifts(Q, limits)), inbox.count
 
 
 def _one_box_aspect(lab_a: np.ndarray, lab_b: np.ndarray) -> bool:
@@ -116,13 +133,17 @@ def limited_verdict(cusps_in_box: int, witness: Witness | None, sample: SampleSu
                                 "certified witness inside it within the budget")
     if sample.points_with_two_solutions_in_one_aspect or sample.planner_successes:
         return "inconclusive", ("within the joint limits: sampled points have two IK solutions of one sign in one "
-                                "aspect of the box, but no witness was certified")
+                                f"aspect ({_aspects_said(box.get('aspects_in_box'))}), but no witness was certified")
     hidden = _hidden_cusp_reason(facts)
     if hidden is not None:
         return "inconclusive", hidden
     return "noncuspidal", ("within the joint limits: no cusp inside the limit box; no sampled point has two IK "
                            "solutions inside the box with one sign of det(J) in one aspect of the box "
-                           f"({box['aspects_in_box']} box aspects); "
+                           f"({_aspects_said(box['aspects_in_box'])}); "
                            f"{sample.points_examined} configurations drawn in the box, {sample.solutions_examined} "
                            f"IK solutions inside it, {box['solutions_cut']} cut by the limits; "
                            f"{sample.planner_attempts} planner attempts failed")
+
+
+def _aspects_said(count: int | None) -> str:
+    return f"{count} box aspects" if count is not None else "the torus aspects: an interval too wide to label the box"

@@ -217,3 +217,11 @@ def test_no_two_same_sign_solutions_in_one_flood_component(pairs):
                     assert not set(fa.tolist()) & set(fc.tolist())
                     same_torus += t[a] == t[c]
     assert same_torus > 0
+
+
+def test_an_interval_too_wide_to_label_falls_back_on_the_torus_aspects():
+    """Joint 2 over 30 rad (more than MAX_TURNS turns): the oracle still answers, on the torus aspects (a box aspect
+    lies in one torus aspect, so that can only make it 'inconclusive'), and says so."""
+    r = cuspidality_oracle(FIG2A, limits=[None, [0.0, 30.0], [-2.9, 1.0]])
+    assert r.evidence["limits"]["aspects_in_box"] is None
+    assert r.verdict == "inconclusive"  # seed 0: same-sign pairs in one torus aspect, which the box may split
