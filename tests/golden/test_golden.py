@@ -85,7 +85,8 @@ def test_a_moved_golden_number_fails_the_check():
     files = compare._load(compare.INPUTS)["files"]
     entry = copy.deepcopy(compare._load(compare.COMMANDS)["items"]["classify one design"])
     first = compare.check_command("classify one design", entry, files, quick=True)
-    assert first.ok and first.additions == ["line 1.limits"]  # issue 17's "limits" key, the one allowed addition
+    # issue 17's "limits" and "within_limits" keys, the allowed additions
+    assert first.ok and sorted(first.additions) == ["line 1.limits", "line 1.within_limits"]
     record = json.loads(entry["stdout"])
     point = record["numeric"]["cusp_points"][0]
     point[0] *= 1 + 1e-9
