@@ -44,8 +44,9 @@ import numpy as np  # noqa: E402
 from benchmarks.golden import diff, items, run  # noqa: E402
 
 #: Keys that may appear in the new output only (issue 17 adds ``"limits": null`` to every JSON record, and
-#: ``"limits_source"`` with ``"limits"`` to every record of ``catalogue --json``: the industrial arms' joint limits).
-ALLOWED_ADDITIONS = frozenset({"limits", "limits_source"})
+#: ``"limits_source"`` with ``"limits"`` to every record of ``catalogue --json``: the industrial arms' joint limits,
+#: and ``"within_limits": null`` to every classify record: the box aspects, planning.box_records).
+ALLOWED_ADDITIONS = frozenset({"limits", "limits_source", "within_limits"})
 #: Tolerance of an item whose floats come out of IPOPT (the oracle's optimised witness path, and its det(J)
 #: bound): IPOPT's ``tol`` (planning/optimize.py), relative, and 1e-9 absolute. Measured: under
 #: OPENBLAS_CORETYPE=Nehalem or Sandybridge (golden: the machine's default kernel) one chain's optimised

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from functools import partial
 
 import numpy as np
@@ -66,9 +66,39 @@ def chain_summary(record: dict) -> str:
     return "\n".join(lines)
 
 
-def _with_line(text: str, line: str) -> str:
-    """``text`` and, when not empty, ``line`` with the note that the classification is without the limits."""
-    return text + (f"\n{line}  (the classification above is of the robot without limits)" if line else "")
+def _within_limits(system: object, limits: list | None) -> dict | None:
+    """The record's "within_limits" block (planning.box_records): null without limits."""
+    if limits is None:
+        return None
+    from planning.box_records import within_limits_record  # planning imports OMPL: only with limits
+
+    return within_limits_record(system, limits)
+
+
+def _with_box(process: Callable[[Iterator], Iterator[Block]], limits: list | None
+              ) -> Callable[[Iterator], Iterator[Block]]:
+    """``process`` with each good record's "within_limits" block (planning.box_records; null without limits)."""
+    def run(rows: Iterator) -> Iterator[Block]:
+        if limits is not None:
+            from planning.box_records import within_limits_records  # planning imports OMPL: only with limits
+        for block in process(rows):
+            done = within_limits_records([r for _, r in block], limits) if limits is not None else \
+                [r if "error" in r else {**r, "within_limits": None} for _, r in block]
+            yield [(n, r) for (n, _), r in zip(block, done)]
+
+    return run
+
+
+def _with_line(text: str, line: str, within: dict | None = None) -> str:
+    """``text`` and, when not empty, ``line`` with the note that the classification is without the limits, then the
+    aspects inside the limit box (``within``, planning.box_records) when given."""
+    text += f"\n{line}  (the classification above is of the robot without limits)" if line else ""
+    if within is None:
+        return text
+    if within["aspects"] is None:
+        return text + f"\nbox       aspects inside the limit box not labelled: {within['reason']}"
+    signs = ", ".join("+" if x > 0 else "-" for x in within["signs"])
+    return text + f"\nbox       {within['aspects']} aspects inside the limit box (det J signs {signs})"
 
 
 def summary(c: Classification) -> str:
@@ -147,11 +177,13 @@ def run(args: argparse.Namespace) -> int:
     if isinstance(source, Batch):
         require_json(source.kind.flag, args.json)
         process = partial(classified, topology=args.topology, kind=source.kind)
-        return run_batch(source.path, with_limits(process, source.limits), source.kind.columns)
+        return run_batch(source.path, with_limits(_with_box(process, source.limits), source.limits),
+                         source.kind.columns)
     record, text, topology = RECORDS[type(source.manipulator)](source, args.topology)
+    within = _within_limits(source.system, source.limits)
     if args.json:
-        write_json({**record, **source.echo, "limits": source.limits})
+        write_json({**record, **source.echo, "limits": source.limits, "within_limits": within})
         return 0
-    text = "\n".join(source.source_lines + (_with_line(text, limits_text(source.limits)),))
+    text = "\n".join(source.source_lines + (_with_line(text, limits_text(source.limits), within),))
     print(text if topology is None else text + "\n" + topology)
     return 0
