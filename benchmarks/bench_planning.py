@@ -4,6 +4,7 @@
     python benchmarks/bench_planning.py --chains [--n 100] [--seed 0]
     python benchmarks/bench_planning.py --chains --cli [--n 100]     # the command oracle --chains-csv, end to end
     python benchmarks/bench_planning.py [--chains] --profile F      # also a cProfile of the oracle loop in F
+    python benchmarks/bench_planning.py [--chains] --dump F         # also the oracle's JSON objects, a line each
 
 A fixed seeded set of designs: n per analytic domain 1..5 (d4 uniform inside
 the domain for random d3, r2), plus the hard designs just above C1 and just
@@ -110,19 +111,26 @@ class _Profile:
             self.profile.dump_stats(self.path)
 
 
-def bench_chains(n: int, seed: int, profile: str | None = None) -> int:
+def _dump(path: str | None, results: list) -> None:
+    """The oracle results' JSON objects (``as_dict``), one line each, to ``path`` (None: nothing)."""
+    if path:
+        Path(path).write_text("".join(json.dumps(r.as_dict(), sort_keys=True) + "\n" for r in results))
+
+
+def bench_chains(n: int, seed: int, profile: str | None = None, dump: str | None = None) -> int:
     """The --chains benchmark (module docstring); the exit status."""
     chains = _chains(n, seed)
     cuspidality_oracle(_chains(1, seed + 1)[0])  # warm-up: imports, cached IPOPT problems
     times, verdicts, wrong, open_ = [], {}, 0, []
     results = []
-    t_all = time.perf_counter()
+    t_all, cpu0 = time.perf_counter(), time.process_time()
     with _Profile(profile):
         for c in chains:
             t0 = time.perf_counter()
             results.append(cuspidality_oracle(c, seed=0))
             times.append(time.perf_counter() - t0)
-    total = time.perf_counter() - t_all
+    total, cpu = time.perf_counter() - t_all, time.process_time() - cpu0
+    _dump(dump, results)
     for i, (c, r) in enumerate(zip(chains, results)):
         verdicts[r.verdict] = verdicts.get(r.verdict, 0) + 1
         expected = "cuspidal" if analyse_chain(c).cuspidal else "noncuspidal"
@@ -135,6 +143,7 @@ def bench_chains(n: int, seed: int, profile: str | None = None) -> int:
     print(f"chains: {n} (seed {seed}), verdicts: {verdicts}")
     print(f"chain oracle throughput: {n / total:.2f} chains/s ({total:.2f} s; per chain median "
           f"{1e3 * statistics.median(times):.0f} ms, max {1e3 * max(times):.0f} ms; target >= 2)")
+    print(f"chain oracle CPU time (user+sys of this process): {cpu:.2f} s, {n / cpu:.2f} chains/s of CPU")
     print(f"numeric vs oracle: {n - wrong - len(open_)} agree, {len(open_)} inconclusive, {wrong} opposite")
     return 1 if wrong else 0
 
@@ -172,13 +181,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--chains", action="store_true", help="the chain oracle on random generic chains")
     ap.add_argument("--cli", action="store_true", help="with --chains: time the command `cuspidal oracle --chains-csv`")
     ap.add_argument("--profile", metavar="FILE", help="write a cProfile of the oracle throughput loop to FILE")
+    ap.add_argument("--dump", metavar="FILE", help="write the oracle's JSON objects to FILE, one line each")
     args = ap.parse_args(argv)
     if args.cli and not args.chains:
         ap.error("--cli goes with --chains")
     if args.chains and args.cli:
         return bench_chains_cli(100 if args.n is None else args.n, args.seed)
     if args.chains:
-        return bench_chains(100 if args.n is None else args.n, args.seed, args.profile)
+        return bench_chains(100 if args.n is None else args.n, args.seed, args.profile, args.dump)
     args.n = 40 if args.n is None else args.n
     designs = _designs(args.n, args.seed)
     cusp_designs = [d for d in designs if condition7(1.0, d.d3, d.d4, d.r2)]
@@ -213,12 +223,14 @@ def main(argv: list[str] | None = None) -> int:
         failed += not o.success
 
     # 3. oracle throughput over the whole set
-    verdicts = {}
-    t0 = time.perf_counter()
+    verdicts, results = {}, []
+    t0, cpu0 = time.perf_counter(), time.process_time()
     with _Profile(args.profile):
         for d in designs:
-            verdicts[d] = cuspidality_oracle(d, seed=0).verdict
-    total = time.perf_counter() - t0
+            results.append(cuspidality_oracle(d, seed=0))
+            verdicts[d] = results[-1].verdict
+    total, cpu = time.perf_counter() - t0, time.process_time() - cpu0
+    _dump(args.dump, results)
     for d, v in verdicts.items():
         expected = "cuspidal" if condition7(1.0, d.d3, d.d4, d.r2) else "noncuspidal"
         if v != expected:
@@ -234,6 +246,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{ms(wall):.2f} ms, max {1e3 * max(wall):.1f} ms, {failed} failed (target < 200 ms)")
     print(f"oracle throughput: {len(designs) / total:.1f} designs/s ({total:.2f} s for {len(designs)}; "
           f"target >= 5)")
+    print(f"oracle CPU time (user+sys of this process): {cpu:.2f} s, {len(designs) / cpu:.1f} designs/s of CPU")
     print(f"disagreements or missing witnesses: {bad}")
     return 1 if bad else 0
 

@@ -18,7 +18,9 @@ class OracleBudget:
     planner_iterations : OMPL iterations per search (deterministic termination)
     sample_points : seeded random configurations examined for the evidence
     planner_attempts : planner attempts between same-sign solutions in different aspects (evidence)
-    optimize : optimise the witness path with CasADi
+    optimize : optimise the witness path with CasADi (default False: the witness is the certified planner
+        path, ``evidence.witness_optimized`` false; the verdict is the same either way, since it rests on the
+        certified planner path; ``cuspidal oracle --optimize``, and ``posture-change`` optimises its own)
     optimize_time_limit : s, IPOPT's wall-clock cap per optimisation; the optimisation is skipped
         (the certified planner path is the witness) when less than this remains of time_limit
     """
@@ -30,7 +32,7 @@ class OracleBudget:
     planner_iterations: int = 2000
     sample_points: int = 64
     planner_attempts: int = 3
-    optimize: bool = True
+    optimize: bool = False
     optimize_time_limit: float = 2.0
 
     def __post_init__(self) -> None:

@@ -29,8 +29,9 @@ used), easiest first (largest gap to the next cusp on its curve):
 3. Plan with OMPL (:func:`planning.search.search_path`) with a margin of 0.3
    times the smaller |det| of the two (the local scale) and a range of three
    times their distance; certify (:func:`planning.certify.certify_path`, with
-   the point); optimise (:func:`planning.optimize.optimize_path`, length) and
-   keep the optimised path if it certifies too.
+   the point): the certified planner path is the witness. Only with
+   ``budget.optimize`` it is optimised (:func:`planning.optimize.optimize_path`,
+   length) and the optimised path kept if it certifies too.
 
 Generic chains
 --------------

@@ -48,6 +48,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="seed of the planner and of the evidence sample (default 0)")
     p.add_argument("--time-limit", type=positive_float, default=10.0, metavar="S",
                    help="wall-clock limit per design in seconds (default 10)")
+    p.add_argument("--optimize", action="store_true",
+                   help="optimise the witness path with CasADi (default: the certified planner path)")
     p.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS, metavar="N",
                    help="with --csv: worker processes, one design each at a time (default "
                         f"{DEFAULT_WORKERS}: starting a pool costs ~2-3 s, a row 30-250 ms)")
@@ -154,20 +156,21 @@ def _row_result(kind: str, values: tuple[float, ...], seed_: int, budget, limits
     return {**result.as_dict(), "chain": dict(zip(CHAIN_COLUMNS, values)), "limits": limits}
 
 
-def oracle_row(task: tuple[str, Row, int, float, list | None]) -> Block:
+def oracle_row(task: tuple[str, Row, int, tuple[float, bool], list | None]) -> Block:
     """The oracle's record of one CSV row (run in a worker process), or the row's error record.
 
-    ``task`` = (kind, row, seed, time limit, limits), kind 'design' (``--csv``) or 'chain' (``--chains-csv``),
+    ``task`` = (kind, row, seed, (time limit, optimize), limits), kind 'design' (``--csv``) or 'chain' (``--chains-csv``),
     limits None or ``[[lo, hi] or None] x 3`` (rad, every row's).
     Every error of the row's design or chain is caught here, so that a bad row costs only its own result.
     """
     from planning.oracle import OracleBudget  # planning (OMPL, CasADi) is imported when a row runs
 
-    kind, row, seed_, time_limit, limits = task
+    kind, row, seed_, (time_limit, optimize), limits = task
     if row.lengths is None:
         return [(row.number, error_record(row))]
     try:
-        return [(row.number, _row_result(kind, row.lengths, seed_, OracleBudget(time_limit=time_limit), limits))]
+        budget = OracleBudget(time_limit=time_limit, optimize=optimize)
+        return [(row.number, _row_result(kind, row.lengths, seed_, budget, limits))]
     except (CuspidalError, ValueError, ArithmeticError) as exc:
         return [(row.number, {"error": one_line(exc)})]
 
@@ -177,7 +180,7 @@ def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
     from planning.parallel import parallel_map  # planning (OMPL, CasADi) is imported when the command runs
 
     def process(rows: Iterator[Row]) -> Iterator[Block]:
-        tasks = ((kind, row, args.seed, budget.time_limit, limits_from_args(args)) for row in rows)
+        tasks = ((kind, row, args.seed, (budget.time_limit, budget.optimize), limits_from_args(args)) for row in rows)
         return parallel_map(oracle_row, tasks, workers=args.workers)
 
     return run_batch(path, process, CSV_COLUMNS if kind == "design" else CHAIN_COLUMNS)
@@ -186,7 +189,7 @@ def _run_csv(args: argparse.Namespace, kind: str, path: str, budget) -> int:
 def run(args: argparse.Namespace) -> int:
     from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the command runs
 
-    budget = OracleBudget(time_limit=args.time_limit)
+    budget = OracleBudget(time_limit=args.time_limit, optimize=args.optimize)
     if getattr(args, "chains_csv", None) is not None:
         given = [f"--{k}" for k in ("d2", "d3", "d4", "r2", "csv", "chain", "urdf") if getattr(args, k, None) is not None]
         if given:
