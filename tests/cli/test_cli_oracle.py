@@ -34,6 +34,20 @@ def test_oracle_json_cuspidal(capsys):
     assert certify_path(Design(d3=2.0, d4=1.5, r2=1.0), path, sign=w["det_sign"], point=w["point"]).certified
 
 
+def test_oracle_optimize_flag(capsys):
+    code, out, _ = _run(capsys, ["oracle", *FIG2A, "--json"])
+    plain = json.loads(out)
+    code2, out2, _ = _run(capsys, ["oracle", *FIG2A, "--json", "--optimize"])
+    opt = json.loads(out2)
+    assert code == code2 == 0 and plain["verdict"] == opt["verdict"] == "cuspidal"
+    assert plain["evidence"]["witness_optimized"] is False and "optimization" not in plain["evidence"]["search"]
+    assert opt["evidence"]["search"]["optimization"]["status"] == "Solve_Succeeded"
+    assert opt["evidence"]["witness_optimized"] is True
+    for obj in (plain, opt):
+        w = obj["witness"]
+        assert certify_path(Design(d3=2.0, d4=1.5, r2=1.0), w["path"], sign=w["det_sign"], point=w["point"]).certified
+
+
 def test_oracle_text_and_noncuspidal(capsys):
     code, out, _ = _run(capsys, ["oracle", *DOMAIN5])
     assert code == 0 and "verdict  noncuspidal" in out and "no aspect holds two IK solutions" in out

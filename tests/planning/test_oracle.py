@@ -98,10 +98,25 @@ def test_time_limit_gives_inconclusive_not_a_wrong_verdict():
 
 
 def test_optimisation_is_skipped_when_its_time_cap_does_not_fit():
-    r = cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0), budget=OracleBudget(time_limit=5.0, optimize_time_limit=5.0))
+    r = cuspidality_oracle(Design(d3=2.0, d4=1.5, r2=1.0),
+                           budget=OracleBudget(time_limit=5.0, optimize_time_limit=5.0, optimize=True))
     assert r.verdict == "cuspidal" and not r.witness.optimized
     assert r.evidence["search"]["optimization"]["status"].startswith("skipped")
     _check_witness(Design(d3=2.0, d4=1.5, r2=1.0), r.witness)
+
+
+@pytest.mark.parametrize("design", [Design(d3=2.0, d4=1.5, r2=1.0), HARD[0]], ids=["fig2a", "hard0"])
+def test_the_witness_is_the_certified_planner_path_unless_optimisation_is_asked(design):
+    plain = cuspidality_oracle(design, seed=0)
+    assert plain.verdict == "cuspidal" and plain.witness.optimized is False
+    assert plain.evidence["witness_optimized"] is False and "optimization" not in plain.evidence["search"]
+    _check_witness(design, plain.witness)
+    opt = cuspidality_oracle(design, seed=0, budget=OracleBudget(optimize=True))
+    assert opt.verdict == "cuspidal" and "optimization" in opt.evidence["search"]
+    assert opt.witness.optimized is opt.evidence["search"]["optimization"]["success"]
+    _check_witness(design, opt.witness)
+    # the same planner search: same ends and point; the optimised path is another certified path between them
+    assert np.array_equal(plain.witness.start, opt.witness.start) and np.array_equal(plain.witness.goal, opt.witness.goal)
 
 
 def test_bad_inputs():
