@@ -23,6 +23,7 @@ from kinematics.validation import as_integer
 from .aspects import AspectMap
 from .budget import OracleBudget
 from .model import as_model
+from .separation import separated
 from .witness import SearchStats, Witness, plan_pair
 
 __all__ = ["AspectEvidence", "SampleSummary", "gather_evidence", "sample_evidence"]
@@ -96,6 +97,8 @@ class SampleSummary:
     points_examined, solutions_examined, unresolved_solutions (aspect not certified)
     points_with_two_solutions_in_one_aspect : the signature of a posture change
     same_sign_pairs : pairs a planner may try to join; planner_attempts, planner_successes : of those tried
+    separated_pairs : same-sign pairs proved to lie in different aspects (:mod:`planning.separation`); no
+        planner attempt is made between such a pair (None: not computed, and no key in :meth:`as_dict`)
     """
 
     points_examined: int
@@ -105,10 +108,24 @@ class SampleSummary:
     same_sign_pairs: int
     planner_attempts: int = 0
     planner_successes: int = 0
+    separated_pairs: int | None = None
 
     def as_dict(self) -> dict:
-        """The ``sample`` object of the oracle's JSON evidence (the fields in order)."""
-        return asdict(self)
+        """The ``sample`` object of the oracle's JSON evidence (the fields in order; ``separated_pairs`` when set)."""
+        out = asdict(self)
+        if out["separated_pairs"] is None:
+            del out["separated_pairs"]
+        return out
+
+
+def _separated_pairs(design: object, aspects: AspectMap, ev: AspectEvidence) -> set[tuple[int, int, int]]:
+    """The same-sign pairs of the sample proved to lie in different aspects (:mod:`planning.separation`)."""
+    if not ev.same_sign_pairs:
+        return set()
+    idx = np.array(ev.same_sign_pairs)
+    qa, qb = ev.q[idx[:, 0], idx[:, 1]], ev.q[idx[:, 0], idx[:, 2]]
+    sign = np.sign(as_model(design).det(qa)).astype(int)
+    return {p for p, ok in zip(ev.same_sign_pairs, separated(aspects, qa, qb, sign)) if ok}
 
 
 def gather_evidence(design: object, aspects: AspectMap, *, seed: int, budget: OracleBudget, deadline: float,
@@ -117,7 +134,10 @@ def gather_evidence(design: object, aspects: AspectMap, *, seed: int, budget: Or
 
     Up to ``budget.planner_attempts`` same-sign pairs that share an aspect (a posture change should
     exist there) are tried first, then as many seeded ones in different aspects (no path should be
-    found). Returns the summary and the first certified Witness found by an attempt (or None).
+    found). A pair proved to lie in two different aspects (:func:`planning.separation.separated`: no
+    path of constant det sign joins it) is not tried: the attempt could only fail; ``separated_pairs``
+    counts such pairs among all the sample's same-sign pairs. Returns the summary and the first certified
+    Witness found by an attempt (or None).
     """
     rng = np.random.default_rng(seed)
     ev = sample_evidence(design, aspects, budget.sample_points, rng)
@@ -125,6 +145,8 @@ def gather_evidence(design: object, aspects: AspectMap, *, seed: int, budget: Or
                         solutions_examined=int(np.count_nonzero(~np.isnan(ev.q[..., 0]))),
                         unresolved_solutions=ev.unresolved, points_with_two_solutions_in_one_aspect=ev.shared,
                         same_sign_pairs=len(ev.same_sign_pairs))
+    proved = _separated_pairs(design, aspects, ev)
+    out.separated_pairs = len(proved)
     lab = ev.labels
     same = [p for p in ev.same_sign_pairs if lab[p[0], p[1]] and lab[p[0], p[1]] == lab[p[0], p[2]]]
     same_set = set(same)
@@ -136,6 +158,8 @@ def gather_evidence(design: object, aspects: AspectMap, *, seed: int, budget: Or
         if time.perf_counter() > deadline:
             stats.time_limit_reached = True
             break
+        if (i, a, b) in proved:
+            continue
         out.planner_attempts += 1
         w = plan_pair(design, ev.points[i], ev.q[i, a], ev.q[i, b], seed=seed + 1000 + j, budget=budget,
                       deadline=deadline, range_=None, source=f"sampled point {i}", stats=stats)

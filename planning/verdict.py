@@ -83,7 +83,14 @@ def _sample_tail(sample: SampleSummary) -> str:
     """What the sample's planner attempts say (the end of a 'noncuspidal' reason)."""
     if sample.same_sign_pairs == 0:
         return "no two IK solutions of a sampled point share the sign of det(J), so no nonsingular path can join them"
-    return f"{sample.planner_attempts} planner attempts between same-sign solutions failed"
+    if not sample.separated_pairs:
+        return f"{sample.planner_attempts} planner attempts between same-sign solutions failed"
+    which = ("all" if sample.separated_pairs == sample.same_sign_pairs else f"{sample.separated_pairs} of the")
+    head = (f"{which} {sample.same_sign_pairs} pairs of same-sign solutions lie in aspects proved separated "
+            "(no path of constant det sign joins them: planning.separation)")
+    if sample.planner_attempts == 0:
+        return head
+    return head + f"; {sample.planner_attempts} planner attempts between other same-sign solutions failed"
 
 
 def by_theorem(theorem: str, witness: Witness | None, sample: SampleSummary, stats: SearchStats,
