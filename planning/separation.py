@@ -31,6 +31,7 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
@@ -47,39 +48,37 @@ LINE_TOLERANCE = 1e-12
 CELL_SLACK = 1e-6
 
 
-@functools.lru_cache(maxsize=64)
-def _components(aspects: AspectMap) -> dict[int, np.ndarray]:
-    """Per sign s in (+1, -1): the (n, n) int array of the 8-connected component (torus) of each cell's
-    unblocked set, -1 for a blocked cell (module docstring); cached per AspectMap (which is cached per model)."""
+@functools.lru_cache(maxsize=128)
+def _components(aspects: AspectMap, s: int) -> np.ndarray:
+    """The (n, n) int array of the 8-connected component (on the torus) of each cell of sign s's unblocked set,
+    -1 for a blocked cell (module docstring); cached per AspectMap (itself cached per model) and sign."""
     model, n = aspects.model, aspects.resolution
     h = aspects.step * (1.0 + CELL_SLACK)
-    D = model.det_grid(aspects.theta)
+    SD = s * model.det_grid(aspects.theta)
     M = float(derivative_bound(model.terms, [h, 0.0], order=1) + derivative_bound(model.terms, [0.0, h], order=1))
     tol = rounding_allowance(model.terms, np.pi)
-    index = np.arange(n * n).reshape(n, n)
-    out = {}
-    for s in (1, -1):
-        SD = s * D
-        corner_min = np.minimum(np.minimum(SD, np.roll(SD, -1, axis=0)),
-                                np.minimum(np.roll(SD, -1, axis=1), np.roll(SD, (-1, -1), axis=(0, 1))))
-        free = corner_min + M + tol > 0
-        rows, cols = [], []
-        for shift in ((1, 0), (0, 1), (1, 1), (1, -1)):  # side and corner neighbours, with the wrap-around
-            other = np.roll(free, (-shift[0], -shift[1]), axis=(0, 1))
-            both = free & other
-            rows.append(index[both])
-            cols.append(np.roll(index, (-shift[0], -shift[1]), axis=(0, 1))[both])
-        r, c = np.concatenate(rows), np.concatenate(cols)
-        graph = coo_matrix((np.ones(r.size), (r, c)), shape=(n * n, n * n))
-        _, comp = connected_components(graph, directed=False)
-        out[s] = np.where(free, comp.reshape(n, n), -1)
-    return out
+    corner_min = np.minimum(np.minimum(SD, np.roll(SD, -1, axis=0)),
+                            np.minimum(np.roll(SD, -1, axis=1), np.roll(SD, (-1, -1), axis=(0, 1))))
+    free = corner_min + M + tol > 0
+    lab, count = ndimage.label(free, structure=np.ones((3, 3), dtype=int))  # the side and corner neighbours
+    # the neighbours across the seams of the torus: the last row against the first, the last column against
+    # the first, each cell with the three facing cells
+    i, j = np.arange(n), np.arange(n)
+    rows, cols = [], []
+    for dj in (-1, 0, 1):
+        rows += [lab[n - 1, j], lab[i, n - 1]]
+        cols += [lab[0, (j + dj) % n], lab[(i + dj) % n, 0]]
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    keep = (r > 0) & (c > 0)
+    graph = coo_matrix((np.ones(int(keep.sum())), (r[keep], c[keep])), shape=(count + 1, count + 1))
+    _, group = connected_components(graph, directed=False)
+    return np.where(free, group[lab], -1)
 
 
 def separated(aspects: AspectMap, a: np.ndarray, b: np.ndarray, sign: np.ndarray) -> np.ndarray:
     """Whether configurations a and b (m, 3) rad, both with det(J) of ``sign`` (m,) in {+1, -1}, are proved to
-    lie in different aspects (module docstring); (m,) bool, False where nothing is proved."""
-    comps = _components(aspects)
+    lie in different aspects (module docstring); (m,) bool, False where nothing is proved. The grid cells are
+    built only where the singular lines do not already decide (a Design's second argument)."""
     n, h = aspects.resolution, aspects.step
 
     def cell(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -88,13 +87,14 @@ def separated(aspects: AspectMap, a: np.ndarray, b: np.ndarray, sign: np.ndarray
 
     a, b, sign = np.asarray(a, float).reshape(-1, 3), np.asarray(b, float).reshape(-1, 3), np.asarray(sign)
     out = _across_a_line(aspects.model.system, a, b)
-    ia, ib = cell(a), cell(b)
     for s in (1, -1):
-        m = sign == s
+        m = (sign == s) & ~out
         if np.any(m):
-            ca, cb = comps[s][ia[0][m], ia[1][m]], comps[s][ib[0][m], ib[1][m]]
+            comp = _components(aspects, s)
+            ia, ib = cell(a[m]), cell(b[m])
+            ca, cb = comp[ia], comp[ib]
             # a blocked cell (-1) holds no point with s det > 0: the configuration's sign is not s there
-            out[m] |= (ca >= 0) & (cb >= 0) & (ca != cb)
+            out[m] = (ca >= 0) & (cb >= 0) & (ca != cb)
     return out
 
 

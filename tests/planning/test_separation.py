@@ -25,11 +25,10 @@ CHAIN = MDHChain(alpha=[0.0, 1.1, -0.7], d=[0.0, 1.3, 0.6], r=[0.0, 0.4, -0.3], 
 def test_blocked_cells_hold_no_point_of_their_sign(system):
     """Every cell marked blocked for sign s has s det <= 0 at random points inside it (det by kinematics)."""
     aspects = label_aspects(system)
-    comps = _components(aspects)
     rng = np.random.default_rng(3)
     n, h = aspects.resolution, aspects.step
     for s in (1, -1):
-        ii, jj = np.nonzero(comps[s] < 0)
+        ii, jj = np.nonzero(_components(aspects, s) < 0)
         assert ii.size > 0  # the other sign's interior is blocked
         pick = rng.choice(ii.size, size=min(4000, ii.size), replace=False)
         u = rng.uniform(0.0, 1.0, size=(pick.size, 2))
