@@ -333,10 +333,12 @@ def find_cusps(design: Design, samples: int = 2048) -> list[Cusp]:
         points = np.sort(np.concatenate([theta2[0], np.asarray(xmins)]))
         vals = fun(points)
         roots = []
-        for a, b, fa, fb in zip(points[:-1], points[1:], vals[:-1], vals[1:]):
+        # only the intervals that hold a root are visited (a Python loop over all 512 costs ~3 ms)
+        for k in np.flatnonzero((vals[:-1] == 0.0) | (np.signbit(vals[:-1]) != np.signbit(vals[1:]))):
+            a, b, fa = points[k], points[k + 1], vals[k]
             if fa == 0.0:
                 roots.append(a)
-            elif np.signbit(fa) != np.signbit(fb):
+            else:
                 roots.append(brentq(fun, a, b, xtol=1e-14, rtol=1e-14))
         if vals[-1] == 0.0:
             roots.append(points[-1])
