@@ -174,19 +174,21 @@ def _edges(SD: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray
 def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
     """(labels (n, n), count, signs (count + 1,), sizes (count + 1,)): the graph's groups that contain a safe
     component are the aspects, numbered in order of their first grid point (row-major, for stable labels); the
-    rest is unresolved (label 0)."""
+    rest is unresolved (label 0). (The few aspect groups are found one by one: no sort of the whole grid.)"""
+    aspect_groups = np.unique(group[1 : n_safe + 1])
     has_safe = np.zeros(group.max() + 1, dtype=bool)
-    has_safe[group[1 : n_safe + 1]] = True
-    gg = np.where(S != 0, group[node], -1)
+    has_safe[aspect_groups] = True
+    gg = np.where(S != 0, group[node], -1).ravel()
     resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
-    uniq, first = np.unique(gg[resolved], return_index=True)
-    order = np.argsort(np.flatnonzero(resolved.ravel())[first])
+    # every grid point of an aspect group is resolved: its first one is the first index where gg equals it
+    first = np.array([int(np.argmax(gg == g)) for g in aspect_groups], dtype=np.intp)
+    order = np.argsort(first)
     mapping = np.zeros(group.max() + 1, dtype=int)
-    mapping[uniq[order]] = np.arange(1, uniq.size + 1)
-    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0)
-    count = int(uniq.size)
+    mapping[aspect_groups[order]] = np.arange(1, aspect_groups.size + 1)
+    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0).reshape(S.shape)
+    count = int(aspect_groups.size)
     signs = np.zeros(count + 1, dtype=int)
-    signs[labels[resolved]] = S[resolved]
+    signs[1:] = S.ravel()[first[order]]  # one sign per group: its edges join points of one sign only
     sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
     return labels, count, signs, sizes
 
