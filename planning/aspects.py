@@ -198,11 +198,12 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     h = 2 * np.pi / n
     theta = -np.pi + h * np.arange(n)
     D = model.det_grid(theta)
-    S = np.sign(D).astype(int)
+    S = np.sign(D).astype(np.int8)  # int8: the grid's rolls and comparisons move 8 times fewer bytes
     tol = rounding_allowance(model.terms, np.pi)
     B = [float(derivative_bound(model.terms, [h, 0.0])) / 8 + tol,
          float(derivative_bound(model.terms, [0.0, h])) / 8 + tol]
-    safe = (S != 0) & (S * D > max(B))
+    SD = S * D
+    safe = (S != 0) & (SD > max(B))
     lab_pos, n_pos = ndimage.label(safe & (S > 0))
     lab_neg, n_neg = ndimage.label(safe & (S < 0))
     comp = np.where(lab_pos > 0, lab_pos, np.where(lab_neg > 0, lab_neg + n_pos, 0))
@@ -213,7 +214,6 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     node[unsafe] = n_safe + 1 + np.arange(np.count_nonzero(unsafe))
     n_nodes = n_safe + 1 + np.count_nonzero(unsafe)
     rows, cols = [], []
-    SD = S * D
     for axis in (0, 1):
         ok = _edges(SD, S, B[axis], axis)
         seam = np.zeros((n, n), dtype=bool)
@@ -238,7 +238,7 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
             b = a + np.array([0.0, di * h, dj * h])
             cand_a.append(a)
             cand_b.append(b)
-            cand_s.append(S[ii, jj])  # the grid's sign (a fresh evaluation could round 0 differently)
+            cand_s.append(S[ii, jj].astype(int))  # the grid's sign (a fresh evaluation could round 0 differently)
             neck_r.append(node[ii, jj])
             neck_c.append(node[(ii + di) % n, (jj + dj) % n])
     if cand_a:
