@@ -76,6 +76,8 @@ def sample_evidence(design: object, aspects: AspectMap, n_points: int,
     labels[valid] = aspects.aspect_of(ik.q[valid])
     max_per = np.zeros(n_points, dtype=int)
     pairs: list[tuple[int, int, int]] = []
+    signs = np.zeros(valid.shape)
+    signs[valid] = np.sign(model.det(ik.q[valid]))  # one call: det is elementwise (a row's value is its own)
     for i in range(n_points):
         lab = labels[i, : counts[i]]
         lab = lab[lab > 0]
@@ -83,7 +85,7 @@ def sample_evidence(design: object, aspects: AspectMap, n_points: int,
             max_per[i] = int(np.bincount(lab).max())
         if ik.continuum[i]:
             continue
-        sg = np.sign(model.det(ik.q[i, : counts[i]]))
+        sg = signs[i, : counts[i]]
         pairs += [(i, a, b) for a in range(counts[i]) for b in range(a + 1, counts[i]) if sg[a] == sg[b] != 0]
     return AspectEvidence(points=points, section=model.section(points), solutions=counts, q=ik.q, labels=labels,
                           max_per_aspect=max_per, unresolved=int(np.count_nonzero(valid & (labels == 0))),
