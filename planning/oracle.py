@@ -9,7 +9,10 @@ The verdict is ``'cuspidal'`` only with a certified witness. Otherwise
 evidence is gathered from ``budget.sample_points`` seeded random
 configurations (their points are reachable): the aspects, whether any aspect
 holds two IK solutions of one point, and planner attempts between same-sign
-solutions in different aspects, which must fail. ``'noncuspidal'`` requires no
+solutions in different aspects, which must fail (a pair proved to lie in two
+aspects, :mod:`planning.separation`, is not attempted: ``sample.separated_pairs``).
+The witness is the certified planner path; with ``budget.optimize`` it is
+optimised with CasADi first (``evidence.witness_optimized``). ``'noncuspidal'`` requires no
 cusp, no point with two solutions in one aspect and no successful attempt;
 anything else is ``'inconclusive'`` (also when ``budget.time_limit`` runs out).
 Everything is seeded: the same design, seed and budget give the same result
