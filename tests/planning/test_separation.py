@@ -14,6 +14,8 @@ from planning.separation import _components, separated
 
 from tests._designs import HARD, random_design
 
+#: Relative size of det(J) (to the cube of the summed lengths) that counts as 0 on the singular line.
+FACTOR_TOL = 1e-12
 #: Noncuspidal designs with four aspects (domain 5, d4 above C4) and two (domain 1).
 RNG = np.random.default_rng(16)
 FOUR = [random_design(RNG, 5) for _ in range(3)]
@@ -37,7 +39,7 @@ def test_blocked_cells_hold_no_point_of_their_sign(system):
         assert np.all(s * aspects.model.det(q) <= 0.0)
 
 
-@pytest.mark.parametrize("design", FOUR + TWO, ids=str)
+@pytest.mark.parametrize("design", FOUR + TWO + [Design(d3=0.5, d4=3.0, r2=-2.0, d2=2.5)], ids=str)
 def test_the_singular_line_factor_vanishes_det(design):
     """eq. (1) is 0 wherever d3 + d4 cos(theta3) = 0, at every theta2 (the second argument of the module)."""
     if abs(design.d3) >= abs(design.d4):
@@ -46,7 +48,8 @@ def test_the_singular_line_factor_vanishes_det(design):
     t2 = np.linspace(-np.pi, np.pi, 41)
     for sign in (1, -1):
         q = np.stack([np.zeros_like(t2), t2, np.full_like(t2, sign * t3)], axis=-1)
-        assert np.max(np.abs(det_jacobian(design, q))) <= 1e-12 * (1 + design.d4) ** 3
+        scale = (design.d2 + design.d3 + design.d4 + abs(design.r2)) ** 3
+        assert np.max(np.abs(det_jacobian(design, q))) <= FACTOR_TOL * scale
 
 
 @pytest.mark.parametrize("design", FOUR, ids=str)
@@ -66,6 +69,11 @@ def test_a_pair_the_labelling_joins_is_never_called_separated(design):
 
 CUSPIDAL = [d for d in [Design(d3=2.0, d4=1.5, r2=1.0)] + [random_design(RNG, dom) for dom in (2, 3, 4)] + HARD
             if condition7(1.0, d.d3, d.d4, d.r2)]
+
+
+@pytest.mark.parametrize("design", [d for d in CUSPIDAL if d.d3 < d.d4], ids=str)
+def test_the_singular_line_factor_vanishes_det_on_cuspidal_designs(design):
+    test_the_singular_line_factor_vanishes_det(design)
 
 
 @pytest.mark.parametrize("design", CUSPIDAL, ids=str)
