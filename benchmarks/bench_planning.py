@@ -16,7 +16,9 @@ below C4 (relative offset 1e-3). Reported:
   objective) on those witness paths, and the median including problem build
   and conversions; target < 200 ms;
 * oracle: designs per second of ``cuspidality_oracle`` over the whole set
-  (everything included: cusps, aspects, witness or evidence); target >= 5.
+  (everything included: cusps, aspects, witness or evidence); target >= 5. Also from the CPU time of
+  this process (user + sys, ``time.process_time``), which a shared machine disturbs less than the wall time;
+  the oracle's witness is the certified planner path (``OracleBudget.optimize`` False, as by default).
 
 Correctness is checked along the way (every verdict against condition (7),
 every witness certified); a disagreement is reported and makes the exit status 1.
@@ -27,7 +29,7 @@ d2, d3, d4 uniform in [0.2, 2], r2, r3, r4 in [-1, 1]; point (d4, 0, r4) in fram
 Reported: chains per second of ``planning.cuspidality_oracle`` (everything included: the
 chain analysis, exact det(J) terms, aspects, witness or evidence; target >= 2), the
 median and largest time per chain, the verdicts, and the agreement with the numeric
-verdict of ``kinematics.chains.analyse_chain`` (a cusp exists; not timed). An opposite
+verdict of ``kinematics.chains.analyse_chain`` (a cusp exists; not timed), and the chains per second of CPU. An opposite
 verdict makes the exit status 1; an 'inconclusive' is counted and listed.
 """
 
