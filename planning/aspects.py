@@ -174,19 +174,21 @@ def _edges(SD: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray
 def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
     """(labels (n, n), count, signs (count + 1,), sizes (count + 1,)): the graph's groups that contain a safe
     component are the aspects, numbered in order of their first grid point (row-major, for stable labels); the
-    rest is unresolved (label 0)."""
+    rest is unresolved (label 0). (The few aspect groups are found one by one: no sort of the whole grid.)"""
+    aspect_groups = np.unique(group[1 : n_safe + 1])
     has_safe = np.zeros(group.max() + 1, dtype=bool)
-    has_safe[group[1 : n_safe + 1]] = True
-    gg = np.where(S != 0, group[node], -1)
+    has_safe[aspect_groups] = True
+    gg = np.where(S != 0, group[node], -1).ravel()
     resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
-    uniq, first = np.unique(gg[resolved], return_index=True)
-    order = np.argsort(np.flatnonzero(resolved.ravel())[first])
+    # every grid point of an aspect group is resolved: its first one is the first index where gg equals it
+    first = np.array([int(np.argmax(gg == g)) for g in aspect_groups], dtype=np.intp)
+    order = np.argsort(first)
     mapping = np.zeros(group.max() + 1, dtype=int)
-    mapping[uniq[order]] = np.arange(1, uniq.size + 1)
-    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0)
-    count = int(uniq.size)
+    mapping[aspect_groups[order]] = np.arange(1, aspect_groups.size + 1)
+    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0).reshape(S.shape)
+    count = int(aspect_groups.size)
     signs = np.zeros(count + 1, dtype=int)
-    signs[labels[resolved]] = S[resolved]
+    signs[1:] = S.ravel()[first[order]]  # one sign per group: its edges join points of one sign only
     sizes = np.bincount(labels.ravel(), minlength=count + 1) / labels.size
     return labels, count, signs, sizes
 
@@ -196,11 +198,12 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     h = 2 * np.pi / n
     theta = -np.pi + h * np.arange(n)
     D = model.det_grid(theta)
-    S = np.sign(D).astype(int)
+    S = np.sign(D).astype(np.int8)  # int8: the grid's rolls and comparisons move 8 times fewer bytes
     tol = rounding_allowance(model.terms, np.pi)
     B = [float(derivative_bound(model.terms, [h, 0.0])) / 8 + tol,
          float(derivative_bound(model.terms, [0.0, h])) / 8 + tol]
-    safe = (S != 0) & (S * D > max(B))
+    SD = S * D
+    safe = (S != 0) & (SD > max(B))
     lab_pos, n_pos = ndimage.label(safe & (S > 0))
     lab_neg, n_neg = ndimage.label(safe & (S < 0))
     comp = np.where(lab_pos > 0, lab_pos, np.where(lab_neg > 0, lab_neg + n_pos, 0))
@@ -211,7 +214,6 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     node[unsafe] = n_safe + 1 + np.arange(np.count_nonzero(unsafe))
     n_nodes = n_safe + 1 + np.count_nonzero(unsafe)
     rows, cols = [], []
-    SD = S * D
     for axis in (0, 1):
         ok = _edges(SD, S, B[axis], axis)
         seam = np.zeros((n, n), dtype=bool)
@@ -236,7 +238,7 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
             b = a + np.array([0.0, di * h, dj * h])
             cand_a.append(a)
             cand_b.append(b)
-            cand_s.append(S[ii, jj])  # the grid's sign (a fresh evaluation could round 0 differently)
+            cand_s.append(S[ii, jj].astype(int))  # the grid's sign (a fresh evaluation could round 0 differently)
             neck_r.append(node[ii, jj])
             neck_c.append(node[(ii + di) % n, (jj + dj) % n])
     if cand_a:

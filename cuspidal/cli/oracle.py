@@ -48,6 +48,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=seed, default=0, help="seed of the planner and of the evidence sample (default 0)")
     p.add_argument("--time-limit", type=positive_float, default=10.0, metavar="S",
                    help="wall-clock limit per design in seconds (default 10)")
+    p.add_argument("--optimize", action="store_true",
+                   help="optimise the witness path with CasADi (default: the certified planner path)")
     p.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS, metavar="N",
                    help="with --csv: worker processes, one design each at a time (default "
                         f"{DEFAULT_WORKERS}: starting a pool costs ~2-3 s, a row 30-250 ms)")
@@ -98,16 +100,17 @@ class OracleRun:
     seed: int
     time_limit: float
     limits: list | None = None
+    optimize: bool = False
 
     @classmethod
     def of(cls, args: argparse.Namespace, limits: list | None) -> "OracleRun":
-        return cls(seed=args.seed, time_limit=args.time_limit, limits=limits)
+        return cls(seed=args.seed, time_limit=args.time_limit, limits=limits, optimize=args.optimize)
 
     def answer(self, system: object, echo: dict) -> tuple[OracleResult, dict]:
         """(the oracle's result for ``system``, its JSON record with ``echo`` and the limits)."""
         from planning.oracle import OracleBudget, cuspidality_oracle  # OMPL, CasADi: imported when the oracle runs
 
-        r = cuspidality_oracle(system, seed=self.seed, budget=OracleBudget(time_limit=self.time_limit),
+        r = cuspidality_oracle(system, seed=self.seed, budget=OracleBudget(time_limit=self.time_limit, optimize=self.optimize),
                                limits=self.limits)
         return r, {**r.as_dict(), **echo, "limits": self.limits}
 
