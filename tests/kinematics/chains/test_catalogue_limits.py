@@ -115,8 +115,10 @@ def test_chains_csv_with_limits_gives_the_statement_and_the_single_form(name, la
     _, plain = _run(["classify", "--chains-csv", str(path), "--json"])
     assert len(classified) == len(oracle) == 1
     assert classified[0]["numeric"]["cuspidal"] is False and classified[0]["limits"] == limits
-    assert {k: v for k, v in classified[0].items() if k != "limits"} == {k: v for k, v in plain[0].items()
-                                                                          if k != "limits"}
+    boxed = ("limits", "within_limits")  # the box's own fields; the counts of the robot are those without limits
+    assert {k: v for k, v in classified[0].items() if k not in boxed} == {k: v for k, v in plain[0].items()
+                                                                          if k not in boxed}
+    assert plain[0]["within_limits"] is None and classified[0]["within_limits"]["box"] == limits
     assert oracle[0]["verdict"] == "noncuspidal" and oracle[0]["evidence"]["limits"]["box"] == limits
 
 
