@@ -171,6 +171,37 @@ def _edges(SD: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray
     return (S != 0) & (S == np.roll(S, -1, axis=axis)) & (np.minimum(SD, np.roll(SD, -1, axis=axis)) > bound)
 
 
+def _seam_and_unsafe_edges(S, SD, B, unsafe_ij, node, n):
+    """(rows, cols): the certified 4-edges (with wrap-around) that leave a safe component: those across
+    the seams and those touching a non-safe point (module docstring, step 3). An edge between two safe
+    points of one sign inside the grid needs no test: ``ndimage.label`` joined them already."""
+    ui, uj = unsafe_ij
+    seam = np.arange(n)
+    rows, cols = [], []
+    for axis in (0, 1):
+        last = np.full(n, n - 1)
+        if axis == 0:
+            i = np.concatenate([ui, (ui - 1) % n, last])
+            j = np.concatenate([uj, uj, seam])
+            i2, j2 = (i + 1) % n, j
+        else:
+            i = np.concatenate([ui, ui, seam])
+            j = np.concatenate([uj, (uj - 1) % n, last])
+            i2, j2 = i, (j + 1) % n
+        s1 = S[i, j]
+        ok = (s1 != 0) & (s1 == S[i2, j2]) & (np.minimum(SD[i, j], SD[i2, j2]) > B[axis])
+        rows.append(node[i[ok], j[ok]])
+        cols.append(node[i2[ok], j2[ok]])
+    return np.concatenate(rows), np.concatenate(cols)
+
+
+def _wrapped(X: np.ndarray) -> np.ndarray:
+    """X (n, n) extended periodically to rows 0..n+1 and columns -1..n+1, shape (n + 2, n + 3): the neighbour
+    at offset (di, dj) of every grid point is the view ``X[di : di + n, 1 + dj : 1 + dj + n]`` (no copy)."""
+    n = X.shape[0]
+    return np.take(np.take(X, np.arange(n + 2) % n, axis=0), np.arange(-1, n + 2) % n, axis=1)
+
+
 def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
     """(labels (n, n), count, signs (count + 1,), sizes (count + 1,)): the graph's groups that contain a safe
     component are the aspects, numbered in order of their first grid point (row-major, for stable labels); the
@@ -202,36 +233,29 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     tol = rounding_allowance(model.terms, np.pi)
     B = [float(derivative_bound(model.terms, [h, 0.0])) / 8 + tol,
          float(derivative_bound(model.terms, [0.0, h])) / 8 + tol]
-    SD = S * D
+    SD = np.abs(D)  # s det: S * D (for D = 0 both are zero)
     safe = (S != 0) & (SD > max(B))
     lab_pos, n_pos = ndimage.label(safe & (S > 0))
     lab_neg, n_neg = ndimage.label(safe & (S < 0))
-    comp = np.where(lab_pos > 0, lab_pos, np.where(lab_neg > 0, lab_neg + n_pos, 0))
+    lab_neg[lab_neg > 0] += n_pos
+    node = lab_pos + lab_neg  # the safe components 1..n_safe (disjoint supports)
     n_safe = n_pos + n_neg
-    # graph nodes: safe components 1..n_safe, then one node per non-safe nonzero grid point
-    unsafe = (~safe) & (S != 0)
-    node = comp.copy()
-    node[unsafe] = n_safe + 1 + np.arange(np.count_nonzero(unsafe))
-    n_nodes = n_safe + 1 + np.count_nonzero(unsafe)
-    rows, cols = [], []
-    for axis in (0, 1):
-        ok = _edges(SD, S, B[axis], axis)
-        seam = np.zeros((n, n), dtype=bool)
-        seam[(slice(None),) * axis + (n - 1,)] = True  # the last row (axis 0) or column (axis 1)
-        keep = ok & (seam | unsafe | np.roll(unsafe, -1, axis=axis))
-        rows.append(node[keep])
-        cols.append(np.roll(node, -1, axis=axis)[keep])
-    r, c = np.concatenate(rows), np.concatenate(cols)
+    # graph nodes: safe components 1..n_safe, then one node per non-safe nonzero grid point (row-major)
+    unsafe_ij = np.nonzero((~safe) & (S != 0))
+    n_unsafe = unsafe_ij[0].size
+    node[unsafe_ij] = n_safe + 1 + np.arange(n_unsafe)
+    n_nodes = n_safe + 1 + n_unsafe
+    r, c = _seam_and_unsafe_edges(S, SD, B, unsafe_ij, node, n)
     # neck merges: same-sign points a diagonal or two steps apart in different groups
     g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
     _, group = connected_components(g, directed=False)
     group_grid = np.where(S != 0, group[node], -1)
     neck_r, neck_c, merges = [], [], 0
     cand_a, cand_b, cand_s = [], [], []
+    Gw, Sw, nonzero = _wrapped(group_grid), _wrapped(S), S != 0
     for di, dj in ((1, 1), (1, -1), (2, 0), (0, 2)):
-        other = np.roll(group_grid, (-di, -dj), axis=(0, 1))
-        So = np.roll(S, (-di, -dj), axis=(0, 1))
-        m = (S != 0) & (S == So) & (group_grid != other) & (other >= 0)
+        view = (slice(di, di + n), slice(1 + dj, 1 + dj + n))  # the point (i + di, j + dj) of every (i, j)
+        m = nonzero & (S == Sw[view]) & (group_grid != Gw[view])  # same nonzero sign: the other is >= 0 too
         ii, jj = np.nonzero(m)
         if ii.size:
             a = np.stack([np.zeros(ii.size), theta[ii], theta[jj]], axis=-1)
