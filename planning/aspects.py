@@ -198,8 +198,7 @@ def _seam_and_unsafe_edges(S, SD, B, unsafe_ij, node, n):
 def _wrapped(X: np.ndarray) -> np.ndarray:
     """X (n, n) extended periodically to rows 0..n+1 and columns -1..n+1, shape (n + 2, n + 3): the neighbour
     at offset (di, dj) of every grid point is the view ``X[di : di + n, 1 + dj : 1 + dj + n]`` (no copy)."""
-    n = X.shape[0]
-    return np.take(np.take(X, np.arange(n + 2) % n, axis=0), np.arange(-1, n + 2) % n, axis=1)
+    return np.pad(X, ((0, 2), (1, 2)), mode="wrap")
 
 
 def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
@@ -207,16 +206,14 @@ def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -
     component are the aspects, numbered in order of their first grid point (row-major, for stable labels); the
     rest is unresolved (label 0). (The few aspect groups are found one by one: no sort of the whole grid.)"""
     aspect_groups = np.unique(group[1 : n_safe + 1])
-    has_safe = np.zeros(group.max() + 1, dtype=bool)
-    has_safe[aspect_groups] = True
-    gg = np.where(S != 0, group[node], -1).ravel()
-    resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
+    gg = np.take(group, node).ravel()  # a copy: the group of every grid point, -1 where det = 0
+    gg[S.ravel() == 0] = -1
     # every grid point of an aspect group is resolved: its first one is the first index where gg equals it
     first = np.array([int(np.argmax(gg == g)) for g in aspect_groups], dtype=np.intp)
     order = np.argsort(first)
-    mapping = np.zeros(group.max() + 1, dtype=int)
+    mapping = np.zeros(group.max() + 2, dtype=int)  # the last entry (gg = -1) and groups without a safe part: 0
     mapping[aspect_groups[order]] = np.arange(1, aspect_groups.size + 1)
-    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0).reshape(S.shape)
+    labels = np.take(mapping, gg).reshape(S.shape)
     count = int(aspect_groups.size)
     signs = np.zeros(count + 1, dtype=int)
     signs[1:] = S.ravel()[first[order]]  # one sign per group: its edges join points of one sign only
@@ -241,7 +238,7 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     node = lab_pos + lab_neg  # the safe components 1..n_safe (disjoint supports)
     n_safe = n_pos + n_neg
     # graph nodes: safe components 1..n_safe, then one node per non-safe nonzero grid point (row-major)
-    unsafe_ij = np.nonzero((~safe) & (S != 0))
+    unsafe_ij = np.divmod(np.flatnonzero((~safe) & (S != 0)), n)  # row-major, as np.nonzero
     n_unsafe = unsafe_ij[0].size
     node[unsafe_ij] = n_safe + 1 + np.arange(n_unsafe)
     n_nodes = n_safe + 1 + n_unsafe
@@ -249,14 +246,15 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     # neck merges: same-sign points a diagonal or two steps apart in different groups
     g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
     _, group = connected_components(g, directed=False)
-    group_grid = np.where(S != 0, group[node], -1)
+    group_grid = np.take(group, node)
+    group_grid[S == 0] = -1
     neck_r, neck_c, merges = [], [], 0
     cand_a, cand_b, cand_s = [], [], []
     Gw, Sw, nonzero = _wrapped(group_grid), _wrapped(S), S != 0
     for di, dj in ((1, 1), (1, -1), (2, 0), (0, 2)):
         view = (slice(di, di + n), slice(1 + dj, 1 + dj + n))  # the point (i + di, j + dj) of every (i, j)
         m = nonzero & (S == Sw[view]) & (group_grid != Gw[view])  # same nonzero sign: the other is >= 0 too
-        ii, jj = np.nonzero(m)
+        ii, jj = np.divmod(np.flatnonzero(m), n)  # row-major, as np.nonzero (a few times faster)
         if ii.size:
             a = np.stack([np.zeros(ii.size), theta[ii], theta[jj]], axis=-1)
             b = a + np.array([0.0, di * h, dj * h])
