@@ -24,6 +24,7 @@ from __future__ import annotations
 import functools
 
 import mpmath
+import mpmath.libmp as _libmp
 import numpy as np
 
 from kinematics.det_form import DetTerms
@@ -48,14 +49,34 @@ def exact(values: object) -> list:
     return [CTX.mpf(float(x)) for x in np.asarray(values, dtype=float).ravel()]
 
 
+@functools.lru_cache(maxsize=4096)
+def _cos_sin(x: tuple) -> tuple:
+    """(cos x, sin x) of the raw mpf value x (a libmp tuple), rounded as ``CTX.cos_sin`` rounds them: the
+    joints a snap has rounded already recur in every later FK, and a cached pair is the same pair."""
+    return _libmp.mpf_cos_sin(x, *CTX._prec_rounding)
+
+
+def _raw(x) -> tuple:
+    return x._mpf_ if hasattr(x, "_mpf_") else CTX.convert(x)._mpf_
+
+
 def design_fk(lengths: tuple, q: list) -> list:
-    """FK (kinematics.forward's closed form) of the seed's design; lengths (d2, d3, d4, r2) and q are mpf."""
-    d2, d3, d4, r2 = lengths
-    (c1, s1), (c2, s2), (c3, s3) = (CTX.cos_sin(x) for x in q)
-    A = d3 + c3 * d4
-    u = d2 + c2 * A
-    v = r2 + s3 * d4
-    return [c1 * u - s1 * v, s1 * u + c1 * v, -s2 * A]
+    """FK (kinematics.forward's closed form) of the seed's design; lengths (d2, d3, d4, r2) and q are mpf.
+
+    The libmp operations the mpf operators call, with the context's precision and rounding, in the same
+    order: ``A = d3 + c3 d4``, ``u = d2 + c2 A``, ``v = r2 + s3 d4``, ``(c1 u - s1 v, s1 u + c1 v, -s2 A)``
+    (the same numbers, without an mpf object per operation)."""
+    prec, rnd = CTX._prec_rounding
+    add, sub, mul = _libmp.mpf_add, _libmp.mpf_sub, _libmp.mpf_mul
+    d2, d3, d4, r2 = (_raw(x) for x in lengths)
+    (c1, s1), (c2, s2), (c3, s3) = (_cos_sin(_raw(x)) for x in q)
+    A = add(d3, mul(c3, d4, prec, rnd), prec, rnd)
+    u = add(d2, mul(c2, A, prec, rnd), prec, rnd)
+    v = add(r2, mul(s3, d4, prec, rnd), prec, rnd)
+    out = (sub(mul(c1, u, prec, rnd), mul(s1, v, prec, rnd), prec, rnd),
+           add(mul(s1, u, prec, rnd), mul(c1, v, prec, rnd), prec, rnd),
+           mul(_libmp.mpf_neg(s2, prec, rnd), A, prec, rnd))
+    return [CTX.make_mpf(x) for x in out]
 
 
 def chain_parameters(chain) -> tuple:
