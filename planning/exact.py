@@ -46,8 +46,16 @@ def residual_exact(design: object, q: object, reference: object) -> np.ndarray:
     refs = np.broadcast_to(np.asarray(reference, dtype=float), qs.shape)
     flat_q, flat_r = qs.reshape(-1, 3), refs.reshape(-1, 3)
     out = np.empty(flat_q.shape)
+    fk: dict[bytes, list] = {}  # a configuration's 60-digit FK, once (a broadcast reference recurs)
+
+    def fk_of(c: np.ndarray) -> list:
+        key = c.tobytes()
+        if key not in fk:
+            fk[key] = model.fk_mp(_exact(c))
+        return fk[key]
+
     for i, (a, b) in enumerate(zip(flat_q, flat_r)):
-        out[i] = [float(x - y) for x, y in zip(model.fk_mp(_exact(a)), model.fk_mp(_exact(b)))]
+        out[i] = [float(x - y) for x, y in zip(fk_of(a), fk_of(b))]
     return out.reshape(qs.shape)
 
 
