@@ -58,6 +58,22 @@ class AspectEvidence:
         return int(np.count_nonzero(self.max_per_aspect > 1))
 
 
+def _per_point(labels: np.ndarray, signs: np.ndarray, counts: np.ndarray, continuum: np.ndarray) -> tuple:
+    """(max_per_aspect (m,), same_sign_pairs) of the solutions' labels and signs (m, 4) (the first counts[i] of
+    row i used), over all points at once: the largest number of a point's solutions with one nonzero label, and
+    the pairs (i, a, b), a < b, of one nonzero sign at a point that is not a continuum, in the order of i, a, b."""
+    used = np.arange(labels.shape[1])[None, :] < counts[:, None]
+    lab = np.where(used & (labels > 0), labels, 0)
+    same_label = (lab[:, :, None] == lab[:, None, :]) & (lab[:, :, None] > 0)
+    max_per = np.max(np.sum(same_label, axis=2), axis=1, initial=0)
+    k = labels.shape[1]
+    upper = np.triu(np.ones((k, k), dtype=bool), 1)
+    both = used[:, :, None] & used[:, None, :] & upper & ~continuum[:, None, None]
+    same_sign = (signs[:, :, None] == signs[:, None, :]) & (signs[:, :, None] != 0)
+    i, a, b = np.nonzero(both & same_sign)
+    return max_per.astype(int), [(int(x), int(y), int(z)) for x, y, z in zip(i, a, b)]
+
+
 def sample_evidence(design: object, aspects: AspectMap, n_points: int,
                     seed: int | np.random.Generator) -> AspectEvidence:
     """The seeded sample of ``n_points`` points and the aspects of their IK solutions (module docstring).
@@ -74,19 +90,9 @@ def sample_evidence(design: object, aspects: AspectMap, n_points: int,
     valid = ~np.isnan(ik.q[..., 0])
     labels = np.zeros(valid.shape, dtype=int)
     labels[valid] = aspects.aspect_of(ik.q[valid])
-    max_per = np.zeros(n_points, dtype=int)
-    pairs: list[tuple[int, int, int]] = []
     signs = np.zeros(valid.shape)
     signs[valid] = np.sign(model.det(ik.q[valid]))  # one call: det is elementwise (a row's value is its own)
-    for i in range(n_points):
-        lab = labels[i, : counts[i]]
-        lab = lab[lab > 0]
-        if lab.size:
-            max_per[i] = int(np.bincount(lab).max())
-        if ik.continuum[i]:
-            continue
-        sg = signs[i, : counts[i]]
-        pairs += [(i, a, b) for a in range(counts[i]) for b in range(a + 1, counts[i]) if sg[a] == sg[b] != 0]
+    max_per, pairs = _per_point(labels, signs, counts, ik.continuum)
     return AspectEvidence(points=points, section=model.section(points), solutions=counts, q=ik.q, labels=labels,
                           max_per_aspect=max_per, unresolved=int(np.count_nonzero(valid & (labels == 0))),
                           same_sign_pairs=pairs)
