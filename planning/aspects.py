@@ -274,10 +274,11 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
         cert = certify_segments(model, a[pick], b[pick], sa[pick], max_depth=16)
         good = pick[cert.certified]
         merges = int(np.unique(key[good]).size)
-        r = np.concatenate([r, nr[good]])
-        c = np.concatenate([c, nc[good]])
-        g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
-        _, group = connected_components(g, directed=False)
+        # the groups the certified necks join: the components of the graph of groups (the same partition
+        # of the nodes as the whole graph with the neck edges added, on far fewer nodes)
+        n_groups = int(group.max()) + 1
+        g = coo_matrix((np.ones(good.size), (group[nr[good]], group[nc[good]])), shape=(n_groups, n_groups))
+        group = connected_components(g, directed=False)[1][group]
     labels, count, signs, sizes = _numbered(group, node, S, n_safe)
     unresolved = int(np.count_nonzero(labels == 0))
     if unresolved:
