@@ -171,21 +171,49 @@ def _edges(SD: np.ndarray, S: np.ndarray, bound: float, axis: int) -> np.ndarray
     return (S != 0) & (S == np.roll(S, -1, axis=axis)) & (np.minimum(SD, np.roll(SD, -1, axis=axis)) > bound)
 
 
+def _seam_and_unsafe_edges(S, SD, B, unsafe_ij, node, n):
+    """(rows, cols): the certified 4-edges (with wrap-around) that leave a safe component: those across
+    the seams and those touching a non-safe point (module docstring, step 3). An edge between two safe
+    points of one sign inside the grid needs no test: ``ndimage.label`` joined them already."""
+    ui, uj = unsafe_ij
+    seam = np.arange(n)
+    rows, cols = [], []
+    for axis in (0, 1):
+        last = np.full(n, n - 1)
+        if axis == 0:
+            i = np.concatenate([ui, (ui - 1) % n, last])
+            j = np.concatenate([uj, uj, seam])
+            i2, j2 = (i + 1) % n, j
+        else:
+            i = np.concatenate([ui, ui, seam])
+            j = np.concatenate([uj, (uj - 1) % n, last])
+            i2, j2 = i, (j + 1) % n
+        s1 = S[i, j]
+        ok = (s1 != 0) & (s1 == S[i2, j2]) & (np.minimum(SD[i, j], SD[i2, j2]) > B[axis])
+        rows.append(node[i[ok], j[ok]])
+        cols.append(node[i2[ok], j2[ok]])
+    return np.concatenate(rows), np.concatenate(cols)
+
+
+def _wrapped(X: np.ndarray) -> np.ndarray:
+    """X (n, n) extended periodically to rows 0..n+1 and columns -1..n+1, shape (n + 2, n + 3): the neighbour
+    at offset (di, dj) of every grid point is the view ``X[di : di + n, 1 + dj : 1 + dj + n]`` (no copy)."""
+    return np.pad(X, ((0, 2), (1, 2)), mode="wrap")
+
+
 def _numbered(group: np.ndarray, node: np.ndarray, S: np.ndarray, n_safe: int) -> tuple:
     """(labels (n, n), count, signs (count + 1,), sizes (count + 1,)): the graph's groups that contain a safe
     component are the aspects, numbered in order of their first grid point (row-major, for stable labels); the
     rest is unresolved (label 0). (The few aspect groups are found one by one: no sort of the whole grid.)"""
     aspect_groups = np.unique(group[1 : n_safe + 1])
-    has_safe = np.zeros(group.max() + 1, dtype=bool)
-    has_safe[aspect_groups] = True
-    gg = np.where(S != 0, group[node], -1).ravel()
-    resolved = (gg >= 0) & has_safe[np.maximum(gg, 0)]
+    gg = np.take(group, node).ravel()  # a copy: the group of every grid point, -1 where det = 0
+    gg[S.ravel() == 0] = -1
     # every grid point of an aspect group is resolved: its first one is the first index where gg equals it
     first = np.array([int(np.argmax(gg == g)) for g in aspect_groups], dtype=np.intp)
     order = np.argsort(first)
-    mapping = np.zeros(group.max() + 1, dtype=int)
+    mapping = np.zeros(group.max() + 2, dtype=int)  # the last entry (gg = -1) and groups without a safe part: 0
     mapping[aspect_groups[order]] = np.arange(1, aspect_groups.size + 1)
-    labels = np.where(resolved, mapping[np.maximum(gg, 0)], 0).reshape(S.shape)
+    labels = np.take(mapping, gg).reshape(S.shape)
     count = int(aspect_groups.size)
     signs = np.zeros(count + 1, dtype=int)
     signs[1:] = S.ravel()[first[order]]  # one sign per group: its edges join points of one sign only
@@ -202,37 +230,31 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
     tol = rounding_allowance(model.terms, np.pi)
     B = [float(derivative_bound(model.terms, [h, 0.0])) / 8 + tol,
          float(derivative_bound(model.terms, [0.0, h])) / 8 + tol]
-    SD = S * D
+    SD = np.abs(D)  # s det: S * D (for D = 0 both are zero)
     safe = (S != 0) & (SD > max(B))
     lab_pos, n_pos = ndimage.label(safe & (S > 0))
     lab_neg, n_neg = ndimage.label(safe & (S < 0))
-    comp = np.where(lab_pos > 0, lab_pos, np.where(lab_neg > 0, lab_neg + n_pos, 0))
+    lab_neg[lab_neg > 0] += n_pos
+    node = lab_pos + lab_neg  # the safe components 1..n_safe (disjoint supports)
     n_safe = n_pos + n_neg
-    # graph nodes: safe components 1..n_safe, then one node per non-safe nonzero grid point
-    unsafe = (~safe) & (S != 0)
-    node = comp.copy()
-    node[unsafe] = n_safe + 1 + np.arange(np.count_nonzero(unsafe))
-    n_nodes = n_safe + 1 + np.count_nonzero(unsafe)
-    rows, cols = [], []
-    for axis in (0, 1):
-        ok = _edges(SD, S, B[axis], axis)
-        seam = np.zeros((n, n), dtype=bool)
-        seam[(slice(None),) * axis + (n - 1,)] = True  # the last row (axis 0) or column (axis 1)
-        keep = ok & (seam | unsafe | np.roll(unsafe, -1, axis=axis))
-        rows.append(node[keep])
-        cols.append(np.roll(node, -1, axis=axis)[keep])
-    r, c = np.concatenate(rows), np.concatenate(cols)
+    # graph nodes: safe components 1..n_safe, then one node per non-safe nonzero grid point (row-major)
+    unsafe_ij = np.divmod(np.flatnonzero((~safe) & (S != 0)), n)  # row-major, as np.nonzero
+    n_unsafe = unsafe_ij[0].size
+    node[unsafe_ij] = n_safe + 1 + np.arange(n_unsafe)
+    n_nodes = n_safe + 1 + n_unsafe
+    r, c = _seam_and_unsafe_edges(S, SD, B, unsafe_ij, node, n)
     # neck merges: same-sign points a diagonal or two steps apart in different groups
     g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
     _, group = connected_components(g, directed=False)
-    group_grid = np.where(S != 0, group[node], -1)
+    group_grid = np.take(group, node)
+    group_grid[S == 0] = -1
     neck_r, neck_c, merges = [], [], 0
     cand_a, cand_b, cand_s = [], [], []
+    Gw, Sw, nonzero = _wrapped(group_grid), _wrapped(S), S != 0
     for di, dj in ((1, 1), (1, -1), (2, 0), (0, 2)):
-        other = np.roll(group_grid, (-di, -dj), axis=(0, 1))
-        So = np.roll(S, (-di, -dj), axis=(0, 1))
-        m = (S != 0) & (S == So) & (group_grid != other) & (other >= 0)
-        ii, jj = np.nonzero(m)
+        view = (slice(di, di + n), slice(1 + dj, 1 + dj + n))  # the point (i + di, j + dj) of every (i, j)
+        m = nonzero & (S == Sw[view]) & (group_grid != Gw[view])  # same nonzero sign: the other is >= 0 too
+        ii, jj = np.divmod(np.flatnonzero(m), n)  # row-major, as np.nonzero (a few times faster)
         if ii.size:
             a = np.stack([np.zeros(ii.size), theta[ii], theta[jj]], axis=-1)
             b = a + np.array([0.0, di * h, dj * h])
@@ -252,10 +274,11 @@ def _label(model: PlanningModel, n: int) -> AspectMap:
         cert = certify_segments(model, a[pick], b[pick], sa[pick], max_depth=16)
         good = pick[cert.certified]
         merges = int(np.unique(key[good]).size)
-        r = np.concatenate([r, nr[good]])
-        c = np.concatenate([c, nc[good]])
-        g = coo_matrix((np.ones(r.size), (r, c)), shape=(n_nodes, n_nodes))
-        _, group = connected_components(g, directed=False)
+        # the groups the certified necks join: the components of the graph of groups (the same partition
+        # of the nodes as the whole graph with the neck edges added, on far fewer nodes)
+        n_groups = int(group.max()) + 1
+        g = coo_matrix((np.ones(good.size), (group[nr[good]], group[nc[good]])), shape=(n_groups, n_groups))
+        group = connected_components(g, directed=False)[1][group]
     labels, count, signs, sizes = _numbered(group, node, S, n_safe)
     unresolved = int(np.count_nonzero(labels == 0))
     if unresolved:
