@@ -107,7 +107,27 @@ def _overrides(args: argparse.Namespace, defaults: dict[str, object]) -> list[tu
     return given
 
 
+#: While a module is being imported, SIGTERM's interrupt waits this long (s) and is tried again.
+IMPORT_RETRY = 0.05
+
+
+def _importing() -> bool:
+    """Whether a module is being initialised now: importlib marks its spec while it runs (the same test
+    importlib itself makes of a partly initialised module)."""
+    return any(getattr(getattr(m, "__spec__", None), "_initializing", False) for m in list(sys.modules.values()))
+
+
 def _terminate(signum, frame) -> None:
+    """SIGTERM (and its retry, SIGALRM): KeyboardInterrupt, but never inside a module's initialisation.
+
+    An exception raised there (OMPL's or CasADi's extension module above all, imported when first needed)
+    leaves the module half made: "ImportError: initialization failed" instead of the interrupt, an import lock
+    held for ever (the process then hangs and never exits), or an interrupt that escapes at exit. So while an
+    import runs, the interrupt is delivered :data:`IMPORT_RETRY` s later, as often as needed.
+    """
+    if _importing():
+        signal.setitimer(signal.ITIMER_REAL, IMPORT_RETRY)
+        return
     raise KeyboardInterrupt
 
 
@@ -117,6 +137,7 @@ def guarded(prog: str, run: Callable[[], int]) -> int:
     Ctrl-C and SIGTERM end the run with status 130 (``run`` removes its temporary files).
     """
     previous = signal.signal(signal.SIGTERM, _terminate)
+    previous_alarm = signal.signal(signal.SIGALRM, _terminate)
     try:
         return int(run())
     except BrokenPipeError:
@@ -139,7 +160,9 @@ def guarded(prog: str, run: Callable[[], int]) -> int:
     except Exception as exc:  # noqa: BLE001 - a bug: one line, never a traceback
         return fail(prog, f"internal error ({type(exc).__name__}): {exc}", 1)
     finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGALRM, previous_alarm)
 
 
 def budget_from_args(args: argparse.Namespace):
