@@ -20,7 +20,8 @@ from kinematics.errors import DegenerateDesignError, InvalidDesignError, Invalid
 from kinematics.manipulator import limits_pairs
 
 from .box_aspects import box_aspects
-from .oracle import as_limits, system_model
+from .limits import as_limits
+from .oracle import system_model
 
 __all__ = ["within_limits_record", "within_limits_records"]
 

@@ -13,11 +13,38 @@ from __future__ import annotations
 import numpy as np
 
 from kinematics.errors import InvalidInputError
-from kinematics.manipulator import TOL_LIMITS, JointLimits, into_limits
+from kinematics.manipulator import TOL_LIMITS, JointLimits, into_limits, limits_from_pairs
 
 from .paths import as_path
 
-__all__ = ["path_outside_limits", "limits_reason", "shifted_into"]
+__all__ = ["as_limits", "inside_box", "segment_crossings", "path_outside_limits", "limits_reason", "shifted_into"]
+
+
+def as_limits(limits: object) -> JointLimits | None:
+    """JointLimits of ``limits`` (a JointLimits, or ``[[lo, hi] or None] x 3`` rad), None where every joint is
+    free; InvalidInputError for anything else (the one reader of the planning calls' ``limits=``)."""
+    if limits is None or isinstance(limits, JointLimits):
+        return None if limits is None or np.all(np.isinf(limits.lower) & np.isinf(limits.upper)) else limits
+    return limits_from_pairs(limits)
+
+
+def inside_box(q: np.ndarray, limits: JointLimits) -> np.ndarray:
+    """(...) True where every joint of q (..., 3) rad, as it is (no 2 pi shift), is within its limits
+    +- TOL_LIMITS."""
+    return np.all((q >= limits.lower - TOL_LIMITS) & (q <= limits.upper + TOL_LIMITS), axis=-1)
+
+
+def segment_crossings(a: np.ndarray, b: np.ndarray, limits: JointLimits) -> list[tuple[float, int, str, float]]:
+    """(t in [0, 1], joint 0..2, 'lower' | 'upper', the bound's value) of every bound the straight segment
+    a -> b (3,) rad crosses where b is beyond it (by more than TOL_LIMITS), in joint order, lower first."""
+    out = []
+    for j in range(3):
+        for name, bound, outside in (("lower", limits.lower[j], b[j] < limits.lower[j] - TOL_LIMITS),
+                                     ("upper", limits.upper[j], b[j] > limits.upper[j] + TOL_LIMITS)):
+            if outside and np.isfinite(bound):
+                t = (bound - a[j]) / (b[j] - a[j]) if b[j] != a[j] else 0.0
+                out.append((float(min(max(t, 0.0), 1.0)), j, name, float(bound)))
+    return out
 
 
 def path_outside_limits(path: object, limits: JointLimits | None) -> tuple[int, int] | None:

@@ -55,13 +55,14 @@ from kinematics import Design
 from kinematics.chains import DHChain, MDHChain, POEChain, chain_from_design
 from kinematics.design import require_design
 from kinematics.errors import InvalidDesignError, InvalidInputError
-from kinematics.manipulator import JointLimits, limits_from_pairs, limits_pairs
+from kinematics.manipulator import JointLimits, limits_pairs
 from kinematics.validation import as_integer
 
 from .aspects import label_aspects
 from .base import PlanningModel
 from .budget import OracleBudget
 from .evidence import gather_evidence
+from .limits import as_limits
 from .mdh_model import chain_document
 from .model import as_model
 from .scale import scale_det, scale_point
@@ -125,14 +126,6 @@ def _check(seed: object, budget: object) -> tuple[int, OracleBudget]:
     if not isinstance(budget, OracleBudget):
         raise InvalidInputError(f"budget must be an OracleBudget, got {type(budget).__name__}")
     return seed, budget
-
-
-def as_limits(limits: object) -> JointLimits | None:
-    """JointLimits of ``limits`` (a JointLimits, or ``[[lo, hi] or None] x 3`` rad), None where every joint is
-    free; InvalidInputError for anything else."""
-    if limits is None or isinstance(limits, JointLimits):
-        return None if limits is None or np.all(np.isinf(limits.lower) & np.isinf(limits.upper)) else limits
-    return limits_from_pairs(limits)
 
 
 def cuspidality_oracle(system: Design | MDHChain | DHChain | POEChain, *, seed: int = 0,

@@ -34,11 +34,11 @@ from .certify import Certificate, certify_path
 from .exact import snap
 from .optimize import OptimizationResult, optimize_path
 from .options import OptimizationOptions, SearchOptions
-from .oracle import OracleBudget, as_limits, cuspidality_oracle, system_model
+from .oracle import OracleBudget, cuspidality_oracle, system_model
 from .paths import MAX_STEP
 from .scale import scale_det
 from .box_search import search_within
-from .limits import shifted_into
+from .limits import as_limits, shifted_into
 from .search import SearchResult
 from .witness import Witness
 

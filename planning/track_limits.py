@@ -32,10 +32,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics.errors import InvalidInputError
-from kinematics.manipulator import TOL_LIMITS, JointLimits, into_limits, limits_from_pairs
+from kinematics.manipulator import JointLimits, into_limits
 
-__all__ = ["LimitExit", "as_track_limits", "inside_box", "start_shift", "first_exit", "EXIT_TOL"]
+from .limits import inside_box, segment_crossings
+
+__all__ = ["LimitExit", "start_shift", "first_exit", "EXIT_TOL"]
 
 #: The exit is accepted when |FK(q*) - p(s*)| <= EXIT_TOL * reach and |q*_j - bound| <= EXIT_TOL rad.
 EXIT_TOL = 1e-11
@@ -59,24 +60,6 @@ class LimitExit:
     value: float
     node: int
     exact: bool
-
-
-def as_track_limits(limits: object) -> JointLimits | None:
-    """JointLimits of ``limits`` (a JointLimits, or ``[[lo, hi] or None] x 3`` rad), None where every joint is
-    free or limits is None; InvalidInputError (one line) for anything else."""
-    if limits is None:
-        return None
-    if isinstance(limits, JointLimits):
-        return None if np.all(np.isinf(limits.lower) & np.isinf(limits.upper)) else limits
-    if isinstance(limits, (list, tuple)):
-        return limits_from_pairs([None if p is None else list(p) for p in limits])
-    raise InvalidInputError("limits must be a JointLimits or [[lo, hi] or None] x 3 (rad), got "
-                            f"{type(limits).__name__}")
-
-
-def inside_box(q: np.ndarray, limits: JointLimits) -> np.ndarray:
-    """(m,) True where every joint of q (m, 3) rad, as it is (no 2 pi shift), is within its limits +- TOL_LIMITS."""
-    return np.all((q >= limits.lower - TOL_LIMITS) & (q <= limits.upper + TOL_LIMITS), axis=-1)
 
 
 def start_shift(q: np.ndarray, limits: JointLimits) -> tuple[np.ndarray, np.ndarray]:
@@ -110,18 +93,6 @@ def _newton_exit(model, path, s0: float, q0: np.ndarray, j: int, b: float) -> tu
     return s, q, False
 
 
-def _crossings(a: np.ndarray, b: np.ndarray, limits: JointLimits) -> list[tuple[float, int, str, float]]:
-    """(t, joint, bound, value) where the straight segment a -> b (b outside the box) crosses a bound."""
-    out = []
-    for j in range(3):
-        for name, bound, outside in (("lower", limits.lower[j], b[j] < limits.lower[j] - TOL_LIMITS),
-                                     ("upper", limits.upper[j], b[j] > limits.upper[j] + TOL_LIMITS)):
-            if outside and np.isfinite(bound):
-                t = (bound - a[j]) / (b[j] - a[j]) if b[j] != a[j] else 0.0
-                out.append((float(min(max(t, 0.0), 1.0)), j, name, float(bound)))
-    return out
-
-
 def first_exit(model, path, s: np.ndarray, q: np.ndarray, limits: JointLimits) -> LimitExit | None:
     """Where the branch with nodes s (m,), q (m, 3) (continuous angles, q[0] inside the box) leaves the box
     (module docstring), or None where every node is inside. path: the tracker's path (point, tangent)."""
@@ -131,7 +102,7 @@ def first_exit(model, path, s: np.ndarray, q: np.ndarray, limits: JointLimits) -
     k = int(np.argmin(inside))  # the first node outside; k >= 1
     a, b, sa, sb = q[k - 1], q[k], float(s[k - 1]), float(s[k])
     best = None
-    for t, j, name, value in _crossings(a, b, limits):
+    for t, j, name, value in segment_crossings(a, b, limits):
         s0, q0 = sa + t * (sb - sa), a + t * (b - a)
         s1, q1, conv = _newton_exit(model, path, s0, q0, j, value)
         on_segment = np.linalg.norm(q1 - (a + (b - a) * (s1 - sa) / (sb - sa if sb > sa else 1.0)))

@@ -49,7 +49,8 @@ from .task_paths import PathError, TaskPath, UnreachablePathError
 from .track_follow import follow_branches
 from .track_grid import build_grid, coarse_samples
 from .track_graph import graph_branches
-from .track_limits import as_track_limits, limit_branch, start_shift
+from .limits import as_limits
+from .track_limits import limit_branch, start_shift
 
 __all__ = ["TrackOptions", "BranchTrack", "TrackResult", "track_path", "TOL_TRACK", "H_MIN"]
 
@@ -94,7 +95,7 @@ class TrackOptions:
         as_bool("graph_det_sign", self.graph_det_sign)
         if self.tol >= 1e-2:
             raise InvalidInputError(f"tol must be < 1e-2 (relative to the reach), got {self.tol}")
-        as_track_limits(self.limits)
+        as_limits(self.limits)
         return self
 
 
@@ -219,7 +220,7 @@ def track_path(manipulator: object, path: TaskPath, options: TrackOptions = Trac
     if not isinstance(options, TrackOptions):
         raise InvalidInputError(f"options must be TrackOptions, got {type(options).__name__}")
     options = options.validated()
-    limits = as_track_limits(options.limits if options.limits is not None else getattr(manipulator, "limits", None))
+    limits = as_limits(options.limits if options.limits is not None else getattr(manipulator, "limits", None))
     if isinstance(manipulator, OrthogonalManipulator):
         manipulator = manipulator.design
     elif isinstance(manipulator, ChainManipulator):

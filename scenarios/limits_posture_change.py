@@ -37,8 +37,9 @@ from cuspidal.arguments import OneLineParser, seed as seed_arg
 from kinematics import Design
 from kinematics.chains import CATALOGUE
 from kinematics.chains.urdf import load_urdf
-from kinematics.manipulator import TOL_LIMITS, as_manipulator, ik_within_limits, into_limits, limits_from_pairs
+from kinematics.manipulator import as_manipulator, ik_within_limits, into_limits, limits_from_pairs
 from planning.aspects import label_aspects
+from planning.limits import inside_box, segment_crossings
 from planning.oracle import OracleResult, cuspidality_oracle
 from planning.posture import PostureChange, posture_change
 
@@ -122,20 +123,12 @@ def leaves_box(path: np.ndarray, limits: list) -> dict | None:
     if not inside:
         return None
     p = np.asarray(path, dtype=float) + (start - path[0])
-    lo, hi = box.lower, box.upper
-    out = np.flatnonzero(np.any((p < lo - TOL_LIMITS) | (p > hi + TOL_LIMITS), axis=1))
+    out = np.flatnonzero(~inside_box(p, box))
     if out.size == 0:
         return None
     a, b = p[out[0] - 1], p[out[0]]  # a inside (to TOL_LIMITS), b outside: the segment crosses a limit
-    best = (2.0, 0, "", 0.0)
-    for j in range(3):
-        for side, bound, beyond in (("lower", lo[j], b[j] < lo[j] - TOL_LIMITS),
-                                    ("upper", hi[j], b[j] > hi[j] + TOL_LIMITS)):
-            if beyond:
-                t = float(np.clip((bound - a[j]) / (b[j] - a[j]), 0.0, 1.0))
-                best = min(best, (t, j + 1, side, float(bound)))
-    t, joint, side, limit = best
-    return {"q": a + t * (b - a), "joint": joint, "side": side, "limit": limit, "path": p}
+    t, j, side, limit = min(segment_crossings(a, b, box))  # the first crossing (ties: the lower joint)
+    return {"q": a + t * (b - a), "joint": j + 1, "side": side, "limit": limit, "path": p}
 
 
 def _limited(key: str, pairs_deg, point: np.ndarray, seed: int) -> Limited:
@@ -190,7 +183,7 @@ def inside_on_dense(path: np.ndarray, limits: list, n: int = SEGMENT_SAMPLES) ->
     t = np.linspace(0.0, 1.0, n)[:, None, None]
     dense = (path[:-1][None] + t * (path[1:] - path[:-1])[None]).reshape(-1, 3)
     box = limits_from_pairs(limits)
-    inside = bool(np.all((dense >= box.lower - TOL_LIMITS) & (dense <= box.upper + TOL_LIMITS)))
+    inside = bool(np.all(inside_box(dense, box)))
     return inside, len(set(np.sign(as_manipulator(DESIGN).det(dense)).astype(int).tolist()))
 
 
